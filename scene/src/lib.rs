@@ -1,0 +1,41 @@
+//! `scene`: the one definition both Verity renderers read.
+//!
+//! A scene file (TOML) becomes a [`Scene`]: camera, size, lighting block, materials, objects,
+//! meshes and textures, validated once here so that neither renderer has to guess. From a scene
+//! come its [`Effects`] (what a frame must simulate, and nothing more), its [`LightingBlockRaw`]
+//! (the std140 uniform block) and, in [`shading`], the lighting equation both renderers follow.
+#![deny(missing_docs)]
+
+pub mod camera;
+pub mod effects;
+pub mod file;
+pub mod lighting;
+pub mod mesh;
+pub mod model;
+pub mod overrides;
+pub mod primitives;
+pub mod procedural;
+pub mod real;
+pub mod shading;
+pub mod texture;
+
+pub use camera::{Camera, CameraRig};
+pub use effects::{Effects, HaloEffect, LightingEffect};
+pub use file::{load, parse, ErrorKind, SceneError};
+pub use lighting::{Light, LightingBlockRaw, Lighting, LitMaterial, Shading, LIGHTING_BLOCK_SIZE};
+pub use mesh::{Mesh, MeshError, MeshReport};
+pub use model::{Halo, Material, MaterialKind, MeshAsset, Object, Role, Scene, Transform};
+pub use overrides::Overrides;
+pub use real::{Real, V3};
+pub use shading::SpotModel;
+pub use texture::{Image, Texture};
+
+/// The workspace's `assets/` folder (for tools and tests; scene files name their own paths).
+pub fn assets_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets")
+}
+
+/// The bundled scene files, in the order the viewer cycles through them.
+pub fn bundled_scenes() -> Vec<std::path::PathBuf> {
+    ["lighting.toml", "stencil.toml"].iter().map(|n| assets_dir().join("scenes").join(n)).collect()
+}

@@ -1,0 +1,120 @@
+//! Command-line overrides shared by `realtime render` and `reference render`, so a user can swap
+//! one word between the two and get the same frame.
+
+use crate::camera::CameraRig;
+use crate::lighting::Shading;
+use crate::model::Scene;
+use crate::shading::SpotModel;
+
+/// What a render command may change in a loaded scene.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// Shading model.
+    pub shading: Option<Shading>,
+    /// Blinn (true) or Phong (false) highlights.
+    pub blinn: Option<bool>,
+    /// Spot model.
+    pub spot: Option<SpotModel>,
+    /// Render size.
+    pub size: Option<[u32; 2]>,
+    /// A fixed camera `(position, target)`.
+    pub camera: Option<([f64; 3], [f64; 3])>,
+}
+
+/// Why an override does not apply.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum OverrideError {
+    /// Lighting options on a scene without a lighting block.
+    #[error("scene {0:?} has no [lighting] block: --shading, --blinn and --spot do not apply")]
+    NoLighting(String),
+}
+
+impl Overrides {
+    /// Applies the overrides to `scene`.
+    pub fn apply(&self, scene: &mut Scene) -> Result<(), OverrideError> {
+        if self.shading.is_some() || self.blinn.is_some() || self.spot.is_some() {
+            let Some(l) = scene.lighting.as_mut() else {
+                return Err(OverrideError::NoLighting(scene.name.clone()));
+            };
+            if let Some(s) = self.shading {
+                l.shading = s;
+            }
+            if let Some(b) = self.blinn {
+                l.blinn = b;
+            }
+            if let Some(s) = self.spot {
+                l.spot = s;
+            }
+        }
+        if let Some(s) = self.size {
+            scene.size = s;
+        }
+        if let Some((position, target)) = self.camera {
+            scene.camera.rig = CameraRig::Fixed { position, target };
+            scene.sync_player();
+        }
+        Ok(())
+    }
+}
+
+/// Parses `WxH` (1..=16384 each).
+pub fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
+    let p = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (1..=16384).contains(v));
+    match (p(w), p(h)) {
+        (Some(w), Some(h)) => Ok([w, h]),
+        _ => Err(format!("expected WIDTHxHEIGHT with each 1..=16384, got {s:?}")),
+    }
+}
+
+/// Parses a fixed camera `PX,PY,PZ:TX,TY,TZ` (position, then target).
+pub fn parse_camera(s: &str) -> Result<([f64; 3], [f64; 3]), String> {
+    let err = || format!("expected PX,PY,PZ:TX,TY,TZ (position:target), got {s:?}");
+    let (a, b) = s.split_once(':').ok_or_else(err)?;
+    let v = |t: &str| -> Option<[f64; 3]> {
+        let parts: Vec<f64> = t.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().ok()?;
+        let arr: [f64; 3] = parts.try_into().ok()?;
+        arr.iter().all(|x| x.is_finite()).then_some(arr)
+    };
+    let (p, t) = (v(a).ok_or_else(err)?, v(b).ok_or_else(err)?);
+    if p == t {
+        return Err(format!("camera position and target are the same point in {s:?}"));
+    }
+    Ok((p, t))
+}
+
+/// Parses `flat`, `gouraud` or `phong`.
+pub fn parse_shading(s: &str) -> Result<Shading, String> {
+    Shading::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| format!("expected flat, gouraud or phong, got {s:?}"))
+}
+
+/// Parses `off`, `opengl` or `direct3d`.
+pub fn parse_spot(s: &str) -> Result<SpotModel, String> {
+    match s {
+        "off" => Ok(SpotModel::Off),
+        "opengl" => Ok(SpotModel::OpenGl),
+        "direct3d" => Ok(SpotModel::Direct3D),
+        _ => Err(format!("expected off, opengl or direct3d, got {s:?}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn size_parses_and_refuses_garbage() {
+        assert_eq!(parse_size("800x600"), Ok([800, 600]));
+        for bad in ["800", "0x10", "x", "10x-1", "99999x1"] {
+            assert!(parse_size(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn camera_parses_and_refuses_garbage() {
+        assert_eq!(parse_camera("0,1,2:3,4,5"), Ok(([0.0, 1.0, 2.0], [3.0, 4.0, 5.0])));
+        for bad in ["0,1,2", "0,1:3,4,5", "a,b,c:1,2,3", "1,1,1:1,1,1", "nan,0,0:1,1,1"] {
+            assert!(parse_camera(bad).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,275 @@
+//! Scene files: the bundled scenes load with what the contract says, every kind of error names
+//! file, line and field, and no input panics.
+
+use scene::{Effects, ErrorKind, MaterialKind, Role, Shading, SpotModel};
+use std::path::{Path, PathBuf};
+
+fn scenes_dir() -> PathBuf {
+    scene::assets_dir().join("scenes")
+}
+
+/// Parses `text` as a scene file beside the bundled ones (so relative asset paths resolve).
+fn parse(text: &str) -> Result<scene::Scene, scene::SceneError> {
+    scene::parse(&scenes_dir().join("test.toml"), text)
+}
+
+fn lighting_text() -> String {
+    std::fs::read_to_string(scenes_dir().join("lighting.toml")).unwrap()
+}
+
+/// Asserts that `text` fails with the given line, field and a message containing `needle`.
+#[track_caller]
+fn assert_error(text: &str, line: usize, field: &str, needle: &str) {
+    let err = parse(text).expect_err("expected an error");
+    let shown = err.to_string();
+    assert_eq!(err.line, Some(line), "line of: {shown}");
+    assert_eq!(err.field.as_deref(), Some(field), "field of: {shown}");
+    assert!(shown.contains(needle), "message {shown:?} lacks {needle:?}");
+    assert!(shown.contains("test.toml"), "message names the file: {shown}");
+}
+
+/// The lighting scene's text with `from` replaced by `to` (which must occur).
+fn edit(from: &str, to: &str) -> String {
+    let t = lighting_text();
+    assert!(t.contains(from), "{from:?} not in lighting.toml");
+    t.replacen(from, to, 1)
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).expect("needle present") + 1
+}
+
+#[test]
+fn lighting_scene_has_the_original_defaults() {
+    let s = scene::load(&scenes_dir().join("lighting.toml")).unwrap();
+    let l = s.lighting.as_ref().unwrap();
+    assert_eq!(l.global_ambient, [0.2; 3]);
+    assert_eq!((l.blinn, l.spot, l.spot_exponent, l.spot_opening), (false, SpotModel::Off, 1.0, 20.0));
+    assert_eq!(l.shading, Shading::Phong);
+    assert_eq!((l.material.ambient, l.material.diffuse, l.material.specular, l.material.shininess), ([0.8; 3], [0.8; 3], [1.0; 3], 100.0));
+    let names: Vec<_> = l.lights.iter().map(|l| l.name.as_str()).collect();
+    assert_eq!(names, ["red", "green", "blue"]);
+    assert_eq!(l.lights[0].position, [1.5, 2.0, 1.0]);
+    assert_eq!(l.lights[2].orientation, [45.0, 180.0]);
+    assert_eq!(s.size, [800, 800]);
+    assert_eq!(s.clear_color, [1.0; 4]);
+    assert_eq!((s.camera.fov_y_degrees, s.camera.near, s.camera.far), (70.0, 0.1, 200.0));
+    let markers = s.objects.iter().filter(|o| o.role == Role::LightMarker).count();
+    assert_eq!(markers, 3);
+}
+
+#[test]
+fn stencil_scene_has_ally_and_enemies() {
+    let s = scene::load(&scenes_dir().join("stencil.toml")).unwrap();
+    let halos: Vec<_> = s.objects.iter().filter_map(|o| o.halo.map(|h| (o.name.as_str(), h.see_through, h.color))).collect();
+    assert_eq!(halos.len(), 3);
+    assert_eq!(halos.iter().filter(|h| h.1).count(), 1, "one ally");
+    for (name, ally, color) in halos {
+        assert_eq!(color, if ally { [0.0, 0.0, 1.0] } else { [1.0, 0.0, 0.0] }, "{name}");
+    }
+    let monkey = s.objects.iter().find(|o| o.name == "ally").unwrap();
+    assert_eq!(monkey.transform.scale, [0.5; 3]);
+    assert_eq!(s.meshes[monkey.mesh].mesh.indices.len(), 968);
+    // All four monkeys share one loaded mesh.
+    let monkeys: std::collections::BTreeSet<_> = s.objects.iter().filter(|o| o.name.contains("enemy") || o.name == "ally" || o.name == "player").map(|o| o.mesh).collect();
+    assert_eq!(monkeys.len(), 1);
+    let wall = s.objects.iter().find(|o| o.role == Role::Glass).unwrap();
+    assert_eq!(wall.transform.translation[0], 2.0);
+    assert!(s.lighting.is_none());
+    // The player stands at the camera's target in third person.
+    let player = &s.objects[s.player.unwrap()];
+    assert!(player.visible);
+    assert_eq!(player.transform.translation, [7.0, 0.2, 0.0]);
+}
+
+#[test]
+fn effects_lighting_scene_needs_no_halo_or_glass_work() {
+    let s = scene::load(&scenes_dir().join("lighting.toml")).unwrap();
+    let e = Effects::of(&s);
+    assert!(e.halos.is_empty() && e.glass.is_empty());
+    assert_eq!(e.lighting.map(|l| l.shading), Some(Shading::Phong));
+    assert!(!e.spotlights(), "the default lighting scene has spotlights off");
+    assert!(e.diffuse_maps && e.specular_maps && !e.unlit_textures);
+    assert_eq!(e.light_markers.len(), 3);
+    assert_eq!(e.opaque, vec![0]);
+}
+
+#[test]
+fn effects_stencil_scene_needs_no_spotlight_work() {
+    let s = scene::load(&scenes_dir().join("stencil.toml")).unwrap();
+    let e = Effects::of(&s);
+    assert!(e.lighting.is_none() && !e.spotlights());
+    assert!(!e.diffuse_maps && !e.specular_maps && e.unlit_textures);
+    let bits: Vec<_> = e.halos.iter().map(|h| (h.bit, h.see_through)).collect();
+    assert_eq!(bits, vec![(0, true), (1, false), (2, false)]);
+    assert_eq!(e.glass.len(), 1);
+    assert!(e.light_markers.is_empty());
+}
+
+#[test]
+fn effects_follow_visibility_and_overrides() {
+    let mut s = scene::load(&scenes_dir().join("lighting.toml")).unwrap();
+    scene::Overrides { spot: Some(SpotModel::Direct3D), shading: Some(Shading::Flat), ..Default::default() }.apply(&mut s).unwrap();
+    let e = Effects::of(&s);
+    assert!(e.spotlights());
+    assert_eq!(e.lighting.unwrap().shading, Shading::Flat);
+    // Hiding the only lit object removes all lighting and map work.
+    s.objects[0].visible = false;
+    let e = Effects::of(&s);
+    assert!(e.lighting.is_none() && !e.samples_textures());
+    // Lighting overrides on a scene without lighting are refused.
+    let mut st = scene::load(&scenes_dir().join("stencil.toml")).unwrap();
+    assert!(scene::Overrides { blinn: Some(true), ..Default::default() }.apply(&mut st).is_err());
+}
+
+#[test]
+fn error_unknown_field() {
+    let t = edit("blinn = false", "blinn = false\nbilnn = true");
+    assert_error(&t, line_of(&t, "bilnn"), "lighting.bilnn", "unknown field");
+}
+
+#[test]
+fn error_wrong_type() {
+    let t = edit("spot_exponent = 1.0", "spot_exponent = \"one\"");
+    assert_error(&t, line_of(&t, "spot_exponent = \"one\""), "lighting.spot_exponent", "invalid type");
+}
+
+#[test]
+fn error_negative_shininess() {
+    let t = edit("shininess = 100.0", "shininess = -1.0");
+    assert_error(&t, line_of(&t, "shininess = -1.0"), "lighting.material.shininess", "out of range");
+}
+
+#[test]
+fn error_opening_outside_range() {
+    for bad in ["-5.0", "361.0", "nan", "inf"] {
+        let t = edit("spot_opening = 20.0", &format!("spot_opening = {bad}"));
+        assert_error(&t, line_of(&t, "spot_opening ="), "lighting.spot_opening", "out of range");
+    }
+}
+
+#[test]
+fn error_not_three_lights() {
+    // Drop the blue light: everything from its table to the materials.
+    let t = lighting_text();
+    let start = t.rfind("[[lighting.lights]]").unwrap();
+    let end = t.find("[materials.metal]").unwrap();
+    let two = format!("{}{}", &t[..start], &t[end..]);
+    let err = parse(&two).unwrap_err();
+    assert_eq!(err.field.as_deref(), Some("lighting.lights"));
+    assert!(err.to_string().contains("exactly 3 lights") && err.to_string().contains("gives 2"), "{err}");
+    assert!(err.line.is_some());
+    // And four.
+    let four = format!("{}{}{}", &t[..end], &t[start..end], &t[end..]);
+    assert!(parse(&four).unwrap_err().to_string().contains("gives 4"));
+}
+
+#[test]
+fn error_more_than_eight_halos() {
+    let mut t = std::fs::read_to_string(scenes_dir().join("stencil.toml")).unwrap();
+    for i in 0..6 {
+        t += &format!(
+            "\n[[objects]]\nname = \"extra {i}\"\nmesh = {{ kind = \"cube\" }}\nmaterial = \"rock\"\nhalo = {{ color = [1.0, 0.0, 0.0], see_through = false }}\n"
+        );
+    }
+    let err = parse(&t).unwrap_err();
+    assert!(err.to_string().contains("at most 8"), "{err}");
+    assert_eq!(err.field.as_deref(), Some("objects[13].halo"));
+    assert_eq!(err.line, Some(t.lines().enumerate().filter(|(_, l)| l.contains("halo =")).nth(8).unwrap().0 + 1));
+}
+
+#[test]
+fn error_missing_mesh_file() {
+    let t = edit("mesh = { kind = \"sphere\", segments = 32, rings = 16 }", "mesh = { kind = \"obj\", path = \"../models/nope.obj\" }");
+    let err = parse(&t).unwrap_err();
+    assert_eq!(err.kind, ErrorKind::Io);
+    assert_eq!(err.field.as_deref(), Some("objects[0].mesh.path"));
+    assert_eq!(err.line, Some(line_of(&t, "nope.obj")));
+    assert!(err.to_string().contains("nope.obj"), "{err}");
+}
+
+#[test]
+fn error_missing_texture_file() {
+    let t = edit("../textures/metal_specular.png", "../textures/missing.png");
+    let err = parse(&t).unwrap_err();
+    assert_eq!(err.kind, ErrorKind::Asset);
+    assert_eq!(err.field.as_deref(), Some("materials.metal.specular_map"));
+    assert_eq!(err.line, Some(line_of(&t, "missing.png")));
+}
+
+#[test]
+fn error_missing_scene_file() {
+    let err = scene::load(Path::new("/definitely/not/here.toml")).unwrap_err();
+    assert_eq!(err.kind, ErrorKind::Io);
+    assert!(err.to_string().starts_with("/definitely/not/here.toml: cannot read"), "{err}");
+}
+
+#[test]
+fn error_unknown_names() {
+    let t = edit("material = \"metal\"", "material = \"metl\"");
+    assert_error(&t, line_of(&t, "\"metl\""), "objects[0].material", "no material named");
+    let t = edit("light = \"red\"", "light = \"purple\"");
+    assert_error(&t, line_of(&t, "purple"), "objects[1].light", "no light named");
+    let t = edit("kind = \"sphere\", segments = 32", "kind = \"spear\", segments = 32");
+    let err = parse(&t).unwrap_err();
+    assert_eq!(err.line, Some(line_of(&t, "spear")), "{err}");
+    assert!(err.field.as_deref().unwrap().starts_with("objects"), "{err}");
+    assert!(err.to_string().contains("spear"), "{err}");
+}
+
+#[test]
+fn error_bad_camera() {
+    let t = edit("scroll_level = 6", "scroll_level = 13");
+    assert_error(&t, line_of(&t, "scroll_level = 13"), "camera.scroll_level", "1..=12");
+    let t = edit("pitch = -25.0", "pitch = -95.0");
+    assert_error(&t, line_of(&t, "pitch"), "camera.pitch", "out of range");
+}
+
+#[test]
+fn error_bad_size_and_colour() {
+    let t = edit("size = [800, 800]", "size = [0, 800]");
+    assert_error(&t, line_of(&t, "size = [0"), "size", "out of range");
+    let t = edit("diffuse = [1.0, 0.2, 0.2]", "diffuse = [1.5, 0.2, 0.2]");
+    assert_error(&t, line_of(&t, "1.5, 0.2"), "lighting.lights.diffuse", "out of range");
+}
+
+#[test]
+fn error_syntax() {
+    let t = edit("blinn = false", "blinn = ");
+    let err = parse(&t).unwrap_err();
+    assert_eq!(err.line, Some(line_of(&t, "blinn =")), "{err}");
+}
+
+#[test]
+fn garbage_never_panics() {
+    let base = lighting_text();
+    // Truncations and byte flips of a real file: errors or scenes, never a panic.
+    for cut in (0..base.len()).step_by(97) {
+        let _ = parse(&base[..cut]);
+    }
+    let bytes = base.as_bytes();
+    for i in (0..bytes.len()).step_by(31) {
+        let mut b = bytes.to_vec();
+        b[i] = b"=[]{}\"x0-,.\n"[i % 12];
+        if let Ok(s) = std::str::from_utf8(&b) {
+            let _ = parse(s);
+        }
+    }
+}
+
+#[test]
+fn lit_material_without_lighting_is_refused() {
+    let t = std::fs::read_to_string(scenes_dir().join("stencil.toml")).unwrap().replace("[materials.rock]\nlit = false", "[materials.rock]\nlit = true");
+    let err = parse(&t).unwrap_err();
+    assert!(err.to_string().contains("lit") && err.field.as_deref() == Some("materials.rock"), "{err}");
+}
+
+#[test]
+fn materials_resolve_textures_once() {
+    let s = scene::load(&scenes_dir().join("stencil.toml")).unwrap();
+    // rock.png is used by two materials and loaded once.
+    let rock_textures = s.textures.iter().filter(|t| t.name == "rock.png").count();
+    assert_eq!(rock_textures, 1);
+    let m = s.materials.iter().find(|m| m.name == "monkey").unwrap();
+    assert!(matches!(m.kind, MaterialKind::Unlit { texture: Some(_), .. }));
+}
