@@ -1,1 +1,14 @@
-//! placeholder
+//! `compare`: how far a realtime frame is from its reference, pixel by pixel and effect by
+//! effect, and what each gain in accuracy costs in time.
+//!
+//! [`frame`] reads frames, [`metrics`] and [`flip`] measure them, [`maps`] draws the error maps,
+//! [`masks`] turns mask frames into per-halo agreement and regions, and [`report`] runs both
+//! renderers over the bundled scenes and gates the result.
+#![deny(missing_docs)]
+
+pub mod flip;
+pub mod images;
+pub mod frame;
+pub mod maps;
+pub mod masks;
+pub mod metrics;

@@ -1,0 +1,142 @@
+//! `compare images A B`: metrics of a test frame against a reference frame, the error maps, and
+//! with masks the per-halo agreement and per-region metrics.
+
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+use crate::flip::{flip_map, FlipStats};
+use crate::frame::Frame;
+use crate::maps;
+use crate::masks::{halo_agreement, regions, HaloAgreement, Masks};
+use crate::metrics::{self, Metrics};
+
+/// Metrics of one region.
+#[derive(Clone, Debug, Serialize)]
+pub struct RegionMetrics {
+    /// Region name (`all`, `halo`, `glass`, `lit`, `edges`, `interior`).
+    pub region: String,
+    /// Pixel metrics.
+    pub metrics: Metrics,
+    /// FLIP statistics over the region.
+    pub flip: FlipStats,
+}
+
+/// Everything `compare images` reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    /// Width and height.
+    pub size: [u32; 2],
+    /// Per region, `all` first; only `all` without masks.
+    pub regions: Vec<RegionMetrics>,
+    /// Per halo, with masks.
+    pub halos: Vec<HaloAgreement>,
+    /// Pixels whose object id differs between the mask frames (with masks).
+    pub object_mismatch_pixels: Option<u64>,
+    /// Error map files written.
+    pub maps: Vec<PathBuf>,
+}
+
+impl Comparison {
+    /// The metrics of a region by name.
+    pub fn region(&self, name: &str) -> Option<&RegionMetrics> {
+        self.regions.iter().find(|r| r.region == name)
+    }
+}
+
+/// Inputs of a comparison.
+pub struct Inputs<'a> {
+    /// Test frame (the realtime one).
+    pub test: &'a Frame,
+    /// Reference frame.
+    pub reference: &'a Frame,
+    /// Both mask frames, with the number of halos and the lit objects.
+    pub masks: Option<(&'a Masks, &'a Masks, u32, &'a [usize])>,
+    /// Tolerance for "over tolerance".
+    pub tolerance: f64,
+    /// Where to write `flip.png`, `abs.png`, `signed.exr` (none: no maps).
+    pub maps_dir: Option<&'a Path>,
+}
+
+/// Compares two frames (already checked comparable).
+pub fn compare(inputs: &Inputs) -> Result<Comparison, String> {
+    let (t, r) = (inputs.test, inputs.reference);
+    let flip = flip_map(t, r);
+    let mut out = Comparison { size: [t.width, t.height], regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] };
+    match inputs.masks {
+        None => out.regions.push(RegionMetrics {
+            region: "all".into(),
+            metrics: metrics::compute(t, r, None, inputs.tolerance),
+            flip: flip.stats(None),
+        }),
+        Some((mt, mr, halos, lit)) => {
+            if (mt.width, mt.height) != (t.width, t.height) || (mr.width, mr.height) != (t.width, t.height) {
+                return Err(format!("mask size {}x{} / {}x{} differs from the frame size {}x{}", mt.width, mt.height, mr.width, mr.height, t.width, t.height));
+            }
+            for (name, sel) in regions(mt, mr, lit).named {
+                out.regions.push(RegionMetrics {
+                    region: name.into(),
+                    metrics: metrics::compute(t, r, Some(&sel), inputs.tolerance),
+                    flip: flip.stats(Some(&sel)),
+                });
+            }
+            out.halos = halo_agreement(mt, mr, halos);
+            out.object_mismatch_pixels = Some(mt.object.iter().zip(&mr.object).filter(|(a, b)| a != b).count() as u64);
+        }
+    }
+    if let Some(dir) = inputs.maps_dir {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let (w, h) = (t.width, t.height);
+        let p = dir.join("flip.png");
+        maps::write_rgb8_png(&p, w, h, &flip.magma_rgb8())?;
+        out.maps.push(p);
+        let p = dir.join("abs.png");
+        maps::write_rgb8_png(&p, w, h, &maps::abs_heat_rgb8(t, r))?;
+        out.maps.push(p);
+        let p = dir.join("signed.exr");
+        maps::write_signed_exr(&p, t, r)?;
+        out.maps.push(p);
+    }
+    Ok(out)
+}
+
+fn fmt_psnr(p: Option<f64>) -> String {
+    p.map_or("inf".into(), |v| format!("{v:.2}"))
+}
+
+/// The comparison as a plain-text table.
+pub fn table(c: &Comparison) -> String {
+    let mut s = format!("{}x{} pixels\n", c.size[0], c.size[1]);
+    s += &format!(
+        "{:<9} {:>8} {:>22} {:>22} {:>22} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8}\n",
+        "region", "pixels", "max|R| at", "max|G| at", "max|B| at", "MAE", "RMSE", "PSNR", "over", "FLIP", "p95", "max"
+    );
+    for r in &c.regions {
+        let m = &r.metrics;
+        let ch = |k: usize| format!("{:.4} ({},{})", m.channels[k].max_abs, m.channels[k].max_at[0], m.channels[k].max_at[1]);
+        s += &format!(
+            "{:<9} {:>8} {:>22} {:>22} {:>22} {:>9.6} {:>9.6} {:>8} {:>7.3}% {:>8.5} {:>8.5} {:>8.5}\n",
+            r.region,
+            m.pixels,
+            ch(0),
+            ch(1),
+            ch(2),
+            m.mean_abs,
+            m.rmse,
+            fmt_psnr(m.psnr),
+            m.over_tolerance * 100.0,
+            r.flip.mean,
+            r.flip.p95,
+            r.flip.max
+        );
+    }
+    if let Some(n) = c.object_mismatch_pixels {
+        s += &format!("object id mismatch: {n} pixels\n");
+    }
+    for h in &c.halos {
+        s += &format!("halo bit {}: IoU {:.5}  both {}  only test {}  only reference {}\n", h.bit, h.iou, h.both, h.only_test, h.only_reference);
+    }
+    for p in &c.maps {
+        s += &format!("wrote {}\n", p.display());
+    }
+    s
+}

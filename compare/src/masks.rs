@@ -1,0 +1,181 @@
+//! Mask frames and regions. Both renderers write the same mask layout (RGBA8): R = index + 1 of
+//! the object owning the final opaque depth (0: none), G = stencil bit + 1 of the last halo
+//! drawn at the pixel (0: none), B = index + 1 of the last glass object composited there
+//! (0: none). From a pair of masks come per-halo agreement (IoU, pixels only one side marks)
+//! and the regions that attribute each error to the effect that caused it.
+
+use serde::Serialize;
+use std::path::Path;
+
+/// A decoded mask frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Masks {
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+    /// Object id per pixel (index + 1).
+    pub object: Vec<u8>,
+    /// Halo id per pixel (bit + 1).
+    pub halo: Vec<u8>,
+    /// Glass id per pixel (index + 1).
+    pub glass: Vec<u8>,
+}
+
+impl Masks {
+    /// From the RGBA8 mask image.
+    pub fn from_image(img: &scene::Image) -> Self {
+        let px = img.rgba.chunks_exact(4);
+        Self {
+            width: img.width,
+            height: img.height,
+            object: px.clone().map(|p| p[0]).collect(),
+            halo: px.clone().map(|p| p[1]).collect(),
+            glass: px.map(|p| p[2]).collect(),
+        }
+    }
+
+    /// Loads a mask PNG.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let img = scene::Image::load_png(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Self::from_image(&img))
+    }
+}
+
+/// Agreement of one halo between two mask frames.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HaloAgreement {
+    /// Stencil bit.
+    pub bit: u32,
+    /// Intersection over union of the halo's pixels (1 when both are empty).
+    pub iou: f64,
+    /// Pixels both mark.
+    pub both: u64,
+    /// Pixels only the test frame marks.
+    pub only_test: u64,
+    /// Pixels only the reference marks.
+    pub only_reference: u64,
+}
+
+/// Per-halo agreement for bits `0..halos`.
+pub fn halo_agreement(test: &Masks, reference: &Masks, halos: u32) -> Vec<HaloAgreement> {
+    (0..halos)
+        .map(|bit| {
+            let id = bit as u8 + 1;
+            let (mut both, mut only_test, mut only_reference) = (0u64, 0u64, 0u64);
+            for (&a, &b) in test.halo.iter().zip(&reference.halo) {
+                match (a == id, b == id) {
+                    (true, true) => both += 1,
+                    (true, false) => only_test += 1,
+                    (false, true) => only_reference += 1,
+                    _ => {}
+                }
+            }
+            let union = both + only_test + only_reference;
+            let iou = if union == 0 { 1.0 } else { both as f64 / union as f64 };
+            HaloAgreement { bit, iou, both, only_test, only_reference }
+        })
+        .collect()
+}
+
+/// The regions of a frame pair, each a per-pixel selection.
+#[derive(Clone, Debug)]
+pub struct Regions {
+    /// Named regions in report order.
+    pub named: Vec<(&'static str, Vec<bool>)>,
+}
+
+/// Builds the regions from both mask frames and the set of lit object indices:
+/// - `all`: every pixel;
+/// - `halo`: a halo in either frame;
+/// - `glass`: glass in either frame;
+/// - `lit`: a lit object owns the pixel in either frame;
+/// - `edges`: the 3×3 neighbourhood holds more than one object id (in either frame) — the
+///   silhouette edges, where rasterization and ray casting sample coverage differently;
+/// - `interior`: neither an edge nor on a halo or glass boundary (the 3×3 neighbourhood has one
+///   halo id and one glass id in each frame): where both renderers should agree to the step.
+pub fn regions(test: &Masks, reference: &Masks, lit_objects: &[usize]) -> Regions {
+    let (w, h) = (test.width as usize, test.height as usize);
+    let n = w * h;
+    let mut lit_id = [false; 256];
+    for &o in lit_objects {
+        if o < 255 {
+            lit_id[o + 1] = true;
+        }
+    }
+    let varies = |ids: &[u8], x: usize, y: usize| {
+        let c = ids[y * w + x];
+        let (x0, x1, y0, y1) = (x.saturating_sub(1), (x + 1).min(w - 1), y.saturating_sub(1), (y + 1).min(h - 1));
+        (y0..=y1).any(|yy| (x0..=x1).any(|xx| ids[yy * w + xx] != c))
+    };
+    let mut halo = vec![false; n];
+    let mut glass = vec![false; n];
+    let mut lit = vec![false; n];
+    let mut edges = vec![false; n];
+    let mut interior = vec![false; n];
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            halo[i] = test.halo[i] != 0 || reference.halo[i] != 0;
+            glass[i] = test.glass[i] != 0 || reference.glass[i] != 0;
+            lit[i] = lit_id[test.object[i] as usize] || lit_id[reference.object[i] as usize];
+            edges[i] = varies(&test.object, x, y) || varies(&reference.object, x, y);
+            let boundary = varies(&test.halo, x, y) || varies(&reference.halo, x, y) || varies(&test.glass, x, y) || varies(&reference.glass, x, y);
+            interior[i] = !edges[i] && !boundary;
+        }
+    }
+    Regions { named: vec![("all", vec![true; n]), ("halo", halo), ("glass", glass), ("lit", lit), ("edges", edges), ("interior", interior)] }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn masks(w: u32, h: u32, halo: impl Fn(usize, usize) -> u8) -> Masks {
+        let n = (w * h) as usize;
+        let mut m = Masks { width: w, height: h, object: vec![0; n], halo: vec![0; n], glass: vec![0; n] };
+        for y in 0..h as usize {
+            for x in 0..w as usize {
+                m.halo[y * w as usize + x] = halo(x, y);
+            }
+        }
+        m
+    }
+
+    #[test]
+    fn iou_of_shifted_disc_matches_count() {
+        let disc = |cx: f64| move |x: usize, y: usize| (((x as f64 - cx).powi(2) + (y as f64 - 32.0).powi(2)) <= 100.0) as u8;
+        let a = masks(64, 64, disc(30.0));
+        let b = masks(64, 64, disc(33.0));
+        let ag = &halo_agreement(&a, &b, 1)[0];
+        let count = |m: &Masks| m.halo.iter().filter(|&&v| v == 1).count() as u64;
+        let both = a.halo.iter().zip(&b.halo).filter(|(&x, &y)| x == 1 && y == 1).count() as u64;
+        assert_eq!(ag.both, both);
+        assert_eq!(ag.only_test, count(&a) - both);
+        assert_eq!(ag.only_reference, count(&b) - both);
+        let expect = both as f64 / (count(&a) + count(&b) - both) as f64;
+        assert!((ag.iou - expect).abs() < 1e-12 && ag.iou < 1.0 && ag.iou > 0.5, "{}", ag.iou);
+        // Identical discs agree fully; empty halos count as agreement.
+        assert_eq!(halo_agreement(&a, &a, 2).iter().map(|h| h.iou).collect::<Vec<_>>(), vec![1.0, 1.0]);
+    }
+
+    #[test]
+    fn regions_edges_surround_object_boundary() {
+        let mut a = masks(6, 6, |_, _| 0);
+        for y in 0..6 {
+            for x in 3..6 {
+                a.object[y * 6 + x] = 1;
+            }
+        }
+        let r = regions(&a, &a, &[0]);
+        let get = |name: &str| r.named.iter().find(|(n, _)| *n == name).unwrap().1.clone();
+        let edges = get("edges");
+        for y in 0..6 {
+            assert_eq!((0..6).map(|x| edges[y * 6 + x]).collect::<Vec<_>>(), vec![false, false, true, true, false, false]);
+        }
+        let lit = get("lit");
+        assert!(lit[5] && !lit[0], "object 0 (id 1) is lit");
+        let interior = get("interior");
+        assert!(interior[0] && !interior[2] && interior[5]);
+    }
+}
