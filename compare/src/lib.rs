@@ -9,6 +9,9 @@
 pub mod flip;
 pub mod images;
 pub mod frame;
+pub mod gate;
+pub mod html;
 pub mod maps;
 pub mod masks;
 pub mod metrics;
+pub mod report;

@@ -1,0 +1,165 @@
+//! The gate: a thresholds file says, per scene and case, what must hold; a case fails when any
+//! of its bounds is exceeded, and the failure names the metric, the case and by how much.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::images::Comparison;
+
+/// Bounds a case must meet. Unset bounds are not checked.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    /// Largest FLIP mean over the whole frame.
+    pub flip_mean: Option<f64>,
+    /// Smallest share (0..1) of interior pixels within the tolerance on every channel.
+    pub interior_within_tolerance: Option<f64>,
+    /// Smallest IoU of every halo.
+    pub halo_iou: Option<f64>,
+    /// Largest share of all pixels whose object id differs between the mask frames.
+    pub object_mismatch: Option<f64>,
+    /// Why these bounds (shown in the report).
+    pub note: Option<String>,
+}
+
+impl Bounds {
+    /// `self` with every bound `over` sets replaced.
+    fn merged(&self, over: &Bounds) -> Bounds {
+        Bounds {
+            flip_mean: over.flip_mean.or(self.flip_mean),
+            interior_within_tolerance: over.interior_within_tolerance.or(self.interior_within_tolerance),
+            halo_iou: over.halo_iou.or(self.halo_iou),
+            object_mismatch: over.object_mismatch.or(self.object_mismatch),
+            note: over.note.clone().or_else(|| self.note.clone()),
+        }
+    }
+}
+
+/// The thresholds file.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Thresholds {
+    /// Bounds of every case.
+    #[serde(default)]
+    pub default: Bounds,
+    /// Per scene name.
+    #[serde(default)]
+    pub scenes: BTreeMap<String, Bounds>,
+    /// Per case id (`scene/case`).
+    #[serde(default)]
+    pub cases: BTreeMap<String, Bounds>,
+}
+
+/// One bound a case missed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Failure {
+    /// Metric name.
+    pub metric: String,
+    /// Measured value.
+    pub value: f64,
+    /// The bound.
+    pub bound: f64,
+    /// Human-readable: which metric, by how much.
+    pub message: String,
+}
+
+impl Thresholds {
+    /// Reads a thresholds file.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// The bounds of a case: default, then the scene's, then the case's own.
+    pub fn bounds(&self, scene: &str, case_id: &str) -> Bounds {
+        let mut b = self.default.clone();
+        if let Some(s) = self.scenes.get(scene) {
+            b = b.merged(s);
+        }
+        if let Some(c) = self.cases.get(case_id) {
+            b = b.merged(c);
+        }
+        b
+    }
+}
+
+/// Checks a comparison against its bounds.
+pub fn check(b: &Bounds, c: &Comparison) -> Vec<Failure> {
+    let mut out = vec![];
+    let mut over = |metric: &str, value: f64, bound: f64, worse_when_higher: bool| {
+        let bad = if worse_when_higher { value > bound } else { value < bound };
+        if bad || value.is_nan() {
+            let by = (value - bound).abs();
+            let dir = if worse_when_higher { "above" } else { "below" };
+            out.push(Failure { metric: metric.into(), value, bound, message: format!("{metric} = {value:.6} is {by:.6} {dir} its bound {bound}") });
+        }
+    };
+    if let (Some(bound), Some(all)) = (b.flip_mean, c.region("all")) {
+        over("flip_mean", all.flip.mean, bound, true);
+    }
+    if let (Some(bound), Some(r)) = (b.interior_within_tolerance, c.region("interior")) {
+        over("interior_within_tolerance", 1.0 - r.metrics.over_tolerance, bound, false);
+    }
+    if let Some(bound) = b.halo_iou {
+        for h in &c.halos {
+            over(&format!("halo_iou[bit {}]", h.bit), h.iou, bound, false);
+        }
+    }
+    if let (Some(bound), Some(n)) = (b.object_mismatch, c.object_mismatch_pixels) {
+        let total = (c.size[0] as f64) * (c.size[1] as f64);
+        over("object_mismatch", n as f64 / total, bound, true);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flip::FlipStats;
+    use crate::images::RegionMetrics;
+    use crate::masks::HaloAgreement;
+    use crate::metrics::Metrics;
+
+    fn comparison(flip: f64, interior_over: f64, iou: f64) -> Comparison {
+        let region = |name: &str, over: f64| RegionMetrics {
+            region: name.into(),
+            metrics: Metrics { over_tolerance: over, ..Default::default() },
+            flip: FlipStats { mean: flip, ..Default::default() },
+        };
+        Comparison {
+            size: [10, 10],
+            regions: vec![region("all", 0.0), region("interior", interior_over)],
+            halos: vec![HaloAgreement { bit: 0, iou, both: 1, only_test: 0, only_reference: 0 }],
+            object_mismatch_pixels: Some(3),
+            maps: vec![],
+        }
+    }
+
+    #[test]
+    fn gate_passes_within_and_names_failures() {
+        let t: Thresholds = toml::from_str(
+            "[default]\nflip_mean = 0.005\ninterior_within_tolerance = 0.999\nhalo_iou = 0.999\n[scenes.s]\nflip_mean = 0.01\n[cases.\"s/c\"]\nhalo_iou = 0.5\n",
+        )
+        .unwrap();
+        assert!(check(&t.bounds("x", "x/y"), &comparison(0.004, 0.0005, 0.9995)).is_empty());
+        let f = check(&t.bounds("x", "x/y"), &comparison(0.006, 0.01, 0.9));
+        let names: Vec<_> = f.iter().map(|f| f.metric.as_str()).collect();
+        assert_eq!(names, ["flip_mean", "interior_within_tolerance", "halo_iou[bit 0]"]);
+        assert!(f[0].message.contains("0.001000 above"), "{}", f[0].message);
+        // Scene and case overrides.
+        assert!(check(&t.bounds("s", "s/c"), &comparison(0.008, 0.0, 0.6)).is_empty());
+    }
+
+    #[test]
+    fn gate_refuses_unknown_keys() {
+        assert!(toml::from_str::<Thresholds>("[default]\nflip = 1.0\n").is_err());
+    }
+
+    #[test]
+    fn bundled_thresholds_parse() {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("thresholds.toml");
+        let t = Thresholds::load(&p).unwrap();
+        assert!(t.default.flip_mean.is_some() && t.default.halo_iou.is_some());
+    }
+}
