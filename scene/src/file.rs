@@ -289,7 +289,7 @@ struct MaterialFile {
 #[derive(Deserialize, Debug, Clone, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum MeshFile {
-    Obj { path: String },
+    Obj { path: String, normals: Option<crate::mesh::NormalPolicy> },
     Sphere { segments: u32, rings: u32 },
     Cube,
     Plane { size: f32, divisions: Option<u32>, uv_repeat: Option<f32> },
@@ -387,7 +387,7 @@ impl Resolver<'_> {
 
     fn mesh(&mut self, def: &Spanned<MeshFile>, field: String) -> Result<usize, SceneError> {
         let mut key = def.get_ref().clone();
-        if let MeshFile::Obj { path } = &mut key {
+        if let MeshFile::Obj { path, .. } = &mut key {
             *path = self.dir.join(&*path).to_string_lossy().into_owned();
         }
         if let Some(i) = self.mesh_keys.iter().position(|k| *k == key) {
@@ -395,12 +395,12 @@ impl Resolver<'_> {
         }
         let bad = |msg: String| self.src.error(ErrorKind::Asset, Some(def.span()), Some(field.clone()), msg);
         let (name, mesh, report) = match &key {
-            MeshFile::Obj { path } => {
+            MeshFile::Obj { path, normals } => {
                 let p = Path::new(path);
                 if !p.is_file() {
                     return Err(self.src.error(ErrorKind::Io, Some(def.span()), Some(field + ".path"), format!("no such file: {}", p.display())));
                 }
-                let (m, r) = Mesh::load_obj(p).map_err(|e| bad(format!("{}: {e}", p.display())))?;
+                let (m, r) = Mesh::load_obj_with(p, normals.unwrap_or_default()).map_err(|e| bad(format!("{}: {e}", p.display())))?;
                 let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
                 (name, m, r)
             }

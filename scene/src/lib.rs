@@ -23,7 +23,7 @@ pub use camera::{Camera, CameraRig};
 pub use effects::{Effects, HaloEffect, LightingEffect};
 pub use file::{load, parse, ErrorKind, SceneError};
 pub use lighting::{Light, LightingBlockRaw, Lighting, LitMaterial, Shading, LIGHTING_BLOCK_SIZE};
-pub use mesh::{Mesh, MeshError, MeshReport};
+pub use mesh::{Mesh, MeshError, MeshReport, NormalPolicy};
 pub use model::{Halo, Material, MaterialKind, MeshAsset, Object, Role, Scene, Transform};
 pub use overrides::Overrides;
 pub use real::{Real, V3};

@@ -85,6 +85,18 @@ pub enum MeshError {
     },
 }
 
+/// What loading does with the source's vertex normals.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalPolicy {
+    /// Normalize them; replace zero-length ones by the area-weighted normal (the default).
+    #[default]
+    Repair,
+    /// Keep them exactly as written (zero and near-zero lengths included): for the hard cases
+    /// that test what the renderers do with such normals. Missing normals are still computed.
+    AsIs,
+}
+
 /// `dot(n, n)` below this counts as a zero-length normal.
 const ZERO_NORMAL_LENGTH_SQUARED: f32 = 1e-12;
 
@@ -206,10 +218,21 @@ impl Mesh {
 
     /// Loads an OBJ file (all its models merged, triangulated, single index).
     pub fn load_obj(path: &Path) -> Result<(Mesh, MeshReport), MeshError> {
+        Self::load_obj_with(path, NormalPolicy::Repair)
+    }
+
+    /// Loads an OBJ file with the given normal policy.
+    pub fn load_obj_with(path: &Path, policy: NormalPolicy) -> Result<(Mesh, MeshReport), MeshError> {
         let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
         let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| MeshError::Obj(e.to_string()))?;
-        Self::from_tobj(models)
+        let (mut mesh, report) = Self::from_tobj(models.clone())?;
+        if policy == NormalPolicy::AsIs && !report.computed_normals {
+            // Validation passed on the same data: only the normals differ.
+            mesh.normals = models.into_iter().flat_map(|m| m.mesh.normals.chunks_exact(3).map(|n| [n[0], n[1], n[2]]).collect::<Vec<_>>()).collect();
+        }
+        Ok((mesh, report))
     }
+
 
     /// Parses OBJ text (for tests and fuzzing; material libraries are ignored).
     pub fn parse_obj(text: &[u8]) -> Result<(Mesh, MeshReport), MeshError> {
@@ -249,12 +272,14 @@ impl Mesh {
 
     /// A copy with every vertex moved by `distance` along its (unit or zero) normal: the halo's
     /// inflated mesh, as the reference builds it and the realtime vertex shader computes it.
+    /// The direction is `safe_normalize(normal)` (zero for a zero normal: the vertex stays).
     pub fn inflated(&self, distance: f32) -> Mesh {
         let mut m = self.clone();
         for (p, n) in m.positions.iter_mut().zip(&self.normals) {
-            for k in 0..3 {
-                p[k] += n[k] * distance;
-            }
+            let d = crate::shading::safe_normalize(crate::real::V3::new(n[0], n[1], n[2]));
+            p[0] += d.x * distance;
+            p[1] += d.y * distance;
+            p[2] += d.z * distance;
         }
         m
     }
@@ -318,6 +343,20 @@ mod tests {
         let (m, r) = Mesh::parse_obj(obj.as_bytes()).unwrap();
         assert_eq!(r.repaired_zero_normals, 1, "{r:?}");
         assert!(m.normals.iter().all(|n| (len2(*n) - 1.0).abs() < 1e-6), "{:?}", m.normals);
+    }
+
+    #[test]
+    fn obj_normals_as_is_keeps_zero_and_short_normals() {
+        let dir = std::env::temp_dir().join(format!("verity-asis-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("m.obj");
+        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nvn 0 0 1e-20\nvn 0 0 2\nf 1//1 2//2 3//3\n").unwrap();
+        let (m, r) = Mesh::load_obj_with(&p, NormalPolicy::AsIs).unwrap();
+        assert_eq!(m.normals, vec![[0.0, 0.0, 0.0], [0.0, 0.0, 1e-20], [0.0, 0.0, 2.0]]);
+        assert_eq!(r.repaired_zero_normals, 2, "the report still says what repair would have done");
+        let (m, _) = Mesh::load_obj(&p).unwrap();
+        assert!(m.normals.iter().all(|n| (len2(*n) - 1.0).abs() < 1e-6));
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]
