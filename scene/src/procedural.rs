@@ -117,6 +117,12 @@ pub fn sky() -> Image {
     })
 }
 
+/// Alpha around the 0.3 discard threshold: columns cycle through alpha 75, 76, 77, 78
+/// (76/255 ≈ 0.298 is discarded, 77/255 ≈ 0.302 kept), so bilinear filtering crosses 0.3.
+pub fn alpha_ramp() -> Image {
+    image(64, 64, |x, _| [180, 185, 190, 75 + (x % 4) as u8])
+}
+
 /// Every generated texture with its file name.
 pub fn all() -> Vec<(&'static str, Image)> {
     vec![
@@ -127,6 +133,7 @@ pub fn all() -> Vec<(&'static str, Image)> {
         ("white.png", white()),
         ("glass.png", glass()),
         ("sky.png", sky()),
+        ("alpha_ramp.png", alpha_ramp()),
     ]
 }
 

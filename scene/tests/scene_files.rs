@@ -273,3 +273,33 @@ fn materials_resolve_textures_once() {
     let m = s.materials.iter().find(|m| m.name == "monkey").unwrap();
     assert!(matches!(m.kind, MaterialKind::Unlit { texture: Some(_), .. }));
 }
+
+#[test]
+fn hard_cases_all_load_and_each_says_why() {
+    let dir = scene::assets_dir().join("scenes/hard");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(text.starts_with("# Hard case:") && text.contains("Defined result"), "{} must say what makes it hard and its defined result", p.display());
+        let s = scene::load(&p).unwrap_or_else(|e| panic!("{e}"));
+        assert!(s.name.starts_with("hard/"), "{}", s.name);
+        n += 1;
+    }
+    assert!(n >= 22, "{n} hard cases");
+    let docs = std::fs::read_to_string(scene::assets_dir().join("../docs/hard-cases.md")).unwrap();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let name = entry.unwrap().path().file_stem().unwrap().to_string_lossy().into_owned();
+        assert!(docs.contains(&format!("`{name}`")), "docs/hard-cases.md lists {name}");
+    }
+}
+
+#[test]
+fn hard_halos_eight_uses_every_bit() {
+    let s = scene::load(&scene::assets_dir().join("scenes/hard/halos-8.toml")).unwrap();
+    let bits: Vec<u32> = Effects::of(&s).halos.iter().map(|h| h.bit).collect();
+    assert_eq!(bits, (0..8).collect::<Vec<_>>());
+}
