@@ -284,7 +284,9 @@ fn hard_cases_all_load_and_each_says_why() {
             continue;
         }
         let text = std::fs::read_to_string(&p).unwrap();
-        assert!(text.starts_with("# Hard case:") && text.contains("Defined result"), "{} must say what makes it hard and its defined result", p.display());
+        let comment: Vec<&str> = text.lines().take_while(|l| l.starts_with('#')).map(|l| l.trim_start_matches('#').trim()).collect();
+        let comment = comment.join(" ");
+        assert!(comment.starts_with("Hard case:") && comment.contains("Defined result:"), "{} must say what makes it hard and its defined result", p.display());
         let s = scene::load(&p).unwrap_or_else(|e| panic!("{e}"));
         assert!(s.name.starts_with("hard/"), "{}", s.name);
         n += 1;
