@@ -6,6 +6,7 @@
 //! renderers over the bundled scenes and gates the result.
 #![deny(missing_docs)]
 
+pub mod backends;
 pub mod flip;
 pub mod images;
 pub mod frame;

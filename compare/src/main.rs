@@ -46,6 +46,87 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Render every bundled scene (or those given) in every mode with both renderers, compare,
+    /// and write OUT/index.html and OUT/report.json. With --gate: exit 0 when every case holds,
+    /// 1 when any fails, 2 on errors.
+    Report {
+        /// Scene files (default: the bundled scenes and the hard cases).
+        scenes: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+        /// Thresholds file to gate on (e.g. compare/thresholds.toml).
+        #[arg(long)]
+        gate: Option<PathBuf>,
+        /// Render size for every case (default: each scene's own).
+        #[arg(long, value_parser = scene::overrides::parse_size)]
+        size: Option<[u32; 2]>,
+        /// Reference samples per pixel: N for N×N.
+        #[arg(long, default_value_t = 1)]
+        spp: u32,
+        /// Only the bundled scenes, not the hard cases.
+        #[arg(long)]
+        no_hard: bool,
+    },
+}
+
+fn default_scenes(no_hard: bool) -> Result<Vec<PathBuf>> {
+    let mut scenes = scene::bundled_scenes();
+    if !no_hard {
+        let dir = scene::assets_dir().join("scenes/hard");
+        let mut hard: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .with_context(|| format!("reading {}", dir.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        hard.sort();
+        scenes.extend(hard);
+    }
+    Ok(scenes)
+}
+
+fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool) -> Result<ExitCode> {
+    use compare::backends::{Realtime, Reference};
+    use compare::report::{run, ReportOptions};
+    let thresholds = gate.as_deref().map(compare::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
+    let scenes = if scenes.is_empty() { default_scenes(no_hard)? } else { scenes };
+    let mut realtime = Realtime::new().map_err(anyhow::Error::msg)?;
+    eprintln!("compare: realtime on {}, reference on Embree 4 ({} scene files)", realtime.adapter(), scenes.len());
+    let mut reference = Reference { settings: reference::Settings { spp, ..Default::default() } };
+    let bar = indicatif::ProgressBar::new(0);
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("valid template"));
+    let mut progress = |done: usize, total: usize, id: &str| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(id.to_string());
+    };
+    let mut opts = ReportOptions { scenes, out: &out, size, thresholds: thresholds.as_ref(), progress: &mut progress };
+    let r = run(&mut opts, &mut realtime, &mut reference).map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    let (pass, fail, error) = r.counts();
+    for c in &r.cases {
+        for f in &c.failures {
+            eprintln!("FAIL {}: {}", c.case.id(), f.message);
+        }
+        if let Some(e) = &c.error {
+            eprintln!("ERROR {}: {e}", c.case.id());
+        }
+    }
+    for (p, e) in &r.scene_errors {
+        eprintln!("ERROR {p}: {e}");
+    }
+    println!("{pass} passed, {fail} failed, {error} errors in {:.1} s", r.seconds);
+    println!("report: {}", out.join("index.html").display());
+    Ok(if error > 0 {
+        ExitCode::from(2)
+    } else if fail > 0 && thresholds.is_some() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<PathBuf>, halos: Option<u32>, tolerance: f64, out: PathBuf, json: bool) -> Result<ExitCode> {
@@ -82,6 +163,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Images { a, b, masks, masks_ref, halos, tolerance, out, json } => images(a, b, masks, masks_ref, halos, tolerance, out, json),
+        Command::Report { scenes, out, gate, size, spp, no_hard } => report(scenes, out, gate, size, spp, no_hard),
     };
     match result {
         Ok(code) => code,
