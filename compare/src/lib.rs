@@ -7,6 +7,8 @@
 #![deny(missing_docs)]
 
 pub mod backends;
+pub mod chart;
+pub mod cost;
 pub mod flip;
 pub mod images;
 pub mod frame;

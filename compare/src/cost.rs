@@ -1,0 +1,371 @@
+//! What accuracy costs in time: a grid of settings per scene, each measured for time per frame
+//! (median and spread of repeated runs in the same process, so they share the machine's noise)
+//! and for error against the most accurate reference of that scene. Written as a table
+//! (markdown and JSON), a chart (error against time, log scales, Pareto front marked) as PNG and
+//! SVG, and a short reading of the result.
+
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+use scene::{MaterialKind, Role, Scene, Shading};
+
+use crate::flip::flip_map;
+use crate::frame::Frame;
+use crate::metrics;
+
+/// Reference precision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// f32 shading.
+    F32,
+    /// f64 shading.
+    F64,
+}
+
+/// One setting of the grid.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "renderer", rename_all = "lowercase")]
+pub enum Setting {
+    /// The wgpu renderer.
+    Realtime {
+        /// Shading model (None: the scene is unlit).
+        shading: Option<Shading>,
+        /// MSAA sample count.
+        msaa: u32,
+        /// Sphere segments of the lit model (None: not a sphere scene).
+        tessellation: Option<u32>,
+    },
+    /// The Embree reference.
+    Reference {
+        /// Samples per pixel (N² for N×N).
+        spp: u32,
+        /// Precision.
+        precision: Precision,
+        /// Sphere segments of the lit model.
+        tessellation: Option<u32>,
+    },
+}
+
+impl Setting {
+    /// Short label for tables and the chart.
+    pub fn label(&self) -> String {
+        match self {
+            Setting::Realtime { shading, msaa, tessellation } => {
+                let mut s = format!("rt {}", shading.map_or("unlit", |m| m.name()));
+                if let Some(t) = tessellation {
+                    s += &format!(" s{t}");
+                }
+                s + &format!(" msaa{msaa}")
+            }
+            Setting::Reference { spp, precision, tessellation } => {
+                let mut s = format!("ref {spp}spp {precision:?}").to_lowercase();
+                if let Some(t) = tessellation {
+                    s += &format!(" s{t}");
+                }
+                s
+            }
+        }
+    }
+}
+
+/// Renders a setting `runs` times: the last frame and each run's seconds.
+pub trait CostBackend {
+    /// The realtime renderer at `msaa` samples.
+    fn realtime(&mut self, scene: &Scene, msaa: u32, runs: usize) -> Result<(scene::Image, Vec<f64>), String>;
+    /// The reference at `spp` samples per pixel.
+    fn reference(&mut self, scene: &Scene, spp: u32, precision: Precision, runs: usize) -> Result<(scene::Image, Vec<f64>), String>;
+}
+
+/// The grid of one scene.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    /// Realtime shading models (ignored for unlit scenes).
+    pub shadings: Vec<Shading>,
+    /// MSAA counts.
+    pub msaa: Vec<u32>,
+    /// Sphere segments (for scenes whose lit model is a sphere).
+    pub tessellation: Vec<u32>,
+    /// Reference samples per pixel (perfect squares).
+    pub spp: Vec<u32>,
+    /// Reference precisions.
+    pub precisions: Vec<Precision>,
+    /// Repeated runs per setting.
+    pub runs: usize,
+    /// Render size.
+    pub size: [u32; 2],
+}
+
+impl Grid {
+    /// The full study: Flat/Gouraud/Phong × MSAA 1, 4 × 8..128 segments; reference 1, 4, 16, 64
+    /// spp × f32, f64; 800×800; 5 runs.
+    pub fn full() -> Self {
+        Self {
+            shadings: Shading::ALL.to_vec(),
+            msaa: vec![1, 4],
+            tessellation: vec![8, 16, 32, 64, 128],
+            spp: vec![1, 4, 16, 64],
+            precisions: vec![Precision::F32, Precision::F64],
+            runs: 5,
+            size: [800, 800],
+        }
+    }
+
+    /// A small grid for CI: fewer tessellations and samples, 256×256, 3 runs.
+    pub fn quick() -> Self {
+        Self { tessellation: vec![8, 32], spp: vec![1, 4, 16], runs: 3, size: [256, 256], ..Self::full() }
+    }
+}
+
+/// One measured row.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    /// Scene name.
+    pub scene: String,
+    /// The setting.
+    pub setting: Setting,
+    /// Label.
+    pub label: String,
+    /// Median seconds per frame.
+    pub median_ms: f64,
+    /// Fastest run.
+    pub min_ms: f64,
+    /// Slowest run.
+    pub max_ms: f64,
+    /// FLIP mean against the scene's best reference.
+    pub flip_mean: f64,
+    /// RMSE against it.
+    pub rmse: f64,
+    /// On the Pareto front (no other row is both faster and more accurate).
+    pub pareto: bool,
+}
+
+/// The study's result for one scene.
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneStudy {
+    /// Scene name.
+    pub scene: String,
+    /// What the error is measured against.
+    pub best: String,
+    /// Rows.
+    pub rows: Vec<Row>,
+    /// Chart files, relative to the study folder.
+    pub charts: Vec<String>,
+    /// The written reading.
+    pub reading: Vec<String>,
+}
+
+/// Index of the object whose lit model is a UV sphere, if any.
+fn sphere_model(scene: &Scene) -> Option<usize> {
+    scene.objects.iter().position(|o| {
+        o.role == Role::Opaque && matches!(scene.materials[o.material].kind, MaterialKind::Lit { .. }) && scene.meshes[o.mesh].name.starts_with("sphere")
+    })
+}
+
+/// `scene` with its lit sphere re-tessellated at `segments` (rings = segments / 2).
+pub fn with_tessellation(scene: &Scene, segments: u32) -> Scene {
+    let mut s = scene.clone();
+    if let Some(i) = sphere_model(&s) {
+        let mesh = scene::primitives::uv_sphere(segments, (segments / 2).max(2));
+        s.meshes.push(scene::MeshAsset { name: format!("sphere {segments}x{}", segments / 2), report: Default::default(), mesh });
+        s.objects[i].mesh = s.meshes.len() - 1;
+    }
+    s
+}
+
+fn stats(mut secs: Vec<f64>) -> (f64, f64, f64) {
+    secs.sort_by(|a, b| a.partial_cmp(b).expect("finite times"));
+    let ms = |v: f64| v * 1e3;
+    (ms(secs[secs.len() / 2]), ms(secs[0]), ms(*secs.last().expect("at least one run")))
+}
+
+/// Marks the rows no other row dominates (at most as slow and at most as wrong, one strictly).
+pub fn mark_pareto(rows: &mut [Row]) {
+    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.median_ms, r.flip_mean)).collect();
+    for (i, r) in rows.iter_mut().enumerate() {
+        let (t, e) = pts[i];
+        r.pareto = !pts.iter().enumerate().any(|(j, &(tj, ej))| j != i && tj <= t && ej <= e && (tj < t || ej < e));
+    }
+}
+
+/// Measures one scene.
+pub fn study_scene(scene: &Scene, grid: &Grid, backend: &mut dyn CostBackend, progress: &mut dyn FnMut(&str)) -> Result<SceneStudy, String> {
+    let mut base = scene.clone();
+    base.size = grid.size;
+    let sphere = sphere_model(&base).is_some();
+    let lit = base.lighting.is_some() && scene::Effects::of(&base).lighting.is_some();
+    let finest = grid.tessellation.iter().copied().max();
+    let tess_of = |t: Option<u32>| match t {
+        Some(t) => with_tessellation(&base, t),
+        None => base.clone(),
+    };
+    let best_spp = *grid.spp.iter().max().ok_or("the grid has no reference samples")?;
+    let best_tess = if sphere { finest } else { None };
+    let mut best_scene = tess_of(best_tess);
+    if lit {
+        scene::Overrides { shading: Some(Shading::Phong), ..Default::default() }.apply(&mut best_scene).map_err(|e| e.to_string())?;
+    }
+    progress(&format!("{}: best reference", scene.name));
+    let (best_img, _) = backend.reference(&best_scene, best_spp, Precision::F64, 1)?;
+    let best = Frame::from_image(&best_img);
+    let best_label = format!(
+        "the reference at {best_spp} spp in f64{}{}",
+        if lit { ", Phong" } else { "" },
+        best_tess.map_or(String::new(), |t| format!(", the sphere at {t} segments"))
+    );
+
+    let mut settings = vec![];
+    let shadings: Vec<Option<Shading>> = if lit { grid.shadings.iter().map(|&s| Some(s)).collect() } else { vec![None] };
+    let tess: Vec<Option<u32>> = if sphere { grid.tessellation.iter().map(|&t| Some(t)).collect() } else { vec![None] };
+    for &shading in &shadings {
+        for &t in &tess {
+            for &msaa in &grid.msaa {
+                settings.push(Setting::Realtime { shading, msaa, tessellation: t });
+            }
+        }
+    }
+    for &spp in &grid.spp {
+        for &precision in &grid.precisions {
+            settings.push(Setting::Reference { spp, precision, tessellation: best_tess });
+        }
+    }
+
+    let mut rows = vec![];
+    for setting in settings {
+        let label = setting.label();
+        progress(&format!("{}: {label}", scene.name));
+        let (img, secs) = match &setting {
+            Setting::Realtime { shading, msaa, tessellation } => {
+                let mut s = tess_of(*tessellation);
+                if shading.is_some() {
+                    scene::Overrides { shading: *shading, ..Default::default() }.apply(&mut s).map_err(|e| e.to_string())?;
+                }
+                backend.realtime(&s, *msaa, grid.runs)?
+            }
+            Setting::Reference { spp, precision, tessellation } => {
+                let mut s = tess_of(*tessellation);
+                if lit {
+                    scene::Overrides { shading: Some(Shading::Phong), ..Default::default() }.apply(&mut s).map_err(|e| e.to_string())?;
+                }
+                backend.reference(&s, *spp, *precision, grid.runs)?
+            }
+        };
+        let f = Frame::from_image(&img);
+        let flip = flip_map(&f, &best).stats(None).mean;
+        let rmse = metrics::compute(&f, &best, None, metrics::DEFAULT_TOLERANCE).rmse;
+        let (median_ms, min_ms, max_ms) = stats(secs);
+        rows.push(Row { scene: scene.name.clone(), setting, label, median_ms, min_ms, max_ms, flip_mean: flip, rmse, pareto: false });
+    }
+    mark_pareto(&mut rows);
+    let reading = read(&rows, &best_label);
+    Ok(SceneStudy { scene: scene.name.clone(), best: best_label, rows, charts: vec![], reading })
+}
+
+/// A short written reading of one scene's rows.
+fn read(rows: &[Row], best: &str) -> Vec<String> {
+    let mut out = vec![format!("Errors are FLIP means against {best}.")];
+    let find = |f: &dyn Fn(&Setting) -> bool| rows.iter().find(|r| f(&r.setting));
+    // Gouraud over Flat, and Phong over Gouraud, at the finest tessellation and MSAA 1.
+    let finest = rows.iter().filter_map(|r| match r.setting { Setting::Realtime { tessellation, .. } => tessellation, _ => None }).max();
+    let rt = |s: Shading| find(&|x| matches!(x, Setting::Realtime { shading: Some(m), msaa: 1, tessellation } if *m == s && *tessellation == finest));
+    for (cheap, dear) in [(Shading::Flat, Shading::Gouraud), (Shading::Gouraud, Shading::Phong)] {
+        if let (Some(a), Some(b)) = (rt(cheap), rt(dear)) {
+            let de = a.flip_mean - b.flip_mean;
+            let dt = b.median_ms - a.median_ms;
+            let rate = if dt > 0.0 { format!("{:.2e} FLIP per extra ms", de / dt) } else { "at no measurable extra time".to_string() };
+            out.push(format!(
+                "{} over {}: FLIP {:.4} → {:.4} ({}{:.4}) for {:+.2} ms per frame: {rate}.",
+                dear.name(), cheap.name(), a.flip_mean, b.flip_mean, if de >= 0.0 { "−" } else { "+" }, de.abs(), dt
+            ));
+        }
+    }
+    // Tessellation for Phong.
+    let tess: Vec<&Row> = rows.iter().filter(|r| matches!(r.setting, Setting::Realtime { shading: Some(Shading::Phong), msaa: 1, tessellation: Some(_) })).collect();
+    if tess.len() > 1 {
+        let parts: Vec<String> = tess
+            .iter()
+            .map(|r| match r.setting {
+                Setting::Realtime { tessellation: Some(t), .. } => format!("{t} segments {:.4} ({:.2} ms)", r.flip_mean, r.median_ms),
+                _ => unreachable!(),
+            })
+            .collect();
+        out.push(format!("Phong by sphere tessellation: {}.", parts.join(", ")));
+    }
+    // MSAA.
+    let msaa_pairs: Vec<(&Row, &Row)> = rows
+        .iter()
+        .filter_map(|a| match a.setting {
+            Setting::Realtime { shading, msaa: 1, tessellation } => {
+                find(&|x| matches!(x, Setting::Realtime { shading: s, msaa: 4, tessellation: t } if *s == shading && *t == tessellation)).map(|b| (a, b))
+            }
+            _ => None,
+        })
+        .collect();
+    if let Some((a, b)) = msaa_pairs.last() {
+        out.push(format!("MSAA 4 for {}: FLIP {:.4} → {:.4} for {:+.2} ms.", a.label, a.flip_mean, b.flip_mean, b.median_ms - a.median_ms));
+    }
+    // Supersampling: where it stops paying.
+    let mut spp: Vec<&Row> = rows.iter().filter(|r| matches!(r.setting, Setting::Reference { precision: Precision::F64, .. })).collect();
+    spp.sort_by_key(|r| match r.setting {
+        Setting::Reference { spp, .. } => spp,
+        _ => 0,
+    });
+    if spp.len() > 1 {
+        let mut steps = vec![];
+        for w in spp.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let rate = (a.flip_mean - b.flip_mean) / (b.median_ms - a.median_ms).max(1e-9);
+            steps.push(format!("{} → {}: {:.2e} FLIP per ms", a.label, b.label, rate));
+        }
+        out.push(format!("Reference supersampling (f64): {}. The last step measures against itself only at the best setting, so read the earlier ones for where supersampling stops paying.", steps.join("; ")));
+    }
+    let f32_64: Vec<String> = spp
+        .iter()
+        .filter_map(|b| {
+            let Setting::Reference { spp: n, .. } = b.setting else { return None };
+            let a = find(&|x| matches!(x, Setting::Reference { spp, precision: Precision::F32, .. } if *spp == n))?;
+            Some(format!("{n} spp: f32 {:.2e} vs f64 {:.2e} FLIP ({:.2} vs {:.2} ms)", a.flip_mean, b.flip_mean, a.median_ms, b.median_ms))
+        })
+        .collect();
+    if !f32_64.is_empty() {
+        out.push(format!("Reference precision: {}.", f32_64.join("; ")));
+    }
+    let front: Vec<&str> = rows.iter().filter(|r| r.pareto).map(|r| r.label.as_str()).collect();
+    out.push(format!("Pareto front: {}.", front.join(", ")));
+    out
+}
+
+/// Writes the table, JSON, charts and reading into `dir`; returns the study with chart names.
+pub fn write(dir: &Path, studies: &mut [SceneStudy], machine: &str) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for s in studies.iter_mut() {
+        let stem = s.scene.replace('/', "-");
+        for ext in ["svg", "png"] {
+            let name = format!("chart-{stem}.{ext}");
+            crate::chart::draw(&dir.join(&name), &s.scene, &s.rows)?;
+            s.charts.push(name);
+        }
+    }
+    let json = serde_json::to_string_pretty(&serde_json::json!({ "machine": machine, "scenes": &*studies })).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("cost.json"), json).map_err(|e| e.to_string())?;
+    let mut md = format!("# What accuracy costs in time\n\nMeasured on {machine}. Time is per frame: realtime = render and readback of the colour frame; reference = the whole ray-cast frame. Median (min–max) of repeated runs in one process.\n");
+    for s in studies.iter() {
+        md += &format!("\n## {}\n\n", s.scene);
+        for c in &s.charts {
+            if c.ends_with(".png") {
+                md += &format!("![{}]({})\n\n", s.scene, c);
+            }
+        }
+        md += "| setting | median ms | min ms | max ms | FLIP mean | RMSE | Pareto |\n| --- | ---: | ---: | ---: | ---: | ---: | :---: |\n";
+        for r in &s.rows {
+            md += &format!("| {} | {:.2} | {:.2} | {:.2} | {:.5} | {:.5} | {} |\n", r.label, r.median_ms, r.min_ms, r.max_ms, r.flip_mean, r.rmse, if r.pareto { "●" } else { "" });
+        }
+        md += "\n";
+        for line in &s.reading {
+            md += &format!("- {line}\n");
+        }
+    }
+    let index = dir.join("index.md");
+    std::fs::write(&index, md).map_err(|e| e.to_string())?;
+    Ok(index)
+}
