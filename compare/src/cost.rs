@@ -167,7 +167,13 @@ pub fn with_tessellation(scene: &Scene, segments: u32) -> Scene {
     let mut s = scene.clone();
     if let Some(i) = sphere_model(&s) {
         let mesh = scene::primitives::uv_sphere(segments, (segments / 2).max(2));
-        s.meshes.push(scene::MeshAsset { name: format!("sphere {segments}x{}", segments / 2), report: Default::default(), mesh });
+        let rings = (segments / 2).max(2);
+        s.meshes.push(scene::MeshAsset {
+            name: format!("sphere {segments}x{rings}"),
+            report: Default::default(),
+            mesh,
+            source: Some(scene::file::MeshSpec::Sphere { segments, rings }),
+        });
         s.objects[i].mesh = s.meshes.len() - 1;
     }
     s

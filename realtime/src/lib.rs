@@ -1,1 +1,45 @@
-//! placeholder
+//! `realtime`: Verity's wgpu renderer, drawing the frame contract of `docs/realtime.md` and the
+//! project's design (`The frame contract`) exactly, headless or into a window.
+//!
+//! One code path serves every use. A [`Renderer`] owns the device, the layouts and the caches
+//! of shader modules and pipelines; [`Renderer::prepare`] uploads a scene once into a
+//! [`Prepared`]; [`Renderer::render`] (or [`Renderer::encode`], for callers that add their
+//! own passes) draws a frame into a [`TargetViews`] and returns the [`FramePlan`] it ran;
+//! [`Renderer::capture`] does all three into an [`Offscreen`] target and reads the frame back.
+//!
+//! The passes live in modules named after the step of the contract they implement, each with
+//! its WGSL beside it: [`opaque`] (steps 1 and 5), [`halo`] (steps 2 and 4), [`glass`] (step 3)
+//! and [`flat`] (the compute pass that replaces the original's geometry shader). The shading
+//! math shared by every lit shader is `shaders/lighting.wgsl`, the WGSL twin of
+//! `scene::shading` ([`shaders`]).
+//!
+//! ```no_run
+//! let scene = scene::load(std::path::Path::new("assets/scenes/stencil.toml"))?;
+//! let renderer = realtime::Renderer::new_headless()?;
+//! let frame = renderer.capture(&scene, &realtime::CaptureOptions { hdr: false, masks: true })?;
+//! realtime::output::write_color_png(std::path::Path::new("frame.png"), &frame.color)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod capture;
+pub mod error;
+pub mod flat;
+pub mod glass;
+pub mod halo;
+pub mod opaque;
+pub mod output;
+pub mod plan;
+pub mod prepared;
+mod renderer;
+pub mod shaders;
+pub mod target;
+pub mod uniforms;
+pub mod viewer;
+
+pub use capture::{CaptureOptions, Frame, Timings};
+pub use error::Error;
+pub use plan::{DrawRole, FramePlan, PipelineKey, ShaderKind};
+pub use prepared::Prepared;
+pub use renderer::{Renderer, TargetViews, COLOR_FORMAT, DEPTH_FORMAT, HDR_FORMAT, MASK_FORMAT, VERTEX_BYTES};
+pub use target::{Offscreen, Readback};

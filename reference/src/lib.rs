@@ -1,6 +1,101 @@
 //! Verity's ground truth: the frame contract evaluated per pixel by an Embree 4 ray caster.
 //!
-//! [`embree`] is the crate's own binding to Embree 4.4 (devices, triangle-mesh scenes, single
-//! and packet ray queries, filter callbacks); the reference renderer is built on it.
+//! For each pixel (or each of its `N×N` stratified samples) the reference casts the camera ray
+//! and evaluates the GPU's five passes exactly as `docs/frame-contract.md` specifies them
+//! (section "Reference"): back-face culling, alpha discard as an Embree hit filter, the depth
+//! test, the stencil bits of the halo objects, glass blended in draw order, halos, light
+//! markers; the lighting equation of `scene::shading` in f64 at the exact hit point; textures
+//! sampled as the GPU samples them, with the level of detail from the pixel quad's
+//! derivatives. Every frame records what it built and cast ([`Stats`]).
+//!
+//! The crate is organised by concept:
+//! - [`embree`]: the crate's own binding to Embree 4.4;
+//! - [`camera`]: primary rays and sub-pixel samples;
+//! - [`geometry`]: the f64 meshes and the Embree scenes each effect needs;
+//! - [`shading`]: colour at a hit (`scene::shading` in f64 or f32);
+//! - [`textures`]: GPU-style sampling and texture derivatives;
+//! - [`halos`]: stencil bits and halo coverage;
+//! - [`glass`]: glass surfaces in draw order;
+//! - [`film`]: how samples are stored, resolved and written;
+//! - [`stats`]: the record of a frame;
+//! - [`mod@render`]: the passes, per packet, in parallel ([`render()`]).
+//!
+//! ```no_run
+//! let scene = scene::load(std::path::Path::new("assets/scenes/stencil.toml"))?;
+//! let frame = reference::render(&scene, &reference::Settings::default())?;
+//! frame.write_png(std::path::Path::new("/tmp/stencil.png"))?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
 
+pub mod camera;
 pub mod embree;
+pub mod film;
+pub mod geometry;
+pub mod glass;
+pub mod halos;
+pub mod render;
+pub mod shading;
+pub mod stats;
+pub mod textures;
+
+pub use film::Frame;
+pub use render::{render, trace_primary_only, PrimaryTiming, Settings};
+pub use stats::Stats;
+
+use std::path::PathBuf;
+
+/// Rays per packet: a 4×4 block of pixels, cast with `rtcIntersect16`.
+pub const PACKET: usize = 16;
+
+/// Precision of the lighting equation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// f64 (the reference's default).
+    #[default]
+    F64,
+    /// f32, as a GPU computes.
+    F32,
+}
+
+impl Precision {
+    /// Parses `f32` or `f64`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "f64" => Ok(Precision::F64),
+            "f32" => Ok(Precision::F32),
+            _ => Err(format!("expected f32 or f64, got {s:?}")),
+        }
+    }
+}
+
+/// Why a frame could not be rendered or written.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Embree refused something (device, scene, geometry).
+    #[error(transparent)]
+    Embree(#[from] embree::Error),
+    /// A setting is out of range.
+    #[error("invalid render settings: {0}")]
+    Settings(String),
+    /// The worker pool could not start.
+    #[error("cannot start {threads} render threads: {message}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// Why not.
+        message: String,
+    },
+    /// An output could not be written.
+    #[error("cannot write {}: {message}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why not.
+        message: String,
+    },
+    /// A broken invariant (a bug in the reference).
+    #[error("internal error: {0}")]
+    Internal(String),
+}

@@ -286,24 +286,64 @@ struct MaterialFile {
     specular_map: Option<Spanned<String>>,
 }
 
-#[derive(Deserialize, Debug, Clone, PartialEq)]
+/// An object's `mesh = { kind = … }` as the file gives it: an OBJ file or a generated
+/// primitive with its parameters. Kept in each [`MeshAsset`] (`source`) so that a scene can be
+/// written back ([`to_toml`]).
+#[derive(Deserialize, serde::Serialize, Debug, Clone, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum MeshFile {
-    Obj { path: String, normals: Option<crate::mesh::NormalPolicy> },
-    Sphere { segments: u32, rings: u32 },
+pub enum MeshSpec {
+    /// An OBJ file (relative to the scene file; absolute once loaded).
+    Obj {
+        /// Path of the OBJ file.
+        path: String,
+        /// What loading does with the file's normals.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        normals: Option<crate::mesh::NormalPolicy>,
+    },
+    /// [`primitives::uv_sphere`].
+    Sphere {
+        /// Segments around the axis.
+        segments: u32,
+        /// Rings from pole to pole.
+        rings: u32,
+    },
+    /// [`primitives::cube`].
     Cube,
-    Plane { size: f32, divisions: Option<u32>, uv_repeat: Option<f32> },
+    /// [`primitives::plane`].
+    Plane {
+        /// Edge length.
+        size: f32,
+        /// Subdivisions per edge (default 1).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        divisions: Option<u32>,
+        /// Texture repeats across the plane (default 1).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        uv_repeat: Option<f32>,
+    },
+    /// [`primitives::ground`].
     Ground,
-    Rock { seed: u32, roughness: Option<f32> },
+    /// [`primitives::rock`].
+    Rock {
+        /// Noise seed.
+        seed: u32,
+        /// Roughness (default 0.25).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        roughness: Option<f32>,
+    },
+    /// [`primitives::glass_wall`].
     GlassWall,
+    /// [`primitives::skybox`].
     Skybox,
 }
+
+mod write;
+pub use write::{to_toml, WriteError};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObjectFile {
     name: String,
-    mesh: Spanned<MeshFile>,
+    mesh: Spanned<MeshSpec>,
     material: Option<Spanned<String>>,
     role: Option<Role>,
     light: Option<Spanned<String>>,
@@ -366,7 +406,7 @@ struct Resolver<'a> {
     src: &'a Source<'a>,
     dir: PathBuf,
     meshes: Vec<MeshAsset>,
-    mesh_keys: Vec<MeshFile>,
+    mesh_keys: Vec<MeshSpec>,
     textures: Vec<Texture>,
     texture_keys: Vec<PathBuf>,
 }
@@ -385,9 +425,9 @@ impl Resolver<'_> {
         Ok(self.textures.len() - 1)
     }
 
-    fn mesh(&mut self, def: &Spanned<MeshFile>, field: String) -> Result<usize, SceneError> {
+    fn mesh(&mut self, def: &Spanned<MeshSpec>, field: String) -> Result<usize, SceneError> {
         let mut key = def.get_ref().clone();
-        if let MeshFile::Obj { path, .. } = &mut key {
+        if let MeshSpec::Obj { path, .. } = &mut key {
             *path = self.dir.join(&*path).to_string_lossy().into_owned();
         }
         if let Some(i) = self.mesh_keys.iter().position(|k| *k == key) {
@@ -395,7 +435,7 @@ impl Resolver<'_> {
         }
         let bad = |msg: String| self.src.error(ErrorKind::Asset, Some(def.span()), Some(field.clone()), msg);
         let (name, mesh, report) = match &key {
-            MeshFile::Obj { path, normals } => {
+            MeshSpec::Obj { path, normals } => {
                 let p = Path::new(path);
                 if !p.is_file() {
                     return Err(self.src.error(ErrorKind::Io, Some(def.span()), Some(field + ".path"), format!("no such file: {}", p.display())));
@@ -404,14 +444,14 @@ impl Resolver<'_> {
                 let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
                 (name, m, r)
             }
-            MeshFile::Sphere { segments, rings } => {
+            MeshSpec::Sphere { segments, rings } => {
                 if !(3..=4096).contains(segments) || !(2..=4096).contains(rings) {
                     return Err(bad(format!("sphere needs 3..=4096 segments and 2..=4096 rings, got {segments} and {rings}")));
                 }
                 (format!("sphere {segments}x{rings}"), primitives::uv_sphere(*segments, *rings), Default::default())
             }
-            MeshFile::Cube => ("cube".into(), primitives::cube(), Default::default()),
-            MeshFile::Plane { size, divisions, uv_repeat } => {
+            MeshSpec::Cube => ("cube".into(), primitives::cube(), Default::default()),
+            MeshSpec::Plane { size, divisions, uv_repeat } => {
                 let d = divisions.unwrap_or(1);
                 let rep = uv_repeat.unwrap_or(1.0);
                 if !(size.is_finite() && *size > 0.0) || !(1..=1024).contains(&d) || !rep.is_finite() {
@@ -419,23 +459,23 @@ impl Resolver<'_> {
                 }
                 (format!("plane {size}"), primitives::plane(*size, d, rep), Default::default())
             }
-            MeshFile::Ground => ("ground".into(), primitives::ground(), Default::default()),
-            MeshFile::Rock { seed, roughness } => {
+            MeshSpec::Ground => ("ground".into(), primitives::ground(), Default::default()),
+            MeshSpec::Rock { seed, roughness } => {
                 let r = roughness.unwrap_or(0.25);
                 if !(0.0..=0.9).contains(&r) {
                     return Err(bad(format!("rock roughness must be within 0..=0.9, got {r}")));
                 }
                 (format!("rock {seed}"), primitives::rock(*seed, r), Default::default())
             }
-            MeshFile::GlassWall => ("glass wall".into(), primitives::glass_wall(), Default::default()),
-            MeshFile::Skybox => ("skybox".into(), primitives::skybox(), Default::default()),
+            MeshSpec::GlassWall => ("glass wall".into(), primitives::glass_wall(), Default::default()),
+            MeshSpec::Skybox => ("skybox".into(), primitives::skybox(), Default::default()),
         };
-        let report = if matches!(key, MeshFile::Obj { .. }) {
+        let report = if matches!(key, MeshSpec::Obj { .. }) {
             report
         } else {
             crate::mesh::MeshReport { vertices: mesh.positions.len(), triangles: mesh.indices.len(), ..Default::default() }
         };
-        self.meshes.push(MeshAsset { name, mesh, report });
+        self.meshes.push(MeshAsset { name, mesh, report, source: Some(key.clone()) });
         self.mesh_keys.push(key);
         Ok(self.meshes.len() - 1)
     }

@@ -46,6 +46,9 @@ pub struct MeshAsset {
     pub mesh: Mesh,
     /// Validation report.
     pub report: MeshReport,
+    /// How the scene file defined it (OBJ paths made absolute), so that the scene can be
+    /// written back ([`crate::file::to_toml`]); `None` for a mesh built in code.
+    pub source: Option<crate::file::MeshSpec>,
 }
 
 /// How an object is drawn.

@@ -80,6 +80,9 @@ pub struct Texture {
     pub name: String,
     /// Mip levels.
     pub levels: Vec<Image>,
+    /// The file it was loaded from (`None` for one built in code), so that a scene can be
+    /// written back ([`crate::file::to_toml`]).
+    pub source: Option<std::path::PathBuf>,
 }
 
 impl Texture {
@@ -90,13 +93,13 @@ impl Texture {
             let next = levels.last().expect("non-empty").downsample();
             levels.push(next);
         }
-        Self { name: name.into(), levels }
+        Self { name: name.into(), levels, source: None }
     }
 
     /// Loads a PNG and builds its mip chain.
     pub fn load(path: &Path) -> Result<Self, TextureError> {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        Ok(Self::new(name, Image::load_png(path)?))
+        Ok(Self { source: Some(path.to_path_buf()), ..Self::new(name, Image::load_png(path)?) })
     }
 
     /// Level 0 size.

@@ -1,0 +1,121 @@
+//! Headless capture: render a scene into offscreen targets and read the frame back (colour,
+//! optional HDR copy and masks), with the plan that ran and the time each stage took.
+
+use std::time::Instant;
+
+use scene::{Image, Scene};
+use serde::Serialize;
+
+use crate::error::Error;
+use crate::plan::FramePlan;
+use crate::prepared::Prepared;
+use crate::renderer::{Renderer, COLOR_FORMAT, HDR_FORMAT};
+use crate::target::Offscreen;
+
+/// What to read back besides the colour frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CaptureOptions {
+    /// Also render the frame into an `Rgba16Float` target and read it back unclamped.
+    pub hdr: bool,
+    /// Attach the mask target (R object + 1, G halo bit + 1, B glass object + 1, A 255 where
+    /// anything was drawn) and read it back.
+    pub masks: bool,
+}
+
+/// Milliseconds per stage of a capture.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Timings {
+    /// Uploading meshes and textures (0 when given a [`Prepared`]).
+    pub prepare_ms: f64,
+    /// Encoding, submitting and waiting for the frame (pipelines compiled on first use count
+    /// here).
+    pub render_ms: f64,
+    /// Copying the targets out and mapping them.
+    pub readback_ms: f64,
+    /// Rendering and reading back the HDR copy, when asked for.
+    pub hdr_ms: Option<f64>,
+}
+
+/// A captured frame.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    /// The `Rgba8Unorm` frame, alpha set to 255 (PNGs are written as RGB).
+    pub color: Image,
+    /// The same frame from an `Rgba16Float` target, row-major RGBA, when asked for.
+    pub hdr: Option<Vec<[f32; 4]>>,
+    /// The mask target, when asked for.
+    pub masks: Option<Image>,
+    /// The plan that ran.
+    pub plan: FramePlan,
+    /// Time per stage.
+    pub timings: Timings,
+}
+
+impl Frame {
+    /// The colour at `(x, y)` (RGBA8).
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        self.color.texel(x, y)
+    }
+
+    /// The mask at `(x, y)`, if masks were captured.
+    pub fn mask(&self, x: u32, y: u32) -> Option<[u8; 4]> {
+        self.masks.as_ref().map(|m| m.texel(x, y))
+    }
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Converts `Rgba16Float` bytes to f32 RGBA.
+fn hdr_pixels(bytes: &[u8]) -> Vec<[f32; 4]> {
+    bytes
+        .chunks_exact(8)
+        .map(|p| {
+            let h = |i: usize| exr::prelude::f16::from_bits(u16::from_le_bytes([p[2 * i], p[2 * i + 1]])).to_f32();
+            [h(0), h(1), h(2), h(3)]
+        })
+        .collect()
+}
+
+impl Renderer {
+    /// Prepares `scene`, renders it at its size and reads the frame back.
+    pub fn capture(&self, scene: &Scene, options: &CaptureOptions) -> Result<Frame, Error> {
+        let t = Instant::now();
+        let prepared = self.prepare(scene)?;
+        let prepare_ms = ms(t);
+        let mut frame = self.capture_prepared(&prepared, scene, options)?;
+        frame.timings.prepare_ms = prepare_ms;
+        Ok(frame)
+    }
+
+    /// Renders an already prepared `scene` and reads the frame back.
+    pub fn capture_prepared(&self, prepared: &Prepared, scene: &Scene, options: &CaptureOptions) -> Result<Frame, Error> {
+        let target = Offscreen::for_scene(self, scene, COLOR_FORMAT, options.masks);
+        let t = Instant::now();
+        let (plan, _) = self.render(prepared, scene, &target.views())?;
+        self.wait_idle()?;
+        let render_ms = ms(t);
+        let t = Instant::now();
+        let back = target.read(self)?;
+        let readback_ms = ms(t);
+        let [w, h] = scene.size;
+        let mut rgba = back.color;
+        for px in rgba.chunks_exact_mut(4) {
+            px[3] = 255;
+        }
+        let color = Image { width: w, height: h, rgba };
+        let masks = back.masks.map(|rgba| Image { width: w, height: h, rgba });
+
+        let (hdr, hdr_ms) = if options.hdr {
+            let t = Instant::now();
+            let target = Offscreen::for_scene(self, scene, HDR_FORMAT, false);
+            self.render(prepared, scene, &target.views())?;
+            let back = target.read(self)?;
+            (Some(hdr_pixels(&back.color)), Some(ms(t)))
+        } else {
+            (None, None)
+        };
+        Ok(Frame { color, hdr, masks, plan, timings: Timings { prepare_ms: 0.0, render_ms, readback_ms, hdr_ms } })
+    }
+}

@@ -1,0 +1,52 @@
+//! The realtime renderer's errors: each says what failed and, where the user can act, what to
+//! do about it.
+
+/// What went wrong.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// `wgpu` found no adapter (no Vulkan/GL driver).
+    #[error(
+        "no GPU adapter found: install Mesa's software Vulkan driver (Debian: apt-get install mesa-vulkan-drivers libvulkan1), or run scripts/setup ({0})"
+    )]
+    NoAdapter(String),
+    /// The adapter refused the device.
+    #[error("the GPU adapter {adapter} refused to open a device: {message}")]
+    Device {
+        /// Adapter name.
+        adapter: String,
+        /// wgpu's message.
+        message: String,
+    },
+    /// The frame needs a feature the device lacks.
+    #[error("the GPU adapter {adapter} lacks {feature}, which {needed_for} needs")]
+    MissingFeature {
+        /// Adapter name.
+        adapter: String,
+        /// Feature name.
+        feature: &'static str,
+        /// What needs it.
+        needed_for: &'static str,
+    },
+    /// wgpu reported a validation error (a bug of this crate, or a limit of the device).
+    #[error("GPU validation error while {what}: {message}")]
+    Gpu {
+        /// What was being done.
+        what: String,
+        /// wgpu's message.
+        message: String,
+    },
+    /// The scene cannot be drawn as given.
+    #[error("scene {scene:?}: {message}")]
+    Scene {
+        /// Scene name.
+        scene: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A [`crate::Prepared`] or target does not fit the scene or frame it is used with.
+    #[error("{0}")]
+    Mismatch(String),
+    /// Mapping a readback buffer failed.
+    #[error("reading the frame back failed: {0}")]
+    Readback(String),
+}

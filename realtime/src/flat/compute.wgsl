@@ -1,0 +1,30 @@
+// Flat shading, stage 1: the four components once per face, at the face's centroid, with the
+// face normal of the view-space positions. One invocation per triangle.
+//
+// Composed after shaders/common.wgsl, shaders/lighting.wgsl and shaders/lit.wgsl.
+
+// Interleaved vertices: position (3), normal (3), uv (2).
+@group(3) @binding(0) var<storage, read> vertices: array<f32>;
+@group(3) @binding(1) var<storage, read> indices: array<u32>;
+@group(3) @binding(2) var<storage, read_write> faces: array<Components>;
+
+const FLOATS_PER_VERTEX: u32 = 8u;
+
+fn view_position(i: u32) -> vec3<f32> {
+    let b = i * FLOATS_PER_VERTEX;
+    let p = vec3<f32>(vertices[b], vertices[b + 1u], vertices[b + 2u]);
+    return (object.view_from_object * vec4<f32>(p, 1.0)).xyz;
+}
+
+@compute @workgroup_size(64)
+fn cs_faces(@builtin(global_invocation_id) id: vec3<u32>) {
+    let f = id.x;
+    if f >= arrayLength(&faces) {
+        return;
+    }
+    let v0 = view_position(indices[3u * f]);
+    let v1 = view_position(indices[3u * f + 1u]);
+    let v2 = view_position(indices[3u * f + 2u]);
+    let face = flat_face_inputs(v0, v1, v2);
+    faces[f] = block_components(face.centroid, face.normal);
+}

@@ -1,0 +1,15 @@
+// Halos: the object's mesh inflated along its normalized object normal (object space, before
+// the transform), drawn in one flat colour where the object's stencil bit is clear.
+//
+// Composed after shaders/common.wgsl, shaders/lighting.wgsl (safe_normalize) and a mask snippet.
+
+@vertex
+fn vs_halo(v: VertexInput) -> @builtin(position) vec4<f32> {
+    let p = v.position + safe_normalize(v.normal) * object.halo_thickness;
+    return object.clip_from_object * vec4<f32>(p, 1.0);
+}
+
+@fragment
+fn fs_halo() -> FragOut {
+    return frag_out(vec4<f32>(object.halo_color.rgb, 1.0), vec4<u32>(0u, object.halo_bit + 1u, 0u, 255u));
+}

@@ -1,0 +1,212 @@
+//! `realtime`: draw a scene with the wgpu renderer, headless, and write the frame.
+//!
+//! Exit codes: 0 on success, 2 on any error (bad scene file, unwritable output, no adapter).
+
+use std::fs::OpenOptions;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use scene::overrides::{parse_camera, parse_shading, parse_size, parse_spot};
+use scene::{Overrides, Shading, SpotModel};
+
+#[derive(Parser)]
+#[command(name = "realtime", version, about = "Verity's wgpu renderer: draws a scene per the frame contract, headless")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene file to a PNG (and optionally an EXR and a mask PNG).
+    Render(RenderArgs),
+    /// Open the interactive viewer (winit + egui) on the same renderer; see docs/viewer.md.
+    View(ViewArgs),
+}
+
+#[derive(clap::Args)]
+struct ViewArgs {
+    /// The scene to start on (default: the bundled lighting scene); T cycles through the
+    /// bundled scenes and this one.
+    scene: Option<PathBuf>,
+    /// Drive the viewer with a script of timed inputs, then exit (format: docs/viewer.md).
+    #[arg(long, value_name = "FILE")]
+    script: Option<PathBuf>,
+    /// On exit, write the last window contents (panel included) as a PNG.
+    #[arg(long, value_name = "PATH")]
+    screenshot: Option<PathBuf>,
+    /// On exit, print the median, minimum and maximum frame time.
+    #[arg(long)]
+    report_frame_times: bool,
+    /// Where "Save frame" writes frame-N.png and frame-N.toml (default: the current folder).
+    #[arg(long, value_name = "DIR")]
+    save_dir: Option<PathBuf>,
+}
+
+fn view(args: ViewArgs) -> Result<()> {
+    let options = realtime::viewer::Options {
+        scene: args.scene,
+        script: args.script,
+        screenshot: args.screenshot,
+        report_frame_times: args.report_frame_times,
+        save_dir: args.save_dir,
+    };
+    let outcome = realtime::viewer::run(options)?;
+    if let Some(report) = outcome.frame_times {
+        print!("{report}");
+    }
+    Ok(())
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// The scene file (TOML).
+    scene: PathBuf,
+    /// Colour frame, RGB8 PNG. Required unless only the plan is asked for.
+    #[arg(long, value_name = "FRAME.png")]
+    out: Option<PathBuf>,
+    /// Also write the frame from an Rgba16Float target as f32 RGBA OpenEXR.
+    #[arg(long, value_name = "FRAME.exr")]
+    exr: Option<PathBuf>,
+    /// Also write the mask target as RGBA PNG (R object+1, G halo bit+1, B glass object+1).
+    #[arg(long, value_name = "MASKS.png")]
+    masks: Option<PathBuf>,
+    /// Shading model of lit objects.
+    #[arg(long, value_parser = parse_shading, value_name = "flat|gouraud|phong")]
+    shading: Option<Shading>,
+    /// Blinn highlights.
+    #[arg(long, conflicts_with = "phong_highlights")]
+    blinn: bool,
+    /// Phong highlights.
+    #[arg(long)]
+    phong_highlights: bool,
+    /// Spot model.
+    #[arg(long, value_parser = parse_spot, value_name = "off|opengl|direct3d")]
+    spot: Option<SpotModel>,
+    /// Render size.
+    #[arg(long, value_parser = parse_size, value_name = "WxH")]
+    size: Option<[u32; 2]>,
+    /// A fixed camera: position and target.
+    #[arg(long, value_parser = parse_camera, value_name = "PX,PY,PZ:TX,TY,TZ", allow_hyphen_values = true)]
+    camera: Option<([f64; 3], [f64; 3])>,
+    /// Print the frame plan as a table.
+    #[arg(long)]
+    plan: bool,
+    /// Print a JSON record (plan, adapter, timings, outputs) on stdout.
+    #[arg(long, visible_alias = "plan-json")]
+    json: bool,
+}
+
+/// Opens `path` for writing now, so that an unwritable output fails before the render.
+/// Returns whether the file was created by this check (to remove it if the render fails).
+fn check_writable(path: &Path, what: &str) -> Result<bool> {
+    let existed = path.exists();
+    OpenOptions::new().write(true).create(true).truncate(false).open(path).with_context(|| format!("cannot write the {what} {}", path.display()))?;
+    Ok(!existed)
+}
+
+fn render(args: RenderArgs) -> Result<()> {
+    let mut scene = scene::load(&args.scene).map_err(anyhow::Error::new)?;
+    let overrides = Overrides {
+        shading: args.shading,
+        blinn: if args.blinn {
+            Some(true)
+        } else if args.phong_highlights {
+            Some(false)
+        } else {
+            None
+        },
+        spot: args.spot,
+        size: args.size,
+        camera: args.camera,
+    };
+    overrides.apply(&mut scene)?;
+    if args.out.is_none() && !args.plan && !args.json {
+        bail!("nothing to do: give --out FRAME.png (or --plan / --json to print the plan)");
+    }
+    if args.out.is_none() && (args.exr.is_some() || args.masks.is_some()) {
+        bail!("--exr and --masks need --out FRAME.png too");
+    }
+    let mut created = vec![];
+    for (path, what) in [(&args.out, "frame"), (&args.exr, "EXR frame"), (&args.masks, "mask image")] {
+        if let Some(p) = path {
+            if check_writable(p, what)? {
+                created.push(p.clone());
+            }
+        }
+    }
+    let result = run(&args, &scene);
+    if result.is_err() {
+        for p in created {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    result
+}
+
+fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
+    let renderer = realtime::Renderer::new_headless()?;
+    let info = renderer.adapter_info().clone();
+    let (plan, timings) = match &args.out {
+        None => (renderer.plan(scene, realtime::COLOR_FORMAT, false), None),
+        Some(out) => {
+            let options = realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some() };
+            let frame = renderer.capture(scene, &options)?;
+            realtime::output::write_color_png(out, &frame.color).with_context(|| format!("writing {}", out.display()))?;
+            if let (Some(path), Some(hdr)) = (&args.exr, &frame.hdr) {
+                realtime::output::write_exr(path, scene.size[0], scene.size[1], hdr).with_context(|| format!("writing {}", path.display()))?;
+            }
+            if let (Some(path), Some(masks)) = (&args.masks, &frame.masks) {
+                realtime::output::write_rgba_png(path, masks).with_context(|| format!("writing {}", path.display()))?;
+            }
+            (frame.plan, Some(frame.timings))
+        }
+    };
+    if args.plan {
+        print!("{plan}");
+    }
+    if args.json {
+        let record = serde_json::json!({
+            "scene": args.scene,
+            "adapter": { "name": info.name, "backend": format!("{:?}", info.backend), "driver": info.driver, "driver_info": info.driver_info },
+            "outputs": { "color": args.out, "exr": args.exr, "masks": args.masks },
+            "timings": timings,
+            "plan": plan,
+        });
+        println!("{}", serde_json::to_string_pretty(&record)?);
+    }
+    if !args.plan && !args.json {
+        if let (Some(out), Some(t)) = (&args.out, timings) {
+            eprintln!(
+                "realtime: {} ({}x{}) on {} → {} in {:.1} ms (prepare {:.1}, render {:.1}, readback {:.1})",
+                scene.name,
+                scene.size[0],
+                scene.size[1],
+                info.name,
+                out.display(),
+                t.prepare_ms + t.render_ms + t.readback_ms + t.hdr_ms.unwrap_or(0.0),
+                t.prepare_ms,
+                t.render_ms,
+                t.readback_ms
+            );
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render(args),
+        Command::View(args) => view(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("realtime: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,75 @@
+// Lit objects, Phong and Gouraud shading (Flat lives in ../flat/).
+//
+// Composed after shaders/common.wgsl, shaders/lighting.wgsl, shaders/lit.wgsl, a maps snippet
+// (sample_diffuse_map, sample_specular_map, DIFFUSE_MAP) and a mask snippet (FragOut, frag_out).
+
+// ---- Phong: the equation per fragment ------------------------------------------------------
+
+struct PhongVaryings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    // View-space position P.
+    @location(1) position_view: vec3<f32>,
+    // N_v = safe_normalize(normal_matrix · n), normalized again per fragment.
+    @location(2) normal_view: vec3<f32>,
+}
+
+@vertex
+fn vs_phong(v: VertexInput) -> PhongVaryings {
+    var out: PhongVaryings;
+    out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
+    out.uv = v.uv;
+    out.position_view = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
+    out.normal_view = safe_normalize(object.normal_matrix * v.normal);
+    return out;
+}
+
+@fragment
+fn fs_phong(in: PhongVaryings) -> FragOut {
+    let d = sample_diffuse_map(in.uv);
+    let s = sample_specular_map(in.uv);
+    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
+        discard;
+    }
+    let c = block_components(in.position_view, in.normal_view);
+    let rgb = combine_components(c, d.rgb, s);
+    return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
+}
+
+// ---- Gouraud: the four components per vertex, interpolated ---------------------------------
+
+struct GouraudVaryings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) emission: vec3<f32>,
+    @location(2) ambient: vec3<f32>,
+    @location(3) diffuse: vec3<f32>,
+    @location(4) specular: vec3<f32>,
+}
+
+@vertex
+fn vs_gouraud(v: VertexInput) -> GouraudVaryings {
+    let p = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
+    let n = safe_normalize(object.normal_matrix * v.normal);
+    let c = block_components(p, n);
+    var out: GouraudVaryings;
+    out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
+    out.uv = v.uv;
+    out.emission = c.emission;
+    out.ambient = c.ambient;
+    out.diffuse = c.diffuse;
+    out.specular = c.specular;
+    return out;
+}
+
+@fragment
+fn fs_gouraud(in: GouraudVaryings) -> FragOut {
+    let d = sample_diffuse_map(in.uv);
+    let s = sample_specular_map(in.uv);
+    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
+        discard;
+    }
+    let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
+    let rgb = combine_components(c, d.rgb, s);
+    return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
+}

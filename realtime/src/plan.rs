@@ -1,0 +1,656 @@
+//! The frame plan: what a frame runs, pass by pass, built from the scene's [`Effects`] and
+//! nothing else. The renderer executes the plan it returns (each draw's pipeline comes from
+//! the draw's [`PipelineKey`]), so the plan printed by `realtime render --plan` and asserted by
+//! the tests is the frame that ran, not a description beside it.
+
+use scene::{Effects, LightingEffect, MaterialKind, Scene, Shading, SpotModel};
+use serde::Serialize;
+use std::fmt;
+
+use crate::shaders::Maps;
+
+/// A depth or stencil comparison.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Compare {
+    /// Passes where the new value is less.
+    Less,
+    /// Always passes.
+    Always,
+    /// Passes where equal (stencil: `(stencil & read_mask) == (reference & read_mask)`).
+    Equal,
+}
+
+/// A stencil operation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StencilOp {
+    /// Leaves the value.
+    Keep,
+    /// Writes the reference (through the write mask).
+    Replace,
+}
+
+/// Face culling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cull {
+    /// Back faces culled (front faces are counter-clockwise).
+    Back,
+    /// Both sides drawn.
+    None,
+}
+
+/// Colour blending.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Blend {
+    /// `src·α + dst·(1 − α)`, for colour and alpha alike.
+    AlphaOver,
+}
+
+/// Which channel of the mask target a draw writes (with A = 255).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MaskChannel {
+    /// R = object index + 1 (opaque objects, halo objects, light markers).
+    Object,
+    /// G = halo stencil bit + 1.
+    Halo,
+    /// B = glass object index + 1.
+    Glass,
+}
+
+/// The stencil state of a pipeline (front and back faces alike).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub struct StencilPlan {
+    /// Comparison of `reference & read_mask` with `stencil & read_mask`.
+    pub compare: Compare,
+    /// Reference value the draw sets.
+    pub reference: u32,
+    /// Read mask.
+    pub read_mask: u32,
+    /// Write mask.
+    pub write_mask: u32,
+    /// Where the stencil test fails.
+    pub fail_op: StencilOp,
+    /// Where the stencil test passes and the depth test fails.
+    pub depth_fail_op: StencilOp,
+    /// Where both pass.
+    pub pass_op: StencilOp,
+}
+
+/// The fixed-function state of a pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub struct StatePlan {
+    /// Depth comparison.
+    pub depth_compare: Compare,
+    /// Depth writes.
+    pub depth_write: bool,
+    /// Culling; front faces are counter-clockwise.
+    pub cull: Cull,
+    /// Blending of the colour target, if any.
+    pub blend: Option<Blend>,
+    /// Stencil test, if any (only halo pipelines have one).
+    pub stencil: Option<StencilPlan>,
+    /// The mask target's channel this pipeline writes.
+    pub mask: MaskChannel,
+}
+
+/// What a draw is for: the step of the frame contract it belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(tag = "role", rename_all = "snake_case")]
+pub enum DrawRole {
+    /// Step 1: an opaque object without a halo.
+    Opaque,
+    /// Step 2: an object with a halo, marking its stencil bit.
+    HaloObject {
+        /// Its stencil bit.
+        bit: u32,
+        /// Ally (replaces on depth failure too) or enemy.
+        ally: bool,
+    },
+    /// Step 3: glass.
+    Glass,
+    /// Step 4: the halo itself.
+    Halo {
+        /// The object's stencil bit.
+        bit: u32,
+        /// Ally (depth test always) or enemy (depth test less).
+        ally: bool,
+    },
+    /// Step 5: a light marker.
+    LightMarker,
+}
+
+impl DrawRole {
+    /// The fixed-function state of the frame contract for this role.
+    pub fn state(self) -> StatePlan {
+        match self {
+            DrawRole::Opaque | DrawRole::LightMarker => crate::opaque::state(),
+            DrawRole::HaloObject { bit, ally } => crate::halo::object_state(bit, ally),
+            DrawRole::Glass => crate::glass::state(),
+            DrawRole::Halo { bit, ally } => crate::halo::halo_state(bit, ally),
+        }
+    }
+
+    fn label(self) -> String {
+        let who = |ally: bool| if ally { "ally" } else { "enemy" };
+        match self {
+            DrawRole::Opaque => "opaque".into(),
+            DrawRole::HaloObject { bit, ally } => format!("halo object: {} (bit {bit})", who(ally)),
+            DrawRole::Glass => "glass".into(),
+            DrawRole::Halo { bit, ally } => format!("halo: {} (bit {bit})", who(ally)),
+            DrawRole::LightMarker => "light marker".into(),
+        }
+    }
+}
+
+/// What the fragment stage computes; selects the shader module, its entry points, its
+/// bindings and its pipeline constants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ShaderKind {
+    /// The lighting equation with the block's material.
+    Lit {
+        /// Shading model.
+        shading: Shading,
+        /// Blinn highlights (`USE_BLINN`).
+        blinn: bool,
+        /// Spot model (`SPOT_MODEL`).
+        spot: SpotModel,
+        /// The maps this object's material binds.
+        maps: Maps,
+    },
+    /// `texture × colour`.
+    Unlit {
+        /// Samples a texture (else the colour alone, with no texture binding).
+        textured: bool,
+        /// Writes the texture alpha for blending (`GLASS`).
+        glass: bool,
+    },
+    /// One flat colour on the inflated mesh.
+    Halo,
+}
+
+impl ShaderKind {
+    /// `(vertex, fragment)` entry points.
+    pub fn entry_points(&self) -> (&'static str, &'static str) {
+        match self {
+            ShaderKind::Lit { shading: Shading::Phong, .. } => ("vs_phong", "fs_phong"),
+            ShaderKind::Lit { shading: Shading::Gouraud, .. } => ("vs_gouraud", "fs_gouraud"),
+            ShaderKind::Lit { shading: Shading::Flat, .. } => ("vs_flat", "fs_flat"),
+            ShaderKind::Unlit { .. } => ("vs_unlit", "fs_unlit"),
+            ShaderKind::Halo => ("vs_halo", "fs_halo"),
+        }
+    }
+
+    /// Pipeline-overridable constants (WGSL `override`) this pipeline sets.
+    pub fn constants(&self) -> Vec<Constant> {
+        match *self {
+            // Flat's fragment stage only reads per-face results: the constants belong to the
+            // compute pass.
+            ShaderKind::Lit { shading: Shading::Flat, .. } => vec![],
+            ShaderKind::Lit { blinn, spot, .. } => lighting_constants(blinn, spot),
+            ShaderKind::Unlit { glass, .. } => vec![Constant { name: "GLASS", value: glass as u32 as f64 }],
+            ShaderKind::Halo => vec![],
+        }
+    }
+
+    /// Short description, e.g. `lit phong (diffuse map, specular map)`.
+    pub fn describe(&self) -> String {
+        match *self {
+            ShaderKind::Lit { shading, blinn, spot, maps } => {
+                let mut parts = vec![if blinn { "blinn" } else { "phong highlights" }.to_string()];
+                parts.push(format!("spot {}", spot_name(spot)));
+                if maps.diffuse {
+                    parts.push("diffuse map".into());
+                }
+                if maps.specular {
+                    parts.push("specular map".into());
+                }
+                format!("lit {} ({})", shading.name(), parts.join(", "))
+            }
+            ShaderKind::Unlit { textured: true, .. } => "unlit textured".into(),
+            ShaderKind::Unlit { textured: false, .. } => "unlit colour".into(),
+            ShaderKind::Halo => "inflated mesh, flat colour".into(),
+        }
+    }
+}
+
+/// The pipeline constants of the lighting equation.
+pub fn lighting_constants(blinn: bool, spot: SpotModel) -> Vec<Constant> {
+    let spot = match spot {
+        SpotModel::Off => 0.0,
+        SpotModel::OpenGl => 1.0,
+        SpotModel::Direct3D => 2.0,
+    };
+    vec![Constant { name: "USE_BLINN", value: blinn as u32 as f64 }, Constant { name: "SPOT_MODEL", value: spot }]
+}
+
+/// Lower-case name of a spot model.
+pub fn spot_name(spot: SpotModel) -> &'static str {
+    match spot {
+        SpotModel::Off => "off",
+        SpotModel::OpenGl => "opengl",
+        SpotModel::Direct3D => "direct3d",
+    }
+}
+
+/// A pipeline-overridable constant and its value.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Constant {
+    /// WGSL name.
+    pub name: &'static str,
+    /// Value (WGSL takes every scalar as f64 here).
+    pub value: f64,
+}
+
+/// Everything that tells one render pipeline from another.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// Shader.
+    pub shader: ShaderKind,
+    /// Role (which gives the fixed-function state).
+    pub role: DrawRole,
+    /// Colour target format.
+    pub color_format: wgpu::TextureFormat,
+    /// Depth target format.
+    pub depth_format: wgpu::TextureFormat,
+    /// Whether the mask target is attached.
+    pub masks: bool,
+}
+
+impl PipelineKey {
+    /// The pipeline's label: what it draws.
+    pub fn label(&self) -> String {
+        let mut s = format!("{}: {}", self.role.label(), self.shader.describe());
+        if self.masks {
+            s += " +masks";
+        }
+        if self.color_format != crate::COLOR_FORMAT {
+            s += &format!(" [{:?}]", self.color_format);
+        }
+        s
+    }
+}
+
+/// One draw of the frame.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DrawPlan {
+    /// What it draws, e.g. `halo: enemy in view (object 5, bit 1)`.
+    pub label: String,
+    /// The label of its pipeline.
+    pub pipeline: String,
+    /// Object index in the scene.
+    pub object: usize,
+    /// Object name.
+    pub object_name: String,
+    /// Triangles drawn.
+    pub triangles: u32,
+    /// Shader.
+    pub shader: ShaderKind,
+    /// Vertex entry point.
+    pub vertex_entry: &'static str,
+    /// Fragment entry point.
+    pub fragment_entry: &'static str,
+    /// Pipeline constants.
+    pub constants: Vec<Constant>,
+    /// Textures it samples (names), in binding order.
+    pub textures: Vec<String>,
+    /// Fixed-function state.
+    pub state: StatePlan,
+    /// The pipeline's key (not serialised).
+    #[serde(skip)]
+    pub key: PipelineKey,
+}
+
+/// One step of the frame contract: its draws, in file order.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PassPlan {
+    /// Step number of the contract (1..=5).
+    pub step: u32,
+    /// Name: `opaque`, `halo objects`, `glass`, `halos`, `light markers`.
+    pub name: &'static str,
+    /// Draws.
+    pub draws: Vec<DrawPlan>,
+}
+
+/// One object's dispatch of the Flat compute pass.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FaceDispatch {
+    /// Object index.
+    pub object: usize,
+    /// Object name.
+    pub object_name: String,
+    /// Faces (one invocation each).
+    pub faces: u32,
+    /// Workgroups of [`crate::flat::WORKGROUP_SIZE`].
+    pub workgroups: u32,
+}
+
+/// The compute pass of Flat shading (before the render pass).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ComputePlan {
+    /// Label of the pass and its pipeline.
+    pub label: String,
+    /// Pipeline constants.
+    pub constants: Vec<Constant>,
+    /// One dispatch per lit flat object.
+    pub dispatches: Vec<FaceDispatch>,
+    /// `(blinn, spot)` the pipeline is specialised for (not serialised).
+    #[serde(skip)]
+    pub key: (bool, SpotModel),
+}
+
+/// The formats and size a frame is drawn into.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PlanTargets {
+    /// Size in pixels.
+    pub size: [u32; 2],
+    /// Colour format.
+    pub color_format: wgpu::TextureFormat,
+    /// Depth (and stencil) format.
+    pub depth_format: wgpu::TextureFormat,
+    /// Mask target attached.
+    pub masks: bool,
+}
+
+/// The whole frame: one optional compute pass, then one render pass with one clear and the
+/// steps of the contract in order (steps without draws are left out).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FramePlan {
+    /// Scene name.
+    pub scene: String,
+    /// Size in pixels.
+    pub size: [u32; 2],
+    /// Colour target format.
+    pub color_format: String,
+    /// Depth target format.
+    pub depth_format: String,
+    /// Whether the depth target has a stencil aspect (only with halos).
+    pub stencil: bool,
+    /// Whether the mask target (Rgba8Uint) is attached.
+    pub masks: bool,
+    /// Clear colour.
+    pub clear_color: [f64; 4],
+    /// Lighting specialisation, when something is lit.
+    pub lighting: Option<LightingEffect>,
+    /// Whether any pipeline blends (only with glass).
+    pub blending: bool,
+    /// Whether any pipeline samples a texture.
+    pub samples_textures: bool,
+    /// The Flat compute pass, when lit objects are Flat shaded.
+    pub compute: Option<ComputePlan>,
+    /// Render passes (always 1: every step shares one pass and one clear).
+    pub render_passes: u32,
+    /// The steps, in order.
+    pub passes: Vec<PassPlan>,
+}
+
+impl FramePlan {
+    /// The plan of `scene` drawn into `targets`.
+    pub fn build(scene: &Scene, targets: &PlanTargets) -> FramePlan {
+        let effects = Effects::of(scene);
+        let mut passes = vec![];
+        let mut flat_objects = vec![];
+        let mut draw = |i: usize, role: DrawRole, shader: ShaderKind| {
+            let key = PipelineKey {
+                shader,
+                role,
+                color_format: targets.color_format,
+                depth_format: targets.depth_format,
+                masks: targets.masks,
+            };
+            let o = &scene.objects[i];
+            if matches!(shader, ShaderKind::Lit { shading: Shading::Flat, .. }) && !flat_objects.contains(&i) {
+                flat_objects.push(i);
+            }
+            let (vertex_entry, fragment_entry) = shader.entry_points();
+            let label = match role {
+                DrawRole::Halo { bit, .. } | DrawRole::HaloObject { bit, .. } => {
+                    format!("{}: {} (object {i}, bit {bit})", role_step_name(role), o.name)
+                }
+                _ => format!("{}: {} (object {i})", role_step_name(role), o.name),
+            };
+            DrawPlan {
+                label,
+                pipeline: key.label(),
+                object: i,
+                object_name: o.name.clone(),
+                triangles: scene.meshes[o.mesh].mesh.indices.len() as u32,
+                shader,
+                vertex_entry,
+                fragment_entry,
+                constants: shader.constants(),
+                textures: textures_of(scene, i, shader),
+                state: role.state(),
+                key,
+            }
+        };
+        let material_shader = |i: usize, glass: bool| -> ShaderKind {
+            match scene.material_of(i).kind {
+                MaterialKind::Lit { diffuse_map, specular_map } => {
+                    // A visible lit object makes `effects.lighting` present.
+                    let l = effects.lighting.unwrap_or(LightingEffect { shading: Shading::Phong, blinn: false, spot: SpotModel::Off });
+                    ShaderKind::Lit {
+                        shading: l.shading,
+                        blinn: l.blinn,
+                        spot: l.spot,
+                        maps: Maps { diffuse: diffuse_map.is_some(), specular: specular_map.is_some() },
+                    }
+                }
+                MaterialKind::Unlit { texture, .. } => ShaderKind::Unlit { textured: texture.is_some(), glass },
+            }
+        };
+
+        let opaque: Vec<_> = effects.opaque.iter().map(|&i| draw(i, DrawRole::Opaque, material_shader(i, false))).collect();
+        let halo_objects: Vec<_> = effects
+            .halos
+            .iter()
+            .map(|h| draw(h.object, DrawRole::HaloObject { bit: h.bit, ally: h.see_through }, material_shader(h.object, false)))
+            .collect();
+        let glass: Vec<_> = effects.glass.iter().map(|&i| draw(i, DrawRole::Glass, material_shader(i, true))).collect();
+        let halos: Vec<_> =
+            effects.halos.iter().map(|h| draw(h.object, DrawRole::Halo { bit: h.bit, ally: h.see_through }, ShaderKind::Halo)).collect();
+        let markers: Vec<_> = effects
+            .light_markers
+            .iter()
+            .map(|&i| draw(i, DrawRole::LightMarker, ShaderKind::Unlit { textured: false, glass: false }))
+            .collect();
+        for (step, name, draws) in [
+            (1, "opaque", opaque),
+            (2, "halo objects", halo_objects),
+            (3, "glass", glass),
+            (4, "halos", halos),
+            (5, "light markers", markers),
+        ] {
+            if !draws.is_empty() {
+                passes.push(PassPlan { step, name, draws });
+            }
+        }
+
+        let compute = effects.lighting.filter(|_| !flat_objects.is_empty()).map(|l| ComputePlan {
+            label: format!("flat: per-face components ({}, spot {})", if l.blinn { "blinn" } else { "phong highlights" }, spot_name(l.spot)),
+            constants: lighting_constants(l.blinn, l.spot),
+            dispatches: flat_objects
+                .iter()
+                .map(|&i| {
+                    let faces = scene.meshes[scene.objects[i].mesh].mesh.indices.len() as u32;
+                    FaceDispatch {
+                        object: i,
+                        object_name: scene.objects[i].name.clone(),
+                        faces,
+                        workgroups: faces.div_ceil(crate::flat::WORKGROUP_SIZE),
+                    }
+                })
+                .collect(),
+            key: (l.blinn, l.spot),
+        });
+
+        let blending = passes.iter().flat_map(|p| &p.draws).any(|d| d.state.blend.is_some());
+        let samples_textures = passes.iter().flat_map(|p| &p.draws).any(|d| !d.textures.is_empty());
+        FramePlan {
+            scene: scene.name.clone(),
+            size: targets.size,
+            color_format: format!("{:?}", targets.color_format),
+            depth_format: format!("{:?}", targets.depth_format),
+            stencil: targets.depth_format.has_stencil_aspect(),
+            masks: targets.masks,
+            clear_color: scene.clear_color,
+            lighting: effects.lighting,
+            blending,
+            samples_textures,
+            compute,
+            render_passes: 1,
+            passes,
+        }
+    }
+
+    /// Every draw, in order.
+    pub fn draws(&self) -> impl Iterator<Item = &DrawPlan> {
+        self.passes.iter().flat_map(|p| &p.draws)
+    }
+
+    /// The step named `name`, if it has draws.
+    pub fn pass(&self, name: &str) -> Option<&PassPlan> {
+        self.passes.iter().find(|p| p.name == name)
+    }
+}
+
+fn role_step_name(role: DrawRole) -> &'static str {
+    match role {
+        DrawRole::Opaque => "opaque",
+        DrawRole::HaloObject { .. } => "halo object",
+        DrawRole::Glass => "glass",
+        DrawRole::Halo { .. } => "halo",
+        DrawRole::LightMarker => "light marker",
+    }
+}
+
+/// Names of the textures a draw samples, as its shader binds them.
+fn textures_of(scene: &Scene, i: usize, shader: ShaderKind) -> Vec<String> {
+    let name = |t: Option<usize>| t.map(|t| scene.textures[t].name.clone());
+    match (shader, &scene.material_of(i).kind) {
+        (ShaderKind::Lit { .. }, MaterialKind::Lit { diffuse_map, specular_map }) => {
+            [name(*diffuse_map).map(|n| format!("diffuse map {n}")), name(*specular_map).map(|n| format!("specular map {n}"))]
+                .into_iter()
+                .flatten()
+                .collect()
+        }
+        (ShaderKind::Unlit { textured: true, .. }, MaterialKind::Unlit { texture, .. }) => name(*texture).into_iter().collect(),
+        _ => vec![],
+    }
+}
+
+fn compare_name(c: Compare) -> &'static str {
+    match c {
+        Compare::Less => "less",
+        Compare::Always => "always",
+        Compare::Equal => "equal",
+    }
+}
+
+fn op_name(o: StencilOp) -> &'static str {
+    match o {
+        StencilOp::Keep => "keep",
+        StencilOp::Replace => "replace",
+    }
+}
+
+impl fmt::Display for StatePlan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "depth {} write {}, cull {}",
+            compare_name(self.depth_compare),
+            if self.depth_write { "on" } else { "off" },
+            match self.cull {
+                Cull::Back => "back",
+                Cull::None => "none",
+            }
+        )?;
+        if let Some(Blend::AlphaOver) = self.blend {
+            write!(f, ", blend src·α + dst·(1−α)")?;
+        }
+        match self.stencil {
+            None => write!(f, ", no stencil"),
+            Some(s) => write!(
+                f,
+                ", stencil {} ref {:#04x} read {:#04x} write {:#04x} fail {} depth-fail {} pass {}",
+                compare_name(s.compare),
+                s.reference,
+                s.read_mask,
+                s.write_mask,
+                op_name(s.fail_op),
+                op_name(s.depth_fail_op),
+                op_name(s.pass_op)
+            ),
+        }
+    }
+}
+
+impl fmt::Display for FramePlan {
+    /// A human-readable table.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "frame plan of scene {:?}, {}x{}", self.scene, self.size[0], self.size[1])?;
+        writeln!(
+            f,
+            "  targets: colour {}{}, depth {}{}",
+            self.color_format,
+            if self.masks { " + mask Rgba8Uint" } else { "" },
+            self.depth_format,
+            if self.stencil { " (stencil for halos)" } else { " (no stencil)" }
+        )?;
+        match self.lighting {
+            None => writeln!(f, "  lighting: none")?,
+            Some(l) => writeln!(
+                f,
+                "  lighting: {} shading, {} highlights, spot {}",
+                l.shading.name(),
+                if l.blinn { "blinn" } else { "phong" },
+                spot_name(l.spot)
+            )?,
+        }
+        writeln!(f, "  blending: {}, textures sampled: {}", yes(self.blending), yes(self.samples_textures))?;
+        match &self.compute {
+            None => writeln!(f, "compute pass: none")?,
+            Some(c) => {
+                writeln!(f, "compute pass: {}  constants {}", c.label, constants(&c.constants))?;
+                for d in &c.dispatches {
+                    writeln!(f, "  {} (object {}): {} faces, {} workgroups", d.object_name, d.object, d.faces, d.workgroups)?;
+                }
+            }
+        }
+        let [r, g, b, a] = self.clear_color;
+        writeln!(f, "render pass 1: clear colour ({r}, {g}, {b}, {a}), depth 1{}", if self.stencil { ", stencil 0" } else { "" })?;
+        for p in &self.passes {
+            writeln!(f, "  {}. {}", p.step, p.name)?;
+            for d in &p.draws {
+                writeln!(f, "     {:<44} {} tris", d.label, d.triangles)?;
+                writeln!(f, "        pipeline  {}", d.pipeline)?;
+                writeln!(f, "        entries   {} / {}  constants {}", d.vertex_entry, d.fragment_entry, constants(&d.constants))?;
+                if !d.textures.is_empty() {
+                    writeln!(f, "        textures  {}", d.textures.join(", "))?;
+                }
+                writeln!(f, "        state     {}", d.state)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn yes(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
+}
+
+fn constants(c: &[Constant]) -> String {
+    if c.is_empty() {
+        return "none".into();
+    }
+    c.iter().map(|c| format!("{}={}", c.name, c.value)).collect::<Vec<_>>().join(" ")
+}

@@ -1,0 +1,32 @@
+// The lighting block as bound for lit pipelines, and the view-space inputs of the equation.
+
+@group(2) @binding(0) var<uniform> block: LightingBlock;
+
+// The block's lights moved into view space (positions by view_from_world; spot axes
+// D = safe_normalize(mat3(view_from_world) · −spot_direction), only with a spot model).
+fn view_light(l: Light) -> ShadingLight {
+    let m = frame.view_from_world;
+    var axis = vec3<f32>(0.0);
+    if SPOT_MODEL != SPOT_OFF {
+        let rot = mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz);
+        axis = safe_normalize(rot * (-l.spot_direction));
+    }
+    return ShadingLight(l.ambient, l.diffuse, l.specular, (m * vec4<f32>(l.position, 1.0)).xyz, axis);
+}
+
+fn view_lights() -> array<ShadingLight, 3> {
+    return array<ShadingLight, 3>(view_light(block.lights[0]), view_light(block.lights[1]), view_light(block.lights[2]));
+}
+
+fn block_settings() -> ShadingSettings {
+    var cos_cutoff = 1.0;
+    if SPOT_MODEL != SPOT_OFF {
+        cos_cutoff = spot_cos_cutoff(block.spot_opening_angle);
+    }
+    return ShadingSettings(block.light_model_ambient, block.spot_exponent, cos_cutoff);
+}
+
+// The four components at a view-space point with the block's material and lights.
+fn block_components(p: vec3<f32>, n: vec3<f32>) -> Components {
+    return light_components(p, n, block.material, view_lights(), block_settings());
+}

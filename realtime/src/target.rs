@@ -1,0 +1,183 @@
+//! Offscreen targets and their readback: colour, depth (with stencil only when the frame has
+//! halos) and the optional mask target, with readback buffers whose rows are padded to
+//! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) and unpadded on the CPU. Allocated once per size
+//! and reused frame after frame.
+
+use crate::error::Error;
+use crate::renderer::{Renderer, TargetViews, MASK_FORMAT};
+
+struct Readable {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    buffer: wgpu::Buffer,
+    bytes_per_pixel: u32,
+    padded_row: u32,
+}
+
+impl Readable {
+    fn new(r: &Renderer, label: &str, size: [u32; 2], format: wgpu::TextureFormat) -> Readable {
+        let bytes_per_pixel = format.block_copy_size(None).unwrap_or(4);
+        let padded_row = (size[0] * bytes_per_pixel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let texture = r.device().create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let buffer = r.device().create_buffer(&wgpu::BufferDescriptor {
+            label: Some(&format!("readback: {label}")),
+            size: padded_row as u64 * size[1] as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Readable { texture, view, buffer, bytes_per_pixel, padded_row }
+    }
+
+    fn copy(&self, encoder: &mut wgpu::CommandEncoder, size: [u32; 2]) {
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.buffer,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(self.padded_row), rows_per_image: Some(size[1]) },
+            },
+            wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+        );
+    }
+
+    fn unpad(&self, size: [u32; 2]) -> Result<Vec<u8>, Error> {
+        let row = (size[0] * self.bytes_per_pixel) as usize;
+        let mapped = self.buffer.get_mapped_range(..).map_err(|e| Error::Readback(e.to_string()))?;
+        let mut out = Vec::with_capacity(row * size[1] as usize);
+        for y in 0..size[1] as usize {
+            let start = y * self.padded_row as usize;
+            out.extend_from_slice(&mapped[start..start + row]);
+        }
+        drop(mapped);
+        self.buffer.unmap();
+        Ok(out)
+    }
+}
+
+/// What a readback returns: tightly packed rows, top to bottom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Readback {
+    /// Colour bytes (4 per pixel for `Rgba8Unorm`, 8 for `Rgba16Float`).
+    pub color: Vec<u8>,
+    /// Mask bytes (RGBA8), when the target has masks.
+    pub masks: Option<Vec<u8>>,
+}
+
+/// An offscreen frame: colour, depth and optional mask targets of one size, with their
+/// readback buffers.
+pub struct Offscreen {
+    size: [u32; 2],
+    color_format: wgpu::TextureFormat,
+    depth_format: wgpu::TextureFormat,
+    color: Readable,
+    /// Held for its view.
+    #[allow(dead_code)]
+    depth: wgpu::Texture,
+    depth_view: wgpu::TextureView,
+    masks: Option<Readable>,
+}
+
+impl std::fmt::Debug for Offscreen {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Offscreen")
+            .field("size", &self.size)
+            .field("color_format", &self.color_format)
+            .field("depth_format", &self.depth_format)
+            .field("masks", &self.masks.is_some())
+            .finish()
+    }
+}
+
+impl Offscreen {
+    /// Targets of `size` in the given formats, with the mask target if `masks`.
+    pub fn new(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool) -> Offscreen {
+        let depth = r.device().create_texture(&wgpu::TextureDescriptor {
+            label: Some("target: depth"),
+            size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: depth_format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
+        Offscreen {
+            size,
+            color_format,
+            depth_format,
+            color: Readable::new(r, "target: colour", size, color_format),
+            depth,
+            depth_view,
+            masks: masks.then(|| Readable::new(r, "target: masks", size, MASK_FORMAT)),
+        }
+    }
+
+    /// Targets for `scene` at its size, with the depth format its effects need.
+    pub fn for_scene(r: &Renderer, scene: &scene::Scene, color_format: wgpu::TextureFormat, masks: bool) -> Offscreen {
+        Self::new(r, scene.size, color_format, r.depth_format_for(&scene::Effects::of(scene)), masks)
+    }
+
+    /// Whether these targets serve `scene` as it stands (size and depth format).
+    pub fn fits(&self, r: &Renderer, scene: &scene::Scene, color_format: wgpu::TextureFormat, masks: bool) -> bool {
+        self.size == scene.size
+            && self.color_format == color_format
+            && self.masks.is_some() == masks
+            && self.depth_format == r.depth_format_for(&scene::Effects::of(scene))
+    }
+
+    /// Size in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        self.size
+    }
+
+    /// The views to draw into.
+    pub fn views(&self) -> TargetViews<'_> {
+        TargetViews {
+            size: self.size,
+            color: &self.color.view,
+            color_format: self.color_format,
+            depth: &self.depth_view,
+            depth_format: self.depth_format,
+            masks: self.masks.as_ref().map(|m| &m.view),
+        }
+    }
+
+    /// Copies the colour (and mask) targets out and waits for them.
+    pub fn read(&self, r: &Renderer) -> Result<Readback, Error> {
+        let mut encoder = r.device().create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        self.color.copy(&mut encoder, self.size);
+        if let Some(m) = &self.masks {
+            m.copy(&mut encoder, self.size);
+        }
+        r.queue().submit([encoder.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        let buffers: Vec<&wgpu::Buffer> = std::iter::once(&self.color.buffer).chain(self.masks.as_ref().map(|m| &m.buffer)).collect();
+        for b in &buffers {
+            let tx = tx.clone();
+            b.map_async(wgpu::MapMode::Read, .., move |res| {
+                let _ = tx.send(res);
+            });
+        }
+        r.wait_idle()?;
+        // Another thread's poll may be the one that runs these callbacks (renderers are shared
+        // between threads): wait for them rather than expect them to have run already.
+        for _ in &buffers {
+            match rx.recv_timeout(std::time::Duration::from_secs(60)) {
+                Ok(Ok(())) => {}
+                Ok(Err(e)) => return Err(Error::Readback(e.to_string())),
+                Err(_) => return Err(Error::Readback("the GPU did not map the readback buffer within 60 s".into())),
+            }
+        }
+        Ok(Readback { color: self.color.unpad(self.size)?, masks: self.masks.as_ref().map(|m| m.unpad(self.size)).transpose()? })
+    }
+}

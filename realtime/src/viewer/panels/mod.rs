@@ -1,0 +1,99 @@
+//! The "Scene Parameters" panel, one file per part: each part is a plain `Default + PartialEq`
+//! struct with `fn ui(&mut self, ui)` (a straight line of widgets with hover hints) and
+//! `fn set(&mut self, field, value)` for scripts, which name the same fields. A part only holds
+//! the values it shows; the viewer writes a part into the scene when it changed (see
+//! `viewer::scenes`), so the next frame shows every change.
+
+pub mod frame;
+pub mod light;
+pub mod lighting;
+pub mod stencil;
+
+pub use frame::FramePanel;
+pub use light::LightPanel;
+pub use lighting::{LightingPanel, Model};
+pub use stencil::StencilPanel;
+
+/// A colour as three channels in 0..=1 (the values the renderer writes, no sRGB conversion):
+/// a swatch with a picker, then one drag value per channel.
+pub fn color_ui(ui: &mut egui::Ui, label: &str, rgb: &mut [f64; 3], hint: &str) -> egui::Response {
+    ui.horizontal(|ui| {
+        // The swatch shows the channel values as stored bytes: what the frame shows.
+        ui.spacing_mut().interact_size.x = 28.0;
+        let mut bytes = rgb.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8);
+        let mut response = egui::widgets::color_picker::color_edit_button_srgb(ui, &mut bytes).on_hover_text(hint);
+        if response.changed() {
+            *rgb = bytes.map(|b| b as f64 / 255.0);
+        }
+        for (c, name) in rgb.iter_mut().zip(["red", "green", "blue"]) {
+            let r = ui
+                .add(egui::DragValue::new(c).range(0.0..=1.0).speed(0.005).fixed_decimals(2))
+                .on_hover_text(format!("{hint} ({name}, 0..1)"));
+            response |= r;
+        }
+        ui.label(label);
+        response
+    })
+    .inner
+}
+
+/// Three numbers (a position) as drag values.
+pub fn vec3_ui(ui: &mut egui::Ui, label: &str, v: &mut [f64; 3], speed: f64, hint: &str) -> egui::Response {
+    ui.horizontal(|ui| {
+        let mut response = ui.add(egui::DragValue::new(&mut v[0]).speed(speed).min_decimals(2).max_decimals(3)).on_hover_text(format!("{hint} (x)"));
+        response |= ui.add(egui::DragValue::new(&mut v[1]).speed(speed).min_decimals(2).max_decimals(3)).on_hover_text(format!("{hint} (y)"));
+        response |= ui.add(egui::DragValue::new(&mut v[2]).speed(speed).min_decimals(2).max_decimals(3)).on_hover_text(format!("{hint} (z)"));
+        ui.label(label);
+        response
+    })
+    .inner
+}
+
+// ---- values as scripts write them ----------------------------------------------------------
+
+/// `true`/`false` (also on/off, 1/0).
+pub fn parse_bool(s: &str) -> Result<bool, String> {
+    match s.trim().to_ascii_lowercase().as_str() {
+        "true" | "on" | "1" | "yes" => Ok(true),
+        "false" | "off" | "0" | "no" => Ok(false),
+        _ => Err(format!("expected true or false, got {s:?}")),
+    }
+}
+
+/// A finite number within `range`.
+pub fn parse_number(s: &str, range: std::ops::RangeInclusive<f64>) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|_| format!("expected a number, got {s:?}"))?;
+    if !v.is_finite() || !range.contains(&v) {
+        return Err(format!("{v} is out of range {}..={}", range.start(), range.end()));
+    }
+    Ok(v)
+}
+
+/// `N` comma-separated numbers (`1,2,3` or `1, 2, 3`), each within `range`.
+pub fn parse_numbers<const N: usize>(s: &str, range: std::ops::RangeInclusive<f64>) -> Result<[f64; N], String> {
+    let parts: Vec<f64> = s.split(',').map(|p| parse_number(p, range.clone())).collect::<Result<_, _>>()?;
+    parts.try_into().map_err(|p: Vec<f64>| format!("expected {N} comma-separated numbers, got {} in {s:?}", p.len()))
+}
+
+/// A colour: three channels in 0..=1.
+pub fn parse_color(s: &str) -> Result<[f64; 3], String> {
+    parse_numbers::<3>(s, 0.0..=1.0)
+}
+
+/// Any finite number.
+pub const ANY: std::ops::RangeInclusive<f64> = f64::MIN..=f64::MAX;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_parse_as_scripts_write_them() {
+        assert_eq!(parse_bool("On"), Ok(true));
+        assert!(parse_bool("maybe").is_err());
+        assert_eq!(parse_numbers::<3>("1, 2,3", ANY), Ok([1.0, 2.0, 3.0]));
+        assert!(parse_numbers::<3>("1,2", ANY).is_err());
+        assert!(parse_color("0.5,0.5,2").is_err());
+        assert!(parse_number("nan", ANY).is_err());
+    }
+}

@@ -1,0 +1,95 @@
+//! The `realtime` binary: its outputs, its exit codes and its error messages.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn realtime(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_realtime")).args(args).output().expect("run realtime")
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = crate::util::out_dir().join("cli").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn scene_path(name: &str) -> String {
+    scene::assets_dir().join("scenes").join(format!("{name}.toml")).display().to_string()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn cli_render_writes_png_exr_masks_and_json() {
+    let d = dir("render");
+    let (png, exr, masks) = (d.join("f.png"), d.join("f.exr"), d.join("m.png"));
+    let o = realtime(&[
+        "render",
+        &scene_path("stencil"),
+        "--out",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+        "--masks",
+        masks.to_str().unwrap(),
+        "--size",
+        "64x48",
+        "--json",
+    ]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height(), img.color()), (64, 48, image::ColorType::Rgb8));
+    let m = image::open(&masks).unwrap();
+    assert_eq!((m.width(), m.height(), m.color()), (64, 48, image::ColorType::Rgba8));
+    assert!(std::fs::metadata(&exr).unwrap().len() > 1000, "EXR written");
+    let record: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+    assert_eq!(record["plan"]["size"], serde_json::json!([64, 48]));
+    assert_eq!(record["plan"]["passes"][3]["name"], "halos");
+}
+
+#[test]
+fn cli_plan_prints_the_table_without_rendering() {
+    let o = realtime(&["render", &scene_path("lighting"), "--plan", "--shading", "flat", "--spot", "direct3d", "--blinn"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("compute pass: flat: per-face components (blinn, spot direct3d)"), "{out}");
+    assert!(out.contains("Depth32Float (no stencil)"), "{out}");
+}
+
+#[test]
+fn cli_missing_scene_exits_2_and_names_the_file() {
+    let o = realtime(&["render", "/nonexistent/scene.toml", "--out", "/tmp/never.png"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("/nonexistent/scene.toml"), "{}", stderr(&o));
+}
+
+#[test]
+fn cli_invalid_scene_names_file_line_and_field() {
+    let d = dir("invalid");
+    let text = std::fs::read_to_string(scene_path("lighting")).unwrap().replace("blinn = false", "blinn = false\nbilnn = true");
+    let path = d.join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let o = realtime(&["render", path.to_str().unwrap(), "--out", d.join("x.png").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("bad.toml:") && e.contains("lighting.bilnn"), "{e}");
+    assert!(!d.join("x.png").exists(), "no output for a bad scene");
+}
+
+#[test]
+fn cli_unwritable_output_fails_before_rendering() {
+    let o = realtime(&["render", &scene_path("stencil"), "--out", "/nonexistent-dir/frame.png"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("cannot write the frame /nonexistent-dir/frame.png"), "{e}");
+}
+
+#[test]
+fn cli_lighting_options_on_a_scene_without_lighting_exit_2() {
+    let o = realtime(&["render", &scene_path("stencil"), "--blinn", "--out", "/tmp/never.png"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no [lighting] block"), "{}", stderr(&o));
+}

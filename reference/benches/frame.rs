@@ -1,0 +1,162 @@
+//! Reference frame cost at 800×800, 1 spp, for each bundled scene and lighting mode:
+//! - Embree primary-ray throughput alone (4×4 packets into the frame's own opaque scene, with
+//!   its filters, same bands and threads), Mrays/s;
+//! - the full reference frame time;
+//! - the ratio frame / primary-only (target ≤ 2), and the 1-thread → 2-thread speed-up of the
+//!   frame (target ≥ 1.7) and of the primary rays.
+//!
+//! Run with `cargo bench -p reference --bench frame` (`-- --quick` for one sample each;
+//! any other argument keeps only the cases whose name contains it, e.g. `-- stencil`).
+//! Times are the minimum of repeated runs on the same machine in the same process (the best
+//! estimate of the uncontended time on a shared machine); the load average is printed with
+//! them. Beside wall-clock time the benchmark reports CPU time summed over all threads of the
+//! process (`/proc/self/task/*/schedstat`, Linux), which other processes on a loaded machine
+//! do not inflate: the frame / primary ratio in CPU time is the contention-free figure.
+//! Each thread count runs in its own long-lived rayon pool (threads persist, so their CPU time
+//! stays countable).
+
+use std::time::Instant;
+
+use reference::{render, trace_primary_only, Settings};
+use scene::{Shading, SpotModel};
+
+struct Case {
+    name: String,
+    scene: scene::Scene,
+}
+
+fn cases() -> Vec<Case> {
+    let load = |n: &str| {
+        let path = scene::assets_dir().join("scenes").join(format!("{n}.toml"));
+        let mut s = scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        s.size = [800, 800];
+        s
+    };
+    let mut v = vec![];
+    for (shading, blinn, spot, label) in [
+        (Shading::Flat, false, SpotModel::Off, "lighting flat"),
+        (Shading::Gouraud, false, SpotModel::Off, "lighting gouraud"),
+        (Shading::Phong, false, SpotModel::Off, "lighting phong"),
+        (Shading::Phong, true, SpotModel::OpenGl, "lighting phong blinn opengl-spot"),
+        (Shading::Phong, false, SpotModel::Direct3D, "lighting phong direct3d-spot"),
+    ] {
+        let mut s = load("lighting");
+        let l = s.lighting.as_mut().expect("lighting block");
+        (l.shading, l.blinn, l.spot) = (shading, blinn, spot);
+        v.push(Case { name: label.into(), scene: s });
+    }
+    v.push(Case { name: "stencil".into(), scene: load("stencil") });
+    v
+}
+
+fn best(v: Vec<f64>) -> f64 {
+    v.into_iter().fold(f64::INFINITY, f64::min)
+}
+
+/// CPU nanoseconds used so far by all live threads of this process (0 where unsupported).
+fn cpu_ns() -> u64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else { return 0 };
+    tasks
+        .filter_map(|t| t.ok())
+        .filter_map(|t| std::fs::read_to_string(t.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next().and_then(|v| v.parse::<u64>().ok()))
+        .sum()
+}
+
+/// Runs `f` `runs` times; (best wall seconds, best CPU seconds).
+fn measure(runs: usize, mut f: impl FnMut()) -> (f64, f64) {
+    let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..runs {
+        let (c0, t0) = (cpu_ns(), Instant::now());
+        f();
+        let (t, c) = (t0.elapsed().as_secs_f64(), cpu_ns().saturating_sub(c0) as f64 * 1e-9);
+        wall = wall.min(t);
+        cpu = cpu.min(c);
+    }
+    (wall, cpu)
+}
+
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg").map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" ")).unwrap_or_else(|_| "unknown".into())
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let filters: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let runs = if quick { 1 } else { 11 };
+    // Threads come from the pool each measurement runs in (`threads: None`).
+    let settings = Settings::default();
+    let pools = [2usize, 1].map(|n| rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool"));
+    // Warm up: Embree device, pools, page cache.
+    let warm = cases();
+    for pool in &pools {
+        pool.install(|| render(&warm[0].scene, &settings).expect("render"));
+        pool.install(|| render(&warm[5].scene, &settings).expect("render"));
+    }
+
+    println!("reference frame benchmark: 800x800, 1 spp, f64, best of {runs} runs; load average {}", load_average());
+    println!();
+    println!("| case | primary Mrays/s 2 thr | 1 thr | frame ms 2 thr | 1 thr | frame / primary (wall, 2 thr) | frame / primary (CPU) | frame speed-up 2/1 | primary speed-up 2/1 | frame CPU ms | primary CPU ms |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let mut breakdowns = vec![];
+    for case in cases().into_iter().filter(|c| filters.is_empty() || filters.iter().any(|f| c.name.contains(f.as_str()))) {
+        let mut prim = [(0.0, 0.0); 2];
+        let mut frame = [(0.0, 0.0); 2];
+        let mut rays = 0;
+        let mut last = None;
+        for (k, pool) in pools.iter().enumerate() {
+            prim[k] = pool.install(|| {
+                measure(runs, || {
+                    rays = trace_primary_only(&case.scene, &settings).expect("primary rays").rays;
+                })
+            });
+            frame[k] = pool.install(|| {
+                measure(runs, || {
+                    let f = render(&case.scene, &settings).expect("render");
+                    if k == 0 {
+                        last = Some(f.stats);
+                    }
+                })
+            });
+        }
+        println!(
+            "| {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1} | {:.1} |",
+            case.name,
+            rays as f64 / prim[0].0 / 1e6,
+            rays as f64 / prim[1].0 / 1e6,
+            frame[0].0 * 1e3,
+            frame[1].0 * 1e3,
+            frame[0].0 / prim[0].0,
+            frame[1].1 / prim[1].1,
+            frame[1].0 / frame[0].0,
+            prim[1].0 / prim[0].0,
+            frame[1].1 * 1e3,
+            prim[1].1 * 1e3,
+        );
+        breakdowns.push((case.name, last.expect("stats")));
+    }
+    println!();
+    println!("load average at the end: {}", load_average());
+    println!();
+    println!("Breakdown of the last 2-thread frame (seconds; shading is summed over threads):");
+    println!();
+    println!("| case | build | render | shading | rays: primary / halo-object / glass / inflated / derivative | lit evals | texture samples | alpha tests |");
+    println!("| --- | ---: | ---: | ---: | --- | ---: | ---: | ---: |");
+    for (name, st) in breakdowns {
+        let r = &st.rays;
+        println!(
+            "| {name} | {:.4} | {:.4} | {:.4} | {} / {} / {} / {} / {} | {} | {} | {} |",
+            st.seconds.build,
+            st.seconds.render,
+            st.seconds.shading,
+            r.primary,
+            r.halo_object,
+            r.glass,
+            r.inflated_halo,
+            r.texture_derivative,
+            st.shading.lit_evaluations,
+            st.shading.texture_samples,
+            st.shading.alpha_tests
+        );
+    }
+}

@@ -1,0 +1,175 @@
+//! The film: how a sample's colour is stored (the two tracks a pixel keeps), how samples are
+//! resolved into a pixel, and the frame's outputs (PNG, EXR, layers EXR, masks PNG).
+//!
+//! Each sample carries two colours through the passes:
+//! - the **8-bit track**, as an `Rgba8Unorm` target stores it: every draw clamps its output to
+//!   [0, 1], blends against the *stored* 8-bit value, and stores `floor(v·255 + 0.5)`;
+//! - the **HDR track**, as a float target would: the same draws and blends without clamping or
+//!   quantization (written to the EXR).
+//!
+//! With `N×N` supersampling a pixel is the box-filtered mean of its samples: the mean of the
+//! 8-bit values, rounded again (an MSAA resolve), and the mean of the HDR values. Depth,
+//! normal, object id and masks come from the pixel-centre sample.
+
+use std::path::Path;
+
+use scene::Image;
+
+use crate::stats::Stats;
+use crate::Error;
+
+/// `v` stored in an 8-bit unorm channel: clamped to [0, 1], `floor(v·255 + 0.5)` (NaN → 0).
+#[inline]
+pub fn quantize(v: f64) -> u8 {
+    let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+    // v·255 + 0.5 is in [0.5, 255.5]: truncation is the floor.
+    (v * 255.0 + 0.5) as u8
+}
+
+/// A sample's colour on both tracks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Color {
+    /// Float-target colour.
+    pub hdr: [f64; 3],
+    /// 8-bit target colour.
+    pub ldr: [u8; 3],
+}
+
+impl Color {
+    /// An opaque draw (or the clear) of `rgb`.
+    #[inline]
+    pub fn opaque(rgb: [f64; 3]) -> Self {
+        Self { hdr: rgb, ldr: rgb.map(quantize) }
+    }
+
+    /// `src.rgb·α + dst·(1 − α)` on both tracks (the 8-bit track with `src` and `α` clamped
+    /// to [0, 1] and the stored destination).
+    #[inline]
+    pub fn blend(self, src: [f64; 3], alpha: f64) -> Self {
+        let a = alpha.clamp(0.0, 1.0);
+        let hdr = [0, 1, 2].map(|k| src[k] * alpha + self.hdr[k] * (1.0 - alpha));
+        let ldr = [0, 1, 2].map(|k| quantize(src[k].clamp(0.0, 1.0) * a + self.ldr[k] as f64 / 255.0 * (1.0 - a)));
+        Self { hdr, ldr }
+    }
+}
+
+/// A rendered frame and everything the reference knows about it.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    /// Colour, RGBA8 (alpha 255), rows top to bottom.
+    pub color: Image,
+    /// Colour on the HDR track (before clamping, after blending), RGBA (alpha 1).
+    pub hdr: Vec<[f32; 4]>,
+    /// The HDR track in f64, as computed (what the analytic tests compare to 1e-9).
+    pub hdr64: Vec<[f64; 3]>,
+    /// View-space depth (distance along −z) of the surface owning the final depth; 0 where
+    /// nothing is hit.
+    pub depth: Vec<f32>,
+    /// View-space unit normal of that surface (zero where nothing is hit).
+    pub normal: Vec<[f32; 3]>,
+    /// Object index + 1 of that surface (0: background).
+    pub object_id: Vec<u32>,
+    /// Per halo (stencil bit order): 1 where that halo coloured the pixel.
+    pub halo_masks: Vec<Vec<u8>>,
+    /// The mask target, in the realtime renderer's layout: RGBA8, R = object index + 1 owning
+    /// the final opaque depth (passes 1, 2, 5), G = stencil bit + 1 of the last halo drawn,
+    /// B = object index + 1 of the last glass object composited, A = 255 (0 = none).
+    pub masks: Image,
+    /// The plan, settings, rays and times.
+    pub stats: Stats,
+}
+
+fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Write { path: path.to_path_buf(), message: e.to_string() }
+}
+
+fn png(path: &Path, width: u32, height: u32, data: &[u8], color: image::ExtendedColorType) -> Result<(), Error> {
+    use image::ImageEncoder;
+    let file = std::fs::File::create(path).map_err(|e| write_error(path, e))?;
+    image::codecs::png::PngEncoder::new(std::io::BufWriter::new(file))
+        .write_image(data, width, height, color)
+        .map_err(|e| write_error(path, e))
+}
+
+impl Frame {
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.color.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.color.height
+    }
+
+    /// Writes the colour as an RGB8 PNG.
+    pub fn write_png(&self, path: &Path) -> Result<(), Error> {
+        let rgb: Vec<u8> = self.color.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+        png(path, self.width(), self.height(), &rgb, image::ExtendedColorType::Rgb8)
+    }
+
+    /// Writes the mask target as an RGBA8 PNG.
+    pub fn write_masks(&self, path: &Path) -> Result<(), Error> {
+        png(path, self.width(), self.height(), &self.masks.rgba, image::ExtendedColorType::Rgba8)
+    }
+
+    /// Writes the HDR colour as an f32 RGBA EXR.
+    pub fn write_exr(&self, path: &Path) -> Result<(), Error> {
+        let w = self.width() as usize;
+        exr::prelude::write_rgba_file(path, w, self.height() as usize, |x, y| {
+            let p = self.hdr[y * w + x];
+            (p[0], p[1], p[2], p[3])
+        })
+        .map_err(|e| write_error(path, e))
+    }
+
+    /// Writes the layers EXR: `R`, `G`, `B` (HDR colour), `depth.Z`, `normal.X/Y/Z`, `id.Y`
+    /// (object index + 1, u32), and `halo<k>.Y` (1 where halo `k` coloured the pixel), f32.
+    pub fn write_layers(&self, path: &Path) -> Result<(), Error> {
+        use exr::prelude::*;
+        let (w, h) = (self.width() as usize, self.height() as usize);
+        let f = |name: String, v: Vec<f32>| AnyChannel::new(name.as_str(), FlatSamples::F32(v));
+        let mut channels = vec![
+            f("R".into(), self.hdr.iter().map(|p| p[0]).collect()),
+            f("G".into(), self.hdr.iter().map(|p| p[1]).collect()),
+            f("B".into(), self.hdr.iter().map(|p| p[2]).collect()),
+            f("depth.Z".into(), self.depth.clone()),
+            f("normal.X".into(), self.normal.iter().map(|n| n[0]).collect()),
+            f("normal.Y".into(), self.normal.iter().map(|n| n[1]).collect()),
+            f("normal.Z".into(), self.normal.iter().map(|n| n[2]).collect()),
+            AnyChannel::new("id.Y", FlatSamples::U32(self.object_id.clone())),
+        ];
+        for (k, m) in self.halo_masks.iter().enumerate() {
+            channels.push(f(format!("halo{k}.Y"), m.iter().map(|&v| v as f32).collect()));
+        }
+        let layer = Layer::new((w, h), LayerAttributes::named("reference"), Encoding::FAST_LOSSLESS, AnyChannels::sort(SmallVec::from_vec(channels)));
+        Image::from_layer(layer).write().to_file(path).map_err(|e| write_error(path, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantize_rounds_to_nearest_and_clamps() {
+        assert_eq!(quantize(0.0), 0);
+        assert_eq!(quantize(1.0), 255);
+        assert_eq!(quantize(1.7), 255);
+        assert_eq!(quantize(-0.2), 0);
+        assert_eq!(quantize(0.5), 128, "127.5 rounds up");
+        assert_eq!(quantize(0.4999 / 255.0), 0);
+        assert_eq!(quantize(f64::NAN), 0);
+    }
+
+    #[test]
+    fn color_blend_uses_stored_destination_on_the_8bit_track() {
+        let dst = Color::opaque([1.5, 0.2, 0.0]);
+        assert_eq!(dst.ldr, [255, 51, 0]);
+        let c = dst.blend([0.0, 0.0, 2.0], 0.5);
+        // HDR: unclamped on both sides.
+        assert_eq!(c.hdr, [0.75, 0.1, 1.0]);
+        // 8-bit: src clamped to 1, dst the stored 255 / 51.
+        assert_eq!(c.ldr, [quantize(0.5), quantize(51.0 / 255.0 * 0.5), quantize(0.5)]);
+    }
+}

@@ -1,0 +1,109 @@
+//! Pass 3, glass: every glass surface in front of the opaque depth, composited in the GPU's draw
+//! order — object file order, then triangle index order within an object — not in depth order.
+//!
+//! A ray-cast "nearest hit" cannot give that, so the glass scene's Embree filter records every
+//! candidate of the packet in flight on this thread and rejects it (traversal goes on, and
+//! every glass triangle on the ray's segment `[near, min(far, depth))` is seen once; the scene
+//! is built at medium quality, without spatial splits, so no triangle is reported twice).
+//! The renderer then recomputes each candidate exactly (f64), keeps those with `t < depth`
+//! and, where textured, alpha ≥ 0.3, and blends `c = src.rgb·α + c·(1 − α)` in draw order.
+//!
+//! A ray through the exact shared edge of two triangles of one glass object can meet both,
+//! where the rasterizer's fill rule covers the pixel once: of two edge-adjacent triangles of
+//! one object hit at the same depth (relative difference ≤ 1e-9), only the first in triangle
+//! order is composited.
+
+use std::cell::RefCell;
+
+use crate::embree::FilterHit;
+use crate::geometry::LANE_MASK;
+
+/// A glass candidate recorded by the filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Candidate {
+    /// Packet lane.
+    pub lane: u32,
+    /// Embree geometry id (object file order within the glass scene).
+    pub geom: u32,
+    /// Embree primitive id.
+    pub prim: u32,
+}
+
+thread_local! {
+    static CANDIDATES: RefCell<Vec<Candidate>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The glass scene's filter: records the candidate for this thread's packet and rejects it.
+pub fn record_candidate(c: &FilterHit) -> bool {
+    CANDIDATES.with(|v| v.borrow_mut().push(Candidate { lane: c.ray_id & LANE_MASK, geom: c.geom_id, prim: c.prim_id }));
+    false
+}
+
+/// Forgets this thread's recorded candidates.
+pub fn clear_candidates() {
+    CANDIDATES.with(|v| v.borrow_mut().clear());
+}
+
+/// Moves this thread's recorded candidates into `out` (cleared first).
+pub fn take_candidates(out: &mut Vec<Candidate>) {
+    out.clear();
+    CANDIDATES.with(|v| out.append(&mut v.borrow_mut()));
+}
+
+/// One glass surface on a ray, recomputed exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlassHit {
+    /// Embree geometry id: draw order of the object.
+    pub geom: u32,
+    /// Triangle index within the object's mesh.
+    pub tri: u32,
+    /// Its three vertex indices (to recognise edge neighbours).
+    pub vertices: [u32; 3],
+    /// View depth.
+    pub t: f64,
+    /// Barycentrics.
+    pub b: [f64; 3],
+}
+
+/// Sorts one ray's glass hits into draw order and drops the second of two edge-adjacent
+/// triangles of one object hit at the same depth (see the module docs).
+pub fn into_draw_order(hits: &mut Vec<GlassHit>) {
+    hits.sort_by_key(|h| (h.geom, h.tri));
+    let mut kept: Vec<GlassHit> = Vec::with_capacity(hits.len());
+    for h in hits.drain(..) {
+        let duplicate = kept.iter().any(|k| {
+            k.geom == h.geom
+                && (k.t - h.t).abs() <= 1e-9 * h.t.abs().max(k.t.abs())
+                && k.vertices.iter().filter(|v| h.vertices.contains(v)).count() >= 2
+        });
+        if !duplicate {
+            kept.push(h);
+        }
+    }
+    *hits = kept;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hit(geom: u32, tri: u32, vertices: [u32; 3], t: f64) -> GlassHit {
+        GlassHit { geom, tri, vertices, t, b: [1.0 / 3.0; 3] }
+    }
+
+    #[test]
+    fn glass_draw_order_is_object_then_triangle_not_depth() {
+        let mut v = vec![hit(1, 0, [0, 1, 2], 1.0), hit(0, 5, [0, 1, 2], 9.0), hit(0, 2, [3, 4, 5], 3.0)];
+        into_draw_order(&mut v);
+        let order: Vec<_> = v.iter().map(|h| (h.geom, h.tri)).collect();
+        assert_eq!(order, vec![(0, 2), (0, 5), (1, 0)]);
+    }
+
+    #[test]
+    fn glass_shared_edge_hit_composites_once() {
+        let mut v = vec![hit(0, 1, [0, 2, 3], 4.0), hit(0, 0, [0, 1, 2], 4.0), hit(1, 0, [0, 2, 3], 4.0)];
+        into_draw_order(&mut v);
+        let order: Vec<_> = v.iter().map(|h| (h.geom, h.tri)).collect();
+        assert_eq!(order, vec![(0, 0), (1, 0)], "the second triangle of object 0 is the same surface point");
+    }
+}

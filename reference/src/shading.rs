@@ -1,0 +1,242 @@
+//! Colour at a hit: the lighting equation of `scene::shading` (never re-implemented here),
+//! evaluated in f64 by default or f32 on request, plus unlit materials and light markers.
+//!
+//! - **Phong**: `light_components(P, Σ b_i·N_i)` per hit, `P` the exact f64 view-space hit
+//!   point, `N_i = safe_normalize(normal_matrix · n_i)` (normalized again inside).
+//! - **Gouraud**: `light_components(P_i, N_i)` once per vertex per frame (cached), blended with
+//!   the hit's barycentrics (`Components::blend`, which is what perspective-correct
+//!   interpolation computes), combined with the maps per hit.
+//! - **Flat**: `flat_face_inputs` (centroid, face normal of the view-space vertices) and
+//!   `light_components` once per face per frame (cached), combined with the maps per hit.
+//! - **Unlit**: `texture.rgb × color.rgb`; light markers their light's diffuse colour.
+//!
+//! In f32 mode the inputs (`P`, `N`, the lighting block) are rounded to f32 and the equation
+//! runs in f32, as a GPU's would; texture filtering stays f64 in both modes.
+
+use glam::DVec3;
+
+use scene::shading::{combine_components, flat_face_inputs, light_components, Components, ShadingLight, ShadingMaterial, ShadingSettings};
+use scene::{Lighting, Real, Scene, Shading, SpotModel, V3};
+
+use crate::geometry::{FrameGeometry, ObjectGeometry};
+
+/// Counts of lighting-equation evaluations.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct ShadingCounts {
+    /// `light_components` calls per hit (Phong).
+    pub lit_evaluations: u64,
+    /// `light_components` calls per vertex (Gouraud cache).
+    pub gouraud_vertices: u64,
+    /// `light_components` calls per face (Flat cache).
+    pub flat_faces: u64,
+    /// Spot factors evaluated (lights × evaluations, only with a spot model on).
+    pub spot_evaluations: u64,
+    /// Texture lookups (maps, unlit textures, glass, alpha tests).
+    pub texture_samples: u64,
+    /// Alpha tests run inside Embree filters.
+    pub alpha_tests: u64,
+}
+
+impl std::ops::Add for ShadingCounts {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self {
+            lit_evaluations: self.lit_evaluations + o.lit_evaluations,
+            gouraud_vertices: self.gouraud_vertices + o.gouraud_vertices,
+            flat_faces: self.flat_faces + o.flat_faces,
+            spot_evaluations: self.spot_evaluations + o.spot_evaluations,
+            texture_samples: self.texture_samples + o.texture_samples,
+            alpha_tests: self.alpha_tests + o.alpha_tests,
+        }
+    }
+}
+
+/// The map factors at a hit: the diffuse map's rgb and the specular map's red (1 without).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Maps {
+    /// Diffuse map rgb.
+    pub diffuse: [f64; 3],
+    /// Specular map red.
+    pub specular: f64,
+}
+
+impl Default for Maps {
+    /// No maps: both factors 1.
+    fn default() -> Self {
+        Self { diffuse: [1.0; 3], specular: 1.0 }
+    }
+}
+
+/// The lighting equation for one frame in precision `T`, with its per-vertex and per-face
+/// caches.
+pub struct LitShader<T: Real> {
+    shading: Shading,
+    material: ShadingMaterial<T>,
+    lights: Vec<ShadingLight<T>>,
+    settings: ShadingSettings<T>,
+    /// Gouraud: components per vertex, by object (empty for objects not lit).
+    per_vertex: Vec<Vec<Components<T>>>,
+    /// Flat: components per face, by object.
+    per_face: Vec<Vec<Components<T>>>,
+    /// The counts of the caches' construction.
+    pub cache_counts: ShadingCounts,
+}
+
+#[inline]
+fn v3<T: Real>(v: DVec3) -> V3<T> {
+    V3::new(T::from_f64(v.x), T::from_f64(v.y), T::from_f64(v.z))
+}
+
+#[inline]
+fn out<T: Real>(v: V3<T>) -> [f64; 3] {
+    [v.x.to_f64(), v.y.to_f64(), v.z.to_f64()]
+}
+
+impl<T: Real> LitShader<T> {
+    /// The shader of `lighting` for the lit objects `lit` of `geometry`.
+    pub fn new(scene: &Scene, lighting: &Lighting, geometry: &FrameGeometry, lit: &[usize]) -> Self {
+        let mut s = Self {
+            shading: lighting.shading,
+            material: lighting.shading_material(),
+            lights: lighting.shading_lights(&scene.camera.view_from_world()),
+            settings: lighting.shading_settings(),
+            per_vertex: vec![vec![]; scene.objects.len()],
+            per_face: vec![vec![]; scene.objects.len()],
+            cache_counts: ShadingCounts::default(),
+        };
+        let spot = if s.settings.spot == SpotModel::Off { 0 } else { s.lights.len() as u64 };
+        for &i in lit {
+            let Some(g) = &geometry.objects[i] else { continue };
+            match s.shading {
+                Shading::Phong => {}
+                Shading::Gouraud => {
+                    s.per_vertex[i] = g
+                        .view_positions
+                        .iter()
+                        .zip(&g.view_normals)
+                        .map(|(p, n)| light_components(v3(*p), v3(*n), &s.material, &s.lights, &s.settings))
+                        .collect();
+                    s.cache_counts.gouraud_vertices += g.view_positions.len() as u64;
+                    s.cache_counts.spot_evaluations += spot * g.view_positions.len() as u64;
+                }
+                Shading::Flat => {
+                    s.per_face[i] = (0..g.indices.len())
+                        .map(|t| {
+                            let (centroid, normal) = flat_face_inputs(g.triangle(t).map(v3::<T>));
+                            light_components(centroid, normal, &s.material, &s.lights, &s.settings)
+                        })
+                        .collect();
+                    s.cache_counts.flat_faces += g.indices.len() as u64;
+                    s.cache_counts.spot_evaluations += spot * g.indices.len() as u64;
+                }
+            }
+        }
+        s
+    }
+
+    /// The four components at a hit of triangle `tri` of `g`: barycentrics `b`, exact view-space
+    /// point `p`.
+    #[inline]
+    pub fn components(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, counts: &mut ShadingCounts) -> Components<T> {
+        match self.shading {
+            Shading::Phong => {
+                counts.lit_evaluations += 1;
+                if self.settings.spot != SpotModel::Off {
+                    counts.spot_evaluations += self.lights.len() as u64;
+                }
+                light_components(v3(p), v3(g.interpolated_normal(tri, b)), &self.material, &self.lights, &self.settings)
+            }
+            Shading::Gouraud => {
+                let c = &self.per_vertex[g.object];
+                let [i0, i1, i2] = g.indices[tri].map(|i| i as usize);
+                Components::blend([&c[i0], &c[i1], &c[i2]], b.map(T::from_f64))
+            }
+            Shading::Flat => self.per_face[g.object][tri],
+        }
+    }
+
+    /// The colour at a hit, combined with the maps.
+    #[inline]
+    pub fn shade(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> [f64; 3] {
+        let c = self.components(g, tri, b, p, counts);
+        let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
+        out(combine_components(&c, d, T::from_f64(maps.specular)))
+    }
+}
+
+/// The lit shader in the precision the settings ask for.
+pub enum Shader {
+    /// f64 (the default).
+    F64(LitShader<f64>),
+    /// f32 (what a GPU computes).
+    F32(LitShader<f32>),
+}
+
+impl Shader {
+    /// See [`LitShader::shade`].
+    #[inline]
+    pub fn shade(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> [f64; 3] {
+        match self {
+            Shader::F64(s) => s.shade(g, tri, b, p, maps, counts),
+            Shader::F32(s) => s.shade(g, tri, b, p, maps, counts),
+        }
+    }
+
+    /// The counts of building the caches.
+    pub fn cache_counts(&self) -> ShadingCounts {
+        match self {
+            Shader::F64(s) => s.cache_counts,
+            Shader::F32(s) => s.cache_counts,
+        }
+    }
+
+    /// The shading model.
+    pub fn shading(&self) -> Shading {
+        match self {
+            Shader::F64(s) => s.shading,
+            Shader::F32(s) => s.shading,
+        }
+    }
+}
+
+/// How an object is coloured, resolved once per frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ObjectMaterial {
+    /// The lighting equation with optional maps (texture indices).
+    Lit {
+        /// Diffuse map.
+        diffuse_map: Option<usize>,
+        /// Specular map.
+        specular_map: Option<usize>,
+    },
+    /// `texture × color`.
+    Unlit {
+        /// RGBA colour.
+        color: [f64; 4],
+        /// Texture.
+        texture: Option<usize>,
+    },
+    /// A light marker: its light's diffuse colour.
+    Marker {
+        /// The colour.
+        color: [f64; 3],
+    },
+}
+
+impl ObjectMaterial {
+    /// The material of every object of `scene`.
+    pub fn of_scene(scene: &Scene) -> Vec<ObjectMaterial> {
+        (0..scene.objects.len())
+            .map(|i| {
+                let o = &scene.objects[i];
+                if let (scene::Role::LightMarker, Some(l), Some(lighting)) = (o.role, o.light, &scene.lighting) {
+                    return ObjectMaterial::Marker { color: lighting.lights[l].diffuse };
+                }
+                match scene.material_of(i).kind {
+                    scene::MaterialKind::Lit { diffuse_map, specular_map } => ObjectMaterial::Lit { diffuse_map, specular_map },
+                    scene::MaterialKind::Unlit { color, texture } => ObjectMaterial::Unlit { color, texture },
+                }
+            })
+            .collect()
+    }
+}

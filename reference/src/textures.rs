@@ -1,0 +1,230 @@
+//! Texture sampling as the GPU samples an `Rgba8Unorm` texture with repeat addressing, linear
+//! filtering and linear mipmap filtering — including the level of detail, which a GPU derives
+//! from the 2×2 pixel quad a fragment is shaded in.
+//!
+//! - Values are `texel / 255`; addressing wraps (`i mod size`).
+//! - Bilinear: texel centres at `(i + 0.5) / size`, i.e. `x = u·w − 0.5`, weights `fract(x)`.
+//! - Trilinear: `λ = log2(ρ)`, `ρ = max(|∂uv/∂x · size|, |∂uv/∂y · size|)` (lengths of the
+//!   derivative vectors in texels), clamped to `[0, levels − 1]`; the two levels `⌊λ⌋` and
+//!   `⌊λ⌋ + 1` blended by `fract(λ)`. A non-finite derivative (a neighbour ray parallel to the
+//!   triangle's plane) takes the coarsest level, the limit of a growing footprint.
+//! - Derivatives: the GPU's fine derivatives within the quad. For pixel `(x, y)` and the
+//!   triangle it samples, with quad origin `(x0, y0) = (x & !1, y & !1)`:
+//!   `ddx = uv(x0 + 1, y) − uv(x0, y)`, `ddy = uv(x, y0 + 1) − uv(x, y0)`, where `uv(i, j)` is
+//!   the triangle's uv at the point where the ray through pixel centre `(i, j)` meets the
+//!   triangle's *plane* (barycentrics extrapolated outside the triangle, as helper lanes do).
+//!   Sub-pixel samples use their pixel's derivatives. Each neighbour evaluation counts as one
+//!   texture-derivative ray in the stats.
+//!
+//! Implementation-defined on a GPU and chosen here: exact f64 filter weights (hardware rounds
+//! them to a few bits of sub-texel precision), the exact `log2` (no LOD approximation or
+//! quantization), fine rather than coarse derivatives, and no anisotropic filtering.
+
+use glam::DVec3;
+use std::cell::Cell;
+use std::sync::Arc;
+
+use scene::{Image, Texture};
+
+use crate::camera::{with_packet, RayCamera};
+use crate::embree::FilterHit;
+use crate::geometry::{ObjectGeometry, LANE_MASK};
+
+/// Work counted on this thread (read by the renderer before and after each band of rows).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TextureCounters {
+    /// Neighbour-pixel rays intersected with a triangle's plane for derivatives.
+    pub derivative_rays: u64,
+    /// Alpha tests run by Embree filters.
+    pub alpha_tests: u64,
+    /// Filtered texture lookups (trilinear or bilinear).
+    pub samples: u64,
+}
+
+thread_local! {
+    static COUNTERS: Cell<TextureCounters> = const { Cell::new(TextureCounters { derivative_rays: 0, alpha_tests: 0, samples: 0 }) };
+}
+
+/// This thread's counters so far.
+pub fn counters() -> TextureCounters {
+    COUNTERS.with(Cell::get)
+}
+
+fn bump(f: impl FnOnce(&mut TextureCounters)) {
+    COUNTERS.with(|c| {
+        let mut v = c.get();
+        f(&mut v);
+        c.set(v);
+    });
+}
+
+/// Texel `(x, y)` of `level` with repeat addressing, as `texel / 255`.
+#[inline]
+pub fn texel(level: &Image, x: i64, y: i64) -> [f64; 4] {
+    let (w, h) = (level.width as i64, level.height as i64);
+    let i = ((y.rem_euclid(h) * w + x.rem_euclid(w)) * 4) as usize;
+    let p = &level.rgba[i..i + 4];
+    // `c / 255`, correctly rounded, as the unorm conversion is specified.
+    [p[0] as f64 / 255.0, p[1] as f64 / 255.0, p[2] as f64 / 255.0, p[3] as f64 / 255.0]
+}
+
+#[inline]
+fn lerp4(a: [f64; 4], b: [f64; 4], t: f64) -> [f64; 4] {
+    [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t, a[3] + (b[3] - a[3]) * t]
+}
+
+/// `floor(x)` without a libm call (the baseline x86-64 target has no SSE4.1 `roundsd`).
+#[inline]
+fn floor(x: f64) -> f64 {
+    // Beyond 2^52 every f64 is an integer (and NaN falls through).
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    let t = x as i64 as f64;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+/// `i mod n` (repeat addressing), a mask for power-of-two sizes.
+#[inline]
+fn wrap(i: i64, n: u32) -> usize {
+    if n.is_power_of_two() {
+        (i & (n as i64 - 1)) as usize
+    } else {
+        i.rem_euclid(n as i64) as usize
+    }
+}
+
+/// Bilinear filter of one level at `uv` in texel units (0..=255): texel centres at
+/// `(i + 0.5) / size`, wrapping, the four texels weighted by `fract`.
+#[inline]
+fn bilinear_texels(level: &Image, uv: [f64; 2]) -> [f64; 4] {
+    let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+    let x = finite(uv[0]) * level.width as f64 - 0.5;
+    let y = finite(uv[1]) * level.height as f64 - 0.5;
+    let (x0, y0) = (floor(x), floor(y));
+    let (fx, fy) = (x - x0, y - y0);
+    // Saturating casts keep absurd coordinates finite; wrapping then brings them in range.
+    let (ix, iy) = (x0 as i64, y0 as i64);
+    let w = level.width as usize;
+    let (xa, xb) = (wrap(ix, level.width), wrap(ix.wrapping_add(1), level.width));
+    let (ya, yb) = (wrap(iy, level.height), wrap(iy.wrapping_add(1), level.height));
+    let px = |x: usize, y: usize| {
+        let i = (y * w + x) * 4;
+        let p = &level.rgba[i..i + 4];
+        [p[0] as f64, p[1] as f64, p[2] as f64, p[3] as f64]
+    };
+    let top = lerp4(px(xa, ya), px(xb, ya), fx);
+    let bottom = lerp4(px(xa, yb), px(xb, yb), fx);
+    lerp4(top, bottom, fy)
+}
+
+#[inline]
+fn unorm(v: [f64; 4]) -> [f64; 4] {
+    [v[0] / 255.0, v[1] / 255.0, v[2] / 255.0, v[3] / 255.0]
+}
+
+/// Bilinear sample of one level at `uv` (texel centres at `(i + 0.5) / size`, wrapping): the
+/// four texels weighted by `fract`, then `/ 255` (so a weight of 1 returns `c / 255` exactly).
+#[inline]
+pub fn bilinear(level: &Image, uv: [f64; 2]) -> [f64; 4] {
+    unorm(bilinear_texels(level, uv))
+}
+
+/// The level of detail `λ` for uv derivatives `ddx`, `ddy` (see the module docs).
+pub fn lod(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2]) -> f64 {
+    let (w, h) = texture.size();
+    let (w, h) = (w as f64, h as f64);
+    let max = (texture.levels.len() - 1) as f64;
+    let len = |d: [f64; 2]| ((d[0] * w) * (d[0] * w) + (d[1] * h) * (d[1] * h)).sqrt();
+    let (rx, ry) = (len(ddx), len(ddy));
+    if !(rx.is_finite() && ry.is_finite()) {
+        return max;
+    }
+    let rho = rx.max(ry);
+    if rho <= 1.0 {
+        return 0.0;
+    }
+    rho.log2().clamp(0.0, max)
+}
+
+/// Trilinear sample at `uv` and level of detail `lod` (already clamped by [`lod`]).
+pub fn sample(texture: &Texture, uv: [f64; 2], lod: f64) -> [f64; 4] {
+    bump(|c| c.samples += 1);
+    let last = texture.levels.len() - 1;
+    let lod = lod.clamp(0.0, last as f64);
+    let d = floor(lod);
+    let f = lod - d;
+    let d = d as usize;
+    let a = bilinear_texels(&texture.levels[d], uv);
+    if f == 0.0 || d >= last {
+        return unorm(a);
+    }
+    unorm(lerp4(a, bilinear_texels(&texture.levels[d + 1], uv), f))
+}
+
+/// The uv of triangle `tri` of `g` where the view ray `dir` meets its plane.
+#[inline]
+fn plane_uv(g: &ObjectGeometry, tri: usize, dir: DVec3) -> [f64; 2] {
+    g.uv_planes[tri].at(dir)
+}
+
+/// `(ddx, ddy)` of triangle `tri`'s uv at pixel `pixel`, as the pixel's 2×2 quad computes them
+/// (fine derivatives; see the module docs). `own`: the uv at the pixel's centre when the caller
+/// has it already (a sample at the centre), else it is computed.
+pub fn uv_derivatives(camera: &RayCamera, g: &ObjectGeometry, tri: usize, pixel: [u32; 2], own: Option<[f64; 2]>) -> ([f64; 2], [f64; 2]) {
+    let (x, y) = (pixel[0] as i64, pixel[1] as i64);
+    let (x0, y0) = (x & !1, y & !1);
+    let at = |i: i64, j: i64| plane_uv(g, tri, camera.pixel_center_direction(i, j));
+    let own = own.unwrap_or_else(|| at(x, y));
+    let (left, right) = if x == x0 { (own, at(x0 + 1, y)) } else { (at(x0, y), own) };
+    let (top, bottom) = if y == y0 { (own, at(x, y0 + 1)) } else { (at(x, y0), own) };
+    bump(|c| c.derivative_rays += 2);
+    ([right[0] - left[0], right[1] - left[1]], [bottom[0] - top[0], bottom[1] - top[1]])
+}
+
+/// The alpha test of one textured object, run by its Embree filter on every candidate hit.
+pub struct AlphaTest {
+    /// The frame's camera (for the neighbour pixels' rays).
+    pub camera: RayCamera,
+    /// The object's f64 mesh.
+    pub geometry: Arc<ObjectGeometry>,
+    /// Embree primitive id → triangle index.
+    pub triangles: Arc<Vec<u32>>,
+    /// The scene's textures.
+    pub textures: Arc<[Texture]>,
+    /// Which texture carries the alpha.
+    pub texture: usize,
+    /// Factor on the texture's alpha (the unlit colour's alpha; 1 for diffuse maps).
+    pub scale: f64,
+}
+
+impl AlphaTest {
+    /// The alpha at the point where view ray `dir` (of pixel `pixel`; `centred`: through its
+    /// centre) meets triangle `tri`.
+    pub fn alpha(&self, camera: &RayCamera, tri: usize, dir: DVec3, pixel: [u32; 2], centred: bool) -> f64 {
+        let g = &self.geometry;
+        let uv = plane_uv(g, tri, dir);
+        let (ddx, ddy) = uv_derivatives(camera, g, tri, pixel, centred.then_some(uv));
+        let tex = &self.textures[self.texture];
+        sample(tex, uv, lod(tex, ddx, ddy))[3] * self.scale
+    }
+
+    /// Embree filter body: accept the candidate unless its alpha is below 0.3. The exact f64
+    /// ray of the candidate's lane comes from the packet in flight ([`with_packet`]); a query
+    /// made outside a trace accepts every candidate.
+    pub fn accepts_candidate(&self, c: &FilterHit) -> bool {
+        let tri = self.triangles[c.prim_id as usize] as usize;
+        bump(|k| k.alpha_tests += 1);
+        with_packet(|p| match p {
+            Some(p) => {
+                let lane = (c.ray_id & LANE_MASK) as usize;
+                self.alpha(&self.camera, tri, p.view_dirs[lane], p.pixels[lane], p.centred) >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64
+            }
+            None => true,
+        })
+    }
+}

@@ -1,0 +1,105 @@
+//! The command line: outputs written, clear errors with exit code 2.
+
+use std::process::Command;
+
+use crate::util::temp_dir;
+
+fn reference() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_reference"))
+}
+
+fn scene_path(name: &str) -> String {
+    scene::assets_dir().join("scenes").join(name).display().to_string()
+}
+
+#[test]
+fn cli_render_writes_every_output() {
+    let dir = temp_dir("cli");
+    let p = |n: &str| dir.join(n).display().to_string();
+    let out = reference()
+        .args(["render", &scene_path("stencil.toml"), "--out", &p("f.png"), "--exr", &p("f.exr"), "--layers", &p("l.exr")])
+        .args(["--masks", &p("m.png"), "--stats", &p("s.json"), "--size", "48x32", "--spp", "2", "--threads", "2"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["f.png", "f.exr", "l.exr", "m.png", "s.json"] {
+        assert!(std::fs::metadata(dir.join(f)).is_ok_and(|m| m.len() > 0), "{f} not written");
+    }
+    let masks = scene::Image::load_png(&dir.join("m.png")).unwrap();
+    assert_eq!((masks.width, masks.height), (48, 32));
+    let stats: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+    assert_eq!(stats["settings"]["spp"], 2);
+    assert_eq!(stats["settings"]["size"], serde_json::json!([48, 32]));
+    assert!(stats["seconds"]["write"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn cli_lighting_options_apply() {
+    let dir = temp_dir("cli-lighting");
+    let stats = dir.join("s.json");
+    let out = reference()
+        .args(["render", &scene_path("lighting.toml"), "--out"])
+        .arg(dir.join("f.png"))
+        .args(["--shading", "gouraud", "--blinn", "--spot", "direct3d", "--precision", "f32", "--size", "32x32", "--camera", "-1,2,4:0,0,0", "--stats"])
+        .arg(&stats)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(stats).unwrap()).unwrap();
+    assert_eq!(s["settings"]["shading"], "gouraud");
+    assert_eq!(s["settings"]["spot"], "direct3d");
+    assert_eq!(s["settings"]["blinn"], true);
+    assert_eq!(s["settings"]["precision"], "f32");
+}
+
+#[test]
+fn cli_missing_scene_exits_2_naming_the_file() {
+    let dir = temp_dir("cli-missing");
+    let out = reference().args(["render", "/nonexistent/nowhere.toml", "--out"]).arg(dir.join("f.png")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent/nowhere.toml"), "{err}");
+    assert!(!dir.join("f.png").exists());
+}
+
+#[test]
+fn cli_invalid_scene_exits_2_with_line_and_field() {
+    let dir = temp_dir("cli-invalid");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "name = \"bad\"\nsize = [64, 64]\ncolour = 3\n").unwrap();
+    let out = reference().args(["render"]).arg(&bad).arg("--out").arg(dir.join("f.png")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml:3") && err.contains("colour"), "{err}");
+}
+
+#[test]
+fn cli_unwritable_output_exits_2_before_rendering() {
+    let out = reference().args(["render", &scene_path("stencil.toml"), "--out", "/nonexistent/dir/f.png"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent/dir/f.png") && !err.contains("render"), "{err}");
+}
+
+#[test]
+fn cli_bad_options_exit_2() {
+    let dir = temp_dir("cli-bad");
+    let f = dir.join("f.png").display().to_string();
+    let cases: [&[&str]; 7] = [
+        &["--spp", "0"],
+        &["--spp", "x"],
+        &["--shading", "toon"],
+        &["--size", "0x10"],
+        &["--camera", "1,2:3"],
+        &["--threads", "0"],
+        &["--blinn", "--phong-highlights"],
+    ];
+    for extra in cases {
+        let out = reference().args(["render", &scene_path("lighting.toml"), "--out", &f]).args(extra).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    // Lighting options on a scene without lighting.
+    let out = reference().args(["render", &scene_path("stencil.toml"), "--out", &f, "--shading", "flat"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no [lighting] block"));
+}
