@@ -6,8 +6,9 @@
 setup:
 	bash scripts/setup
 
+# The dev profile (dependencies optimised, see Cargo.toml) shares its build with the tests.
 report: setup
-	cargo run --release -p compare -- report --gate compare/thresholds.toml --out report
+	cargo run -p compare -- report --gate compare/thresholds.toml --out report
 
 test: setup
 	cargo test --workspace
