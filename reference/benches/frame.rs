@@ -49,10 +49,6 @@ fn cases() -> Vec<Case> {
     v
 }
 
-fn best(v: Vec<f64>) -> f64 {
-    v.into_iter().fold(f64::INFINITY, f64::min)
-}
-
 /// CPU nanoseconds used so far by all live threads of this process (0 where unsupported).
 fn cpu_ns() -> u64 {
     let Ok(tasks) = std::fs::read_dir("/proc/self/task") else { return 0 };

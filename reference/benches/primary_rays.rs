@@ -109,6 +109,7 @@ enum Mode {
     Single,
     Packet16,
     Occluded16,
+    Coherent16,
 }
 
 impl Mode {
@@ -117,6 +118,7 @@ impl Mode {
             Mode::Single => "rtcIntersect1",
             Mode::Packet16 => "rtcIntersect16 (4x4)",
             Mode::Occluded16 => "rtcOccluded16 (4x4)",
+            Mode::Coherent16 => "coherent16",
         }
     }
 }
@@ -145,6 +147,19 @@ fn cast_share(scene: &Scene, camera: &Camera, mode: Mode, thread: u32, threads: 
                         packet.set(lane, camera.origin, camera.direction(x, y), 0.0, f32::INFINITY);
                     }
                     scene.intersect16(&all, &mut packet);
+                    hits += (0..16).filter(|&lane| packet.hit(lane).is_some()).count() as u64;
+                }
+                Mode::Coherent16 => {
+                    let mut packet = RayHit16::new();
+                    for lane in 0..16 {
+                        let (x, y) = (tx * 4 + lane as u32 % 4, ty * 4 + lane as u32 / 4);
+                        packet.set(lane, camera.origin, camera.direction(x, y), 0.0, f32::INFINITY);
+                    }
+                    #[repr(C, align(64))]
+                    struct M([i32; 16]);
+                    let m = M([-1; 16]);
+                    let mut args = reference::embree::sys::RTCIntersectArguments::with_flags(reference::embree::sys::RTCRayQueryFlags::COHERENT);
+                    unsafe { reference::embree::sys::rtcIntersect16(m.0.as_ptr(), scene.as_raw(), &mut packet, &mut args) };
                     hits += (0..16).filter(|&lane| packet.hit(lane).is_some()).count() as u64;
                 }
                 Mode::Occluded16 => {
@@ -220,7 +235,7 @@ fn main() {
     println!("{:<10} {:<22} {:>10} {:>10} {:>7} {:>7}", "size", "query", "1 thread", "2 threads", "2t/1t", "hits");
     for (width, height) in [(1280, 720), (800, 800)] {
         let camera = Camera::new(width, height);
-        for mode in [Mode::Single, Mode::Packet16, Mode::Occluded16] {
+        for mode in [Mode::Single, Mode::Packet16, Mode::Coherent16, Mode::Packet16, Mode::Coherent16, Mode::Occluded16] {
             let (one, hits1) = measure(&scene, &camera, mode, 1, repeats);
             let (two, hits2) = measure(&scene, &camera, mode, 2, repeats);
             assert_eq!(hits1, hits2, "{} hits differ between 1 and 2 threads", mode.name());

@@ -233,15 +233,15 @@ impl<'a> Tracer<'a> {
     }
 
     /// Nearest hits of the lanes `valid` in `ts` over `[near, tfar]`, ray ids `lane | flags`.
-    fn query<'g>(&self, ts: &'g TracedScene, valid: &[i32; PACKET], dirs: &[[f32; 3]; PACKET], tfar: &[f32; PACKET], flags: u32) -> Hits<'g> {
-        let mut rh = RayHit16::new();
+    /// `rh` is scratch space (every valid lane is set here; Embree ignores the others).
+    fn query<'g>(&self, rh: &mut RayHit16, ts: &'g TracedScene, valid: &[i32; PACKET], dirs: &[[f32; 3]; PACKET], tfar: &[f32; PACKET], flags: u32) -> Hits<'g> {
         for lane in 0..PACKET {
             if valid[lane] != 0 {
                 rh.set(lane, self.eye, dirs[lane], self.near, tfar[lane]);
                 rh.ray.id[lane] = lane as u32 | flags;
             }
         }
-        ts.scene.intersect16(valid, &mut rh);
+        ts.scene.intersect16(valid, rh);
         let mut out: Hits<'g> = [None; PACKET];
         for lane in 0..PACKET {
             if valid[lane] == 0 {
@@ -352,7 +352,7 @@ impl<'a> Tracer<'a> {
         let mut pass1: [Option<Hit>; PACKET] = [None; PACKET];
         let mut marker: [Option<Hit>; PACKET] = [None; PACKET];
         if let Some(op) = &geo.opaque {
-            let hits = self.query(op, &valid, &dirs, &tfar_far, 0);
+            let hits = self.query(&mut scratch.rays, op, &valid, &dirs, &tfar_far, 0);
             st.rays.primary += n;
             let mut recast = [0i32; PACKET];
             let mut nr = 0;
@@ -369,7 +369,7 @@ impl<'a> Tracer<'a> {
                 }
             }
             if nr > 0 {
-                let hits = self.query(op, &recast, &dirs, &tfar_far, SKIP_MARKERS);
+                let hits = self.query(&mut scratch.rays, op, &recast, &dirs, &tfar_far, SKIP_MARKERS);
                 st.rays.marker_recast += nr;
                 for lane in 0..PACKET {
                     if recast[lane] != 0 {
@@ -388,7 +388,7 @@ impl<'a> Tracer<'a> {
                 continue;
             }
             halo_cast[k] = true;
-            let hits = self.query(hs, &valid, &dirs, &tfar_far, 0);
+            let hits = self.query(&mut scratch.rays, hs, &valid, &dirs, &tfar_far, 0);
             st.rays.halo_object += n;
             for lane in 0..PACKET {
                 halo_hits[k][lane] = hits[lane].map(|(gi, tri, h)| Self::exact(gi, tri, &h, rays.view_dirs[lane]));
@@ -454,7 +454,7 @@ impl<'a> Tracer<'a> {
             }
             if ng > 0 {
                 glass::clear_candidates();
-                let _ = self.query(gs, &gvalid, &dirs, &tfar, 0);
+                let _ = self.query(&mut scratch.rays, gs, &gvalid, &dirs, &tfar, 0);
                 st.rays.glass += ng;
                 glass::take_candidates(&mut scratch.candidates);
                 for l in scratch.per_lane.iter_mut() {
@@ -516,7 +516,7 @@ impl<'a> Tracer<'a> {
             if nc == 0 {
                 continue;
             }
-            let hits = self.query(inf, &hv, &dirs, &tfar, 0);
+            let hits = self.query(&mut scratch.rays, inf, &hv, &dirs, &tfar, 0);
             st.rays.inflated_halo += nc;
             let color = Color::opaque(self.scene.objects[he.object].halo.map_or([0.0; 3], |h| h.color));
             for lane in 0..PACKET {
@@ -649,6 +649,7 @@ impl BandOut<'_> {
 /// Per-band buffers reused from packet to packet.
 #[derive(Default)]
 struct Scratch {
+    rays: RayHit16,
     candidates: Vec<Candidate>,
     per_lane: [Vec<GlassHit>; PACKET],
 }
@@ -767,9 +768,10 @@ pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryT
             .map(|band| {
                 let mut hits = 0u64;
                 let mut n = 0;
+                let mut rh = RayHit16::new();
                 for bx in (0..w).step_by(4) {
                     let (valid, dirs, _, count) = tracer.packet(bx, band * 4, [0.5, 0.5]);
-                    let r = tracer.query(op, &valid, &dirs, &[tracer.far; PACKET], 0);
+                    let r = tracer.query(&mut rh, op, &valid, &dirs, &[tracer.far; PACKET], 0);
                     hits += r.iter().filter(|h| h.is_some()).count() as u64;
                     n += count;
                 }

@@ -248,22 +248,28 @@ impl<T: Copy> Guarded<T> {
         unsafe { &mut *(self.base.add(GUARD_BEFORE) as *mut T) }
     }
 
-    /// Panics naming the first guard byte that changed.
-    fn assert_guards_untouched(&self, what: &str) {
+    /// The first guard byte that changed, as (offset from the struct's start, new value).
+    fn first_changed_guard(&self) -> Option<(isize, u8)> {
         let size = size_of::<T>();
-        for i in (0..GUARD_BEFORE).chain(GUARD_BEFORE + size..GUARD_BEFORE + size + GUARD_AFTER) {
+        (0..GUARD_BEFORE).chain(GUARD_BEFORE + size..GUARD_BEFORE + size + GUARD_AFTER).find_map(|i| {
             // SAFETY: in bounds of the allocation; volatile so the check reads memory rather
             // than what the compiler believes it holds.
             let byte = unsafe { std::ptr::read_volatile(self.base.add(i)) };
-            if byte != GUARD_BYTE {
-                let place = if i < GUARD_BEFORE {
-                    format!("{} bytes before", GUARD_BEFORE - i)
-                } else {
-                    format!("{} bytes past the end of", i - GUARD_BEFORE - size)
-                };
-                panic!("{what}: byte {place} the {size}-byte struct changed to {byte:#04x}");
-            }
+            (byte != GUARD_BYTE).then_some((i as isize - GUARD_BEFORE as isize, byte))
+        })
+    }
+
+    /// Panics naming the first guard byte that changed.
+    fn assert_guards_untouched(&self, what: &str) {
+        if let Some((offset, byte)) = self.first_changed_guard() {
+            let size = size_of::<T>();
+            panic!("{what}: the byte at offset {offset} of the {size}-byte struct's guards changed to {byte:#04x}");
         }
+    }
+
+    fn as_mut_ptr(&mut self) -> *mut T {
+        // SAFETY: in bounds; see `value`.
+        unsafe { self.base.add(GUARD_BEFORE) as *mut T }
     }
 }
 
@@ -272,6 +278,39 @@ impl<T> Drop for Guarded<T> {
         // SAFETY: allocated in `new` with this layout.
         unsafe { dealloc(self.base, self.layout) };
     }
+}
+
+/// `struct RTCRayHit` as the Embree 4.2 headers (and `embree4-sys`) declare it: 80 bytes.
+#[repr(C, align(16))]
+#[derive(Clone, Copy)]
+struct RayHit42 {
+    ray: RTCRay,
+    hit: [u32; 8],
+}
+
+#[test]
+fn embree_4_2_ray_hit_layout_is_overrun_by_linked_embree() {
+    // Why the binding exists: the linked Embree writes instPrimID at byte 80, just past a
+    // 4.2-layout struct. This also shows that the guard check below sees such writes.
+    let scene = analytic_scene();
+    let mut hit = [0u32; 8];
+    hit[6] = INVALID_GEOMETRY_ID; // geomID
+    let mut guarded = Guarded::new(RayHit42 { ray: Ray::new([0.0; 3], DIRECTION, 0.0, f32::INFINITY), hit });
+    // SAFETY: the pointer is valid for the 96 bytes Embree 4.4 writes: the 80-byte struct plus
+    // its 256-byte guard, all inside one allocation.
+    unsafe {
+        reference::embree::sys::rtcIntersect1(
+            scene.as_raw(),
+            guarded.as_mut_ptr() as *mut RTCRayHit,
+            std::ptr::null_mut(),
+        )
+    };
+    assert_eq!(guarded.value().hit[6], 0, "the ray should hit geometry 0");
+    let changed = guarded.first_changed_guard();
+    assert!(
+        matches!(changed, Some((80..=83, _))),
+        "expected Embree to write bytes 80..84 past an 80-byte RTCRayHit, first change: {changed:?}"
+    );
 }
 
 #[test]
@@ -579,6 +618,19 @@ fn device_with_config_rejects_interior_nul() {
 }
 
 #[test]
+fn device_with_malformed_config_gives_embree_error() {
+    // Embree's own parser rejects this; the binding turns its code and message into a variant.
+    let error = Device::with_config("threads=abc").unwrap_err();
+    match &error {
+        Error::Unknown { call: "rtcNewDevice", message } => {
+            assert!(message.contains("integer expected"), "Embree's message: {message:?}")
+        }
+        other => panic!("expected Error::Unknown from rtcNewDevice, got {other:?}"),
+    }
+    assert_eq!(error.code(), Some(reference::embree::sys::RTCError::UNKNOWN));
+}
+
+#[test]
 fn device_with_config_accepts_settings() {
     let device = Device::with_config("threads=1,verbose=0").expect("device");
     assert_eq!(device.version().0, 4);
@@ -618,7 +670,7 @@ fn scene_answers_queries_from_several_threads() {
         handles.into_iter().map(|h| h.join().expect("query thread")).collect()
     });
     assert_eq!(serial, parallel);
-    assert!(serial[0].iter().any(|h| *h == Some((1, 0))) && serial[0].iter().any(|h| *h == Some((0, 0))));
+    assert!(serial[0].contains(&Some((1, 0))) && serial[0].contains(&Some((0, 0))), "both meshes should be hit");
 }
 
 #[test]
