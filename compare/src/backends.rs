@@ -1,10 +1,13 @@
-//! The two renderers as the report drives them: the realtime renderer (one wgpu device for the
-//! whole report) and the reference (its settings fixed for the run).
+//! The two renderers as the report and the cost study drive them: the realtime renderer (one
+//! wgpu device for the whole run) and the reference (its settings fixed for a report, chosen
+//! per setting for the study). The study's backend lives here, beside the report's, so that
+//! both time and render the same way through the same crates.
 
 use std::time::Instant;
 
 use scene::Scene;
 
+use crate::cost::{CostBackend, Precision};
 use crate::report::{CaseRenderer, Rendered};
 
 /// The wgpu renderer, headless.
@@ -31,7 +34,7 @@ impl CaseRenderer for Realtime {
 
     fn render(&mut self, scene: &Scene) -> Result<Rendered, String> {
         let t = Instant::now();
-        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true }).map_err(|e| e.to_string())?;
+        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1 }).map_err(|e| e.to_string())?;
         let seconds = t.elapsed().as_secs_f64();
         let masks = f.masks.ok_or("the realtime renderer returned no masks")?;
         let plan = serde_json::to_value(&f.plan).map_err(|e| e.to_string())?;
@@ -56,5 +59,80 @@ impl CaseRenderer for Reference {
         let seconds = t.elapsed().as_secs_f64();
         let plan = serde_json::to_value(&f.stats).map_err(|e| e.to_string())?;
         Ok(Rendered { color: f.color, masks: f.masks, plan, seconds })
+    }
+}
+
+/// Both real renderers for the cost study ([`crate::cost::study_scene`]).
+///
+/// Realtime: the scene is prepared once per setting, one frame is drawn and thrown away (it
+/// compiles the pipelines of that shading model and sample count), then each run is one
+/// `capture_prepared` of the colour frame (no masks, no HDR copy), timed as the capture's own
+/// render + readback time (submit, wait, copy out, map; not the allocation of its targets).
+/// Reference: each run is one whole `reference::render` (scene build, every ray, shading,
+/// film), timed around the call, on rayon's global pool.
+pub struct CostRenderers {
+    realtime: Realtime,
+}
+
+impl CostRenderers {
+    /// Opens the GPU for the realtime side.
+    pub fn new() -> Result<Self, String> {
+        Ok(Self { realtime: Realtime::new()? })
+    }
+
+    /// The wgpu adapter's name.
+    pub fn adapter(&self) -> String {
+        self.realtime.adapter()
+    }
+}
+
+/// `N` for `spp = N × N`, if `spp` is a perfect square.
+fn side(spp: u32) -> Option<u32> {
+    let n = (spp as f64).sqrt().round() as u32;
+    (n >= 1 && n * n == spp).then_some(n)
+}
+
+impl CostBackend for CostRenderers {
+    fn realtime(&mut self, scene: &Scene, msaa: u32, runs: usize) -> Result<(scene::Image, Vec<f64>), String> {
+        let r = &self.realtime.renderer;
+        let prepared = r.prepare(scene).map_err(|e| e.to_string())?;
+        let options = realtime::CaptureOptions { hdr: false, masks: false, msaa };
+        let mut frame = r.capture_prepared(&prepared, scene, &options).map_err(|e| e.to_string())?;
+        let mut secs = Vec::with_capacity(runs);
+        for _ in 0..runs.max(1) {
+            frame = r.capture_prepared(&prepared, scene, &options).map_err(|e| e.to_string())?;
+            secs.push((frame.timings.render_ms + frame.timings.readback_ms) / 1e3);
+        }
+        Ok((frame.color, secs))
+    }
+
+    fn reference(&mut self, scene: &Scene, spp: u32, precision: Precision, runs: usize) -> Result<(scene::Image, Vec<f64>), String> {
+        let n = side(spp).ok_or_else(|| format!("{spp} samples per pixel is not N×N"))?;
+        let settings = reference::Settings {
+            spp: n,
+            precision: match precision {
+                Precision::F32 => reference::Precision::F32,
+                Precision::F64 => reference::Precision::F64,
+            },
+            ..Default::default()
+        };
+        let mut last = None;
+        let mut secs = Vec::with_capacity(runs);
+        for _ in 0..runs.max(1) {
+            let t = Instant::now();
+            let f = reference::render(scene, &settings).map_err(|e| e.to_string())?;
+            secs.push(t.elapsed().as_secs_f64());
+            last = Some(f.color);
+        }
+        Ok((last.expect("at least one run"), secs))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn side_of_perfect_squares_only() {
+        assert_eq!([1, 4, 16, 64].map(super::side), [Some(1), Some(2), Some(4), Some(8)]);
+        assert_eq!([0, 2, 8].map(super::side), [None, None, None]);
     }
 }

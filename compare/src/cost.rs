@@ -341,6 +341,22 @@ fn read(rows: &[Row], best: &str) -> Vec<String> {
     out
 }
 
+/// The machine a study runs on, read now: the CPU model (`/proc/cpuinfo`, where there is
+/// one), the cores this process may use, the wgpu adapter, and the load average at the start
+/// (`/proc/loadavg`: other jobs on a shared machine slow both renderers down).
+pub fn machine(adapter: &str) -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string()))
+        .unwrap_or_else(|| format!("an unnamed {} CPU", std::env::consts::ARCH));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut s = format!("{cpu}, {cores} core{}, wgpu adapter {adapter}", if cores == 1 { "" } else { "s" });
+    if let Some(load) = std::fs::read_to_string("/proc/loadavg").ok().and_then(|t| t.split_whitespace().next().map(str::to_string)) {
+        s += &format!(", load average {load} at the start");
+    }
+    s
+}
+
 /// Writes the table, JSON, charts and reading into `dir`; returns the study with chart names.
 pub fn write(dir: &Path, studies: &mut [SceneStudy], machine: &str) -> Result<PathBuf, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;

@@ -35,7 +35,7 @@ pub fn page(r: &Report) -> String {
         "<!doctype html><html lang=en><head><meta charset=utf-8><title>Verity report</title><style>\
 body{font-family:system-ui,sans-serif;margin:2em;color:#222}table{border-collapse:collapse;margin:1em 0}\
 td,th{border:1px solid #ccc;padding:2px 6px;text-align:right;font-variant-numeric:tabular-nums}th{background:#eee}\
-td:first-child{text-align:left}.pass{background:#d6f5d6}.fail{background:#f8d0d0}.error{background:#f5e0a0}\
+td:first-child,th:first-child{text-align:left}.pass{background:#d6f5d6}.fail{background:#f8d0d0}.error{background:#f5e0a0}\
 figure{display:inline-block;margin:4px}img{width:256px;image-rendering:pixelated;border:1px solid #aaa}\
 section{border-top:2px solid #888;margin-top:2em}code{background:#f4f4f4}</style></head><body>",
     );
@@ -83,8 +83,15 @@ section{border-top:2px solid #888;margin-top:2em}code{background:#f4f4f4}</style
         h += &figure(c, "reference.png", "reference");
         h += &figure(c, "flip.png", "FLIP (magma)");
         h += &figure(c, "abs.png", "absolute error (white = 16 steps)");
-        h += &figure(c, "realtime-masks.png", "realtime masks");
-        h += &figure(c, "reference-masks.png", "reference masks");
+        h += &figure(c, "realtime-masks-view.png", "realtime masks (objects, halos, glass)");
+        h += &figure(c, "reference-masks-view.png", "reference masks (objects, halos, glass)");
+        if c.files.iter().any(|f| f.ends_with("realtime-masks.png")) {
+            h += &format!(
+                "<p>Mask data (R object + 1, G halo bit + 1, B glass object + 1): <a href=\"{0}/{1}/realtime-masks.png\">realtime</a>, <a href=\"{0}/{1}/reference-masks.png\">reference</a>.</p>",
+                esc(&c.case.scene),
+                esc(&c.case.name)
+            );
+        }
         if c.files.iter().any(|f| f.ends_with("signed.exr")) {
             h += &format!("<p>Signed error (test − reference): <a href=\"{}/{}/signed.exr\">signed.exr</a> (open with tev).</p>", esc(&c.case.scene), esc(&c.case.name));
         }

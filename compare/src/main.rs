@@ -12,7 +12,7 @@ use compare::masks::Masks;
 use compare::metrics::DEFAULT_TOLERANCE;
 
 #[derive(Parser)]
-#[command(name = "compare", version, about = "Verity's judge: metrics, error maps, the report and the CI gate")]
+#[command(name = "compare", version, about = "Verity's judge: metrics, error maps, the report, the CI gate and the cost of accuracy")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -67,6 +67,24 @@ enum Command {
         /// Only the bundled scenes, not the hard cases.
         #[arg(long)]
         no_hard: bool,
+    },
+    /// The cost of accuracy: render each scene (default: the bundled ones) under a grid of
+    /// settings with both renderers, time them and measure their error against the best
+    /// reference; write OUT/index.md, OUT/cost.json and a chart per scene. Exit 0, or 2 when
+    /// any scene failed.
+    Cost {
+        /// Scene files (default: the bundled scenes).
+        scenes: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "report/cost")]
+        out: PathBuf,
+        /// The small grid (256×256, fewer tessellations and samples, 3 runs) instead of the full
+        /// one (800×800, 5 runs).
+        #[arg(long)]
+        quick: bool,
+        /// Timed runs per setting (default: the grid's, 5 full or 3 quick).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: Option<u64>,
     },
 }
 
@@ -129,6 +147,64 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
     })
 }
 
+fn cost(scenes: Vec<PathBuf>, out: PathBuf, quick: bool, runs: Option<u64>) -> Result<ExitCode> {
+    use compare::cost::{machine, study_scene, write, Grid};
+    let mut grid = if quick { Grid::quick() } else { Grid::full() };
+    if let Some(n) = runs {
+        grid.runs = n as usize;
+    }
+    let scenes = if scenes.is_empty() { scene::bundled_scenes() } else { scenes };
+    let mut backend = compare::backends::CostRenderers::new().map_err(anyhow::Error::msg)?;
+    let machine = machine(&backend.adapter());
+    eprintln!(
+        "compare cost: {} grid ({}x{}, {} runs per setting), {} scene files, on {machine}",
+        if quick { "quick" } else { "full" },
+        grid.size[0],
+        grid.size[1],
+        grid.runs,
+        scenes.len()
+    );
+    let bar = indicatif::ProgressBar::new_spinner();
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(indicatif::ProgressStyle::with_template("{spinner} [{elapsed}] {pos} settings measured, now {msg}").expect("valid template"));
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let mut studies = vec![];
+    let mut errors = 0;
+    for path in &scenes {
+        let scene = match scene::load(path) {
+            Ok(s) => s,
+            Err(e) => {
+                bar.suspend(|| eprintln!("ERROR {}: {e}", path.display()));
+                errors += 1;
+                continue;
+            }
+        };
+        let mut progress = |what: &str| {
+            bar.inc(1);
+            bar.set_message(what.to_string());
+        };
+        match study_scene(&scene, &grid, &mut backend, &mut progress) {
+            Ok(s) => studies.push(s),
+            Err(e) => {
+                bar.suspend(|| eprintln!("ERROR {}: {e}", path.display()));
+                errors += 1;
+            }
+        }
+    }
+    bar.finish_and_clear();
+    if !studies.is_empty() {
+        let index = write(&out, &mut studies, &machine).map_err(anyhow::Error::msg)?;
+        for s in &studies {
+            let front: Vec<&str> = s.rows.iter().filter(|r| r.pareto).map(|r| r.label.as_str()).collect();
+            println!("{}: {} settings, Pareto front: {}", s.scene, s.rows.len(), front.join(", "));
+        }
+        println!("cost study: {}", index.display());
+    }
+    Ok(if errors > 0 || studies.is_empty() { ExitCode::from(2) } else { ExitCode::SUCCESS })
+}
+
 fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<PathBuf>, halos: Option<u32>, tolerance: f64, out: PathBuf, json: bool) -> Result<ExitCode> {
     anyhow::ensure!(tolerance.is_finite() && tolerance >= 0.0, "--tolerance must be a non-negative number, got {tolerance}");
     let fa = Frame::load(&a)?;
@@ -164,6 +240,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Images { a, b, masks, masks_ref, halos, tolerance, out, json } => images(a, b, masks, masks_ref, halos, tolerance, out, json),
         Command::Report { scenes, out, gate, size, spp, no_hard } => report(scenes, out, gate, size, spp, no_hard),
+        Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
     };
     match result {
         Ok(code) => code,

@@ -176,6 +176,34 @@ fn save_png(path: &Path, img: &scene::Image, rgb_only: bool) -> Result<(), Strin
     r.map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// A false-colour picture of a mask frame for the page (the raw masks store small ids that
+/// look black): each object id its own colour, halos drawn over it in white-rimmed yellow
+/// shades, glass as a blue tint.
+pub fn masks_view(masks: &scene::Image) -> scene::Image {
+    let palette = |id: u8| -> [u8; 3] {
+        if id == 0 {
+            return [0, 0, 0];
+        }
+        let h = (id as u32).wrapping_mul(2_654_435_761);
+        [64 + (h >> 24) as u8 / 2, 64 + (h >> 16) as u8 / 2, 64 + (h >> 8) as u8 / 2]
+    };
+    let mut out = masks.clone();
+    for px in out.rgba.chunks_exact_mut(4) {
+        let (object, halo, glass) = (px[0], px[1], px[2]);
+        let mut c = palette(object);
+        if glass != 0 {
+            c = [c[0] / 2, c[1] / 2, c[2] / 2 + 100];
+        }
+        if halo != 0 {
+            let k = halo as u32 - 1;
+            c = [255, 255 - (k * 30).min(200) as u8, (k * 30).min(255) as u8];
+        }
+        px[..3].copy_from_slice(&c);
+        px[3] = 255;
+    }
+    out
+}
+
 /// Runs one case: renders with both, writes the frames, compares, gates.
 fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer, opts: &ReportOptions) -> CaseResult {
     let bounds = opts.thresholds.map(|t| t.bounds(&case.scene, &case.id())).unwrap_or_default();
@@ -203,8 +231,10 @@ fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: 
             let out = r.render(&s).map_err(|e| format!("{name}: {e}"))?;
             save_png(&dir.join(format!("{name}.png")), &out.color, true)?;
             save_png(&dir.join(format!("{name}-masks.png")), &out.masks, false)?;
+            save_png(&dir.join(format!("{name}-masks-view.png")), &masks_view(&out.masks), true)?;
             result.files.push(format!("{rel}/{name}.png"));
             result.files.push(format!("{rel}/{name}-masks.png"));
+            result.files.push(format!("{rel}/{name}-masks-view.png"));
             result.plans.insert(name.into(), out.plan.clone());
             result.seconds.insert(name.into(), out.seconds.into());
             frames.push(out);
