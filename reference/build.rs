@@ -45,6 +45,7 @@ const NOT_FOUND: &str =
 fn main() {
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-env-changed=EMBREE_DIR");
+    println!("cargo::rerun-if-env-changed=PKG_CONFIG");
     println!("cargo::rerun-if-env-changed=PKG_CONFIG_PATH");
 
     let manifest_dir = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").expect("set by cargo"));
@@ -57,14 +58,17 @@ fn main() {
     let found = match find(&bundled) {
         Ok(found) => found,
         Err(message) => {
-            // `cargo::error` needs Cargo 1.84; a panic works everywhere and stops the build
-            // with the message shown.
-            panic!("{message}");
+            // `cargo::error` (Cargo 1.84+, below the workspace's rust-version 1.85) fails the
+            // build with just this message, without a panic's backtrace.
+            println!("cargo::error={message}");
+            return;
         }
     };
 
     if let Some(dir) = &found.lib_dir {
-        println!("cargo::rerun-if-changed={}", dir.display());
+        if *dir != bundled {
+            println!("cargo::rerun-if-changed={}", dir.display());
+        }
         println!("cargo::rustc-link-search=native={}", dir.display());
         if !cfg_target_is_windows() {
             println!("cargo::rustc-link-arg=-Wl,-rpath,{}", dir.display());

@@ -1,14 +1,16 @@
 //! Primary-ray throughput of the Embree 4.4 binding: single rays (`rtcIntersect1`), 4×4 packets
-//! (`rtcIntersect16`) and 4×4 occlusion packets (`rtcOccluded16`), on one and two threads, at
-//! 1280×720 and 800×800, over a ~1,000-triangle scene (a UV sphere on a plane) generated here.
+//! (`rtcIntersect16`) and 4×4 occlusion packets (`rtcOccluded16`), the packets with Embree's
+//! default (incoherent) and coherent query flags, on one and two threads, at 1280×720 and
+//! 800×800, over a ~1,000-triangle scene (a UV sphere on a plane) generated here.
 //!
 //! `cargo bench -p reference --bench primary_rays` prints the median of 10 frames per case in
 //! Mrays/s and the two-thread / one-thread ratio. Set `PRIMARY_RAYS_REPEATS` to change the
-//! number of frames. The target for packets is 40 Mrays/s or more on one thread.
+//! number of frames. The target for packets is 40 Mrays/s or more on one thread. Ray
+//! generation and reading the hits back are included in the times, as in a renderer.
 
 use std::time::{Duration, Instant};
 
-use reference::embree::{Device, Ray16, RayHit, RayHit16, Scene, SceneBuilder};
+use reference::embree::{Coherence, Device, Ray16, RayHit, RayHit16, Scene, SceneBuilder};
 
 /// A UV sphere of radius 1 at the origin (`segments` around, `rings` from pole to pole).
 fn uv_sphere(segments: u32, rings: u32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
@@ -107,18 +109,18 @@ fn normalize(a: [f32; 3]) -> [f32; 3] {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Mode {
     Single,
-    Packet16,
-    Occluded16,
-    Coherent16,
+    Packet16(Coherence),
+    Occluded16(Coherence),
 }
 
 impl Mode {
     fn name(self) -> &'static str {
         match self {
             Mode::Single => "rtcIntersect1",
-            Mode::Packet16 => "rtcIntersect16 (4x4)",
-            Mode::Occluded16 => "rtcOccluded16 (4x4)",
-            Mode::Coherent16 => "coherent16",
+            Mode::Packet16(Coherence::Incoherent) => "rtcIntersect16",
+            Mode::Packet16(Coherence::Coherent) => "rtcIntersect16 coherent",
+            Mode::Occluded16(Coherence::Incoherent) => "rtcOccluded16",
+            Mode::Occluded16(Coherence::Coherent) => "rtcOccluded16 coherent",
         }
     }
 }
@@ -140,35 +142,22 @@ fn cast_share(scene: &Scene, camera: &Camera, mode: Mode, thread: u32, threads: 
                         hits += u64::from(ray.hit().is_some());
                     }
                 }
-                Mode::Packet16 => {
+                Mode::Packet16(coherence) => {
                     let mut packet = RayHit16::new();
                     for lane in 0..16 {
                         let (x, y) = (tx * 4 + lane as u32 % 4, ty * 4 + lane as u32 / 4);
                         packet.set(lane, camera.origin, camera.direction(x, y), 0.0, f32::INFINITY);
                     }
-                    scene.intersect16(&all, &mut packet);
+                    scene.intersect16_with(&all, &mut packet, coherence);
                     hits += (0..16).filter(|&lane| packet.hit(lane).is_some()).count() as u64;
                 }
-                Mode::Coherent16 => {
-                    let mut packet = RayHit16::new();
-                    for lane in 0..16 {
-                        let (x, y) = (tx * 4 + lane as u32 % 4, ty * 4 + lane as u32 / 4);
-                        packet.set(lane, camera.origin, camera.direction(x, y), 0.0, f32::INFINITY);
-                    }
-                    #[repr(C, align(64))]
-                    struct M([i32; 16]);
-                    let m = M([-1; 16]);
-                    let mut args = reference::embree::sys::RTCIntersectArguments::with_flags(reference::embree::sys::RTCRayQueryFlags::COHERENT);
-                    unsafe { reference::embree::sys::rtcIntersect16(m.0.as_ptr(), scene.as_raw(), &mut packet, &mut args) };
-                    hits += (0..16).filter(|&lane| packet.hit(lane).is_some()).count() as u64;
-                }
-                Mode::Occluded16 => {
+                Mode::Occluded16(coherence) => {
                     let mut packet = Ray16::new();
                     for lane in 0..16 {
                         let (x, y) = (tx * 4 + lane as u32 % 4, ty * 4 + lane as u32 / 4);
                         packet.set(lane, camera.origin, camera.direction(x, y), 0.0, f32::INFINITY);
                     }
-                    scene.occluded16(&all, &mut packet);
+                    scene.occluded16_with(&all, &mut packet, coherence);
                     hits += (0..16).filter(|&lane| packet.is_occluded(lane)).count() as u64;
                 }
             }
@@ -232,16 +221,23 @@ fn main() {
         "primary rays: Embree {major}.{minor}.{patch}, {triangles} triangles (UV sphere + plane), \
          {cores} cores visible, median of {repeats} frames"
     );
-    println!("{:<10} {:<22} {:>10} {:>10} {:>7} {:>7}", "size", "query", "1 thread", "2 threads", "2t/1t", "hits");
+    println!("{:<10} {:<24} {:>10} {:>10} {:>7} {:>7}", "size", "query (4x4 tiles)", "1 thread", "2 threads", "2t/1t", "hits");
     for (width, height) in [(1280, 720), (800, 800)] {
         let camera = Camera::new(width, height);
-        for mode in [Mode::Single, Mode::Packet16, Mode::Coherent16, Mode::Packet16, Mode::Coherent16, Mode::Occluded16] {
+        let modes = [
+            Mode::Single,
+            Mode::Packet16(Coherence::Incoherent),
+            Mode::Packet16(Coherence::Coherent),
+            Mode::Occluded16(Coherence::Incoherent),
+            Mode::Occluded16(Coherence::Coherent),
+        ];
+        for mode in modes {
             let (one, hits1) = measure(&scene, &camera, mode, 1, repeats);
             let (two, hits2) = measure(&scene, &camera, mode, 2, repeats);
             assert_eq!(hits1, hits2, "{} hits differ between 1 and 2 threads", mode.name());
             let fraction = hits1 as f64 / f64::from(width * height);
             println!(
-                "{:<10} {:<22} {:>6.1} M/s {:>6.1} M/s {:>6.2}x {:>6.1}%",
+                "{:<10} {:<24} {:>6.1} M/s {:>6.1} M/s {:>6.2}x {:>6.1}%",
                 format!("{width}x{height}"),
                 mode.name(),
                 one,

@@ -241,7 +241,8 @@ impl<'a> Tracer<'a> {
                 rh.ray.id[lane] = lane as u32 | flags;
             }
         }
-        ts.scene.intersect16(valid, rh);
+        // Primary rays of a 4×4 tile share their origin and nearly their direction.
+        ts.scene.intersect16_with(valid, rh, crate::embree::Coherence::Coherent);
         let mut out: Hits<'g> = [None; PACKET];
         for lane in 0..PACKET {
             if valid[lane] == 0 {

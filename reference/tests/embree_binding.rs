@@ -11,7 +11,7 @@ use reference::embree::sys::{
     RTCRayHit4, RTCRayHit8,
 };
 use reference::embree::{
-    Device, Error, FilterHit, Ray, Ray16, Ray4, Ray8, RayHit, RayHit16, RayHit4, RayHit8, Scene,
+    Coherence, Device, Error, FilterHit, Ray, Ray16, Ray4, Ray8, RayHit, RayHit16, RayHit4, RayHit8, Scene,
     SceneBuilder, INVALID_GEOMETRY_ID,
 };
 
@@ -168,6 +168,9 @@ const POINTS: [(f32, f32); 16] = [
 
 const SENTINEL_WORD: u32 = 0x5A5A_5A5A;
 
+/// Both hints: results must not depend on them.
+const COHERENCES: [Coherence; 2] = [Coherence::Incoherent, Coherence::Coherent];
+
 fn analytic_scene() -> Scene {
     let device = Device::new().expect("device");
     let mut builder = SceneBuilder::new(&device).expect("scene");
@@ -316,12 +319,12 @@ fn embree_4_2_ray_hit_layout_is_overrun_by_linked_embree() {
 #[test]
 fn intersect1_writes_nothing_past_struct() {
     let scene = analytic_scene();
-    for &(x, y) in &POINTS {
+    for (&(x, y), coherence) in POINTS.iter().flat_map(|p| COHERENCES.map(|c| (p, c))) {
         let mut ray = RayHit::new([x, y, 0.0], DIRECTION);
         ray.hit.instPrimID[0] = SENTINEL_WORD;
         let mut guarded = Guarded::new(ray);
-        scene.intersect1(guarded.value());
-        guarded.assert_guards_untouched("rtcIntersect1");
+        scene.intersect1_with(guarded.value(), coherence);
+        guarded.assert_guards_untouched(&format!("rtcIntersect1 {coherence:?}"));
         let r = *guarded.value();
         let n = [r.hit.Ng_x, r.hit.Ng_y, r.hit.Ng_z];
         let inst_prim = if r.hit.geomID == INVALID_GEOMETRY_ID { INVALID_GEOMETRY_ID } else { r.hit.instPrimID[0] };
@@ -339,7 +342,7 @@ macro_rules! intersect_packet_test {
         #[test]
         fn $name() {
             let scene = analytic_scene();
-            for chunk in POINTS.chunks($n) {
+            for (chunk, coherence) in POINTS.chunks($n).flat_map(|c| COHERENCES.map(|h| (c, h))) {
                 let mut packet = <$packet>::new();
                 let mut valid = [-1; $n];
                 valid[$n - 1] = 0;
@@ -350,8 +353,8 @@ macro_rules! intersect_packet_test {
                 }
                 let before = packet;
                 let mut guarded = Guarded::new(packet);
-                scene.$method(&valid, guarded.value());
-                guarded.assert_guards_untouched($call);
+                scene.$method(&valid, guarded.value(), coherence);
+                guarded.assert_guards_untouched(&format!("{} {coherence:?}", $call));
                 let p = *guarded.value();
                 for (lane, &point) in chunk.iter().enumerate() {
                     if valid[lane] == 0 {
@@ -384,18 +387,18 @@ macro_rules! intersect_packet_test {
     };
 }
 
-intersect_packet_test!(intersect4_writes_nothing_past_struct, intersect4, RayHit4, 4, "rtcIntersect4");
-intersect_packet_test!(intersect8_writes_nothing_past_struct, intersect8, RayHit8, 8, "rtcIntersect8");
-intersect_packet_test!(intersect16_writes_nothing_past_struct, intersect16, RayHit16, 16, "rtcIntersect16");
+intersect_packet_test!(intersect4_writes_nothing_past_struct, intersect4_with, RayHit4, 4, "rtcIntersect4");
+intersect_packet_test!(intersect8_writes_nothing_past_struct, intersect8_with, RayHit8, 8, "rtcIntersect8");
+intersect_packet_test!(intersect16_writes_nothing_past_struct, intersect16_with, RayHit16, 16, "rtcIntersect16");
 
 #[test]
 fn occluded1_writes_nothing_past_struct() {
     let scene = analytic_scene();
-    for &(x, y) in &POINTS {
+    for (&(x, y), coherence) in POINTS.iter().flat_map(|p| COHERENCES.map(|c| (p, c))) {
         for tfar in [f32::INFINITY, 0.5] {
             let mut guarded = Guarded::new(Ray::new([x, y, 0.0], DIRECTION, 0.0, tfar));
-            scene.occluded1(guarded.value());
-            guarded.assert_guards_untouched("rtcOccluded1");
+            scene.occluded1_with(guarded.value(), coherence);
+            guarded.assert_guards_untouched(&format!("rtcOccluded1 {coherence:?}"));
             let ray = *guarded.value();
             // Every blocker is at t >= 1, so the segment [0, 0.5] is never occluded.
             let expected = tfar > 1.0 && expected_hit(x, y).is_some();
@@ -412,7 +415,7 @@ macro_rules! occluded_packet_test {
         #[test]
         fn $name() {
             let scene = analytic_scene();
-            for tfar in [f32::INFINITY, 0.5] {
+            for (tfar, coherence) in [f32::INFINITY, 0.5].into_iter().flat_map(|t| COHERENCES.map(|c| (t, c))) {
                 for chunk in POINTS.chunks($n) {
                     let mut packet = <$packet>::new();
                     let mut valid = [-1; $n];
@@ -421,8 +424,8 @@ macro_rules! occluded_packet_test {
                         packet.set(lane, [x, y, 0.0], DIRECTION, 0.0, tfar);
                     }
                     let mut guarded = Guarded::new(packet);
-                    scene.$method(&valid, guarded.value());
-                    guarded.assert_guards_untouched($call);
+                    scene.$method(&valid, guarded.value(), coherence);
+                    guarded.assert_guards_untouched(&format!("{} {coherence:?}", $call));
                     let p = *guarded.value();
                     for (lane, &(x, y)) in chunk.iter().enumerate() {
                         let expected = valid[lane] != 0 && tfar > 1.0 && expected_hit(x, y).is_some();
@@ -437,9 +440,9 @@ macro_rules! occluded_packet_test {
     };
 }
 
-occluded_packet_test!(occluded4_writes_nothing_past_struct, occluded4, Ray4, 4, "rtcOccluded4");
-occluded_packet_test!(occluded8_writes_nothing_past_struct, occluded8, Ray8, 8, "rtcOccluded8");
-occluded_packet_test!(occluded16_writes_nothing_past_struct, occluded16, Ray16, 16, "rtcOccluded16");
+occluded_packet_test!(occluded4_writes_nothing_past_struct, occluded4_with, Ray4, 4, "rtcOccluded4");
+occluded_packet_test!(occluded8_writes_nothing_past_struct, occluded8_with, Ray8, 8, "rtcOccluded8");
+occluded_packet_test!(occluded16_writes_nothing_past_struct, occluded16_with, Ray16, 16, "rtcOccluded16");
 
 #[test]
 fn intersect16_treats_any_nonzero_valid_entry_as_active() {
@@ -531,36 +534,39 @@ fn filter_rejecting_hit_lets_ray_reach_geometry_behind() {
 }
 
 #[test]
-fn filter_runs_for_packets_and_occlusion() {
+fn filter_runs_for_packets_occlusion_and_coherent_queries() {
     let (scene, _) = holed_scene();
     let points = [(0.0, 0.0), (1.25, 0.25), (2.0, 1.5), (-0.5, 0.5)];
     // Expected geometry per point: hole -> backstop (1), else quad (0).
     let expected = [1, 0, 0, 1];
 
-    let mut packet = RayHit16::new();
-    let mut valid = [0; 16];
-    for (lane, &(x, y)) in points.iter().enumerate() {
-        packet.set(lane, [x, y, 0.0], DIRECTION, 0.0, f32::INFINITY);
-        valid[lane] = -1;
-    }
-    scene.intersect16(&valid, &mut packet);
-    for (lane, &geom) in expected.iter().enumerate() {
-        assert_eq!(packet.hit(lane).map(|h| h.geom_id), Some(geom), "rtcIntersect16 lane {lane}");
-    }
+    for coherence in COHERENCES {
+        let mut packet = RayHit16::new();
+        let mut valid = [0; 16];
+        for (lane, &(x, y)) in points.iter().enumerate() {
+            packet.set(lane, [x, y, 0.0], DIRECTION, 0.0, f32::INFINITY);
+            valid[lane] = -1;
+        }
+        scene.intersect16_with(&valid, &mut packet, coherence);
+        for (lane, &geom) in expected.iter().enumerate() {
+            let got = packet.hit(lane).map(|h| h.geom_id);
+            assert_eq!(got, Some(geom), "rtcIntersect16 {coherence:?} lane {lane}");
+        }
 
-    // Occlusion up to t = 1.5 sees only the quad: blocked where it is solid, open at holes.
-    let mut shadow = Ray16::new();
-    for (lane, &(x, y)) in points.iter().enumerate() {
-        shadow.set(lane, [x, y, 0.0], DIRECTION, 0.0, 1.5);
-    }
-    scene.occluded16(&valid, &mut shadow);
-    for (lane, &geom) in expected.iter().enumerate() {
-        assert_eq!(shadow.is_occluded(lane), geom == 0, "rtcOccluded16 lane {lane}");
-    }
-    for (lane, &(x, y)) in points.iter().enumerate() {
-        let mut ray = Ray::new([x, y, 0.0], DIRECTION, 0.0, 1.5);
-        scene.occluded1(&mut ray);
-        assert_eq!(ray.is_occluded(), expected[lane] == 0, "rtcOccluded1 ({x}, {y})");
+        // Occlusion up to t = 1.5 sees only the quad: blocked where it is solid, open at holes.
+        let mut shadow = Ray16::new();
+        for (lane, &(x, y)) in points.iter().enumerate() {
+            shadow.set(lane, [x, y, 0.0], DIRECTION, 0.0, 1.5);
+        }
+        scene.occluded16_with(&valid, &mut shadow, coherence);
+        for (lane, &geom) in expected.iter().enumerate() {
+            assert_eq!(shadow.is_occluded(lane), geom == 0, "rtcOccluded16 {coherence:?} lane {lane}");
+        }
+        for (lane, &(x, y)) in points.iter().enumerate() {
+            let mut ray = Ray::new([x, y, 0.0], DIRECTION, 0.0, 1.5);
+            scene.occluded1_with(&mut ray, coherence);
+            assert_eq!(ray.is_occluded(), expected[lane] == 0, "rtcOccluded1 {coherence:?} ({x}, {y})");
+        }
     }
 }
 

@@ -42,6 +42,14 @@
 //! [`Device`] and a committed [`Scene`] are `Send + Sync`: Embree allows any number of threads
 //! to query a committed scene at once. A [`SceneBuilder`] is `Send` only.
 //!
+//! # Coherent rays
+//!
+//! Every query has a `_with` form taking a [`Coherence`] hint
+//! (`RTC_RAY_QUERY_FLAG_COHERENT`). Results are identical; for 4×4 tiles of primary rays the
+//! coherent hint made `rtcIntersect16` about three times faster here
+//! (`benches/primary_rays.rs`). The plain forms pass no arguments (Embree's defaults,
+//! incoherent).
+//!
 //! # Alpha-tested surfaces
 //!
 //! [`SceneBuilder::add_triangle_mesh_with_filter`] attaches a Rust closure that Embree calls for
@@ -49,7 +57,7 @@
 //! `false` lets the ray pass through (a texture hole), and traversal continues behind it. The
 //! alternative, re-casting from the hit point with `tnear` just past it, also works with
 //! [`SceneBuilder::add_triangle_mesh`], but costs a whole traversal per hole and can miss or
-//! repeat hits at grazing angles; the filter does neither.
+//! repeat hits at grazing angles; the filter needs no second traversal.
 
 #![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
@@ -757,62 +765,180 @@ impl Scene {
     /// distance and `ray.hit` is filled; on a miss both stay as they were (so
     /// [`RayHit::hit`] stays `None` for a ray made by [`RayHit::new`]).
     pub fn intersect1(&self, ray: &mut RayHit) {
+        self.intersect1_with(ray, Coherence::Incoherent);
+    }
+
+    /// [`intersect1`](Self::intersect1) with a coherence hint.
+    pub fn intersect1_with(&self, ray: &mut RayHit, coherence: Coherence) {
+        let mut args = IntersectArgs::new(coherence);
         // SAFETY: the scene is committed and live for `&self`; `ray` is an exclusive, aligned
-        // 4.4-layout RTCRayHit that Embree reads and writes only within its 96 bytes; NULL
-        // arguments select Embree's defaults.
-        unsafe { sys::rtcIntersect1(self.as_raw(), ray, ptr::null_mut()) };
+        // 4.4-layout RTCRayHit that Embree reads and writes only within its 96 bytes; `args`
+        // is NULL (Embree's defaults) or a padded argument struct that outlives the call.
+        unsafe { sys::rtcIntersect1(self.as_raw(), ray, args.as_ptr()) };
     }
 
     /// Closest hits of a 4-ray packet (`rtcIntersect4`) for lanes whose `valid` entry is
     /// nonzero (-1 by convention); other lanes are left untouched.
     pub fn intersect4(&self, valid: &[i32; 4], rays: &mut RayHit4) {
+        self.intersect4_with(valid, rays, Coherence::Incoherent);
+    }
+
+    /// [`intersect4`](Self::intersect4) with a coherence hint.
+    pub fn intersect4_with(&self, valid: &[i32; 4], rays: &mut RayHit4, coherence: Coherence) {
         let mask = Mask4::new(valid);
-        // SAFETY: as in `intersect1`; `mask` and `rays` have the 16-byte alignment Embree
+        let mut args = IntersectArgs::new(coherence);
+        // SAFETY: as in `intersect1_with`; `mask` and `rays` have the 16-byte alignment Embree
         // requires for 4-wide packets.
-        unsafe { sys::rtcIntersect4(mask.0.as_ptr(), self.as_raw(), rays, ptr::null_mut()) };
+        unsafe { sys::rtcIntersect4(mask.0.as_ptr(), self.as_raw(), rays, args.as_ptr()) };
     }
 
     /// Closest hits of an 8-ray packet (`rtcIntersect8`); see [`intersect4`](Self::intersect4).
     pub fn intersect8(&self, valid: &[i32; 8], rays: &mut RayHit8) {
+        self.intersect8_with(valid, rays, Coherence::Incoherent);
+    }
+
+    /// [`intersect8`](Self::intersect8) with a coherence hint.
+    pub fn intersect8_with(&self, valid: &[i32; 8], rays: &mut RayHit8, coherence: Coherence) {
         let mask = Mask8::new(valid);
-        // SAFETY: as in `intersect1`; `mask` and `rays` are 32-byte aligned.
-        unsafe { sys::rtcIntersect8(mask.0.as_ptr(), self.as_raw(), rays, ptr::null_mut()) };
+        let mut args = IntersectArgs::new(coherence);
+        // SAFETY: as in `intersect1_with`; `mask` and `rays` are 32-byte aligned.
+        unsafe { sys::rtcIntersect8(mask.0.as_ptr(), self.as_raw(), rays, args.as_ptr()) };
     }
 
     /// Closest hits of a 16-ray packet (`rtcIntersect16`), e.g. a 4×4 pixel tile; see
-    /// [`intersect4`](Self::intersect4).
+    /// [`intersect4`](Self::intersect4). For a tile of primary rays,
+    /// [`intersect16_with`](Self::intersect16_with) and [`Coherence::Coherent`] is much faster.
     pub fn intersect16(&self, valid: &[i32; 16], rays: &mut RayHit16) {
+        self.intersect16_with(valid, rays, Coherence::Incoherent);
+    }
+
+    /// [`intersect16`](Self::intersect16) with a coherence hint.
+    pub fn intersect16_with(&self, valid: &[i32; 16], rays: &mut RayHit16, coherence: Coherence) {
         let mask = Mask16::new(valid);
-        // SAFETY: as in `intersect1`; `mask` and `rays` are 64-byte aligned.
-        unsafe { sys::rtcIntersect16(mask.0.as_ptr(), self.as_raw(), rays, ptr::null_mut()) };
+        let mut args = IntersectArgs::new(coherence);
+        // SAFETY: as in `intersect1_with`; `mask` and `rays` are 64-byte aligned.
+        unsafe { sys::rtcIntersect16(mask.0.as_ptr(), self.as_raw(), rays, args.as_ptr()) };
     }
 
     /// Whether anything lies on the ray's segment (`rtcOccluded1`). When occluded, Embree sets
     /// `ray.tfar` to -inf ([`Ray::is_occluded`]); otherwise the ray is untouched.
     pub fn occluded1(&self, ray: &mut Ray) {
-        // SAFETY: the scene is committed; `ray` is an exclusive, aligned 48-byte RTCRay.
-        unsafe { sys::rtcOccluded1(self.as_raw(), ray, ptr::null_mut()) };
+        self.occluded1_with(ray, Coherence::Incoherent);
+    }
+
+    /// [`occluded1`](Self::occluded1) with a coherence hint.
+    pub fn occluded1_with(&self, ray: &mut Ray, coherence: Coherence) {
+        let mut args = OccludedArgs::new(coherence);
+        // SAFETY: the scene is committed; `ray` is an exclusive, aligned 48-byte RTCRay;
+        // `args` is NULL or a padded argument struct that outlives the call.
+        unsafe { sys::rtcOccluded1(self.as_raw(), ray, args.as_ptr()) };
     }
 
     /// Occlusion of a 4-ray packet (`rtcOccluded4`) for lanes whose `valid` entry is nonzero.
     pub fn occluded4(&self, valid: &[i32; 4], rays: &mut Ray4) {
+        self.occluded4_with(valid, rays, Coherence::Incoherent);
+    }
+
+    /// [`occluded4`](Self::occluded4) with a coherence hint.
+    pub fn occluded4_with(&self, valid: &[i32; 4], rays: &mut Ray4, coherence: Coherence) {
         let mask = Mask4::new(valid);
-        // SAFETY: as in `occluded1`; `mask` and `rays` are 16-byte aligned.
-        unsafe { sys::rtcOccluded4(mask.0.as_ptr(), self.as_raw(), rays, ptr::null_mut()) };
+        let mut args = OccludedArgs::new(coherence);
+        // SAFETY: as in `occluded1_with`; `mask` and `rays` are 16-byte aligned.
+        unsafe { sys::rtcOccluded4(mask.0.as_ptr(), self.as_raw(), rays, args.as_ptr()) };
     }
 
     /// Occlusion of an 8-ray packet (`rtcOccluded8`).
     pub fn occluded8(&self, valid: &[i32; 8], rays: &mut Ray8) {
+        self.occluded8_with(valid, rays, Coherence::Incoherent);
+    }
+
+    /// [`occluded8`](Self::occluded8) with a coherence hint.
+    pub fn occluded8_with(&self, valid: &[i32; 8], rays: &mut Ray8, coherence: Coherence) {
         let mask = Mask8::new(valid);
-        // SAFETY: as in `occluded1`; `mask` and `rays` are 32-byte aligned.
-        unsafe { sys::rtcOccluded8(mask.0.as_ptr(), self.as_raw(), rays, ptr::null_mut()) };
+        let mut args = OccludedArgs::new(coherence);
+        // SAFETY: as in `occluded1_with`; `mask` and `rays` are 32-byte aligned.
+        unsafe { sys::rtcOccluded8(mask.0.as_ptr(), self.as_raw(), rays, args.as_ptr()) };
     }
 
     /// Occlusion of a 16-ray packet (`rtcOccluded16`), e.g. shadow rays of a 4×4 tile.
     pub fn occluded16(&self, valid: &[i32; 16], rays: &mut Ray16) {
+        self.occluded16_with(valid, rays, Coherence::Incoherent);
+    }
+
+    /// [`occluded16`](Self::occluded16) with a coherence hint.
+    pub fn occluded16_with(&self, valid: &[i32; 16], rays: &mut Ray16, coherence: Coherence) {
         let mask = Mask16::new(valid);
-        // SAFETY: as in `occluded1`; `mask` and `rays` are 64-byte aligned.
-        unsafe { sys::rtcOccluded16(mask.0.as_ptr(), self.as_raw(), rays, ptr::null_mut()) };
+        let mut args = OccludedArgs::new(coherence);
+        // SAFETY: as in `occluded1_with`; `mask` and `rays` are 64-byte aligned.
+        unsafe { sys::rtcOccluded16(mask.0.as_ptr(), self.as_raw(), rays, args.as_ptr()) };
+    }
+}
+
+/// How alike the rays of a query are (`RTC_RAY_QUERY_FLAG_INCOHERENT` / `_COHERENT`). Only a
+/// hint to Embree's traversal: results are the same either way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coherence {
+    /// Rays in unrelated directions (bounces, random shadow rays): Embree's default.
+    #[default]
+    Incoherent,
+    /// Rays from one origin through neighbouring pixels (a primary-ray tile, shadow rays to
+    /// one light). Several times faster for 4×4 packets of primary rays.
+    Coherent,
+}
+
+/// `RTCIntersectArguments`/`RTCOccludedArguments` as passed to a query, followed by the
+/// `minWidthDistanceFactor` word that builds with `RTC_MIN_WIDTH` enabled read: set to 0.0, what
+/// `rtcInitIntersectArguments` writes, so the struct is right for either build.
+#[repr(C)]
+struct Padded<A> {
+    args: A,
+    // Never read by Rust; read by Embree builds with `RTC_MIN_WIDTH`.
+    #[allow(dead_code)]
+    min_width_distance_factor: f32,
+}
+
+/// Query arguments for a coherence hint: NULL (Embree's defaults) for incoherent rays.
+enum QueryArgs<A> {
+    Default,
+    Given(Padded<A>),
+}
+
+type IntersectArgs = QueryArgs<sys::RTCIntersectArguments>;
+type OccludedArgs = QueryArgs<sys::RTCOccludedArguments>;
+
+impl<A> QueryArgs<A> {
+    #[inline]
+    fn as_ptr(&mut self) -> *mut A {
+        match self {
+            QueryArgs::Default => ptr::null_mut(),
+            QueryArgs::Given(padded) => &mut padded.args,
+        }
+    }
+}
+
+impl IntersectArgs {
+    #[inline]
+    fn new(coherence: Coherence) -> Self {
+        match coherence {
+            Coherence::Incoherent => QueryArgs::Default,
+            Coherence::Coherent => QueryArgs::Given(Padded {
+                args: sys::RTCIntersectArguments::with_flags(sys::RTCRayQueryFlags::COHERENT),
+                min_width_distance_factor: 0.0,
+            }),
+        }
+    }
+}
+
+impl OccludedArgs {
+    #[inline]
+    fn new(coherence: Coherence) -> Self {
+        match coherence {
+            Coherence::Incoherent => QueryArgs::Default,
+            Coherence::Coherent => QueryArgs::Given(Padded {
+                args: sys::RTCOccludedArguments::with_flags(sys::RTCRayQueryFlags::COHERENT),
+                min_width_distance_factor: 0.0,
+            }),
+        }
     }
 }
 
