@@ -50,16 +50,21 @@ fn main() {
     });
     println!("metrics (region mask, 1 core) {w}x{h}: median {:.2} ms = {:.0} Mpixel/s", med * 1e3, px / med / 1e6);
 
+    // Interleaved, so both see the same machine noise.
     let (ra, rb) = (a.to_rgb8(), b.to_rgb8());
-    let (direct, _, _) = time(5, || {
+    let (mut direct, mut ours) = (vec![], vec![]);
+    for _ in 0..7 {
+        let s = Instant::now();
         let r = nv_flip::FlipImageRgb8::with_data(w, h, &rb);
         let t = nv_flip::FlipImageRgb8::with_data(w, h, &ra);
         std::hint::black_box(nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE));
-    });
-    let (ours, _, _) = time(5, || {
+        direct.push(s.elapsed().as_secs_f64());
+        let s = Instant::now();
         std::hint::black_box(flip_map(&a, &b));
-    });
-    println!("FLIP {w}x{h}: nv-flip directly {:.1} ms, compare::flip {:.1} ms, ratio {:.3} (target ≤ 1.2)", direct * 1e3, ours * 1e3, ours / direct);
+        ours.push(s.elapsed().as_secs_f64());
+    }
+    let (direct, ours) = (median(direct), median(ours));
+    println!("FLIP {w}x{h}: nv-flip directly {:.1} ms, compare::flip {:.1} ms (with the 8-bit conversion and the copy out), ratio {:.3} (target ≤ 1.2)", direct * 1e3, ours * 1e3, ours / direct);
     let map = flip_map(&a, &b);
     let (stats, _, _) = time(5, || {
         std::hint::black_box(map.stats(None));

@@ -308,7 +308,7 @@ fn read(rows: &[Row], best: &str) -> Vec<String> {
         })
         .collect();
     if let Some((a, b)) = msaa_pairs.last() {
-        out.push(format!("MSAA 4 for {}: FLIP {:.4} → {:.4} for {:+.2} ms.", a.label, a.flip_mean, b.flip_mean, b.median_ms - a.median_ms));
+        out.push(format!("MSAA 4 for {}: FLIP {:.4} → {:.4} for {:+.2} ms.", a.label.trim_end_matches(" msaa1"), a.flip_mean, b.flip_mean, b.median_ms - a.median_ms));
     }
     // Supersampling: where it stops paying.
     let mut spp: Vec<&Row> = rows.iter().filter(|r| matches!(r.setting, Setting::Reference { precision: Precision::F64, .. })).collect();

@@ -1,5 +1,11 @@
 //! Headless capture: render a scene into offscreen targets and read the frame back (colour,
 //! optional HDR copy and masks), with the plan that ran and the time each stage took.
+//!
+//! With MSAA (`CaptureOptions::msaa` > 1) the colour frame (and the HDR copy) is drawn into
+//! multisampled targets and resolved before readback. The mask target is `Rgba8Uint`, which
+//! cannot be resolved, so masks are then drawn in a second, single-sample frame of the same
+//! prepared scene: they hold the object at each pixel's centre, as without MSAA and as the
+//! reference's masks do.
 
 use std::time::Instant;
 
@@ -12,14 +18,26 @@ use crate::prepared::Prepared;
 use crate::renderer::{Renderer, COLOR_FORMAT, HDR_FORMAT};
 use crate::target::Offscreen;
 
-/// What to read back besides the colour frame.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// What to read back besides the colour frame, and how many samples per pixel to draw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CaptureOptions {
     /// Also render the frame into an `Rgba16Float` target and read it back unclamped.
     pub hdr: bool,
     /// Attach the mask target (R object + 1, G halo bit + 1, B glass object + 1, A 255 where
-    /// anything was drawn) and read it back.
+    /// anything was drawn) and read it back. With `msaa` > 1 the masks come from a second,
+    /// single-sample frame (see the module docs).
     pub masks: bool,
+    /// MSAA samples per pixel: 1 (none, the default) or another of
+    /// [`Renderer::sample_counts`] (4); others are refused with
+    /// [`Error::UnsupportedSamples`].
+    pub msaa: u32,
+}
+
+impl Default for CaptureOptions {
+    /// Colour only, no MSAA.
+    fn default() -> Self {
+        Self { hdr: false, masks: false, msaa: 1 }
+    }
 }
 
 /// Milliseconds per stage of a capture.
@@ -34,6 +52,9 @@ pub struct Timings {
     pub readback_ms: f64,
     /// Rendering and reading back the HDR copy, when asked for.
     pub hdr_ms: Option<f64>,
+    /// Rendering and reading back the single-sample mask frame, when masks are asked for with
+    /// MSAA (without MSAA the masks are part of the colour frame).
+    pub masks_ms: Option<f64>,
 }
 
 /// A captured frame.
@@ -45,7 +66,8 @@ pub struct Frame {
     pub hdr: Option<Vec<[f32; 4]>>,
     /// The mask target, when asked for.
     pub masks: Option<Image>,
-    /// The plan that ran.
+    /// The plan of the colour frame (with MSAA it has no mask target: the masks' frame is
+    /// [`Renderer::plan`] of the scene with masks).
     pub plan: FramePlan,
     /// Time per stage.
     pub timings: Timings,
@@ -91,7 +113,16 @@ impl Renderer {
 
     /// Renders an already prepared `scene` and reads the frame back.
     pub fn capture_prepared(&self, prepared: &Prepared, scene: &Scene, options: &CaptureOptions) -> Result<Frame, Error> {
-        let target = Offscreen::for_scene(self, scene, COLOR_FORMAT, options.masks);
+        let samples = options.msaa;
+        self.check_samples(samples)?;
+        let targets = |format: wgpu::TextureFormat, masks: bool| {
+            if samples == 1 {
+                Ok(Offscreen::for_scene(self, scene, format, masks))
+            } else {
+                Offscreen::for_scene_multisampled(self, scene, format, samples)
+            }
+        };
+        let target = targets(COLOR_FORMAT, options.masks)?;
         let t = Instant::now();
         let (plan, _) = self.render(prepared, scene, &target.views())?;
         self.wait_idle()?;
@@ -105,17 +136,27 @@ impl Renderer {
             px[3] = 255;
         }
         let color = Image { width: w, height: h, rgba };
-        let masks = back.masks.map(|rgba| Image { width: w, height: h, rgba });
+        let mut masks = back.masks.map(|rgba| Image { width: w, height: h, rgba });
+
+        let mut masks_ms = None;
+        if options.masks && samples > 1 {
+            let t = Instant::now();
+            let target = Offscreen::for_scene(self, scene, COLOR_FORMAT, true);
+            self.render(prepared, scene, &target.views())?;
+            let back = target.read(self)?;
+            masks = back.masks.map(|rgba| Image { width: w, height: h, rgba });
+            masks_ms = Some(ms(t));
+        }
 
         let (hdr, hdr_ms) = if options.hdr {
             let t = Instant::now();
-            let target = Offscreen::for_scene(self, scene, HDR_FORMAT, false);
+            let target = targets(HDR_FORMAT, false)?;
             self.render(prepared, scene, &target.views())?;
             let back = target.read(self)?;
             (Some(hdr_pixels(&back.color)), Some(ms(t)))
         } else {
             (None, None)
         };
-        Ok(Frame { color, hdr, masks, plan, timings: Timings { prepare_ms: 0.0, render_ms, readback_ms, hdr_ms } })
+        Ok(Frame { color, hdr, masks, plan, timings: Timings { prepare_ms: 0.0, render_ms, readback_ms, hdr_ms, masks_ms } })
     }
 }

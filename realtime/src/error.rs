@@ -43,6 +43,16 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// The MSAA sample count is not one this device can draw with.
+    #[error("the GPU adapter {adapter} cannot draw with {samples} samples per pixel (MSAA): use one of {supported:?}")]
+    UnsupportedSamples {
+        /// Adapter name.
+        adapter: String,
+        /// The count asked for.
+        samples: u32,
+        /// The counts the device accepts.
+        supported: Vec<u32>,
+    },
     /// A [`crate::Prepared`] or target does not fit the scene or frame it is used with.
     #[error("{0}")]
     Mismatch(String),

@@ -91,6 +91,10 @@ struct RenderArgs {
     /// A fixed camera: position and target.
     #[arg(long, value_parser = parse_camera, value_name = "PX,PY,PZ:TX,TY,TZ", allow_hyphen_values = true)]
     camera: Option<([f64; 3], [f64; 3])>,
+    /// MSAA samples per pixel (1: none; the renderer draws with 1 or 4). Masks are then drawn
+    /// in a second, single-sample frame.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    msaa: u32,
     /// Print the frame plan as a table.
     #[arg(long)]
     plan: bool,
@@ -149,10 +153,11 @@ fn render(args: RenderArgs) -> Result<()> {
 fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
     let renderer = realtime::Renderer::new_headless()?;
     let info = renderer.adapter_info().clone();
+    renderer.check_samples(args.msaa)?;
     let (plan, timings) = match &args.out {
-        None => (renderer.plan(scene, realtime::COLOR_FORMAT, false), None),
+        None => (renderer.plan_with_samples(scene, realtime::COLOR_FORMAT, false, args.msaa), None),
         Some(out) => {
-            let options = realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some() };
+            let options = realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some(), msaa: args.msaa };
             let frame = renderer.capture(scene, &options)?;
             realtime::output::write_color_png(out, &frame.color).with_context(|| format!("writing {}", out.display()))?;
             if let (Some(path), Some(hdr)) = (&args.exr, &frame.hdr) {
@@ -186,7 +191,7 @@ fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
                 scene.size[1],
                 info.name,
                 out.display(),
-                t.prepare_ms + t.render_ms + t.readback_ms + t.hdr_ms.unwrap_or(0.0),
+                t.prepare_ms + t.render_ms + t.readback_ms + t.hdr_ms.unwrap_or(0.0) + t.masks_ms.unwrap_or(0.0),
                 t.prepare_ms,
                 t.render_ms,
                 t.readback_ms

@@ -259,6 +259,8 @@ pub struct PipelineKey {
     pub depth_format: wgpu::TextureFormat,
     /// Whether the mask target is attached.
     pub masks: bool,
+    /// MSAA samples per pixel of every attachment (1: no multisampling).
+    pub samples: u32,
 }
 
 impl PipelineKey {
@@ -270,6 +272,9 @@ impl PipelineKey {
         }
         if self.color_format != crate::COLOR_FORMAT {
             s += &format!(" [{:?}]", self.color_format);
+        }
+        if self.samples > 1 {
+            s += &format!(" msaa{}", self.samples);
         }
         s
     }
@@ -354,6 +359,9 @@ pub struct PlanTargets {
     pub depth_format: wgpu::TextureFormat,
     /// Mask target attached.
     pub masks: bool,
+    /// MSAA samples per pixel (1: none; above 1 the colour is resolved into a single-sample
+    /// target at the end of the pass, and no mask target can be attached).
+    pub samples: u32,
 }
 
 /// The whole frame: one optional compute pass, then one render pass with one clear and the
@@ -372,6 +380,9 @@ pub struct FramePlan {
     pub stencil: bool,
     /// Whether the mask target (Rgba8Uint) is attached.
     pub masks: bool,
+    /// MSAA samples per pixel of the colour and depth targets (1: none). Above 1 the colour
+    /// is resolved into a single-sample target of the same format at the end of the pass.
+    pub samples: u32,
     /// Clear colour.
     pub clear_color: [f64; 4],
     /// Lighting specialisation, when something is lit.
@@ -401,6 +412,7 @@ impl FramePlan {
                 color_format: targets.color_format,
                 depth_format: targets.depth_format,
                 masks: targets.masks,
+                samples: targets.samples,
             };
             let o = &scene.objects[i];
             if matches!(shader, ShaderKind::Lit { shading: Shading::Flat, .. }) && !flat_objects.contains(&i) {
@@ -497,6 +509,7 @@ impl FramePlan {
             depth_format: format!("{:?}", targets.depth_format),
             stencil: targets.depth_format.has_stencil_aspect(),
             masks: targets.masks,
+            samples: targets.samples,
             clear_color: scene.clear_color,
             lighting: effects.lighting,
             blending,
@@ -602,6 +615,11 @@ impl fmt::Display for FramePlan {
             self.depth_format,
             if self.stencil { " (stencil for halos)" } else { " (no stencil)" }
         )?;
+        if self.samples > 1 {
+            writeln!(f, "  msaa: {} samples per pixel, colour resolved into a single-sample {}", self.samples, self.color_format)?;
+        } else {
+            writeln!(f, "  msaa: off (1 sample per pixel)")?;
+        }
         match self.lighting {
             None => writeln!(f, "  lighting: none")?,
             Some(l) => writeln!(

@@ -285,10 +285,35 @@ impl Renderer {
     }
 
     /// The plan of `scene` drawn at its size into a colour target of `color_format`, with or
-    /// without the mask target, with the depth format its effects need.
+    /// without the mask target, with the depth format its effects need, without MSAA.
     pub fn plan(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool) -> FramePlan {
+        self.plan_with_samples(scene, color_format, masks, 1)
+    }
+
+    /// As [`Renderer::plan`], with `samples` MSAA samples per pixel (the plan of the colour
+    /// frame a capture at that count draws; see [`crate::CaptureOptions::msaa`]).
+    pub fn plan_with_samples(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool, samples: u32) -> FramePlan {
         let depth_format = self.depth_format_for(&Effects::of(scene));
-        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks })
+        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples })
+    }
+
+    /// The MSAA sample counts this renderer draws with: 1 and 4, the counts WebGPU guarantees
+    /// for every format the frame uses (colour, HDR colour, every depth format). wgpu refuses
+    /// any other count unless the device was opened with
+    /// `Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES`, which this renderer does not ask
+    /// for: the frame must not depend on what one adapter happens to offer.
+    pub fn sample_counts(&self) -> &'static [u32] {
+        &[1, 4]
+    }
+
+    /// `Ok` if `samples` is one of [`Renderer::sample_counts`], else
+    /// [`Error::UnsupportedSamples`].
+    pub fn check_samples(&self, samples: u32) -> Result<(), Error> {
+        if self.sample_counts().contains(&samples) {
+            Ok(())
+        } else {
+            Err(Error::UnsupportedSamples { adapter: self.adapter_info.name.clone(), samples, supported: self.sample_counts().to_vec() })
+        }
     }
 
     /// Runs `f` inside a validation error scope and turns a captured error into [`Error::Gpu`].
@@ -482,7 +507,7 @@ impl Renderer {
                         stencil,
                         bias: wgpu::DepthBiasState::default(),
                     }),
-                    multisample: wgpu::MultisampleState::default(),
+                    multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
                     fragment: Some(wgpu::FragmentState {
                         module: &module,
                         entry_point: Some(fs),
@@ -562,6 +587,24 @@ impl Renderer {
                 target.size[0], target.size[1], scene.name, scene.size[0], scene.size[1]
             )));
         }
+        self.check_samples(target.samples)?;
+        match (target.samples, target.resolve, target.masks) {
+            (1, None, _) => {}
+            (1, Some(_), _) => return Err(Error::Mismatch("a single-sample target has no resolve target: set resolve to None".into())),
+            (_, None, _) => {
+                return Err(Error::Mismatch(format!(
+                    "a {}-sample colour target needs a single-sample resolve target to receive the frame",
+                    target.samples
+                )))
+            }
+            (_, Some(_), Some(_)) => {
+                return Err(Error::Mismatch(format!(
+                    "the mask target ({MASK_FORMAT:?}) cannot be resolved: draw masks in a single-sample frame, not with {} samples",
+                    target.samples
+                )))
+            }
+            (_, Some(_), None) => {}
+        }
         let effects = Effects::of(scene);
         if !effects.halos.is_empty() && !target.depth_format.has_stencil_aspect() {
             return Err(Error::Mismatch(format!(
@@ -576,6 +619,7 @@ impl Renderer {
                 color_format: target.color_format,
                 depth_format: target.depth_format,
                 masks: target.masks.is_some(),
+                samples: target.samples,
             },
         );
         let pipelines: Vec<wgpu::RenderPipeline> = plan.draws().map(|d| self.pipeline(&d.key)).collect::<Result<_, _>>()?;
@@ -595,11 +639,14 @@ impl Renderer {
         }
 
         let [r, g, b, a] = scene.clear_color;
+        // With MSAA the samples are resolved into `target.resolve` at the end of the pass and
+        // are not needed after it.
+        let color_store = if target.resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store };
         let mut color_attachments = vec![Some(wgpu::RenderPassColorAttachment {
             view: target.color,
             depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), store: wgpu::StoreOp::Store },
+            resolve_target: target.resolve,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), store: color_store },
         })];
         if let Some(masks) = target.masks {
             color_attachments.push(Some(wgpu::RenderPassColorAttachment {
@@ -678,7 +725,8 @@ impl Renderer {
 pub struct TargetViews<'a> {
     /// Size in pixels (must equal the scene's size).
     pub size: [u32; 2],
-    /// Colour target.
+    /// Colour target: the frame itself, or with `samples > 1` the multisampled target whose
+    /// samples are resolved into `resolve`.
     pub color: &'a wgpu::TextureView,
     /// Its format.
     pub color_format: wgpu::TextureFormat,
@@ -686,8 +734,15 @@ pub struct TargetViews<'a> {
     pub depth: &'a wgpu::TextureView,
     /// Its format: with halos it needs a stencil aspect.
     pub depth_format: wgpu::TextureFormat,
-    /// The mask target ([`MASK_FORMAT`]), if masks are wanted.
+    /// The mask target ([`MASK_FORMAT`]), if masks are wanted (single-sample frames only: an
+    /// integer target cannot be resolved).
     pub masks: Option<&'a wgpu::TextureView>,
+    /// MSAA samples per pixel of `color` and `depth` (1: none; see
+    /// [`Renderer::sample_counts`]).
+    pub samples: u32,
+    /// With `samples > 1`, the single-sample colour target (same format) that receives the
+    /// resolved frame; `None` with 1 sample.
+    pub resolve: Option<&'a wgpu::TextureView>,
 }
 
 fn compare(c: Compare) -> wgpu::CompareFunction {

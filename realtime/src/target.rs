@@ -2,6 +2,12 @@
 //! halos) and the optional mask target, with readback buffers whose rows are padded to
 //! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) and unpadded on the CPU. Allocated once per size
 //! and reused frame after frame.
+//!
+//! With MSAA the colour and depth targets are multisampled and the colour is resolved, at the
+//! end of the render pass, into a single-sample target of the same format: that one is read
+//! back (a multisampled texture cannot be copied to a buffer). The `Rgba8Uint` mask target
+//! cannot be resolved (integer formats have no resolve), so a multisampled `Offscreen` has
+//! none; [`crate::Renderer::capture`] draws the masks in a second, single-sample frame.
 
 use crate::error::Error;
 use crate::renderer::{Renderer, TargetViews, MASK_FORMAT};
@@ -78,7 +84,12 @@ pub struct Offscreen {
     size: [u32; 2],
     color_format: wgpu::TextureFormat,
     depth_format: wgpu::TextureFormat,
+    samples: u32,
+    /// The frame (single-sample; with MSAA, the resolve target).
     color: Readable,
+    /// With MSAA, the multisampled colour target the frame is drawn into (and its view).
+    #[allow(dead_code)]
+    multisampled: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// Held for its view.
     #[allow(dead_code)]
     depth: wgpu::Texture,
@@ -92,42 +103,91 @@ impl std::fmt::Debug for Offscreen {
             .field("size", &self.size)
             .field("color_format", &self.color_format)
             .field("depth_format", &self.depth_format)
+            .field("samples", &self.samples)
             .field("masks", &self.masks.is_some())
             .finish()
     }
 }
 
 impl Offscreen {
-    /// Targets of `size` in the given formats, with the mask target if `masks`.
+    /// Single-sample targets of `size` in the given formats, with the mask target if `masks`.
     pub fn new(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool) -> Offscreen {
+        Self::build(r, size, color_format, depth_format, masks, 1)
+    }
+
+    /// Targets of `size` with `samples` MSAA samples per pixel (1 is [`Offscreen::new`] without
+    /// masks), the colour resolved into a single-sample target that [`Offscreen::read`] reads.
+    /// No mask target: it cannot be resolved. Refuses a count the renderer does not draw with
+    /// ([`Error::UnsupportedSamples`]).
+    pub fn multisampled(
+        r: &Renderer,
+        size: [u32; 2],
+        color_format: wgpu::TextureFormat,
+        depth_format: wgpu::TextureFormat,
+        samples: u32,
+    ) -> Result<Offscreen, Error> {
+        r.check_samples(samples)?;
+        Ok(Self::build(r, size, color_format, depth_format, false, samples))
+    }
+
+    fn build(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool, samples: u32) -> Offscreen {
+        let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
         let depth = r.device().create_texture(&wgpu::TextureDescriptor {
             label: Some("target: depth"),
-            size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+            size: extent,
             mip_level_count: 1,
-            sample_count: 1,
+            sample_count: samples,
             dimension: wgpu::TextureDimension::D2,
             format: depth_format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
             view_formats: &[],
         });
         let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
+        let multisampled = (samples > 1).then(|| {
+            let texture = r.device().create_texture(&wgpu::TextureDescriptor {
+                label: Some(&format!("target: colour, {samples} samples")),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format: color_format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            (texture, view)
+        });
         Offscreen {
             size,
             color_format,
             depth_format,
+            samples,
             color: Readable::new(r, "target: colour", size, color_format),
+            multisampled,
             depth,
             depth_view,
             masks: masks.then(|| Readable::new(r, "target: masks", size, MASK_FORMAT)),
         }
     }
 
-    /// Targets for `scene` at its size, with the depth format its effects need.
+    /// Single-sample targets for `scene` at its size, with the depth format its effects need.
     pub fn for_scene(r: &Renderer, scene: &scene::Scene, color_format: wgpu::TextureFormat, masks: bool) -> Offscreen {
         Self::new(r, scene.size, color_format, r.depth_format_for(&scene::Effects::of(scene)), masks)
     }
 
-    /// Whether these targets serve `scene` as it stands (size and depth format).
+    /// [`Offscreen::multisampled`] targets for `scene` at its size, with the depth format its
+    /// effects need.
+    pub fn for_scene_multisampled(r: &Renderer, scene: &scene::Scene, color_format: wgpu::TextureFormat, samples: u32) -> Result<Offscreen, Error> {
+        Self::multisampled(r, scene.size, color_format, r.depth_format_for(&scene::Effects::of(scene)), samples)
+    }
+
+    /// MSAA samples per pixel of the colour and depth targets (1: none).
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// Whether these targets serve `scene` as it stands (size and depth format), at any sample
+    /// count: compare [`Offscreen::samples`] too.
     pub fn fits(&self, r: &Renderer, scene: &scene::Scene, color_format: wgpu::TextureFormat, masks: bool) -> bool {
         self.size == scene.size
             && self.color_format == color_format
@@ -142,17 +202,24 @@ impl Offscreen {
 
     /// The views to draw into.
     pub fn views(&self) -> TargetViews<'_> {
+        let (color, resolve) = match &self.multisampled {
+            Some((_, view)) => (view, Some(&self.color.view)),
+            None => (&self.color.view, None),
+        };
         TargetViews {
             size: self.size,
-            color: &self.color.view,
+            color,
             color_format: self.color_format,
             depth: &self.depth_view,
             depth_format: self.depth_format,
             masks: self.masks.as_ref().map(|m| &m.view),
+            samples: self.samples,
+            resolve,
         }
     }
 
-    /// Copies the colour (and mask) targets out and waits for them.
+    /// Copies the colour (with MSAA: the resolved colour) and mask targets out and waits for
+    /// them.
     pub fn read(&self, r: &Renderer) -> Result<Readback, Error> {
         let mut encoder = r.device().create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
         self.color.copy(&mut encoder, self.size);

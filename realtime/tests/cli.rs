@@ -93,3 +93,18 @@ fn cli_lighting_options_on_a_scene_without_lighting_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("no [lighting] block"), "{}", stderr(&o));
 }
+
+#[test]
+fn cli_msaa_shows_in_the_plan_and_3_is_refused() {
+    let o = realtime(&["render", &scene_path("lighting"), "--plan", "--msaa", "4"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("msaa: 4 samples per pixel, colour resolved into a single-sample Rgba8Unorm"), "{out}");
+    assert!(out.contains("pipeline  opaque: lit phong") && out.contains(" msaa4"), "{out}");
+    let d = dir("msaa");
+    let png = d.join("frame.png");
+    let o = realtime(&["render", &scene_path("lighting"), "--size", "64x64", "--msaa", "3", "--out", png.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot draw with 3 samples per pixel (MSAA): use one of [1, 4]"), "{}", stderr(&o));
+    assert!(!png.exists(), "no output for a refused sample count");
+}

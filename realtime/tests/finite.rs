@@ -84,7 +84,7 @@ fn finite_hdr_at_the_edges_of_the_lighting_parameters() {
                     let model = crate::util::object(&s, "model");
                     s.objects[model].transform.scale = scale;
                     let label = format!("lighting-edge-{name}-{scale_name}-{}-{}", shading.name(), realtime::plan::spot_name(spot));
-                    let f = crate::util::renderer().capture(&s, &realtime::CaptureOptions { hdr: true, masks: false }).unwrap_or_else(|e| panic!("{label}: {e}"));
+                    let f = crate::util::renderer().capture(&s, &realtime::CaptureOptions { hdr: true, masks: false, msaa: 1 }).unwrap_or_else(|e| panic!("{label}: {e}"));
                     assert_finite(&label, &f);
                 }
             }

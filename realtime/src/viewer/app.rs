@@ -41,6 +41,8 @@ struct WindowState {
     egui_ctx: egui::Context,
     gpu: Gpu,
     gpu_error: Arc<Mutex<Option<String>>>,
+    /// When the panel's clock started.
+    started: Instant,
     window: Arc<Window>,
 }
 
@@ -58,6 +60,8 @@ struct App {
     held: Held,
     captured: bool,
     ws: Option<WindowState>,
+    /// The window, for the input handlers (which also run while a frame holds `ws`).
+    window: Option<Arc<Window>>,
     error: Option<ViewerError>,
     times: FrameTimes,
     stages: Stages,
@@ -73,28 +77,26 @@ struct App {
     readout_at: Option<Instant>,
 }
 
-/// Loads the scenes of the T cycle: the bundled ones and the named one (once, if it is one of
+/// Loads the scenes of the T cycle: the bundled ones, then the named one (unless it is one of
 /// them). Returns them with the index to start on.
 fn load_scenes(named: Option<&Path>) -> Result<(Vec<SceneSlot>, usize), ViewerError> {
-    let mut paths: Vec<PathBuf> = scene::bundled_scenes();
     let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
-    let mut start = 0;
-    if let Some(n) = named {
-        let cn = canonical(n);
-        match paths.iter().position(|p| canonical(p) == cn) {
-            Some(i) => start = i,
-            None => {
-                // Load it first so that a bad file is reported before anything else.
-                paths.push(n.to_path_buf());
-                start = paths.len() - 1;
-            }
+    let bundled = scene::bundled_scenes();
+    let named_index = named.and_then(|n| bundled.iter().position(|p| canonical(p) == canonical(n)));
+    // The named scene loads first, so that its errors are the ones reported.
+    let extra = match (named, named_index) {
+        (Some(n), None) => Some(SceneSlot::load(n)?),
+        _ => None,
+    };
+    let mut slots = bundled.iter().map(|p| SceneSlot::load(p)).collect::<Result<Vec<_>, _>>()?;
+    let start = match (extra, named_index) {
+        (Some(slot), _) => {
+            slots.push(slot);
+            slots.len() - 1
         }
-    }
-    // The named scene's errors come first; the bundled ones must load too.
-    let mut slots = vec![];
-    for p in &paths {
-        slots.push(SceneSlot::load(p)?);
-    }
+        (None, Some(i)) => i,
+        (None, None) => 0,
+    };
     Ok((slots, start))
 }
 
@@ -116,6 +118,7 @@ pub(super) fn run(options: Options) -> Result<Outcome, ViewerError> {
         held: Held::default(),
         captured: false,
         ws: None,
+        window: None,
         error: None,
         times: FrameTimes::default(),
         stages: Stages::default(),
@@ -128,9 +131,10 @@ pub(super) fn run(options: Options) -> Result<Outcome, ViewerError> {
         paused: false,
         readout_at: None,
     };
-    event_loop.run_app(&mut app).map_err(|e| ViewerError::NoDisplay(e.to_string()))?;
-    // Close the window and the GPU before reporting.
+    event_loop.run_app(&mut app).map_err(|e| ViewerError::Surface(format!("the window's event loop failed: {e}")))?;
+    // Close the GPU and the window before reporting.
     app.ws = None;
+    app.window = None;
     if let Some(e) = app.error.take() {
         return Err(e);
     }
@@ -184,7 +188,8 @@ impl App {
             gpu.adapter_description(),
             gpu.present_mode()
         );
-        self.ws = Some(WindowState { egui_renderer, blit, target: None, panel: None, egui_state, egui_ctx, gpu, gpu_error, window });
+        self.window = Some(window.clone());
+        self.ws = Some(WindowState { egui_renderer, blit, target: None, panel: None, egui_state, egui_ctx, gpu, gpu_error, started: Instant::now(), window });
         Ok(())
     }
 
@@ -198,8 +203,8 @@ impl App {
         match key {
             Key::T => {
                 self.current = (self.current + 1) % self.slots.len();
-                if let Some(ws) = &self.ws {
-                    ws.window.set_title(&format!("Verity — {}", self.slots[self.current].scene.name));
+                if let Some(w) = &self.window {
+                    w.set_title(&format!("Verity — {}", self.slots[self.current].scene.name));
                 }
             }
             Key::Space => self.set_captured(!self.captured),
@@ -210,8 +215,7 @@ impl App {
 
     fn set_captured(&mut self, on: bool) {
         self.captured = on;
-        let Some(ws) = &self.ws else { return };
-        let w = &ws.window;
+        let Some(w) = &self.window else { return };
         if on {
             // Locked where the platform has it (Wayland, macOS), else Confined (X11, Windows).
             let grab = w.set_cursor_grab(CursorGrabMode::Locked).or_else(|_| w.set_cursor_grab(CursorGrabMode::Confined));
@@ -291,6 +295,12 @@ impl App {
         let t_start = Instant::now();
         let (surface_texture, reconfigure) = match ws.gpu.acquire()? {
             Acquired::Frame { texture, reconfigure } => (texture, reconfigure),
+            Acquired::Gone => {
+                eprintln!("realtime view: the window is gone");
+                self.paused = true;
+                event_loop.exit();
+                return Ok(());
+            }
             Acquired::Skip(why) => {
                 self.times.interrupt();
                 self.last_frame = None;
@@ -319,7 +329,7 @@ impl App {
         let size = [texture_size.width, texture_size.height];
 
         // The panel: it writes the values that changed into the scene before the scene is drawn.
-        let raw_input = ws.egui_state.take_egui_input(&ws.window);
+        let raw_input = egui_input(ws, size);
         let count = self.slots.len();
         let slot = &mut self.slots[self.current];
         slot.scene.size = size;
@@ -347,6 +357,8 @@ impl App {
             egui::Window::new("Scene Parameters")
                 .id(panel_id)
                 .pivot(egui::Align2::LEFT_BOTTOM)
+                // After T the next scene's panel shows at once, not faded in over frames.
+                .fade_in(false)
                 .default_pos([8.0, bottom])
                 .auto_sized()
                 .show(ui.ctx(), |ui| {
@@ -492,6 +504,20 @@ impl App {
     }
 }
 
+/// The panel's input of this frame: what `egui_winit::State::take_egui_input` gives, but with
+/// the size the surface was acquired at instead of asking the window (which fails once another
+/// client has destroyed it).
+fn egui_input(ws: &mut WindowState, size: [u32; 2]) -> egui::RawInput {
+    let native = ws.window.scale_factor() as f32;
+    let pixels_per_point = native * ws.egui_ctx.zoom_factor();
+    let mut raw = ws.egui_state.egui_input_mut().take();
+    raw.time = Some(ws.started.elapsed().as_secs_f64());
+    raw.screen_rect = Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(size[0] as f32, size[1] as f32) / pixels_per_point));
+    raw.viewport_id = egui::ViewportId::ROOT;
+    raw.viewports.entry(egui::ViewportId::ROOT).or_default().native_pixels_per_point = Some(native);
+    raw
+}
+
 fn ms(a: Instant, b: Instant) -> f64 {
     b.duration_since(a).as_secs_f64() * 1e3
 }
@@ -552,6 +578,11 @@ impl ApplicationHandler for App {
         }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Destroyed => {
+                // Destroyed by someone else: nothing more can be drawn or asked of it.
+                self.paused = true;
+                event_loop.exit();
+            }
             WindowEvent::Resized(size) => {
                 ws.gpu.resize(size.width, size.height);
                 if size.width > 0 && size.height > 0 {
@@ -609,5 +640,6 @@ impl ApplicationHandler for App {
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
         // Drop the surface and the GPU while the window still exists.
         self.ws = None;
+        self.window = None;
     }
 }

@@ -22,6 +22,8 @@ pub enum Acquired {
     },
     /// No frame now (timeout, occluded, minimized, or a reconfiguration): try again later.
     Skip(&'static str),
+    /// The surface was lost and the window cannot have a new one: it is gone.
+    Gone,
 }
 
 /// Instance, surface and renderer of the window.
@@ -35,6 +37,9 @@ pub struct Gpu {
     adapter: wgpu::Adapter,
     /// The format the blit and the panel draw in: the surface's, without sRGB.
     pub view_format: wgpu::TextureFormat,
+    /// The window's size as its last `Resized` event gave it (asking the window itself fails
+    /// once the window is gone, e.g. destroyed by another client in the middle of a frame).
+    window_size: [u32; 2],
     window: Arc<Window>,
 }
 
@@ -94,7 +99,8 @@ impl Gpu {
             config.usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
             config.present_mode = if vsync { wgpu::PresentMode::AutoVsync } else { wgpu::PresentMode::AutoNoVsync };
             config.alpha_mode = if caps.alpha_modes.contains(&wgpu::CompositeAlphaMode::Opaque) { wgpu::CompositeAlphaMode::Opaque } else { caps.alpha_modes[0] };
-            let gpu = Gpu { renderer, instance, adapter, surface, config, view_format, window };
+            let window_size = [size.width, size.height];
+            let gpu = Gpu { renderer, instance, adapter, surface, config, view_format, window_size, window };
             if size.width > 0 && size.height > 0 {
                 gpu.surface.configure(gpu.renderer.device(), &gpu.config);
             }
@@ -110,6 +116,7 @@ impl Gpu {
 
     /// Follows a new window size; a zero size (minimized) leaves the surface as it is.
     pub fn resize(&mut self, width: u32, height: u32) {
+        self.window_size = [width, height];
         if width == 0 || height == 0 {
             return;
         }
@@ -122,23 +129,23 @@ impl Gpu {
 
     /// Configures the surface again at the window's current size.
     pub fn reconfigure(&mut self) {
-        let size = self.window.inner_size();
-        if size.width == 0 || size.height == 0 {
+        let [width, height] = self.window_size;
+        if width == 0 || height == 0 {
             return;
         }
-        self.config.width = size.width;
-        self.config.height = size.height;
+        self.config.width = width;
+        self.config.height = height;
         self.surface.configure(self.renderer.device(), &self.config);
     }
 
     /// The next texture to draw into, or why there is none now.
     pub fn acquire(&mut self) -> Result<Acquired, ViewerError> {
-        let size = self.window.inner_size();
-        if size.width == 0 || size.height == 0 {
+        let [width, height] = self.window_size;
+        if width == 0 || height == 0 {
             return Ok(Acquired::Skip("minimized"));
         }
-        if [size.width, size.height] != self.size() {
-            self.resize(size.width, size.height);
+        if [width, height] != self.size() {
+            self.resize(width, height);
         }
         Ok(match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(texture) => Acquired::Frame { texture, reconfigure: false },
@@ -155,6 +162,9 @@ impl Gpu {
                     .create_surface(self.window.clone())
                     .map_err(|e| ViewerError::Surface(format!("the surface was lost and cannot be made again: {e}")))?;
                 let caps = self.surface.get_capabilities(&self.adapter);
+                if caps.formats.is_empty() {
+                    return Ok(Acquired::Gone);
+                }
                 if !caps.formats.contains(&self.config.format) {
                     return Err(ViewerError::Surface(format!("the new surface does not offer {:?}", self.config.format)));
                 }
@@ -165,9 +175,9 @@ impl Gpu {
         })
     }
 
-    /// The window.
-    pub fn window(&self) -> &Window {
-        &self.window
+    /// The window's size in pixels (as last reported).
+    pub fn window_size(&self) -> [u32; 2] {
+        self.window_size
     }
 
     /// The adapter's name and backend, for reports.

@@ -143,6 +143,8 @@ impl SceneTarget {
             depth: &self.depth_view,
             depth_format: self.depth_format,
             masks: None,
+            samples: 1,
+            resolve: None,
         }
     }
 }
