@@ -8,9 +8,11 @@
 //! buries the chart), so the marks themselves say what the others are: colour is the shading
 //! model (or the reference's precision), a filled mark is MSAA 1 (or f64), a ring MSAA 4 (or
 //! f32), circles are realtime and triangles the reference. Labels are placed beside their
-//! point where they overlap no other label or mark and stay inside the plot. The best
-//! reference's error against itself is 0, which a log axis cannot show: zero errors sit on a
-//! dashed line drawn below the smallest error and named "error 0".
+//! point where they overlap no other label or mark and stay inside the plot, further off with
+//! a leader line where the points crowd. The best reference's error against itself is 0, which
+//! a log axis cannot show, and errors of a few pixels in a million (f32 against f64 at the best
+//! sample count) would stretch the axis over decades of nothing: errors below a floor (a third
+//! of the smallest error above 1e-5, to one digit) sit on a dashed line named as such.
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -96,13 +98,37 @@ fn overlaps(a: &Rect, b: &Rect) -> bool {
     a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
 }
 
+/// An axis number: plain decimals from 0.001 up (no float noise such as `9.999999999e-5`),
+/// else one significant digit in scientific notation.
+fn tick(v: f64) -> String {
+    if v >= 1e-3 {
+        let s = format!("{v:.6}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        let e = v.log10().floor() as i32;
+        let m = (v / 10f64.powi(e)).round();
+        if m >= 10.0 {
+            format!("1e{}", e + 1)
+        } else {
+            format!("{m}e{e}")
+        }
+    }
+}
+
 fn plot<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, title: &str, rows: &[Row]) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
-    let smallest = rows.iter().map(|r| r.flip_mean).filter(|&e| e > 0.0).fold(f64::INFINITY, f64::min);
-    // Zero errors sit a factor 3 below the smallest one (1e-5 when every error is 0).
-    let zero = if smallest.is_finite() { smallest / 3.0 } else { 1e-5 };
-    let has_zero = rows.iter().any(|r| r.flip_mean <= 0.0);
-    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.median_ms.max(1e-3), if r.flip_mean > 0.0 { r.flip_mean } else { zero })).collect();
+    const VISIBLE: f64 = 1e-5;
+    let smallest = rows.iter().map(|r| r.flip_mean).filter(|&e| e >= VISIBLE).fold(f64::INFINITY, f64::min);
+    // A third of the smallest, rounded down to one significant digit (it is named in the chart).
+    let floor = if smallest.is_finite() {
+        let v = smallest / 3.0;
+        let e = 10f64.powf(v.log10().floor());
+        (v / e).floor() * e
+    } else {
+        VISIBLE
+    };
+    let floored = rows.iter().any(|r| r.flip_mean < floor);
+    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.median_ms.max(1e-3), r.flip_mean.max(floor))).collect();
     let (tmin, tmax) = pts.iter().fold((f64::INFINITY, 0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
     let (emin, emax) = pts.iter().fold((f64::INFINITY, 0f64), |(a, b), p| (a.min(p.1), b.max(p.1)));
     // Reach out to the next power of ten when it is near (plotters labels a log axis at its
@@ -122,11 +148,13 @@ fn plot<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, titl
         .x_desc("time per frame, ms (log scale)")
         .y_desc("FLIP mean against the best reference (log scale)")
         .label_style(("sans-serif", 16))
+        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| tick(*v))
         .axis_desc_style(("sans-serif", 18))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    if has_zero {
-        chart.draw_series(DashedLineSeries::new([(tmin / 1.6, zero), (tmax * 2.5, zero)], 6, 4, RGBColor(150, 150, 150).stroke_width(1)))?;
+    if floored {
+        chart.draw_series(DashedLineSeries::new([(tmin / 1.6, floor), (tmax * 2.5, floor)], 6, 4, RGBColor(150, 150, 150).stroke_width(1)))?;
     }
 
     let mut marks: Vec<Mark> = vec![];
@@ -176,9 +204,10 @@ fn plot<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, titl
         .collect();
     // The legend's corner (upper right), roughly: keep labels out of it.
     taken.push([xr.end - 260, yr.start, xr.end, yr.start + 30 + 22 * (marks.len() as i32 + 1)]);
-    if has_zero {
-        let (_, y) = chart.backend_coord(&(tmin, zero));
-        let text = "error 0: the best reference against itself";
+    if floored {
+        let (_, y) = chart.backend_coord(&(tmin, floor));
+        let text = format!("error below {} (0: the best reference against itself)", tick(floor));
+        let text = text.as_str();
         let (w, h) = root.estimate_text_size(text, &font)?;
         let at = (xr.start + 6, y - h as i32 - 3);
         root.draw(&Text::new(text, at, grey))?;
@@ -189,25 +218,33 @@ fn plot<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, titl
         let (w, h) = root.estimate_text_size(label, &font)?;
         // The estimate runs short of the drawn text by up to a tenth: pad it.
         let (w, h) = (w as i32 * 23 / 20 + 4, h as i32 + 2);
-        // Beside the point first; the last four sit further off and get a leader line.
-        // (anchor x, top y, which side of the anchor the text lies on): beside the point first;
-        // the last four sit further off and get a leader line. Text left of its point is
-        // right-aligned so that it ends next to the point.
+        // (anchor x, top y, which side of the anchor the text lies on): beside the point first
+        // (the first eight), then further off in eight directions with a leader line. Text left
+        // of its point is right-aligned so that it ends next to the point.
         let (l, c, r) = (HPos::Left, HPos::Center, HPos::Right);
-        let candidates = [
-            (x + 10, y - h - 2, l),
-            (x + 10, y + 2, l),
-            (x - 10, y - h - 2, r),
-            (x - 10, y + 2, r),
+        let mut candidates = vec![
+            (x + 11, y - h - 2, l),
+            (x + 11, y + 2, l),
+            (x - 11, y - h - 2, r),
+            (x - 11, y + 2, r),
             (x + 12, y - h / 2, l),
             (x - 12, y - h / 2, r),
             (x, y - h - 10, c),
             (x, y + 10, c),
-            (x + 14, y - 2 * h - 10, l),
-            (x + 14, y + h + 10, l),
-            (x - 14, y - 2 * h - 10, r),
-            (x - 14, y + h + 10, r),
         ];
+        for d in [1, 2, 3, 4] {
+            let (dx, dy) = (10 + 14 * d, (h + 6) * d);
+            candidates.extend([
+                (x + dx, y - h - dy, l),
+                (x + dx, y + dy, l),
+                (x - dx, y - h - dy, r),
+                (x - dx, y + dy, r),
+                (x, y - h - dy - 8, c),
+                (x, y + dy + 8, c),
+                (x + dx + 8, y - h / 2, l),
+                (x - dx - 8, y - h / 2, r),
+            ]);
+        }
         let inside = |r: &Rect| r[0] >= xr.start && r[2] <= xr.end && r[1] >= yr.start && r[3] <= yr.end;
         let rect = |(ax, top, side): (i32, i32, HPos)| {
             let x0 = match side {
@@ -217,9 +254,13 @@ fn plot<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, titl
             };
             [x0, top, x0 + w, top + h]
         };
+        // The first place that is free; failing that, the one that covers least.
+        let covered = |q: &Rect| -> i32 {
+            taken.iter().filter(|t| overlaps(t, q)).map(|t| (q[2].min(t[2]) - q[0].max(t[0])) * (q[3].min(t[3]) - q[1].max(t[1]))).sum()
+        };
         let k = (0..candidates.len())
-            .find(|&k| inside(&rect(candidates[k])) && !taken.iter().any(|t| overlaps(t, &rect(candidates[k]))))
-            .or_else(|| (0..candidates.len()).find(|&k| inside(&rect(candidates[k]))))
+            .find(|&k| inside(&rect(candidates[k])) && covered(&rect(candidates[k])) == 0)
+            .or_else(|| (0..candidates.len()).filter(|&k| inside(&rect(candidates[k]))).min_by_key(|&k| covered(&rect(candidates[k]))))
             .unwrap_or(0);
         let (ax, top, side) = candidates[k];
         let r = rect(candidates[k]);

@@ -4,7 +4,7 @@
 //! (markdown and JSON), a chart (error against time, log scales, Pareto front marked) as PNG and
 //! SVG, and a short reading of the result.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 use scene::{MaterialKind, Role, Scene, Shading};
@@ -14,7 +14,7 @@ use crate::frame::Frame;
 use crate::metrics;
 
 /// Reference precision.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Precision {
     /// f32 shading.
@@ -24,7 +24,7 @@ pub enum Precision {
 }
 
 /// One setting of the grid.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "renderer", rename_all = "lowercase")]
 pub enum Setting {
     /// The wgpu renderer.
@@ -118,7 +118,7 @@ impl Grid {
 }
 
 /// One measured row.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Row {
     /// Scene name.
     pub scene: String,

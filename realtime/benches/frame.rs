@@ -8,6 +8,10 @@
 //! rasterizes on its own threads): with 2 cores and nothing else running, wall time is about
 //! half of it; when it is close to the wall time or above, other processes share the cores.
 //!
+//! Then the lighting scene (Phong, spot off) and the stencil scene again with 4× MSAA
+//! (`msaa4` rows: multisampled targets, the colour resolved before readback), for what MSAA
+//! costs next to the same rows without it.
+//!
 //! `cargo bench -p realtime [-- FILTER] [--frames N]`: FILTER keeps the rows whose name
 //! contains it.
 
@@ -71,12 +75,12 @@ struct Row {
     alone: Stats,
 }
 
-/// Times `scene` at `size` on `renderer`.
-fn measure(renderer: &Renderer, name: &str, base: &Scene, size: [u32; 2], frames: usize) -> Row {
+/// Times `scene` at `size` on `renderer`, with `samples` MSAA samples per pixel.
+fn measure(renderer: &Renderer, name: &str, base: &Scene, size: [u32; 2], frames: usize, samples: u32) -> Row {
     let mut scene = base.clone();
     scene.size = size;
     let prepared = renderer.prepare(&scene).expect("prepare");
-    let target = Offscreen::for_scene(renderer, &scene, COLOR_FORMAT, false);
+    let target = Offscreen::for_scene_multisampled(renderer, &scene, COLOR_FORMAT, samples).expect("targets");
     for _ in 0..WARMUP {
         renderer.render(&prepared, &scene, &target.views()).expect("render");
         target.read(renderer).expect("read");
@@ -142,7 +146,7 @@ fn main() {
             continue;
         }
         for size in SIZES {
-            let row = measure(&renderer, name, base, size, frames);
+            let row = measure(&renderer, name, base, size, frames, 1);
             if size == [800, 800] {
                 medians_800.push((name.clone(), row.with_readback.median));
             }
@@ -154,12 +158,20 @@ fn main() {
     if let Some((_, stencil)) = scenes.iter().find(|(n, _)| n == "stencil" && n.contains(&filter)) {
         if default_format != wgpu::TextureFormat::Depth24PlusStencil8 && renderer.set_stencil_format(wgpu::TextureFormat::Depth24PlusStencil8).is_ok() {
             for size in SIZES {
-                print(&measure(&renderer, "stencil (Depth24PlusStencil8)", stencil, size, frames));
+                print(&measure(&renderer, "stencil (Depth24PlusStencil8)", stencil, size, frames, 1));
             }
             renderer.set_stencil_format(default_format).expect("restore");
         }
     }
     println!("(stencil rows without a format use {default_format:?})");
+    for (name, base) in scenes.iter().filter(|(n, _)| n == "lighting phong phong spot off" || n == "stencil") {
+        let name = format!("{name} msaa4");
+        if name.contains(&filter) {
+            for size in SIZES {
+                print(&measure(&renderer, &name, base, size, frames, 4));
+            }
+        }
+    }
     if let Some((worst, ms)) = medians_800.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
         let verdict = if *ms <= 10.0 { "within" } else { "OVER" };
         println!("slowest median at 800x800 (render + readback): {worst} {ms:.2} ms, {verdict} the 10 ms target");

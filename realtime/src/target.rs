@@ -87,8 +87,8 @@ pub struct Offscreen {
     samples: u32,
     /// The frame (single-sample; with MSAA, the resolve target).
     color: Readable,
-    /// With MSAA, the multisampled colour target the frame is drawn into (and its view).
-    #[allow(dead_code)]
+    /// With MSAA, the multisampled colour target the frame is drawn into (the texture held
+    /// for its view).
     multisampled: Option<(wgpu::Texture, wgpu::TextureView)>,
     /// Held for its view.
     #[allow(dead_code)]

@@ -202,3 +202,24 @@ fn msaa_hdr_copy_is_resolved_too() {
         }
     }
 }
+
+#[test]
+fn msaa_encode_refuses_a_mask_target_and_a_missing_resolve() {
+    let s = sphere_scene([32, 32]);
+    let r = renderer();
+    let prepared = r.prepare(&s).unwrap();
+    let four = realtime::Offscreen::for_scene_multisampled(r, &s, COLOR_FORMAT, 4).unwrap();
+    let one = realtime::Offscreen::for_scene(r, &s, COLOR_FORMAT, true);
+    let mut with_masks = four.views();
+    with_masks.masks = one.views().masks;
+    let mut no_resolve = four.views();
+    no_resolve.resolve = None;
+    for (what, views) in [("a mask target", with_masks), ("no resolve target", no_resolve)] {
+        let mut encoder = r.device().create_command_encoder(&Default::default());
+        match r.encode(&mut encoder, &prepared, &s, &views) {
+            Err(Error::Mismatch(m)) => println!("{what}: {m}"),
+            other => panic!("{what}: {:?}", other.map(|p| p.samples)),
+        }
+    }
+    assert!(matches!(realtime::Offscreen::for_scene_multisampled(r, &s, COLOR_FORMAT, 3), Err(Error::UnsupportedSamples { samples: 3, .. })));
+}
