@@ -278,7 +278,12 @@ fn read(rows: &[Row], best: &str) -> Vec<String> {
         if let (Some(a), Some(b)) = (rt(cheap), rt(dear)) {
             let de = a.flip_mean - b.flip_mean;
             let dt = b.median_ms - a.median_ms;
-            let rate = if dt > 0.0 { format!("{:.2e} FLIP per extra ms", de / dt) } else { "at no measurable extra time".to_string() };
+            // Timing noise can make the dearer model measure faster: say so rather than divide.
+            let rate = if dt > 0.0 {
+                format!("{:.2e} FLIP saved per extra ms", de / dt)
+            } else {
+                format!("{} measured no slower than {} here (timing noise at this size)", dear.name(), cheap.name())
+            };
             out.push(format!(
                 "{} over {}: FLIP {:.4} → {:.4} ({}{:.4}) for {:+.2} ms per frame: {rate}.",
                 dear.name(), cheap.name(), a.flip_mean, b.flip_mean, if de >= 0.0 { "−" } else { "+" }, de.abs(), dt
