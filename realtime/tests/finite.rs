@@ -91,3 +91,38 @@ fn finite_hdr_at_the_edges_of_the_lighting_parameters() {
         }
     }
 }
+
+#[test]
+fn finite_hdr_of_every_hard_case_in_every_mode() {
+    let dir = scene::assets_dir().join("scenes").join("hard");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+    paths.sort();
+    assert!(paths.len() >= 22, "{} hard cases", paths.len());
+    let mut frames = 0;
+    for p in paths {
+        let base = scene::load(&p).unwrap_or_else(|e| panic!("{e}"));
+        let lit = scene::Effects::of(&base).lighting.is_some();
+        let modes: Vec<Option<(Shading, bool, SpotModel)>> = if lit {
+            Shading::ALL
+                .into_iter()
+                .flat_map(|s| [false, true].into_iter().flat_map(move |b| [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D].map(|m| Some((s, b, m)))))
+                .collect()
+        } else {
+            vec![None]
+        };
+        for mode in modes {
+            let mut s = small(base.clone());
+            if let Some((shading, blinn, spot)) = mode {
+                scene::Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), ..Default::default() }.apply(&mut s).unwrap();
+            }
+            let name = format!("{} {mode:?}", s.name);
+            let f = crate::util::renderer()
+                .capture(&s, &realtime::CaptureOptions { hdr: true, masks: true, msaa: 1 })
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_finite(&name, &f);
+            assert_hdr_matches_png(&name, &f);
+            frames += 1;
+        }
+    }
+    assert!(frames > 300, "{frames} frames checked");
+}
