@@ -66,6 +66,9 @@ pub struct Frame {
     pub hdr: Option<Vec<[f32; 4]>>,
     /// The mask target, when asked for.
     pub masks: Option<Image>,
+    /// The depth buffer of the HDR frame (0 near … 1 far, row-major), when the HDR copy was
+    /// asked for and the depth format can be read back (single-sample, 32-bit float depth).
+    pub depth: Option<Vec<f32>>,
     /// The plan of the colour frame (with MSAA it has no mask target: the masks' frame is
     /// [`Renderer::plan`] of the scene with masks).
     pub plan: FramePlan,
@@ -148,15 +151,16 @@ impl Renderer {
             masks_ms = Some(ms(t));
         }
 
-        let (hdr, hdr_ms) = if options.hdr {
+        let (hdr, depth, hdr_ms) = if options.hdr {
             let t = Instant::now();
             let target = targets(HDR_FORMAT, false)?;
             self.render(prepared, scene, &target.views())?;
             let back = target.read(self)?;
-            (Some(hdr_pixels(&back.color)), Some(ms(t)))
+            let depth = target.read_depth(self)?;
+            (Some(hdr_pixels(&back.color)), depth, Some(ms(t)))
         } else {
-            (None, None)
+            (None, None, None)
         };
-        Ok(Frame { color, hdr, masks, plan, timings: Timings { prepare_ms: 0.0, render_ms, readback_ms, hdr_ms, masks_ms } })
+        Ok(Frame { color, hdr, depth, masks, plan, timings: Timings { prepare_ms: 0.0, render_ms, readback_ms, hdr_ms, masks_ms } })
     }
 }

@@ -12,6 +12,12 @@
 use crate::error::Error;
 use crate::renderer::{Renderer, TargetViews, MASK_FORMAT};
 
+/// Whether the depth aspect of `format` can be copied to a buffer (WebGPU allows it for 32-bit
+/// float depth, not for `Depth24Plus*`), single-sample only.
+fn depth_copyable(format: wgpu::TextureFormat, samples: u32) -> bool {
+    samples == 1 && matches!(format, wgpu::TextureFormat::Depth32Float | wgpu::TextureFormat::Depth32FloatStencil8)
+}
+
 struct Readable {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
@@ -139,7 +145,9 @@ impl Offscreen {
             sample_count: samples,
             dimension: wgpu::TextureDimension::D2,
             format: depth_format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            // COPY_SRC: the depth aspect can be read back (see `read_depth`) where the format
+            // allows it.
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | if depth_copyable(depth_format, samples) { wgpu::TextureUsages::COPY_SRC } else { wgpu::TextureUsages::empty() },
             view_formats: &[],
         });
         let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
@@ -216,6 +224,48 @@ impl Offscreen {
             samples: self.samples,
             resolve,
         }
+    }
+
+    /// Reads the depth buffer back as f32 (0 near … 1 far), where the format's depth aspect can
+    /// be copied (`Depth32Float`, `Depth32FloatStencil8`, single-sample); `None` otherwise
+    /// (`Depth24PlusStencil8`'s depth is not copyable in WebGPU). For the finiteness checks:
+    /// it allocates its buffer on each call.
+    pub fn read_depth(&self, r: &Renderer) -> Result<Option<Vec<f32>>, Error> {
+        if !depth_copyable(self.depth_format, self.samples) {
+            return Ok(None);
+        }
+        let [w, h] = self.size;
+        let padded_row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = r.device().create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback: depth"),
+            size: padded_row as u64 * h as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = r.device().create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback: depth") });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo { texture: &self.depth, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::DepthOnly },
+            wgpu::TexelCopyBufferInfo { buffer: &buffer, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded_row), rows_per_image: Some(h) } },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        r.queue().submit([encoder.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        buffer.map_async(wgpu::MapMode::Read, .., move |res| {
+            let _ = tx.send(res);
+        });
+        r.wait_idle()?;
+        match rx.recv_timeout(std::time::Duration::from_secs(60)) {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => return Err(Error::Readback(e.to_string())),
+            Err(_) => return Err(Error::Readback("the GPU did not map the depth readback within 60 s".into())),
+        }
+        let mapped = buffer.get_mapped_range(..).map_err(|e| Error::Readback(e.to_string()))?;
+        let mut out = Vec::with_capacity((w * h) as usize);
+        for y in 0..h as usize {
+            let row = &mapped[y * padded_row as usize..][..(w * 4) as usize];
+            out.extend(row.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])));
+        }
+        Ok(Some(out))
     }
 
     /// Copies the colour (with MSAA: the resolved colour) and mask targets out and waits for

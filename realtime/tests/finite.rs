@@ -13,6 +13,12 @@ fn assert_finite(name: &str, frame: &Frame) {
     let hdr = frame.hdr.as_ref().expect("hdr captured");
     let bad: Vec<_> = hdr.iter().enumerate().filter(|(_, p)| !p.iter().all(|c| c.is_finite())).take(5).collect();
     assert!(bad.is_empty(), "{name}: non-finite HDR pixels (index, value): {bad:?}");
+    // Depth where the format can be read back (32-bit float depth): finite and within [0, 1].
+    if let Some(depth) = &frame.depth {
+        assert_eq!(depth.len(), hdr.len(), "{name}: one depth per pixel");
+        let bad: Vec<_> = depth.iter().enumerate().filter(|(_, d)| !(d.is_finite() && (0.0..=1.0).contains(*d))).take(5).collect();
+        assert!(bad.is_empty(), "{name}: depth outside [0, 1] or not finite (index, value): {bad:?}");
+    }
 }
 
 /// Where the HDR value lies within [0, 1] the 8-bit frame holds it, to rounding and f16.
@@ -121,6 +127,7 @@ fn finite_hdr_of_every_hard_case_in_every_mode() {
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_finite(&name, &f);
             assert_hdr_matches_png(&name, &f);
+            assert!(f.depth.is_some(), "{name}: the depth of a {} frame is read back", f.plan.depth_format);
             frames += 1;
         }
     }
