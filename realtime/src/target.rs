@@ -1,7 +1,8 @@
 //! Offscreen targets and their readback: colour, depth (with stencil only when the frame has
 //! halos) and the optional mask target, with readback buffers whose rows are padded to
-//! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) and unpadded on the CPU. Allocated once per size
-//! and reused frame after frame.
+//! `COPY_BYTES_PER_ROW_ALIGNMENT` (256 bytes) and unpadded on the CPU. A caller that keeps an
+//! `Offscreen` (the viewer, the bench) reuses it frame after frame; `Renderer::capture` builds
+//! fresh targets on every call.
 //!
 //! With MSAA the colour and depth targets are multisampled and the colour is resolved, at the
 //! end of the render pass, into a single-sample target of the same format: that one is read
