@@ -34,7 +34,7 @@ impl CaseRenderer for Realtime {
 
     fn render(&mut self, scene: &Scene) -> Result<Rendered, String> {
         let t = Instant::now();
-        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1 }).map_err(|e| e.to_string())?;
+        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, ..Default::default() }).map_err(|e| e.to_string())?;
         let seconds = t.elapsed().as_secs_f64();
         let masks = f.masks.ok_or("the realtime renderer returned no masks")?;
         let plan = serde_json::to_value(&f.plan).map_err(|e| e.to_string())?;
@@ -96,7 +96,7 @@ impl CostBackend for CostRenderers {
     fn realtime(&mut self, scene: &Scene, msaa: u32, runs: usize) -> Result<(scene::Image, Vec<f64>), String> {
         let r = &self.realtime.renderer;
         let prepared = r.prepare(scene).map_err(|e| e.to_string())?;
-        let options = realtime::CaptureOptions { hdr: false, masks: false, msaa };
+        let options = realtime::CaptureOptions { hdr: false, masks: false, msaa, ..Default::default() };
         let mut frame = r.capture_prepared(&prepared, scene, &options).map_err(|e| e.to_string())?;
         let mut secs = Vec::with_capacity(runs);
         for _ in 0..runs.max(1) {

@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::error::Error;
 use crate::plan::FramePlan;
 use crate::prepared::Prepared;
-use crate::renderer::{Renderer, COLOR_FORMAT, HDR_FORMAT};
+use crate::renderer::{Renderer, TargetViews, COLOR_FORMAT, HDR_FORMAT};
 use crate::target::Offscreen;
 
 /// What to read back besides the colour frame, and how many samples per pixel to draw.
@@ -31,12 +31,15 @@ pub struct CaptureOptions {
     /// [`Renderer::sample_counts`] (4); others are refused with
     /// [`Error::UnsupportedSamples`].
     pub msaa: u32,
+    /// What the frame shows (`scene::view`, default the colour); a debug view needs `msaa`
+    /// 1. The HDR copy and the masks are of the same view.
+    pub view: scene::View,
 }
 
 impl Default for CaptureOptions {
     /// Colour only, no MSAA.
     fn default() -> Self {
-        Self { hdr: false, masks: false, msaa: 1 }
+        Self { hdr: false, masks: false, msaa: 1, view: scene::View::Color }
     }
 }
 
@@ -127,7 +130,7 @@ impl Renderer {
         };
         let target = targets(COLOR_FORMAT, options.masks)?;
         let t = Instant::now();
-        let (plan, _) = self.render(prepared, scene, &target.views())?;
+        let (plan, _) = self.render(prepared, scene, &TargetViews { view: options.view, ..target.views() })?;
         self.wait_idle()?;
         let render_ms = ms(t);
         let t = Instant::now();
@@ -145,7 +148,7 @@ impl Renderer {
         if options.masks && samples > 1 {
             let t = Instant::now();
             let target = Offscreen::for_scene(self, scene, COLOR_FORMAT, true);
-            self.render(prepared, scene, &target.views())?;
+            self.render(prepared, scene, &TargetViews { view: options.view, ..target.views() })?;
             let back = target.read(self)?;
             masks = back.masks.map(|rgba| Image { width: w, height: h, rgba });
             masks_ms = Some(ms(t));
@@ -154,7 +157,7 @@ impl Renderer {
         let (hdr, depth, hdr_ms) = if options.hdr {
             let t = Instant::now();
             let target = targets(HDR_FORMAT, false)?;
-            self.render(prepared, scene, &target.views())?;
+            self.render(prepared, scene, &TargetViews { view: options.view, ..target.views() })?;
             let back = target.read(self)?;
             let depth = target.read_depth(self)?;
             (Some(hdr_pixels(&back.color)), depth, Some(ms(t)))

@@ -16,7 +16,7 @@
 //! ```no_run
 //! let scene = scene::load(std::path::Path::new("assets/scenes/stencil.toml"))?;
 //! let renderer = realtime::Renderer::new_headless()?;
-//! let frame = renderer.capture(&scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1 })?;
+//! let frame = renderer.capture(&scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, ..Default::default() })?;
 //! realtime::output::write_color_png(std::path::Path::new("frame.png"), &frame.color)?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

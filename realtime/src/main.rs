@@ -9,10 +9,10 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use scene::overrides::{parse_camera, parse_shading, parse_size, parse_spot};
-use scene::{Overrides, Shading, SpotModel};
+use scene::{Overrides, Shading, SpotModel, View};
 
 #[derive(Parser)]
-#[command(name = "realtime", version, about = "Verity's wgpu renderer: draws a scene per the frame contract, headless")]
+#[command(name = "realtime", version, about = "Verity's wgpu renderer: draws a scene per the frame contract, headless or in a window")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -95,6 +95,10 @@ struct RenderArgs {
     /// in a second, single-sample frame.
     #[arg(long, value_name = "N", default_value_t = 1)]
     msaa: u32,
+    /// Show a debug view instead of the colour (color, stencil, depth, normals, ids, emission,
+    /// ambient, diffuse, specular, spot1..spot3; see docs/debug-views.md). Single-sample.
+    #[arg(long, value_parser = View::parse, default_value = "color", value_name = "NAME")]
+    view: View,
     /// Print the frame plan as a table.
     #[arg(long)]
     plan: bool,
@@ -154,10 +158,14 @@ fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
     let renderer = realtime::Renderer::new_headless()?;
     let info = renderer.adapter_info().clone();
     renderer.check_samples(args.msaa)?;
+    if args.view != View::Color && args.msaa != 1 {
+        bail!("--view {} is single-sample (it shows what each pixel centre sees): drop --msaa {}", args.view, args.msaa);
+    }
     let (plan, timings) = match &args.out {
+        None if args.view != View::Color => (renderer.plan_with_view(scene, realtime::COLOR_FORMAT, false, args.view), None),
         None => (renderer.plan_with_samples(scene, realtime::COLOR_FORMAT, false, args.msaa), None),
         Some(out) => {
-            let options = realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some(), msaa: args.msaa };
+            let options = realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some(), msaa: args.msaa, view: args.view };
             let frame = renderer.capture(scene, &options)?;
             realtime::output::write_color_png(out, &frame.color).with_context(|| format!("writing {}", out.display()))?;
             if let (Some(path), Some(hdr)) = (&args.exr, &frame.hdr) {
@@ -171,6 +179,11 @@ fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
     };
     if args.plan {
         print!("{plan}");
+    }
+    if args.view != View::Color && !args.json {
+        for line in scene::view::legend(args.view, scene) {
+            println!("{}: {line}", args.view);
+        }
     }
     if args.json {
         let record = serde_json::json!({

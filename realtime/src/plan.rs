@@ -3,7 +3,7 @@
 //! the draw's [`PipelineKey`]), so the plan printed by `realtime render --plan` and asserted by
 //! the tests is the frame that ran, not a description beside it.
 
-use scene::{Effects, LightingEffect, MaterialKind, Scene, Shading, SpotModel};
+use scene::{Effects, LightingEffect, MaterialKind, Scene, Shading, SpotModel, View};
 use serde::Serialize;
 use std::fmt;
 
@@ -185,16 +185,22 @@ impl ShaderKind {
         }
     }
 
-    /// Pipeline-overridable constants (WGSL `override`) this pipeline sets.
-    pub fn constants(&self) -> Vec<Constant> {
-        match *self {
-            // Flat's fragment stage only reads per-face results: the constants belong to the
-            // compute pass.
+    /// Pipeline-overridable constants (WGSL `override`) this pipeline sets for `view`.
+    /// `VIEW` is set only for a surface view (its default is the colour; the stencil view
+    /// draws the colour frame and reads the stencil after it).
+    pub fn constants(&self, view: View) -> Vec<Constant> {
+        let mut c = match *self {
+            // Flat's fragment stage only reads per-face results: the lighting constants belong
+            // to the compute pass.
             ShaderKind::Lit { shading: Shading::Flat, .. } => vec![],
             ShaderKind::Lit { blinn, spot, .. } => lighting_constants(blinn, spot),
             ShaderKind::Unlit { glass, .. } => vec![Constant { name: "GLASS", value: glass as u32 as f64 }],
-            ShaderKind::Halo => vec![],
+            ShaderKind::Halo => return vec![],
+        };
+        if view.is_surface() {
+            c.push(Constant { name: "VIEW", value: view.code() as f64 });
         }
+        c
     }
 
     /// Short description, e.g. `lit phong (diffuse map, specular map)`.
@@ -261,9 +267,17 @@ pub struct PipelineKey {
     pub masks: bool,
     /// MSAA samples per pixel of every attachment (1: no multisampling).
     pub samples: u32,
+    /// What the frame shows (`scene::view`).
+    pub view: View,
 }
 
 impl PipelineKey {
+    /// Whether the draw writes the colour target: in a surface view glass and halos (which
+    /// own no depth) write none, so the view shows the depth owner behind them.
+    pub fn writes_color(&self) -> bool {
+        !(self.view.is_surface() && matches!(self.role, DrawRole::Glass | DrawRole::Halo { .. }))
+    }
+
     /// The pipeline's label: what it draws.
     pub fn label(&self) -> String {
         let mut s = format!("{}: {}", self.role.label(), self.shader.describe());
@@ -275,6 +289,12 @@ impl PipelineKey {
         }
         if self.samples > 1 {
             s += &format!(" msaa{}", self.samples);
+        }
+        if self.view.is_surface() {
+            s += &format!(" view {}", self.view);
+            if !self.writes_color() {
+                s += " (no colour writes)";
+            }
         }
         s
     }
@@ -362,6 +382,8 @@ pub struct PlanTargets {
     /// MSAA samples per pixel (1: none; above 1 the colour is resolved into a single-sample
     /// target at the end of the pass, and no mask target can be attached).
     pub samples: u32,
+    /// What the frame shows (`scene::view`; debug views are single-sample).
+    pub view: View,
 }
 
 /// The whole frame: one optional compute pass, then one render pass with one clear and the
@@ -393,7 +415,10 @@ pub struct FramePlan {
     pub samples_textures: bool,
     /// The Flat compute pass, when lit objects are Flat shaded.
     pub compute: Option<ComputePlan>,
-    /// Render passes (always 1: every step shares one pass and one clear).
+    /// What the frame shows (`color`, or a debug view).
+    pub view: View,
+    /// Render passes: 1 (every step shares one pass and one clear), 2 for the stencil view
+    /// (a full-screen pass reads the stencil after the frame).
     pub render_passes: u32,
     /// The steps, in order.
     pub passes: Vec<PassPlan>,
@@ -413,6 +438,7 @@ impl FramePlan {
                 depth_format: targets.depth_format,
                 masks: targets.masks,
                 samples: targets.samples,
+                view: targets.view,
             };
             let o = &scene.objects[i];
             if matches!(shader, ShaderKind::Lit { shading: Shading::Flat, .. }) && !flat_objects.contains(&i) {
@@ -434,7 +460,7 @@ impl FramePlan {
                 shader,
                 vertex_entry,
                 fragment_entry,
-                constants: shader.constants(),
+                constants: shader.constants(targets.view),
                 textures: textures_of(scene, i, shader),
                 state: role.state(),
                 key,
@@ -515,7 +541,8 @@ impl FramePlan {
             blending,
             samples_textures,
             compute,
-            render_passes: 1,
+            view: targets.view,
+            render_passes: if targets.view == View::Stencil { 2 } else { 1 },
             passes,
         }
     }
@@ -640,7 +667,7 @@ impl fmt::Display for FramePlan {
                 }
             }
         }
-        let [r, g, b, a] = self.clear_color;
+        let [r, g, b, a] = if self.view.is_surface() { [0.0, 0.0, 0.0, 1.0] } else { self.clear_color };
         writeln!(f, "render pass 1: clear colour ({r}, {g}, {b}, {a}), depth 1{}", if self.stencil { ", stencil 0" } else { "" })?;
         for p in &self.passes {
             writeln!(f, "  {}. {}", p.step, p.name)?;
@@ -653,6 +680,15 @@ impl fmt::Display for FramePlan {
                 }
                 writeln!(f, "        state     {}", d.state)?;
             }
+        }
+        if self.view == View::Stencil {
+            writeln!(
+                f,
+                "render pass 2: view stencil: one full-screen triangle reads the stencil aspect and writes each bit's colour{}",
+                if self.stencil { "" } else { " (no stencil aspect: cleared to black)" }
+            )?;
+        } else if self.view.is_surface() {
+            writeln!(f, "view {}: every draw writes the view instead of its colour; glass and halos write no colour", self.view)?;
         }
         Ok(())
     }

@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use scene::{Effects, Scene, Shading, SpotModel};
+use scene::{Effects, Scene, Shading, SpotModel, View};
 
 use crate::error::Error;
 use crate::plan::{Blend, Compare, Cull, FramePlan, MaskChannel, PipelineKey, PlanTargets, ShaderKind, StencilOp};
@@ -116,6 +116,9 @@ pub struct Renderer {
     modules: Mutex<HashMap<ModuleKey, wgpu::ShaderModule>>,
     pipelines: Mutex<HashMap<PipelineKey, wgpu::RenderPipeline>>,
     compute_pipelines: Mutex<HashMap<(bool, SpotModel), wgpu::ComputePipeline>>,
+    /// The stencil view's pass: its bind group layout and its pipeline per colour format.
+    stencil_view_layout: wgpu::BindGroupLayout,
+    stencil_view_pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -214,7 +217,22 @@ impl Renderer {
             mipmap_filter: wgpu::MipmapFilterMode::Linear,
             ..Default::default()
         });
+        let stencil_view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("view stencil: the stencil aspect"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Uint,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
         Renderer {
+            stencil_view_layout,
+            stencil_view_pipelines: Mutex::new(HashMap::new()),
             adapter_info,
             device,
             queue,
@@ -294,7 +312,13 @@ impl Renderer {
     /// frame a capture at that count draws; see [`crate::CaptureOptions::msaa`]).
     pub fn plan_with_samples(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool, samples: u32) -> FramePlan {
         let depth_format = self.depth_format_for(&Effects::of(scene));
-        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples })
+        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples, view: View::Color })
+    }
+
+    /// The plan of debug view `view` of `scene` (single-sample; see `scene::view`).
+    pub fn plan_with_view(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool, view: View) -> FramePlan {
+        let depth_format = self.depth_format_for(&Effects::of(scene));
+        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples: 1, view })
     }
 
     /// The MSAA sample counts this renderer draws with: 1 and 4, the counts WebGPU guarantees
@@ -439,7 +463,7 @@ impl Renderer {
         });
         let state = key.role.state();
         let (vs, fs) = key.shader.entry_points();
-        let constants: Vec<(&str, f64)> = key.shader.constants().iter().map(|c| (c.name, c.value)).collect();
+        let constants: Vec<(&str, f64)> = key.shader.constants(key.view).iter().map(|c| (c.name, c.value)).collect();
         let options = || wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
         let blend = state.blend.map(|Blend::AlphaOver| {
             let over = wgpu::BlendComponent {
@@ -449,7 +473,8 @@ impl Renderer {
             };
             wgpu::BlendState { color: over, alpha: over }
         });
-        let mut targets = vec![Some(wgpu::ColorTargetState { format: key.color_format, blend, write_mask: wgpu::ColorWrites::ALL })];
+        let write_mask = if key.writes_color() { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() };
+        let mut targets = vec![Some(wgpu::ColorTargetState { format: key.color_format, blend, write_mask })];
         if key.masks {
             let channel = match state.mask {
                 MaskChannel::Object => wgpu::ColorWrites::RED,
@@ -605,6 +630,20 @@ impl Renderer {
             }
             (_, Some(_), None) => {}
         }
+        if target.view != View::Color && target.samples != 1 {
+            return Err(Error::Mismatch(format!(
+                "the {} view is single-sample (it shows what each pixel centre sees): draw it without MSAA, not with {} samples",
+                target.view, target.samples
+            )));
+        }
+        let stencil_view = match (target.view, target.depth_format.has_stencil_aspect(), target.stencil) {
+            (View::Stencil, true, None) => {
+                return Err(Error::Mismatch("the stencil view reads the stencil aspect: give TargetViews::stencil (a StencilOnly view of the depth texture)".into()))
+            }
+            (View::Stencil, true, Some(v)) => Some(Some(v)),
+            (View::Stencil, false, _) => Some(None),
+            _ => None,
+        };
         let effects = Effects::of(scene);
         if !effects.halos.is_empty() && !target.depth_format.has_stencil_aspect() {
             return Err(Error::Mismatch(format!(
@@ -620,6 +659,7 @@ impl Renderer {
                 depth_format: target.depth_format,
                 masks: target.masks.is_some(),
                 samples: target.samples,
+                view: target.view,
             },
         );
         let pipelines: Vec<wgpu::RenderPipeline> = plan.draws().map(|d| self.pipeline(&d.key)).collect::<Result<_, _>>()?;
@@ -638,7 +678,8 @@ impl Renderer {
             }
         }
 
-        let [r, g, b, a] = scene.clear_color;
+        // A surface view shows black where no surface is.
+        let [r, g, b, a] = if target.view.is_surface() { [0.0, 0.0, 0.0, 1.0] } else { scene.clear_color };
         // With MSAA the samples are resolved into `target.resolve` at the end of the pass and
         // are not needed after it.
         let color_store = if target.resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store };
@@ -658,7 +699,10 @@ impl Renderer {
         }
         // Depth and stencil are not needed after the pass: their contents need not be stored.
         let depth_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard };
-        let stencil_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(0), store: wgpu::StoreOp::Discard };
+        // The stencil view reads the stencil in a second pass.
+        let stencil_store = if stencil_view.is_some() { wgpu::StoreOp::Store } else { wgpu::StoreOp::Discard };
+        let stencil_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(0), store: stencil_store };
+        let stencil_pipeline = stencil_view.map(|_| self.stencil_view_pipeline(target.color_format)).transpose()?;
         let label = format!("frame: {}", scene.name);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(&label),
@@ -699,7 +743,79 @@ impl Renderer {
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
+        drop(pass);
+        if let (Some(stencil), Some(pipeline)) = (stencil_view, stencil_pipeline) {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("view stencil: the stencil bits after the frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target.color,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            // Without a stencil aspect (no halos) the stencil is all zero: the clear is the view.
+            if let Some(stencil) = stencil {
+                let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("view stencil: the stencil aspect"),
+                    layout: &self.stencil_view_layout,
+                    entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(stencil) }],
+                });
+                pass.set_pipeline(&pipeline);
+                pass.set_bind_group(0, &group, &[]);
+                pass.draw(0..3, 0..1);
+            }
+        }
         Ok(plan)
+    }
+
+    /// The stencil view's full-screen pipeline for colour format `format`.
+    fn stencil_view_pipeline(&self, format: wgpu::TextureFormat) -> Result<wgpu::RenderPipeline, Error> {
+        if let Some(p) = self.stencil_view_pipelines.lock().unwrap_or_else(|e| e.into_inner()).get(&format) {
+            return Ok(p.clone());
+        }
+        let source = crate::shaders::compose(&[&crate::shaders::stencil_palette_snippet(), crate::shaders::STENCIL_VIEW]);
+        let pipeline = self.checked(
+            || "creating the stencil view's pipeline".into(),
+            || {
+                let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("view stencil"),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                });
+                let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("view stencil"),
+                    bind_group_layouts: &[Some(&self.stencil_view_layout)],
+                    immediate_size: 0,
+                });
+                self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("view stencil: full-screen, each bit its colour"),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("vs_fullscreen"),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    primitive: wgpu::PrimitiveState::default(),
+                    depth_stencil: None,
+                    multisample: wgpu::MultisampleState::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_stencil"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            },
+        )?;
+        self.stencil_view_pipelines.lock().unwrap_or_else(|e| e.into_inner()).insert(format, pipeline.clone());
+        Ok(pipeline)
     }
 
     /// Records and submits the frame of `scene` into `target` (see [`Renderer::encode`]);
@@ -743,6 +859,11 @@ pub struct TargetViews<'a> {
     /// With `samples > 1`, the single-sample colour target (same format) that receives the
     /// resolved frame; `None` with 1 sample.
     pub resolve: Option<&'a wgpu::TextureView>,
+    /// What the frame shows (`scene::view`; anything but the colour needs `samples == 1`).
+    pub view: View,
+    /// A `StencilOnly` view of `depth` (its texture with `TEXTURE_BINDING` usage), which the
+    /// stencil view reads; needed only for that view of a frame with halos.
+    pub stencil: Option<&'a wgpu::TextureView>,
 }
 
 fn compare(c: Compare) -> wgpu::CompareFunction {

@@ -101,6 +101,8 @@ pub struct Offscreen {
     #[allow(dead_code)]
     depth: wgpu::Texture,
     depth_view: wgpu::TextureView,
+    /// The stencil aspect, for the stencil view (single-sample frames with halos).
+    stencil_view: Option<wgpu::TextureView>,
     masks: Option<Readable>,
 }
 
@@ -139,6 +141,7 @@ impl Offscreen {
 
     fn build(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool, samples: u32) -> Offscreen {
         let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
+        let stencil_readable = samples == 1 && depth_format.has_stencil_aspect();
         let depth = r.device().create_texture(&wgpu::TextureDescriptor {
             label: Some("target: depth"),
             size: extent,
@@ -147,11 +150,20 @@ impl Offscreen {
             dimension: wgpu::TextureDimension::D2,
             format: depth_format,
             // COPY_SRC: the depth aspect can be read back (see `read_depth`) where the format
-            // allows it.
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | if depth_copyable(depth_format, samples) { wgpu::TextureUsages::COPY_SRC } else { wgpu::TextureUsages::empty() },
+            // allows it. TEXTURE_BINDING: the stencil view reads the stencil aspect.
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | if depth_copyable(depth_format, samples) { wgpu::TextureUsages::COPY_SRC } else { wgpu::TextureUsages::empty() }
+                | if stencil_readable { wgpu::TextureUsages::TEXTURE_BINDING } else { wgpu::TextureUsages::empty() },
             view_formats: &[],
         });
         let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
+        let stencil_view = stencil_readable.then(|| {
+            depth.create_view(&wgpu::TextureViewDescriptor {
+                label: Some("target: stencil aspect"),
+                aspect: wgpu::TextureAspect::StencilOnly,
+                ..Default::default()
+            })
+        });
         let multisampled = (samples > 1).then(|| {
             let texture = r.device().create_texture(&wgpu::TextureDescriptor {
                 label: Some(&format!("target: colour, {samples} samples")),
@@ -175,6 +187,7 @@ impl Offscreen {
             multisampled,
             depth,
             depth_view,
+            stencil_view,
             masks: masks.then(|| Readable::new(r, "target: masks", size, MASK_FORMAT)),
         }
     }
@@ -224,6 +237,8 @@ impl Offscreen {
             masks: self.masks.as_ref().map(|m| &m.view),
             samples: self.samples,
             resolve,
+            view: scene::View::Color,
+            stencil: self.stencil_view.as_ref(),
         }
     }
 

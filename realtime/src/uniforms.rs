@@ -6,7 +6,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4};
 use scene::{MaterialKind, Role, Scene};
 
-/// `struct Frame` (128 bytes).
+/// `struct Frame` (144 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct FrameUniform {
@@ -14,6 +14,8 @@ pub struct FrameUniform {
     pub clip_from_view: [[f32; 4]; 4],
     /// offset 64
     pub view_from_world: [[f32; 4]; 4],
+    /// offset 128: (near, far, 0, 0) of the depth view
+    pub view_depth_range: [f32; 4],
 }
 
 /// `struct Object` (224 bytes).
@@ -40,7 +42,7 @@ pub struct ObjectUniform {
     pub _pad: u32,
 }
 
-const _: () = assert!(std::mem::size_of::<FrameUniform>() == 128);
+const _: () = assert!(std::mem::size_of::<FrameUniform>() == 144);
 const _: () = assert!(std::mem::size_of::<ObjectUniform>() == 224);
 
 fn mat4(m: DMat4) -> [[f32; 4]; 4] {
@@ -62,6 +64,10 @@ impl FrameUniform {
         Self {
             clip_from_view: mat4(scene.camera.clip_from_view(scene.aspect())),
             view_from_world: mat4(scene.camera.view_from_world()),
+            view_depth_range: {
+                let [n, f] = scene::view::depth_range(scene);
+                [n as f32, f as f32, 0.0, 0.0]
+            },
         }
     }
 }

@@ -90,7 +90,7 @@ fn finite_hdr_at_the_edges_of_the_lighting_parameters() {
                     let model = crate::util::object(&s, "model");
                     s.objects[model].transform.scale = scale;
                     let label = format!("lighting-edge-{name}-{scale_name}-{}-{}", shading.name(), realtime::plan::spot_name(spot));
-                    let f = crate::util::renderer().capture(&s, &realtime::CaptureOptions { hdr: true, masks: false, msaa: 1 }).unwrap_or_else(|e| panic!("{label}: {e}"));
+                    let f = crate::util::renderer().capture(&s, &realtime::CaptureOptions { hdr: true, masks: false, msaa: 1, ..Default::default() }).unwrap_or_else(|e| panic!("{label}: {e}"));
                     assert_finite(&label, &f);
                 }
             }
@@ -123,7 +123,7 @@ fn finite_hdr_of_every_hard_case_in_every_mode() {
             }
             let name = format!("{} {mode:?}", s.name);
             let f = crate::util::renderer()
-                .capture(&s, &realtime::CaptureOptions { hdr: true, masks: true, msaa: 1 })
+                .capture(&s, &realtime::CaptureOptions { hdr: true, masks: true, msaa: 1, ..Default::default() })
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_finite(&name, &f);
             assert_hdr_matches_png(&name, &f);

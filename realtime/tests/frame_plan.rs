@@ -145,7 +145,7 @@ fn frame_plan_follows_visibility_and_renumbers_bits() {
 fn frame_plan_returned_by_capture_is_the_one_that_ran() {
     let mut scene = bundled("lighting");
     scene::Overrides { shading: Some(Shading::Flat), size: Some([64, 64]), ..Default::default() }.apply(&mut scene).unwrap();
-    let frame = renderer().capture(&scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1 }).unwrap();
+    let frame = renderer().capture(&scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, ..Default::default() }).unwrap();
     assert_eq!(frame.plan, renderer().plan(&scene, COLOR_FORMAT, true));
     let json = serde_json::to_value(&frame.plan).unwrap();
     assert_eq!(json["compute"]["dispatches"][0]["faces"], 960);

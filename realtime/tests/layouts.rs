@@ -91,7 +91,11 @@ fn uniforms_wgsl_match_rust_layout() {
         src,
         "Frame",
         size_of::<FrameUniform>(),
-        &[("clip_from_view", offset_of!(FrameUniform, clip_from_view)), ("view_from_world", offset_of!(FrameUniform, view_from_world))],
+        &[
+            ("clip_from_view", offset_of!(FrameUniform, clip_from_view)),
+            ("view_from_world", offset_of!(FrameUniform, view_from_world)),
+            ("view_depth_range", offset_of!(FrameUniform, view_depth_range)),
+        ],
     );
     assert_layout(
         src,
@@ -112,6 +116,6 @@ fn uniforms_wgsl_match_rust_layout() {
 
 #[test]
 fn flat_face_components_stride_matches_buffer() {
-    let (span, _) = layout(realtime::shaders::LIGHTING, "Components");
-    assert_eq!(span as u64, realtime::flat::FACE_BYTES, "bytes per face of the Flat components buffer");
+    let (span, _) = layout(realtime::shaders::LIGHTING, "FlatFace");
+    assert_eq!(span as u64, realtime::flat::FACE_BYTES, "bytes per face of the Flat faces buffer");
 }

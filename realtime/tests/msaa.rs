@@ -41,7 +41,7 @@ fn capture(name: &str, scene: &Scene, options: CaptureOptions) -> Frame {
 }
 
 fn msaa(samples: u32, masks: bool) -> CaptureOptions {
-    CaptureOptions { hdr: false, masks, msaa: samples }
+    CaptureOptions { hdr: false, masks, msaa: samples, ..Default::default() }
 }
 
 #[test]
@@ -191,7 +191,7 @@ fn msaa_masks_come_from_a_single_sample_frame() {
 #[test]
 fn msaa_hdr_copy_is_resolved_too() {
     let s = sphere_scene([64, 64]);
-    let f = renderer().capture(&s, &CaptureOptions { hdr: true, masks: false, msaa: 4 }).unwrap();
+    let f = renderer().capture(&s, &CaptureOptions { hdr: true, masks: false, msaa: 4, ..Default::default() }).unwrap();
     let hdr = f.hdr.as_ref().unwrap();
     for (i, (h, p)) in hdr.iter().zip(f.color.rgba.chunks_exact(4)).enumerate() {
         for k in 0..3 {

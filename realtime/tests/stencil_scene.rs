@@ -188,7 +188,7 @@ fn stencil_depth24_format_draws_the_same_halos() {
     let mut r = realtime::Renderer::new_headless().unwrap();
     r.set_stencil_format(wgpu::TextureFormat::Depth24PlusStencil8).unwrap();
     assert!(r.set_stencil_format(wgpu::TextureFormat::Depth32Float).is_err(), "a format without stencil is refused");
-    let other = r.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1 }).unwrap();
+    let other = r.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, ..Default::default() }).unwrap();
     assert_eq!(other.plan.depth_format, "Depth24PlusStencil8");
     let (a, b) = (frame.masks.as_ref().unwrap(), other.masks.as_ref().unwrap());
     let differ = a.rgba.chunks_exact(4).zip(b.rgba.chunks_exact(4)).filter(|(x, y)| x[1] != y[1]).count();

@@ -27,7 +27,7 @@ pub fn out_dir() -> PathBuf {
 
 /// Renders `scene` with masks (and HDR if asked) and writes `NAME.png` / `NAME-masks.png`.
 pub fn capture(name: &str, scene: &Scene, hdr: bool) -> Frame {
-    let frame = renderer().capture(scene, &CaptureOptions { hdr, masks: true, msaa: 1 }).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let frame = renderer().capture(scene, &CaptureOptions { hdr, masks: true, msaa: 1, ..Default::default() }).unwrap_or_else(|e| panic!("{name}: {e}"));
     let dir = out_dir();
     realtime::output::write_color_png(&dir.join(format!("{name}.png")), &frame.color).expect("write png");
     if let Some(m) = &frame.masks {

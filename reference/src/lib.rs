@@ -40,7 +40,7 @@ pub mod stats;
 pub mod textures;
 
 pub use film::Frame;
-pub use render::{render, trace_primary_only, PrimaryTiming, Settings};
+pub use render::{render, trace_primary_only, Control, PrimaryTiming, Settings};
 pub use stats::Stats;
 
 use std::path::PathBuf;
@@ -95,6 +95,9 @@ pub enum Error {
         /// Why not.
         message: String,
     },
+    /// The render was cancelled through its [`render::Control`].
+    #[error("the render was cancelled")]
+    Cancelled,
     /// A broken invariant (a bug in the reference).
     #[error("internal error: {0}")]
     Internal(String),

@@ -5,7 +5,7 @@
 //!     [--masks MASKS.png] [--shading flat|gouraud|phong] [--blinn | --phong-highlights]
 //!     [--spot off|opengl|direct3d]
 //!     [--spp N] [--precision f32|f64] [--size WxH] [--camera PX,PY,PZ:TX,TY,TZ]
-//!     [--stats STATS.json] [--threads N]
+//!     [--view NAME] [--stats STATS.json] [--threads N]
 //! ```
 //!
 //! Option names are the realtime renderer's where they overlap (both use
@@ -22,7 +22,7 @@ use clap::{Args, Parser, Subcommand};
 
 use reference::{Precision, Settings};
 use scene::overrides::{parse_camera, parse_shading, parse_size, parse_spot};
-use scene::{Overrides, Shading, SpotModel};
+use scene::{Overrides, Shading, SpotModel, View};
 
 #[derive(Parser)]
 #[command(name = "reference", version, about = "Verity's Embree reference: the frame contract, per pixel")]
@@ -80,6 +80,10 @@ struct RenderArgs {
     /// The plan, settings, rays and times as JSON.
     #[arg(long, value_name = "STATS.json")]
     stats: Option<PathBuf>,
+    /// Show a debug view instead of the colour (color, stencil, depth, normals, ids, emission,
+    /// ambient, diffuse, specular, spot1..spot3; see docs/debug-views.md). Single-sample.
+    #[arg(long, value_parser = View::parse, default_value = "color", value_name = "NAME")]
+    view: View,
     /// Worker threads (default: one per core).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
@@ -111,6 +115,9 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     if args.threads == Some(0) {
         bail!("--threads must be at least 1");
     }
+    if args.view != View::Color && args.spp != 1 {
+        bail!("--view {} is single-sample (it shows what each pixel centre sees): drop --spp {}", args.view, args.spp);
+    }
     let outputs: Vec<&PathBuf> = [Some(&args.out), args.exr.as_ref(), args.layers.as_ref(), args.masks.as_ref(), args.stats.as_ref()]
         .into_iter()
         .flatten()
@@ -129,7 +136,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     };
     overrides.apply(&mut scene)?;
 
-    let settings = Settings { spp: args.spp, precision: args.precision, threads: args.threads, progress: std::io::stderr().is_terminal() };
+    let settings = Settings { spp: args.spp, precision: args.precision, threads: args.threads, progress: std::io::stderr().is_terminal(), view: args.view, control: None };
     let mut frame = reference::render(&scene, &settings)?;
 
     let write_start = Instant::now();
@@ -147,6 +154,11 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.stats {
         let json = serde_json::to_string_pretty(&frame.stats)?;
         std::fs::write(p, json + "\n").with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    if args.view != View::Color {
+        for line in scene::view::legend(args.view, &scene) {
+            println!("{}: {line}", args.view);
+        }
     }
     let s = &frame.stats.seconds;
     eprintln!(

@@ -18,13 +18,15 @@
 //! meets the reported triangle's plane, giving `t` (the view depth) and the barycentrics the
 //! shading uses. Embree (f32) only decides which triangle is hit.
 
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use glam::DVec3;
 use rayon::prelude::*;
 
 use scene::model::MAX_HALOS;
-use scene::{Effects, Scene};
+use scene::{view, Effects, Scene, View};
 
 use crate::camera::{self, sample_offsets, PacketRays, RayCamera};
 use crate::embree::{self, RayHit16};
@@ -48,11 +50,59 @@ pub struct Settings {
     pub threads: Option<usize>,
     /// Show a progress bar on stderr (indicatif; drawn only when stderr is a terminal).
     pub progress: bool,
+    /// What the frame shows (`scene::view`; default the colour). Debug views are
+    /// single-sample: `spp` must be 1.
+    pub view: View,
+    /// Cancellation and progress for a render in the background (see [`Control`]).
+    pub control: Option<Control>,
+}
+
+/// Shared between a render and whoever waits for it: a cancel flag, checked before each band
+/// (a cancelled [`render`] returns [`Error::Cancelled`]), and the bands done so far.
+#[derive(Clone, Debug, Default)]
+pub struct Control {
+    cancel: Arc<AtomicBool>,
+    done: Arc<AtomicU64>,
+    total: Arc<AtomicU64>,
+}
+
+impl PartialEq for Control {
+    /// The same control (not a copy with equal counts).
+    fn eq(&self, o: &Self) -> bool {
+        Arc::ptr_eq(&self.cancel, &o.cancel)
+    }
+}
+
+impl Control {
+    /// A fresh control: not cancelled, nothing done.
+    pub fn new() -> Control {
+        Control::default()
+    }
+
+    /// Asks the render to stop (it stops before its next band).
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether [`Control::cancel`] was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
+    /// Fraction of the frame's bands done, 0..=1 (0 before the render starts).
+    pub fn progress(&self) -> f64 {
+        let total = self.total.load(Ordering::Relaxed);
+        if total == 0 {
+            0.0
+        } else {
+            self.done.load(Ordering::Relaxed) as f64 / total as f64
+        }
+    }
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Self { spp: 1, precision: Precision::F64, threads: None, progress: false }
+        Self { spp: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None }
     }
 }
 
@@ -60,6 +110,9 @@ impl Settings {
     fn validate(&self) -> Result<(), Error> {
         if !(1..=16).contains(&self.spp) {
             return Err(Error::Settings(format!("spp must be 1..=16 (N for N×N samples), got {}", self.spp)));
+        }
+        if self.view != View::Color && self.spp != 1 {
+            return Err(Error::Settings(format!("the {} view is single-sample (it shows what the pixel centre sees): use spp 1, got {}", self.view, self.spp)));
         }
         if self.threads == Some(0) {
             return Err(Error::Settings("threads must be at least 1".into()));
@@ -177,6 +230,8 @@ struct Tracer<'a> {
     near: f32,
     far: f32,
     clear: Color,
+    view: View,
+    depth_range: [f64; 2],
 }
 
 /// `v` as f32, rounded up (so a `tfar` from an f64 depth never cuts a hit the exact test keeps).
@@ -190,7 +245,7 @@ fn f32_up(v: f64) -> f32 {
 }
 
 impl<'a> Tracer<'a> {
-    fn new(scene: &'a Scene, p: &'a Prepared) -> Self {
+    fn new(scene: &'a Scene, p: &'a Prepared, view: View) -> Self {
         let cam = &p.geometry.camera;
         let c = scene.clear_color;
         Self {
@@ -200,6 +255,8 @@ impl<'a> Tracer<'a> {
             near: cam.near as f32,
             far: f32_up(cam.far),
             clear: Color::opaque([c[0], c[1], c[2]]),
+            view,
+            depth_range: view::depth_range(scene),
         }
     }
 
@@ -278,17 +335,7 @@ impl<'a> Tracer<'a> {
         let derivs = || uv_derivatives(self.camera(), g, h.tri, pixel, centred.then_some(uv));
         match self.p.materials[g.object] {
             ObjectMaterial::Lit { diffuse_map, specular_map } => {
-                let mut maps = Maps::default();
-                if diffuse_map.is_some() || specular_map.is_some() {
-                    let (ddx, ddy) = derivs();
-                    if let Some(t) = diffuse_map {
-                        let s = sample(&textures[t], uv, lod(&textures[t], ddx, ddy));
-                        maps.diffuse = [s[0], s[1], s[2]];
-                    }
-                    if let Some(t) = specular_map {
-                        maps.specular = sample(&textures[t], uv, lod(&textures[t], ddx, ddy))[0];
-                    }
-                }
+                let maps = self.maps(h, diffuse_map, specular_map, pixel, centred);
                 match &self.p.shader {
                     Some(s) => s.shade(g, h.tri, h.b, dir * h.t, maps, counts),
                     // A lit material without a lighting block (only a scene built in code can
@@ -319,6 +366,45 @@ impl<'a> Tracer<'a> {
             h.g.interpolated_normal(h.tri, h.b)
         };
         DVec3::from(scene::shading::safe_normalize(scene::V3::<f64>::from_f64(n.to_array())).to_f64())
+    }
+
+    /// What a surface view (`View::is_surface`) shows of sample `s`, whose depth owner is `h`.
+    fn view_color(&self, s: &Sample, h: Option<&Hit>, dir: DVec3, pixel: [u32; 2], centred: bool, counts: &mut ShadingCounts) -> Color {
+        let Some(h) = h else { return Color::opaque([0.0; 3]) };
+        let rgb = match self.view {
+            View::Depth => [view::depth_gray(s.depth, self.depth_range); 3],
+            View::Normals => view::normal_color(s.normal.to_array()),
+            View::Ids => {
+                let c = view::id_color(s.object);
+                return Color { hdr: c.map(|v| v as f64 / 255.0), ldr: c };
+            }
+            v => match (self.p.materials[h.g.object], &self.p.shader) {
+                (ObjectMaterial::Lit { diffuse_map, specular_map }, Some(shader)) => {
+                    let maps = self.maps(h, diffuse_map, specular_map, pixel, centred);
+                    shader.view_value(v, h.g, h.tri, h.b, dir * h.t, maps, counts).unwrap_or([0.0; 3])
+                }
+                _ => [0.0; 3],
+            },
+        };
+        Color::opaque(rgb)
+    }
+
+    /// The map factors of a lit hit.
+    fn maps(&self, h: &Hit, diffuse_map: Option<usize>, specular_map: Option<usize>, pixel: [u32; 2], centred: bool) -> Maps {
+        let mut maps = Maps::default();
+        if diffuse_map.is_some() || specular_map.is_some() {
+            let textures = &self.p.geometry.textures;
+            let uv = h.g.uv(h.tri, h.b);
+            let (ddx, ddy) = uv_derivatives(self.camera(), h.g, h.tri, pixel, centred.then_some(uv));
+            if let Some(t) = diffuse_map {
+                let s = sample(&textures[t], uv, lod(&textures[t], ddx, ddy));
+                maps.diffuse = [s[0], s[1], s[2]];
+            }
+            if let Some(t) = specular_map {
+                maps.specular = sample(&textures[t], uv, lod(&textures[t], ddx, ddy))[0];
+            }
+        }
+        maps
     }
 
     /// Colour and alpha of a glass surface; `None` where it is discarded.
@@ -536,12 +622,26 @@ impl<'a> Tracer<'a> {
         for lane in 0..PACKET {
             if let (Some(m), Some(s)) = (&marker[lane], out[lane].as_mut()) {
                 if m.t < depth12[lane] {
+                    owner[lane] = Some(*m);
                     let rgb = self.shade(m, rays.view_dirs[lane], rays.pixels[lane], rays.centred, &mut st.shading);
                     s.color = Color::opaque(rgb);
                     s.depth = m.t;
                     s.normal = self.normal(m);
                     s.object = m.g.object as u32 + 1;
                 }
+            }
+        }
+
+        // A debug view replaces the colour: the stencil bits after pass 2, or what it shows of
+        // the depth owner.
+        if self.view != View::Color {
+            for lane in 0..PACKET {
+                let Some(s) = out[lane].as_mut() else { continue };
+                s.color = if self.view == View::Stencil {
+                    Color::opaque(view::stencil_color(bits[lane]))
+                } else {
+                    self.view_color(s, owner[lane].as_ref(), rays.view_dirs[lane], rays.pixels[lane], rays.centred, &mut st.shading)
+                };
             }
         }
         out
@@ -665,7 +765,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
     let offsets = sample_offsets(n);
     // The pixel-centre sample is one of the grid's for odd N; for even N it is traced apart.
     let centre = (n % 2 == 1).then_some(((n / 2) * n + n / 2) as usize);
-    let tracer = Tracer::new(scene, &prepared);
+    let tracer = Tracer::new(scene, &prepared, settings.view);
     let n_px = (w * h) as usize;
     let bands = h.div_ceil(4) as u64;
     let progress = if settings.progress {
@@ -680,6 +780,10 @@ fn render_in_pool(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
     } else {
         None
     };
+    if let Some(c) = &settings.control {
+        c.done.store(0, Ordering::Relaxed);
+        c.total.store(bands, Ordering::Relaxed);
+    }
     let render_start = Instant::now();
     let mut o = Outputs::new(n_px);
     let rows = 4 * w as usize;
@@ -696,14 +800,26 @@ fn render_in_pool(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
         .into_par_iter()
         .enumerate()
         .map(|(band, (color, hdr, hdr64, depth, normal, object_id, halo_bits, masks))| {
+            if settings.control.as_ref().is_some_and(Control::is_cancelled) {
+                return BandStats::default();
+            }
             let mut out = BandOut { color, hdr, hdr64, depth, normal, object_id, halo_bits, masks };
             let st = tracer.trace_band(band, &mut out, &offsets, centre);
+            if let Some(c) = &settings.control {
+                c.done.fetch_add(1, Ordering::Relaxed);
+            }
             if let Some(bar) = &progress {
                 bar.inc(1);
             }
             st
         })
         .reduce(BandStats::default, |a, b| a + b);
+    if settings.control.as_ref().is_some_and(Control::is_cancelled) {
+        if let Some(bar) = progress {
+            bar.finish_and_clear();
+        }
+        return Err(Error::Cancelled);
+    }
     let halo_masks = prepared.effects.halos.iter().map(|he| o.halo_bits.iter().map(|b| (b >> he.bit) & 1).collect()).collect();
     let render = render_start.elapsed().as_secs_f64();
     if let Some(bar) = progress {
@@ -726,6 +842,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
             spot: lighting.map(|l| l.spot),
             blinn: lighting.map(|l| l.blinn),
             threads: rayon::current_num_threads(),
+            view: settings.view,
         },
         rays: band_stats.rays,
         shading,
@@ -761,7 +878,7 @@ pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryT
     in_pool(settings.threads, || {
         let prepared = prepare(scene, settings.precision)?;
         let Some(op) = &prepared.geometry.opaque else { return Ok(PrimaryTiming { rays: 0, seconds: 0.0 }) };
-        let tracer = Tracer::new(scene, &prepared);
+        let tracer = Tracer::new(scene, &prepared, View::Color);
         let [w, h] = scene.size;
         let start = Instant::now();
         let rays: u64 = (0..h.div_ceil(4))

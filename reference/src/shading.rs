@@ -15,8 +15,10 @@
 
 use glam::DVec3;
 
-use scene::shading::{combine_components, flat_face_inputs, light_components, Components, ShadingLight, ShadingMaterial, ShadingSettings};
-use scene::{Lighting, Real, Scene, Shading, SpotModel, V3};
+use scene::shading::{
+    combine_components, flat_face_inputs, light_components, safe_normalize, spot_factor, Components, ShadingLight, ShadingMaterial, ShadingSettings,
+};
+use scene::{Lighting, Real, Scene, Shading, SpotModel, View, V3};
 
 use crate::geometry::{FrameGeometry, ObjectGeometry};
 
@@ -164,6 +166,52 @@ impl<T: Real> LitShader<T> {
     }
 }
 
+impl<T: Real> LitShader<T> {
+    /// The spot factor of light `k` at view-space point `p` (1 with the spot model off, 0 for
+    /// a light the block does not have).
+    fn spot_at(&self, k: usize, p: V3<T>) -> T {
+        match self.lights.get(k) {
+            Some(light) => spot_factor(safe_normalize(light.position - p), light, &self.settings),
+            None => T::ZERO,
+        }
+    }
+
+    /// What debug view `view` shows of a lit hit (see `scene::view`): one term of the
+    /// equation as it enters the sum, or the spot factor of one light where the shading model
+    /// evaluates it (per hit for Phong, per vertex blended for Gouraud, at the centroid for
+    /// Flat). `None` for the views that are not about lighting.
+    pub fn view_value(&self, view: View, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> Option<[f64; 3]> {
+        let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
+        let term = |c: Components<T>| match view {
+            View::Emission => Some(out(c.emission)),
+            View::Ambient => Some(out(c.ambient.mul_elem(d))),
+            View::Diffuse => Some(out(c.diffuse.mul_elem(d))),
+            View::Specular => Some(out(c.specular.scale(T::from_f64(maps.specular)))),
+            _ => None,
+        };
+        match view {
+            View::Emission | View::Ambient | View::Diffuse | View::Specular => term(self.components(g, tri, b, p, counts)),
+            View::Spot(k) => {
+                let k = k as usize;
+                let f = match self.shading {
+                    Shading::Phong => self.spot_at(k, v3(p)).to_f64(),
+                    Shading::Gouraud => {
+                        let [i0, i1, i2] = g.indices[tri].map(|i| i as usize);
+                        let s = [i0, i1, i2].map(|i| self.spot_at(k, v3(g.view_positions[i])).to_f64());
+                        s[0] * b[0] + s[1] * b[1] + s[2] * b[2]
+                    }
+                    Shading::Flat => {
+                        let (centroid, _) = flat_face_inputs(g.triangle(tri).map(v3::<T>));
+                        self.spot_at(k, centroid).to_f64()
+                    }
+                };
+                Some([f; 3])
+            }
+            _ => None,
+        }
+    }
+}
+
 /// The lit shader in the precision the settings ask for.
 pub enum Shader {
     /// f64 (the default).
@@ -179,6 +227,14 @@ impl Shader {
         match self {
             Shader::F64(s) => s.shade(g, tri, b, p, maps, counts),
             Shader::F32(s) => s.shade(g, tri, b, p, maps, counts),
+        }
+    }
+
+    /// See [`LitShader::view_value`].
+    pub fn view_value(&self, view: View, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> Option<[f64; 3]> {
+        match self {
+            Shader::F64(s) => s.view_value(view, g, tri, b, p, maps, counts),
+            Shader::F32(s) => s.view_value(view, g, tri, b, p, maps, counts),
         }
     }
 

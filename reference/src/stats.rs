@@ -61,6 +61,8 @@ pub struct StatsSettings {
     pub blinn: Option<bool>,
     /// Worker threads.
     pub threads: usize,
+    /// What the frame shows (`color`, or a debug view).
+    pub view: scene::View,
 }
 
 /// Rays (and ray-like plane intersections) cast, per effect.

@@ -18,6 +18,7 @@ pub mod procedural;
 pub mod real;
 pub mod shading;
 pub mod texture;
+pub mod view;
 
 pub use camera::{Camera, CameraRig};
 pub use effects::{Effects, HaloEffect, LightingEffect};
@@ -29,6 +30,7 @@ pub use overrides::Overrides;
 pub use real::{Real, V3};
 pub use shading::SpotModel;
 pub use texture::{Image, Texture};
+pub use view::View;
 
 /// The workspace's `assets/` folder (for tools and tests; scene files name their own paths).
 pub fn assets_dir() -> std::path::PathBuf {

@@ -6,7 +6,7 @@
 // Interleaved vertices: position (3), normal (3), uv (2).
 @group(3) @binding(0) var<storage, read> vertices: array<f32>;
 @group(3) @binding(1) var<storage, read> indices: array<u32>;
-@group(3) @binding(2) var<storage, read_write> faces: array<Components>;
+@group(3) @binding(2) var<storage, read_write> faces: array<FlatFace>;
 
 const FLOATS_PER_VERTEX: u32 = 8u;
 
@@ -26,5 +26,5 @@ fn cs_faces(@builtin(global_invocation_id) id: vec3<u32>) {
     let v1 = view_position(indices[3u * f + 1u]);
     let v2 = view_position(indices[3u * f + 2u]);
     let face = flat_face_inputs(v0, v1, v2);
-    faces[f] = block_components(face.centroid, face.normal);
+    faces[f] = FlatFace(block_components(face.centroid, face.normal), face.normal, view_spots(face.centroid));
 }

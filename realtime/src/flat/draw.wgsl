@@ -6,7 +6,7 @@ enable primitive_index;
 // Composed after shaders/common.wgsl, shaders/lighting.wgsl, a maps snippet and a mask
 // snippet; the `enable` directive is moved to the top of the composed module.
 
-@group(3) @binding(0) var<storage, read> faces: array<Components>;
+@group(3) @binding(0) var<storage, read> faces: array<FlatFace>;
 
 struct FlatVaryings {
     @builtin(position) clip: vec4<f32>,
@@ -28,6 +28,10 @@ fn fs_flat(in: FlatVaryings, @builtin(primitive_index) face: u32) -> FragOut {
     if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
         discard;
     }
-    let rgb = combine_components(faces[face], d.rgb, s);
+    let f = faces[face];
+    var rgb = combine_components(f.components, d.rgb, s);
+    if view_is_surface() {
+        rgb = view_lit(f.components, d.rgb, s, f.spots, f.normal, in.clip.z, object.object_id);
+    }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }

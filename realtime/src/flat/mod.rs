@@ -14,7 +14,8 @@
 //!    `view_from_object` (the same f32 matrix the draw uses), calls `flat_face_inputs`
 //!    (centroid and `safe_normalize` of the face normal; zero for a degenerate face) and
 //!    `light_components`, and stores the four components at the face's index in a storage
-//!    buffer (64 bytes per face). Blinn and the spot model are pipeline constants of this
+//!    buffer (96 bytes per face, with the face normal and the spot factors at the centroid
+//!    that the debug views show). Blinn and the spot model are pipeline constants of this
 //!    pipeline, as they are of the Phong and Gouraud draw pipelines.
 //! 2. **draw** (`draw.wgsl`, `vs_flat` / `fs_flat`), in the render pass: the fragment stage
 //!    reads `faces[primitive_index]` (`enable primitive_index;`, `Features::PRIMITIVE_INDEX`)
@@ -31,8 +32,9 @@ use crate::shaders::{self, Maps};
 
 /// Invocations per workgroup of `cs_faces`.
 pub const WORKGROUP_SIZE: u32 = 64;
-/// Bytes per face in the components buffer (four vec3, each padded to 16).
-pub const FACE_BYTES: u64 = 64;
+/// Bytes per face in the faces buffer (`FlatFace`: the four components, the face normal and
+/// the spot factors for the debug views; six vec3, each padded to 16).
+pub const FACE_BYTES: u64 = 96;
 
 /// The compute stage.
 pub const COMPUTE_WGSL: &str = include_str!("compute.wgsl");
@@ -46,5 +48,5 @@ pub fn compute_source() -> String {
 
 /// The module of Flat draw pipelines.
 pub fn draw_source(maps: Maps, masks: bool) -> String {
-    shaders::compose(&[shaders::COMMON, shaders::LIGHTING, &shaders::maps_snippet(maps), shaders::mask_snippet(masks), DRAW_WGSL])
+    shaders::compose(&[shaders::COMMON, shaders::LIGHTING, shaders::VIEW, &shaders::maps_snippet(maps), shaders::mask_snippet(masks), DRAW_WGSL])
 }

@@ -32,7 +32,14 @@ fn fs_phong(in: PhongVaryings) -> FragOut {
         discard;
     }
     let c = block_components(in.position_view, in.normal_view);
-    let rgb = combine_components(c, d.rgb, s);
+    var rgb = combine_components(c, d.rgb, s);
+    if view_is_surface() {
+        var spots = vec3<f32>(0.0);
+        if VIEW >= VIEW_SPOT1 {
+            spots = view_spots(in.position_view);
+        }
+        rgb = view_lit(c, d.rgb, s, spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
+    }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }
 
@@ -45,6 +52,9 @@ struct GouraudVaryings {
     @location(2) ambient: vec3<f32>,
     @location(3) diffuse: vec3<f32>,
     @location(4) specular: vec3<f32>,
+    // For the debug views only (zero in colour pipelines): N_v and the spot factors.
+    @location(5) normal_view: vec3<f32>,
+    @location(6) spots: vec3<f32>,
 }
 
 @vertex
@@ -59,6 +69,14 @@ fn vs_gouraud(v: VertexInput) -> GouraudVaryings {
     out.ambient = c.ambient;
     out.diffuse = c.diffuse;
     out.specular = c.specular;
+    out.normal_view = vec3<f32>(0.0);
+    out.spots = vec3<f32>(0.0);
+    if view_is_surface() {
+        out.normal_view = n;
+        if VIEW >= VIEW_SPOT1 {
+            out.spots = view_spots(p);
+        }
+    }
     return out;
 }
 
@@ -70,6 +88,9 @@ fn fs_gouraud(in: GouraudVaryings) -> FragOut {
         discard;
     }
     let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
-    let rgb = combine_components(c, d.rgb, s);
+    var rgb = combine_components(c, d.rgb, s);
+    if view_is_surface() {
+        rgb = view_lit(c, d.rgb, s, in.spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
+    }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }

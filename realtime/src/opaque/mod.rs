@@ -21,6 +21,7 @@ pub fn lit_source(maps: Maps, masks: bool) -> String {
     shaders::compose(&[
         shaders::COMMON,
         shaders::LIGHTING,
+        shaders::VIEW,
         shaders::LIT,
         &shaders::maps_snippet(maps),
         shaders::mask_snippet(masks),
@@ -30,5 +31,5 @@ pub fn lit_source(maps: Maps, masks: bool) -> String {
 
 /// The module of unlit pipelines.
 pub fn unlit_source(textured: bool, masks: bool) -> String {
-    shaders::compose(&[shaders::COMMON, &shaders::unlit_texture_snippet(textured), shaders::mask_snippet(masks), UNLIT_WGSL])
+    shaders::compose(&[shaders::COMMON, shaders::LIGHTING, shaders::VIEW, &shaders::unlit_texture_snippet(textured), shaders::mask_snippet(masks), UNLIT_WGSL])
 }

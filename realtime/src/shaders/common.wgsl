@@ -6,6 +6,8 @@
 struct Frame {
     clip_from_view: mat4x4<f32>,
     view_from_world: mat4x4<f32>,
+    // (near, far, 0, 0) of the depth view (scene::view::depth_range).
+    view_depth_range: vec4<f32>,
 }
 
 struct Object {

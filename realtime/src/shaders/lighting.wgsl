@@ -215,6 +215,14 @@ fn light_components(
     return c;
 }
 
+// What the Flat compute pass stores per face (96 bytes): the four components, and for the
+// debug views the face normal and each light's spot factor at the centroid.
+struct FlatFace {
+    components: Components,
+    normal: vec3<f32>,
+    spots: vec3<f32>,
+}
+
 // Where Flat shading evaluates a face: its centroid, and the normal
 // safe_normalize(cross(v1 − v0, v2 − v0)) (zero for a degenerate face).
 struct FaceInputs {

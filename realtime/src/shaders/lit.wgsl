@@ -26,6 +26,18 @@ fn block_settings() -> ShadingSettings {
     return ShadingSettings(block.light_model_ambient, block.spot_exponent, cos_cutoff);
 }
 
+// The spot factor of each light at view-space point `p` (1 with the spot model off): what the
+// spot views show.
+fn view_spots(p: vec3<f32>) -> vec3<f32> {
+    let lights = view_lights();
+    let s = block_settings();
+    return vec3<f32>(
+        spot_factor(safe_normalize(lights[0].position - p), lights[0], s),
+        spot_factor(safe_normalize(lights[1].position - p), lights[1], s),
+        spot_factor(safe_normalize(lights[2].position - p), lights[2], s),
+    );
+}
+
 // The four components at a view-space point with the block's material and lights.
 fn block_components(p: vec3<f32>, n: vec3<f32>) -> Components {
     return light_components(p, n, block.material, view_lights(), block_settings());

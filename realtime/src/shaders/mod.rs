@@ -14,6 +14,20 @@ pub const COMMON: &str = include_str!("common.wgsl");
 pub const LIGHTING: &str = include_str!("lighting.wgsl");
 /// The block's binding and view-space lights for lit pipelines (`shaders/lit.wgsl`).
 pub const LIT: &str = include_str!("lit.wgsl");
+/// The debug views' pipeline constant `VIEW` and colourings (`shaders/view.wgsl`): WGSL twins
+/// of `scene::view`. Every draw module includes it.
+pub const VIEW: &str = include_str!("view.wgsl");
+/// The stencil view's full-screen pass (`shaders/stencil_view.wgsl`), after the frame.
+pub const STENCIL_VIEW: &str = include_str!("stencil_view.wgsl");
+
+/// `STENCIL_PALETTE`, the colour of each stencil bit (`scene::view::STENCIL_PALETTE`).
+pub fn stencil_palette_snippet() -> String {
+    let entries: Vec<String> =
+        scene::view::STENCIL_PALETTE.iter().map(|c| format!("vec3<f32>({:?}, {:?}, {:?})", c[0] as f32, c[1] as f32, c[2] as f32)).collect();
+    format!("// ---- stencil palette (generated from scene::view) ----
+const STENCIL_PALETTE = array<vec3<f32>, 8>({});
+", entries.join(", "))
+}
 
 /// Which maps a lit pipeline binds and samples.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]

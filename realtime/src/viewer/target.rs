@@ -105,6 +105,8 @@ pub struct SceneTarget {
     depth_format: wgpu::TextureFormat,
     _depth: wgpu::Texture,
     depth_view: wgpu::TextureView,
+    /// The stencil aspect (frames with halos), read by the stencil view.
+    stencil_view: Option<wgpu::TextureView>,
     /// The blit's bind group reading `color`.
     pub blit_group: wgpu::BindGroup,
 }
@@ -121,12 +123,16 @@ impl SceneTarget {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: depth_format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | if depth_format.has_stencil_aspect() { wgpu::TextureUsages::TEXTURE_BINDING } else { wgpu::TextureUsages::empty() },
             view_formats: &[],
         });
         let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
+        let stencil_view = depth_format.has_stencil_aspect().then(|| {
+            depth.create_view(&wgpu::TextureViewDescriptor { label: Some("viewer: stencil aspect"), aspect: wgpu::TextureAspect::StencilOnly, ..Default::default() })
+        });
         let blit_group = blit.bind(device, &color.view);
-        SceneTarget { color, depth_format, _depth: depth, depth_view, blit_group }
+        SceneTarget { color, depth_format, _depth: depth, depth_view, stencil_view, blit_group }
     }
 
     /// Whether these targets serve a frame of `size` with `depth_format`.
@@ -145,6 +151,8 @@ impl SceneTarget {
             masks: None,
             samples: 1,
             resolve: None,
+            view: scene::View::Color,
+            stencil: self.stencil_view.as_ref(),
         }
     }
 }
