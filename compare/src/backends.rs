@@ -32,9 +32,9 @@ impl CaseRenderer for Realtime {
         "realtime"
     }
 
-    fn render(&mut self, scene: &Scene) -> Result<Rendered, String> {
+    fn render(&mut self, scene: &Scene, view: scene::View) -> Result<Rendered, String> {
         let t = Instant::now();
-        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, ..Default::default() }).map_err(|e| e.to_string())?;
+        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, view }).map_err(|e| e.to_string())?;
         let seconds = t.elapsed().as_secs_f64();
         let masks = f.masks.ok_or("the realtime renderer returned no masks")?;
         let plan = serde_json::to_value(&f.plan).map_err(|e| e.to_string())?;
@@ -53,9 +53,11 @@ impl CaseRenderer for Reference {
         "reference"
     }
 
-    fn render(&mut self, scene: &Scene) -> Result<Rendered, String> {
+    fn render(&mut self, scene: &Scene, view: scene::View) -> Result<Rendered, String> {
         let t = Instant::now();
-        let f = reference::render(scene, &self.settings).map_err(|e| e.to_string())?;
+        // Debug views are single-sample.
+        let spp = if view == scene::View::Color { self.settings.spp } else { 1 };
+        let f = reference::render(scene, &reference::Settings { view, spp, ..self.settings.clone() }).map_err(|e| e.to_string())?;
         let seconds = t.elapsed().as_secs_f64();
         let plan = serde_json::to_value(&f.stats).map_err(|e| e.to_string())?;
         Ok(Rendered { color: f.color, masks: f.masks, plan, seconds })

@@ -19,6 +19,9 @@ pub struct Bounds {
     pub halo_iou: Option<f64>,
     /// Largest share of all pixels whose object id differs between the mask frames.
     pub object_mismatch: Option<f64>,
+    /// Largest share of pixels that differ at all (0 for the exact debug views, stencil bits
+    /// and object ids, unless a case says why not).
+    pub differing: Option<f64>,
     /// Why these bounds (shown in the report).
     pub note: Option<String>,
 }
@@ -31,6 +34,7 @@ impl Bounds {
             interior_within_tolerance: over.interior_within_tolerance.or(self.interior_within_tolerance),
             halo_iou: over.halo_iou.or(self.halo_iou),
             object_mismatch: over.object_mismatch.or(self.object_mismatch),
+            differing: over.differing.or(self.differing),
             note: over.note.clone().or_else(|| self.note.clone()),
         }
     }
@@ -95,6 +99,9 @@ pub fn check(b: &Bounds, c: &Comparison) -> Vec<Failure> {
             out.push(Failure { metric: metric.into(), value, bound, message: format!("{metric} = {value:.6} is {by:.6} {dir} its bound {bound}") });
         }
     };
+    if let (Some(bound), Some(all)) = (b.differing, c.region("all")) {
+        over("differing", all.metrics.differing_pixels as f64 / all.metrics.pixels.max(1) as f64, bound, true);
+    }
     if let (Some(bound), Some(all)) = (b.flip_mean, c.region("all")) {
         over("flip_mean", all.flip.mean, bound, true);
     }

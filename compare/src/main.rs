@@ -67,6 +67,10 @@ enum Command {
         /// Only the bundled scenes, not the hard cases.
         #[arg(long)]
         no_hard: bool,
+        /// Which cases: all (every mode, and the debug views of the bundled scenes), modes (no
+        /// debug views) or views (only the debug views, of every scene given).
+        #[arg(long, value_parser = parse_case_set, default_value = "all", value_name = "all|modes|views")]
+        cases: compare::report::CaseSet,
     },
     /// The cost of accuracy: render each scene (default: the bundled ones) under a grid of
     /// settings with both renderers, time them and measure their error against the best
@@ -103,7 +107,17 @@ fn default_scenes(no_hard: bool) -> Result<Vec<PathBuf>> {
     Ok(scenes)
 }
 
-fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool) -> Result<ExitCode> {
+fn parse_case_set(s: &str) -> Result<compare::report::CaseSet, String> {
+    use compare::report::CaseSet;
+    match s {
+        "all" => Ok(CaseSet::All),
+        "modes" => Ok(CaseSet::Modes),
+        "views" => Ok(CaseSet::Views),
+        _ => Err(format!("expected all, modes or views, got {s:?}")),
+    }
+}
+
+fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool, cases: compare::report::CaseSet) -> Result<ExitCode> {
     use compare::backends::{Realtime, Reference};
     use compare::report::{run, ReportOptions};
     let thresholds = gate.as_deref().map(compare::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
@@ -121,7 +135,7 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
         bar.set_position(done as u64);
         bar.set_message(id.to_string());
     };
-    let mut opts = ReportOptions { scenes, out: &out, size, thresholds: thresholds.as_ref(), progress: &mut progress };
+    let mut opts = ReportOptions { scenes, out: &out, size, thresholds: thresholds.as_ref(), progress: &mut progress, cases };
     let r = run(&mut opts, &mut realtime, &mut reference).map_err(anyhow::Error::msg)?;
     bar.finish_and_clear();
     let (pass, fail, error) = r.counts();
@@ -239,7 +253,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Images { a, b, masks, masks_ref, halos, tolerance, out, json } => images(a, b, masks, masks_ref, halos, tolerance, out, json),
-        Command::Report { scenes, out, gate, size, spp, no_hard } => report(scenes, out, gate, size, spp, no_hard),
+        Command::Report { scenes, out, gate, size, spp, no_hard, cases } => report(scenes, out, gate, size, spp, no_hard, cases),
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
     };
     match result {

@@ -37,6 +37,8 @@ pub struct Metrics {
     pub over_tolerance: f64,
     /// Their count.
     pub over_tolerance_pixels: u64,
+    /// Pixels with any difference at all (what the exact debug views are gated on).
+    pub differing_pixels: u64,
 }
 
 /// Errors at or below `tolerance + TOLERANCE_SLACK` are within tolerance (8-bit steps are not
@@ -62,6 +64,7 @@ pub fn compute(test: &Frame, reference: &Frame, region: Option<&[bool]>, toleran
         }
         m.pixels += 1;
         let mut over = false;
+        m.differing_pixels += (a != b) as u64;
         for c in 0..3 {
             let d = (a[c] as f64 - b[c] as f64).abs();
             sum[c] += d;
@@ -106,7 +109,10 @@ mod tests {
         let a = frame(8, 4, |i| [i as f32 / 32.0, 0.5, 0.25]);
         let m = compute(&a, &a, None, DEFAULT_TOLERANCE);
         assert_eq!((m.mean_abs, m.rmse, m.over_tolerance, m.psnr), (0.0, 0.0, 0.0, None));
-        assert_eq!(m.pixels, 32);
+        assert_eq!((m.pixels, m.differing_pixels), (32, 0));
+        let mut b = a.clone();
+        b.rgb[5][1] += 1.0 / 255.0;
+        assert_eq!(compute(&a, &b, None, DEFAULT_TOLERANCE).differing_pixels, 1);
     }
 
     #[test]

@@ -6,7 +6,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use scene::{Effects, MaterialKind, Overrides, Scene, Shading, SpotModel};
+use scene::{Effects, MaterialKind, Overrides, Scene, Shading, SpotModel, View};
 
 use crate::frame::Frame;
 use crate::gate::{check, Bounds, Failure, Thresholds};
@@ -30,8 +30,8 @@ pub struct Rendered {
 pub trait CaseRenderer {
     /// Short name ("realtime", "reference").
     fn name(&self) -> &'static str;
-    /// Renders `scene` as it stands (overrides applied).
-    fn render(&mut self, scene: &Scene) -> Result<Rendered, String>;
+    /// Renders `view` of `scene` as it stands (overrides applied).
+    fn render(&mut self, scene: &Scene, view: View) -> Result<Rendered, String>;
 }
 
 /// One case: a scene and the overrides that select its mode.
@@ -47,6 +47,8 @@ pub struct Case {
     pub blinn: Option<bool>,
     /// Spot override.
     pub spot: Option<SpotModel>,
+    /// What both renderers show (`color`, or a debug view).
+    pub view: View,
 }
 
 impl Case {
@@ -66,7 +68,7 @@ impl Case {
 pub fn cases_of(scene: &Scene) -> Vec<Case> {
     let effects = Effects::of(scene);
     if effects.lighting.is_none() {
-        return vec![Case { scene: scene.name.clone(), name: "default".into(), shading: None, blinn: None, spot: None }];
+        return vec![Case { scene: scene.name.clone(), name: "default".into(), shading: None, blinn: None, spot: None, view: View::Color }];
     }
     let mut out = vec![];
     for shading in Shading::ALL {
@@ -83,11 +85,45 @@ pub fn cases_of(scene: &Scene) -> Vec<Case> {
                     shading: Some(shading),
                     blinn: Some(blinn),
                     spot: Some(spot),
+                    view: View::Color,
                 });
             }
         }
     }
     out
+}
+
+/// The debug-view cases of a scene: every view but the colour in the scene's own mode (named
+/// `view-NAME`); a lit scene's spot views also with each spot model on
+/// (`view-spot1-opengl`, …), since with spotlights off they are all white.
+pub fn view_cases_of(scene: &Scene) -> Vec<Case> {
+    let lit = Effects::of(scene).lighting.is_some();
+    let mut out = vec![];
+    for view in View::ALL.into_iter().filter(|v| *v != View::Color) {
+        if !lit && view.is_lighting() {
+            continue;
+        }
+        out.push(Case { scene: scene.name.clone(), name: format!("view-{view}"), shading: None, blinn: None, spot: None, view });
+        if matches!(view, View::Spot(_)) {
+            for (spot, name) in [(SpotModel::OpenGl, "opengl"), (SpotModel::Direct3D, "direct3d")] {
+                out.push(Case { scene: scene.name.clone(), name: format!("view-{view}-{name}"), shading: None, blinn: None, spot: Some(spot), view });
+            }
+        }
+    }
+    out
+}
+
+/// Which cases a report runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CaseSet {
+    /// Every mode of every scene, and the debug views of the bundled scenes.
+    #[default]
+    All,
+    /// Every mode, no debug views.
+    Modes,
+    /// Only the debug views (of every scene given).
+    Views,
 }
 
 /// Pass, fail or error.
@@ -160,6 +196,8 @@ pub struct ReportOptions<'a> {
     pub thresholds: Option<&'a Thresholds>,
     /// Progress callback: (done, total, case id).
     pub progress: &'a mut dyn FnMut(usize, usize, &str),
+    /// Which cases.
+    pub cases: CaseSet,
 }
 
 fn lit_objects(scene: &Scene) -> Vec<usize> {
@@ -206,7 +244,11 @@ pub fn masks_view(masks: &scene::Image) -> scene::Image {
 
 /// Runs one case: renders with both, writes the frames, compares, gates.
 fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer, opts: &ReportOptions) -> CaseResult {
-    let bounds = opts.thresholds.map(|t| t.bounds(&case.scene, &case.id())).unwrap_or_default();
+    let mut bounds = opts.thresholds.map(|t| t.bounds(&case.scene, &case.id())).unwrap_or_default();
+    // Stencil bits and object ids are integers: those views must agree exactly.
+    if case.view.is_exact() && opts.thresholds.is_some() && bounds.differing.is_none() {
+        bounds.differing = Some(0.0);
+    }
     let mut result = CaseResult {
         case: case.clone(),
         status: Status::Error,
@@ -228,7 +270,7 @@ fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: 
         for k in 0..2 {
             let r: &mut dyn CaseRenderer = if k == 0 { &mut *test } else { &mut *reference };
             let name = r.name();
-            let out = r.render(&s).map_err(|e| format!("{name}: {e}"))?;
+            let out = r.render(&s, case.view).map_err(|e| format!("{name}: {e}"))?;
             save_png(&dir.join(format!("{name}.png")), &out.color, true)?;
             save_png(&dir.join(format!("{name}-masks.png")), &out.masks, false)?;
             save_png(&dir.join(format!("{name}-masks-view.png")), &masks_view(&out.masks), true)?;
@@ -274,7 +316,20 @@ pub fn run(opts: &mut ReportOptions, test: &mut dyn CaseRenderer, reference: &mu
             Err(e) => scene_errors.push((p.display().to_string(), e.to_string())),
         }
     }
-    let all: Vec<(usize, Case)> = loaded.iter().enumerate().flat_map(|(i, s)| cases_of(s).into_iter().map(move |c| (i, c))).collect();
+    let bundled: Vec<PathBuf> = scene::bundled_scenes().iter().filter_map(|p| p.canonicalize().ok()).collect();
+    let set = opts.cases;
+    let all: Vec<(usize, Case)> = loaded
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| {
+            let is_bundled = s.source.canonicalize().is_ok_and(|p| bundled.contains(&p));
+            let mut cases = if set == CaseSet::Views { vec![] } else { cases_of(s) };
+            if set == CaseSet::Views || (set == CaseSet::All && is_bundled) {
+                cases.extend(view_cases_of(s));
+            }
+            cases.into_iter().map(move |c| (i, c))
+        })
+        .collect();
     let mut cases = vec![];
     for (k, (i, case)) in all.iter().enumerate() {
         (opts.progress)(k, all.len(), &case.id());
@@ -310,7 +365,7 @@ mod tests {
         fn name(&self) -> &'static str {
             self.name
         }
-        fn render(&mut self, scene: &Scene) -> Result<Rendered, String> {
+        fn render(&mut self, scene: &Scene, _view: View) -> Result<Rendered, String> {
             if let (Some(f), Some(l)) = (self.fail_on, &scene.lighting) {
                 if l.shading == f {
                     return Err(format!("{} refuses {}", self.name, f.name()));
@@ -356,6 +411,7 @@ mod tests {
             size: Some([16, 16]),
             thresholds: Some(&thresholds),
             progress: &mut progress,
+            cases: CaseSet::Modes,
         };
         let mut a = Solid { name: "realtime", value: 100, fail_on: Some(Shading::Flat) };
         let mut b = Solid { name: "reference", value: 100, fail_on: None };
@@ -394,7 +450,7 @@ mod tests {
         let dir = scene::assets_dir().join("scenes");
         let thresholds: Thresholds = toml::from_str("[default]\nflip_mean = 0.005\n").unwrap();
         let mut progress = |_: usize, _: usize, _: &str| {};
-        let mut opts = ReportOptions { scenes: vec![dir.join("stencil.toml")], out: &out, size: Some([16, 16]), thresholds: Some(&thresholds), progress: &mut progress };
+        let mut opts = ReportOptions { scenes: vec![dir.join("stencil.toml")], out: &out, size: Some([16, 16]), thresholds: Some(&thresholds), progress: &mut progress, cases: CaseSet::Modes };
         let mut a = Solid { name: "realtime", value: 0, fail_on: None };
         let mut b = Solid { name: "reference", value: 255, fail_on: None };
         let report = run(&mut opts, &mut a, &mut b).unwrap();
@@ -402,6 +458,48 @@ mod tests {
         assert_eq!(c.status, Status::Fail);
         assert_eq!(c.failures[0].metric, "flip_mean");
         assert!(c.failures[0].message.contains("above its bound 0.005"), "{}", c.failures[0].message);
+        std::fs::remove_dir_all(&out).ok();
+    }
+
+    #[test]
+    fn view_cases_cover_every_view_and_spot_models() {
+        let dir = scene::assets_dir().join("scenes");
+        let lighting = scene::load(&dir.join("lighting.toml")).unwrap();
+        let ids: Vec<_> = view_cases_of(&lighting).iter().map(Case::id).collect();
+        // 11 views, and the 3 spot views again with OpenGL and Direct3D spots.
+        assert_eq!(ids.len(), 11 + 6, "{ids:?}");
+        assert!(ids.contains(&"lighting/view-spot2-direct3d".to_string()) && ids.contains(&"lighting/view-stencil".to_string()));
+        let stencil = scene::load(&dir.join("stencil.toml")).unwrap();
+        let names: Vec<_> = view_cases_of(&stencil).into_iter().map(|c| c.name).collect();
+        assert_eq!(names, ["view-stencil", "view-depth", "view-normals", "view-ids"], "no lighting views without lit objects");
+    }
+
+    #[test]
+    fn exact_views_fail_on_any_difference_other_views_use_the_flip_bound() {
+        let out = temp_dir("views");
+        let dir = scene::assets_dir().join("scenes");
+        let thresholds: Thresholds = toml::from_str("[default]\nflip_mean = 0.5\n").unwrap();
+        let mut progress = |_: usize, _: usize, _: &str| {};
+        let mut opts = ReportOptions {
+            scenes: vec![dir.join("stencil.toml")],
+            out: &out,
+            size: Some([16, 16]),
+            thresholds: Some(&thresholds),
+            progress: &mut progress,
+            cases: CaseSet::Views,
+        };
+        let mut a = Solid { name: "realtime", value: 100, fail_on: None };
+        let mut b = Solid { name: "reference", value: 101, fail_on: None };
+        let report = run(&mut opts, &mut a, &mut b).unwrap();
+        let status = |name: &str| report.cases.iter().find(|c| c.case.name == name).unwrap();
+        for exact in ["view-stencil", "view-ids"] {
+            let c = status(exact);
+            assert_eq!(c.status, Status::Fail, "{exact}");
+            assert_eq!(c.failures[0].metric, "differing");
+        }
+        for near in ["view-depth", "view-normals"] {
+            assert_eq!(status(near).status, Status::Pass, "{near}: one step is within FLIP 0.5");
+        }
         std::fs::remove_dir_all(&out).ok();
     }
 }
