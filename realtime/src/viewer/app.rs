@@ -12,6 +12,7 @@ use winit::window::{CursorGrabMode, Window, WindowId};
 
 use super::blit::{Blit, Mode};
 use super::controls::{self, Held, Key};
+use super::extension::Extension;
 use super::gpu::{Acquired, Gpu};
 use super::panel_layer::{self, PanelLayer};
 use super::panels::FramePanel;
@@ -75,6 +76,16 @@ struct App {
     paused: bool,
     /// When the frame-time readout last changed.
     readout_at: Option<Instant>,
+    /// Another crate's panel (`compare view`'s reference).
+    extension: Option<Box<dyn Extension>>,
+    /// What the extension shows instead of the frame, uploaded: its number, texture, blit group.
+    overlay: Option<(u64, ColorTexture, wgpu::BindGroup)>,
+    /// `screenshot-frame`: write the frame as shown, without the panel.
+    frameshot: Option<PathBuf>,
+    /// F12: capture the next frame in a graphics debugger.
+    capture_next: bool,
+    /// The cursor, in physical pixels of the window.
+    cursor: Option<[f64; 2]>,
 }
 
 /// Loads the scenes of the T cycle: the bundled ones, then the named one (unless it is one of
@@ -100,7 +111,7 @@ fn load_scenes(named: Option<&Path>) -> Result<(Vec<SceneSlot>, usize), ViewerEr
     Ok((slots, start))
 }
 
-pub(super) fn run(options: Options) -> Result<Outcome, ViewerError> {
+pub(super) fn run(options: Options, extension: Option<Box<dyn Extension>>) -> Result<Outcome, ViewerError> {
     let script = options.script.as_deref().map(Script::load).transpose()?;
     let (slots, current) = load_scenes(options.scene.as_deref())?;
     #[cfg(all(unix, not(target_os = "macos")))]
@@ -130,6 +141,11 @@ pub(super) fn run(options: Options) -> Result<Outcome, ViewerError> {
         written: vec![],
         paused: false,
         readout_at: None,
+        extension,
+        overlay: None,
+        frameshot: None,
+        capture_next: false,
+        cursor: None,
     };
     event_loop.run_app(&mut app).map_err(|e| ViewerError::Surface(format!("the window's event loop failed: {e}")))?;
     // Close the GPU and the window before reporting.
@@ -209,6 +225,17 @@ impl App {
             }
             Key::Space => self.set_captured(!self.captured),
             Key::Escape => self.quit_after_frame = true,
+            Key::V => {
+                let all = scene::View::ALL;
+                let i = all.iter().position(|v| *v == self.frame_panel.view).unwrap_or(0);
+                self.frame_panel.view = all[(i + 1) % all.len()];
+            }
+            Key::R => {
+                if let Some(e) = &mut self.extension {
+                    e.next_display();
+                }
+            }
+            Key::F12 => self.capture_next = true,
             Key::W | Key::A | Key::S | Key::D => {}
         }
     }
@@ -243,6 +270,14 @@ impl App {
         match c {
             Command::Mouse(dx, dy) => self.on_mouse_motion(dx, dy),
             Command::Wheel(n) => self.on_wheel(n),
+            Command::Set(name, value) if name.starts_with("frame.") => {
+                self.frame_panel.set(&name["frame.".len()..], &value).map_err(|e| ViewerError::Command(format!("set {name} {value}: {e}")))?;
+            }
+            Command::Set(name, value) if self.extension.as_ref().is_some_and(|e| name.starts_with(&format!("{}.", e.name()))) => {
+                let ext = self.extension.as_mut().expect("checked");
+                let field = &name[ext.name().len() + 1..];
+                ext.set(field, &value).map_err(|e| ViewerError::Command(format!("set {name} {value}: {e}")))?;
+            }
             Command::Set(name, value) => {
                 let slot = &mut self.slots[self.current];
                 let scene = slot.scene.name.clone();
@@ -250,21 +285,31 @@ impl App {
             }
             Command::Save(png) => self.save = Some(SaveRequest { png }),
             Command::Screenshot(p) => self.screenshot = Some(p),
+            Command::FrameShot(p) => self.frameshot = Some(p),
+            Command::Pointer(x, y) => {
+                if let Some(e) = &mut self.extension {
+                    e.pointer(Some([x, y]));
+                }
+            }
             Command::Quit => self.quit_after_frame = true,
-            Command::Wait(_) | Command::Key(..) => {}
+            Command::Wait(_) | Command::Key(..) | Command::Idle(_) => {}
         }
         Ok(())
     }
 
     fn run_script(&mut self) -> Result<(), ViewerError> {
+        let busy = self.extension.as_ref().is_some_and(|e| e.busy());
         let Some(script) = &mut self.script else { return Ok(()) };
-        let steps = script.step();
+        let steps = script.step_with(busy);
         let finished = script.finished();
         for s in steps {
             match s {
                 Step::Press(k) => self.on_key(k, true, false),
                 Step::Release(k) => self.on_key(k, false, false),
                 Step::Run(c) => self.run_command(c)?,
+                Step::IdleTimeout(n) => {
+                    return Err(ViewerError::Command(format!("idle: background work is still running after {n} frames")));
+                }
             }
         }
         if finished {
@@ -343,9 +388,11 @@ impl App {
             self.frame_panel.smoothed_ms = self.times.smoothed;
             self.frame_panel.last_ms = self.times.last;
         }
+        self.frame_panel.legend = if self.frame_panel.view == scene::View::Color { vec![] } else { scene::view::legend(self.frame_panel.view, &slot.scene) };
         let before = slot.panels.clone();
         let frame_panel = &mut self.frame_panel;
         let panels = &mut slot.panels;
+        let extension = &mut self.extension;
         let panel_id = egui::Id::unique(("scene parameters", self.current));
         let mut full_output = ws.egui_ctx.run_ui(raw_input, |ui| {
             // One panel window per scene (each keeps its place and fits its own controls), as
@@ -382,6 +429,19 @@ impl App {
                     }
                 });
             });
+            if let Some(ext) = extension {
+                let right = size[0] as f32 / ui.ctx().pixels_per_point() - 8.0;
+                egui::Window::new(ext.name().to_string())
+                    .id(egui::Id::unique(("extension", ext.name().to_string())))
+                    .pivot(egui::Align2::RIGHT_TOP)
+                    .fade_in(false)
+                    .default_pos([right, 8.0])
+                    .auto_sized()
+                    .show(ui.ctx(), |ui| {
+                        ui.set_max_width(PANEL_WIDTH + 60.0);
+                        ext.ui(ui);
+                    });
+            }
         });
         // Upload the panel's textures now, whatever happens below.
         let device = ws.gpu.renderer.device();
@@ -428,8 +488,44 @@ impl App {
         if !ws.panel.as_ref().is_some_and(|p| p.fits(size, view_format)) {
             ws.panel = Some(PanelLayer::new(device, &ws.blit, size, view_format));
         }
+        let view = self.frame_panel.view;
+        if let Some(ext) = &mut self.extension {
+            if self.script.is_none() && !self.captured {
+                let over_panel = ws.egui_ctx.is_pointer_over_egui();
+                let pixel = self.cursor.filter(|_| !over_panel).and_then(|[x, y]| {
+                    (x >= 0.0 && y >= 0.0 && (x as u32) < size[0] && (y as u32) < size[1]).then(|| [x as u32, y as u32])
+                });
+                ext.pointer(pixel);
+            }
+            ext.update(renderer, &slot.scene, view);
+            match ext.display() {
+                Some((number, image)) if [image.width, image.height] == size => {
+                    if self.overlay.as_ref().is_none_or(|(n, t, _)| *n != number || t.size != size) {
+                        let texture = ColorTexture::new(device, "viewer: extension display", size, crate::COLOR_FORMAT);
+                        queue.write_texture(
+                            texture.texture.as_image_copy(),
+                            &image.rgba,
+                            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * size[0]), rows_per_image: Some(size[1]) },
+                            wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                        );
+                        let group = ws.blit.bind(device, &texture.view);
+                        self.overlay = Some((number, texture, group));
+                    }
+                }
+                _ => self.overlay = None,
+            }
+        }
         let target = ws.target.as_ref().expect("made above");
         let panel = ws.panel.as_mut().expect("made above");
+        let shown = self.overlay.as_ref().map_or(&target.blit_group, |(_, _, g)| g);
+        let capture = std::mem::take(&mut self.capture_next);
+        if capture {
+            // SAFETY: wgpu requires that nothing else starts or stops a capture meanwhile and
+            // that the frame's work is submitted before the capture stops: this thread does
+            // both, stopping right after this frame's submission below. Without a graphics
+            // debugger attached the call does nothing.
+            unsafe { device.start_graphics_debugger_capture() };
+        }
         let t_encode = Instant::now();
         stages.ui = ms(t_acquired, t_encode);
 
@@ -437,7 +533,7 @@ impl App {
         // the blit and the panel over it.
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
         let prepared = slot.prepared.as_ref().expect("prepared above");
-        renderer.encode(&mut encoder, prepared, &slot.scene, &target.views())?;
+        renderer.encode(&mut encoder, prepared, &slot.scene, &crate::TargetViews { view, ..target.views() })?;
         let signature = panel_layer::signature(&paint_jobs, &screen);
         let mut egui_commands = vec![];
         if panel.stale(signature, textures_changed) {
@@ -445,19 +541,31 @@ impl App {
             panel.redraw(&mut encoder, &ws.egui_renderer, &paint_jobs, &screen, signature);
         }
         let surface_view = surface_texture.texture.create_view(&wgpu::TextureViewDescriptor { format: Some(view_format), ..Default::default() });
-        compose(&mut encoder, &surface_view, view_format, &ws.blit, &target.blit_group, panel);
+        compose(&mut encoder, &surface_view, view_format, &ws.blit, shown, Some(panel));
         let screenshot = match self.screenshot.take() {
             Some(path) if matches!(view_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm) => {
                 let copy = ColorTexture::new(device, "viewer: screenshot", size, view_format);
-                compose(&mut encoder, &copy.view, view_format, &ws.blit, &target.blit_group, panel);
+                compose(&mut encoder, &copy.view, view_format, &ws.blit, shown, Some(panel));
                 Some((path, copy.copy_out(device, &mut encoder)))
             }
             Some(_) => return Err(ViewerError::Surface(format!("screenshots need an 8-bit RGBA or BGRA surface, this one is {view_format:?}"))),
             None => None,
         };
+        // The blit is prepared for the surface's format: the frame shot is drawn in it too (the
+        // readback turns BGRA into RGBA).
+        let frameshot = self.frameshot.take().map(|path| {
+            let copy = ColorTexture::new(device, "viewer: frame shot", size, view_format);
+            compose(&mut encoder, &copy.view, view_format, &ws.blit, shown, None);
+            (path, copy.copy_out(device, &mut encoder))
+        });
         let saved: Option<(PathBuf, Pending, scene::Scene)> =
             self.save.take().map(|s| (s.png, target.color.copy_out(device, &mut encoder), slot.scene.clone()));
         queue.submit(egui_commands.into_iter().chain([encoder.finish()]));
+        if capture {
+            // SAFETY: the capture started above on this thread; this frame's work is submitted.
+            unsafe { device.stop_graphics_debugger_capture() };
+            eprintln!("realtime view: F12 captured this frame (in RenderDoc, where it is attached)");
+        }
         let t_present = Instant::now();
         stages.encode = ms(t_encode, t_present);
         ws.window.pre_present_notify();
@@ -487,6 +595,11 @@ impl App {
                     self.frame_panel.last_saved = Some(e);
                 }
             }
+        }
+        if let Some((path, pending)) = frameshot {
+            let image = pending.finish(device).map_err(ViewerError::Gpu)?;
+            write_png(&path, &image).map_err(ViewerError::Command)?;
+            self.written.push(path);
         }
         if let Some((path, pending)) = screenshot {
             let image = pending.finish(device).map_err(ViewerError::Gpu)?;
@@ -522,8 +635,8 @@ fn ms(a: Instant, b: Instant) -> f64 {
     b.duration_since(a).as_secs_f64() * 1e3
 }
 
-/// The frame's blit and the panel layer over it, in one render pass into `view`.
-fn compose(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, format: wgpu::TextureFormat, blit: &Blit, frame: &wgpu::BindGroup, panel: &PanelLayer) {
+/// The frame's blit and the panel layer over it (if given), in one render pass into `view`.
+fn compose(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, format: wgpu::TextureFormat, blit: &Blit, frame: &wgpu::BindGroup, panel: Option<&PanelLayer>) {
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("viewer: blit + panel"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -539,7 +652,9 @@ fn compose(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, format:
         multiview_mask: None,
     });
     blit.draw(&mut pass, format, Mode::Copy, frame);
-    panel.draw(&mut pass, blit);
+    if let Some(panel) = panel {
+        panel.draw(&mut pass, blit);
+    }
 }
 
 fn write_png(path: &Path, image: &scene::Image) -> Result<(), String> {
@@ -578,6 +693,8 @@ impl ApplicationHandler for App {
         }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::CursorMoved { position, .. } => self.cursor = Some([position.x, position.y]),
+            WindowEvent::CursorLeft { .. } => self.cursor = None,
             WindowEvent::Destroyed => {
                 // Destroyed by someone else: nothing more can be drawn or asked of it.
                 self.paused = true;

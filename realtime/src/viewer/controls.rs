@@ -33,6 +33,12 @@ pub enum Key {
     Space,
     /// Quit.
     Escape,
+    /// Next debug view (`scene::view`).
+    V,
+    /// Next display of an extension's panel (`compare view`: realtime, reference, FLIP, error).
+    R,
+    /// Capture the next frame in a graphics debugger (RenderDoc), where one is attached.
+    F12,
 }
 
 impl Key {
@@ -46,6 +52,9 @@ impl Key {
             "d" => Key::D,
             "space" => Key::Space,
             "escape" | "esc" => Key::Escape,
+            "v" => Key::V,
+            "r" => Key::R,
+            "f12" => Key::F12,
             _ => return None,
         })
     }
@@ -56,6 +65,7 @@ impl Key {
         match key {
             K::Named(NamedKey::Space) => Some(Key::Space),
             K::Named(NamedKey::Escape) => Some(Key::Escape),
+            K::Named(NamedKey::F12) => Some(Key::F12),
             K::Character(c) => Key::parse(c.as_str()),
             _ => None,
         }

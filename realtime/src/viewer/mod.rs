@@ -13,6 +13,7 @@
 
 pub mod blit;
 pub mod controls;
+pub mod extension;
 pub mod gpu;
 pub mod panel_layer;
 pub mod panels;
@@ -76,7 +77,14 @@ pub struct Outcome {
     pub written: Vec<PathBuf>,
 }
 
+pub use extension::Extension;
+
 /// Opens the window and runs until ESC, the window's close button, or the end of the script.
 pub fn run(options: Options) -> Result<Outcome, ViewerError> {
-    app::run(options)
+    app::run(options, None)
+}
+
+/// [`run`] with a panel of another crate's (see [`Extension`]).
+pub fn run_with(options: Options, extension: Box<dyn Extension>) -> Result<Outcome, ViewerError> {
+    app::run(options, Some(extension))
 }

@@ -14,6 +14,11 @@
 //! set PANEL.FIELD VALUE     set a panel value by name, e.g. set lighting.shading flat
 //! save FRAME.png            "Save frame": FRAME.png and FRAME.toml
 //! screenshot PATH           the window as shown, panel included (PNG)
+//! screenshot-frame PATH     the frame as shown (a debug view, or a display of the reference
+//!                           panel), without the panel (PNG)
+//! pointer X Y               put the pixel readout at frame pixel (X, Y)
+//! idle [MAX_FRAMES]         draw frames until background work (the reference panel's render)
+//!                           is done; an error after MAX_FRAMES (default 3000)
 //! quit                      stop after this frame (also at the end of the script)
 //! ```
 
@@ -38,6 +43,12 @@ pub enum Command {
     Save(PathBuf),
     /// Write the window's contents as shown.
     Screenshot(PathBuf),
+    /// Write the frame as shown, without the panel.
+    FrameShot(PathBuf),
+    /// Put the pixel readout at a frame pixel.
+    Pointer(u32, u32),
+    /// Draw frames until background work is done, at most this many.
+    Idle(u32),
     /// Stop after this frame.
     Quit,
 }
@@ -63,9 +74,14 @@ pub struct Script {
     blocked: u32,
     /// A key held by the running `key` command, released when `blocked` runs out.
     holding: Option<Key>,
+    /// The running `idle`: frames it may still wait, and its limit.
+    idle: Option<(u32, u32)>,
 }
 
-const USAGE: &str = "expected one of: wait FRAMES | key T|W|A|S|D|Space|Escape [hold FRAMES] | mouse DX DY | wheel N | set PANEL.FIELD VALUE | save FRAME.png | screenshot PATH | quit";
+const USAGE: &str = "expected one of: wait FRAMES | key T|W|A|S|D|Space|Escape|V|R|F12 [hold FRAMES] | mouse DX DY | wheel N | set PANEL.FIELD VALUE | save FRAME.png | screenshot PATH | screenshot-frame PATH | pointer X Y | idle [MAX_FRAMES] | quit";
+const KEYS: &str = "T W A S D Space Escape V R F12";
+/// Frames `idle` waits at most without a count.
+pub const IDLE_FRAMES: u32 = 3000;
 
 impl Script {
     /// Reads and parses a script file.
@@ -93,9 +109,9 @@ impl Script {
             let number = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| err(format!("{s:?} is not a number")));
             let command = match (word.to_ascii_lowercase().as_str(), args.as_slice()) {
                 ("wait", [n]) => Command::Wait(frames(n)?),
-                ("key", [k]) => Command::Key(Key::parse(k).ok_or_else(|| err(format!("unknown key {k:?}: T W A S D Space Escape")))?, 1),
+                ("key", [k]) => Command::Key(Key::parse(k).ok_or_else(|| err(format!("unknown key {k:?}: {KEYS}")))?, 1),
                 ("key", [k, hold, n]) if hold.eq_ignore_ascii_case("hold") => {
-                    let key = Key::parse(k).ok_or_else(|| err(format!("unknown key {k:?}: T W A S D Space Escape")))?;
+                    let key = Key::parse(k).ok_or_else(|| err(format!("unknown key {k:?}: {KEYS}")))?;
                     Command::Key(key, frames(n)?.max(1))
                 }
                 ("mouse", [dx, dy]) => Command::Mouse(number(dx)?, number(dy)?),
@@ -109,6 +125,13 @@ impl Script {
                 }
                 ("save", [_, ..]) => Command::Save(PathBuf::from(rest)),
                 ("screenshot", [_, ..]) => Command::Screenshot(PathBuf::from(rest)),
+                ("screenshot-frame", [_, ..]) => Command::FrameShot(PathBuf::from(rest)),
+                ("pointer", [x, y]) => {
+                    let px = |s: &str| s.parse::<u32>().map_err(|_| err(format!("{s:?} is not a pixel coordinate (0, 1, 2, …)")));
+                    Command::Pointer(px(x)?, px(y)?)
+                }
+                ("idle", []) => Command::Idle(IDLE_FRAMES),
+                ("idle", [n]) => Command::Idle(frames(n)?),
                 ("quit", []) => Command::Quit,
                 _ => return Err(err(format!("cannot read {line:?}: {USAGE}"))),
             };
@@ -127,10 +150,28 @@ impl Script {
         self.next >= self.commands.len() && self.blocked == 0 && self.holding.is_none()
     }
 
-    /// The inputs of the next frame, in order. A held key comes back as [`Step::Release`] once
-    /// its frames have passed.
+    /// The inputs of the next frame, in order, with no background work running (see
+    /// [`Script::step_with`]).
     pub fn step(&mut self) -> Vec<Step> {
+        self.step_with(false)
+    }
+
+    /// The inputs of the next frame, in order. A held key comes back as [`Step::Release`] once
+    /// its frames have passed; a running `idle` holds the script while `busy` (background work
+    /// is running), and gives [`Step::IdleTimeout`] when it has waited its frames.
+    pub fn step_with(&mut self, busy: bool) -> Vec<Step> {
         let mut out = vec![];
+        if let Some((left, limit)) = self.idle {
+            if busy {
+                if left == 0 {
+                    self.idle = None;
+                    return vec![Step::IdleTimeout(limit)];
+                }
+                self.idle = Some((left - 1, limit));
+                return out;
+            }
+            self.idle = None;
+        }
         if self.blocked > 0 {
             self.blocked -= 1;
             if self.blocked > 0 {
@@ -155,7 +196,12 @@ impl Script {
                     self.blocked = n;
                     return out;
                 }
-                c @ (Command::Save(_) | Command::Screenshot(_)) => {
+                Command::Idle(n) => {
+                    // Background work starts with this frame's changes: look at it from the next.
+                    self.idle = Some((n, n));
+                    return out;
+                }
+                c @ (Command::Save(_) | Command::Screenshot(_) | Command::FrameShot(_)) => {
                     // A file shows the frame drawn with everything before it: the commands
                     // after it wait for the next frame.
                     out.push(Step::Run(c));
@@ -177,6 +223,8 @@ pub enum Step {
     Release(Key),
     /// Any other command.
     Run(Command),
+    /// An `idle` waited this many frames and background work is still running.
+    IdleTimeout(u32),
 }
 
 #[cfg(test)]
@@ -220,6 +268,22 @@ mod tests {
             assert_eq!(e.line, line, "{text:?}: {e}");
             assert!(e.to_string().contains(needle) && e.to_string().starts_with("x.txt:"), "{text:?}: {e}");
         }
+    }
+
+    #[test]
+    fn script_idle_holds_while_busy_and_times_out() {
+        let mut s = Script::parse("s", "idle 2\nwheel 1\nidle 1\nquit").unwrap();
+        assert_eq!(s.step_with(true), vec![]);
+        assert_eq!(s.step_with(true), vec![], "busy: held");
+        assert_eq!(s.step_with(false), vec![Step::Run(Command::Wheel(1))], "done: the script goes on");
+        assert_eq!(s.step_with(true), vec![]);
+        assert_eq!(s.step_with(true), vec![Step::IdleTimeout(1)]);
+        let parsed = Script::parse("s", "idle\nscreenshot-frame a b.png\npointer 3 40\nkey f12").unwrap();
+        assert_eq!(
+            parsed.commands(),
+            &[Command::Idle(IDLE_FRAMES), Command::FrameShot("a b.png".into()), Command::Pointer(3, 40), Command::Key(Key::F12, 1)]
+        );
+        assert!(Script::parse("s", "pointer -1 2").is_err());
     }
 
     #[test]

@@ -1,5 +1,6 @@
-//! The frame part of the panel: which scene is shown, the frame time (smoothed and last) and
-//! "Save frame", which writes the colour frame and the scene file that renders it again.
+//! The frame part of the panel: which scene is shown, the frame time (smoothed and last),
+//! "Save frame", which writes the colour frame and the scene file that renders it again, and
+//! the debug view shown (`scene::view`, key V) with its legend.
 
 /// Scene name, frame times and the save button.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -16,12 +17,16 @@ pub struct FramePanel {
     pub save_requested: bool,
     /// What the last save wrote (or why it failed).
     pub last_saved: Option<String>,
+    /// The debug view shown (V: next).
+    pub view: scene::View,
+    /// What the view's colours mean in this scene (`scene::view::legend`), set by the viewer.
+    pub legend: Vec<String>,
 }
 
 impl FramePanel {
     /// The widgets.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        let Self { scene, size, smoothed_ms, last_ms, save_requested, last_saved } = self;
+        let Self { scene, size, smoothed_ms, last_ms, save_requested, last_saved, view, legend } = self;
         ui.label(format!("{scene}  ({}×{})", size[0], size[1])).on_hover_text("T: next scene (each keeps its camera and panel values)");
         ui.label(format!("frame {smoothed_ms:.2} ms (smoothed), last {last_ms:.2} ms"))
             .on_hover_text("Time per full frame: scene render, blit, panel and present");
@@ -33,5 +38,45 @@ impl FramePanel {
                 ui.label(s.as_str());
             }
         });
+        ui.horizontal(|ui| {
+            egui::ComboBox::from_id_salt("view")
+                .selected_text(view.name())
+                .show_ui(ui, |ui| {
+                    for v in scene::View::ALL {
+                        ui.selectable_value(view, v, v.name()).on_hover_text(v.describe());
+                    }
+                })
+                .response
+                .on_hover_text("V: next view. Debug views draw the same passes and write what they show instead of the colour");
+            ui.label("view");
+        });
+        if *view != scene::View::Color {
+            for line in legend.iter() {
+                match line.split_once('#').and_then(|(_, rest)| Some((u32::from_str_radix(rest.get(..6)?, 16).ok()?, rest.get(6..)?))) {
+                    // "… #rrggbb: what" lines get a swatch of their colour.
+                    Some((rgb, what)) => {
+                        ui.horizontal(|ui| {
+                            let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+                            ui.painter().rect_filled(rect, 2.0, egui::Color32::from_rgb((rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8));
+                            ui.label(format!("{}{}", line.split('#').next().unwrap_or(""), what.trim_start_matches(':').trim()));
+                        });
+                    }
+                    None => {
+                        ui.label(line.as_str());
+                    }
+                }
+            }
+        }
+    }
+
+    /// A script's `set frame.FIELD VALUE`: `view` (a view name).
+    pub fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
+        match field {
+            "view" => {
+                self.view = scene::View::parse(value)?;
+                Ok(())
+            }
+            _ => Err(format!("no field frame.{field}: view")),
+        }
     }
 }
