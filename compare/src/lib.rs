@@ -18,3 +18,4 @@ pub mod maps;
 pub mod masks;
 pub mod metrics;
 pub mod report;
+pub mod view;

@@ -72,6 +72,22 @@ enum Command {
         #[arg(long, value_parser = parse_case_set, default_value = "all", value_name = "all|modes|views")]
         cases: compare::report::CaseSet,
     },
+    /// Open the realtime viewer with a "reference" panel: the Embree reference of the current
+    /// view rendered in the background, then realtime / reference / FLIP / error shown with R,
+    /// the metrics and the pixel under the mouse (see docs/debug-views.md).
+    View {
+        /// The scene to start on (default: the bundled lighting scene); T cycles.
+        scene: Option<PathBuf>,
+        /// Drive the viewer with a script (docs/viewer.md), then exit.
+        #[arg(long, value_name = "FILE")]
+        script: Option<PathBuf>,
+        /// On exit, write the last window contents (panel included) as a PNG.
+        #[arg(long, value_name = "PATH")]
+        screenshot: Option<PathBuf>,
+        /// Where "Save frame" writes frame-N.png and frame-N.toml (default: the current folder).
+        #[arg(long, value_name = "DIR")]
+        save_dir: Option<PathBuf>,
+    },
     /// The cost of accuracy: render each scene (default: the bundled ones) under a grid of
     /// settings with both renderers, time them and measure their error against the best
     /// reference; write OUT/index.md, OUT/cost.json and a chart per scene. Exit 0, or 2 when
@@ -254,6 +270,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Images { a, b, masks, masks_ref, halos, tolerance, out, json } => images(a, b, masks, masks_ref, halos, tolerance, out, json),
         Command::Report { scenes, out, gate, size, spp, no_hard, cases } => report(scenes, out, gate, size, spp, no_hard, cases),
+        Command::View { scene, script, screenshot, save_dir } => {
+            let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir };
+            realtime::viewer::run_with(options, Box::new(compare::view::ReferencePanel::new())).map(|_| ExitCode::SUCCESS).map_err(anyhow::Error::new)
+        }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
     };
     match result {

@@ -1,0 +1,368 @@
+//! `compare view [SCENE]`: the realtime viewer with a "reference" panel. The panel renders the
+//! frame the viewer shows (same scene state, size and debug view) with the Embree reference on a
+//! background thread, with progress; a change of camera or parameter cancels the render and
+//! starts the next one once the scene holds still for a frame. When it is done the panel
+//! compares the two frames as `compare images` does (the same [`compare()`] call, metrics
+//! table, FLIP and error maps) and can show, instead of the realtime frame, the reference, the
+//! FLIP map or the error heat map (key R cycles them); the pixel under the mouse reads out both
+//! colours, the error and the reference's object, halo and glass ids there.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+use realtime::viewer::Extension;
+use scene::{Effects, Image, MaterialKind, Scene, View};
+
+use crate::flip::flip_map;
+use crate::frame::Frame;
+use crate::images::{compare, Comparison, Inputs};
+use crate::maps;
+use crate::masks::Masks;
+use crate::metrics::DEFAULT_TOLERANCE;
+
+/// What the viewer shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Display {
+    /// The realtime frame (the viewer's own).
+    Realtime,
+    /// The reference frame.
+    Reference,
+    /// The FLIP map (magma), as `compare images` writes `flip.png`.
+    Flip,
+    /// The largest channel error as a heat map, as `compare images` writes `abs.png`.
+    Error,
+}
+
+impl Display {
+    const ALL: [Display; 4] = [Display::Realtime, Display::Reference, Display::Flip, Display::Error];
+
+    /// Its name in the panel and in scripts (`set reference.display flip`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Display::Realtime => "realtime",
+            Display::Reference => "reference",
+            Display::Flip => "flip",
+            Display::Error => "error",
+        }
+    }
+
+    fn parse(s: &str) -> Result<Display, String> {
+        Display::ALL.into_iter().find(|d| d.name() == s.trim()).ok_or_else(|| format!("unknown display {s:?}: realtime, reference, flip, error"))
+    }
+}
+
+/// A finished comparison of one scene state.
+struct Done {
+    key: String,
+    realtime: Image,
+    reference: Image,
+    flip: Image,
+    error: Image,
+    flip_values: Vec<f32>,
+    masks: Masks,
+    comparison: Comparison,
+    object_names: Vec<String>,
+    reference_seconds: f64,
+}
+
+/// A render in flight.
+struct Job {
+    key: String,
+    control: reference::Control,
+    handle: JoinHandle<Result<Done, String>>,
+    started: Instant,
+}
+
+/// The panel (see the module docs).
+pub struct ReferencePanel {
+    /// Render whenever the scene state changes (else only on "Render now").
+    auto: bool,
+    render_now: bool,
+    display: Display,
+    pointer: Option<[u32; 2]>,
+    /// The scene state of the last update, and for how many updates it has held.
+    seen: Option<String>,
+    held_for: u32,
+    job: Option<Job>,
+    done: Option<Arc<Done>>,
+    /// The display image and its number (changes whenever the image does).
+    shown: Option<(u64, Image)>,
+    number: u64,
+    /// Whether the last update's state is the one `done` compared.
+    current: bool,
+    message: Option<String>,
+    export: Option<PathBuf>,
+    /// The state whose render failed (not tried again until the state changes).
+    failed: Option<String>,
+}
+
+impl Default for ReferencePanel {
+    fn default() -> Self {
+        ReferencePanel {
+            auto: true,
+            render_now: false,
+            display: Display::Realtime,
+            pointer: None,
+            seen: None,
+            held_for: 0,
+            job: None,
+            done: None,
+            shown: None,
+            number: 0,
+            current: false,
+            message: None,
+            export: None,
+            failed: None,
+        }
+    }
+}
+
+/// What identifies the frame the viewer draws: the scene as a file (camera, lights, every panel
+/// value), its size and the view.
+fn state_key(scene: &Scene, view: View) -> String {
+    let text = scene::file::to_toml(scene).unwrap_or_else(|e| format!("unserialisable scene {:?}: {e}", scene.name));
+    format!("{text}\n# {}x{} view {view}", scene.size[0], scene.size[1])
+}
+
+fn rgba(w: u32, h: u32, rgb: &[u8]) -> Image {
+    Image { width: w, height: h, rgba: rgb.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect() }
+}
+
+/// Renders `scene` with the reference and compares the realtime frame with it.
+fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_masks: Image, control: reference::Control) -> Result<Done, String> {
+    let t = Instant::now();
+    let settings = reference::Settings { view, control: Some(control), ..Default::default() };
+    let frame = reference::render(&scene, &settings).map_err(|e| e.to_string())?;
+    let reference_seconds = t.elapsed().as_secs_f64();
+    let (ft, fr) = (Frame::from_image(&realtime), Frame::from_image(&frame.color));
+    let (mt, mr) = (Masks::from_image(&realtime_masks), Masks::from_image(&frame.masks));
+    let lit: Vec<usize> =
+        scene.objects.iter().enumerate().filter(|(_, o)| matches!(scene.materials[o.material].kind, MaterialKind::Lit { .. })).map(|(i, _)| i).collect();
+    let halos = Effects::of(&scene).halos.len() as u32;
+    let comparison = compare(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir: None })?;
+    let fm = flip_map(&ft, &fr);
+    let (w, h) = (ft.width, ft.height);
+    Ok(Done {
+        key,
+        flip: rgba(w, h, &fm.magma_rgb8()),
+        error: rgba(w, h, &maps::abs_heat_rgb8(&ft, &fr)),
+        flip_values: fm.values,
+        realtime,
+        reference: frame.color,
+        masks: mr,
+        comparison,
+        object_names: scene.objects.iter().map(|o| o.name.clone()).collect(),
+        reference_seconds,
+    })
+}
+
+impl ReferencePanel {
+    /// A panel that renders on every change and shows the realtime frame.
+    pub fn new() -> ReferencePanel {
+        ReferencePanel::default()
+    }
+
+    fn refresh_shown(&mut self) {
+        let image = match (&self.done, self.display) {
+            (Some(d), Display::Reference) if self.current => Some(d.reference.clone()),
+            (Some(d), Display::Flip) if self.current => Some(d.flip.clone()),
+            (Some(d), Display::Error) if self.current => Some(d.error.clone()),
+            _ => None,
+        };
+        self.number += 1;
+        self.shown = image.map(|i| (self.number, i));
+    }
+
+    fn finish_job(&mut self) {
+        let Some(job) = self.job.take_if(|j| j.handle.is_finished()) else { return };
+        match job.handle.join() {
+            Ok(Ok(done)) => {
+                self.message = Some(format!("reference {:.2} s, compared", done.reference_seconds));
+                self.done = Some(Arc::new(done));
+            }
+            Ok(Err(e)) if e == reference::Error::Cancelled.to_string() => self.message = Some("cancelled: the view changed".into()),
+            Ok(Err(e)) => {
+                self.message = Some(format!("failed: {e}"));
+                self.failed = Some(job.key);
+            }
+            Err(_) => {
+                self.message = Some("failed: the render thread panicked".into());
+                self.failed = Some(job.key);
+            }
+        }
+    }
+
+    fn write_export(&self, dir: &Path) -> Result<(), String> {
+        let d = self.done.as_ref().filter(|_| self.current).ok_or("nothing to export: the reference of the current view is not done (use idle first)")?;
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for (name, img) in [("realtime.png", &d.realtime), ("reference.png", &d.reference), ("flip.png", &d.flip), ("abs.png", &d.error)] {
+            let rgb: Vec<u8> = img.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+            maps::write_rgb8_png(&dir.join(name), img.width, img.height, &rgb)?;
+        }
+        Ok(())
+    }
+
+    fn metrics_ui(ui: &mut egui::Ui, c: &Comparison) {
+        egui::Grid::new("reference metrics").striped(true).show(ui, |ui| {
+            for h in ["region", "pixels", "FLIP", "MAE", "PSNR", "over"] {
+                ui.label(egui::RichText::new(h).strong());
+            }
+            ui.end_row();
+            for r in &c.regions {
+                ui.label(&r.region);
+                ui.label(r.metrics.pixels.to_string());
+                ui.label(format!("{:.5}", r.flip.mean));
+                ui.label(format!("{:.6}", r.metrics.mean_abs));
+                ui.label(r.metrics.psnr.map_or("inf".into(), |p| format!("{p:.1}")));
+                ui.label(format!("{:.3} %", 100.0 * r.metrics.over_tolerance));
+                ui.end_row();
+            }
+        });
+        for h in &c.halos {
+            ui.label(format!("halo bit {}: IoU {:.4}", h.bit, h.iou));
+        }
+    }
+
+    fn readout_ui(ui: &mut egui::Ui, d: &Done, [x, y]: [u32; 2]) {
+        let w = d.realtime.width;
+        if x >= w || y >= d.realtime.height {
+            return;
+        }
+        let i = (y * w + x) as usize;
+        let (a, b) = (&d.realtime.rgba[4 * i..4 * i + 3], &d.reference.rgba[4 * i..4 * i + 3]);
+        let err = a.iter().zip(b).map(|(p, q)| (*p as i32 - *q as i32).abs()).max().unwrap_or(0);
+        ui.label(format!("pixel ({x}, {y})"));
+        ui.label(format!("realtime  {:3} {:3} {:3}", a[0], a[1], a[2]));
+        ui.label(format!("reference {:3} {:3} {:3}", b[0], b[1], b[2]));
+        ui.label(format!("error {err} steps, FLIP {:.4}", d.flip_values[i]));
+        let name = |id: u8| if id == 0 { "none".to_string() } else { d.object_names.get(id as usize - 1).cloned().unwrap_or_else(|| format!("object {}", id - 1)) };
+        ui.label(format!("object {} · halo {} · glass {}", name(d.masks.object[i]), match d.masks.halo[i] {
+            0 => "none".to_string(),
+            k => format!("bit {}", k - 1),
+        }, name(d.masks.glass[i])));
+    }
+}
+
+impl Extension for ReferencePanel {
+    fn name(&self) -> &str {
+        "reference"
+    }
+
+    fn update(&mut self, renderer: &realtime::Renderer, scene: &Scene, view: View) {
+        let had = self.done.as_ref().map(|d| d.key.clone());
+        let was_current = self.current;
+        self.finish_job();
+        let key = state_key(scene, view);
+        self.current = self.done.as_ref().is_some_and(|d| d.key == key);
+        if self.seen.as_deref() == Some(&key) {
+            self.held_for += 1;
+        } else {
+            self.seen = Some(key.clone());
+            self.held_for = 0;
+        }
+        // A render of another state is of no use any more.
+        if let Some(job) = self.job.as_ref().filter(|j| j.key != key) {
+            job.control.cancel();
+        }
+        let wanted = (self.auto || std::mem::take(&mut self.render_now)) && !self.current && self.failed.as_ref() != Some(&key);
+        // Start once the scene held still for a frame (walking restarts nothing every frame).
+        if wanted && self.job.is_none() && (self.held_for >= 1 || !self.auto) {
+            let options = realtime::CaptureOptions { masks: true, view, ..Default::default() };
+            match renderer.capture(scene, &options) {
+                Ok(f) => {
+                    let control = reference::Control::new();
+                    let (k, s, c) = (key.clone(), scene.clone(), control.clone());
+                    let masks = f.masks.unwrap_or_else(|| Image::solid(scene.size[0], scene.size[1], [0, 0, 0, 255]));
+                    let handle = std::thread::spawn(move || run_job(k, s, view, f.color, masks, c));
+                    self.job = Some(Job { key, control, handle, started: Instant::now() });
+                }
+                Err(e) => self.message = Some(format!("realtime capture failed: {e}")),
+            }
+        }
+        if self.done.as_ref().map(|d| d.key.clone()) != had || self.current != was_current {
+            self.refresh_shown();
+        }
+        if let Some(dir) = self.export.take() {
+            if let Err(e) = self.write_export(&dir) {
+                self.message = Some(e);
+            }
+        }
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.checkbox(&mut self.auto, "render on every change").on_hover_text("Render the reference whenever the camera or a parameter changes (cancelling a render in flight)");
+        if !self.auto && ui.button("Render now").clicked() {
+            self.render_now = true;
+        }
+        match &self.job {
+            Some(job) => {
+                let p = job.control.progress() as f32;
+                ui.add(egui::ProgressBar::new(p).show_percentage().text(format!("rendering {:.0} % ({:.1} s)", 100.0 * p, job.started.elapsed().as_secs_f64())));
+            }
+            None if self.current => {
+                ui.label("up to date with the view");
+            }
+            None => {
+                ui.label(if self.auto { "waiting for the view to hold still" } else { "out of date: Render now" });
+            }
+        }
+        if let Some(m) = &self.message {
+            ui.label(m.as_str());
+        }
+        let before = self.display;
+        ui.horizontal(|ui| {
+            for d in Display::ALL {
+                ui.selectable_value(&mut self.display, d, d.name()).on_hover_text("R: next");
+            }
+        });
+        if self.display != before {
+            self.refresh_shown();
+        }
+        if self.display != Display::Realtime && !self.current {
+            ui.label("showing the realtime frame until the reference of this view is done");
+        }
+        if let Some(d) = self.done.clone().filter(|_| self.current) {
+            ui.separator();
+            Self::metrics_ui(ui, &d.comparison);
+            if let Some(p) = self.pointer {
+                ui.separator();
+                Self::readout_ui(ui, &d, p);
+            }
+        }
+    }
+
+    fn display(&self) -> Option<(u64, &Image)> {
+        self.shown.as_ref().map(|(n, i)| (*n, i))
+    }
+
+    fn next_display(&mut self) {
+        let i = Display::ALL.iter().position(|d| *d == self.display).unwrap_or(0);
+        self.display = Display::ALL[(i + 1) % Display::ALL.len()];
+        self.refresh_shown();
+    }
+
+    fn pointer(&mut self, pixel: Option<[u32; 2]>) {
+        self.pointer = pixel;
+    }
+
+    fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
+        match field {
+            "display" => {
+                self.display = Display::parse(value)?;
+                self.refresh_shown();
+            }
+            "auto" => self.auto = realtime::viewer::panels::parse_bool(value)?,
+            "render" => self.render_now = true,
+            "export" => self.export = Some(PathBuf::from(value.trim())),
+            _ => return Err(format!("no field reference.{field}: display, auto, render, export")),
+        }
+        Ok(())
+    }
+
+    fn busy(&self) -> bool {
+        // Also busy while a render is wanted but not started yet (the scene must hold still).
+        self.job.is_some() || (self.auto && !self.current && self.failed != self.seen)
+    }
+}
