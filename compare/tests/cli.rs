@@ -75,8 +75,9 @@ fn report_exit_codes_and_outputs() {
     assert!(log.contains("report: "), "the command says where the report is: {log}");
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     let cases = json["cases"].as_array().unwrap();
-    assert_eq!(cases.len(), 1);
-    assert_eq!(cases[0]["case"]["name"], "default");
+    // The bundled scene's own case, then its debug views (an unlit scene: the geometric ones).
+    let names: Vec<&str> = cases.iter().map(|c| c["case"]["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["default", "view-stencil", "view-depth", "view-normals", "view-ids"]);
     assert!(cases[0]["plans"]["realtime"].is_object() && cases[0]["plans"]["reference"].is_object(), "both plans are recorded");
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     for part in html.split("src=\"").skip(1) {
@@ -84,8 +85,10 @@ fn report_exit_codes_and_outputs() {
         assert!(out.join(target).exists(), "{target}");
     }
 
-    let (rc, log) = code(bin().arg("report").arg(&stencil).args(["--size", "96x96", "--gate"]).arg(&strict).arg("--out").arg(&out));
+    let (rc, log) = code(bin().arg("report").arg(&stencil).args(["--size", "96x96", "--cases", "modes", "--gate"]).arg(&strict).arg("--out").arg(&out));
     assert_eq!(rc, 1, "{log}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(json["cases"].as_array().unwrap().len(), 1, "--cases modes: no debug views");
     assert!(log.contains("FAIL stencil/default: flip_mean"), "names the metric and case: {log}");
 
     let (rc, log) = code(bin().arg("report").arg(d.join("nope.toml")).args(["--size", "96x96", "--out"]).arg(&out));

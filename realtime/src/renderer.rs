@@ -672,9 +672,11 @@ impl Renderer {
             pass.set_bind_group(group::FRAME, &prepared.frame_group, &[]);
             pass.set_bind_group(group::LIGHTING, prepared.lighting_group()?, &[]);
             for d in &c.dispatches {
+                pass.push_debug_group(&format!("flat faces: {} (object {}, {} faces)", d.object_name, d.object, d.faces));
                 pass.set_bind_group(group::OBJECT, &prepared.object_group, &[prepared.object_offset(d.object)]);
                 pass.set_bind_group(group::MATERIAL, &prepared.flat(d.object)?.compute_group, &[]);
                 pass.dispatch_workgroups(d.workgroups, 1, 1);
+                pass.pop_debug_group();
             }
         }
 
@@ -717,7 +719,14 @@ impl Renderer {
             multiview_mask: None,
         });
         pass.set_bind_group(group::FRAME, &prepared.frame_group, &[]);
-        for (draw, pipeline) in plan.draws().zip(&pipelines) {
+        // Debug groups name each step and draw as the frame contract does, so that a graphics
+        // debugger's capture (F12 in the viewer, under RenderDoc) reads like the contract.
+        let mut draws = plan.passes.iter().flat_map(|p| p.draws.iter().enumerate().map(move |(k, d)| (p, k, d))).zip(&pipelines).peekable();
+        while let Some(((step, k, draw), pipeline)) = draws.next() {
+            if k == 0 {
+                pass.push_debug_group(&format!("step {}: {}", step.step, step.name));
+            }
+            pass.push_debug_group(&draw.label);
             pass.set_pipeline(pipeline);
             pass.set_bind_group(group::OBJECT, &prepared.object_group, &[prepared.object_offset(draw.object)]);
             match draw.shader {
@@ -742,6 +751,10 @@ impl Renderer {
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            pass.pop_debug_group();
+            if draws.peek().is_none_or(|((_, next, _), _)| *next == 0) {
+                pass.pop_debug_group();
+            }
         }
         drop(pass);
         if let (Some(stencil), Some(pipeline)) = (stencil_view, stencil_pipeline) {

@@ -108,3 +108,24 @@ fn cli_msaa_shows_in_the_plan_and_3_is_refused() {
     assert!(stderr(&o).contains("cannot draw with 3 samples per pixel (MSAA): use one of [1, 4]"), "{}", stderr(&o));
     assert!(!png.exists(), "no output for a refused sample count");
 }
+
+#[test]
+fn cli_view_prints_its_plan_and_legend_and_refuses_msaa_and_unknown_names() {
+    let o = realtime(&["render", &scene_path("stencil"), "--plan", "--view", "stencil"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("render pass 2: view stencil"), "the stencil view's second pass is in the plan: {out}");
+    assert!(out.contains("stencil: bit 0 #ff0000: ally (ally)"), "the legend names each bit: {out}");
+    let o = realtime(&["render", &scene_path("lighting"), "--plan", "--view", "normals"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("constants USE_BLINN=0 SPOT_MODEL=0 VIEW=3") && out.contains(" view normals"), "{out}");
+    let d = dir("view");
+    let png = d.join("frame.png");
+    let o = realtime(&["render", &scene_path("lighting"), "--size", "32x32", "--view", "depth", "--msaa", "4", "--out", png.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("single-sample"), "{}", stderr(&o));
+    assert!(!png.exists(), "no output for a refused view");
+    let o = realtime(&["render", &scene_path("lighting"), "--view", "albedo", "--out", png.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown view \"albedo\"") && stderr(&o).contains("spot3"), "{}", stderr(&o));
+}

@@ -85,7 +85,9 @@ fn cli_unwritable_output_exits_2_before_rendering() {
 fn cli_bad_options_exit_2() {
     let dir = temp_dir("cli-bad");
     let f = dir.join("f.png").display().to_string();
-    let cases: [&[&str]; 7] = [
+    let cases: [&[&str]; 9] = [
+        &["--view", "albedo"],
+        &["--view", "depth", "--spp", "2"],
         &["--spp", "0"],
         &["--spp", "x"],
         &["--shading", "toon"],
@@ -102,4 +104,24 @@ fn cli_bad_options_exit_2() {
     let out = reference().args(["render", &scene_path("stencil.toml"), "--out", &f, "--shading", "flat"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no [lighting] block"));
+}
+
+#[test]
+fn cli_view_writes_the_view_prints_its_legend_and_records_it() {
+    let dir = temp_dir("cli-view");
+    let p = |n: &str| dir.join(n).display().to_string();
+    let out = reference()
+        .args(["render", &scene_path("stencil.toml"), "--out", &p("v.png"), "--stats", &p("s.json"), "--size", "64x64", "--view", "ids"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let legend = String::from_utf8_lossy(&out.stdout);
+    assert!(legend.contains("ids: #") && legend.contains("rock (object 1)"), "{legend}");
+    let stats: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+    assert_eq!(stats["settings"]["view"], "ids");
+    // Every pixel is black or one of the objects' id colours.
+    let img = scene::Image::load_png(&dir.join("v.png")).unwrap();
+    let scene = scene::load(std::path::Path::new(&scene_path("stencil.toml"))).unwrap();
+    let colours: Vec<[u8; 3]> = (0..=scene.objects.len() as u32).map(scene::view::id_color).collect();
+    assert!(img.rgba.chunks_exact(4).all(|px| colours.iter().any(|c| c[..] == px[..3])), "only id colours");
 }
