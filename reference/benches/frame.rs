@@ -1,7 +1,8 @@
 //! Reference frame cost at 800×800, 1 spp, for each bundled scene and lighting mode:
 //! - Embree primary-ray throughput alone (4×4 packets into the frame's own opaque scene, with
 //!   its filters, same bands and threads), Mrays/s;
-//! - the full reference frame time;
+//! - the full reference frame time, with fresh output buffers (`render`, as a one-off frame)
+//!   and with the buffers of the previous frame (`render_reusing`, frame after frame);
 //! - the ratio frame / primary-only (target ≤ 2), and the 1-thread → 2-thread speed-up of the
 //!   frame (target ≥ 1.7) and of the primary rays.
 //!
@@ -17,7 +18,7 @@
 
 use std::time::Instant;
 
-use reference::{render, trace_primary_only, Settings};
+use reference::{render, render_reusing, trace_primary_only, Settings};
 use scene::{Shading, SpotModel};
 
 struct Case {
@@ -92,12 +93,15 @@ fn main() {
 
     println!("reference frame benchmark: 800x800, 1 spp, f64, best of {runs} runs; load average {}", load_average());
     println!();
+    println!("Frame columns: fresh output buffers / the previous frame's buffers (render_reusing).");
+    println!();
     println!("| case | primary Mrays/s 2 thr | 1 thr | frame ms 2 thr | 1 thr | frame / primary (wall, 2 thr) | frame / primary (CPU) | frame speed-up 2/1 | primary speed-up 2/1 | frame CPU ms | primary CPU ms |");
     println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let mut breakdowns = vec![];
     for case in cases().into_iter().filter(|c| filters.is_empty() || filters.iter().any(|f| c.name.contains(f.as_str()))) {
         let mut prim = [(0.0, 0.0); 2];
         let mut frame = [(0.0, 0.0); 2];
+        let mut reused = [(0.0, 0.0); 2];
         let mut rays = 0;
         let mut last = None;
         for (k, pool) in pools.iter().enumerate() {
@@ -114,19 +118,27 @@ fn main() {
                     }
                 })
             });
+            let mut previous = Some(pool.install(|| render(&case.scene, &settings).expect("render")));
+            reused[k] = pool.install(|| {
+                measure(runs, || {
+                    let f = render_reusing(&case.scene, &settings, previous.take().expect("a frame")).expect("render");
+                    previous = Some(f);
+                })
+            });
         }
+        let pair = |f: &dyn Fn(&[(f64, f64); 2]) -> f64, digits: usize| format!("{:.*} / {:.*}", digits, f(&frame), digits, f(&reused));
         println!(
-            "| {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1} | {:.1} |",
+            "| {} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {:.2} | {} | {:.1} |",
             case.name,
             rays as f64 / prim[0].0 / 1e6,
             rays as f64 / prim[1].0 / 1e6,
-            frame[0].0 * 1e3,
-            frame[1].0 * 1e3,
-            frame[0].0 / prim[0].0,
-            frame[1].1 / prim[1].1,
-            frame[1].0 / frame[0].0,
+            pair(&|f| f[0].0 * 1e3, 1),
+            pair(&|f| f[1].0 * 1e3, 1),
+            pair(&|f| f[0].0 / prim[0].0, 2),
+            pair(&|f| f[1].1 / prim[1].1, 2),
+            pair(&|f| f[1].0 / f[0].0, 2),
             prim[1].0 / prim[0].0,
-            frame[1].1 * 1e3,
+            pair(&|f| f[1].1 * 1e3, 1),
             prim[1].1 * 1e3,
         );
         breakdowns.push((case.name, last.expect("stats")));

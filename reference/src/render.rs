@@ -139,7 +139,17 @@ fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Res
 /// specifies.
 pub fn render(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
     settings.validate()?;
-    in_pool(settings.threads, || render_in_pool(scene, settings))?
+    in_pool(settings.threads, || render_in_pool(scene, settings, None))?
+}
+
+/// [`render`] into the buffers of `previous` (a frame of the same size: otherwise fresh ones),
+/// for a caller that renders frame after frame (a viewer, a benchmark, a study): every pixel
+/// of every buffer is written again, and the memory is not requested from the system again
+/// (on Linux a fresh 800×800 frame is 44 MB of new pages, each zeroed by the kernel on its
+/// first write).
+pub fn render_reusing(scene: &Scene, settings: &Settings, previous: Frame) -> Result<Frame, Error> {
+    settings.validate()?;
+    in_pool(settings.threads, || render_in_pool(scene, settings, Some(previous)))?
 }
 
 /// The per-frame state every band reads.
@@ -466,44 +476,40 @@ impl<'a> Tracer<'a> {
             }
         }
 
-        // Pass 2: halo objects.
+        // Pass 2: halo objects, in file order, folded into the passes-1–2 depth as they come
+        // (a tie goes to the earlier draw: the depth test is "less").
         let nh = geo.halo_objects.len();
-        let mut halo_hits: [[Option<Hit>; PACKET]; MAX_HALOS] = [[None; PACKET]; MAX_HALOS];
-        let mut halo_cast = [false; MAX_HALOS];
-        for (k, hs) in geo.halo_objects.iter().enumerate() {
-            if !hs.rect.overlaps(bx, by, 4, 4) {
-                continue;
-            }
-            halo_cast[k] = true;
-            let hits = self.query(&mut scratch.rays, hs, &valid, &dirs, &tfar_far, 0);
-            st.rays.halo_object += n;
-            for lane in 0..PACKET {
-                halo_hits[k][lane] = hits[lane].map(|(gi, tri, h)| Self::exact(gi, tri, &h, rays.view_dirs[lane]));
-            }
-        }
-
-        // Depth of passes 1–2, its surface, the stencil.
         let mut depth12 = [INF; PACKET];
-        let mut owner: [Option<Hit>; PACKET] = [None; PACKET];
-        let mut bits = [0u8; PACKET];
+        let mut owner: [Option<Hit>; PACKET] = pass1;
         for lane in 0..PACKET {
-            if valid[lane] == 0 {
-                continue;
-            }
-            let t1 = pass1[lane].map_or(INF, |h| h.t);
-            let (mut best, mut bt) = (pass1[lane], t1);
-            let mut th = [INF; MAX_HALOS];
-            for k in (0..nh).filter(|&k| halo_cast[k]) {
-                if let Some(h) = halo_hits[k][lane] {
-                    th[k] = h.t;
-                    if h.t < bt {
-                        (best, bt) = (Some(h), h.t);
+            depth12[lane] = pass1[lane].map_or(INF, |h| h.t);
+        }
+        let mut bits = [0u8; PACKET];
+        if nh > 0 {
+            // Per lane, each halo object's nearest front-facing t (INF: missed or not cast).
+            let mut th = [[INF; MAX_HALOS]; PACKET];
+            for (k, hs) in geo.halo_objects.iter().enumerate() {
+                if !hs.rect.overlaps(bx, by, 4, 4) {
+                    continue;
+                }
+                let hits = self.query(&mut scratch.rays, hs, &valid, &dirs, &tfar_far, 0);
+                st.rays.halo_object += n;
+                for lane in 0..PACKET {
+                    if let Some((gi, tri, h)) = hits[lane] {
+                        let hit = Self::exact(gi, tri, &h, rays.view_dirs[lane]);
+                        th[lane][k] = hit.t;
+                        if hit.t < depth12[lane] {
+                            (owner[lane], depth12[lane]) = (Some(hit), hit.t);
+                        }
                     }
                 }
             }
-            bits[lane] = halos::stencil_bits(&effects.halos, t1, &th[..nh]);
-            depth12[lane] = bt;
-            owner[lane] = best;
+            for lane in 0..PACKET {
+                if valid[lane] != 0 {
+                    let t1 = pass1[lane].map_or(INF, |h| h.t);
+                    bits[lane] = halos::stencil_bits(&effects.halos, t1, &th[lane][..nh]);
+                }
+            }
         }
 
         // Colour of passes 1–2 (timed only where there is something to shade).
@@ -706,6 +712,20 @@ struct Outputs {
 }
 
 impl Outputs {
+    /// The buffers of frame `f` (of `n` pixels).
+    fn reuse(f: Frame, n: usize) -> Self {
+        Self {
+            color: f.color.rgba,
+            hdr: f.hdr,
+            hdr64: f.hdr64,
+            depth: f.depth,
+            normal: f.normal,
+            object_id: f.object_id,
+            halo_bits: vec![0; n],
+            masks: f.masks.rgba,
+        }
+    }
+
     fn new(n: usize) -> Self {
         Self {
             color: vec![0; 4 * n],
@@ -755,7 +775,7 @@ struct Scratch {
     per_lane: [Vec<GlassHit>; PACKET],
 }
 
-fn render_in_pool(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
+fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -> Result<Frame, Error> {
     let build_start = Instant::now();
     let prepared = prepare(scene, settings.precision)?;
     let build = build_start.elapsed().as_secs_f64();
@@ -785,7 +805,12 @@ fn render_in_pool(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
         c.total.store(bands, Ordering::Relaxed);
     }
     let render_start = Instant::now();
-    let mut o = Outputs::new(n_px);
+    // Every pixel of every output is written below: a previous frame's buffers need no
+    // clearing.
+    let mut o = match previous {
+        Some(f) if f.color.width == w && f.color.height == h => Outputs::reuse(f, n_px),
+        _ => Outputs::new(n_px),
+    };
     let rows = 4 * w as usize;
     let band_stats = (
         o.color.par_chunks_mut(4 * rows),

@@ -76,6 +76,29 @@ fn threads_give_the_same_frame() {
 }
 
 #[test]
+fn reused_buffers_give_the_same_frame_as_fresh_ones() {
+    let mut stencil = bundled("stencil");
+    stencil.size = [64, 48];
+    let mut lighting = bundled("lighting");
+    lighting.size = [64, 48];
+    let settings = Settings::default();
+    let fresh = reference::render(&stencil, &settings).unwrap();
+    // The buffers of another scene's frame, full of other values, are overwritten everywhere.
+    let previous = reference::render(&lighting, &settings).unwrap();
+    assert_ne!(previous.color, fresh.color);
+    let reused = reference::render_reusing(&stencil, &settings, previous).unwrap();
+    assert_eq!(reused.color, fresh.color);
+    assert_eq!(reused.masks, fresh.masks);
+    assert_eq!((&reused.hdr, &reused.hdr64, &reused.depth), (&fresh.hdr, &fresh.hdr64, &fresh.depth));
+    assert_eq!((&reused.normal, &reused.object_id, &reused.halo_masks), (&fresh.normal, &fresh.object_id, &fresh.halo_masks));
+    // A frame of another size is not reused, and still gives the right frame.
+    let mut small = stencil.clone();
+    small.size = [32, 16];
+    let other = reference::render_reusing(&small, &settings, reused).unwrap();
+    assert_eq!(other.color, reference::render(&small, &settings).unwrap().color);
+}
+
+#[test]
 fn finite_outputs_hard_scenes() {
     let dir = scene::assets_dir().join("scenes").join("hard");
     let Ok(entries) = std::fs::read_dir(&dir) else { return };
