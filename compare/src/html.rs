@@ -21,7 +21,7 @@ fn anchor(c: &CaseResult) -> String {
 
 fn figure(c: &CaseResult, file: &str, caption: &str) -> String {
     let path = format!("{}/{}/{}", c.case.scene, c.case.name, file);
-    if c.files.iter().any(|f| *f == path) {
+    if c.files.contains(&path) {
         format!("<figure><img src=\"{0}\" alt=\"{1}\" loading=lazy><figcaption>{1}</figcaption></figure>", esc(&path), esc(caption))
     } else {
         String::new()

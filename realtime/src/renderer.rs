@@ -758,19 +758,7 @@ impl Renderer {
         }
         drop(pass);
         if let (Some(stencil), Some(pipeline)) = (stencil_view, stencil_pipeline) {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("view stencil: the stencil bits after the frame"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target.color,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = black_pass(encoder, target.color, "view stencil: the stencil bits after the frame");
             // Without a stencil aspect (no halos) the stencil is all zero: the clear is the view.
             if let Some(stencil) = stencil {
                 let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -877,6 +865,23 @@ pub struct TargetViews<'a> {
     /// A `StencilOnly` view of `depth` (its texture with `TEXTURE_BINDING` usage), which the
     /// stencil view reads; needed only for that view of a frame with halos.
     pub stencil: Option<&'a wgpu::TextureView>,
+}
+
+/// A render pass into `view` alone (no depth), cleared to black: for full-screen passes.
+pub(crate) fn black_pass<'e>(encoder: &'e mut wgpu::CommandEncoder, view: &wgpu::TextureView, label: &str) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 fn compare(c: Compare) -> wgpu::CompareFunction {

@@ -21,6 +21,9 @@ use std::time::Instant;
 use reference::{render, render_reusing, trace_primary_only, Settings};
 use scene::{Shading, SpotModel};
 
+/// One figure of a row, from the (wall, CPU) seconds of 2 and 1 threads.
+type Figure<'a> = dyn Fn(&[(f64, f64); 2]) -> f64 + 'a;
+
 struct Case {
     name: String,
     scene: scene::Scene,
@@ -126,7 +129,7 @@ fn main() {
                 })
             });
         }
-        let pair = |f: &dyn Fn(&[(f64, f64); 2]) -> f64, digits: usize| format!("{:.*} / {:.*}", digits, f(&frame), digits, f(&reused));
+        let pair = |f: &Figure<'_>, digits: usize| format!("{:.*} / {:.*}", digits, f(&frame), digits, f(&reused));
         println!(
             "| {} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {:.2} | {} | {:.1} |",
             case.name,

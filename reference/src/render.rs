@@ -34,7 +34,7 @@ use crate::film::{quantize, Color, Frame};
 use crate::geometry::{self, FrameGeometry, GeomInfo, ObjectGeometry, Surface, TracedScene, SKIP_MARKERS};
 use crate::glass::{self, Candidate, GlassHit};
 use crate::halos;
-use crate::shading::{LitShader, Maps, ObjectMaterial, Shader, ShadingCounts};
+use crate::shading::{LitShader, Maps, ObjectMaterial, Shader, ShadingCounts, SurfacePoint};
 use crate::stats::{Plan, RayCounts, Seconds, Stats, StatsSettings};
 use crate::textures::{self, lod, sample, uv_derivatives};
 use crate::{Error, Precision, PACKET};
@@ -391,7 +391,8 @@ impl<'a> Tracer<'a> {
             v => match (self.p.materials[h.g.object], &self.p.shader) {
                 (ObjectMaterial::Lit { diffuse_map, specular_map }, Some(shader)) => {
                     let maps = self.maps(h, diffuse_map, specular_map, pixel, centred);
-                    shader.view_value(v, h.g, h.tri, h.b, dir * h.t, maps, counts).unwrap_or([0.0; 3])
+                    let at = SurfacePoint { g: h.g, tri: h.tri, b: h.b, p: dir * h.t };
+                    shader.view_value(v, &at, maps, counts).unwrap_or([0.0; 3])
                 }
                 _ => [0.0; 3],
             },

@@ -180,7 +180,8 @@ impl<T: Real> LitShader<T> {
     /// equation as it enters the sum, or the spot factor of one light where the shading model
     /// evaluates it (per hit for Phong, per vertex blended for Gouraud, at the centroid for
     /// Flat). `None` for the views that are not about lighting.
-    pub fn view_value(&self, view: View, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> Option<[f64; 3]> {
+    pub fn view_value(&self, view: View, at: &SurfacePoint, maps: Maps, counts: &mut ShadingCounts) -> Option<[f64; 3]> {
+        let SurfacePoint { g, tri, b, p } = *at;
         let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
         let term = |c: Components<T>| match view {
             View::Emission => Some(out(c.emission)),
@@ -212,6 +213,19 @@ impl<T: Real> LitShader<T> {
     }
 }
 
+/// A point on a triangle: triangle `tri` of `g`, barycentrics `b`, exact view-space point `p`.
+#[derive(Clone, Copy)]
+pub struct SurfacePoint<'g> {
+    /// The object's mesh.
+    pub g: &'g ObjectGeometry,
+    /// Triangle index.
+    pub tri: usize,
+    /// Barycentrics.
+    pub b: [f64; 3],
+    /// View-space point.
+    pub p: DVec3,
+}
+
 /// The lit shader in the precision the settings ask for.
 pub enum Shader {
     /// f64 (the default).
@@ -231,10 +245,10 @@ impl Shader {
     }
 
     /// See [`LitShader::view_value`].
-    pub fn view_value(&self, view: View, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> Option<[f64; 3]> {
+    pub fn view_value(&self, view: View, at: &SurfacePoint, maps: Maps, counts: &mut ShadingCounts) -> Option<[f64; 3]> {
         match self {
-            Shader::F64(s) => s.view_value(view, g, tri, b, p, maps, counts),
-            Shader::F32(s) => s.view_value(view, g, tri, b, p, maps, counts),
+            Shader::F64(s) => s.view_value(view, at, maps, counts),
+            Shader::F32(s) => s.view_value(view, at, maps, counts),
         }
     }
 

@@ -493,7 +493,7 @@ impl App {
             if self.script.is_none() && !self.captured {
                 let over_panel = ws.egui_ctx.is_pointer_over_egui();
                 let pixel = self.cursor.filter(|_| !over_panel).and_then(|[x, y]| {
-                    (x >= 0.0 && y >= 0.0 && (x as u32) < size[0] && (y as u32) < size[1]).then(|| [x as u32, y as u32])
+                    (x >= 0.0 && y >= 0.0 && (x as u32) < size[0] && (y as u32) < size[1]).then_some([x as u32, y as u32])
                 });
                 ext.pointer(pixel);
             }
@@ -637,20 +637,8 @@ fn ms(a: Instant, b: Instant) -> f64 {
 
 /// The frame's blit and the panel layer over it (if given), in one render pass into `view`.
 fn compose(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, format: wgpu::TextureFormat, blit: &Blit, frame: &wgpu::BindGroup, panel: Option<&PanelLayer>) {
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("viewer: blit + panel"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            // The blit covers every pixel: nothing to load.
-            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
+    // The blit covers every pixel: nothing to load.
+    let mut pass = crate::renderer::black_pass(encoder, view, "viewer: blit + panel");
     blit.draw(&mut pass, format, Mode::Copy, frame);
     if let Some(panel) = panel {
         panel.draw(&mut pass, blit);
