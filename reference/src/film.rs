@@ -58,9 +58,8 @@ impl Color {
 pub struct Frame {
     /// Colour, RGBA8 (alpha 255), rows top to bottom.
     pub color: Image,
-    /// Colour on the HDR track (before clamping, after blending), RGBA (alpha 1).
-    pub hdr: Vec<[f32; 4]>,
-    /// The HDR track in f64, as computed (what the analytic tests compare to 1e-9).
+    /// The HDR track (before clamping, after blending) in f64, as computed (what the analytic
+    /// tests compare to 1e-9); [`Frame::hdr`] gives it as f32 RGBA.
     pub hdr64: Vec<[f64; 3]>,
     /// View-space depth (distance along −z) of the surface owning the final depth; 0 where
     /// nothing is hit.
@@ -113,12 +112,17 @@ impl Frame {
         png(path, self.width(), self.height(), &self.masks.rgba, image::ExtendedColorType::Rgba8)
     }
 
+    /// The HDR colour as f32 RGBA (alpha 1), rows top to bottom: [`Frame::hdr64`] rounded.
+    pub fn hdr(&self) -> Vec<[f32; 4]> {
+        self.hdr64.iter().map(|p| [p[0] as f32, p[1] as f32, p[2] as f32, 1.0]).collect()
+    }
+
     /// Writes the HDR colour as an f32 RGBA EXR.
     pub fn write_exr(&self, path: &Path) -> Result<(), Error> {
         let w = self.width() as usize;
         exr::prelude::write_rgba_file(path, w, self.height() as usize, |x, y| {
-            let p = self.hdr[y * w + x];
-            (p[0], p[1], p[2], p[3])
+            let p = self.hdr64[y * w + x];
+            (p[0] as f32, p[1] as f32, p[2] as f32, 1.0)
         })
         .map_err(|e| write_error(path, e))
     }
@@ -130,9 +134,9 @@ impl Frame {
         let (w, h) = (self.width() as usize, self.height() as usize);
         let f = |name: String, v: Vec<f32>| AnyChannel::new(name.as_str(), FlatSamples::F32(v));
         let mut channels = vec![
-            f("R".into(), self.hdr.iter().map(|p| p[0]).collect()),
-            f("G".into(), self.hdr.iter().map(|p| p[1]).collect()),
-            f("B".into(), self.hdr.iter().map(|p| p[2]).collect()),
+            f("R".into(), self.hdr64.iter().map(|p| p[0] as f32).collect()),
+            f("G".into(), self.hdr64.iter().map(|p| p[1] as f32).collect()),
+            f("B".into(), self.hdr64.iter().map(|p| p[2] as f32).collect()),
             f("depth.Z".into(), self.depth.clone()),
             f("normal.X".into(), self.normal.iter().map(|n| n[0]).collect()),
             f("normal.Y".into(), self.normal.iter().map(|n| n[1]).collect()),

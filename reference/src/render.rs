@@ -703,7 +703,6 @@ impl<'a> Tracer<'a> {
 /// The frame's output buffers.
 struct Outputs {
     color: Vec<u8>,
-    hdr: Vec<[f32; 4]>,
     hdr64: Vec<[f64; 3]>,
     depth: Vec<f32>,
     normal: Vec<[f32; 3]>,
@@ -717,7 +716,6 @@ impl Outputs {
     fn reuse(f: Frame, n: usize) -> Self {
         Self {
             color: f.color.rgba,
-            hdr: f.hdr,
             hdr64: f.hdr64,
             depth: f.depth,
             normal: f.normal,
@@ -730,7 +728,6 @@ impl Outputs {
     fn new(n: usize) -> Self {
         Self {
             color: vec![0; 4 * n],
-            hdr: vec![[0.0; 4]; n],
             hdr64: vec![[0.0; 3]; n],
             depth: vec![0.0; n],
             normal: vec![[0.0; 3]; n],
@@ -744,7 +741,6 @@ impl Outputs {
 /// One band's rows of every output.
 struct BandOut<'a> {
     color: &'a mut [u8],
-    hdr: &'a mut [[f32; 4]],
     hdr64: &'a mut [[f64; 3]],
     depth: &'a mut [f32],
     normal: &'a mut [[f32; 3]],
@@ -758,7 +754,6 @@ impl BandOut<'_> {
     #[inline]
     fn write(&mut self, i: usize, hdr: [f64; 3], ldr: [u8; 3], c: &Sample) {
         self.color[4 * i..4 * i + 4].copy_from_slice(&[ldr[0], ldr[1], ldr[2], 255]);
-        self.hdr[i] = [hdr[0] as f32, hdr[1] as f32, hdr[2] as f32, 1.0];
         self.hdr64[i] = hdr;
         self.depth[i] = c.depth as f32;
         self.normal[i] = c.normal.as_vec3().to_array();
@@ -815,7 +810,6 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
     let rows = 4 * w as usize;
     let band_stats = (
         o.color.par_chunks_mut(4 * rows),
-        o.hdr.par_chunks_mut(rows),
         o.hdr64.par_chunks_mut(rows),
         o.depth.par_chunks_mut(rows),
         o.normal.par_chunks_mut(rows),
@@ -825,11 +819,11 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
     )
         .into_par_iter()
         .enumerate()
-        .map(|(band, (color, hdr, hdr64, depth, normal, object_id, halo_bits, masks))| {
+        .map(|(band, (color, hdr64, depth, normal, object_id, halo_bits, masks))| {
             if settings.control.as_ref().is_some_and(Control::is_cancelled) {
                 return BandStats::default();
             }
-            let mut out = BandOut { color, hdr, hdr64, depth, normal, object_id, halo_bits, masks };
+            let mut out = BandOut { color, hdr64, depth, normal, object_id, halo_bits, masks };
             let st = tracer.trace_band(band, &mut out, &offsets, centre);
             if let Some(c) = &settings.control {
                 c.done.fetch_add(1, Ordering::Relaxed);
@@ -876,7 +870,6 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
     };
     Ok(Frame {
         color: scene::Image { width: w, height: h, rgba: o.color },
-        hdr: o.hdr,
         hdr64: o.hdr64,
         depth: o.depth,
         normal: o.normal,

@@ -5,7 +5,7 @@ use reference::{Precision, Settings};
 use crate::util::bundled;
 
 fn assert_finite(frame: &reference::Frame, what: &str) {
-    assert!(frame.hdr.iter().flatten().all(|v| v.is_finite()), "{what}: non-finite HDR colour");
+    assert!(frame.hdr().iter().flatten().all(|v| v.is_finite()), "{what}: non-finite HDR colour");
     assert!(frame.hdr64.iter().flatten().all(|v| v.is_finite()), "{what}: non-finite HDR colour (f64)");
     assert!(frame.depth.iter().all(|v| v.is_finite() && *v >= 0.0), "{what}: non-finite or negative depth");
     assert!(frame.normal.iter().flatten().all(|v| v.is_finite()), "{what}: non-finite normal");
@@ -89,7 +89,7 @@ fn reused_buffers_give_the_same_frame_as_fresh_ones() {
     let reused = reference::render_reusing(&stencil, &settings, previous).unwrap();
     assert_eq!(reused.color, fresh.color);
     assert_eq!(reused.masks, fresh.masks);
-    assert_eq!((&reused.hdr, &reused.hdr64, &reused.depth), (&fresh.hdr, &fresh.hdr64, &fresh.depth));
+    assert_eq!((&reused.hdr64, &reused.depth), (&fresh.hdr64, &fresh.depth));
     assert_eq!((&reused.normal, &reused.object_id, &reused.halo_masks), (&fresh.normal, &fresh.object_id, &fresh.halo_masks));
     // A frame of another size is not reused, and still gives the right frame.
     let mut small = stencil.clone();
