@@ -122,7 +122,9 @@ impl Default for ReferencePanel {
 /// What identifies the frame the viewer draws: the scene as a file (camera, lights, every panel
 /// value), its size and the view.
 fn state_key(scene: &Scene, view: View) -> String {
-    let text = scene::file::to_toml(scene).unwrap_or_else(|e| format!("unserialisable scene {:?}: {e}", scene.name));
+    // A scene that cannot be written as a file (built in code) is told apart by everything the
+    // panels and the camera change.
+    let text = scene::file::to_toml(scene).unwrap_or_else(|_| format!("{:?}\n{:?}\n{:?}", scene.camera, scene.lighting, scene.objects));
     format!("{text}\n# {}x{} view {view}", scene.size[0], scene.size[1])
 }
 
@@ -266,9 +268,15 @@ impl Extension for ReferencePanel {
         if let Some(job) = self.job.as_ref().filter(|j| j.key != key) {
             job.control.cancel();
         }
-        let wanted = (self.auto || std::mem::take(&mut self.render_now)) && !self.current && self.failed.as_ref() != Some(&key);
+        if self.auto || self.current {
+            // "Render now" is for manual mode, and moot when the view is done already.
+            self.render_now = false;
+        }
+        // An explicit "Render now" also retries a state whose render failed.
+        let wanted = !self.current && ((self.auto && self.failed.as_ref() != Some(&key)) || self.render_now);
         // Start once the scene held still for a frame (walking restarts nothing every frame).
         if wanted && self.job.is_none() && (self.held_for >= 1 || !self.auto) {
+            self.render_now = false;
             let options = realtime::CaptureOptions { masks: true, view, ..Default::default() };
             match renderer.capture(scene, &options) {
                 Ok(f) => {
@@ -278,7 +286,10 @@ impl Extension for ReferencePanel {
                     let handle = std::thread::spawn(move || run_job(k, s, view, f.color, masks, c));
                     self.job = Some(Job { key, control, handle, started: Instant::now() });
                 }
-                Err(e) => self.message = Some(format!("realtime capture failed: {e}")),
+                Err(e) => {
+                    self.message = Some(format!("realtime capture failed: {e}"));
+                    self.failed = Some(key);
+                }
             }
         }
         if self.done.as_ref().map(|d| d.key.clone()) != had || self.current != was_current {
@@ -363,6 +374,6 @@ impl Extension for ReferencePanel {
 
     fn busy(&self) -> bool {
         // Also busy while a render is wanted but not started yet (the scene must hold still).
-        self.job.is_some() || (self.auto && !self.current && self.failed != self.seen)
+        self.job.is_some() || self.render_now || (self.auto && !self.current && self.failed != self.seen)
     }
 }

@@ -280,8 +280,8 @@ impl Prepared {
     }
 
     /// Writes this frame's uniforms: camera, every object's matrices, the lighting block.
-    pub(crate) fn write_uniforms(&self, r: &Renderer, scene: &Scene, effects: &Effects) {
-        let frame = FrameUniform::of(scene);
+    pub(crate) fn write_uniforms(&self, r: &Renderer, scene: &Scene, effects: &Effects, view: scene::View) {
+        let frame = FrameUniform::of(scene, view);
         r.queue().write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
         let clip_from_view = scene.camera.clip_from_view(scene.aspect());
         let stride = self.object_stride as usize;

@@ -664,7 +664,7 @@ impl Renderer {
         );
         let pipelines: Vec<wgpu::RenderPipeline> = plan.draws().map(|d| self.pipeline(&d.key)).collect::<Result<_, _>>()?;
         let compute = plan.compute.as_ref().map(|c| self.compute_pipeline(c.key)).transpose()?;
-        prepared.write_uniforms(self, scene, &effects);
+        prepared.write_uniforms(self, scene, &effects, target.view);
 
         if let (Some(c), Some(pipeline)) = (&plan.compute, &compute) {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(&c.label), timestamp_writes: None });

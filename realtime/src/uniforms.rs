@@ -59,14 +59,18 @@ fn f4(v: [f64; 4]) -> [f32; 4] {
 }
 
 impl FrameUniform {
-    /// The camera's matrices for the scene's render size.
-    pub fn of(scene: &Scene) -> Self {
+    /// The camera's matrices for the scene's render size, and the depth view's range when
+    /// `view` is the depth view (it reads every vertex: zero otherwise).
+    pub fn of(scene: &Scene, view: scene::View) -> Self {
         Self {
             clip_from_view: mat4(scene.camera.clip_from_view(scene.aspect())),
             view_from_world: mat4(scene.camera.view_from_world()),
-            view_depth_range: {
-                let [n, f] = scene::view::depth_range(scene);
-                [n as f32, f as f32, 0.0, 0.0]
+            view_depth_range: match view {
+                scene::View::Depth => {
+                    let [n, f] = scene::view::depth_range(scene);
+                    [n as f32, f as f32, 0.0, 0.0]
+                }
+                _ => [0.0; 4],
             },
         }
     }

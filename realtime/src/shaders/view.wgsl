@@ -1,5 +1,6 @@
 // Debug views (scene::view): what a draw writes instead of its colour. VIEW is a pipeline
-// constant, so a colour pipeline (VIEW = VIEW_COLOR) carries none of this at run time.
+// constant, so a colour pipeline (VIEW = VIEW_COLOR) runs none of this; the unlit and Gouraud
+// vertex stages still pass the views' varyings (normal, spot factors), as zeros.
 //
 // Composed after shaders/common.wgsl and shaders/lighting.wgsl. Each function is the twin of
 // the function of the same idea in scene::view.

@@ -518,14 +518,7 @@ impl App {
         let target = ws.target.as_ref().expect("made above");
         let panel = ws.panel.as_mut().expect("made above");
         let shown = self.overlay.as_ref().map_or(&target.blit_group, |(_, _, g)| g);
-        let capture = std::mem::take(&mut self.capture_next);
-        if capture {
-            // SAFETY: wgpu requires that nothing else starts or stops a capture meanwhile and
-            // that the frame's work is submitted before the capture stops: this thread does
-            // both, stopping right after this frame's submission below. Without a graphics
-            // debugger attached the call does nothing.
-            unsafe { device.start_graphics_debugger_capture() };
-        }
+        let capture = std::mem::take(&mut self.capture_next).then(|| FrameCapture::start(device));
         let t_encode = Instant::now();
         stages.ui = ms(t_acquired, t_encode);
 
@@ -553,19 +546,23 @@ impl App {
         };
         // The blit is prepared for the surface's format: the frame shot is drawn in it too (the
         // readback turns BGRA into RGBA).
-        let frameshot = self.frameshot.take().map(|path| {
-            let copy = ColorTexture::new(device, "viewer: frame shot", size, view_format);
-            compose(&mut encoder, &copy.view, view_format, &ws.blit, shown, None);
-            (path, copy.copy_out(device, &mut encoder))
-        });
+        let frameshot = match self.frameshot.take() {
+            Some(path) if matches!(view_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm) => {
+                let copy = ColorTexture::new(device, "viewer: frame shot", size, view_format);
+                compose(&mut encoder, &copy.view, view_format, &ws.blit, shown, None);
+                Some((path, copy.copy_out(device, &mut encoder)))
+            }
+            Some(_) => return Err(ViewerError::Surface(format!("screenshots need an 8-bit RGBA or BGRA surface, this one is {view_format:?}"))),
+            None => None,
+        };
         let saved: Option<(PathBuf, Pending, scene::Scene)> =
             self.save.take().map(|s| (s.png, target.color.copy_out(device, &mut encoder), slot.scene.clone()));
         queue.submit(egui_commands.into_iter().chain([encoder.finish()]));
-        if capture {
-            // SAFETY: the capture started above on this thread; this frame's work is submitted.
-            unsafe { device.stop_graphics_debugger_capture() };
-            eprintln!("realtime view: F12 captured this frame (in RenderDoc, where it is attached)");
+        if capture.is_some() {
+            eprintln!("realtime view: F12: this frame went to the graphics debugger, if one is attached (RenderDoc)");
         }
+        // Stops the capture: this frame is submitted.
+        drop(capture);
         let t_present = Instant::now();
         stages.encode = ms(t_encode, t_present);
         ws.window.pre_present_notify();
@@ -584,8 +581,11 @@ impl App {
             let written = save_frame(&png, pending, &scene, device);
             match written {
                 Ok(toml) => {
-                    eprintln!("realtime view: saved {} and {}", png.display(), toml.display());
-                    self.frame_panel.last_saved = Some(format!("saved {}", png.file_name().unwrap_or_default().to_string_lossy()));
+                    // In a debug view the PNG is the view; the scene file renders it again with
+                    // `--view NAME`.
+                    let again = if view == scene::View::Color { String::new() } else { format!(" ({view} view: render with --view {view})") };
+                    eprintln!("realtime view: saved {} and {}{again}", png.display(), toml.display());
+                    self.frame_panel.last_saved = Some(format!("saved {}{again}", png.file_name().unwrap_or_default().to_string_lossy()));
                     self.written.push(png);
                     self.written.push(toml);
                 }
@@ -633,6 +633,30 @@ fn egui_input(ws: &mut WindowState, size: [u32; 2]) -> egui::RawInput {
 
 fn ms(a: Instant, b: Instant) -> f64 {
     b.duration_since(a).as_secs_f64() * 1e3
+}
+
+/// A graphics-debugger capture of one frame (F12), stopped when dropped: also when the frame
+/// fails before its submission.
+struct FrameCapture<'d> {
+    device: &'d wgpu::Device,
+}
+
+impl<'d> FrameCapture<'d> {
+    fn start(device: &'d wgpu::Device) -> Self {
+        // SAFETY: wgpu requires that nothing else starts or stops a capture meanwhile and that
+        // the frame's work is submitted before the capture stops: only this thread starts
+        // captures, one per frame, and the frame stops it after its submission (or on drop if
+        // the frame fails). Without a graphics debugger attached the call does nothing.
+        unsafe { device.start_graphics_debugger_capture() };
+        FrameCapture { device }
+    }
+}
+
+impl Drop for FrameCapture<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the capture was started by `start` on this thread and not stopped since.
+        unsafe { self.device.stop_graphics_debugger_capture() };
+    }
 }
 
 /// The frame's blit and the panel layer over it (if given), in one render pass into `view`.

@@ -147,7 +147,7 @@ impl Script {
 
     /// Whether every command has run.
     pub fn finished(&self) -> bool {
-        self.next >= self.commands.len() && self.blocked == 0 && self.holding.is_none()
+        self.next >= self.commands.len() && self.blocked == 0 && self.holding.is_none() && self.idle.is_none()
     }
 
     /// The inputs of the next frame, in order, with no background work running (see
@@ -278,6 +278,12 @@ mod tests {
         assert_eq!(s.step_with(false), vec![Step::Run(Command::Wheel(1))], "done: the script goes on");
         assert_eq!(s.step_with(true), vec![]);
         assert_eq!(s.step_with(true), vec![Step::IdleTimeout(1)]);
+        // An `idle` on the last line still waits.
+        let mut last = Script::parse("s", "idle 5").unwrap();
+        assert_eq!(last.step_with(true), vec![]);
+        assert!(!last.finished(), "waiting");
+        assert_eq!(last.step_with(false), vec![]);
+        assert!(last.finished());
         let parsed = Script::parse("s", "idle\nscreenshot-frame a b.png\npointer 3 40\nkey f12").unwrap();
         assert_eq!(
             parsed.commands(),
