@@ -135,7 +135,9 @@ fn rgba(w: u32, h: u32, rgb: &[u8]) -> Image {
 /// Renders `scene` with the reference and compares the realtime frame with it.
 fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_masks: Image, control: reference::Control) -> Result<Done, String> {
     let t = Instant::now();
-    let settings = reference::Settings { view, control: Some(control), ..Default::default() };
+    // One core is left to the viewer, so that it keeps drawing while the reference renders.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1));
+    let settings = reference::Settings { view, control: Some(control), threads: Some(threads), ..Default::default() };
     let frame = reference::render(&scene, &settings).map_err(|e| e.to_string())?;
     let reference_seconds = t.elapsed().as_secs_f64();
     let (ft, fr) = (Frame::from_image(&realtime), Frame::from_image(&frame.color));
