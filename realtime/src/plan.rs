@@ -174,11 +174,15 @@ pub enum ShaderKind {
 }
 
 impl ShaderKind {
-    /// `(vertex, fragment)` entry points.
-    pub fn entry_points(&self) -> (&'static str, &'static str) {
+    /// `(vertex, fragment)` entry points for `view`: the unlit and Gouraud draws of a surface
+    /// view have entry points of their own (with the normal and spot-factor varyings the
+    /// views need, which colour pipelines then do not carry).
+    pub fn entry_points(&self, view: View) -> (&'static str, &'static str) {
         match self {
             ShaderKind::Lit { shading: Shading::Phong, .. } => ("vs_phong", "fs_phong"),
+            ShaderKind::Lit { shading: Shading::Gouraud, .. } if view.is_surface() => ("vs_gouraud_view", "fs_gouraud_view"),
             ShaderKind::Lit { shading: Shading::Gouraud, .. } => ("vs_gouraud", "fs_gouraud"),
+            ShaderKind::Unlit { .. } if view.is_surface() => ("vs_unlit_view", "fs_unlit_view"),
             ShaderKind::Lit { shading: Shading::Flat, .. } => ("vs_flat", "fs_flat"),
             ShaderKind::Unlit { .. } => ("vs_unlit", "fs_unlit"),
             ShaderKind::Halo => ("vs_halo", "fs_halo"),
@@ -444,7 +448,7 @@ impl FramePlan {
             if matches!(shader, ShaderKind::Lit { shading: Shading::Flat, .. }) && !flat_objects.contains(&i) {
                 flat_objects.push(i);
             }
-            let (vertex_entry, fragment_entry) = shader.entry_points();
+            let (vertex_entry, fragment_entry) = shader.entry_points(targets.view);
             let label = match role {
                 DrawRole::Halo { bit, .. } | DrawRole::HaloObject { bit, .. } => {
                     format!("{}: {} (object {i}, bit {bit})", role_step_name(role), o.name)

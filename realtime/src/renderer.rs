@@ -462,7 +462,7 @@ impl Renderer {
             immediate_size: 0,
         });
         let state = key.role.state();
-        let (vs, fs) = key.shader.entry_points();
+        let (vs, fs) = key.shader.entry_points(key.view);
         let constants: Vec<(&str, f64)> = key.shader.constants(key.view).iter().map(|c| (c.name, c.value)).collect();
         let options = || wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
         let blend = state.blend.map(|Blend::AlphaOver| {

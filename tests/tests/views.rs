@@ -100,3 +100,34 @@ fn stencil_view_shows_each_halo_bit_over_its_silhouette_and_nowhere_else() {
         }
     }
 }
+
+/// The bundled scenes' view cases run in the scene's own mode (Phong): Gouraud and Flat draw
+/// their views through other entry points and the Flat compute pass, checked here.
+#[test]
+fn gouraud_and_flat_views_agree_with_the_reference() {
+    use compare::frame::Frame;
+    let thresholds = Thresholds::load(&scene::assets_dir().join("../compare/thresholds.toml")).unwrap();
+    let bound = thresholds.bounds("lighting", "lighting/view").flip_mean.expect("a FLIP bound");
+    let renderer = realtime::Renderer::new_headless().unwrap();
+    let mut checked = 0;
+    for shading in [scene::Shading::Gouraud, scene::Shading::Flat] {
+        for (view, spot) in [(View::Normals, None), (View::Diffuse, None), (View::Specular, None), (View::Spot(0), Some(scene::SpotModel::OpenGl))] {
+            let mut s = scene::load(&scene::assets_dir().join("scenes/lighting.toml")).unwrap();
+            s.size = [400, 400];
+            let l = s.lighting.as_mut().unwrap();
+            l.shading = shading;
+            if let Some(spot) = spot {
+                l.spot = spot;
+            }
+            let rt = renderer.capture(&s, &realtime::CaptureOptions { view, ..Default::default() }).unwrap();
+            let rf = reference::render(&s, &reference::Settings { view, ..Default::default() }).unwrap();
+            let (a, b) = (Frame::from_image(&rt.color), Frame::from_image(&rf.color));
+            let flip = compare::flip::flip_map(&a, &b).stats(None).mean;
+            assert!(flip <= bound, "{} {view}: FLIP mean {flip} over {bound}", shading.name());
+            // The view shows something: not the all-black frame of a view that writes nothing.
+            assert!(rt.color.rgba.chunks_exact(4).any(|p| p[..3] != [0, 0, 0]), "{} {view} is black", shading.name());
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 8);
+}

@@ -52,9 +52,6 @@ struct GouraudVaryings {
     @location(2) ambient: vec3<f32>,
     @location(3) diffuse: vec3<f32>,
     @location(4) specular: vec3<f32>,
-    // For the debug views only (zero in colour pipelines): N_v and the spot factors.
-    @location(5) normal_view: vec3<f32>,
-    @location(6) spots: vec3<f32>,
 }
 
 @vertex
@@ -69,14 +66,6 @@ fn vs_gouraud(v: VertexInput) -> GouraudVaryings {
     out.ambient = c.ambient;
     out.diffuse = c.diffuse;
     out.specular = c.specular;
-    out.normal_view = vec3<f32>(0.0);
-    out.spots = vec3<f32>(0.0);
-    if view_is_surface() {
-        out.normal_view = n;
-        if VIEW >= VIEW_SPOT1 {
-            out.spots = view_spots(p);
-        }
-    }
     return out;
 }
 
@@ -88,9 +77,51 @@ fn fs_gouraud(in: GouraudVaryings) -> FragOut {
         discard;
     }
     let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
-    var rgb = combine_components(c, d.rgb, s);
-    if view_is_surface() {
-        rgb = view_lit(c, d.rgb, s, in.spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
+    let rgb = combine_components(c, d.rgb, s);
+    return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
+}
+
+// ---- Gouraud for the debug views: also N_v and the spot factors per vertex -----------------
+
+struct GouraudViewVaryings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) emission: vec3<f32>,
+    @location(2) ambient: vec3<f32>,
+    @location(3) diffuse: vec3<f32>,
+    @location(4) specular: vec3<f32>,
+    @location(5) normal_view: vec3<f32>,
+    @location(6) spots: vec3<f32>,
+}
+
+@vertex
+fn vs_gouraud_view(v: VertexInput) -> GouraudViewVaryings {
+    let p = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
+    let n = safe_normalize(object.normal_matrix * v.normal);
+    let c = block_components(p, n);
+    var out: GouraudViewVaryings;
+    out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
+    out.uv = v.uv;
+    out.emission = c.emission;
+    out.ambient = c.ambient;
+    out.diffuse = c.diffuse;
+    out.specular = c.specular;
+    out.normal_view = n;
+    out.spots = vec3<f32>(0.0);
+    if VIEW >= VIEW_SPOT1 {
+        out.spots = view_spots(p);
     }
+    return out;
+}
+
+@fragment
+fn fs_gouraud_view(in: GouraudViewVaryings) -> FragOut {
+    let d = sample_diffuse_map(in.uv);
+    let s = sample_specular_map(in.uv);
+    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
+        discard;
+    }
+    let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
+    let rgb = view_lit(c, d.rgb, s, in.spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }

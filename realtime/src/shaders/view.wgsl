@@ -1,6 +1,7 @@
 // Debug views (scene::view): what a draw writes instead of its colour. VIEW is a pipeline
 // constant, so a colour pipeline (VIEW = VIEW_COLOR) runs none of this; the unlit and Gouraud
-// vertex stages still pass the views' varyings (normal, spot factors), as zeros.
+// draws of a view use entry points of their own (`*_view`) that also pass the normal (and for
+// Gouraud the spot factors) the views need.
 //
 // Composed after shaders/common.wgsl and shaders/lighting.wgsl. Each function is the twin of
 // the function of the same idea in scene::view.
