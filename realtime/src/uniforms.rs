@@ -14,7 +14,7 @@ pub struct FrameUniform {
     pub clip_from_view: [[f32; 4]; 4],
     /// offset 64
     pub view_from_world: [[f32; 4]; 4],
-    /// offset 128: (near, far, 0, 0) of the depth view
+    /// offset 128: (near, far, far grey, 0) of the depth view
     pub view_depth_range: [f32; 4],
 }
 
@@ -68,7 +68,7 @@ impl FrameUniform {
             view_depth_range: match view {
                 scene::View::Depth => {
                     let [n, f] = scene::view::depth_range(scene);
-                    [n as f32, f as f32, 0.0, 0.0]
+                    [n as f32, f as f32, scene::view::DEPTH_FAR_GRAY as f32, 0.0]
                 }
                 _ => [0.0; 4],
             },

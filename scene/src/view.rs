@@ -7,7 +7,7 @@
 //! |---|---|---|
 //! | `color` | the frame (default) | as rendered |
 //! | `stencil` | the stencil buffer after the frame | each set bit adds its [`STENCIL_PALETTE`] colour (clamped) |
-//! | `depth` | linear view depth of the depth owner | `1 − (d − near)/(far − near)`, clamped, over [`depth_range`]; no surface black |
+//! | `depth` | linear view depth of the depth owner | `1 − 0.92 · (d − near)/(far − near)`, the fraction clamped to 0..1, over [`depth_range`]: 1 near, 0.08 far; no surface black |
 //! | `normals` | unit view-space normal of the depth owner | `n · 0.5 + 0.5`; no surface black |
 //! | `ids` | object index of the depth owner | [`id_color`] of index + 1; no surface black |
 //! | `emission`, `ambient`, `diffuse`, `specular` | one term of the lighting equation of lit surfaces | the term as it enters the sum (ambient and diffuse × diffuse map, specular × specular map); unlit surfaces black |
@@ -130,7 +130,7 @@ impl View {
         match self {
             View::Color => "the final colour",
             View::Stencil => "stencil buffer: each halo bit its own colour",
-            View::Depth => "linear view depth: near white, far dark, nothing black",
+            View::Depth => "linear view depth: near white, far dark grey, nothing black",
             View::Normals => "view-space normal, n·0.5 + 0.5",
             View::Ids => "object index, one colour per object",
             View::Emission => "emission term of lit surfaces",
@@ -215,9 +215,14 @@ pub fn normal_color(n: [f64; 3]) -> [f64; 3] {
     n.map(|v| v * 0.5 + 0.5)
 }
 
-/// The grey of view depth `d` over `[near, far]`: 1 at `near`, 0 at `far`, clamped.
+/// Grey of the far end of the depth range (and beyond): dark, but not the black of "nothing";
+/// 20.4 in 8 bits, away from a rounding tie (0.1 would be 25.5).
+pub const DEPTH_FAR_GRAY: f64 = 0.08;
+
+/// The grey of view depth `d` over `[near, far]`: 1 at `near`, [`DEPTH_FAR_GRAY`] at `far`,
+/// linear between, the fraction clamped to 0..1.
 pub fn depth_gray(d: f64, [near, far]: [f64; 2]) -> f64 {
-    (1.0 - (d - near) / (far - near)).clamp(0.0, 1.0)
+    1.0 - (1.0 - DEPTH_FAR_GRAY) * ((d - near) / (far - near)).clamp(0.0, 1.0)
 }
 
 /// The depth range of the `depth` view of `scene`: the nearest and farthest view depth of any
@@ -271,7 +276,7 @@ pub fn legend(view: View, scene: &Scene) -> Vec<String> {
         }
         View::Depth => {
             let [n, f] = depth_range(scene);
-            vec![format!("near {n:.4} (white) … far {f:.4} (black); nothing hit: black")]
+            vec![format!("near {n:.4} (white) … far {f:.4} (dark grey); nothing hit: black")]
         }
         View::Ids => scene
             .visible_objects()
@@ -327,10 +332,11 @@ mod tests {
     }
 
     #[test]
-    fn depth_gray_maps_near_to_one_and_far_to_zero() {
+    fn depth_gray_maps_near_to_one_and_far_to_dark_grey_not_black() {
         assert_eq!(depth_gray(2.0, [2.0, 10.0]), 1.0);
-        assert_eq!(depth_gray(10.0, [2.0, 10.0]), 0.0);
-        assert_eq!(depth_gray(6.0, [2.0, 10.0]), 0.5);
-        assert_eq!(depth_gray(20.0, [2.0, 10.0]), 0.0);
+        assert_eq!(depth_gray(1.0, [2.0, 10.0]), 1.0);
+        assert!((depth_gray(10.0, [2.0, 10.0]) - DEPTH_FAR_GRAY).abs() < 1e-12);
+        assert!((depth_gray(6.0, [2.0, 10.0]) - (1.0 + DEPTH_FAR_GRAY) / 2.0).abs() < 1e-12);
+        assert!((depth_gray(20.0, [2.0, 10.0]) - DEPTH_FAR_GRAY).abs() < 1e-12, "beyond far: still not black");
     }
 }

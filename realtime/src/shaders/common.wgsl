@@ -6,7 +6,7 @@
 struct Frame {
     clip_from_view: mat4x4<f32>,
     view_from_world: mat4x4<f32>,
-    // (near, far, 0, 0) of the depth view (scene::view::depth_range).
+    // (near, far, far grey, 0) of the depth view (scene::view::depth_range, DEPTH_FAR_GRAY).
     view_depth_range: vec4<f32>,
 }
 

@@ -44,10 +44,10 @@ fn view_linear_depth(frag_z: f32) -> f32 {
     return b / (frag_z + a);
 }
 
-// scene::view::depth_gray over the frame's view_depth_range (near, far).
+// scene::view::depth_gray over the frame's view_depth_range (near, far, far grey).
 fn view_depth_gray(d: f32) -> f32 {
     let r = frame.view_depth_range;
-    return clamp(1.0 - (d - r.x) / (r.y - r.x), 0.0, 1.0);
+    return 1.0 - (1.0 - r.z) * clamp((d - r.x) / (r.y - r.x), 0.0, 1.0);
 }
 
 // The geometric views (depth, normals, ids) of a surface with unit normal `n`, depth value
