@@ -23,15 +23,11 @@ fn vs_flat(v: VertexInput) -> FlatVaryings {
 
 @fragment
 fn fs_flat(in: FlatVaryings, @builtin(primitive_index) face: u32) -> FragOut {
-    let d = sample_diffuse_map(in.uv);
-    let s = sample_specular_map(in.uv);
-    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
-        discard;
-    }
+    let m = sample_maps(in.uv);
     let f = faces[face];
-    var rgb = combine_components(f.components, d.rgb, s);
+    var rgb = combine_components(f.components, m.diffuse.rgb, m.specular);
     if view_is_surface() {
-        rgb = view_lit(f.components, d.rgb, s, f.spots, f.normal, in.clip.z, object.object_id);
+        rgb = view_lit(f.components, m.diffuse.rgb, m.specular, f.spots, f.normal, in.clip.z, object.object_id);
     }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }

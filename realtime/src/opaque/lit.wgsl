@@ -1,7 +1,7 @@
 // Lit objects, Phong and Gouraud shading (Flat lives in ../flat/).
 //
 // Composed after shaders/common.wgsl, shaders/lighting.wgsl, shaders/lit.wgsl, a maps snippet
-// (sample_diffuse_map, sample_specular_map, DIFFUSE_MAP) and a mask snippet (FragOut, frag_out).
+// (sample_maps) and a mask snippet (FragOut, frag_out).
 
 // ---- Phong: the equation per fragment ------------------------------------------------------
 
@@ -26,19 +26,15 @@ fn vs_phong(v: VertexInput) -> PhongVaryings {
 
 @fragment
 fn fs_phong(in: PhongVaryings) -> FragOut {
-    let d = sample_diffuse_map(in.uv);
-    let s = sample_specular_map(in.uv);
-    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
-        discard;
-    }
+    let m = sample_maps(in.uv);
     let c = block_components(in.position_view, in.normal_view);
-    var rgb = combine_components(c, d.rgb, s);
+    var rgb = combine_components(c, m.diffuse.rgb, m.specular);
     if view_is_surface() {
         var spots = vec3<f32>(0.0);
         if VIEW >= VIEW_SPOT1 {
             spots = view_spots(in.position_view);
         }
-        rgb = view_lit(c, d.rgb, s, spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
+        rgb = view_lit(c, m.diffuse.rgb, m.specular, spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
     }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }
@@ -54,30 +50,31 @@ struct GouraudVaryings {
     @location(4) specular: vec3<f32>,
 }
 
-@vertex
-fn vs_gouraud(v: VertexInput) -> GouraudVaryings {
+// What both Gouraud vertex stages compute: the varyings, and P and N_v for the views'.
+struct GouraudVertex {
+    varyings: GouraudVaryings,
+    position_view: vec3<f32>,
+    normal_view: vec3<f32>,
+}
+
+fn gouraud_vertex(v: VertexInput) -> GouraudVertex {
     let p = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
     let n = safe_normalize(object.normal_matrix * v.normal);
     let c = block_components(p, n);
-    var out: GouraudVaryings;
-    out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
-    out.uv = v.uv;
-    out.emission = c.emission;
-    out.ambient = c.ambient;
-    out.diffuse = c.diffuse;
-    out.specular = c.specular;
-    return out;
+    let clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
+    return GouraudVertex(GouraudVaryings(clip, v.uv, c.emission, c.ambient, c.diffuse, c.specular), p, n);
+}
+
+@vertex
+fn vs_gouraud(v: VertexInput) -> GouraudVaryings {
+    return gouraud_vertex(v).varyings;
 }
 
 @fragment
 fn fs_gouraud(in: GouraudVaryings) -> FragOut {
-    let d = sample_diffuse_map(in.uv);
-    let s = sample_specular_map(in.uv);
-    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
-        discard;
-    }
+    let m = sample_maps(in.uv);
     let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
-    let rgb = combine_components(c, d.rgb, s);
+    let rgb = combine_components(c, m.diffuse.rgb, m.specular);
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }
 
@@ -96,32 +93,19 @@ struct GouraudViewVaryings {
 
 @vertex
 fn vs_gouraud_view(v: VertexInput) -> GouraudViewVaryings {
-    let p = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
-    let n = safe_normalize(object.normal_matrix * v.normal);
-    let c = block_components(p, n);
-    var out: GouraudViewVaryings;
-    out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
-    out.uv = v.uv;
-    out.emission = c.emission;
-    out.ambient = c.ambient;
-    out.diffuse = c.diffuse;
-    out.specular = c.specular;
-    out.normal_view = n;
-    out.spots = vec3<f32>(0.0);
+    let g = gouraud_vertex(v);
+    let o = g.varyings;
+    var spots = vec3<f32>(0.0);
     if VIEW >= VIEW_SPOT1 {
-        out.spots = view_spots(p);
+        spots = view_spots(g.position_view);
     }
-    return out;
+    return GouraudViewVaryings(o.clip, o.uv, o.emission, o.ambient, o.diffuse, o.specular, g.normal_view, spots);
 }
 
 @fragment
 fn fs_gouraud_view(in: GouraudViewVaryings) -> FragOut {
-    let d = sample_diffuse_map(in.uv);
-    let s = sample_specular_map(in.uv);
-    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
-        discard;
-    }
+    let m = sample_maps(in.uv);
     let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
-    let rgb = view_lit(c, d.rgb, s, in.spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
+    let rgb = view_lit(c, m.diffuse.rgb, m.specular, in.spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }

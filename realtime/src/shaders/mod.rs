@@ -48,7 +48,8 @@ pub const SPECULAR_MAP_BINDING: u32 = 3;
 pub const FACES_BINDING: u32 = 0;
 
 /// The maps snippet of a lit pipeline: `DIFFUSE_MAP`, `sample_diffuse_map`,
-/// `sample_specular_map`, and only the bindings it samples.
+/// `sample_specular_map`, `sample_maps` (both, with the alpha discard), and only the bindings
+/// it samples.
 pub fn maps_snippet(maps: Maps) -> String {
     let mut s = String::from("// ---- maps (generated) ----\n");
     s += &format!("const DIFFUSE_MAP: bool = {};\n", maps.diffuse);
@@ -67,8 +68,22 @@ pub fn maps_snippet(maps: Maps) -> String {
     } else {
         s += "fn sample_specular_map(uv: vec2<f32>) -> f32 { return 1.0; }\n";
     }
+    s += MAPS_SAMPLING;
     s
 }
+
+/// Every lit fragment stage's first step (Phong, Gouraud, Flat): both maps at `uv`, and the
+/// fragment discarded where the diffuse map's alpha is below the threshold.
+const MAPS_SAMPLING: &str = "struct MapSamples { diffuse: vec4<f32>, specular: f32 }
+fn sample_maps(uv: vec2<f32>) -> MapSamples {
+    let d = sample_diffuse_map(uv);
+    let s = sample_specular_map(uv);
+    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
+        discard;
+    }
+    return MapSamples(d, s);
+}
+";
 
 /// The texture snippet of an unlit pipeline: `UNLIT_TEXTURED`, `sample_color_texture`.
 pub fn unlit_texture_snippet(textured: bool) -> String {
