@@ -4,7 +4,7 @@
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-use crate::flip::{flip_map, FlipStats};
+use crate::flip::{flip_map, FlipMap, FlipStats};
 use crate::frame::Frame;
 use crate::maps;
 use crate::masks::{halo_agreement, regions, HaloAgreement, Masks};
@@ -59,6 +59,11 @@ pub struct Inputs<'a> {
 
 /// Compares two frames (already checked comparable).
 pub fn compare(inputs: &Inputs) -> Result<Comparison, String> {
+    compare_keeping_flip(inputs).map(|(c, _)| c)
+}
+
+/// [`compare`], also giving the FLIP map it computed (for a caller that shows it).
+pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), String> {
     let (t, r) = (inputs.test, inputs.reference);
     let flip = flip_map(t, r);
     let mut out = Comparison { size: [t.width, t.height], regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] };
@@ -96,7 +101,7 @@ pub fn compare(inputs: &Inputs) -> Result<Comparison, String> {
         maps::write_signed_exr(&p, t, r)?;
         out.maps.push(p);
     }
-    Ok(out)
+    Ok((out, flip))
 }
 
 fn fmt_psnr(p: Option<f64>) -> String {

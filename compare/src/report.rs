@@ -10,7 +10,8 @@ use scene::{Effects, MaterialKind, Overrides, Scene, Shading, SpotModel, View};
 
 use crate::frame::Frame;
 use crate::gate::{check, Bounds, Failure, Thresholds};
-use crate::images::{compare, Comparison, Inputs};
+use crate::flip::FlipMap;
+use crate::images::{compare_keeping_flip, Comparison, Inputs};
 use crate::masks::Masks;
 use crate::metrics::DEFAULT_TOLERANCE;
 
@@ -200,11 +201,43 @@ pub struct ReportOptions<'a> {
     pub cases: CaseSet,
 }
 
+/// A test frame and a reference frame of one scene compared as a report case compares them.
+pub struct Compared {
+    /// The metrics.
+    pub comparison: Comparison,
+    /// The FLIP map behind them.
+    pub flip: FlipMap,
+    /// The test colour frame.
+    pub test: Frame,
+    /// The reference colour frame.
+    pub reference: Frame,
+    /// The reference's masks.
+    pub reference_masks: Masks,
+}
+
+/// One renderer's frame of a case: its name (for errors), colour and mask frames.
+pub type Side<'a> = (&'a str, &'a scene::Image, &'a scene::Image);
+
+/// Compares the test and reference colour frames of `scene` with their mask frames: per
+/// region, per halo, with the scene's lit objects; error maps written into `maps_dir` if
+/// given. Frames of different sizes are an error naming both sides.
+pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, maps_dir: Option<&Path>) -> Result<Compared, String> {
+    let (ft, fr) = (Frame::from_image(test.1), Frame::from_image(reference.1));
+    ft.check_comparable(test.0, &fr, reference.0).map_err(|e| e.to_string())?;
+    let (mt, mr) = (Masks::from_image(test.2), Masks::from_image(reference.2));
+    let lit = lit_objects(scene);
+    let halos = Effects::of(scene).halos.len() as u32;
+    let (comparison, flip) =
+        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
+    Ok(Compared { comparison, flip, test: ft, reference: fr, reference_masks: mr })
+}
+
 fn lit_objects(scene: &Scene) -> Vec<usize> {
     scene.objects.iter().enumerate().filter(|(_, o)| matches!(scene.materials[o.material].kind, MaterialKind::Lit { .. })).map(|(i, _)| i).collect()
 }
 
-fn save_png(path: &Path, img: &scene::Image, rgb_only: bool) -> Result<(), String> {
+/// Writes `img` as PNG: RGB8 (`rgb_only`) or RGBA8.
+pub(crate) fn save_png(path: &Path, img: &scene::Image, rgb_only: bool) -> Result<(), String> {
     let r = if rgb_only {
         let rgb: Vec<u8> = img.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
         image::save_buffer(path, &rgb, img.width, img.height, image::ExtendedColorType::Rgb8)
@@ -281,12 +314,8 @@ fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: 
             result.seconds.insert(name.into(), out.seconds.into());
             frames.push(out);
         }
-        let (ft, fr) = (Frame::from_image(&frames[0].color), Frame::from_image(&frames[1].color));
-        ft.check_comparable(test.name(), &fr, reference.name()).map_err(|e| e.to_string())?;
-        let (mt, mr) = (Masks::from_image(&frames[0].masks), Masks::from_image(&frames[1].masks));
-        let lit = lit_objects(&s);
-        let halos = Effects::of(&s).halos.len() as u32;
-        let c = compare(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir: Some(&dir) })?;
+        let sides = [0, 1].map(|k| (if k == 0 { test.name() } else { reference.name() }, &frames[k].color, &frames[k].masks));
+        let c = compare_rendered(&s, sides[0], sides[1], Some(&dir))?.comparison;
         for name in ["flip.png", "abs.png", "signed.exr"] {
             result.files.push(format!("{rel}/{name}"));
         }

@@ -13,14 +13,12 @@ use std::thread::JoinHandle;
 use std::time::Instant;
 
 use realtime::viewer::Extension;
-use scene::{Effects, Image, MaterialKind, Scene, View};
+use scene::{Image, Scene, View};
 
-use crate::flip::flip_map;
-use crate::frame::Frame;
-use crate::images::{compare, Comparison, Inputs};
+use crate::images::Comparison;
 use crate::maps;
 use crate::masks::Masks;
-use crate::metrics::DEFAULT_TOLERANCE;
+use crate::report::{compare_rendered, save_png};
 
 /// What the viewer shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -140,23 +138,17 @@ fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_mask
     let settings = reference::Settings { view, control: Some(control), threads: Some(threads), ..Default::default() };
     let frame = reference::render(&scene, &settings).map_err(|e| e.to_string())?;
     let reference_seconds = t.elapsed().as_secs_f64();
-    let (ft, fr) = (Frame::from_image(&realtime), Frame::from_image(&frame.color));
-    let (mt, mr) = (Masks::from_image(&realtime_masks), Masks::from_image(&frame.masks));
-    let lit: Vec<usize> =
-        scene.objects.iter().enumerate().filter(|(_, o)| matches!(scene.materials[o.material].kind, MaterialKind::Lit { .. })).map(|(i, _)| i).collect();
-    let halos = Effects::of(&scene).halos.len() as u32;
-    let comparison = compare(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir: None })?;
-    let fm = flip_map(&ft, &fr);
-    let (w, h) = (ft.width, ft.height);
+    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None)?;
+    let (w, h) = (c.test.width, c.test.height);
     Ok(Done {
         key,
-        flip: rgba(w, h, &fm.magma_rgb8()),
-        error: rgba(w, h, &maps::abs_heat_rgb8(&ft, &fr)),
-        flip_values: fm.values,
+        flip: rgba(w, h, &c.flip.magma_rgb8()),
+        error: rgba(w, h, &maps::abs_heat_rgb8(&c.test, &c.reference)),
+        flip_values: c.flip.values,
         realtime,
+        masks: c.reference_masks,
         reference: frame.color,
-        masks: mr,
-        comparison,
+        comparison: c.comparison,
         object_names: scene.objects.iter().map(|o| o.name.clone()).collect(),
         reference_seconds,
     })
@@ -202,8 +194,7 @@ impl ReferencePanel {
         let d = self.done.as_ref().filter(|_| self.current).ok_or("nothing to export: the reference of the current view is not done (use idle first)")?;
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         for (name, img) in [("realtime.png", &d.realtime), ("reference.png", &d.reference), ("flip.png", &d.flip), ("abs.png", &d.error)] {
-            let rgb: Vec<u8> = img.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-            maps::write_rgb8_png(&dir.join(name), img.width, img.height, &rgb)?;
+            save_png(&dir.join(name), img, true)?;
         }
         Ok(())
     }
