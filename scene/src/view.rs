@@ -256,40 +256,66 @@ pub fn depth_range(scene: &Scene) -> [f64; 2] {
     }
 }
 
+/// One line of a view's legend: what a colour (if the line has one) means.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LegendLine {
+    /// What the line is about before its colour (`bit 0`), or empty.
+    pub key: String,
+    /// The colour it explains, as 8-bit RGB.
+    pub color: Option<[u8; 3]>,
+    /// What it means.
+    pub text: String,
+}
+
+impl LegendLine {
+    fn text(text: String) -> LegendLine {
+        LegendLine { key: String::new(), color: None, text }
+    }
+}
+
+impl fmt::Display for LegendLine {
+    /// `bit 0 #ff0000: ally (ally)`, `#a4b9ec: rock (object 1)`, or the text alone.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.key)?;
+        if let Some([r, g, b]) = self.color {
+            let space = if self.key.is_empty() { "" } else { " " };
+            write!(f, "{space}#{r:02x}{g:02x}{b:02x}: ")?;
+        }
+        f.write_str(&self.text)
+    }
+}
+
 /// What the colours of `view` mean in `scene`, one line each (for `--view` output and the
 /// viewer's panel): the bit of each halo object, the depth range, the spot model.
-pub fn legend(view: View, scene: &Scene) -> Vec<String> {
+pub fn legend(view: View, scene: &Scene) -> Vec<LegendLine> {
     match view {
         View::Stencil => {
             let halos = crate::Effects::of(scene).halos;
             if halos.is_empty() {
-                return vec!["no halos: the stencil buffer is empty (black)".into()];
+                return vec![LegendLine::text("no halos: the stencil buffer is empty (black)".into())];
             }
             halos
                 .iter()
-                .map(|h| {
-                    let c = STENCIL_PALETTE[h.bit as usize].map(|v| (v * 255.0).round() as u8);
-                    let kind = if h.see_through { "ally" } else { "enemy" };
-                    format!("bit {} #{:02x}{:02x}{:02x}: {} ({kind})", h.bit, c[0], c[1], c[2], scene.objects[h.object].name)
+                .map(|h| LegendLine {
+                    key: format!("bit {}", h.bit),
+                    color: Some(STENCIL_PALETTE[h.bit as usize].map(|v| (v * 255.0).round() as u8)),
+                    text: format!("{} ({})", scene.objects[h.object].name, if h.see_through { "ally" } else { "enemy" }),
                 })
                 .collect()
         }
         View::Depth => {
             let [n, f] = depth_range(scene);
-            vec![format!("near {n:.4} (white) … far {f:.4} (dark grey); nothing hit: black")]
+            vec![LegendLine::text(format!("near {n:.4} (white) … far {f:.4} (dark grey); nothing hit: black"))]
         }
         View::Ids => scene
             .visible_objects()
-            .map(|(i, o)| {
-                let c = id_color(i as u32 + 1);
-                format!("#{:02x}{:02x}{:02x}: {} (object {i})", c[0], c[1], c[2], o.name)
-            })
+            .map(|(i, o)| LegendLine { key: String::new(), color: Some(id_color(i as u32 + 1)), text: format!("{} (object {i})", o.name) })
             .collect(),
         View::Spot(_) => match &scene.lighting {
-            Some(l) => vec![format!("spot model {:?}: white 1, black 0", l.spot)],
-            None => vec!["no lit objects: black".into()],
+            Some(l) => vec![LegendLine::text(format!("spot model {:?}: white 1, black 0", l.spot))],
+            None => vec![LegendLine::text("no lit objects: black".into())],
         },
-        v => vec![v.describe().to_string()],
+        v => vec![LegendLine::text(v.describe().to_string())],
     }
 }
 

@@ -20,7 +20,7 @@ pub struct FramePanel {
     /// The debug view shown (V: next).
     pub view: scene::View,
     /// What the view's colours mean in this scene (`scene::view::legend`), set by the viewer.
-    pub legend: Vec<String>,
+    pub legend: Vec<scene::view::LegendLine>,
 }
 
 impl FramePanel {
@@ -52,17 +52,17 @@ impl FramePanel {
         });
         if *view != scene::View::Color {
             for line in legend.iter() {
-                match line.split_once('#').and_then(|(_, rest)| Some((u32::from_str_radix(rest.get(..6)?, 16).ok()?, rest.get(6..)?))) {
-                    // "… #rrggbb: what" lines get a swatch of their colour.
-                    Some((rgb, what)) => {
+                match line.color {
+                    // A line about a colour gets a swatch of it.
+                    Some([r, g, b]) => {
                         ui.horizontal(|ui| {
                             let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
-                            ui.painter().rect_filled(rect, 2.0, egui::Color32::from_rgb((rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8));
-                            ui.label(format!("{}{}", line.split('#').next().unwrap_or(""), what.trim_start_matches(':').trim()));
+                            ui.painter().rect_filled(rect, 2.0, egui::Color32::from_rgb(r, g, b));
+                            ui.label(format!("{} {}", line.key, line.text).trim_start());
                         });
                     }
                     None => {
-                        ui.label(line.as_str());
+                        ui.label(line.text.as_str());
                     }
                 }
             }
