@@ -158,6 +158,7 @@ fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
     let renderer = realtime::Renderer::new_headless()?;
     let info = renderer.adapter_info().clone();
     renderer.check_samples(args.msaa)?;
+    // Also for --plan alone, which draws nothing (a drawn frame is refused by the renderer too).
     if args.view != View::Color && args.msaa != 1 {
         bail!("--view {} is single-sample (it shows what each pixel centre sees): drop --msaa {}", args.view, args.msaa);
     }

@@ -636,13 +636,13 @@ impl Renderer {
                 target.view, target.samples
             )));
         }
-        let stencil_view = match (target.view, target.depth_format.has_stencil_aspect(), target.stencil) {
-            (View::Stencil, true, None) => {
-                return Err(Error::Mismatch("the stencil view reads the stencil aspect: give TargetViews::stencil (a StencilOnly view of the depth texture)".into()))
-            }
-            (View::Stencil, true, Some(v)) => Some(Some(v)),
-            (View::Stencil, false, _) => Some(None),
-            _ => None,
+        // The stencil view's second pass reads the stencil aspect; without one (no halos) the
+        // stencil is all zero and the pass's black clear is the view.
+        let stencil_pass = target.view == View::Stencil;
+        let stencil_aspect = match target.stencil {
+            _ if !(stencil_pass && target.depth_format.has_stencil_aspect()) => None,
+            Some(v) => Some(v),
+            None => return Err(Error::Mismatch("the stencil view reads the stencil aspect: give TargetViews::stencil (a StencilOnly view of the depth texture)".into())),
         };
         let effects = Effects::of(scene);
         if !effects.halos.is_empty() && !target.depth_format.has_stencil_aspect() {
@@ -702,9 +702,9 @@ impl Renderer {
         // Depth and stencil are not needed after the pass: their contents need not be stored.
         let depth_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard };
         // The stencil view reads the stencil in a second pass.
-        let stencil_store = if stencil_view.is_some() { wgpu::StoreOp::Store } else { wgpu::StoreOp::Discard };
+        let stencil_store = if stencil_pass { wgpu::StoreOp::Store } else { wgpu::StoreOp::Discard };
         let stencil_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(0), store: stencil_store };
-        let stencil_pipeline = stencil_view.map(|_| self.stencil_view_pipeline(target.color_format)).transpose()?;
+        let stencil_pipeline = stencil_pass.then(|| self.stencil_view_pipeline(target.color_format)).transpose()?;
         let label = format!("frame: {}", scene.name);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some(&label),
@@ -757,10 +757,9 @@ impl Renderer {
             }
         }
         drop(pass);
-        if let (Some(stencil), Some(pipeline)) = (stencil_view, stencil_pipeline) {
+        if let Some(pipeline) = stencil_pipeline {
             let mut pass = black_pass(encoder, target.color, "view stencil: the stencil bits after the frame");
-            // Without a stencil aspect (no halos) the stencil is all zero: the clear is the view.
-            if let Some(stencil) = stencil {
+            if let Some(stencil) = stencil_aspect {
                 let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("view stencil: the stencil aspect"),
                     layout: &self.stencil_view_layout,

@@ -115,9 +115,6 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     if args.threads == Some(0) {
         bail!("--threads must be at least 1");
     }
-    if args.view != View::Color && args.spp != 1 {
-        bail!("--view {} is single-sample (it shows what each pixel centre sees): drop --spp {}", args.view, args.spp);
-    }
     let outputs: Vec<&PathBuf> = [Some(&args.out), args.exr.as_ref(), args.layers.as_ref(), args.masks.as_ref(), args.stats.as_ref()]
         .into_iter()
         .flatten()
