@@ -86,6 +86,8 @@ struct App {
     capture_next: bool,
     /// The cursor, in physical pixels of the window.
     cursor: Option<[f64; 2]>,
+    /// The view and scene the panel's legend was made for.
+    legend_for: Option<(scene::View, usize)>,
 }
 
 /// Loads the scenes of the T cycle: the bundled ones, then the named one (unless it is one of
@@ -146,6 +148,7 @@ pub(super) fn run(options: Options, extension: Option<Box<dyn Extension>>) -> Re
         frameshot: None,
         capture_next: false,
         cursor: None,
+        legend_for: None,
     };
     event_loop.run_app(&mut app).map_err(|e| ViewerError::Surface(format!("the window's event loop failed: {e}")))?;
     // Close the GPU and the window before reporting.
@@ -388,7 +391,13 @@ impl App {
             self.frame_panel.smoothed_ms = self.times.smoothed;
             self.frame_panel.last_ms = self.times.last;
         }
-        self.frame_panel.legend = if self.frame_panel.view == scene::View::Color { vec![] } else { scene::view::legend(self.frame_panel.view, &slot.scene) };
+        // The legend (the depth view's reads every vertex) follows the readout's pace, and at
+        // once when the view or the scene changes.
+        let legend_for = (self.frame_panel.view, self.current);
+        if stale || self.legend_for != Some(legend_for) {
+            self.legend_for = Some(legend_for);
+            self.frame_panel.legend = if self.frame_panel.view == scene::View::Color { vec![] } else { scene::view::legend(self.frame_panel.view, &slot.scene) };
+        }
         let before = slot.panels.clone();
         let frame_panel = &mut self.frame_panel;
         let panels = &mut slot.panels;
