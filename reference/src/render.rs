@@ -340,9 +340,6 @@ impl<'a> Tracer<'a> {
     /// its centre).
     fn shade(&self, h: &Hit, dir: DVec3, pixel: [u32; 2], centred: bool, counts: &mut ShadingCounts) -> [f64; 3] {
         let g = h.g;
-        let textures = &self.p.geometry.textures;
-        let uv = g.uv(h.tri, h.b);
-        let derivs = || uv_derivatives(self.camera(), g, h.tri, pixel, centred.then_some(uv));
         match self.p.materials[g.object] {
             ObjectMaterial::Lit { diffuse_map, specular_map } => {
                 let maps = self.maps(h, diffuse_map, specular_map, pixel, centred);
@@ -355,8 +352,7 @@ impl<'a> Tracer<'a> {
             }
             ObjectMaterial::Unlit { color, texture } => match texture {
                 Some(t) => {
-                    let (ddx, ddy) = derivs();
-                    let s = sample(&textures[t], uv, lod(&textures[t], ddx, ddy));
+                    let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred));
                     [s[0] * color[0], s[1] * color[1], s[2] * color[2]]
                 }
                 None => [color[0], color[1], color[2]],
@@ -404,28 +400,37 @@ impl<'a> Tracer<'a> {
     fn maps(&self, h: &Hit, diffuse_map: Option<usize>, specular_map: Option<usize>, pixel: [u32; 2], centred: bool) -> Maps {
         let mut maps = Maps::default();
         if diffuse_map.is_some() || specular_map.is_some() {
-            let textures = &self.p.geometry.textures;
-            let uv = h.g.uv(h.tri, h.b);
-            let (ddx, ddy) = uv_derivatives(self.camera(), h.g, h.tri, pixel, centred.then_some(uv));
+            let at = self.texture_coordinates(h, pixel, centred);
             if let Some(t) = diffuse_map {
-                let s = sample(&textures[t], uv, lod(&textures[t], ddx, ddy));
+                let s = self.sample_texture(t, &at);
                 maps.diffuse = [s[0], s[1], s[2]];
             }
             if let Some(t) = specular_map {
-                maps.specular = sample(&textures[t], uv, lod(&textures[t], ddx, ddy))[0];
+                maps.specular = self.sample_texture(t, &at)[0];
             }
         }
         maps
     }
 
+    /// The uv of hit `h` and its derivatives over pixel `pixel`'s quad (`centred`: the sample
+    /// is at the pixel's centre), as the texture lookups there take them.
+    fn texture_coordinates(&self, h: &Hit, pixel: [u32; 2], centred: bool) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        let uv = h.g.uv(h.tri, h.b);
+        let (ddx, ddy) = uv_derivatives(self.camera(), h.g, h.tri, pixel, centred.then_some(uv));
+        (uv, ddx, ddy)
+    }
+
+    /// Texture `t` sampled at `(uv, ddx, ddy)` from [`Tracer::texture_coordinates`].
+    fn sample_texture(&self, t: usize, &(uv, ddx, ddy): &([f64; 2], [f64; 2], [f64; 2])) -> [f64; 4] {
+        let texture = &self.p.geometry.textures[t];
+        sample(texture, uv, lod(texture, ddx, ddy))
+    }
+
     /// Colour and alpha of a glass surface; `None` where it is discarded.
     fn glass_color(&self, h: &Hit, pixel: [u32; 2], centred: bool) -> Option<([f64; 3], f64)> {
-        let textures = &self.p.geometry.textures;
         match self.p.materials[h.g.object] {
             ObjectMaterial::Unlit { color, texture: Some(t) } => {
-                let uv = h.g.uv(h.tri, h.b);
-                let (ddx, ddy) = uv_derivatives(self.camera(), h.g, h.tri, pixel, centred.then_some(uv));
-                let s = sample(&textures[t], uv, lod(&textures[t], ddx, ddy));
+                let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred));
                 let a = s[3] * color[3];
                 (a >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64).then_some(([s[0] * color[0], s[1] * color[1], s[2] * color[2]], a))
             }
