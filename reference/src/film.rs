@@ -27,7 +27,7 @@ pub fn quantize(v: f64) -> u8 {
 }
 
 /// A sample's colour on both tracks.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Color {
     /// Float-target colour.
     pub hdr: [f64; 3],

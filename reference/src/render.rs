@@ -206,7 +206,7 @@ impl BandStats {
 }
 
 /// One sample's result.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Sample {
     color: Color,
     /// View depth of the final depth owner (0: none).
@@ -440,10 +440,11 @@ impl<'a> Tracer<'a> {
         }
     }
 
-    /// Traces one packet: the 4×4 block at `(bx, by)`, sub-pixel `offset`. (Lanes index several
+    /// Traces one packet: the 4×4 block at `(bx, by)`, sub-pixel `offset`, into `out` (the
+    /// lanes inside the frame; the others are left as they were). (Lanes index several
     /// parallel arrays, hence the index loops.)
     #[allow(clippy::needless_range_loop)]
-    fn trace_packet(&self, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch) -> [Option<Sample>; PACKET] {
+    fn trace_packet(&self, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
         let geo = &self.p.geometry;
         let effects = &self.p.effects;
         let (near, far) = (self.camera().near, self.camera().far);
@@ -520,12 +521,11 @@ impl<'a> Tracer<'a> {
 
         // Colour of passes 1–2 (timed only where there is something to shade).
         let start = (owner.iter().any(Option::is_some) || geo.glass.is_some()).then(Instant::now);
-        let mut out: [Option<Sample>; PACKET] = [None; PACKET];
         for lane in 0..PACKET {
             if valid[lane] == 0 {
                 continue;
             }
-            out[lane] = Some(match &owner[lane] {
+            out[lane] = match &owner[lane] {
                 Some(h) => Sample {
                     color: Color::opaque(self.shade(h, rays.view_dirs[lane], rays.pixels[lane], rays.centred, &mut st.shading)),
                     depth: h.t,
@@ -536,7 +536,7 @@ impl<'a> Tracer<'a> {
                     halos_drawn: 0,
                 },
                 None => Sample { color: self.clear, depth: 0.0, normal: DVec3::ZERO, object: 0, halo_last: 0, glass_last: 0, halos_drawn: 0 },
-            });
+            };
         }
 
         // Pass 3: glass, in draw order, in front of the passes-1–2 depth.
@@ -574,7 +574,7 @@ impl<'a> Tracer<'a> {
                         continue;
                     }
                     glass::into_draw_order(hits);
-                    let s = out[lane].as_mut().expect("valid lane");
+                    let s = &mut out[lane];
                     for gh in hits.iter() {
                         let gi = gs.geom(gh.geom);
                         let h = Hit { g: &gi.geometry, tri: gh.tri as usize, t: gh.t, b: gh.b };
@@ -622,7 +622,7 @@ impl<'a> Tracer<'a> {
                 let Some((gi, tri, h)) = hits[lane] else { continue };
                 let hit = Self::exact(gi, tri, &h, rays.view_dirs[lane]);
                 if hit.t >= near && hit.t <= far && halos::halo_drawn(he, bits[lane], depth12[lane], hit.t) {
-                    let s = out[lane].as_mut().expect("valid lane");
+                    let s = &mut out[lane];
                     s.color = color;
                     s.halo_last = he.bit as u8 + 1;
                     s.halos_drawn |= 1 << he.bit;
@@ -632,7 +632,8 @@ impl<'a> Tracer<'a> {
 
         // Pass 5: light markers.
         for lane in 0..PACKET {
-            if let (Some(m), Some(s)) = (&marker[lane], out[lane].as_mut()) {
+            if let Some(m) = &marker[lane] {
+                let s = &mut out[lane];
                 if m.t < depth12[lane] {
                     owner[lane] = Some(*m);
                     let rgb = self.shade(m, rays.view_dirs[lane], rays.pixels[lane], rays.centred, &mut st.shading);
@@ -648,7 +649,10 @@ impl<'a> Tracer<'a> {
         // the depth owner.
         if self.view != View::Color {
             for lane in 0..PACKET {
-                let Some(s) = out[lane].as_mut() else { continue };
+                if valid[lane] == 0 {
+                    continue;
+                }
+                let s = &mut out[lane];
                 s.color = if self.view == View::Stencil {
                     Color::opaque(view::stencil_color(bits[lane]))
                 } else {
@@ -656,7 +660,6 @@ impl<'a> Tracer<'a> {
                 };
             }
         }
-        out
     }
 
     /// Traces band `band` (pixel rows `4·band ..`) into `out` (those rows).
@@ -665,38 +668,45 @@ impl<'a> Tracer<'a> {
         let before = textures::counters();
         let mut scratch = Scratch::default();
         let cam = self.camera();
-        let (w, by) = (cam.width, band as u32 * 4);
+        let (w, h, by) = (cam.width, cam.height, band as u32 * 4);
         let inv = 1.0 / offsets.len() as f64;
+        let rows = (h - by).min(4) as usize;
+        let mut samples = [Sample::default(); PACKET];
+        let mut centre_samples = [Sample::default(); PACKET];
         for bx in (0..w).step_by(4) {
-            let mut hdr = [[0.0f64; 3]; PACKET];
-            let mut ldr = [[0.0f64; 3]; PACKET];
-            let mut centre_samples = [None; PACKET];
-            for (s, off) in offsets.iter().enumerate() {
-                let samples = self.trace_packet(bx, by, *off, &mut st, &mut scratch);
-                if offsets.len() > 1 {
-                    for lane in 0..PACKET {
-                        if let Some(smp) = samples[lane] {
-                            for k in 0..3 {
-                                hdr[lane][k] += smp.color.hdr[k];
-                                ldr[lane][k] += smp.color.ldr[k] as f64 / 255.0;
-                            }
-                        }
+            let cols = (w - bx).min(4) as usize;
+            if offsets.len() == 1 {
+                self.trace_packet(bx, by, offsets[0], &mut st, &mut scratch, &mut samples);
+                for r in 0..rows {
+                    let row = r * w as usize + bx as usize;
+                    for c in 0..cols {
+                        let s = &samples[4 * r + c];
+                        out.write(row + c, s.color.hdr, s.color.ldr, s);
                     }
                 }
-                if centre == Some(s) {
-                    centre_samples = samples;
+                continue;
+            }
+            let mut hdr = [[0.0f64; 3]; PACKET];
+            let mut ldr = [[0.0f64; 3]; PACKET];
+            for (i, off) in offsets.iter().enumerate() {
+                let into = if centre == Some(i) { &mut centre_samples } else { &mut samples };
+                self.trace_packet(bx, by, *off, &mut st, &mut scratch, into);
+                for lane in 0..PACKET {
+                    let c = into[lane].color;
+                    for k in 0..3 {
+                        hdr[lane][k] += c.hdr[k];
+                        ldr[lane][k] += c.ldr[k] as f64 / 255.0;
+                    }
                 }
             }
             if centre.is_none() {
-                centre_samples = self.trace_packet(bx, by, [0.5, 0.5], &mut st, &mut scratch);
+                self.trace_packet(bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
             }
-            for lane in 0..PACKET {
-                let Some(c) = centre_samples[lane] else { continue };
-                let i = (lane / 4) * w as usize + bx as usize + lane % 4;
-                if offsets.len() == 1 {
-                    out.write(i, c.color.hdr, c.color.ldr, &c);
-                } else {
-                    out.write(i, hdr[lane].map(|v| v * inv), ldr[lane].map(|v| quantize(v * inv)), &c);
+            for r in 0..rows {
+                let row = r * w as usize + bx as usize;
+                for c in 0..cols {
+                    let lane = 4 * r + c;
+                    out.write(row + c, hdr[lane].map(|v| v * inv), ldr[lane].map(|v| quantize(v * inv)), &centre_samples[lane]);
                 }
             }
         }
@@ -745,26 +755,27 @@ impl Outputs {
 
 /// One band's rows of every output.
 struct BandOut<'a> {
-    color: &'a mut [u8],
+    color: &'a mut [[u8; 4]],
     hdr64: &'a mut [[f64; 3]],
     depth: &'a mut [f32],
     normal: &'a mut [[f32; 3]],
     object_id: &'a mut [u32],
     halo_bits: &'a mut [u8],
-    masks: &'a mut [u8],
+    masks: &'a mut [[u8; 4]],
 }
 
 impl BandOut<'_> {
     /// Pixel `i` (within the band): resolved colour, and the centre sample's layers.
-    #[inline]
+    #[inline(always)]
     fn write(&mut self, i: usize, hdr: [f64; 3], ldr: [u8; 3], c: &Sample) {
-        self.color[4 * i..4 * i + 4].copy_from_slice(&[ldr[0], ldr[1], ldr[2], 255]);
+        // Whole pixels (one 4-byte store each, not four byte stores).
+        self.color[i] = [ldr[0], ldr[1], ldr[2], 255];
         self.hdr64[i] = hdr;
         self.depth[i] = c.depth as f32;
         self.normal[i] = c.normal.as_vec3().to_array();
         self.object_id[i] = c.object;
         self.halo_bits[i] = c.halos_drawn;
-        self.masks[4 * i..4 * i + 4].copy_from_slice(&[c.object.min(255) as u8, c.halo_last, c.glass_last, 255]);
+        self.masks[i] = [c.object.min(255) as u8, c.halo_last, c.glass_last, 255];
     }
 }
 
@@ -828,6 +839,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
             if settings.control.as_ref().is_some_and(Control::is_cancelled) {
                 return BandStats::default();
             }
+            let (color, masks) = (color.as_chunks_mut::<4>().0, masks.as_chunks_mut::<4>().0);
             let mut out = BandOut { color, hdr64, depth, normal, object_id, halo_bits, masks };
             let st = tracer.trace_band(band, &mut out, &offsets, centre);
             if let Some(c) = &settings.control {

@@ -88,34 +88,37 @@ fn floor(x: f64) -> f64 {
     }
 }
 
-/// `i mod n` (repeat addressing), a mask for power-of-two sizes.
-#[inline]
-fn wrap(i: i64, n: u32) -> usize {
+/// Texel columns (or rows) `⌊x⌋ mod n` and `(⌊x⌋ + 1) mod n` for a floored coordinate `x0`
+/// (repeat addressing; a mask for power-of-two sizes).
+#[inline(always)]
+fn wrap_pair(x0: f64, n: u32) -> (usize, usize) {
+    // A saturating cast keeps absurd coordinates finite; wrapping brings them in range.
+    let i = x0 as i64;
     if n.is_power_of_two() {
-        (i & (n as i64 - 1)) as usize
+        let m = n as i64 - 1;
+        ((i & m) as usize, (i.wrapping_add(1) & m) as usize)
     } else {
-        i.rem_euclid(n as i64) as usize
+        let a = i.rem_euclid(n as i64) as usize;
+        (a, if a + 1 == n as usize { 0 } else { a + 1 })
     }
 }
 
 /// Bilinear filter of one level at `uv` in texel units (0..=255): texel centres at
 /// `(i + 0.5) / size`, wrapping, the four texels weighted by `fract`.
-#[inline]
+#[inline(always)]
 fn bilinear_texels(level: &Image, uv: [f64; 2]) -> [f64; 4] {
     let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
     let x = finite(uv[0]) * level.width as f64 - 0.5;
     let y = finite(uv[1]) * level.height as f64 - 0.5;
     let (x0, y0) = (floor(x), floor(y));
     let (fx, fy) = (x - x0, y - y0);
-    // Saturating casts keep absurd coordinates finite; wrapping then brings them in range.
-    let (ix, iy) = (x0 as i64, y0 as i64);
+    let (xa, xb) = wrap_pair(x0, level.width);
+    let (ya, yb) = wrap_pair(y0, level.height);
     let w = level.width as usize;
-    let (xa, xb) = (wrap(ix, level.width), wrap(ix.wrapping_add(1), level.width));
-    let (ya, yb) = (wrap(iy, level.height), wrap(iy.wrapping_add(1), level.height));
     let px = |x: usize, y: usize| {
         let i = (y * w + x) * 4;
-        let p = &level.rgba[i..i + 4];
-        [p[0] as f64, p[1] as f64, p[2] as f64, p[3] as f64]
+        let p: [u8; 4] = level.rgba[i..i + 4].try_into().expect("4 bytes");
+        p.map(f64::from)
     };
     let top = lerp4(px(xa, ya), px(xb, ya), fx);
     let bottom = lerp4(px(xa, yb), px(xb, yb), fx);
@@ -139,16 +142,17 @@ pub fn lod(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2]) -> f64 {
     let (w, h) = texture.size();
     let (w, h) = (w as f64, h as f64);
     let max = (texture.levels.len() - 1) as f64;
-    let len = |d: [f64; 2]| ((d[0] * w) * (d[0] * w) + (d[1] * h) * (d[1] * h)).sqrt();
-    let (rx, ry) = (len(ddx), len(ddy));
-    if !(rx.is_finite() && ry.is_finite()) {
+    // Squared lengths: log2(ρ) = log2(ρ²) / 2, one logarithm and no square root.
+    let len2 = |d: [f64; 2]| (d[0] * w) * (d[0] * w) + (d[1] * h) * (d[1] * h);
+    let (rx2, ry2) = (len2(ddx), len2(ddy));
+    if !(rx2.is_finite() && ry2.is_finite()) {
         return max;
     }
-    let rho = rx.max(ry);
-    if rho <= 1.0 {
+    let rho2 = rx2.max(ry2);
+    if rho2 <= 1.0 {
         return 0.0;
     }
-    rho.log2().clamp(0.0, max)
+    (0.5 * rho2.log2()).clamp(0.0, max)
 }
 
 /// Trilinear sample at `uv` and level of detail `lod` (already clamped by [`lod`]).
