@@ -839,7 +839,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
             if settings.control.as_ref().is_some_and(Control::is_cancelled) {
                 return BandStats::default();
             }
-            let (color, masks) = (color.as_chunks_mut::<4>().0, masks.as_chunks_mut::<4>().0);
+            let (color, masks) = (bytemuck::cast_slice_mut(color), bytemuck::cast_slice_mut(masks));
             let mut out = BandOut { color, hdr64, depth, normal, object_id, halo_bits, masks };
             let st = tracer.trace_band(band, &mut out, &offsets, centre);
             if let Some(c) = &settings.control {
