@@ -21,9 +21,13 @@ use crate::Error;
 /// `v` stored in an 8-bit unorm channel: clamped to [0, 1], `floor(v·255 + 0.5)` (NaN → 0).
 #[inline]
 pub fn quantize(v: f64) -> u8 {
-    let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
-    // v·255 + 0.5 is in [0.5, 255.5]: truncation is the floor.
-    (v * 255.0 + 0.5) as u8
+    // `max` returns the other operand for NaN, so NaN → 0.
+    let v = v.max(0.0).min(1.0);
+    let s = v * 255.0 + 0.5;
+    // SAFETY: v is in [0, 1], so s is finite and in [0.5, 255.5], and its truncation (the
+    // floor) is in 0..=255: representable in u8, as `to_int_unchecked` requires. (The checked
+    // `as u8` re-tests the range on every channel of every sample.)
+    unsafe { s.to_int_unchecked::<u8>() }
 }
 
 /// A sample's colour on both tracks.
@@ -164,6 +168,10 @@ mod tests {
         assert_eq!(quantize(0.5), 128, "127.5 rounds up");
         assert_eq!(quantize(0.4999 / 255.0), 0);
         assert_eq!(quantize(f64::NAN), 0);
+        assert_eq!(quantize(f64::INFINITY), 255);
+        assert_eq!(quantize(f64::NEG_INFINITY), 0);
+        assert_eq!(quantize(254.5 / 255.0), 255, "254.5 rounds up");
+        assert_eq!(quantize(254.4999 / 255.0), 254);
     }
 
     #[test]

@@ -399,15 +399,31 @@ impl<'a> Tracer<'a> {
     /// The map factors of a lit hit.
     fn maps(&self, h: &Hit, diffuse_map: Option<usize>, specular_map: Option<usize>, pixel: [u32; 2], centred: bool) -> Maps {
         let mut maps = Maps::default();
-        if diffuse_map.is_some() || specular_map.is_some() {
-            let at = self.texture_coordinates(h, pixel, centred);
-            if let Some(t) = diffuse_map {
-                let s = self.sample_texture(t, &at);
-                maps.diffuse = [s[0], s[1], s[2]];
+        if diffuse_map.is_none() && specular_map.is_none() {
+            return maps;
+        }
+        let (uv, ddx, ddy) = self.texture_coordinates(h, pixel, centred);
+        let textures = &self.p.geometry.textures;
+        // The level of detail depends only on the texture's size and mip count: two maps of
+        // the same size (the usual pair) share one.
+        let mut last: Option<(usize, f64)> = None;
+        let mut lod_of = |t: usize| {
+            let tex = &textures[t];
+            match last {
+                Some((u, l)) if textures[u].size() == tex.size() && textures[u].levels.len() == tex.levels.len() => l,
+                _ => {
+                    let l = lod(tex, ddx, ddy);
+                    last = Some((t, l));
+                    l
+                }
             }
-            if let Some(t) = specular_map {
-                maps.specular = self.sample_texture(t, &at)[0];
-            }
+        };
+        if let Some(t) = diffuse_map {
+            let s = sample(&textures[t], uv, lod_of(t));
+            maps.diffuse = [s[0], s[1], s[2]];
+        }
+        if let Some(t) = specular_map {
+            maps.specular = sample(&textures[t], uv, lod_of(t))[0];
         }
         maps
     }
