@@ -57,7 +57,9 @@ impl CaseRenderer for Reference {
         let t = Instant::now();
         // Debug views are single-sample.
         let spp = if view == scene::View::Color { self.settings.spp } else { 1 };
-        let f = reference::render(scene, &reference::Settings { view, spp, ..self.settings.clone() }).map_err(|e| e.to_string())?;
+        // The report reads the colour and the mask target only.
+        let outputs = reference::Outputs::COLOR_AND_MASKS;
+        let f = reference::render(scene, &reference::Settings { view, spp, outputs, ..self.settings.clone() }).map_err(|e| e.to_string())?;
         let seconds = t.elapsed().as_secs_f64();
         let plan = serde_json::to_value(&f.stats).map_err(|e| e.to_string())?;
         Ok(Rendered { color: f.color, masks: f.masks, plan, seconds })
@@ -116,6 +118,8 @@ impl CostBackend for CostRenderers {
                 Precision::F32 => reference::Precision::F32,
                 Precision::F64 => reference::Precision::F64,
             },
+            // The study compares colours.
+            outputs: reference::Outputs::COLOR,
             ..Default::default()
         };
         let mut last = None;

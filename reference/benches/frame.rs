@@ -2,9 +2,14 @@
 //! - Embree primary-ray throughput alone (4×4 packets into the frame's own opaque scene, with
 //!   its filters, same bands and threads), Mrays/s;
 //! - the full reference frame time, with fresh output buffers (`render`, as a one-off frame)
-//!   and with the buffers of the previous frame (`render_reusing`, frame after frame);
+//!   and with the buffers of the previous frame (`render_reusing`, frame after frame), with
+//!   every output and with the colour and mask target alone (`Outputs::COLOR_AND_MASKS`, what
+//!   `compare` asks for);
 //! - the ratio frame / primary-only (target ≤ 2), and the 1-thread → 2-thread speed-up of the
 //!   frame (target ≥ 1.7) and of the primary rays.
+//!
+//! The last case, the lighting scene without its model, shades almost nothing: its ratio is the
+//! floor that per-pixel bookkeeping and output writes alone put under every frame.
 //!
 //! Run with `cargo bench -p reference --bench frame` (`-- --quick` for one sample each;
 //! any other argument keeps only the cases whose name contains it, e.g. `-- stencil`).
@@ -18,7 +23,7 @@
 
 use std::time::Instant;
 
-use reference::{render, render_reusing, trace_primary_only, Settings};
+use reference::{render, render_reusing, trace_primary_only, Outputs, Settings};
 use scene::{Shading, SpotModel};
 
 /// One figure of a row, from the (wall, CPU) seconds of 2 and 1 threads.
@@ -50,6 +55,14 @@ fn cases() -> Vec<Case> {
         v.push(Case { name: label.into(), scene: s });
     }
     v.push(Case { name: "stencil".into(), scene: load("stencil") });
+    // The floor of the frame / primary ratio on this machine: the lighting scene without its
+    // model (background and light markers), where a frame shades almost nothing and costs its
+    // primary rays plus what every pixel costs whatever it shows (the sample's bookkeeping and
+    // its outputs).
+    let mut empty = load("lighting");
+    empty.objects.retain(|o| o.name != "model");
+    assert!(empty.objects.len() < load("lighting").objects.len(), "the lighting scene has an object named model");
+    v.push(Case { name: "floor: lighting without its model".into(), scene: empty });
     v
 }
 
@@ -97,14 +110,14 @@ fn main() {
     println!("reference frame benchmark: 800x800, 1 spp, f64, best of {runs} runs; load average {}", load_average());
     println!();
     println!("Frame columns: fresh output buffers / the previous frame's buffers (render_reusing).");
+    println!("Frames compute every output (colour, HDR track, layers, masks) except in the columns");
+    println!("\"colour + masks\": what compare, and `reference render --out` without --exr/--layers, ask for.");
     println!();
-    println!("| case | primary Mrays/s 2 thr | 1 thr | frame ms 2 thr | 1 thr | frame / primary (wall, 2 thr) | frame / primary (CPU) | frame speed-up 2/1 | primary speed-up 2/1 | frame CPU ms | primary CPU ms |");
-    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    println!("| case | primary Mrays/s 2 thr | 1 thr | frame ms 2 thr | 1 thr | frame / primary (wall, 2 thr) | frame / primary (CPU) | frame speed-up 2/1 | primary speed-up 2/1 | frame CPU ms | primary CPU ms | colour + masks: frame ms 2 thr | frame / primary (wall, 2 thr) | speed-up 2/1 |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let mut breakdowns = vec![];
     for case in cases().into_iter().filter(|c| filters.is_empty() || filters.iter().any(|f| c.name.contains(f.as_str()))) {
         let mut prim = [(0.0, 0.0); 2];
-        let mut frame = [(0.0, 0.0); 2];
-        let mut reused = [(0.0, 0.0); 2];
         let mut rays = 0;
         let mut last = None;
         for (k, pool) in pools.iter().enumerate() {
@@ -113,25 +126,36 @@ fn main() {
                     rays = trace_primary_only(&case.scene, &settings).expect("primary rays").rays;
                 })
             });
-            frame[k] = pool.install(|| {
-                measure(runs, || {
-                    let f = render(&case.scene, &settings).expect("render");
-                    if k == 0 {
-                        last = Some(f.stats);
-                    }
-                })
-            });
-            let mut previous = Some(pool.install(|| render(&case.scene, &settings).expect("render")));
-            reused[k] = pool.install(|| {
-                measure(runs, || {
-                    let f = render_reusing(&case.scene, &settings, previous.take().expect("a frame")).expect("render");
-                    previous = Some(f);
-                })
-            });
         }
+        // (fresh, reused) per thread count, for the frame with `settings`.
+        let mut frames = |settings: &Settings, keep_stats: bool| {
+            let mut frame = [(0.0, 0.0); 2];
+            let mut reused = [(0.0, 0.0); 2];
+            for (k, pool) in pools.iter().enumerate() {
+                frame[k] = pool.install(|| {
+                    measure(runs, || {
+                        let f = render(&case.scene, settings).expect("render");
+                        if k == 0 && keep_stats {
+                            last = Some(f.stats);
+                        }
+                    })
+                });
+                let mut previous = Some(pool.install(|| render(&case.scene, settings).expect("render")));
+                reused[k] = pool.install(|| {
+                    measure(runs, || {
+                        let f = render_reusing(&case.scene, settings, previous.take().expect("a frame")).expect("render");
+                        previous = Some(f);
+                    })
+                });
+            }
+            (frame, reused)
+        };
+        let (frame, reused) = frames(&settings, true);
+        let (cm_frame, cm_reused) = frames(&Settings { outputs: Outputs::COLOR_AND_MASKS, ..settings.clone() }, false);
         let pair = |f: &Figure<'_>, digits: usize| format!("{:.*} / {:.*}", digits, f(&frame), digits, f(&reused));
+        let cm_pair = |f: &Figure<'_>, digits: usize| format!("{:.*} / {:.*}", digits, f(&cm_frame), digits, f(&cm_reused));
         println!(
-            "| {} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {:.2} | {} | {:.1} |",
+            "| {} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {:.2} | {} | {:.1} | {} | {} | {} |",
             case.name,
             rays as f64 / prim[0].0 / 1e6,
             rays as f64 / prim[1].0 / 1e6,
@@ -143,6 +167,9 @@ fn main() {
             prim[1].0 / prim[0].0,
             pair(&|f| f[1].1 * 1e3, 1),
             prim[1].1 * 1e3,
+            cm_pair(&|f| f[0].0 * 1e3, 1),
+            cm_pair(&|f| f[0].0 / prim[0].0, 2),
+            cm_pair(&|f| f[1].0 / f[0].0, 2),
         );
         breakdowns.push((case.name, last.expect("stats")));
     }

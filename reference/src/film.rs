@@ -21,7 +21,8 @@ use crate::Error;
 /// `v` stored in an 8-bit unorm channel: clamped to [0, 1], `floor(v·255 + 0.5)` (NaN → 0).
 #[inline]
 pub fn quantize(v: f64) -> u8 {
-    // `max` returns the other operand for NaN, so NaN → 0.
+    // `max` returns the other operand for NaN, so NaN → 0 (`clamp` would keep the NaN).
+    #[allow(clippy::manual_clamp)]
     let v = v.max(0.0).min(1.0);
     let s = v * 255.0 + 0.5;
     // SAFETY: v is in [0, 1], so s is finite and in [0.5, 255.5], and its truncation (the
@@ -57,7 +58,8 @@ impl Color {
     }
 }
 
-/// A rendered frame and everything the reference knows about it.
+/// A rendered frame and everything the reference knows about it. Outputs not asked for
+/// ([`crate::Settings::outputs`], recorded in [`Frame::outputs`]) are empty.
 #[derive(Clone, Debug)]
 pub struct Frame {
     /// Colour, RGBA8 (alpha 255), rows top to bottom.
@@ -78,12 +80,19 @@ pub struct Frame {
     /// the final opaque depth (passes 1, 2, 5), G = stencil bit + 1 of the last halo drawn,
     /// B = object index + 1 of the last glass object composited, A = 255 (0 = none).
     pub masks: Image,
+    /// Which outputs besides the colour were computed.
+    pub outputs: crate::Outputs,
     /// The plan, settings, rays and times.
     pub stats: Stats,
 }
 
 fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Write { path: path.to_path_buf(), message: e.to_string() }
+}
+
+/// The error for writing `path` from an output the frame was rendered without.
+fn not_computed(path: &Path, what: &str, field: &str) -> Error {
+    write_error(path, format!("the frame was rendered without {what} (Settings::outputs.{field} was false)"))
 }
 
 fn png(path: &Path, width: u32, height: u32, data: &[u8], color: image::ExtendedColorType) -> Result<(), Error> {
@@ -113,6 +122,9 @@ impl Frame {
 
     /// Writes the mask target as an RGBA8 PNG.
     pub fn write_masks(&self, path: &Path) -> Result<(), Error> {
+        if !self.outputs.masks {
+            return Err(not_computed(path, "its mask target", "masks"));
+        }
         png(path, self.width(), self.height(), &self.masks.rgba, image::ExtendedColorType::Rgba8)
     }
 
@@ -123,6 +135,9 @@ impl Frame {
 
     /// Writes the HDR colour as an f32 RGBA EXR.
     pub fn write_exr(&self, path: &Path) -> Result<(), Error> {
+        if !self.outputs.hdr {
+            return Err(not_computed(path, "its HDR track", "hdr"));
+        }
         let w = self.width() as usize;
         exr::prelude::write_rgba_file(path, w, self.height() as usize, |x, y| {
             let p = self.hdr64[y * w + x];
@@ -135,6 +150,12 @@ impl Frame {
     /// (object index + 1, u32), and `halo<k>.Y` (1 where halo `k` coloured the pixel), f32.
     pub fn write_layers(&self, path: &Path) -> Result<(), Error> {
         use exr::prelude::*;
+        if !self.outputs.hdr {
+            return Err(not_computed(path, "its HDR track", "hdr"));
+        }
+        if !self.outputs.layers {
+            return Err(not_computed(path, "its layers", "layers"));
+        }
         let (w, h) = (self.width() as usize, self.height() as usize);
         let f = |name: String, v: Vec<f32>| AnyChannel::new(name.as_str(), FlatSamples::F32(v));
         let mut channels = vec![

@@ -40,7 +40,7 @@ pub mod stats;
 pub mod textures;
 
 pub use film::Frame;
-pub use render::{render, render_reusing, trace_primary_only, Control, PrimaryTiming, Settings};
+pub use render::{render, render_reusing, trace_primary_only, Control, Outputs, PrimaryTiming, Settings};
 pub use stats::Stats;
 
 use std::path::PathBuf;

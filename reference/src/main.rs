@@ -20,7 +20,7 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use clap::{Args, Parser, Subcommand};
 
-use reference::{Precision, Settings};
+use reference::{Outputs, Precision, Settings};
 use scene::overrides::{parse_camera, parse_shading, parse_size, parse_spot};
 use scene::{Overrides, Shading, SpotModel, View};
 
@@ -133,7 +133,17 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     };
     overrides.apply(&mut scene)?;
 
-    let settings = Settings { spp: args.spp, precision: args.precision, threads: args.threads, progress: std::io::stderr().is_terminal(), view: args.view, control: None };
+    // Only what is written is computed.
+    let outputs = Outputs { hdr: args.exr.is_some() || args.layers.is_some(), layers: args.layers.is_some(), masks: args.masks.is_some() };
+    let settings = Settings {
+        spp: args.spp,
+        precision: args.precision,
+        threads: args.threads,
+        progress: std::io::stderr().is_terminal(),
+        view: args.view,
+        control: None,
+        outputs,
+    };
     let mut frame = reference::render(&scene, &settings)?;
 
     let write_start = Instant::now();

@@ -55,6 +55,36 @@ pub struct Settings {
     pub view: View,
     /// Cancellation and progress for a render in the background (see [`Control`]).
     pub control: Option<Control>,
+    /// Which outputs to compute beyond the colour (default: all of them).
+    pub outputs: Outputs,
+}
+
+/// Which of a frame's outputs to compute besides [`Frame::color`] (always computed). A buffer
+/// not asked for is left empty: the frame neither writes nor allocates it (at 800×800 the
+/// HDR track and the layers are 36 of the 42 MB a frame writes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Outputs {
+    /// [`Frame::hdr64`], the HDR track (the EXR, the layers' colour).
+    pub hdr: bool,
+    /// [`Frame::depth`], [`Frame::normal`], [`Frame::object_id`] and [`Frame::halo_masks`].
+    pub layers: bool,
+    /// [`Frame::masks`] (what `compare` reads besides the colour).
+    pub masks: bool,
+}
+
+impl Outputs {
+    /// Every output.
+    pub const ALL: Outputs = Outputs { hdr: true, layers: true, masks: true };
+    /// The colour alone.
+    pub const COLOR: Outputs = Outputs { hdr: false, layers: false, masks: false };
+    /// The colour and the mask target (what `compare` uses).
+    pub const COLOR_AND_MASKS: Outputs = Outputs { hdr: false, layers: false, masks: true };
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Outputs::ALL
+    }
 }
 
 /// Shared between a render and whoever waits for it: a cancel flag, checked before each band
@@ -102,7 +132,7 @@ impl Control {
 
 impl Default for Settings {
     fn default() -> Self {
-        Self { spp: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None }
+        Self { spp: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL }
     }
 }
 
@@ -731,8 +761,8 @@ impl<'a> Tracer<'a> {
     }
 }
 
-/// The frame's output buffers.
-struct Outputs {
+/// The frame's output buffers (empty where the output is not asked for).
+struct Buffers {
     color: Vec<u8>,
     hdr64: Vec<[f64; 3]>,
     depth: Vec<f32>,
@@ -742,42 +772,73 @@ struct Outputs {
     masks: Vec<u8>,
 }
 
-impl Outputs {
-    /// The buffers of frame `f` (of `n` pixels).
-    fn reuse(f: Frame, n: usize) -> Self {
+/// `v` resized to `n` values if `keep`, else emptied (its memory kept only while it is used:
+/// every pixel of a kept buffer is written again, so reused values need no clearing).
+fn sized<T: Clone + Default>(mut v: Vec<T>, n: usize, keep: bool) -> Vec<T> {
+    if !keep {
+        return Vec::new();
+    }
+    if v.len() != n {
+        v = vec![T::default(); n];
+    }
+    v
+}
+
+impl Buffers {
+    /// Buffers for `n` pixels and `outputs`, from those of frame `previous` where it has them.
+    fn new(n: usize, outputs: Outputs, previous: Option<Frame>) -> Self {
+        let p = previous.map(|f| (f.color.rgba, f.hdr64, f.depth, f.normal, f.object_id, f.masks.rgba));
+        let (color, hdr64, depth, normal, object_id, masks) = p.unwrap_or_default();
         Self {
-            color: f.color.rgba,
-            hdr64: f.hdr64,
-            depth: f.depth,
-            normal: f.normal,
-            object_id: f.object_id,
-            halo_bits: vec![0; n],
-            masks: f.masks.rgba,
+            color: sized(color, 4 * n, true),
+            hdr64: sized(hdr64, n, outputs.hdr),
+            depth: sized(depth, n, outputs.layers),
+            normal: sized(normal, n, outputs.layers),
+            object_id: sized(object_id, n, outputs.layers),
+            halo_bits: sized(Vec::new(), n, outputs.layers),
+            masks: sized(masks, 4 * n, outputs.masks),
         }
     }
 
-    fn new(n: usize) -> Self {
-        Self {
-            color: vec![0; 4 * n],
-            hdr64: vec![[0.0; 3]; n],
-            depth: vec![0.0; n],
-            normal: vec![[0.0; 3]; n],
-            object_id: vec![0; n],
-            halo_bits: vec![0; n],
-            masks: vec![0; 4 * n],
+    /// Each band's rows (`rows` pixels) of every buffer.
+    fn bands(&mut self, rows: usize) -> Vec<BandOut<'_>> {
+        fn split<T>(v: &mut [T], per_band: usize) -> Box<dyn Iterator<Item = Option<&mut [T]>> + '_> {
+            if v.is_empty() {
+                Box::new(std::iter::repeat_with(|| None))
+            } else {
+                Box::new(v.chunks_mut(per_band).map(Some))
+            }
         }
+        let color = self.color.chunks_mut(4 * rows);
+        let mut hdr64 = split(&mut self.hdr64, rows);
+        let mut depth = split(&mut self.depth, rows);
+        let mut normal = split(&mut self.normal, rows);
+        let mut object_id = split(&mut self.object_id, rows);
+        let mut halo_bits = split(&mut self.halo_bits, rows);
+        let mut masks = split(&mut self.masks, 4 * rows);
+        color
+            .map(|c| BandOut {
+                color: bytemuck::cast_slice_mut(c),
+                hdr64: hdr64.next().flatten(),
+                depth: depth.next().flatten(),
+                normal: normal.next().flatten(),
+                object_id: object_id.next().flatten(),
+                halo_bits: halo_bits.next().flatten(),
+                masks: masks.next().flatten().map(bytemuck::cast_slice_mut),
+            })
+            .collect()
     }
 }
 
-/// One band's rows of every output.
+/// One band's rows of every output (`None`: not asked for).
 struct BandOut<'a> {
     color: &'a mut [[u8; 4]],
-    hdr64: &'a mut [[f64; 3]],
-    depth: &'a mut [f32],
-    normal: &'a mut [[f32; 3]],
-    object_id: &'a mut [u32],
-    halo_bits: &'a mut [u8],
-    masks: &'a mut [[u8; 4]],
+    hdr64: Option<&'a mut [[f64; 3]]>,
+    depth: Option<&'a mut [f32]>,
+    normal: Option<&'a mut [[f32; 3]]>,
+    object_id: Option<&'a mut [u32]>,
+    halo_bits: Option<&'a mut [u8]>,
+    masks: Option<&'a mut [[u8; 4]]>,
 }
 
 impl BandOut<'_> {
@@ -786,12 +847,24 @@ impl BandOut<'_> {
     fn write(&mut self, i: usize, hdr: [f64; 3], ldr: [u8; 3], c: &Sample) {
         // Whole pixels (one 4-byte store each, not four byte stores).
         self.color[i] = [ldr[0], ldr[1], ldr[2], 255];
-        self.hdr64[i] = hdr;
-        self.depth[i] = c.depth as f32;
-        self.normal[i] = c.normal.as_vec3().to_array();
-        self.object_id[i] = c.object;
-        self.halo_bits[i] = c.halos_drawn;
-        self.masks[i] = [c.object.min(255) as u8, c.halo_last, c.glass_last, 255];
+        if let Some(v) = self.hdr64.as_deref_mut() {
+            v[i] = hdr;
+        }
+        if let Some(v) = self.depth.as_deref_mut() {
+            v[i] = c.depth as f32;
+        }
+        if let Some(v) = self.normal.as_deref_mut() {
+            v[i] = c.normal.as_vec3().to_array();
+        }
+        if let Some(v) = self.object_id.as_deref_mut() {
+            v[i] = c.object;
+        }
+        if let Some(v) = self.halo_bits.as_deref_mut() {
+            v[i] = c.halos_drawn;
+        }
+        if let Some(v) = self.masks.as_deref_mut() {
+            v[i] = [c.object.min(255) as u8, c.halo_last, c.glass_last, 255];
+        }
     }
 }
 
@@ -833,30 +906,18 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         c.total.store(bands, Ordering::Relaxed);
     }
     let render_start = Instant::now();
-    // Every pixel of every output is written below: a previous frame's buffers need no
-    // clearing.
-    let mut o = match previous {
-        Some(f) if f.color.width == w && f.color.height == h => Outputs::reuse(f, n_px),
-        _ => Outputs::new(n_px),
-    };
-    let rows = 4 * w as usize;
-    let band_stats = (
-        o.color.par_chunks_mut(4 * rows),
-        o.hdr64.par_chunks_mut(rows),
-        o.depth.par_chunks_mut(rows),
-        o.normal.par_chunks_mut(rows),
-        o.object_id.par_chunks_mut(rows),
-        o.halo_bits.par_chunks_mut(rows),
-        o.masks.par_chunks_mut(4 * rows),
-    )
+    // Every pixel of every output asked for is written below: a previous frame's buffers
+    // need no clearing.
+    let outputs = settings.outputs;
+    let mut o = Buffers::new(n_px, outputs, previous);
+    let band_stats = o
+        .bands(4 * w as usize)
         .into_par_iter()
         .enumerate()
-        .map(|(band, (color, hdr64, depth, normal, object_id, halo_bits, masks))| {
+        .map(|(band, mut out)| {
             if settings.control.as_ref().is_some_and(Control::is_cancelled) {
                 return BandStats::default();
             }
-            let (color, masks) = (bytemuck::cast_slice_mut(color), bytemuck::cast_slice_mut(masks));
-            let mut out = BandOut { color, hdr64, depth, normal, object_id, halo_bits, masks };
             let st = tracer.trace_band(band, &mut out, &offsets, centre);
             if let Some(c) = &settings.control {
                 c.done.fetch_add(1, Ordering::Relaxed);
@@ -873,7 +934,10 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         }
         return Err(Error::Cancelled);
     }
-    let halo_masks = prepared.effects.halos.iter().map(|he| o.halo_bits.iter().map(|b| (b >> he.bit) & 1).collect()).collect();
+    let halo_masks = match outputs.layers {
+        true => prepared.effects.halos.iter().map(|he| o.halo_bits.iter().map(|b| (b >> he.bit) & 1).collect()).collect(),
+        false => Vec::new(),
+    };
     let render = render_start.elapsed().as_secs_f64();
     if let Some(bar) = progress {
         bar.finish_and_clear();
@@ -896,6 +960,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
             blinn: lighting.map(|l| l.blinn),
             threads: rayon::current_num_threads(),
             view: settings.view,
+            outputs,
         },
         rays: band_stats.rays,
         shading,
@@ -908,7 +973,8 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         normal: o.normal,
         object_id: o.object_id,
         halo_masks,
-        masks: scene::Image { width: w, height: h, rgba: o.masks },
+        masks: scene::Image { width: if outputs.masks { w } else { 0 }, height: if outputs.masks { h } else { 0 }, rgba: o.masks },
+        outputs,
         stats,
     })
 }

@@ -63,6 +63,8 @@ pub struct StatsSettings {
     pub threads: usize,
     /// What the frame shows (`color`, or a debug view).
     pub view: scene::View,
+    /// Which outputs were computed besides the colour.
+    pub outputs: crate::Outputs,
 }
 
 /// Rays (and ray-like plane intersections) cast, per effect.

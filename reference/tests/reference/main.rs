@@ -1,11 +1,12 @@
 //! The reference renderer's integration tests, one binary with a module per topic: analytic
 //! scenes with closed-form answers, the stencil scene's masks, the effects record, finite
-//! outputs, textures, and the command line.
+//! outputs, outputs on request, textures, and the command line.
 
 mod analytic;
 mod cli;
 mod effects;
 mod finite;
+mod outputs;
 mod stencil;
 mod textures;
 mod util;
