@@ -272,6 +272,8 @@ struct Tracer<'a> {
     clear: Color,
     view: View,
     depth_range: [f64; 2],
+    /// Whether a sample's normal is used (the layers, the normals view).
+    keep_normal: bool,
 }
 
 /// `v` as f32, rounded up (so a `tfar` from an f64 depth never cuts a hit the exact test keeps).
@@ -285,7 +287,7 @@ fn f32_up(v: f64) -> f32 {
 }
 
 impl<'a> Tracer<'a> {
-    fn new(scene: &'a Scene, p: &'a Prepared, view: View) -> Self {
+    fn new(scene: &'a Scene, p: &'a Prepared, view: View, outputs: Outputs) -> Self {
         let cam = &p.geometry.camera;
         let c = scene.clear_color;
         Self {
@@ -296,7 +298,9 @@ impl<'a> Tracer<'a> {
             far: f32_up(cam.far),
             clear: Color::opaque([c[0], c[1], c[2]]),
             view,
-            depth_range: view::depth_range(scene),
+            // Read from every vertex: only for the view that shows it.
+            depth_range: if view == View::Depth { view::depth_range(scene) } else { [0.0, 1.0] },
+            keep_normal: outputs.layers || view == View::Normals,
         }
     }
 
@@ -532,11 +536,11 @@ impl<'a> Tracer<'a> {
         // Pass 2: halo objects, in file order, folded into the passes-1–2 depth as they come
         // (a tie goes to the earlier draw: the depth test is "less").
         let nh = geo.halo_objects.len();
-        let mut depth12 = [INF; PACKET];
-        let mut owner: [Option<Hit>; PACKET] = pass1;
-        for lane in 0..PACKET {
-            depth12[lane] = pass1[lane].map_or(INF, |h| h.t);
-        }
+        // The pass-1 depth (for the stencil bits), then the owner of the passes-1–2 depth
+        // (pass 1's hit unless a halo object is nearer).
+        let t1: [f64; PACKET] = std::array::from_fn(|lane| pass1[lane].map_or(INF, |h| h.t));
+        let mut depth12 = t1;
+        let mut owner = pass1;
         let mut bits = [0u8; PACKET];
         if nh > 0 {
             // Per lane, each halo object's nearest front-facing t (INF: missed or not cast).
@@ -559,8 +563,7 @@ impl<'a> Tracer<'a> {
             }
             for lane in 0..PACKET {
                 if valid[lane] != 0 {
-                    let t1 = pass1[lane].map_or(INF, |h| h.t);
-                    bits[lane] = halos::stencil_bits(&effects.halos, t1, &th[lane][..nh]);
+                    bits[lane] = halos::stencil_bits(&effects.halos, t1[lane], &th[lane][..nh]);
                 }
             }
         }
@@ -575,7 +578,7 @@ impl<'a> Tracer<'a> {
                 Some(h) => Sample {
                     color: Color::opaque(self.shade(h, rays.view_dirs[lane], rays.pixels[lane], rays.centred, &mut st.shading)),
                     depth: h.t,
-                    normal: self.normal(h),
+                    normal: if self.keep_normal { self.normal(h) } else { DVec3::ZERO },
                     object: h.g.object as u32 + 1,
                     halo_last: 0,
                     glass_last: 0,
@@ -685,7 +688,7 @@ impl<'a> Tracer<'a> {
                     let rgb = self.shade(m, rays.view_dirs[lane], rays.pixels[lane], rays.centred, &mut st.shading);
                     s.color = Color::opaque(rgb);
                     s.depth = m.t;
-                    s.normal = self.normal(m);
+                    s.normal = if self.keep_normal { self.normal(m) } else { DVec3::ZERO };
                     s.object = m.g.object as u32 + 1;
                 }
             }
@@ -886,7 +889,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
     let offsets = sample_offsets(n);
     // The pixel-centre sample is one of the grid's for odd N; for even N it is traced apart.
     let centre = (n % 2 == 1).then_some(((n / 2) * n + n / 2) as usize);
-    let tracer = Tracer::new(scene, &prepared, settings.view);
+    let tracer = Tracer::new(scene, &prepared, settings.view, settings.outputs);
     let n_px = (w * h) as usize;
     let bands = h.div_ceil(4) as u64;
     let progress = if settings.progress {
@@ -996,7 +999,7 @@ pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryT
     in_pool(settings.threads, || {
         let prepared = prepare(scene, settings.precision)?;
         let Some(op) = &prepared.geometry.opaque else { return Ok(PrimaryTiming { rays: 0, seconds: 0.0 }) };
-        let tracer = Tracer::new(scene, &prepared, View::Color);
+        let tracer = Tracer::new(scene, &prepared, View::Color, Outputs::COLOR);
         let [w, h] = scene.size;
         let start = Instant::now();
         let rays: u64 = (0..h.div_ceil(4))
