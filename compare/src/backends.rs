@@ -44,7 +44,8 @@ impl CaseRenderer for Realtime {
 
 /// The Embree reference.
 pub struct Reference {
-    /// Settings of every render.
+    /// Settings of every render (its `view` and `outputs` are the case's: the view asked
+    /// for, and the colour and mask target, all a case compares).
     pub settings: reference::Settings,
 }
 

@@ -111,7 +111,7 @@ fn main() {
     println!();
     println!("Frame columns: fresh output buffers / the previous frame's buffers (render_reusing).");
     println!("Frames compute every output (colour, HDR track, layers, masks) except in the columns");
-    println!("\"colour + masks\": what compare, and `reference render --out` without --exr/--layers, ask for.");
+    println!("\"colour + masks\": what compare, and `reference render --out F --masks M`, ask for.");
     println!();
     println!("| case | primary Mrays/s 2 thr | 1 thr | frame ms 2 thr | 1 thr | frame / primary (wall, 2 thr) | frame / primary (CPU) | frame speed-up 2/1 | primary speed-up 2/1 | frame CPU ms | primary CPU ms | colour + masks: frame ms 2 thr | frame / primary (wall, 2 thr) | speed-up 2/1 |");
     println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");

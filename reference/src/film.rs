@@ -114,6 +114,15 @@ impl Frame {
         self.color.height
     }
 
+    fn pixels(&self) -> usize {
+        self.color.width as usize * self.color.height as usize
+    }
+
+    /// Whether the HDR track was computed (and is whole).
+    fn has_hdr(&self) -> bool {
+        self.outputs.hdr && self.hdr64.len() == self.pixels()
+    }
+
     /// Writes the colour as an RGB8 PNG.
     pub fn write_png(&self, path: &Path) -> Result<(), Error> {
         let rgb: Vec<u8> = self.color.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
@@ -122,20 +131,21 @@ impl Frame {
 
     /// Writes the mask target as an RGBA8 PNG.
     pub fn write_masks(&self, path: &Path) -> Result<(), Error> {
-        if !self.outputs.masks {
+        if !self.outputs.masks || self.masks.rgba.len() != 4 * self.pixels() {
             return Err(not_computed(path, "its mask target", "masks"));
         }
         png(path, self.width(), self.height(), &self.masks.rgba, image::ExtendedColorType::Rgba8)
     }
 
-    /// The HDR colour as f32 RGBA (alpha 1), rows top to bottom: [`Frame::hdr64`] rounded.
+    /// The HDR colour as f32 RGBA (alpha 1), rows top to bottom: [`Frame::hdr64`] rounded
+    /// (empty for a frame rendered without its HDR track).
     pub fn hdr(&self) -> Vec<[f32; 4]> {
         self.hdr64.iter().map(|p| [p[0] as f32, p[1] as f32, p[2] as f32, 1.0]).collect()
     }
 
     /// Writes the HDR colour as an f32 RGBA EXR.
     pub fn write_exr(&self, path: &Path) -> Result<(), Error> {
-        if !self.outputs.hdr {
+        if !self.has_hdr() {
             return Err(not_computed(path, "its HDR track", "hdr"));
         }
         let w = self.width() as usize;
@@ -150,10 +160,12 @@ impl Frame {
     /// (object index + 1, u32), and `halo<k>.Y` (1 where halo `k` coloured the pixel), f32.
     pub fn write_layers(&self, path: &Path) -> Result<(), Error> {
         use exr::prelude::*;
-        if !self.outputs.hdr {
+        if !self.has_hdr() {
             return Err(not_computed(path, "its HDR track", "hdr"));
         }
-        if !self.outputs.layers {
+        let n = self.pixels();
+        let layers = [self.depth.len(), self.normal.len(), self.object_id.len()].iter().all(|&l| l == n) && self.halo_masks.iter().all(|m| m.len() == n);
+        if !self.outputs.layers || !layers {
             return Err(not_computed(path, "its layers", "layers"));
         }
         let (w, h) = (self.width() as usize, self.height() as usize);

@@ -60,13 +60,14 @@ pub struct Settings {
 }
 
 /// Which of a frame's outputs to compute besides [`Frame::color`] (always computed). A buffer
-/// not asked for is left empty: the frame neither writes nor allocates it (at 800×800 the
-/// HDR track and the layers are 36 of the 42 MB a frame writes).
+/// not asked for is left empty: the frame neither writes nor allocates it. A frame with every
+/// output writes 53 bytes per pixel (34 MB at 800×800), the HDR track and the layers 45 of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct Outputs {
     /// [`Frame::hdr64`], the HDR track (the EXR, the layers' colour).
     pub hdr: bool,
-    /// [`Frame::depth`], [`Frame::normal`], [`Frame::object_id`] and [`Frame::halo_masks`].
+    /// [`Frame::depth`], [`Frame::normal`], [`Frame::object_id`] and [`Frame::halo_masks`]
+    /// (the layers EXR, [`Frame::write_layers`], also needs `hdr`: it holds the HDR colour).
     pub layers: bool,
     /// [`Frame::masks`] (what `compare` reads besides the colour).
     pub masks: bool,
@@ -172,11 +173,12 @@ pub fn render(scene: &Scene, settings: &Settings) -> Result<Frame, Error> {
     in_pool(settings.threads, || render_in_pool(scene, settings, None))?
 }
 
-/// [`render`] into the buffers of `previous` (a frame of the same size: otherwise fresh ones),
-/// for a caller that renders frame after frame (a viewer, a benchmark, a study): every pixel
-/// of every buffer is written again, and the memory is not requested from the system again
-/// (on Linux a fresh 800×800 frame is 44 MB of new pages, each zeroed by the kernel on its
-/// first write).
+/// [`render`] into the buffers of `previous`, for a caller that renders frame after frame (a
+/// viewer, a benchmark, a study). Each buffer this frame computes is taken from `previous`
+/// when it has one of the same length (otherwise a fresh one is allocated) and every pixel of
+/// it is written again; buffers this frame does not compute are freed. Reused memory is not
+/// requested from the system again: on Linux a fresh 800×800 frame with every output is 34 MB
+/// of new pages, each zeroed by the kernel on its first write.
 pub fn render_reusing(scene: &Scene, settings: &Settings, previous: Frame) -> Result<Frame, Error> {
     settings.validate()?;
     in_pool(settings.threads, || render_in_pool(scene, settings, Some(previous)))?

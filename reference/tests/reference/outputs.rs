@@ -3,6 +3,7 @@
 //! what else it was asked for, and what it was not asked for is empty and refuses to be written.
 
 use reference::{render, render_reusing, Frame, Outputs, Settings};
+use scene::View;
 
 use crate::util::{bundled, temp_dir};
 
@@ -11,9 +12,11 @@ fn subsets() -> Vec<Outputs> {
     (0..8).map(|k| Outputs { hdr: k & 1 != 0, layers: k & 2 != 0, masks: k & 4 != 0 }).collect()
 }
 
+/// A bundled scene at a size that is not a multiple of the 4×4 packet either way (the last
+/// packet of every band and the last band are partial).
 fn small(name: &str) -> scene::Scene {
     let mut s = bundled(name);
-    s.size = [96, 64];
+    s.size = [37, 23];
     s
 }
 
@@ -22,6 +25,9 @@ fn assert_holds(f: &Frame, full: &Frame, o: Outputs, what: &str) {
     assert_eq!(f.outputs, o, "{what}: recorded outputs");
     assert_eq!(f.stats.settings.outputs, o, "{what}: stats outputs");
     assert_eq!(f.color, full.color, "{what}: colour");
+    // Every pixel written (a written pixel's alpha is 255, in the colour and in the masks).
+    assert!(f.color.rgba.chunks_exact(4).all(|p| p[3] == 255), "{what}: a colour pixel not written");
+    assert!(f.masks.rgba.chunks_exact(4).all(|p| p[3] == 255), "{what}: a mask pixel not written");
     let bits = |v: &[[f64; 3]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&f.hdr64), if o.hdr { bits(&full.hdr64) } else { vec![] }, "{what}: hdr64");
     let layers = |f: &Frame| (f.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(), f.normal.clone(), f.object_id.clone(), f.halo_masks.clone());
@@ -38,7 +44,8 @@ fn assert_holds(f: &Frame, full: &Frame, o: Outputs, what: &str) {
 fn outputs_each_subset_computes_the_same_buffers_and_leaves_the_rest_empty() {
     for name in ["stencil", "lighting"] {
         let scene = small(name);
-        for spp in [1, 2] {
+        // 3: the centre sample is one of the grid's; 2: it is traced apart.
+        for spp in [1, 2, 3] {
             let full = render(&scene, &Settings { spp, ..Default::default() }).unwrap();
             assert_eq!(full.outputs, Outputs::ALL);
             assert!(!full.halo_masks.is_empty() || name == "lighting", "the stencil scene has halos");
@@ -51,14 +58,48 @@ fn outputs_each_subset_computes_the_same_buffers_and_leaves_the_rest_empty() {
 }
 
 #[test]
-fn outputs_change_between_reused_frames() {
-    let scene = small("stencil");
-    let full = render(&scene, &Settings::default()).unwrap();
-    // From everything to the colour alone and back: nothing stale survives either way.
-    let mut frame = render(&scene, &Settings::default()).unwrap();
-    for o in [Outputs::COLOR, Outputs::ALL, Outputs::COLOR_AND_MASKS, Outputs { hdr: true, layers: true, masks: false }, Outputs::ALL] {
-        frame = render_reusing(&scene, &Settings { outputs: o, ..Default::default() }, frame).unwrap();
-        assert_holds(&frame, &full, o, &format!("reused {o:?}"));
+fn outputs_change_between_reused_frames_of_other_scenes() {
+    // Two scenes of one size, alternating, so that a buffer left unwritten anywhere (an edge
+    // packet, a band) would still hold the other scene's values.
+    let scenes = [small("stencil"), small("lighting")];
+    let full = scenes.each_ref().map(|s| render(s, &Settings::default()).unwrap());
+    assert_ne!(full[0].color, full[1].color);
+    assert_ne!(full[0].masks, full[1].masks);
+    let mut frame = render(&scenes[1], &Settings::default()).unwrap();
+    let steps = [Outputs::COLOR, Outputs::ALL, Outputs::ALL, Outputs::COLOR_AND_MASKS, Outputs { hdr: true, layers: true, masks: false }, Outputs::ALL];
+    for (k, o) in steps.into_iter().enumerate() {
+        let i = k % 2;
+        poison(&mut frame);
+        frame = render_reusing(&scenes[i], &Settings { outputs: o, ..Default::default() }, frame).unwrap();
+        assert_holds(&frame, &full[i], o, &format!("step {k}: {} {o:?}", scenes[i].name));
+    }
+}
+
+/// Fills every reusable buffer of `f` with values no frame produces (so a pixel left unwritten
+/// by the next frame into these buffers shows).
+fn poison(f: &mut Frame) {
+    f.color.rgba.fill(0xab);
+    f.masks.rgba.fill(0xcd);
+    f.hdr64.fill([f64::NAN; 3]);
+    f.depth.fill(-1.0);
+    f.normal.fill([7.0; 3]);
+    f.object_id.fill(u32::MAX);
+}
+
+#[test]
+fn outputs_do_not_change_debug_views() {
+    // The normals view needs the normal and the depth view the depth range: both must be there
+    // whether or not the layers are computed.
+    // Each scene with the views that show something of it (the stencil scene is unlit; the
+    // lighting scene has no halos).
+    for (name, lit_or_halo) in [("stencil", View::Stencil), ("lighting", View::Diffuse)] {
+        let scene = small(name);
+        for view in [View::Normals, View::Depth, View::Ids, lit_or_halo] {
+            let all = render(&scene, &Settings { view, ..Default::default() }).unwrap();
+            let color = render(&scene, &Settings { view, outputs: Outputs::COLOR, ..Default::default() }).unwrap();
+            assert_eq!(color.color, all.color, "{name}: {view} view");
+            assert!(all.color.rgba.chunks_exact(4).any(|p| p[..3] != [0, 0, 0]), "{name}: {view} view is black");
+        }
     }
 }
 
