@@ -122,4 +122,11 @@ fn outputs_not_computed_refuse_to_be_written() {
     hdr.write_exr(&dir.join("h.exr")).unwrap();
     let e = hdr.write_layers(&dir.join("l.exr")).expect_err("layers").to_string();
     assert!(e.contains("Settings::outputs.layers"), "{e}");
+    // A frame whose buffers were changed after the render is judged by what it holds.
+    let mut cut = render(&small("stencil"), &Settings::default()).unwrap();
+    cut.hdr64.pop();
+    cut.normal.clear();
+    cut.masks.rgba.truncate(8);
+    assert!(cut.write_exr(&dir.join("c.exr")).is_err() && cut.write_layers(&dir.join("c-l.exr")).is_err());
+    assert!(cut.write_masks(&dir.join("c-m.png")).is_err());
 }
