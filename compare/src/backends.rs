@@ -73,8 +73,9 @@ impl CaseRenderer for Reference {
 /// compiles the pipelines of that shading model and sample count), then each run is one
 /// `capture_prepared` of the colour frame (no masks, no HDR copy), timed as the capture's own
 /// render + readback time (submit, wait, copy out, map; not the allocation of its targets).
-/// Reference: each run is one whole `reference::render` (scene build, every ray, shading,
-/// film), timed around the call, on rayon's global pool.
+/// Reference: each run is one whole `reference::render` of the colour frame (scene build, every
+/// ray, shading, film; no HDR track, layers or masks, as on the realtime side), timed around the
+/// call, on rayon's global pool.
 pub struct CostRenderers {
     realtime: Realtime,
 }

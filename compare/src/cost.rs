@@ -375,7 +375,7 @@ pub fn write(dir: &Path, studies: &mut [SceneStudy], machine: &str) -> Result<Pa
     }
     let json = serde_json::to_string_pretty(&serde_json::json!({ "machine": machine, "scenes": &*studies })).map_err(|e| e.to_string())?;
     std::fs::write(dir.join("cost.json"), json).map_err(|e| e.to_string())?;
-    let mut md = format!("# What accuracy costs in time\n\nMeasured on {machine}. Time is per frame: realtime = render and readback of the colour frame; reference = the whole ray-cast frame. Median (min–max) of repeated runs in one process.\n");
+    let mut md = format!("# What accuracy costs in time\n\nMeasured on {machine}. Time is per frame: realtime = render and readback of the colour frame; reference = the whole ray-cast colour frame. Median (min–max) of repeated runs in one process.\n");
     for s in studies.iter() {
         md += &format!("\n## {}\n\n", s.scene);
         for c in &s.charts {
