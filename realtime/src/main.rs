@@ -137,6 +137,8 @@ fn render(args: RenderArgs) -> Result<()> {
     if args.out.is_none() && (args.exr.is_some() || args.masks.is_some()) {
         bail!("--exr and --masks need --out FRAME.png too");
     }
+    let named: Vec<(&str, &Path)> = [("--out", &args.out), ("--exr", &args.exr), ("--masks", &args.masks)].into_iter().filter_map(|(o, p)| p.as_deref().map(|p| (o, p))).collect();
+    scene::overrides::distinct_outputs(&named).map_err(anyhow::Error::msg)?;
     let mut created = vec![];
     for (path, what) in [(&args.out, "frame"), (&args.exr, "EXR frame"), (&args.masks, "mask image")] {
         if let Some(p) = path {

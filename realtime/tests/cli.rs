@@ -88,6 +88,18 @@ fn cli_unwritable_output_fails_before_rendering() {
 }
 
 #[test]
+fn cli_one_file_for_two_outputs_is_refused_before_rendering() {
+    let d = dir("cli-same-file");
+    let f = d.join("f.png");
+    let same = d.join(".").join("f.png");
+    let o = realtime(&["render", &scene_path("stencil"), "--out", f.to_str().unwrap(), "--masks", same.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("--out and --masks both name") && e.contains("f.png"), "{e}");
+    assert!(!f.exists(), "nothing is written");
+}
+
+#[test]
 fn cli_lighting_options_on_a_scene_without_lighting_exit_2() {
     let o = realtime(&["render", &scene_path("stencil"), "--blinn", "--out", "/tmp/never.png"]);
     assert_eq!(o.status.code(), Some(2));

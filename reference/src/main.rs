@@ -115,11 +115,12 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     if args.threads == Some(0) {
         bail!("--threads must be at least 1");
     }
-    let outputs: Vec<&PathBuf> = [Some(&args.out), args.exr.as_ref(), args.layers.as_ref(), args.masks.as_ref(), args.stats.as_ref()]
+    let named: Vec<(&str, &Path)> = [("--out", Some(&args.out)), ("--exr", args.exr.as_ref()), ("--layers", args.layers.as_ref()), ("--masks", args.masks.as_ref()), ("--stats", args.stats.as_ref())]
         .into_iter()
-        .flatten()
+        .filter_map(|(o, p)| p.map(|p| (o, p.as_path())))
         .collect();
-    for p in &outputs {
+    scene::overrides::distinct_outputs(&named).map_err(anyhow::Error::msg)?;
+    for (_, p) in &named {
         check_writable(p)?;
     }
 

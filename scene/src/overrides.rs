@@ -98,9 +98,44 @@ pub fn parse_spot(s: &str) -> Result<SpotModel, String> {
     }
 }
 
+/// Fails when two of a command's output files are the same file (`(option, path)` pairs, the
+/// option as the user typed it): the second write would replace the first. Paths are compared
+/// after resolving their folder (`out/../f.png` and `f.png` are the same file), so a folder
+/// that does not exist compares as written.
+pub fn distinct_outputs(outputs: &[(&str, &std::path::Path)]) -> Result<(), String> {
+    let resolved = |p: &std::path::Path| {
+        let parent = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+        match (parent.canonicalize(), p.file_name()) {
+            (Ok(dir), Some(name)) => dir.join(name),
+            _ => p.to_path_buf(),
+        }
+    };
+    for (i, (a, pa)) in outputs.iter().enumerate() {
+        for (b, pb) in &outputs[..i] {
+            if resolved(pa) == resolved(pb) {
+                return Err(format!("{b} and {a} both name {}: each output needs its own file", pa.display()));
+            }
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn distinct_outputs_refuses_one_file_named_twice() {
+        use std::path::Path;
+        let dir = std::env::temp_dir();
+        let f = dir.join("verity-distinct-f.png");
+        let same = dir.join(".").join("verity-distinct-f.png");
+        assert!(distinct_outputs(&[("--out", &f), ("--masks", &dir.join("verity-distinct-m.png"))]).is_ok());
+        let e = distinct_outputs(&[("--out", &f), ("--exr", &dir.join("x.exr")), ("--masks", &same)]).unwrap_err();
+        assert!(e.contains("--out and --masks") && e.contains("verity-distinct-f.png"), "{e}");
+        assert!(distinct_outputs(&[("--out", Path::new("a.png")), ("--masks", Path::new("./a.png"))]).is_err());
+        assert!(distinct_outputs(&[("--out", Path::new("a.png"))]).is_ok());
+    }
 
     #[test]
     fn size_parses_and_refuses_garbage() {

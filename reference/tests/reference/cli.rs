@@ -85,6 +85,17 @@ fn cli_unwritable_output_exits_2_before_rendering() {
 }
 
 #[test]
+fn cli_one_file_for_two_outputs_exits_2_before_rendering() {
+    let dir = temp_dir("cli-same-file");
+    let f = dir.join("f.png");
+    let out = reference().args(["render", &scene_path("stencil.toml"), "--out"]).arg(&f).arg("--layers").arg(dir.join("l.exr")).arg("--stats").arg(dir.join(".").join("f.png")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--out and --stats both name") && err.contains("f.png"), "{err}");
+    assert!(!f.exists() && !dir.join("l.exr").exists(), "nothing is written");
+}
+
+#[test]
 fn cli_bad_options_exit_2() {
     let dir = temp_dir("cli-bad");
     let f = dir.join("f.png").display().to_string();
