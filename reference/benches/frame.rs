@@ -14,8 +14,9 @@
 //! Run with `cargo bench -p reference --bench frame` (`-- --quick` for one sample each;
 //! any other argument keeps only the cases whose name contains it, e.g. `-- stencil`).
 //! Times are the minimum of repeated runs on the same machine in the same process (the best
-//! estimate of the uncontended time on a shared machine); the load average is printed with
-//! them. Beside wall-clock time the benchmark reports CPU time summed over all threads of the
+//! estimate of the uncontended time on a shared machine), the kinds of run interleaved round by
+//! round so that load on the machine touches them alike; the load average is printed with them.
+//! Beside wall-clock time the benchmark reports CPU time summed over all threads of the
 //! process (`/proc/self/task/*/schedstat`, Linux), which other processes on a loaded machine
 //! do not inflate: the frame / primary ratio in CPU time is the contention-free figure.
 //! Each thread count runs in its own long-lived rayon pool (threads persist, so their CPU time
@@ -117,41 +118,38 @@ fn main() {
     println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let mut breakdowns = vec![];
     for case in cases().into_iter().filter(|c| filters.is_empty() || filters.iter().any(|f| c.name.contains(f.as_str()))) {
-        let mut prim = [(0.0, 0.0); 2];
+        // Per thread count, `runs` rounds of: primary rays, fresh frame, reused frame, fresh and
+        // reused colour + masks frames. Interleaving them makes a spell of load on the shared
+        // machine touch every kind alike, so their ratios stay meaningful; each kind keeps its
+        // best run.
+        let cm_settings = Settings { outputs: Outputs::COLOR_AND_MASKS, ..settings.clone() };
+        let mut best = [[(f64::INFINITY, f64::INFINITY); 5]; 2];
         let mut rays = 0;
         let mut last = None;
         for (k, pool) in pools.iter().enumerate() {
-            prim[k] = pool.install(|| {
-                measure(runs, || {
-                    rays = trace_primary_only(&case.scene, &settings).expect("primary rays").rays;
-                })
+            pool.install(|| {
+                let mut previous = [&settings, &cm_settings].map(|s| Some(render(&case.scene, s).expect("render")));
+                for _ in 0..runs {
+                    let times = [
+                        measure(1, || rays = trace_primary_only(&case.scene, &settings).expect("primary rays").rays),
+                        measure(1, || {
+                            let f = render(&case.scene, &settings).expect("render");
+                            if k == 0 {
+                                last = Some(f.stats);
+                            }
+                        }),
+                        measure(1, || previous[0] = Some(render_reusing(&case.scene, &settings, previous[0].take().expect("a frame")).expect("render"))),
+                        measure(1, || drop(render(&case.scene, &cm_settings).expect("render"))),
+                        measure(1, || previous[1] = Some(render_reusing(&case.scene, &cm_settings, previous[1].take().expect("a frame")).expect("render"))),
+                    ];
+                    for (b, t) in best[k].iter_mut().zip(times) {
+                        *b = (b.0.min(t.0), b.1.min(t.1));
+                    }
+                }
             });
         }
-        // (fresh, reused) per thread count, for the frame with `settings`.
-        let mut frames = |settings: &Settings, keep_stats: bool| {
-            let mut frame = [(0.0, 0.0); 2];
-            let mut reused = [(0.0, 0.0); 2];
-            for (k, pool) in pools.iter().enumerate() {
-                frame[k] = pool.install(|| {
-                    measure(runs, || {
-                        let f = render(&case.scene, settings).expect("render");
-                        if k == 0 && keep_stats {
-                            last = Some(f.stats);
-                        }
-                    })
-                });
-                let mut previous = Some(pool.install(|| render(&case.scene, settings).expect("render")));
-                reused[k] = pool.install(|| {
-                    measure(runs, || {
-                        let f = render_reusing(&case.scene, settings, previous.take().expect("a frame")).expect("render");
-                        previous = Some(f);
-                    })
-                });
-            }
-            (frame, reused)
-        };
-        let (frame, reused) = frames(&settings, true);
-        let (cm_frame, cm_reused) = frames(&Settings { outputs: Outputs::COLOR_AND_MASKS, ..settings.clone() }, false);
+        let kind = |i: usize| [best[0][i], best[1][i]];
+        let (prim, frame, reused, cm_frame, cm_reused) = (kind(0), kind(1), kind(2), kind(3), kind(4));
         let pair = |f: &Figure<'_>, digits: usize| format!("{:.*} / {:.*}", digits, f(&frame), digits, f(&reused));
         let cm_pair = |f: &Figure<'_>, digits: usize| format!("{:.*} / {:.*}", digits, f(&cm_frame), digits, f(&cm_reused));
         println!(
