@@ -137,14 +137,17 @@ fn render(args: RenderArgs) -> Result<()> {
     if args.out.is_none() && (args.exr.is_some() || args.masks.is_some()) {
         bail!("--exr and --masks need --out FRAME.png too");
     }
-    let named: Vec<(&str, &Path)> = [("--out", &args.out), ("--exr", &args.exr), ("--masks", &args.masks)].into_iter().filter_map(|(o, p)| p.as_deref().map(|p| (o, p))).collect();
+    // (option, what it is, path) of each output asked for.
+    let outputs: Vec<(&str, &str, &PathBuf)> = [("--out", "frame", &args.out), ("--exr", "EXR frame", &args.exr), ("--masks", "mask image", &args.masks)]
+        .into_iter()
+        .filter_map(|(option, what, p)| p.as_ref().map(|p| (option, what, p)))
+        .collect();
+    let named: Vec<(&str, &Path)> = outputs.iter().map(|&(option, _, p)| (option, p.as_path())).collect();
     scene::overrides::distinct_outputs(&named).map_err(anyhow::Error::msg)?;
     let mut created = vec![];
-    for (path, what) in [(&args.out, "frame"), (&args.exr, "EXR frame"), (&args.masks, "mask image")] {
-        if let Some(p) = path {
-            if check_writable(p, what)? {
-                created.push(p.clone());
-            }
+    for &(_, what, p) in &outputs {
+        if check_writable(p, what)? {
+            created.push(p.clone());
         }
     }
     let result = run(&args, &scene);

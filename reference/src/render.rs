@@ -722,42 +722,42 @@ impl<'a> Tracer<'a> {
         let (w, h, by) = (cam.width, cam.height, band as u32 * 4);
         let inv = 1.0 / offsets.len() as f64;
         let rows = (h - by).min(4) as usize;
+        let single = offsets.len() == 1;
         let mut samples = [Sample::default(); PACKET];
         let mut centre_samples = [Sample::default(); PACKET];
+        // Sums of the samples' two colour tracks (supersampling only).
+        let (mut hdr, mut ldr) = ([[0.0f64; 3]; PACKET], [[0.0f64; 3]; PACKET]);
         for bx in (0..w).step_by(4) {
             let cols = (w - bx).min(4) as usize;
-            if offsets.len() == 1 {
-                self.trace_packet(bx, by, offsets[0], &mut st, &mut scratch, &mut samples);
-                for r in 0..rows {
-                    let row = r * w as usize + bx as usize;
-                    for c in 0..cols {
-                        let s = &samples[4 * r + c];
-                        out.write(row + c, s.color.hdr, s.color.ldr, s);
+            if single {
+                // One sample, the pixel centre: its colours are the pixel's as they are.
+                self.trace_packet(bx, by, offsets[0], &mut st, &mut scratch, &mut centre_samples);
+            } else {
+                (hdr, ldr) = ([[0.0; 3]; PACKET], [[0.0; 3]; PACKET]);
+                for (i, off) in offsets.iter().enumerate() {
+                    let into = if centre == Some(i) { &mut centre_samples } else { &mut samples };
+                    self.trace_packet(bx, by, *off, &mut st, &mut scratch, into);
+                    for lane in 0..PACKET {
+                        let c = into[lane].color;
+                        for k in 0..3 {
+                            hdr[lane][k] += c.hdr[k];
+                            ldr[lane][k] += c.ldr[k] as f64 / 255.0;
+                        }
                     }
                 }
-                continue;
-            }
-            let mut hdr = [[0.0f64; 3]; PACKET];
-            let mut ldr = [[0.0f64; 3]; PACKET];
-            for (i, off) in offsets.iter().enumerate() {
-                let into = if centre == Some(i) { &mut centre_samples } else { &mut samples };
-                self.trace_packet(bx, by, *off, &mut st, &mut scratch, into);
-                for lane in 0..PACKET {
-                    let c = into[lane].color;
-                    for k in 0..3 {
-                        hdr[lane][k] += c.hdr[k];
-                        ldr[lane][k] += c.ldr[k] as f64 / 255.0;
-                    }
+                if centre.is_none() {
+                    self.trace_packet(bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
                 }
-            }
-            if centre.is_none() {
-                self.trace_packet(bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
             }
             for r in 0..rows {
                 let row = r * w as usize + bx as usize;
                 for c in 0..cols {
-                    let lane = 4 * r + c;
-                    out.write(row + c, hdr[lane].map(|v| v * inv), ldr[lane].map(|v| quantize(v * inv)), &centre_samples[lane]);
+                    let (lane, s) = (4 * r + c, &centre_samples[4 * r + c]);
+                    if single {
+                        out.write(row + c, s.color.hdr, s.color.ldr, s);
+                    } else {
+                        out.write(row + c, hdr[lane].map(|v| v * inv), ldr[lane].map(|v| quantize(v * inv)), s);
+                    }
                 }
             }
         }
@@ -939,10 +939,8 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         }
         return Err(Error::Cancelled);
     }
-    let halo_masks = match outputs.layers {
-        true => prepared.effects.halos.iter().map(|he| o.halo_bits.iter().map(|b| (b >> he.bit) & 1).collect()).collect(),
-        false => Vec::new(),
-    };
+    // Empty without the layers (`halo_bits` is empty then too).
+    let halo_masks = prepared.effects.halos.iter().filter(|_| outputs.layers).map(|he| o.halo_bits.iter().map(|b| (b >> he.bit) & 1).collect()).collect();
     let render = render_start.elapsed().as_secs_f64();
     if let Some(bar) = progress {
         bar.finish_and_clear();
