@@ -82,29 +82,26 @@ impl Source<'_> {
         Err(self.error(ErrorKind::Invalid, Some(span), Some(field.into()), message))
     }
 
-    /// Where key `name` is set at or after byte `from`, before the next table header.
-    fn key_position(&self, from: usize, name: &str) -> Option<usize> {
-        let from = from.min(self.text.len());
-        let mut offset = from;
-        for (i, line) in self.text[from..].split_inclusive('\n').enumerate() {
-            let t = line.trim_start();
-            if i > 0 && t.starts_with('[') {
-                return None;
-            }
-            // `name = …` on its own line, or `name = …` inside an inline table on this line.
-            let mut search = 0;
-            while let Some(k) = line[search..].find(name) {
-                let at = search + k;
-                let before = line[..at].trim_end();
-                let after = line[at + name.len()..].trim_start();
-                if (before.is_empty() || before.ends_with('{') || before.ends_with(',')) && after.starts_with('=') {
-                    return Some(offset + at);
-                }
-                search = at + name.len();
-            }
-            offset += line.len();
-        }
-        None
+    /// The key that serde's "unknown field `name`" error is about, found among the document's
+    /// keys with the spans the TOML library records: the key at the error's span, else the key
+    /// of that name directly in the table at the span, else the first key of that name after it.
+    fn unknown_key(&self, span: Option<&Range<usize>>, message: &str) -> Option<KeyAt> {
+        let rest = message.strip_prefix("unknown field `")?;
+        // The message quotes the key in backticks and the key may hold some: match whole names.
+        let named = |k: &KeyAt| rest.strip_prefix(k.name.as_str()).is_some_and(|r| r.starts_with("`,") || r == "`");
+        let mut keys: Vec<KeyAt> = keys_of(self.text).into_iter().filter(named).collect();
+        let pick = match span {
+            None => (keys.len() == 1).then_some(0),
+            Some(s) => keys
+                .iter()
+                .position(|k| k.span.as_ref() == Some(s))
+                .or_else(|| keys.iter().position(|k| k.table.as_ref() == Some(s)))
+                .or_else(|| {
+                    let after = keys.iter().enumerate().filter(|(_, k)| k.span.as_ref().is_some_and(|r| r.start >= s.start));
+                    after.min_by_key(|(_, k)| k.span.as_ref().map(|r| r.start)).map(|(i, _)| i)
+                }),
+        };
+        pick.map(|i| keys.swap_remove(i))
     }
 
     /// The dotted key path at byte `pos`: the enclosing `[table]` header plus the keys of the
@@ -167,6 +164,56 @@ impl Source<'_> {
         }
         (!path.is_empty()).then(|| path.join("."))
     }
+}
+
+/// A key of a scene file, as the TOML library parsed it.
+struct KeyAt {
+    /// Full path (`objects[1].halo.color`, `camera."my key"`).
+    path: String,
+    /// The key itself, unquoted.
+    name: String,
+    /// Where the key is written.
+    span: Option<Range<usize>>,
+    /// Where the table that holds it is (its header or inline braces; none for implicit tables).
+    table: Option<Range<usize>>,
+}
+
+/// Every key of `text` (nested tables, arrays of tables, inline tables, dotted keys), in
+/// document order, with the spans `toml_edit` records; none if `text` is not TOML.
+fn keys_of(text: &str) -> Vec<KeyAt> {
+    fn table(t: &dyn toml_edit::TableLike, span: Option<Range<usize>>, prefix: &str, out: &mut Vec<KeyAt>) {
+        for (name, item) in t.iter() {
+            let repr = toml_edit::Key::new(name).display_repr().into_owned();
+            let path = if prefix.is_empty() { repr } else { format!("{prefix}.{repr}") };
+            out.push(KeyAt { path: path.clone(), name: name.to_string(), span: t.key(name).and_then(|k| k.span()), table: span.clone() });
+            match item {
+                toml_edit::Item::Table(t) => table(t, t.span(), &path, out),
+                toml_edit::Item::ArrayOfTables(a) => {
+                    for (i, t) in a.iter().enumerate() {
+                        table(t, t.span(), &format!("{path}[{i}]"), out);
+                    }
+                }
+                toml_edit::Item::Value(v) => value(v, &path, out),
+                toml_edit::Item::None => {}
+            }
+        }
+    }
+    fn value(v: &toml_edit::Value, path: &str, out: &mut Vec<KeyAt>) {
+        match v {
+            toml_edit::Value::InlineTable(t) => table(t, t.span(), path, out),
+            toml_edit::Value::Array(a) => {
+                for (i, v) in a.iter().enumerate() {
+                    value(v, &format!("{path}[{i}]"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = vec![];
+    if let Ok(doc) = toml_edit::ImDocument::parse(text) {
+        table(doc.as_table(), doc.as_table().span(), "", &mut out);
+    }
+    out
 }
 
 // ---- the file's schema -------------------------------------------------------------------
@@ -388,15 +435,14 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 pub fn parse(path: &Path, text: &str) -> Result<Scene, SceneError> {
     let src = Source { path, text };
     let file: SceneFile = toml::from_str(text).map_err(|e| {
-        let mut span = e.span();
-        // serde reports an unknown key at its table: point at the key itself.
-        if let (Some(name), Some(s)) = (e.message().trim().strip_prefix("unknown field `").and_then(|m| m.split('`').next()), &span) {
-            if let Some(pos) = src.key_position(s.start, name) {
-                span = Some(pos..pos + name.len());
-            }
+        let span = e.span();
+        let message = e.message().trim().to_string();
+        // An unknown key: point at the key itself, named by its full path.
+        if let Some(k) = src.unknown_key(span.as_ref(), &message) {
+            return src.error(ErrorKind::Invalid, k.span, Some(k.path), message);
         }
         let field = span.as_ref().and_then(|s| src.field_at(s.start));
-        src.error(ErrorKind::Invalid, span, field, e.message().trim().to_string())
+        src.error(ErrorKind::Invalid, span, field, message)
     })?;
     Resolver { src: &src, dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(), meshes: vec![], mesh_keys: vec![], textures: vec![], texture_keys: vec![] }
         .resolve(file)
