@@ -426,6 +426,9 @@ pub struct FramePlan {
     pub render_passes: u32,
     /// The steps, in order.
     pub passes: Vec<PassPlan>,
+    /// Settings of the scene that change nothing in this frame, each with why (e.g. the
+    /// Direct3D box checked with spotlights off).
+    pub notes: Vec<String>,
 }
 
 impl FramePlan {
@@ -548,6 +551,7 @@ impl FramePlan {
             view: targets.view,
             render_passes: if targets.view == View::Stencil { 2 } else { 1 },
             passes,
+            notes: notes(scene),
         }
     }
 
@@ -560,6 +564,15 @@ impl FramePlan {
     pub fn pass(&self, name: &str) -> Option<&PassPlan> {
         self.passes.iter().find(|p| p.name == name)
     }
+}
+
+/// What [`FramePlan::notes`] says of `scene`.
+fn notes(scene: &Scene) -> Vec<String> {
+    let mut notes = vec![];
+    if scene.lighting.as_ref().is_some_and(|l| l.direct3d_has_no_effect()) {
+        notes.push("direct3d = true has no effect: spotlights are off (spotlight = false), so no spot model is evaluated".into());
+    }
+    notes
 }
 
 fn role_step_name(role: DrawRole) -> &'static str {
@@ -662,6 +675,9 @@ impl fmt::Display for FramePlan {
             )?,
         }
         writeln!(f, "  blending: {}, textures sampled: {}", yes(self.blending), yes(self.samples_textures))?;
+        for note in &self.notes {
+            writeln!(f, "  note: {note}")?;
+        }
         match &self.compute {
             None => writeln!(f, "compute pass: none")?,
             Some(c) => {

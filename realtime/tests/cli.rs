@@ -141,3 +141,25 @@ fn cli_view_prints_its_plan_and_legend_and_refuses_msaa_and_unknown_names() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("unknown view \"albedo\"") && stderr(&o).contains("spot3"), "{}", stderr(&o));
 }
+
+#[test]
+fn cli_plan_says_direct3d_without_spotlights_has_no_effect() {
+    let d = dir("direct3d-off");
+    // The copy sits elsewhere: its relative texture paths point back at the assets.
+    let textures = scene::assets_dir().join("textures");
+    let text = std::fs::read_to_string(scene_path("lighting"))
+        .unwrap()
+        .replace("direct3d = false", "direct3d = true")
+        .replace("\"../textures/", &format!("\"{}/", textures.display()));
+    let path = d.join("lighting.toml");
+    std::fs::write(&path, text).unwrap();
+    let o = realtime(&["render", path.to_str().unwrap(), "--plan"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "a Direct3D box with spotlights off is a valid scene: {}", stderr(&o));
+    assert!(out.contains("spot off"), "{out}");
+    assert!(out.contains("note: direct3d = true has no effect: spotlights are off"), "{out}");
+    // With spotlights on the note goes and the model is Direct3D.
+    let o = realtime(&["render", path.to_str().unwrap(), "--plan", "--spot", "direct3d"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && out.contains("spot direct3d") && !out.contains("has no effect"), "{out}");
+}

@@ -55,7 +55,8 @@ pub struct ObjectGeometry {
     pub object: usize,
     /// `view_from_object · p` per vertex.
     pub view_positions: Vec<DVec3>,
-    /// `N_i = safe_normalize(normal_matrix · n_i)` per vertex (view space).
+    /// `N_i = normal_matrix · n_i` per vertex (view space), not normalized: the GPU interpolates
+    /// it as it is and normalizes after rasterization (E19), and so does the reference.
     pub view_normals: Vec<DVec3>,
     /// Texture coordinates per vertex.
     pub uvs: Vec<[f64; 2]>,
@@ -132,10 +133,7 @@ impl ObjectGeometry {
         let view_normals = mesh
             .normals
             .iter()
-            .map(|n| {
-                let v = normal_matrix * p64(n);
-                DVec3::from(scene::shading::safe_normalize(scene::V3::<f64>::from_f64(v.to_array())).to_f64())
-            })
+            .map(|n| normal_matrix * p64(n))
             .collect();
         let mut g = Self {
             object,

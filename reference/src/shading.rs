@@ -2,7 +2,7 @@
 //! evaluated in f64 by default or f32 on request, plus unlit materials and light markers.
 //!
 //! - **Phong**: `light_components(P, Σ b_i·N_i)` per hit, `P` the exact f64 view-space hit
-//!   point, `N_i = safe_normalize(normal_matrix · n_i)` (normalized again inside).
+//!   point, `N_i = normal_matrix · n_i` (normalized only there, after interpolation: E19).
 //! - **Gouraud**: `light_components(P_i, N_i)` once per vertex per frame (cached), blended with
 //!   the hit's barycentrics (`Components::blend`, which is what perspective-correct
 //!   interpolation computes), combined with the maps per hit.

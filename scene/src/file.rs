@@ -12,7 +12,6 @@ use crate::lighting::{Light, LitMaterial, Lighting, Shading};
 use crate::mesh::Mesh;
 use crate::model::{Halo, Material, MaterialKind, MeshAsset, Object, Role, Scene, Transform, HALO_THICKNESS, MAX_HALOS};
 use crate::primitives;
-use crate::shading::SpotModel;
 use crate::texture::Texture;
 
 /// What kind of problem a scene file has.
@@ -537,7 +536,6 @@ impl Resolver<'_> {
         let lighting = match &f.lighting {
             None => None,
             Some(l) => {
-                let span = l.span();
                 let l = l.get_ref();
                 let n = l.lights.get_ref().len();
                 if n != 3 {
@@ -545,18 +543,12 @@ impl Resolver<'_> {
                 }
                 let m = l.material.as_ref();
                 let d = LitMaterial::default();
-                if l.direct3d == Some(true) && l.spotlight != Some(true) {
-                    return src.invalid(span, "lighting.direct3d", "direct3d = true chooses the Direct3D spot model: it needs spotlight = true");
-                }
                 Some(Lighting {
                     shading: l.shading.unwrap_or(Shading::Phong),
                     global_ambient: l.global_ambient.map_or([0.2; 3], col3),
                     blinn: l.blinn.unwrap_or(false),
-                    spot: match (l.spotlight.unwrap_or(false), l.direct3d.unwrap_or(false)) {
-                        (false, _) => SpotModel::Off,
-                        (true, false) => SpotModel::OpenGl,
-                        (true, true) => SpotModel::Direct3D,
-                    },
+                    spot: Lighting::spot_model(l.spotlight.unwrap_or(false), l.direct3d.unwrap_or(false)),
+                    direct3d: l.direct3d.unwrap_or(false),
                     spot_exponent: l.spot_exponent.map_or(1.0, |v| v.0),
                     spot_opening: l.spot_opening.map_or(20.0, |v| v.0),
                     material: LitMaterial {

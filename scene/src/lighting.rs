@@ -162,8 +162,13 @@ pub struct Lighting {
     pub global_ambient: [f64; 3],
     /// Blinn highlights.
     pub blinn: bool,
-    /// Spot model (`use_spotlight`, `use_direct3d`).
+    /// Spot model (`use_spotlight`, `use_direct3d`): [`Lighting::spot_model`] of the two
+    /// checkboxes.
     pub spot: SpotModel,
+    /// The Direct3D checkbox as written. The original's checkboxes are independent: with
+    /// spotlights off this one is kept (a saved scene keeps it) but has no effect, and `spot`
+    /// is [`SpotModel::Off`].
+    pub direct3d: bool,
     /// Spot exponent 0..=500.
     pub spot_exponent: f64,
     /// Spot opening in degrees 0..=360.
@@ -179,6 +184,21 @@ fn f3(v: [f64; 3]) -> [f32; 3] {
 }
 
 impl Lighting {
+    /// The spot model of the original's two checkboxes: off without spotlights, whatever the
+    /// Direct3D box says.
+    pub fn spot_model(spotlight: bool, direct3d: bool) -> SpotModel {
+        match (spotlight, direct3d) {
+            (false, _) => SpotModel::Off,
+            (true, false) => SpotModel::OpenGl,
+            (true, true) => SpotModel::Direct3D,
+        }
+    }
+
+    /// Whether the Direct3D box is checked with spotlights off, where it changes nothing.
+    pub fn direct3d_has_no_effect(&self) -> bool {
+        self.direct3d && self.spot == SpotModel::Off
+    }
+
     /// The std140 block for the GPU.
     pub fn to_raw(&self) -> LightingBlockRaw {
         let m = &self.material;
@@ -297,6 +317,7 @@ mod tests {
             global_ambient: [0.2; 3],
             blinn: true,
             spot: SpotModel::Direct3D,
+            direct3d: true,
             spot_exponent: 3.0,
             spot_opening: 20.0,
             material: LitMaterial::default(),

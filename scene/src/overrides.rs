@@ -44,6 +44,10 @@ impl Overrides {
             }
             if let Some(s) = self.spot {
                 l.spot = s;
+                // `--spot off` unchecks spotlights and leaves the Direct3D box as it was.
+                if s != SpotModel::Off {
+                    l.direct3d = s == SpotModel::Direct3D;
+                }
             }
         }
         if let Some(s) = self.size {

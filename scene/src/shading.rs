@@ -36,10 +36,11 @@ pub fn safe_pow<T: Real>(x: T, e: T) -> T {
 }
 
 /// `smoothstep(e0, e1, x)` made total: where `e0 ≥ e1` (equal edges, or the reversed edges of a
-/// Direct3D cone wider than 90°) it is the step `x ≥ e1 ? 1 : 0`.
+/// Direct3D cone of 90° or more) it is the strict step `x > e1 ? 1 : 0`, so that a degenerate
+/// Direct3D spot is OpenGL's hard cone `cosγ > cosδ`.
 pub fn spot_smoothstep<T: Real>(e0: T, e1: T, x: T) -> T {
     if e0 >= e1 {
-        return if x >= e1 { T::ONE } else { T::ZERO };
+        return if x > e1 { T::ONE } else { T::ZERO };
     }
     let t = ((x - e0) / (e1 - e0)).clamp(T::ZERO, T::ONE);
     t * t * (T::from_f64(3.0) - T::from_f64(2.0) * t)
@@ -85,14 +86,22 @@ pub fn spot_factor_opengl<T: Real>(cos_gamma: T, cos_delta: T, exponent: T) -> T
     safe_pow(cos_gamma.max(T::ZERO), exponent)
 }
 
-/// Direct3D-style spot factor: 0 outside the cone (`cosγ ≤ cosδ`), inside
-/// `spot_smoothstep(cosδ^(1.01 + c/2), cosδ, cosγ)` (negative `cosδ` through [`safe_pow`]).
+/// Direct3D-style spot factor, as the assignment's annex B.2 writes it:
+/// `spot_smoothstep(cosδ^(1.01 + c/2), cosδ, cosγ)`, evaluated for every `cosγ` (not gated by
+/// the inner cone). For openings below 90° the outer edge `cosδ^(1.01 + c/2)` lies below the
+/// inner one: 1 at and inside the inner cone (`cosγ ≥ cosδ`), 0 at and past the outer cone, a
+/// smooth fall-off between that widens as `c` grows. Where the edges meet (opening 0° or 90°,
+/// or `cosδ` so close to 1 that the power rounds onto it) or reverse (openings past 90°: the
+/// outer edge of a negative `cosδ`, through [`safe_pow`]'s odd extension, lies above the inner
+/// one), [`spot_smoothstep`]'s step makes it OpenGL's hard cone `cosγ > cosδ`.
 pub fn spot_factor_direct3d<T: Real>(cos_gamma: T, cos_delta: T, exponent: T) -> T {
-    if cos_gamma <= cos_delta {
-        return T::ZERO;
-    }
-    let outer = safe_pow(cos_delta, T::from_f64(1.01) + exponent * T::from_f64(0.5));
+    let outer = spot_direct3d_outer(cos_delta, exponent);
     spot_smoothstep(outer, cos_delta, cos_gamma)
+}
+
+/// `cos θouter = cosδ^(1.01 + c/2)`: the cosine of the Direct3D spot's outer cone.
+pub fn spot_direct3d_outer<T: Real>(cos_delta: T, exponent: T) -> T {
+    safe_pow(cos_delta, T::from_f64(1.01) + exponent * T::from_f64(0.5))
 }
 
 /// Which spot model is evaluated, if any.

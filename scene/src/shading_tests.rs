@@ -33,9 +33,11 @@ fn safe_pow_defined_values() {
 
 #[test]
 fn spot_smoothstep_equal_and_reversed_edges_are_a_step() {
-    assert_eq!(spot_smoothstep(0.5f64, 0.5, 0.5), 1.0);
+    assert_eq!(spot_smoothstep(0.5f64, 0.5, 0.5001), 1.0);
+    assert_eq!(spot_smoothstep(0.5f64, 0.5, 0.5), 0.0, "equal edges: the strict step, 0 at the edge");
     assert_eq!(spot_smoothstep(0.5f64, 0.5, 0.4999), 0.0);
     assert_eq!(spot_smoothstep(0.2f64, -0.1, 0.0), 1.0, "reversed: step at e1");
+    assert_eq!(spot_smoothstep(0.2f64, -0.1, -0.1), 0.0);
     assert_eq!(spot_smoothstep(0.2f64, -0.1, -0.2), 0.0);
     assert_eq!(spot_smoothstep(0.0f64, 1.0, 0.5), 0.5);
     assert_eq!(spot_smoothstep(0.0f64, 1.0, 2.0), 1.0);
@@ -86,24 +88,31 @@ fn specular_shininess_zero_is_one_in_front() {
 }
 
 #[test]
-fn spot_factors_zero_outside_and_on_the_edge() {
+fn spot_factors_at_their_edges() {
     let cd = spot_cos_cutoff(20.0f64);
     assert_eq!(spot_factor_opengl(cd, cd, 1.0), 0.0, "exactly on the cone's edge is outside");
-    assert_eq!(spot_factor_direct3d(cd, cd, 1.0), 0.0);
     assert_eq!(spot_factor_opengl(cd - 1e-9, cd, 1.0), 0.0);
     let inside = 0.99f64;
     assert!((spot_factor_opengl(inside, cd, 3.0) - 0.99f64.powf(3.0)).abs() < 1e-15);
-    // The smoothstep ramp lies outside the cut-off, so Direct3D is 1 everywhere inside.
+    // Direct3D: 1 at and inside the inner edge, 0 at and past the outer one, a ramp between.
+    assert_eq!(spot_factor_direct3d(cd, cd, 1.0), 1.0, "the inner edge is inside");
     assert_eq!(spot_factor_direct3d(inside, cd, 3.0), 1.0);
+    let outer = spot_direct3d_outer(cd, 1.0);
+    assert!(outer < cd);
+    assert_eq!(spot_factor_direct3d(outer, cd, 1.0), 0.0, "the outer edge is outside");
+    assert_eq!(spot_factor_direct3d(outer - 1e-9, cd, 1.0), 0.0);
+    let mid = spot_factor_direct3d(0.5 * (outer + cd), cd, 1.0);
+    assert!((mid - 0.5).abs() < 1e-12, "smoothstep is 1/2 half-way: {mid}");
 }
 
 #[test]
 fn spot_opening_zero_is_dark_and_180_is_open() {
     let c0 = spot_cos_cutoff(0.0f64);
     assert_eq!(spot_factor_opengl(1.0, c0, 1.0), 0.0);
-    assert_eq!(spot_factor_direct3d(1.0, c0, 1.0), 0.0);
+    assert_eq!(spot_factor_direct3d(1.0, c0, 1.0), 0.0, "equal edges at 1: the strict step, dark even on the axis");
     let c180 = spot_cos_cutoff(180.0f64);
     assert_eq!(spot_factor_direct3d(-0.999, c180, 1.0), 1.0, "equal edges at -1: a step, open almost everywhere");
+    assert_eq!(spot_factor_direct3d(-1.0, c180, 1.0), 0.0, "… but the exact opposite direction");
     assert_eq!(spot_factor_opengl(-0.5, c180, 1.0), 0.0, "OpenGL clamps a negative cos γ before the power");
     assert_eq!(spot_factor_opengl(-0.5, c180, 0.0), 1.0, "… and pow(0, 0) = 1");
 }
@@ -117,7 +126,7 @@ fn spot_direct3d_past_ninety_negative_base_is_defined() {
                 let s = spot_factor_direct3d(cg, cd, c);
                 assert!(s.is_finite() && (0.0..=1.0).contains(&s), "opening {opening} c {c} cosγ {cg}: {s}");
                 let expect = if cg > cd { 1.0 } else { 0.0 };
-                assert_eq!(s, expect, "past 90° the soft edge collapses to a hard one (opening {opening}, cosγ {cg})");
+                assert_eq!(s, expect, "from 90° on the edges meet or reverse: a hard cone (opening {opening}, cosγ {cg})");
             }
         }
     }

@@ -103,6 +103,7 @@ fn to_toml_round_trips_the_viewers_edits() {
     l.shading = Shading::Gouraud;
     l.blinn = true;
     l.spot = SpotModel::Direct3D;
+    l.direct3d = true;
     l.spot_exponent = 12.345678901234567;
     l.spot_opening = 33.3;
     l.global_ambient = [0.1, 0.2, 0.30000000000000004];
@@ -147,4 +148,22 @@ fn to_toml_refuses_meshes_and_textures_built_in_code() {
     let mut s = bundled("stencil");
     s.textures[0].source = None;
     assert!(matches!(to_toml(&s), Err(WriteError::TextureWithoutSource(_))));
+}
+
+#[test]
+fn direct3d_without_spotlights_is_valid_and_kept() {
+    // The original's Spotlight and Direct3D boxes are independent: Direct3D checked with
+    // spotlights off is a valid scene that renders with spotlights off, and saving keeps the box.
+    let path = scene::assets_dir().join("scenes/lighting.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("spotlight = false"), "the bundled lighting scene has spotlights off");
+    let text = text.replace("direct3d = false", "direct3d = true");
+    assert!(text.contains("direct3d = true"), "the bundled lighting scene has a direct3d line");
+    let s = scene::parse(&path, &text).unwrap_or_else(|e| panic!("{e}"));
+    let l = s.lighting.as_ref().unwrap();
+    assert_eq!(l.spot, SpotModel::Off, "spotlights off: no spot model");
+    assert!(l.direct3d && l.direct3d_has_no_effect());
+    let back = scene::parse(&path, &to_toml(&s).unwrap()).unwrap();
+    assert_same_scene(&s, &back);
+    assert!(back.lighting.as_ref().unwrap().direct3d, "the Direct3D box survives a save");
 }

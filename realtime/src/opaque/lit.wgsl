@@ -10,7 +10,7 @@ struct PhongVaryings {
     @location(0) uv: vec2<f32>,
     // View-space position P.
     @location(1) position_view: vec3<f32>,
-    // N_v = safe_normalize(normal_matrix · n), normalized again per fragment.
+    // normal_matrix · n, interpolated as it is and normalized only after rasterization (E19).
     @location(2) normal_view: vec3<f32>,
 }
 
@@ -20,7 +20,7 @@ fn vs_phong(v: VertexInput) -> PhongVaryings {
     out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
     out.uv = v.uv;
     out.position_view = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
-    out.normal_view = safe_normalize(object.normal_matrix * v.normal);
+    out.normal_view = object.normal_matrix * v.normal;
     return out;
 }
 
@@ -59,7 +59,8 @@ struct GouraudVertex {
 
 fn gouraud_vertex(v: VertexInput) -> GouraudVertex {
     let p = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
-    let n = safe_normalize(object.normal_matrix * v.normal);
+    // block_components normalizes N itself; the views normalize the interpolated N per fragment.
+    let n = object.normal_matrix * v.normal;
     let c = block_components(p, n);
     let clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
     return GouraudVertex(GouraudVaryings(clip, v.uv, c.emission, c.ambient, c.diffuse, c.specular), p, n);

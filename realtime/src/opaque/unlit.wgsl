@@ -49,7 +49,7 @@ fn vs_unlit_view(v: VertexInput) -> UnlitViewVaryings {
     var out: UnlitViewVaryings;
     out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
     out.uv = v.uv;
-    out.normal_view = safe_normalize(object.normal_matrix * v.normal);
+    out.normal_view = object.normal_matrix * v.normal;
     return out;
 }
 

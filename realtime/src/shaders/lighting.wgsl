@@ -86,10 +86,10 @@ fn safe_pow(x: f32, e: f32) -> f32 {
     return pow(x, e);
 }
 
-// `smoothstep(e0, e1, x)` made total: where e0 ≥ e1 it is the step `x ≥ e1 ? 1 : 0`.
+// `smoothstep(e0, e1, x)` made total: where e0 ≥ e1 it is the strict step `x > e1 ? 1 : 0`.
 fn spot_smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     if e0 >= e1 {
-        return select(0.0, 1.0, x >= e1);
+        return select(0.0, 1.0, x > e1);
     }
     let t = clamp((x - e0) / (e1 - e0), 0.0, 1.0);
     return t * t * (3.0 - 2.0 * t);
@@ -129,13 +129,16 @@ fn spot_factor_opengl(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
     return safe_pow(max(cos_gamma, 0.0), exponent);
 }
 
-// 0 outside the cone (cosγ ≤ cosδ); inside `spot_smoothstep(safe_pow(cosδ, 1.01 + c/2), cosδ, cosγ)`.
+// Annex B.2: `spot_smoothstep(cosδ^(1.01 + c/2), cosδ, cosγ)` for every cosγ (not gated by the
+// inner cone): 1 inside δ, 0 past the outer cone, smooth between; where the edges meet or
+// reverse (openings of 0°, 90° and more) the step of spot_smoothstep, OpenGL's hard cone cosγ > cosδ.
 fn spot_factor_direct3d(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
-    if cos_gamma <= cos_delta {
-        return 0.0;
-    }
-    let outer = safe_pow(cos_delta, 1.01 + exponent * 0.5);
-    return spot_smoothstep(outer, cos_delta, cos_gamma);
+    return spot_smoothstep(spot_direct3d_outer(cos_delta, exponent), cos_delta, cos_gamma);
+}
+
+// cos θouter = cosδ^(1.01 + c/2), the Direct3D spot's outer cone.
+fn spot_direct3d_outer(cos_delta: f32, exponent: f32) -> f32 {
+    return safe_pow(cos_delta, 1.01 + exponent * 0.5);
 }
 
 // ---- the equation -------------------------------------------------------------------------

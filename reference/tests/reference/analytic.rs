@@ -1,5 +1,5 @@
 //! Analytic scenes with closed-form answers: a plane under one point light (diffuse, Phong and
-//! Blinn highlights, both spot models) to 1e-9, the spot cone's conic, a sphere's disc and its
+//! Blinn highlights, both spot models) to 1e-9, the spot cone's conic (Direct3D's outer cone), a sphere's disc and its
 //! halo's ring, Gouraud's barycentric blend, Flat's centroid.
 
 use glam::DVec3;
@@ -161,7 +161,7 @@ fn spot_cone_edge_falls_on_predicted_conic() {
                 return None;
             }
             let l = &closed.lights[0];
-            Some((l.position - p).normalize().dot(l.axis) > closed.cos_cutoff)
+            Some((l.position - p).normalize().dot(l.axis) > closed.cos_outer())
         };
         // Outside the cone the key light contributes nothing: emission + global ambient only.
         let unlit = closed.emission + closed.ambient * closed.global_ambient;

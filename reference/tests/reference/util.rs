@@ -122,15 +122,26 @@ impl ClosedForm {
     /// The spot factor of light `l` at `p`.
     pub fn spot_factor(&self, l: &ClosedLight, p: DVec3) -> f64 {
         let cos_gamma = (l.position - p).normalize().dot(l.axis);
+        // Annex B.2 of the assignment: OpenGL `cos(γ)^c` inside the cone, Direct3D
+        // `smoothstep(cos(δ)^(1.01 + c/2), cos(δ), cos(γ))` for every γ (openings below 90°).
         match self.spot {
             scene::SpotModel::Off => 1.0,
-            _ if cos_gamma <= self.cos_cutoff => 0.0,
+            scene::SpotModel::OpenGl if cos_gamma <= self.cos_cutoff => 0.0,
             scene::SpotModel::OpenGl => cos_gamma.max(0.0).powf(self.spot_exponent),
             scene::SpotModel::Direct3D => {
-                let (e0, e1) = (self.cos_cutoff.powf(1.01 + self.spot_exponent / 2.0), self.cos_cutoff);
+                let (e0, e1) = (self.cos_outer(), self.cos_cutoff);
                 let t = ((cos_gamma - e0) / (e1 - e0)).clamp(0.0, 1.0);
                 t * t * (3.0 - 2.0 * t)
             }
+        }
+    }
+
+    /// The cosine of the cone outside which the spot lights nothing: `cos(δ)` for OpenGL,
+    /// `cos(δ)^(1.01 + c/2)` for Direct3D's outer cone.
+    pub fn cos_outer(&self) -> f64 {
+        match self.spot {
+            scene::SpotModel::Direct3D => self.cos_cutoff.powf(1.01 + self.spot_exponent / 2.0),
+            _ => self.cos_cutoff,
         }
     }
 

@@ -127,7 +127,7 @@ pub fn to_toml(scene: &Scene) -> Result<String, WriteError> {
             ("global_ambient", floats(l.global_ambient)),
             ("blinn", Value::Boolean(l.blinn)),
             ("spotlight", Value::Boolean(l.spot != SpotModel::Off)),
-            ("direct3d", Value::Boolean(l.spot == SpotModel::Direct3D)),
+            ("direct3d", Value::Boolean(l.direct3d || l.spot == SpotModel::Direct3D)),
             ("spot_exponent", Value::Float(l.spot_exponent)),
             ("spot_opening", Value::Float(l.spot_opening)),
             ("material", Value::Table(material)),

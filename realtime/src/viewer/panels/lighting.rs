@@ -110,7 +110,7 @@ impl LightingPanel {
             global_ambient: lighting.global_ambient,
             blinn: lighting.blinn,
             spotlight: lighting.spot != SpotModel::Off,
-            direct3d: lighting.spot == SpotModel::Direct3D,
+            direct3d: lighting.direct3d,
             spot_exponent: lighting.spot_exponent,
             spot_opening: lighting.spot_opening,
             ..Default::default()
@@ -129,11 +129,8 @@ impl LightingPanel {
         lighting.shading = self.shading;
         lighting.global_ambient = self.global_ambient;
         lighting.blinn = self.blinn;
-        lighting.spot = match (self.spotlight, self.direct3d) {
-            (false, _) => SpotModel::Off,
-            (true, false) => SpotModel::OpenGl,
-            (true, true) => SpotModel::Direct3D,
-        };
+        lighting.spot = Lighting::spot_model(self.spotlight, self.direct3d);
+        lighting.direct3d = self.direct3d;
         lighting.spot_exponent = self.spot_exponent;
         lighting.spot_opening = self.spot_opening;
     }
@@ -204,11 +201,13 @@ impl LightingPanel {
         ui.horizontal(|ui| {
             ui.checkbox(blinn, "Blinn").on_hover_text("Blinn highlights (half vector) instead of Phong's reflection vector");
             ui.checkbox(spotlight, "Spotlight").on_hover_text("Limit each light to a cone around its orientation");
-            ui.add_enabled(*spotlight, egui::Checkbox::new(direct3d, "Direct3D"))
-                .on_hover_text("Direct3D-style smooth falloff at the cone's edge instead of OpenGL's cos^exponent");
+            // Independent of Spotlight, as in the original: it acts only while spotlights are on.
+            ui.checkbox(direct3d, "Direct3D").on_hover_text(direct3d_band_text(*spot_opening, *spot_exponent, *spotlight));
         });
-        ui.add_enabled(*spotlight, egui::Slider::new(spot_exponent, 0.0..=500.0).text("spot exponent"))
-            .on_hover_text("How fast the light falls off from the cone's axis");
+        ui.add_enabled(*spotlight, egui::Slider::new(spot_exponent, 0.0..=500.0).text("spot exponent")).on_hover_text(
+            "OpenGL: the factor cos(γ)^c inside the cone, higher is a tighter core. \
+             Direct3D: the outer cone cos(δ)^(1.01 + c/2), higher is a wider soft band past the opening",
+        );
         ui.add_enabled(*spotlight, egui::Slider::new(spot_opening, 0.0..=360.0).text("spot opening").suffix("°"))
             .on_hover_text("Opening angle of the cone (degrees)");
         if *has_lightmaps {
@@ -251,6 +250,24 @@ impl LightingPanel {
     }
 }
 
+/// The Direct3D box's hint, live as the sliders move: what the band is (annex B.2) and the
+/// outer cone's angle in degrees for this opening δ and exponent c.
+pub fn direct3d_band_text(opening_degrees: f64, exponent: f64, spotlight: bool) -> String {
+    let cos_delta = scene::shading::spot_cos_cutoff(opening_degrees);
+    let cos_outer = scene::shading::spot_direct3d_outer(cos_delta, exponent);
+    let band = if cos_outer < cos_delta {
+        let outer = cos_outer.clamp(-1.0, 1.0).acos().to_degrees();
+        format!(
+            "full light inside δ = {opening_degrees:.1}°, fading smoothly to none at {outer:.1}° \
+             (outer cone cos(δ)^(1.01 + c/2) with c = {exponent:.1}; a larger exponent widens the band)"
+        )
+    } else {
+        format!("at δ = {opening_degrees:.1}° the inner and outer cones meet or reverse, so the edge is hard, as OpenGL's")
+    };
+    let off = if spotlight { "" } else { "\nNo effect while Spotlight is off." };
+    format!("Direct3D-style spot: smoothstep from the outer cone to the inner cone δ instead of OpenGL's cos(γ)^c inside δ: {band}.{off}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -272,5 +289,18 @@ mod tests {
         assert!(p.set("shininess", "1001").is_err());
         assert!(p.set("nope", "1").is_err());
         assert!(p.set("lightmaps", "off").is_err(), "hidden control");
+    }
+
+    #[test]
+    fn direct3d_hint_shows_the_outer_angle_live() {
+        // acos(cos(20°)^(1.01 + c/2)), worked out here: 24.45° for c = 1, 46.5° for c = 10.
+        let outer = |c: f64| 20f64.to_radians().cos().powf(1.01 + c / 2.0).acos().to_degrees();
+        let t1 = direct3d_band_text(20.0, 1.0, true);
+        let t10 = direct3d_band_text(20.0, 10.0, true);
+        assert!(t1.contains(&format!("{:.1}°", outer(1.0))) && t1.contains("24.4"), "{t1}");
+        assert!(t10.contains(&format!("{:.1}°", outer(10.0))) && t10.contains("46.5"), "{t10}");
+        assert!(!t1.contains("No effect"));
+        assert!(direct3d_band_text(20.0, 1.0, false).contains("No effect while Spotlight is off"));
+        assert!(direct3d_band_text(120.0, 1.0, true).contains("hard"), "past 90° the cones reverse");
     }
 }
