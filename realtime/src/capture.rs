@@ -109,6 +109,8 @@ fn hdr_pixels(bytes: &[u8]) -> Vec<[f32; 4]> {
 impl Renderer {
     /// Prepares `scene`, renders it at its size and reads the frame back.
     pub fn capture(&self, scene: &Scene, options: &CaptureOptions) -> Result<Frame, Error> {
+        // A size the device cannot draw is refused before the scene is uploaded.
+        self.check_frame_size(scene.size)?;
         let t = Instant::now();
         let prepared = self.prepare(scene)?;
         let prepare_ms = ms(t);
@@ -123,7 +125,7 @@ impl Renderer {
         self.check_samples(samples)?;
         let targets = |format: wgpu::TextureFormat, masks: bool| {
             if samples == 1 {
-                Ok(Offscreen::for_scene(self, scene, format, masks))
+                Offscreen::for_scene(self, scene, format, masks)
             } else {
                 Offscreen::for_scene_multisampled(self, scene, format, samples)
             }
@@ -147,7 +149,7 @@ impl Renderer {
         let mut masks_ms = None;
         if options.masks && samples > 1 {
             let t = Instant::now();
-            let target = Offscreen::for_scene(self, scene, COLOR_FORMAT, true);
+            let target = Offscreen::for_scene(self, scene, COLOR_FORMAT, true)?;
             self.render(prepared, scene, &TargetViews { view: options.view, ..target.views() })?;
             let back = target.read(self)?;
             masks = back.masks.map(|rgba| Image { width: w, height: h, rgba });

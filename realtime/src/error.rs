@@ -53,6 +53,32 @@ pub enum Error {
         /// The counts the device accepts.
         supported: Vec<u32>,
     },
+    /// The frame or the scene needs more than a limit of the device allows (checked before
+    /// anything is drawn; `docs/limits.md` lists every limit and what is answered past it).
+    #[error("the GPU adapter {adapter} cannot {what}: it needs {needed}, past the device limit {limit} = {value}")]
+    Limit {
+        /// Adapter name.
+        adapter: String,
+        /// What could not be done (`draw a 16385x16 frame`).
+        what: String,
+        /// What it needs, in the limit's unit (`width 16385`).
+        needed: String,
+        /// The name of the `wgpu::Limits` field.
+        limit: &'static str,
+        /// Its value on this device.
+        value: u64,
+    },
+    /// The device could not allocate a resource (its memory, or the memory of the machine on a
+    /// software adapter, ran out).
+    #[error("the GPU adapter {adapter} ran out of memory while {what}: {message} (docs/limits.md lists what fits)")]
+    OutOfMemory {
+        /// Adapter name.
+        adapter: String,
+        /// What was being allocated.
+        what: String,
+        /// wgpu's message.
+        message: String,
+    },
     /// A [`crate::Prepared`] or target does not fit the scene or frame it is used with.
     #[error("{0}")]
     Mismatch(String),

@@ -16,21 +16,79 @@ pub(crate) struct GpuMesh {
     pub index_count: u32,
 }
 
-pub(crate) struct FlatResources {
-    /// Four components per face, written by the compute pass (held here; the bind groups
-    /// below are what the passes use).
-    #[allow(dead_code)]
-    pub faces: wgpu::Buffer,
+/// One range of a lit object's faces, shaded by one dispatch and drawn by one `draw_indexed`:
+/// its faces buffer fits `max_storage_buffer_binding_size`, so a mesh of any size is shaded
+/// Flat range by range (the primitive index restarts at 0 in each draw, as the face index does
+/// in each range's buffer).
+pub(crate) struct FlatChunk {
+    /// The range's first face (triangle index in the mesh).
+    pub first_face: u32,
+    /// Faces in the range.
+    pub faces: u32,
+    /// Group 3 of the Flat draw: this range's faces, plus maps.
     pub draw_group: wgpu::BindGroup,
+    /// Group 3 of the compute pass: the vertices this range reads, its indices, its faces and
+    /// its first vertex.
     pub compute_group: wgpu::BindGroup,
+}
+
+pub(crate) struct FlatResources {
+    /// Four components per face, written by the compute pass, one buffer per range, and each
+    /// range's first vertex (held here; the bind groups are what the passes use).
+    #[allow(dead_code)]
+    buffers: Vec<wgpu::Buffer>,
+    pub chunks: Vec<FlatChunk>,
+}
+
+/// What a lit object's Flat resources are built from, when a frame first draws it Flat.
+#[derive(Clone, Copy)]
+struct LitMaps {
+    diffuse: Option<usize>,
+    specular: Option<usize>,
 }
 
 #[derive(Default)]
 pub(crate) struct ObjectResources {
     /// Group 3 of Phong/Gouraud (maps) or of a textured unlit object.
     pub material: Option<wgpu::BindGroup>,
-    /// Group 3 of Flat draws, and the compute pass's buffers (lit objects only).
-    pub flat: Option<FlatResources>,
+    /// A lit object's maps (textures by index), from which its Flat resources are built.
+    lit: Option<LitMaps>,
+    /// Group 3 of Flat draws and the compute pass's buffers, built by the first frame that
+    /// shades the object Flat (a Phong or Gouraud frame never builds them).
+    flat: std::sync::OnceLock<FlatResources>,
+}
+
+fn range_of(buffer: &wgpu::Buffer, offset: u64, size: u64) -> wgpu::BindingResource<'_> {
+    wgpu::BindingResource::Buffer(wgpu::BufferBinding { buffer, offset, size: wgpu::BufferSize::new(size) })
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+/// The smallest `n` such that `n · bytes` is a multiple of `alignment`.
+fn aligned_count(bytes: u64, alignment: u64) -> u64 {
+    alignment / gcd(alignment, bytes)
+}
+
+/// Faces per Flat range on a device with these limits: as many as fit one storage binding
+/// (and one buffer, and one dispatch), a multiple of [`crate::flat::WORKGROUP_SIZE`] and of
+/// the count whose index bytes keep the next range's offset aligned. 1,398,080 with the
+/// default limits (128 MiB bindings).
+pub(crate) fn flat_chunk_faces(limits: &wgpu::Limits) -> u32 {
+    let binding = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    let dispatch = u64::from(limits.max_compute_workgroups_per_dimension) * u64::from(crate::flat::WORKGROUP_SIZE);
+    let step = {
+        let index = aligned_count(12, u64::from(limits.min_storage_buffer_offset_alignment));
+        let w = u64::from(crate::flat::WORKGROUP_SIZE);
+        index / gcd(index, w) * w
+    };
+    let faces = (binding / crate::flat::FACE_BYTES).min(dispatch);
+    ((faces / step) * step).max(step) as u32
 }
 
 /// The GPU resources of one scene (see the module docs). It fits the scene it was made from and
@@ -51,6 +109,8 @@ pub struct Prepared {
     pub(crate) object_group: wgpu::BindGroup,
     lighting: Option<(wgpu::Buffer, wgpu::BindGroup)>,
     objects: Vec<ObjectResources>,
+    /// Faces per Flat range (see [`flat_chunk_faces`]).
+    flat_chunk_faces: u32,
 }
 
 impl std::fmt::Debug for Prepared {
@@ -63,10 +123,58 @@ fn counts(scene: &Scene) -> [usize; 4] {
     [scene.objects.len(), scene.meshes.len(), scene.textures.len(), scene.materials.len()]
 }
 
+/// Refuses, before anything is uploaded, a mesh, texture or object count past the device's
+/// limits (`docs/limits.md`): a mesh's vertex or index buffer past `max_buffer_size` (8,388,608
+/// vertices, 22,369,621 triangles with the default 256 MiB), a texture side past
+/// `max_texture_dimension_2d`, the object uniforms (256 bytes each) past `max_buffer_size`.
+fn check_sizes(r: &Renderer, scene: &Scene) -> Result<(), Error> {
+    let limits = r.device().limits();
+    let max_buffer = limits.max_buffer_size;
+    for asset in &scene.meshes {
+        let m = &asset.mesh;
+        for (what, count, bytes) in [
+            ("vertices", m.positions.len() as u64, m.positions.len() as u64 * VERTEX_BYTES),
+            ("triangles", m.indices.len() as u64, m.indices.len() as u64 * 12),
+        ] {
+            if bytes > max_buffer {
+                return Err(r.over_limit(
+                    format!("upload mesh {:?} of scene {:?}", asset.name, scene.name),
+                    format!("{count} {what} in one buffer of {bytes} bytes"),
+                    "max_buffer_size",
+                    max_buffer,
+                ));
+            }
+        }
+    }
+    let max_side = limits.max_texture_dimension_2d;
+    for t in &scene.textures {
+        let (w, h) = t.size();
+        if w.max(h) > max_side {
+            return Err(r.over_limit(
+                format!("upload texture {:?} of scene {:?}", t.name, scene.name),
+                format!("a {w}x{h} texture (side {})", w.max(h)),
+                "max_texture_dimension_2d",
+                max_side as u64,
+            ));
+        }
+    }
+    let stride = (std::mem::size_of::<ObjectUniform>() as u64).div_ceil(r.uniform_alignment()) * r.uniform_alignment();
+    let objects = scene.objects.len() as u64;
+    if stride * objects > max_buffer {
+        return Err(r.over_limit(
+            format!("draw the {objects} objects of scene {:?}", scene.name),
+            format!("{} bytes of object uniforms ({stride} per object)", stride * objects),
+            "max_buffer_size",
+            max_buffer,
+        ));
+    }
+    Ok(())
+}
+
 impl Prepared {
     pub(crate) fn new(r: &Renderer, scene: &Scene) -> Result<Prepared, Error> {
         let device = r.device();
-        let scene_error = |message: String| Error::Scene { scene: scene.name.clone(), message };
+        check_sizes(r, scene)?;
 
         let meshes = scene
             .meshes
@@ -214,34 +322,7 @@ impl Prepared {
                             entries: &map_entries,
                         }));
                     }
-                    let mesh = &meshes[o.mesh];
-                    let faces_count = scene.meshes[o.mesh].mesh.indices.len() as u64;
-                    if faces_count.div_ceil(crate::flat::WORKGROUP_SIZE as u64) > device.limits().max_compute_workgroups_per_dimension as u64 {
-                        return Err(scene_error(format!("object {:?} has {faces_count} triangles: too many for one Flat dispatch", o.name)));
-                    }
-                    let faces = device.create_buffer(&wgpu::BufferDescriptor {
-                        label: Some(&format!("flat faces: {}", o.name)),
-                        size: faces_count * crate::flat::FACE_BYTES,
-                        usage: wgpu::BufferUsages::STORAGE,
-                        mapped_at_creation: false,
-                    });
-                    let mut draw_entries = vec![wgpu::BindGroupEntry { binding: FACES_BINDING, resource: faces.as_entire_binding() }];
-                    draw_entries.extend(map_entries);
-                    let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                        label: Some(&format!("flat draw: {}", o.name)),
-                        layout: &r.material_layout(MaterialLayout::Flat(maps)),
-                        entries: &draw_entries,
-                    });
-                    let compute_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                        label: Some(&format!("flat compute: {}", o.name)),
-                        layout: &r.material_layout(MaterialLayout::FlatCompute),
-                        entries: &[
-                            wgpu::BindGroupEntry { binding: 0, resource: mesh.vertices.as_entire_binding() },
-                            wgpu::BindGroupEntry { binding: 1, resource: mesh.indices.as_entire_binding() },
-                            wgpu::BindGroupEntry { binding: 2, resource: faces.as_entire_binding() },
-                        ],
-                    });
-                    res.flat = Some(FlatResources { faces, draw_group, compute_group });
+                    res.lit = Some(LitMaps { diffuse: diffuse_map, specular: specular_map });
                 }
             }
             objects.push(res);
@@ -260,6 +341,7 @@ impl Prepared {
             object_group,
             lighting,
             objects,
+            flat_chunk_faces: flat_chunk_faces(&device.limits()),
         })
     }
 
@@ -314,7 +396,115 @@ impl Prepared {
         self.objects[object].material.as_ref().ok_or_else(|| Error::Mismatch(format!("object {object} was prepared without textures")))
     }
 
-    pub(crate) fn flat(&self, object: usize) -> Result<&FlatResources, Error> {
-        self.objects[object].flat.as_ref().ok_or_else(|| Error::Mismatch(format!("object {object} is not lit: it has no Flat resources")))
+    /// Faces per Flat range of the Flat resources this will build.
+    pub fn flat_chunk_faces(&self) -> u32 {
+        self.flat_chunk_faces
+    }
+
+    /// Sets the faces per Flat range (rounded up to a multiple of 64, at most the device's
+    /// default) for the Flat resources not built yet: for tests, which draw small meshes in
+    /// many ranges to check that ranges change nothing.
+    #[doc(hidden)]
+    pub fn set_flat_chunk_faces(&mut self, faces: u32) {
+        let w = crate::flat::WORKGROUP_SIZE;
+        self.flat_chunk_faces = faces.max(1).div_ceil(w).saturating_mul(w).min(self.flat_chunk_faces);
+    }
+
+    /// How many ranges of faces object `object` is shaded Flat in (one unless its faces
+    /// buffer would pass `max_storage_buffer_binding_size`), or `None` while no frame has shaded
+    /// it Flat (its Flat resources are built by the first frame that does).
+    pub fn flat_ranges(&self, object: usize) -> Option<usize> {
+        self.objects.get(object).and_then(|o| o.flat.get()).map(|f| f.chunks.len())
+    }
+
+    /// Object `object`'s Flat resources, built on first use: its faces buffers, one per range
+    /// of [`Prepared::flat_chunk_faces`] faces, and their bind groups.
+    pub(crate) fn flat(&self, r: &Renderer, scene: &Scene, object: usize) -> Result<&FlatResources, Error> {
+        let res = &self.objects[object];
+        if let Some(f) = res.flat.get() {
+            return Ok(f);
+        }
+        let maps = res.lit.ok_or_else(|| Error::Mismatch(format!("object {object} is not lit: it has no Flat resources")))?;
+        let o = &scene.objects[object];
+        let built = r.allocating(|| format!("building the Flat buffers of object {:?}", o.name), || self.build_flat(r, scene, object, maps))??;
+        // Another thread may have built them meanwhile: either copy serves.
+        let _ = res.flat.set(built);
+        Ok(res.flat.get().expect("set above"))
+    }
+
+    fn build_flat(&self, r: &Renderer, scene: &Scene, object: usize, lit: LitMaps) -> Result<FlatResources, Error> {
+        let device = r.device();
+        let limits = device.limits();
+        let o = &scene.objects[object];
+        let mesh = self.mesh_of(object);
+        let triangles = &scene.meshes[o.mesh].mesh.indices;
+        let chunk = self.flat_chunk_faces as usize;
+        let vertex_step = aligned_count(crate::renderer::VERTEX_BYTES, u64::from(limits.min_storage_buffer_offset_alignment));
+        let maps = Maps { diffuse: lit.diffuse.is_some(), specular: lit.specular.is_some() };
+        let mut map_entries = vec![];
+        if maps.diffuse || maps.specular {
+            map_entries.push(wgpu::BindGroupEntry { binding: SAMPLER_BINDING, resource: wgpu::BindingResource::Sampler(&r.sampler) });
+        }
+        if let Some(t) = lit.diffuse {
+            map_entries.push(wgpu::BindGroupEntry { binding: DIFFUSE_MAP_BINDING, resource: wgpu::BindingResource::TextureView(&self.textures[t].1) });
+        }
+        if let Some(t) = lit.specular {
+            map_entries.push(wgpu::BindGroupEntry { binding: SPECULAR_MAP_BINDING, resource: wgpu::BindingResource::TextureView(&self.textures[t].1) });
+        }
+        let draw_layout = r.material_layout(MaterialLayout::Flat(maps));
+        let compute_layout = r.material_layout(MaterialLayout::FlatCompute);
+        let (mut buffers, mut chunks) = (vec![], vec![]);
+        for (k, range) in triangles.chunks(chunk).enumerate() {
+            let first_face = (k * chunk) as u32;
+            let faces = range.len() as u32;
+            // The vertices this range reads, from a first vertex whose byte offset is aligned.
+            let (lo, hi) = range.iter().flatten().fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
+            let base = lo as u64 / vertex_step * vertex_step;
+            let vertex_bytes = (hi as u64 + 1 - base) * crate::renderer::VERTEX_BYTES;
+            let binding = u64::from(limits.max_storage_buffer_binding_size);
+            if vertex_bytes > binding {
+                return Err(r.over_limit(
+                    format!("shade object {:?} Flat", o.name),
+                    format!("{vertex_bytes} bytes of vertices (vertices {base}..={hi}) bound for faces {first_face}.. in one storage binding"),
+                    "max_storage_buffer_binding_size",
+                    binding,
+                ));
+            }
+            let label = |what: &str| {
+                if faces as usize == triangles.len() {
+                    format!("flat {what}: {}", o.name)
+                } else {
+                    format!("flat {what}: {} (faces {first_face}..{})", o.name, first_face + faces)
+                }
+            };
+            let face_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(&label("faces")),
+                size: faces as u64 * crate::flat::FACE_BYTES,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            });
+            let first_vertex = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(&label("first vertex")),
+                contents: bytemuck::cast_slice(&[base as u32, 0, 0, 0]),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            let mut draw_entries = vec![wgpu::BindGroupEntry { binding: FACES_BINDING, resource: face_buffer.as_entire_binding() }];
+            draw_entries.extend(map_entries.iter().cloned());
+            let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(&label("draw")), layout: &draw_layout, entries: &draw_entries });
+            let compute_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(&label("compute")),
+                layout: &compute_layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: range_of(&mesh.vertices, base * crate::renderer::VERTEX_BYTES, vertex_bytes) },
+                    wgpu::BindGroupEntry { binding: 1, resource: range_of(&mesh.indices, first_face as u64 * 12, faces as u64 * 12) },
+                    wgpu::BindGroupEntry { binding: 2, resource: face_buffer.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 3, resource: first_vertex.as_entire_binding() },
+                ],
+            });
+            chunks.push(FlatChunk { first_face, faces, draw_group, compute_group });
+            buffers.push(face_buffer);
+            buffers.push(first_vertex);
+        }
+        Ok(FlatResources { buffers, chunks })
     }
 }

@@ -350,6 +350,46 @@ impl Renderer {
         }
     }
 
+    /// As [`Renderer::checked`], also catching out-of-memory errors (creating targets and
+    /// uploading scenes: a large frame or mesh can exhaust the device's memory, on lavapipe the
+    /// machine's).
+    pub(crate) fn allocating<T>(&self, what: impl FnOnce() -> String, f: impl FnOnce() -> T) -> Result<T, Error> {
+        let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let out = f();
+        let invalid = pollster::block_on(validation.pop());
+        let oom = pollster::block_on(memory.pop());
+        if let Some(e) = oom {
+            return Err(Error::OutOfMemory { adapter: self.adapter_info.name.clone(), what: what(), message: e.to_string() });
+        }
+        match invalid {
+            None => Ok(out),
+            Some(e) => Err(Error::Gpu { what: what(), message: e.to_string() }),
+        }
+    }
+
+    /// The error for `what` needing `needed` past the device limit `limit` (`value`).
+    pub(crate) fn over_limit(&self, what: String, needed: String, limit: &'static str, value: u64) -> Error {
+        Error::Limit { adapter: self.adapter_info.name.clone(), what, needed, limit, value }
+    }
+
+    /// `Ok` if a frame of `size` fits this device's targets: at least one pixel, each side at
+    /// most `max_texture_dimension_2d` (16384 on lavapipe). The readback has no limit of its
+    /// own: it copies the frame out in strips of rows that fit `max_buffer_size`.
+    pub fn check_frame_size(&self, size: [u32; 2]) -> Result<(), Error> {
+        let [w, h] = size;
+        if w == 0 || h == 0 {
+            return Err(Error::Mismatch(format!("a {w}x{h} frame has no pixels: width and height must be at least 1")));
+        }
+        let max = self.device.limits().max_texture_dimension_2d;
+        for (side, v) in [("width", w), ("height", h)] {
+            if v > max {
+                return Err(self.over_limit(format!("draw a {w}x{h} frame"), format!("{side} {v}"), "max_texture_dimension_2d", max as u64));
+            }
+        }
+        Ok(())
+    }
+
     pub(crate) fn material_layout(&self, key: MaterialLayout) -> wgpu::BindGroupLayout {
         let mut cache = self.layouts.materials.lock().unwrap_or_else(|e| e.into_inner());
         cache
@@ -405,7 +445,20 @@ impl Renderer {
                     MaterialLayout::UnlitTexture => ("group 3: unlit texture", vec![sampler, texture(crate::shaders::DIFFUSE_MAP_BINDING)]),
                     MaterialLayout::FlatCompute => {
                         let c = wgpu::ShaderStages::COMPUTE;
-                        ("group 3: flat compute (vertices, indices, faces)", vec![storage(0, true, c), storage(1, true, c), storage(2, false, c)])
+                        let first_vertex = wgpu::BindGroupLayoutEntry {
+                            binding: 3,
+                            visibility: c,
+                            ty: wgpu::BindingType::Buffer {
+                                ty: wgpu::BufferBindingType::Uniform,
+                                has_dynamic_offset: false,
+                                min_binding_size: wgpu::BufferSize::new(16),
+                            },
+                            count: None,
+                        };
+                        (
+                            "group 3: flat compute (vertices, indices, faces, first vertex)",
+                            vec![storage(0, true, c), storage(1, true, c), storage(2, false, c), first_vertex],
+                        )
                     }
                 };
                 self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &entries })
@@ -592,7 +645,7 @@ impl Renderer {
     /// Uploads `scene`'s meshes and textures and creates its buffers and bind groups (see
     /// [`Prepared`]). Pipelines are compiled on first use by [`Renderer::render`].
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared, Error> {
-        self.checked(|| format!("preparing scene {:?}", scene.name), || Prepared::new(self, scene))?
+        self.allocating(|| format!("preparing scene {:?}", scene.name), || Prepared::new(self, scene))?
     }
 
     /// Records the frame of `scene` into `encoder`: the Flat compute pass if the plan has one,
@@ -666,6 +719,19 @@ impl Renderer {
         let compute = plan.compute.as_ref().map(|c| self.compute_pipeline(c.key)).transpose()?;
         prepared.write_uniforms(self, scene, &effects, target.view);
 
+        // Flat's faces buffers exist only once a frame shades an object Flat: built here, before
+        // anything is recorded, for every object this frame shades Flat.
+        let mut flat = HashMap::new();
+        for d in plan.passes.iter().flat_map(|p| &p.draws).filter(|d| matches!(d.shader, ShaderKind::Lit { shading: Shading::Flat, .. })) {
+            flat.insert(d.object, prepared.flat(self, scene, d.object)?);
+        }
+        if let Some(c) = &plan.compute {
+            for d in &c.dispatches {
+                if let std::collections::hash_map::Entry::Vacant(e) = flat.entry(d.object) {
+                    e.insert(prepared.flat(self, scene, d.object)?);
+                }
+            }
+        }
         if let (Some(c), Some(pipeline)) = (&plan.compute, &compute) {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(&c.label), timestamp_writes: None });
             pass.set_pipeline(pipeline);
@@ -674,8 +740,13 @@ impl Renderer {
             for d in &c.dispatches {
                 pass.push_debug_group(&format!("flat faces: {} (object {}, {} faces)", d.object_name, d.object, d.faces));
                 pass.set_bind_group(group::OBJECT, &prepared.object_group, &[prepared.object_offset(d.object)]);
-                pass.set_bind_group(group::MATERIAL, &prepared.flat(d.object)?.compute_group, &[]);
-                pass.dispatch_workgroups(d.workgroups, 1, 1);
+                // One dispatch per range of faces (one range unless the mesh is larger than one
+                // storage binding); ranges are multiples of the workgroup size, so the
+                // workgroups add up to the plan's.
+                for chunk in &flat[&d.object].chunks {
+                    pass.set_bind_group(group::MATERIAL, &chunk.compute_group, &[]);
+                    pass.dispatch_workgroups(chunk.faces.div_ceil(flat::WORKGROUP_SIZE), 1, 1);
+                }
                 pass.pop_debug_group();
             }
         }
@@ -730,9 +801,8 @@ impl Renderer {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(group::OBJECT, &prepared.object_group, &[prepared.object_offset(draw.object)]);
             match draw.shader {
-                ShaderKind::Lit { shading: Shading::Flat, .. } => {
-                    pass.set_bind_group(group::MATERIAL, &prepared.flat(draw.object)?.draw_group, &[]);
-                }
+                // Bound per range of faces below.
+                ShaderKind::Lit { shading: Shading::Flat, .. } => {}
                 ShaderKind::Lit { .. } => {
                     pass.set_bind_group(group::LIGHTING, prepared.lighting_group()?, &[]);
                     if MaterialLayout::of(draw.shader).is_some() {
@@ -750,7 +820,17 @@ impl Renderer {
             let mesh = prepared.mesh_of(draw.object);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            match flat.get(&draw.object).filter(|_| matches!(draw.shader, ShaderKind::Lit { shading: Shading::Flat, .. })) {
+                // One draw per range of faces: the primitive index restarts at 0 in each draw, as
+                // the face index does in the range's faces buffer.
+                Some(resources) => {
+                    for chunk in &resources.chunks {
+                        pass.set_bind_group(group::MATERIAL, &chunk.draw_group, &[]);
+                        pass.draw_indexed(3 * chunk.first_face..3 * (chunk.first_face + chunk.faces), 0, 0..1);
+                    }
+                }
+                None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
+            }
             pass.pop_debug_group();
             if draws.peek().is_none_or(|((_, next, _), _)| *next == 0) {
                 pass.pop_debug_group();

@@ -19,19 +19,153 @@ fn depth_copyable(format: wgpu::TextureFormat, samples: u32) -> bool {
     samples == 1 && matches!(format, wgpu::TextureFormat::Depth32Float | wgpu::TextureFormat::Depth32FloatStencil8)
 }
 
-struct Readable {
-    texture: wgpu::Texture,
-    view: wgpu::TextureView,
+/// Creates a target texture, reporting an allocation the device could not make (lavapipe
+/// allocates at most 2 GiB per texture: a 4-sample `Rgba8Unorm` target of 16384x8192) as
+/// [`Error::OutOfMemory`] naming the texture, and any other refusal as [`Error::Gpu`].
+fn texture(r: &Renderer, desc: &wgpu::TextureDescriptor<'_>) -> Result<wgpu::Texture, Error> {
+    let what = || {
+        let bytes = desc.format.block_copy_size(None).map(|b| {
+            let total = b as u64 * desc.size.width as u64 * desc.size.height as u64 * desc.sample_count as u64;
+            format!(", {:.2} GiB", total as f64 / (1u64 << 30) as f64)
+        });
+        format!(
+            "creating the {} ({}x{} {:?}, {} sample{} per pixel{})",
+            desc.label.unwrap_or("target"),
+            desc.size.width,
+            desc.size.height,
+            desc.format,
+            desc.sample_count,
+            if desc.sample_count == 1 { "" } else { "s" },
+            bytes.unwrap_or_default()
+        )
+    };
+    r.allocating(what, || r.device().create_texture(desc))
+}
+
+/// A readback buffer of one texture aspect: rows padded to `COPY_BYTES_PER_ROW_ALIGNMENT`, as
+/// many as fit `max_buffer_size` (the whole frame when it fits: 256 MiB on lavapipe holds 4096
+/// rows of a 16384-pixel-wide RGBA8 frame), so a frame of any size the device can draw is read
+/// back strip by strip through one buffer.
+struct Strips {
     buffer: wgpu::Buffer,
     bytes_per_pixel: u32,
     padded_row: u32,
+    /// Rows per strip.
+    rows: u32,
+}
+
+impl Strips {
+    fn new(r: &Renderer, label: &str, size: [u32; 2], bytes_per_pixel: u32) -> Result<Strips, Error> {
+        let padded_row = (size[0] * bytes_per_pixel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let max = r.device().limits().max_buffer_size;
+        if padded_row as u64 > max {
+            return Err(r.over_limit(
+                format!("read back a {}x{} frame", size[0], size[1]),
+                format!("{padded_row} bytes per row"),
+                "max_buffer_size",
+                max,
+            ));
+        }
+        let rows = (max / padded_row as u64).min(size[1] as u64) as u32;
+        let bytes = padded_row as u64 * rows as u64;
+        let buffer = r.allocating(
+            || format!("creating the readback buffer of {label} ({} MiB)", bytes >> 20),
+            || {
+                r.device().create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(&format!("readback: {label}")),
+                    size: bytes,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            },
+        )?;
+        Ok(Strips { buffer, bytes_per_pixel, padded_row, rows })
+    }
+
+    /// Strips of a frame `height` rows tall.
+    fn count(&self, height: u32) -> u32 {
+        height.div_ceil(self.rows)
+    }
+
+    /// Records the copy of strip `k` of `source` (rows `k · rows ..`) into the buffer; returns
+    /// its row count.
+    fn copy(&self, encoder: &mut wgpu::CommandEncoder, source: &wgpu::Texture, aspect: wgpu::TextureAspect, size: [u32; 2], k: u32) -> u32 {
+        let y = k * self.rows;
+        let rows = self.rows.min(size[1] - y);
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo { texture: source, mip_level: 0, origin: wgpu::Origin3d { x: 0, y, z: 0 }, aspect },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.buffer,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(self.padded_row), rows_per_image: Some(rows) },
+            },
+            wgpu::Extent3d { width: size[0], height: rows, depth_or_array_layers: 1 },
+        );
+        rows
+    }
+
+    /// Appends the first `rows` rows of the mapped buffer to `out` without their padding, and
+    /// unmaps it.
+    fn unpad_into(&self, out: &mut Vec<u8>, width: u32, rows: u32) -> Result<(), Error> {
+        let row = (width * self.bytes_per_pixel) as usize;
+        let mapped = self.buffer.get_mapped_range(..).map_err(|e| Error::Readback(e.to_string()))?;
+        for y in 0..rows as usize {
+            let start = y * self.padded_row as usize;
+            out.extend_from_slice(&mapped[start..start + row]);
+        }
+        drop(mapped);
+        self.buffer.unmap();
+        Ok(())
+    }
+}
+
+/// Reads textures back through their strips: strip `k` of every source in one submission, then
+/// the next. Returns each source's tightly packed rows, top to bottom.
+fn read_strips(r: &Renderer, size: [u32; 2], sources: &[(&wgpu::Texture, wgpu::TextureAspect, &Strips)]) -> Result<Vec<Vec<u8>>, Error> {
+    let mut out: Vec<Vec<u8>> =
+        sources.iter().map(|(_, _, s)| Vec::with_capacity(size[0] as usize * size[1] as usize * s.bytes_per_pixel as usize)).collect();
+    let rounds = sources.iter().map(|(_, _, s)| s.count(size[1])).max().unwrap_or(0);
+    for k in 0..rounds {
+        let mut encoder = r.device().create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        let rows: Vec<Option<u32>> =
+            sources.iter().map(|(texture, aspect, s)| (k < s.count(size[1])).then(|| s.copy(&mut encoder, texture, *aspect, size, k))).collect();
+        r.queue().submit([encoder.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mapping: Vec<&Strips> = sources.iter().zip(&rows).filter(|(_, n)| n.is_some()).map(|((_, _, s), _)| *s).collect();
+        for s in &mapping {
+            let tx = tx.clone();
+            s.buffer.map_async(wgpu::MapMode::Read, .., move |res| {
+                let _ = tx.send(res);
+            });
+        }
+        r.wait_idle()?;
+        // Another thread's poll may be the one that runs these callbacks (renderers are shared
+        // between threads): wait for them rather than expect them to have run already.
+        for _ in &mapping {
+            match rx.recv_timeout(std::time::Duration::from_secs(60)) {
+                Ok(Ok(())) => {}
+                Ok(Err(e)) => return Err(Error::Readback(e.to_string())),
+                Err(_) => return Err(Error::Readback("the GPU did not map the readback buffer within 60 s".into())),
+            }
+        }
+        for ((out, (_, _, s)), n) in out.iter_mut().zip(sources).zip(&rows) {
+            if let Some(n) = n {
+                s.unpad_into(out, size[0], *n)?;
+            }
+        }
+    }
+    Ok(out)
+}
+
+struct Readable {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    strips: Strips,
 }
 
 impl Readable {
-    fn new(r: &Renderer, label: &str, size: [u32; 2], format: wgpu::TextureFormat) -> Readable {
+    fn new(r: &Renderer, label: &str, size: [u32; 2], format: wgpu::TextureFormat) -> Result<Readable, Error> {
         let bytes_per_pixel = format.block_copy_size(None).unwrap_or(4);
-        let padded_row = (size[0] * bytes_per_pixel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let texture = r.device().create_texture(&wgpu::TextureDescriptor {
+        let texture = texture(r, &wgpu::TextureDescriptor {
             label: Some(label),
             size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
             mip_level_count: 1,
@@ -40,39 +174,10 @@ impl Readable {
             format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
-        });
+        })?;
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let buffer = r.device().create_buffer(&wgpu::BufferDescriptor {
-            label: Some(&format!("readback: {label}")),
-            size: padded_row as u64 * size[1] as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        Readable { texture, view, buffer, bytes_per_pixel, padded_row }
-    }
-
-    fn copy(&self, encoder: &mut wgpu::CommandEncoder, size: [u32; 2]) {
-        encoder.copy_texture_to_buffer(
-            self.texture.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &self.buffer,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(self.padded_row), rows_per_image: Some(size[1]) },
-            },
-            wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-        );
-    }
-
-    fn unpad(&self, size: [u32; 2]) -> Result<Vec<u8>, Error> {
-        let row = (size[0] * self.bytes_per_pixel) as usize;
-        let mapped = self.buffer.get_mapped_range(..).map_err(|e| Error::Readback(e.to_string()))?;
-        let mut out = Vec::with_capacity(row * size[1] as usize);
-        for y in 0..size[1] as usize {
-            let start = y * self.padded_row as usize;
-            out.extend_from_slice(&mapped[start..start + row]);
-        }
-        drop(mapped);
-        self.buffer.unmap();
-        Ok(out)
+        let strips = Strips::new(r, label, size, bytes_per_pixel)?;
+        Ok(Readable { texture, view, strips })
     }
 }
 
@@ -120,14 +225,17 @@ impl std::fmt::Debug for Offscreen {
 
 impl Offscreen {
     /// Single-sample targets of `size` in the given formats, with the mask target if `masks`.
-    pub fn new(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool) -> Offscreen {
+    /// Refuses a size the device cannot draw ([`Renderer::check_frame_size`]: [`Error::Limit`]
+    /// past `max_texture_dimension_2d`) and reports an allocation the device could not make
+    /// ([`Error::OutOfMemory`]).
+    pub fn new(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool) -> Result<Offscreen, Error> {
         Self::build(r, size, color_format, depth_format, masks, 1)
     }
 
     /// Targets of `size` with `samples` MSAA samples per pixel (1 is [`Offscreen::new`] without
     /// masks), the colour resolved into a single-sample target that [`Offscreen::read`] reads.
     /// No mask target: it cannot be resolved. Refuses a count the renderer does not draw with
-    /// ([`Error::UnsupportedSamples`]).
+    /// ([`Error::UnsupportedSamples`]) and sizes as [`Offscreen::new`] does.
     pub fn multisampled(
         r: &Renderer,
         size: [u32; 2],
@@ -136,13 +244,18 @@ impl Offscreen {
         samples: u32,
     ) -> Result<Offscreen, Error> {
         r.check_samples(samples)?;
-        Ok(Self::build(r, size, color_format, depth_format, false, samples))
+        Self::build(r, size, color_format, depth_format, false, samples)
     }
 
-    fn build(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool, samples: u32) -> Offscreen {
+    fn build(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool, samples: u32) -> Result<Offscreen, Error> {
+        r.check_frame_size(size)?;
+        Self::create(r, size, color_format, depth_format, masks, samples)
+    }
+
+    fn create(r: &Renderer, size: [u32; 2], color_format: wgpu::TextureFormat, depth_format: wgpu::TextureFormat, masks: bool, samples: u32) -> Result<Offscreen, Error> {
         let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
         let stencil_readable = samples == 1 && depth_format.has_stencil_aspect();
-        let depth = r.device().create_texture(&wgpu::TextureDescriptor {
+        let depth = texture(r, &wgpu::TextureDescriptor {
             label: Some("target: depth"),
             size: extent,
             mip_level_count: 1,
@@ -155,7 +268,7 @@ impl Offscreen {
                 | if depth_copyable(depth_format, samples) { wgpu::TextureUsages::COPY_SRC } else { wgpu::TextureUsages::empty() }
                 | if stencil_readable { wgpu::TextureUsages::TEXTURE_BINDING } else { wgpu::TextureUsages::empty() },
             view_formats: &[],
-        });
+        })?;
         let depth_view = depth.create_view(&wgpu::TextureViewDescriptor::default());
         let stencil_view = stencil_readable.then(|| {
             depth.create_view(&wgpu::TextureViewDescriptor {
@@ -165,7 +278,7 @@ impl Offscreen {
             })
         });
         let multisampled = (samples > 1).then(|| {
-            let texture = r.device().create_texture(&wgpu::TextureDescriptor {
+            let texture = texture(r, &wgpu::TextureDescriptor {
                 label: Some(&format!("target: colour, {samples} samples")),
                 size: extent,
                 mip_level_count: 1,
@@ -174,26 +287,27 @@ impl Offscreen {
                 format: color_format,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
                 view_formats: &[],
-            });
+            })?;
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            (texture, view)
-        });
-        Offscreen {
+            Ok::<_, Error>((texture, view))
+        })
+        .transpose()?;
+        Ok(Offscreen {
             size,
             color_format,
             depth_format,
             samples,
-            color: Readable::new(r, "target: colour", size, color_format),
+            color: Readable::new(r, "target: colour", size, color_format)?,
             multisampled,
             depth,
             depth_view,
             stencil_view,
-            masks: masks.then(|| Readable::new(r, "target: masks", size, MASK_FORMAT)),
-        }
+            masks: masks.then(|| Readable::new(r, "target: masks", size, MASK_FORMAT)).transpose()?,
+        })
     }
 
     /// Single-sample targets for `scene` at its size, with the depth format its effects need.
-    pub fn for_scene(r: &Renderer, scene: &scene::Scene, color_format: wgpu::TextureFormat, masks: bool) -> Offscreen {
+    pub fn for_scene(r: &Renderer, scene: &scene::Scene, color_format: wgpu::TextureFormat, masks: bool) -> Result<Offscreen, Error> {
         Self::new(r, scene.size, color_format, r.depth_format_for(&scene::Effects::of(scene)), masks)
     }
 
@@ -250,67 +364,21 @@ impl Offscreen {
         if !depth_copyable(self.depth_format, self.samples) {
             return Ok(None);
         }
-        let [w, h] = self.size;
-        let padded_row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let buffer = r.device().create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback: depth"),
-            size: padded_row as u64 * h as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let mut encoder = r.device().create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback: depth") });
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture: &self.depth, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::DepthOnly },
-            wgpu::TexelCopyBufferInfo { buffer: &buffer, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded_row), rows_per_image: Some(h) } },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-        );
-        r.queue().submit([encoder.finish()]);
-        let (tx, rx) = std::sync::mpsc::channel();
-        buffer.map_async(wgpu::MapMode::Read, .., move |res| {
-            let _ = tx.send(res);
-        });
-        r.wait_idle()?;
-        match rx.recv_timeout(std::time::Duration::from_secs(60)) {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(Error::Readback(e.to_string())),
-            Err(_) => return Err(Error::Readback("the GPU did not map the depth readback within 60 s".into())),
-        }
-        let mapped = buffer.get_mapped_range(..).map_err(|e| Error::Readback(e.to_string()))?;
-        let mut out = Vec::with_capacity((w * h) as usize);
-        for y in 0..h as usize {
-            let row = &mapped[y * padded_row as usize..][..(w * 4) as usize];
-            out.extend(row.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])));
-        }
-        Ok(Some(out))
+        let strips = Strips::new(r, "depth", self.size, 4)?;
+        let bytes = read_strips(r, self.size, &[(&self.depth, wgpu::TextureAspect::DepthOnly, &strips)])?.remove(0);
+        Ok(Some(bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()))
     }
 
     /// Copies the colour (with MSAA: the resolved colour) and mask targets out and waits for
-    /// them.
+    /// them, in strips of rows where the frame is larger than one readback buffer can be.
     pub fn read(&self, r: &Renderer) -> Result<Readback, Error> {
-        let mut encoder = r.device().create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
-        self.color.copy(&mut encoder, self.size);
+        let all = wgpu::TextureAspect::All;
+        let mut sources = vec![(&self.color.texture, all, &self.color.strips)];
         if let Some(m) = &self.masks {
-            m.copy(&mut encoder, self.size);
+            sources.push((&m.texture, all, &m.strips));
         }
-        r.queue().submit([encoder.finish()]);
-        let (tx, rx) = std::sync::mpsc::channel();
-        let buffers: Vec<&wgpu::Buffer> = std::iter::once(&self.color.buffer).chain(self.masks.as_ref().map(|m| &m.buffer)).collect();
-        for b in &buffers {
-            let tx = tx.clone();
-            b.map_async(wgpu::MapMode::Read, .., move |res| {
-                let _ = tx.send(res);
-            });
-        }
-        r.wait_idle()?;
-        // Another thread's poll may be the one that runs these callbacks (renderers are shared
-        // between threads): wait for them rather than expect them to have run already.
-        for _ in &buffers {
-            match rx.recv_timeout(std::time::Duration::from_secs(60)) {
-                Ok(Ok(())) => {}
-                Ok(Err(e)) => return Err(Error::Readback(e.to_string())),
-                Err(_) => return Err(Error::Readback("the GPU did not map the readback buffer within 60 s".into())),
-            }
-        }
-        Ok(Readback { color: self.color.unpad(self.size)?, masks: self.masks.as_ref().map(|m| m.unpad(self.size)).transpose()? })
+        let mut back = read_strips(r, self.size, &sources)?.into_iter();
+        let color = back.next().expect("the colour is read");
+        Ok(Readback { color, masks: back.next() })
     }
 }

@@ -209,7 +209,7 @@ fn msaa_encode_refuses_a_mask_target_and_a_missing_resolve() {
     let r = renderer();
     let prepared = r.prepare(&s).unwrap();
     let four = realtime::Offscreen::for_scene_multisampled(r, &s, COLOR_FORMAT, 4).unwrap();
-    let one = realtime::Offscreen::for_scene(r, &s, COLOR_FORMAT, true);
+    let one = realtime::Offscreen::for_scene(r, &s, COLOR_FORMAT, true).unwrap();
     let mut with_masks = four.views();
     with_masks.masks = one.views().masks;
     let mut no_resolve = four.views();
