@@ -4,22 +4,38 @@
 use crate::frame::Frame;
 use serde::Serialize;
 
-/// Pooled FLIP statistics (weighted percentiles as FLIP's own tool reports them).
+/// Pooled FLIP statistics of a region, computed exactly from its per-pixel FLIP values.
+///
+/// `q1`, `median`, `q3`, `p95` and `p99` are **weighted** percentiles as FLIP's own tool
+/// reports its "weighted median" and "1st / 3rd weighted quartile" (NVlabs/flip,
+/// `pooling::getPercentile(p, weighted = true)`): each pixel's value is its own weight, so the
+/// weighted p-percentile is the error level below which a share p of the region's *total error*
+/// lies, not a share p of its pixels. Exactly: with the values sorted ascending,
+/// v₁ ≤ … ≤ vₙ, and Sₖ = v₁ + … + vₖ, it is the first vₖ with Sₖ > p · Sₙ (a nearest-rank rule
+/// on the cumulative error: no interpolation, always one of the values). Pixels of value 0 weigh
+/// nothing, so a region with a few large errors has weighted percentiles near those errors
+/// even when the mean is small (the weighted median is often several times the mean). When
+/// Sₙ = 0 (identical frames) no vₖ qualifies and the percentile is 0, as in FLIP's tool.
+///
+/// Found by selection (`select_nth_unstable`, expected O(n)), not from a histogram; sums in
+/// f64 (FLIP's tool sums in f32, which can move a result by one value where a prefix sum lies
+/// within rounding of p · Sₙ). Every statistic of an empty region is 0, and of identical frames
+/// exactly 0.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Default)]
 pub struct FlipStats {
-    /// Mean.
+    /// Mean of the values.
     pub mean: f64,
-    /// Weighted first quartile.
+    /// Weighted 25th percentile (FLIP's "1st weighted quartile").
     pub q1: f64,
-    /// Weighted median.
+    /// Weighted 50th percentile (FLIP's "weighted median").
     pub median: f64,
-    /// Weighted third quartile.
+    /// Weighted 75th percentile (FLIP's "3rd weighted quartile").
     pub q3: f64,
     /// Weighted 95th percentile.
     pub p95: f64,
     /// Weighted 99th percentile.
     pub p99: f64,
-    /// Maximum.
+    /// Maximum of the values.
     pub max: f64,
 }
 
@@ -46,30 +62,14 @@ pub fn flip_map(test: &Frame, reference: &Frame) -> FlipMap {
 }
 
 impl FlipMap {
-    /// Statistics over the pixels where `region` is true (all without a region).
+    /// Statistics over the pixels where `region` is true (all without a region); see
+    /// [`FlipStats`] for their definitions. An empty region gives 0 for every statistic.
     pub fn stats(&self, region: Option<&[bool]>) -> FlipStats {
-        let values: Vec<f32> = match region {
+        let mut values: Vec<f32> = match region {
             None => self.values.clone(),
             Some(r) => self.values.iter().zip(r).filter(|(_, &k)| k).map(|(&v, _)| v).collect(),
         };
-        if values.is_empty() {
-            return FlipStats::default();
-        }
-        let img = nv_flip::FlipImageFloat::with_data(values.len() as u32, 1, &values);
-        let pool = nv_flip::FlipPool::from_image(&img);
-        // Mean and max exactly from the values (the pool's histogram floors its max at the
-        // smallest positive f32); percentiles from the pool, as FLIP's tool reports them.
-        let mean = values.iter().map(|&v| v as f64).sum::<f64>() / values.len() as f64;
-        let max = values.iter().copied().fold(0f32, f32::max) as f64;
-        FlipStats {
-            mean,
-            q1: pool.get_weighted_percentile(0.25),
-            median: pool.get_weighted_percentile(0.5),
-            q3: pool.get_weighted_percentile(0.75),
-            p95: pool.get_weighted_percentile(0.95),
-            p99: pool.get_weighted_percentile(0.99),
-            max,
-        }
+        stats_of(&mut values)
     }
 
     /// The map in FLIP's magma colour map, RGB8.
@@ -77,6 +77,60 @@ impl FlipMap {
         let img = nv_flip::FlipImageFloat::with_data(self.width, self.height, &self.values);
         img.apply_color_lut(&nv_flip::magma_lut()).to_vec()
     }
+}
+
+/// [`FlipStats`] of `values` (FLIP values, ≥ 0), which it reorders.
+fn stats_of(values: &mut [f32]) -> FlipStats {
+    if values.is_empty() {
+        return FlipStats::default();
+    }
+    let total: f64 = values.iter().map(|&v| v as f64).sum();
+    let mean = total / values.len() as f64;
+    let max = values.iter().copied().fold(0f32, f32::max);
+    let [q1, median, q3, p95, p99] = weighted_percentiles(values, [0.25, 0.5, 0.75, 0.95, 0.99], total, max).map(f64::from);
+    FlipStats { mean, q1, median, q3, p95, p99, max: max as f64 }
+}
+
+/// The weighted `qs`-percentiles (ascending) of `values` (each value its own weight; see
+/// [`FlipStats`]): for each q, the first value in ascending order whose running sum exceeds
+/// `q · total`, where `total` is the sum of `values` and `max` their maximum; all 0 when
+/// `total` is 0.
+///
+/// Quickselect on the cumulative sum: partition around the middle rank
+/// (`select_nth_unstable_by`), sum the part below, keep the half that holds the answer
+/// (expected O(n) per q). Each answer leaves every smaller-ranked value before it, so the next
+/// (larger) q searches only from there. Reorders `values`.
+fn weighted_percentiles<const N: usize>(values: &mut [f32], qs: [f64; N], total: f64, max: f32) -> [f32; N] {
+    debug_assert!(qs.windows(2).all(|w| w[0] <= w[1]), "ascending percentiles");
+    if total.is_nan() || total <= 0.0 {
+        return [0.0; N];
+    }
+    // values[..start] are the `start` smallest values and sum to `acc` (≤ every target so far).
+    let (mut start, mut acc) = (0usize, 0.0f64);
+    qs.map(|q| {
+        let target = q * total;
+        let (mut off, mut rest, mut below_acc) = (start, &mut values[start..], acc);
+        while !rest.is_empty() {
+            let k = rest.len() / 2;
+            let (below, &mut pivot, above) = rest.select_nth_unstable_by(k, f32::total_cmp);
+            let below_sum: f64 = below.iter().map(|&v| v as f64).sum();
+            if below_acc + below_sum > target {
+                rest = below;
+            } else if below_acc + below_sum + pivot as f64 > target {
+                (start, acc) = (off + k, below_acc + below_sum);
+                return pivot;
+            } else {
+                below_acc += below_sum + pivot as f64;
+                off += k + 1;
+                rest = above;
+            }
+        }
+        // Only reached when rounding leaves the whole sum at or below `target` (q near 1):
+        // the running sum ends on the largest value.
+        start = values.len();
+        acc = total;
+        max
+    })
 }
 
 #[cfg(test)]
@@ -88,12 +142,130 @@ mod tests {
         Frame { width: w, height: h, rgb: (0..(w * h) as usize).map(f).collect(), format: Format::Png }
     }
 
+    fn map(values: Vec<f32>) -> FlipMap {
+        FlipMap { width: values.len() as u32, height: 1, values }
+    }
+
+    fn all(s: &FlipStats) -> [f64; 7] {
+        [s.mean, s.q1, s.median, s.q3, s.p95, s.p99, s.max]
+    }
+
+    /// Identical frames: every statistic exactly 0 (nv-flip's histogram said median 0.005,
+    /// p95 0.0095, p99 0.0099 here), over the whole frame and over a region.
     #[test]
     fn flip_identical_is_zero() {
         let a = frame(32, 32, |i| [(i % 7) as f32 / 7.0, 0.3, 0.9]);
         let m = flip_map(&a, &a);
-        let s = m.stats(None);
-        assert_eq!((s.mean, s.max), (0.0, 0.0));
+        assert!(m.values.iter().all(|&v| v == 0.0));
+        assert_eq!(all(&m.stats(None)), [0.0; 7]);
+        let half: Vec<bool> = (0..32 * 32).map(|i| i % 2 == 0).collect();
+        assert_eq!(all(&m.stats(Some(&half))), [0.0; 7]);
+        // An empty region: 0 for every statistic, no NaN.
+        assert_eq!(all(&m.stats(Some(&[false; 32 * 32]))), [0.0; 7]);
+    }
+
+    /// 100 values 0.01, 0.02, …, 1.00 (in any order). Worked by hand, in hundredths: the total
+    /// is 1 + … + 100 = 5050 and the running sum after the k smallest is k(k + 1)/2, so the
+    /// weighted p-percentile is the first k/100 with k(k + 1)/2 > 5050 p:
+    ///   q1:  1262.5 → 49·50/2 = 1225, 50·51/2 = 1275 → 0.50
+    ///   med: 2525   → 70·71/2 = 2485, 71·72/2 = 2556 → 0.71
+    ///   q3:  3787.5 → 86·87/2 = 3741, 87·88/2 = 3828 → 0.87
+    ///   p95: 4797.5 → 97·98/2 = 4753, 98·99/2 = 4851 → 0.98
+    ///   p99: 4999.5 → 99·100/2 = 4950, 100·101/2 = 5050 → 1.00
+    /// mean 50.5 / 100 = 0.505, max 1.00. (The plain nearest-rank percentiles would be 0.25,
+    /// 0.50, 0.75, 0.95, 0.99; nv-flip's histogram interpolated inside 0.01-wide buckets.)
+    #[test]
+    fn weighted_percentiles_of_a_known_map() {
+        // Shuffled (a fixed stride permutation of 0..100), so order cannot help.
+        let values: Vec<f32> = (0..100).map(|i| ((i * 37) % 100 + 1) as f32 / 100.0).collect();
+        let s = map(values).stats(None);
+        // Each percentile (and the max) is one of the f32 values itself: exactly that value.
+        let want: [f32; 6] = [0.50, 0.71, 0.87, 0.98, 1.00, 1.00];
+        assert_eq!(all(&s)[1..], want.map(f64::from), "q1, median, q3, p95, p99, max");
+        // The mean of the f32 values (0.01 etc. are not exact in f32).
+        assert!((s.mean - 0.505).abs() < 1e-7, "mean {}", s.mean);
+    }
+
+    /// Zeros weigh nothing: 96 zeros and 4 pixels of 0.5 give 0.5 for every weighted
+    /// percentile (the error lies only there) and mean 2 / 100 = 0.02. nv-flip's histogram
+    /// gave its 0–0.01 bucket the weight 0.005 per pixel and interpolated (q1 ≈ 0.5007).
+    /// A region keeping 10 of the zeros and 2 of the 0.5s: the same percentiles, mean 1 / 12.
+    #[test]
+    fn zeros_carry_no_weight_and_regions_select_pixels() {
+        let values: Vec<f32> = (0..100).map(|i| if i % 25 == 7 { 0.5 } else { 0.0 }).collect();
+        let m = map(values);
+        assert_eq!(all(&m.stats(None)), [0.02, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]);
+        // Pixels 0..=10 hold one 0.5 (at 7) and ten zeros; pixel 32 is another 0.5.
+        let region: Vec<bool> = (0..100).map(|i| i < 11 || i == 32).collect();
+        let s = m.stats(Some(&region));
+        assert_eq!(all(&s)[1..], [0.5; 6]);
+        assert!((s.mean - 1.0 / 12.0).abs() < 1e-12, "mean {}", s.mean);
+    }
+
+    /// q1 ≤ median ≤ q3 ≤ p95 ≤ p99 ≤ max, and each percentile is one of the values, on maps
+    /// of several shapes: a constant map (every percentile equals the value; nv-flip's
+    /// histogram put p99 above the max), ties, a long tail, a single pixel, and real FLIP maps.
+    #[test]
+    fn percentiles_are_monotone_values_of_the_map() {
+        let mut maps = vec![
+            map(vec![0.503; 64]),
+            map(vec![0.2]),
+            map((0..1000).map(|i| [0.0, 0.1, 0.1, 0.3][i % 4]).collect()),
+            map((0..5000).map(|i| ((i as f32 * 0.618_034).fract()).powi(8)).collect()),
+        ];
+        let a = frame(32, 32, |i| [(i % 7) as f32 / 7.0, 0.3, 0.9]);
+        let b = frame(32, 32, |i| [(i % 5) as f32 / 5.0, 0.35, 0.8]);
+        maps.push(flip_map(&b, &a));
+        for (n, m) in maps.iter().enumerate() {
+            let s = m.stats(None);
+            let p = [s.q1, s.median, s.q3, s.p95, s.p99, s.max];
+            assert!(p.windows(2).all(|w| w[0] <= w[1]), "map {n}: not monotone {s:?}");
+            for v in &p[..5] {
+                assert!(m.values.iter().any(|&x| x as f64 == *v), "map {n}: {v} is not a value of the map");
+            }
+            assert!(s.mean <= s.max && s.mean >= 0.0);
+        }
+        assert_eq!(all(&maps[0].stats(None))[1..], [0.503f32 as f64; 6]);
+        assert_eq!(all(&maps[1].stats(None))[1..], [0.2f32 as f64; 6]);
+    }
+
+    /// Selection agrees with the definition done the slow way (sort, then walk the running
+    /// sum, as FLIP's tool does), on maps with ties and without, odd and even lengths.
+    #[test]
+    fn selection_matches_the_sorted_running_sum() {
+        fn by_sorting(v: &[f32], q: f64) -> f64 {
+            let mut s = v.to_vec();
+            s.sort_by(f32::total_cmp);
+            let total: f64 = s.iter().map(|&x| x as f64).sum();
+            let mut run = 0.0;
+            for x in s {
+                run += x as f64;
+                if run > q * total {
+                    return x as f64;
+                }
+            }
+            0.0
+        }
+        let mut seed = 0x2545_f491_u32;
+        let mut rand = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        for len in [1, 2, 3, 10, 101, 1000, 4097] {
+            for quantised in [false, true] {
+                let v: Vec<f32> = (0..len)
+                    .map(|_| {
+                        let x = (rand() >> 8) as f32 / (1u32 << 24) as f32;
+                        if quantised { (x * 8.0).floor() / 8.0 } else { x * x * x }
+                    })
+                    .collect();
+                let s = map(v.clone()).stats(None);
+                let want = [0.25, 0.5, 0.75, 0.95, 0.99].map(|q| by_sorting(&v, q));
+                assert_eq!([s.q1, s.median, s.q3, s.p95, s.p99], want, "len {len} quantised {quantised}");
+            }
+        }
     }
 
     #[test]
