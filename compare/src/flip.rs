@@ -6,34 +6,30 @@ use serde::Serialize;
 
 /// Pooled FLIP statistics of a region, computed exactly from its per-pixel FLIP values.
 ///
-/// `q1`, `median`, `q3`, `p95` and `p99` are **weighted** percentiles as FLIP's own tool
-/// reports its "weighted median" and "1st / 3rd weighted quartile" (NVlabs/flip,
-/// `pooling::getPercentile(p, weighted = true)`): each pixel's value is its own weight, so the
-/// weighted p-percentile is the error level below which a share p of the region's *total error*
-/// lies, not a share p of its pixels. Exactly: with the values sorted ascending,
-/// v₁ ≤ … ≤ vₙ, and Sₖ = v₁ + … + vₖ, it is the first vₖ with Sₖ > p · Sₙ (a nearest-rank rule
-/// on the cumulative error: no interpolation, always one of the values). Pixels of value 0 weigh
-/// nothing, so a region with a few large errors has weighted percentiles near those errors
-/// even when the mean is small (the weighted median is often several times the mean). When
-/// Sₙ = 0 (identical frames) no vₖ qualifies and the percentile is 0, as in FLIP's tool.
+/// `q1`, `median`, `q3`, `p95` and `p99` are the plain percentiles of the region's pixels, by
+/// the nearest-rank rule: with the n values sorted ascending, the p-percentile is the
+/// ⌈p·n⌉-th smallest (no interpolation: always one of the map's values). So the median is the
+/// FLIP value of the middle pixel, and a frame that is exact on most of its pixels has median 0
+/// whatever its few large errors (those show in p99, the max and the mean). FLIP's own tool also
+/// prints "weighted" quartiles, where each pixel weighs its own value; those describe where the
+/// error lies, not the typical pixel, and are not reported here.
 ///
-/// Found by selection (`select_nth_unstable`, expected O(n)), not from a histogram; sums in
-/// f64 (FLIP's tool sums in f32, which can move a result by one value where a prefix sum lies
-/// within rounding of p · Sₙ). Every statistic of an empty region is 0, and of identical frames
-/// exactly 0.
+/// Found by selection (`select_nth_unstable`, expected O(n)), not from nv-flip's histogram
+/// (whose 100 buckets gave identical frames a median of 0.005). Every statistic of an empty
+/// region is 0, and of identical frames exactly 0.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Default)]
 pub struct FlipStats {
     /// Mean of the values.
     pub mean: f64,
-    /// Weighted 25th percentile (FLIP's "1st weighted quartile").
+    /// 25th percentile (nearest rank).
     pub q1: f64,
-    /// Weighted 50th percentile (FLIP's "weighted median").
+    /// 50th percentile (nearest rank).
     pub median: f64,
-    /// Weighted 75th percentile (FLIP's "3rd weighted quartile").
+    /// 75th percentile (nearest rank).
     pub q3: f64,
-    /// Weighted 95th percentile.
+    /// 95th percentile (nearest rank).
     pub p95: f64,
-    /// Weighted 99th percentile.
+    /// 99th percentile (nearest rank).
     pub p99: f64,
     /// Maximum of the values.
     pub max: f64,
@@ -87,49 +83,23 @@ fn stats_of(values: &mut [f32]) -> FlipStats {
     let total: f64 = values.iter().map(|&v| v as f64).sum();
     let mean = total / values.len() as f64;
     let max = values.iter().copied().fold(0f32, f32::max);
-    let [q1, median, q3, p95, p99] = weighted_percentiles(values, [0.25, 0.5, 0.75, 0.95, 0.99], total, max).map(f64::from);
+    let [q1, median, q3, p95, p99] = percentiles(values, [0.25, 0.5, 0.75, 0.95, 0.99]).map(f64::from);
     FlipStats { mean, q1, median, q3, p95, p99, max: max as f64 }
 }
 
-/// The weighted `qs`-percentiles (ascending) of `values` (each value its own weight; see
-/// [`FlipStats`]): for each q, the first value in ascending order whose running sum exceeds
-/// `q · total`, where `total` is the sum of `values` and `max` their maximum; all 0 when
-/// `total` is 0.
-///
-/// Quickselect on the cumulative sum: partition around the middle rank
-/// (`select_nth_unstable_by`), sum the part below, keep the half that holds the answer
-/// (expected O(n) per q). Each answer leaves every smaller-ranked value before it, so the next
-/// (larger) q searches only from there. Reorders `values`.
-fn weighted_percentiles<const N: usize>(values: &mut [f32], qs: [f64; N], total: f64, max: f32) -> [f32; N] {
+/// The nearest-rank `qs`-percentiles (ascending) of `values` (not empty): for each q the
+/// ⌈q·n⌉-th smallest value. Each selection leaves every smaller-ranked value before its rank,
+/// so the next (larger) q selects only from there. Reorders `values`.
+fn percentiles<const N: usize>(values: &mut [f32], qs: [f64; N]) -> [f32; N] {
     debug_assert!(qs.windows(2).all(|w| w[0] <= w[1]), "ascending percentiles");
-    if total.is_nan() || total <= 0.0 {
-        return [0.0; N];
-    }
-    // values[..start] are the `start` smallest values and sum to `acc` (≤ every target so far).
-    let (mut start, mut acc) = (0usize, 0.0f64);
+    let n = values.len();
+    let mut start = 0;
     qs.map(|q| {
-        let target = q * total;
-        let (mut off, mut rest, mut below_acc) = (start, &mut values[start..], acc);
-        while !rest.is_empty() {
-            let k = rest.len() / 2;
-            let (below, &mut pivot, above) = rest.select_nth_unstable_by(k, f32::total_cmp);
-            let below_sum: f64 = below.iter().map(|&v| v as f64).sum();
-            if below_acc + below_sum > target {
-                rest = below;
-            } else if below_acc + below_sum + pivot as f64 > target {
-                (start, acc) = (off + k, below_acc + below_sum);
-                return pivot;
-            } else {
-                below_acc += below_sum + pivot as f64;
-                off += k + 1;
-                rest = above;
-            }
-        }
-        // Only reached when rounding leaves the whole sum at or below `target` (q near 1):
-        // the running sum ends on the largest value.
-        start = values.len();
-        acc = total;
-        max
+        // ⌈q·n⌉ as a 0-based index; the tolerance keeps 0.95 · 100 at rank 95, not 96.
+        let rank = ((q * n as f64 - 1e-9).ceil() as usize).clamp(1, n) - 1;
+        let (_, v, _) = values[start..].select_nth_unstable_by(rank - start, f32::total_cmp);
+        start = rank;
+        *v
     })
 }
 
@@ -164,41 +134,34 @@ mod tests {
         assert_eq!(all(&m.stats(Some(&[false; 32 * 32]))), [0.0; 7]);
     }
 
-    /// 100 values 0.01, 0.02, …, 1.00 (in any order). Worked by hand, in hundredths: the total
-    /// is 1 + … + 100 = 5050 and the running sum after the k smallest is k(k + 1)/2, so the
-    /// weighted p-percentile is the first k/100 with k(k + 1)/2 > 5050 p:
-    ///   q1:  1262.5 → 49·50/2 = 1225, 50·51/2 = 1275 → 0.50
-    ///   med: 2525   → 70·71/2 = 2485, 71·72/2 = 2556 → 0.71
-    ///   q3:  3787.5 → 86·87/2 = 3741, 87·88/2 = 3828 → 0.87
-    ///   p95: 4797.5 → 97·98/2 = 4753, 98·99/2 = 4851 → 0.98
-    ///   p99: 4999.5 → 99·100/2 = 4950, 100·101/2 = 5050 → 1.00
-    /// mean 50.5 / 100 = 0.505, max 1.00. (The plain nearest-rank percentiles would be 0.25,
-    /// 0.50, 0.75, 0.95, 0.99; nv-flip's histogram interpolated inside 0.01-wide buckets.)
+    /// 100 values 0.01, 0.02, …, 1.00 (in any order), worked by hand: the ⌈p·100⌉-th smallest
+    /// is p itself, so q1 0.25, median 0.50, q3 0.75, p95 0.95, p99 0.99, max 1.00, mean 0.505.
+    /// (nv-flip's histogram interpolated inside 0.01-wide buckets.)
     #[test]
-    fn weighted_percentiles_of_a_known_map() {
+    fn percentiles_of_a_known_map() {
         // Shuffled (a fixed stride permutation of 0..100), so order cannot help.
         let values: Vec<f32> = (0..100).map(|i| ((i * 37) % 100 + 1) as f32 / 100.0).collect();
         let s = map(values).stats(None);
         // Each percentile (and the max) is one of the f32 values itself: exactly that value.
-        let want: [f32; 6] = [0.50, 0.71, 0.87, 0.98, 1.00, 1.00];
+        let want: [f32; 6] = [0.25, 0.50, 0.75, 0.95, 0.99, 1.00];
         assert_eq!(all(&s)[1..], want.map(f64::from), "q1, median, q3, p95, p99, max");
         // The mean of the f32 values (0.01 etc. are not exact in f32).
         assert!((s.mean - 0.505).abs() < 1e-7, "mean {}", s.mean);
     }
 
-    /// Zeros weigh nothing: 96 zeros and 4 pixels of 0.5 give 0.5 for every weighted
-    /// percentile (the error lies only there) and mean 2 / 100 = 0.02. nv-flip's histogram
-    /// gave its 0–0.01 bucket the weight 0.005 per pixel and interpolated (q1 ≈ 0.5007).
-    /// A region keeping 10 of the zeros and 2 of the 0.5s: the same percentiles, mean 1 / 12.
+    /// A frame exact on most pixels: 96 zeros and 4 pixels of 0.5. Ranks 25, 50, 75 and 95 are
+    /// zeros, rank 99 is a 0.5: q1 = median = q3 = p95 = 0, p99 = max = 0.5, mean 2 / 100 = 0.02
+    /// (nv-flip's histogram said median 0.005 for the zeros). A region keeping 10 of the zeros
+    /// and 2 of the 0.5s (12 pixels: ranks 3, 6, 9, 12, 12): 0, 0, 0, 0.5, 0.5, mean 1 / 12.
     #[test]
-    fn zeros_carry_no_weight_and_regions_select_pixels() {
+    fn mostly_exact_frames_have_median_zero_and_regions_select_pixels() {
         let values: Vec<f32> = (0..100).map(|i| if i % 25 == 7 { 0.5 } else { 0.0 }).collect();
         let m = map(values);
-        assert_eq!(all(&m.stats(None)), [0.02, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]);
+        assert_eq!(all(&m.stats(None)), [0.02, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5]);
         // Pixels 0..=10 hold one 0.5 (at 7) and ten zeros; pixel 32 is another 0.5.
         let region: Vec<bool> = (0..100).map(|i| i < 11 || i == 32).collect();
         let s = m.stats(Some(&region));
-        assert_eq!(all(&s)[1..], [0.5; 6]);
+        assert_eq!(all(&s)[1..], [0.0, 0.0, 0.0, 0.5, 0.5, 0.5]);
         assert!((s.mean - 1.0 / 12.0).abs() < 1e-12, "mean {}", s.mean);
     }
 
@@ -229,22 +192,16 @@ mod tests {
         assert_eq!(all(&maps[1].stats(None))[1..], [0.2f32 as f64; 6]);
     }
 
-    /// Selection agrees with the definition done the slow way (sort, then walk the running
-    /// sum, as FLIP's tool does), on maps with ties and without, odd and even lengths.
+    /// Selection agrees with the definition done the slow way (sort, then take the
+    /// ⌈q·n⌉-th value), on maps with ties and without, odd and even lengths.
     #[test]
-    fn selection_matches_the_sorted_running_sum() {
+    fn selection_matches_sorting() {
         fn by_sorting(v: &[f32], q: f64) -> f64 {
             let mut s = v.to_vec();
             s.sort_by(f32::total_cmp);
-            let total: f64 = s.iter().map(|&x| x as f64).sum();
-            let mut run = 0.0;
-            for x in s {
-                run += x as f64;
-                if run > q * total {
-                    return x as f64;
-                }
-            }
-            0.0
+            // ⌈q·n⌉ by search: the smallest rank k ≥ 1 with k ≥ q·n.
+            let k = (1..=s.len()).find(|&k| k as f64 >= q * s.len() as f64 - 1e-9).unwrap();
+            s[k - 1] as f64
         }
         let mut seed = 0x2545_f491_u32;
         let mut rand = move || {

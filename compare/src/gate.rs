@@ -50,7 +50,9 @@ pub struct Thresholds {
     /// Per scene name.
     #[serde(default)]
     pub scenes: BTreeMap<String, Bounds>,
-    /// Per case id (`scene/case`).
+    /// Per case id (`scene/case`). A key with `*` is a pattern (`*` matches any run of
+    /// characters, e.g. `"hard/far-from-origin/*-direct3d"`): every pattern that matches applies,
+    /// in key order, then the case's exact key.
     #[serde(default)]
     pub cases: BTreeMap<String, Bounds>,
 }
@@ -75,17 +77,40 @@ impl Thresholds {
         toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
-    /// The bounds of a case: default, then the scene's, then the case's own.
+    /// The bounds of a case: default, then the scene's, then every case pattern that matches
+    /// (in key order), then the case's own.
     pub fn bounds(&self, scene: &str, case_id: &str) -> Bounds {
         let mut b = self.default.clone();
         if let Some(s) = self.scenes.get(scene) {
             b = b.merged(s);
+        }
+        for (pattern, c) in &self.cases {
+            if pattern.contains('*') && glob_match(pattern, case_id) {
+                b = b.merged(c);
+            }
         }
         if let Some(c) = self.cases.get(case_id) {
             b = b.merged(c);
         }
         b
     }
+}
+
+/// Whether `text` matches `pattern`, where `*` matches any run of characters (none included)
+/// and every other character itself.
+fn glob_match(pattern: &str, text: &str) -> bool {
+    let mut parts = pattern.split('*');
+    let first = parts.next().unwrap_or("");
+    let Some(mut rest) = text.strip_prefix(first) else { return false };
+    let parts: Vec<&str> = parts.collect();
+    let Some((last, middle)) = parts.split_last() else { return rest.is_empty() };
+    for part in middle {
+        match rest.find(part) {
+            Some(i) => rest = &rest[i + part.len()..],
+            None => return false,
+        }
+    }
+    rest.len() >= last.len() && rest.ends_with(last)
 }
 
 /// Checks a comparison against its bounds.
@@ -156,6 +181,38 @@ mod tests {
         assert!(f[0].message.contains("0.001000 above"), "{}", f[0].message);
         // Scene and case overrides.
         assert!(check(&t.bounds("s", "s/c"), &comparison(0.008, 0.0, 0.6)).is_empty());
+    }
+
+    #[test]
+    fn case_patterns_apply_in_order_then_the_exact_case() {
+        let t: Thresholds = toml::from_str(
+            "[default]\nflip_mean = 0.005\n[cases.\"s/*-direct3d\"]\nflip_mean = 0.02\ninterior_within_tolerance = 0.9\n[cases.\"s/gouraud-*-direct3d\"]\nflip_mean = 0.03\n[cases.\"s/gouraud-phong-direct3d\"]\nflip_mean = 0.04\n",
+        )
+        .unwrap();
+        assert_eq!(t.bounds("s", "s/flat-phong-opengl").flip_mean, Some(0.005), "no pattern matches");
+        assert_eq!(t.bounds("s", "s/flat-phong-direct3d").flip_mean, Some(0.02));
+        assert_eq!(t.bounds("s", "s/gouraud-blinn-direct3d").flip_mean, Some(0.03), "the later, narrower pattern wins");
+        assert_eq!(t.bounds("s", "s/gouraud-blinn-direct3d").interior_within_tolerance, Some(0.9), "earlier patterns still apply");
+        assert_eq!(t.bounds("s", "s/gouraud-phong-direct3d").flip_mean, Some(0.04), "the exact case last");
+        assert_eq!(t.bounds("t", "t/flat-phong-direct3d").flip_mean, Some(0.005), "another scene");
+    }
+
+    #[test]
+    fn glob_matches_runs_of_characters() {
+        for (p, t, want) in [
+            ("a*", "abc", true),
+            ("*c", "abc", true),
+            ("a*c", "ac", true),
+            ("a*c", "abxc", true),
+            ("a*b*c", "a-b-c", true),
+            ("a*b*c", "a-c", false),
+            ("ab*ba", "aba", false),
+            ("abc", "abc", true),
+            ("abc", "abcd", false),
+            ("*", "", true),
+        ] {
+            assert_eq!(glob_match(p, t), want, "{p:?} vs {t:?}");
+        }
     }
 
     #[test]
