@@ -441,9 +441,16 @@ fn shading_functions_hard_cases_have_the_defined_values() {
     assert_eq!(by_name("pow(0, 0) = 1")[0], 1.0);
     assert_eq!(by_name("pow(0, 5) = 0")[0], 0.0);
     assert_eq!(by_name("pow of a negative base")[0], -0.25);
-    assert_eq!(by_name("smoothstep equal edges at the edge")[0], 1.0);
+    assert_eq!(by_name("smoothstep equal edges at the edge")[0], 0.0, "the strict step");
     assert_eq!(by_name("opengl exactly on the cone edge")[0], 0.0);
     assert_eq!(by_name("direct3d opening 180, equal edges")[0], 1.0);
+    // The annex's Direct3D band on the GPU: 1 on the inner edge, 0 past the outer one, between.
+    assert_eq!(by_name("direct3d exactly on the inner edge")[0], 1.0);
+    assert_eq!(by_name("direct3d past the outer edge, exponent 1")[0], 0.0);
+    for band in ["direct3d in the band, exponent 1", "direct3d in the band, exponent 10"] {
+        let f = by_name(band)[0];
+        assert!(f > 0.0 && f < 1.0, "{band}: {f}");
+    }
     assert_eq!(by_name("face degenerate (collinear)")[3..6], [0.0; 3]);
     let at_point = by_name("components light at the point");
     assert!(at_point.iter().all(|x| x.is_finite()), "{at_point:?}");
