@@ -70,7 +70,8 @@ pub struct Frame {
     /// The mask target, when asked for.
     pub masks: Option<Image>,
     /// The depth buffer of the HDR frame (0 near … 1 far, row-major), when the HDR copy was
-    /// asked for and the depth format can be read back (single-sample, 32-bit float depth).
+    /// asked for and the depth format can be read back (single-sample, 32-bit float depth, in
+    /// one readback buffer: up to 256 MiB, e.g. 8192x8192; see [`Offscreen::read_depth`]).
     pub depth: Option<Vec<f32>>,
     /// The plan of the colour frame (with MSAA it has no mask target: the masks' frame is
     /// [`Renderer::plan`] of the scene with masks).

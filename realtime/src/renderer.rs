@@ -903,7 +903,7 @@ impl Renderer {
     pub fn render(&self, prepared: &Prepared, scene: &Scene, target: &TargetViews<'_>) -> Result<(FramePlan, wgpu::SubmissionIndex), Error> {
         let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         let plan = self.encode(&mut encoder, prepared, scene, target)?;
-        let index = self.queue.submit([encoder.finish()]);
+        let index = self.checked(|| format!("drawing scene {:?}", scene.name), || self.queue.submit([encoder.finish()]))?;
         Ok((plan, index))
     }
 

@@ -128,7 +128,7 @@ fn read_strips(r: &Renderer, size: [u32; 2], sources: &[(&wgpu::Texture, wgpu::T
         let mut encoder = r.device().create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
         let rows: Vec<Option<u32>> =
             sources.iter().map(|(texture, aspect, s)| (k < s.count(size[1])).then(|| s.copy(&mut encoder, texture, *aspect, size, k))).collect();
-        r.queue().submit([encoder.finish()]);
+        r.checked(|| "copying the frame out".into(), || r.queue().submit([encoder.finish()]))?;
         let (tx, rx) = std::sync::mpsc::channel();
         let mapping: Vec<&Strips> = sources.iter().zip(&rows).filter(|(_, n)| n.is_some()).map(|((_, _, s), _)| *s).collect();
         for s in &mapping {
@@ -357,11 +357,14 @@ impl Offscreen {
     }
 
     /// Reads the depth buffer back as f32 (0 near … 1 far), where the format's depth aspect can
-    /// be copied (`Depth32Float`, `Depth32FloatStencil8`, single-sample); `None` otherwise
-    /// (`Depth24PlusStencil8`'s depth is not copyable in WebGPU). For the finiteness checks:
-    /// it allocates its buffer on each call.
+    /// be copied (`Depth32Float`, `Depth32FloatStencil8`, single-sample) and fits one readback
+    /// buffer; `None` otherwise (`Depth24PlusStencil8`'s depth is not copyable in WebGPU, and a
+    /// depth aspect can only be copied whole, so not in strips: past `max_buffer_size`, 256 MiB,
+    /// e.g. above 8192x8192). For the finiteness checks: it allocates its buffer on each call.
     pub fn read_depth(&self, r: &Renderer) -> Result<Option<Vec<f32>>, Error> {
-        if !depth_copyable(self.depth_format, self.samples) {
+        let padded_row = (self.size[0] * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let whole = padded_row as u64 * self.size[1] as u64 <= r.device().limits().max_buffer_size;
+        if !depth_copyable(self.depth_format, self.samples) || !whole {
             return Ok(None);
         }
         let strips = Strips::new(r, "depth", self.size, 4)?;

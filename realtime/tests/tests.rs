@@ -9,6 +9,7 @@ mod finite;
 mod frame_plan;
 mod layouts;
 mod lighting_scene;
+mod limits;
 mod msaa;
 mod shading_functions;
 mod stencil_scene;
