@@ -217,14 +217,21 @@ fn lighting_spotlights_darken_outside_the_cone() {
         }
         println!("{name}: {darker} darker, {outside} at the ambient-only colour, {lit} lit, of {} model pixels", model.len());
         assert!(darker * 5 > model.len(), "{name}: only {darker} of {} model pixels darker", model.len());
-        assert!(outside * 10 > model.len(), "{name}: only {outside} model pixels at the ambient-only colour {ambient_only}");
+        // OpenGL's hard cone leaves much of the model outside; Direct3D's band (20° to 24.4°
+        // here) reaches further, but past its outer cone the model is still ambient-only.
+        let share = if name == "opengl" { 10 } else { 50 };
+        assert!(outside * share > model.len(), "{name}: only {outside} model pixels at the ambient-only colour {ambient_only}");
         assert!(lit > 100, "{name}: only {lit} model pixels lit inside a cone");
     }
-    // Inside the cone Direct3D is at full strength (its ramp lies outside the cut-off) where
-    // OpenGL's is cos γ^c ≤ 1.
+    // Direct3D's factor is at least OpenGL's everywhere: 1 inside the cone, where OpenGL's is
+    // cos γ^c ≤ 1, and the soft band past the cone, where OpenGL's is 0.
     let stronger = model.iter().filter(|&&(x, y)| sum_rgb(d3d.pixel(x, y)) > sum_rgb(gl.pixel(x, y)) + 3).count();
     let weaker = model.iter().filter(|&&(x, y)| (0..3).any(|k| d3d.pixel(x, y)[k].saturating_add(1) < gl.pixel(x, y)[k])).count();
     assert!(stronger > 50 && weaker == 0, "direct3d vs opengl: {stronger} pixels stronger, {weaker} weaker");
+    // The band: pixels OpenGL leaves at the ambient-only colour that Direct3D lights.
+    let ambient = |p: [u8; 4]| p[..3].iter().all(|&c| (c as i32 - ambient_only).abs() <= 1);
+    let band = model.iter().filter(|&&(x, y)| ambient(gl.pixel(x, y)) && sum_rgb(d3d.pixel(x, y)) > 3 * ambient_only + 6).count();
+    assert!(band > 200, "only {band} pixels lit by Direct3D's band outside OpenGL's cone");
 }
 
 #[test]
