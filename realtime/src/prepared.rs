@@ -10,10 +10,89 @@ use crate::renderer::{MaterialLayout, Renderer, VERTEX_BYTES};
 use crate::shaders::{Maps, DIFFUSE_MAP_BINDING, FACES_BINDING, SAMPLER_BINDING, SPECULAR_MAP_BINDING};
 use crate::uniforms::{FrameUniform, ObjectUniform};
 
-pub(crate) struct GpuMesh {
+/// A run of consecutive triangles of a mesh with its own vertex and index buffers. A mesh is
+/// one part unless its vertices pass what one storage binding holds (4,194,304 with the default
+/// 128 MiB) or its indices `max_buffer_size` (22,369,621 triangles): then each part holds as
+/// many triangles, in order, as fit with the vertices they use, so a mesh of any size is drawn
+/// part by part in its own triangle order.
+pub(crate) struct MeshPart {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,
-    pub index_count: u32,
+    /// Triangles in this part.
+    pub faces: u32,
+}
+
+pub(crate) struct GpuMesh {
+    pub parts: Vec<MeshPart>,
+}
+
+/// The most vertices and triangles one [`MeshPart`] holds on a device with these limits:
+/// the vertices fit one storage binding (Flat's compute pass binds a part's vertices whole)
+/// and one buffer, the indices one buffer.
+pub(crate) fn part_caps(limits: &wgpu::Limits) -> (usize, usize) {
+    let binding = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    ((binding / VERTEX_BYTES) as usize, (limits.max_buffer_size / 12) as usize)
+}
+
+/// Interleaved vertex data (position, normal, uv) of vertices `ids` of `m`.
+fn interleave(m: &scene::Mesh, ids: impl Iterator<Item = usize>) -> Vec<f32> {
+    let mut data = Vec::with_capacity(m.positions.len().min(1 << 20) * 8);
+    for i in ids {
+        data.extend_from_slice(&m.positions[i]);
+        data.extend_from_slice(&m.normals[i]);
+        data.extend_from_slice(&m.uvs[i]);
+    }
+    data
+}
+
+fn upload_mesh(device: &wgpu::Device, asset: &scene::MeshAsset, max_vertices: usize, max_faces: usize) -> GpuMesh {
+    let m = &asset.mesh;
+    let part = |k: usize, n: usize, data: &[f32], indices: &[[u32; 3]]| {
+        let of = if n == 1 { String::new() } else { format!(" (part {} of {n})", k + 1) };
+        let usage = wgpu::BufferUsages::STORAGE;
+        MeshPart {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(&format!("vertices: {}{of}", asset.name)),
+                contents: bytemuck::cast_slice(data),
+                usage: wgpu::BufferUsages::VERTEX | usage,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(&format!("indices: {}{of}", asset.name)),
+                contents: bytemuck::cast_slice(indices),
+                usage: wgpu::BufferUsages::INDEX | usage,
+            }),
+            faces: indices.len() as u32,
+        }
+    };
+    if m.positions.len() <= max_vertices && m.indices.len() <= max_faces {
+        return GpuMesh { parts: vec![part(0, 1, &interleave(m, 0..m.positions.len()), &m.indices)] };
+    }
+    // Greedy, in triangle order: a part ends where the next triangle would take it past a cap.
+    let mut runs: Vec<(Vec<usize>, Vec<[u32; 3]>)> = vec![];
+    let (mut stamp, mut remap) = (vec![usize::MAX; m.positions.len()], vec![0u32; m.positions.len()]);
+    let (mut verts, mut tris): (Vec<usize>, Vec<[u32; 3]>) = (vec![], vec![]);
+    for t in &m.indices {
+        let part_id = runs.len();
+        let new = t.iter().filter(|&&i| stamp[i as usize] != part_id).count();
+        if !tris.is_empty() && (verts.len() + new > max_vertices || tris.len() + 1 > max_faces) {
+            runs.push((std::mem::take(&mut verts), std::mem::take(&mut tris)));
+        }
+        let part_id = runs.len();
+        let mut out = [0u32; 3];
+        for (k, &i) in t.iter().enumerate() {
+            let i = i as usize;
+            if stamp[i] != part_id {
+                stamp[i] = part_id;
+                remap[i] = verts.len() as u32;
+                verts.push(i);
+            }
+            out[k] = remap[i];
+        }
+        tris.push(out);
+    }
+    runs.push((verts, tris));
+    let n = runs.len();
+    GpuMesh { parts: runs.iter().enumerate().map(|(k, (verts, tris))| part(k, n, &interleave(m, verts.iter().copied()), tris)).collect() }
 }
 
 /// One range of a lit object's faces, shaded by one dispatch and drawn by one `draw_indexed`:
@@ -21,20 +100,21 @@ pub(crate) struct GpuMesh {
 /// Flat range by range (the primitive index restarts at 0 in each draw, as the face index does
 /// in each range's buffer).
 pub(crate) struct FlatChunk {
-    /// The range's first face (triangle index in the mesh).
+    /// The mesh part the range is of.
+    pub part: usize,
+    /// The range's first face (triangle index in the part).
     pub first_face: u32,
     /// Faces in the range.
     pub faces: u32,
     /// Group 3 of the Flat draw: this range's faces, plus maps.
     pub draw_group: wgpu::BindGroup,
-    /// Group 3 of the compute pass: the vertices this range reads, its indices, its faces and
-    /// its first vertex.
+    /// Group 3 of the compute pass: its part's vertices, its indices and its faces.
     pub compute_group: wgpu::BindGroup,
 }
 
 pub(crate) struct FlatResources {
-    /// Four components per face, written by the compute pass, one buffer per range, and each
-    /// range's first vertex (held here; the bind groups are what the passes use).
+    /// Four components per face, written by the compute pass, one buffer per range (held
+    /// here; the bind groups are what the passes use).
     #[allow(dead_code)]
     buffers: Vec<wgpu::Buffer>,
     pub chunks: Vec<FlatChunk>,
@@ -123,29 +203,12 @@ fn counts(scene: &Scene) -> [usize; 4] {
     [scene.objects.len(), scene.meshes.len(), scene.textures.len(), scene.materials.len()]
 }
 
-/// Refuses, before anything is uploaded, a mesh, texture or object count past the device's
-/// limits (`docs/limits.md`): a mesh's vertex or index buffer past `max_buffer_size` (8,388,608
-/// vertices, 22,369,621 triangles with the default 256 MiB), a texture side past
-/// `max_texture_dimension_2d`, the object uniforms (256 bytes each) past `max_buffer_size`.
+/// Refuses, before anything is uploaded, a texture or object count past the device's limits
+/// (`docs/limits.md`): a texture side past `max_texture_dimension_2d`, the object uniforms (256
+/// bytes each) past `max_buffer_size`. Meshes have no such limit: they are split into parts.
 fn check_sizes(r: &Renderer, scene: &Scene) -> Result<(), Error> {
     let limits = r.device().limits();
     let max_buffer = limits.max_buffer_size;
-    for asset in &scene.meshes {
-        let m = &asset.mesh;
-        for (what, count, bytes) in [
-            ("vertices", m.positions.len() as u64, m.positions.len() as u64 * VERTEX_BYTES),
-            ("triangles", m.indices.len() as u64, m.indices.len() as u64 * 12),
-        ] {
-            if bytes > max_buffer {
-                return Err(r.over_limit(
-                    format!("upload mesh {:?} of scene {:?}", asset.name, scene.name),
-                    format!("{count} {what} in one buffer of {bytes} bytes"),
-                    "max_buffer_size",
-                    max_buffer,
-                ));
-            }
-        }
-    }
     let max_side = limits.max_texture_dimension_2d;
     for t in &scene.textures {
         let (w, h) = t.size();
@@ -172,37 +235,15 @@ fn check_sizes(r: &Renderer, scene: &Scene) -> Result<(), Error> {
 }
 
 impl Prepared {
-    pub(crate) fn new(r: &Renderer, scene: &Scene) -> Result<Prepared, Error> {
+    /// `part_vertices`: at most this many vertices per mesh part (for tests; `None`: as many as
+    /// the device allows, see [`part_caps`]).
+    pub(crate) fn new(r: &Renderer, scene: &Scene, part_vertices: Option<usize>) -> Result<Prepared, Error> {
         let device = r.device();
         check_sizes(r, scene)?;
 
-        let meshes = scene
-            .meshes
-            .iter()
-            .map(|asset| {
-                let m = &asset.mesh;
-                let mut data = Vec::with_capacity(m.positions.len() * 8);
-                for ((p, n), uv) in m.positions.iter().zip(&m.normals).zip(&m.uvs) {
-                    data.extend_from_slice(p);
-                    data.extend_from_slice(n);
-                    data.extend_from_slice(uv);
-                }
-                let usage = wgpu::BufferUsages::STORAGE;
-                GpuMesh {
-                    vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some(&format!("vertices: {}", asset.name)),
-                        contents: bytemuck::cast_slice(&data),
-                        usage: wgpu::BufferUsages::VERTEX | usage,
-                    }),
-                    indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some(&format!("indices: {}", asset.name)),
-                        contents: bytemuck::cast_slice(&m.indices),
-                        usage: wgpu::BufferUsages::INDEX | usage,
-                    }),
-                    index_count: (m.indices.len() * 3) as u32,
-                }
-            })
-            .collect::<Vec<_>>();
+        let (max_vertices, max_faces) = part_caps(&device.limits());
+        let max_vertices = part_vertices.unwrap_or(max_vertices).min(max_vertices).max(3);
+        let meshes = scene.meshes.iter().map(|asset| upload_mesh(device, asset, max_vertices, max_faces)).collect::<Vec<_>>();
         debug_assert_eq!(VERTEX_BYTES, 32);
 
         let textures = scene
@@ -396,6 +437,12 @@ impl Prepared {
         self.objects[object].material.as_ref().ok_or_else(|| Error::Mismatch(format!("object {object} was prepared without textures")))
     }
 
+    /// How many parts mesh `mesh` (an index into `scene.meshes`) was uploaded in: 1 unless it
+    /// passes a buffer limit (see the module's `MeshPart`).
+    pub fn mesh_parts(&self, mesh: usize) -> usize {
+        self.meshes.get(mesh).map_or(0, |m| m.parts.len())
+    }
+
     /// Faces per Flat range of the Flat resources this will build.
     pub fn flat_chunk_faces(&self) -> u32 {
         self.flat_chunk_faces
@@ -410,8 +457,8 @@ impl Prepared {
         self.flat_chunk_faces = faces.max(1).div_ceil(w).saturating_mul(w).min(self.flat_chunk_faces);
     }
 
-    /// How many ranges of faces object `object` is shaded Flat in (one unless its faces
-    /// buffer would pass `max_storage_buffer_binding_size`), or `None` while no frame has shaded
+    /// How many ranges of faces object `object` is shaded Flat in (one per mesh part unless its
+    /// faces buffer would pass `max_storage_buffer_binding_size`), or `None` while no frame has shaded
     /// it Flat (its Flat resources are built by the first frame that does).
     pub fn flat_ranges(&self, object: usize) -> Option<usize> {
         self.objects.get(object).and_then(|o| o.flat.get()).map(|f| f.chunks.len())
@@ -434,12 +481,9 @@ impl Prepared {
 
     fn build_flat(&self, r: &Renderer, scene: &Scene, object: usize, lit: LitMaps) -> Result<FlatResources, Error> {
         let device = r.device();
-        let limits = device.limits();
         let o = &scene.objects[object];
         let mesh = self.mesh_of(object);
-        let triangles = &scene.meshes[o.mesh].mesh.indices;
         let chunk = self.flat_chunk_faces as usize;
-        let vertex_step = aligned_count(crate::renderer::VERTEX_BYTES, u64::from(limits.min_storage_buffer_offset_alignment));
         let maps = Maps { diffuse: lit.diffuse.is_some(), specular: lit.specular.is_some() };
         let mut map_entries = vec![];
         if maps.diffuse || maps.specular {
@@ -454,27 +498,17 @@ impl Prepared {
         let draw_layout = r.material_layout(MaterialLayout::Flat(maps));
         let compute_layout = r.material_layout(MaterialLayout::FlatCompute);
         let (mut buffers, mut chunks) = (vec![], vec![]);
-        for (k, range) in triangles.chunks(chunk).enumerate() {
-            let first_face = (k * chunk) as u32;
-            let faces = range.len() as u32;
-            // The vertices this range reads, from a first vertex whose byte offset is aligned.
-            let (lo, hi) = range.iter().flatten().fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
-            let base = lo as u64 / vertex_step * vertex_step;
-            let vertex_bytes = (hi as u64 + 1 - base) * crate::renderer::VERTEX_BYTES;
-            let binding = u64::from(limits.max_storage_buffer_binding_size);
-            if vertex_bytes > binding {
-                return Err(r.over_limit(
-                    format!("shade object {:?} Flat", o.name),
-                    format!("{vertex_bytes} bytes of vertices (vertices {base}..={hi}) bound for faces {first_face}.. in one storage binding"),
-                    "max_storage_buffer_binding_size",
-                    binding,
-                ));
-            }
+        let ranges: Vec<(usize, u32, u32)> =
+            mesh.parts.iter().enumerate().flat_map(|(p, part)| (0..part.faces).step_by(chunk).map(move |first| (p, first, (chunk as u32).min(part.faces - first)))).collect();
+        for &(p, first_face, faces) in &ranges {
+            let part = &mesh.parts[p];
             let label = |what: &str| {
-                if faces as usize == triangles.len() {
+                if ranges.len() == 1 {
                     format!("flat {what}: {}", o.name)
-                } else {
+                } else if mesh.parts.len() == 1 {
                     format!("flat {what}: {} (faces {first_face}..{})", o.name, first_face + faces)
+                } else {
+                    format!("flat {what}: {} (part {} of {}, faces {first_face}..{})", o.name, p + 1, mesh.parts.len(), first_face + faces)
                 }
             };
             let face_buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -483,27 +517,22 @@ impl Prepared {
                 usage: wgpu::BufferUsages::STORAGE,
                 mapped_at_creation: false,
             });
-            let first_vertex = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(&label("first vertex")),
-                contents: bytemuck::cast_slice(&[base as u32, 0, 0, 0]),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
             let mut draw_entries = vec![wgpu::BindGroupEntry { binding: FACES_BINDING, resource: face_buffer.as_entire_binding() }];
             draw_entries.extend(map_entries.iter().cloned());
             let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(&label("draw")), layout: &draw_layout, entries: &draw_entries });
+            // The part's vertices fit one binding (see `part_caps`); the range's indices are a
+            // slice of the part's, at an aligned offset (ranges are multiples of 64 faces).
             let compute_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some(&label("compute")),
                 layout: &compute_layout,
                 entries: &[
-                    wgpu::BindGroupEntry { binding: 0, resource: range_of(&mesh.vertices, base * crate::renderer::VERTEX_BYTES, vertex_bytes) },
-                    wgpu::BindGroupEntry { binding: 1, resource: range_of(&mesh.indices, first_face as u64 * 12, faces as u64 * 12) },
+                    wgpu::BindGroupEntry { binding: 0, resource: part.vertices.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: range_of(&part.indices, first_face as u64 * 12, faces as u64 * 12) },
                     wgpu::BindGroupEntry { binding: 2, resource: face_buffer.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 3, resource: first_vertex.as_entire_binding() },
                 ],
             });
-            chunks.push(FlatChunk { first_face, faces, draw_group, compute_group });
+            chunks.push(FlatChunk { part: p, first_face, faces, draw_group, compute_group });
             buffers.push(face_buffer);
-            buffers.push(first_vertex);
         }
         Ok(FlatResources { buffers, chunks })
     }

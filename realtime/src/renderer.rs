@@ -445,20 +445,7 @@ impl Renderer {
                     MaterialLayout::UnlitTexture => ("group 3: unlit texture", vec![sampler, texture(crate::shaders::DIFFUSE_MAP_BINDING)]),
                     MaterialLayout::FlatCompute => {
                         let c = wgpu::ShaderStages::COMPUTE;
-                        let first_vertex = wgpu::BindGroupLayoutEntry {
-                            binding: 3,
-                            visibility: c,
-                            ty: wgpu::BindingType::Buffer {
-                                ty: wgpu::BufferBindingType::Uniform,
-                                has_dynamic_offset: false,
-                                min_binding_size: wgpu::BufferSize::new(16),
-                            },
-                            count: None,
-                        };
-                        (
-                            "group 3: flat compute (vertices, indices, faces, first vertex)",
-                            vec![storage(0, true, c), storage(1, true, c), storage(2, false, c), first_vertex],
-                        )
+                        ("group 3: flat compute (vertices, indices, faces)", vec![storage(0, true, c), storage(1, true, c), storage(2, false, c)])
                     }
                 };
                 self.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &entries })
@@ -645,7 +632,15 @@ impl Renderer {
     /// Uploads `scene`'s meshes and textures and creates its buffers and bind groups (see
     /// [`Prepared`]). Pipelines are compiled on first use by [`Renderer::render`].
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared, Error> {
-        self.allocating(|| format!("preparing scene {:?}", scene.name), || Prepared::new(self, scene))?
+        self.allocating(|| format!("preparing scene {:?}", scene.name), || Prepared::new(self, scene, None))?
+    }
+
+    /// [`Renderer::prepare`] with meshes split into parts of at most `vertices` vertices
+    /// (for tests, which split small meshes to check that parts change nothing; meshes are
+    /// split where they pass the device's limits anyway).
+    #[doc(hidden)]
+    pub fn prepare_in_parts(&self, scene: &Scene, vertices: usize) -> Result<Prepared, Error> {
+        self.allocating(|| format!("preparing scene {:?}", scene.name), || Prepared::new(self, scene, Some(vertices)))?
     }
 
     /// Records the frame of `scene` into `encoder`: the Flat compute pass if the plan has one,
@@ -741,8 +736,8 @@ impl Renderer {
                 pass.push_debug_group(&format!("flat faces: {} (object {}, {} faces)", d.object_name, d.object, d.faces));
                 pass.set_bind_group(group::OBJECT, &prepared.object_group, &[prepared.object_offset(d.object)]);
                 // One dispatch per range of faces (one range unless the mesh is larger than one
-                // storage binding); ranges are multiples of the workgroup size, so the
-                // workgroups add up to the plan's.
+                // storage binding); ranges are multiples of the workgroup size, so only a
+                // part's last range has a partial workgroup.
                 for chunk in &flat[&d.object].chunks {
                     pass.set_bind_group(group::MATERIAL, &chunk.compute_group, &[]);
                     pass.dispatch_workgroups(chunk.faces.div_ceil(flat::WORKGROUP_SIZE), 1, 1);
@@ -818,18 +813,22 @@ impl Renderer {
                 pass.set_stencil_reference(s.reference);
             }
             let mesh = prepared.mesh_of(draw.object);
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            match flat.get(&draw.object).filter(|_| matches!(draw.shader, ShaderKind::Lit { shading: Shading::Flat, .. })) {
-                // One draw per range of faces: the primitive index restarts at 0 in each draw, as
-                // the face index does in the range's faces buffer.
-                Some(resources) => {
-                    for chunk in &resources.chunks {
-                        pass.set_bind_group(group::MATERIAL, &chunk.draw_group, &[]);
-                        pass.draw_indexed(3 * chunk.first_face..3 * (chunk.first_face + chunk.faces), 0, 0..1);
+            let flat_ranges = flat.get(&draw.object).filter(|_| matches!(draw.shader, ShaderKind::Lit { shading: Shading::Flat, .. }));
+            // One part unless the mesh passes a buffer limit; parts in triangle order.
+            for (p, part) in mesh.parts.iter().enumerate() {
+                pass.set_vertex_buffer(0, part.vertices.slice(..));
+                pass.set_index_buffer(part.indices.slice(..), wgpu::IndexFormat::Uint32);
+                match flat_ranges {
+                    // One draw per range of faces: the primitive index restarts at 0 in each
+                    // draw, as the face index does in the range's faces buffer.
+                    Some(resources) => {
+                        for chunk in resources.chunks.iter().filter(|c| c.part == p) {
+                            pass.set_bind_group(group::MATERIAL, &chunk.draw_group, &[]);
+                            pass.draw_indexed(3 * chunk.first_face..3 * (chunk.first_face + chunk.faces), 0, 0..1);
+                        }
                     }
+                    None => pass.draw_indexed(0..3 * part.faces, 0, 0..1),
                 }
-                None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
             }
             pass.pop_debug_group();
             if draws.peek().is_none_or(|((_, next, _), _)| *next == 0) {

@@ -56,6 +56,14 @@ fn mesh_of(vertices: usize, triangles: usize) -> Mesh {
     Mesh { normals: vec![[0.0, 0.0, 1.0]; vertices], uvs: vec![[0.0, 0.0]; vertices], positions, indices }
 }
 
+/// A strip of `vertices - 2` triangles `(i, i + 1, i + 2)` that uses every vertex of
+/// [`mesh_of`]'s grid (most of them degenerate: consecutive grid points are collinear).
+fn strip(vertices: usize) -> Mesh {
+    let mut m = mesh_of(vertices, 1);
+    m.indices = (0..vertices as u32 - 2).map(|i| [i, i + 1, i + 2]).collect();
+    m
+}
+
 fn realtime_cli(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_realtime")).args(args).output().expect("run realtime")
 }
@@ -330,43 +338,87 @@ fn limits_flat_in_ranges_is_byte_identical() {
     }
 }
 
-/// A mesh's vertex buffer (32 bytes a vertex) and index buffer (12 bytes a triangle) must each
-/// fit `max_buffer_size` (256 MiB): 8,388,608 vertices and 22,369,621 triangles render (Phong);
-/// one more of either is refused with `Error::Limit` before anything is uploaded.
+/// A mesh part holds at most 4,194,304 vertices (Flat's compute pass binds a part's vertices
+/// whole: 128 MiB, `max_storage_buffer_binding_size`) and 22,369,621 triangles (its index
+/// buffer: 256 MiB, `max_buffer_size`). At those counts a mesh is one part; one more vertex or
+/// triangle makes two, and the mesh renders all the same, in every shading.
 #[test]
-fn limits_mesh_buffers_at_max_buffer_size() {
+fn limits_mesh_parts_at_the_buffer_limits() {
     let _heavy = heavy();
     let r = renderer();
-    let max = r.device().limits().max_buffer_size;
-    let (vertices, triangles) = ((max / 32) as usize, (max / 12) as usize);
-    assert_eq!((vertices, triangles), (8_388_608, 22_369_621));
-    for (v, t) in [(vertices, 2), (1024 * 1024, triangles)] {
-        let s = lighting_with(mesh_of(v, t), [16, 16], Shading::Phong);
+    let l = r.device().limits();
+    let (vertices, triangles) = ((u64::from(l.max_storage_buffer_binding_size) / 32) as usize, (l.max_buffer_size / 12) as usize);
+    assert_eq!((vertices, triangles), (4_194_304, 22_369_621));
+    for (v, t, parts) in [(vertices, vertices - 2, 1), (vertices + 1, vertices - 1, 2), (1024 * 1024, triangles, 1), (1024 * 1024, triangles + 1, 2)] {
+        let mesh = if t == v - 2 { strip(v) } else { mesh_of(v, t) };
+        let s = lighting_with(mesh, [16, 16], Shading::Phong);
         let time = Instant::now();
-        r.capture(&s, &color_only()).unwrap_or_else(|e| panic!("{v} vertices, {t} triangles: {e}"));
-        eprintln!("{v} vertices, {t} triangles, 16x16 Phong: {:.1} s", time.elapsed().as_secs_f64());
-    }
-    for (v, t) in [(vertices + 1, 2), (1024 * 1024, triangles + 1)] {
-        let s = lighting_with(mesh_of(v, t), [16, 16], Shading::Phong);
-        let e = r.capture(&s, &color_only()).expect_err("past max_buffer_size");
-        assert_eq!(limit_of(&e), Some(("max_buffer_size", max)), "{v} vertices, {t} triangles: {e}");
+        let prepared = r.prepare(&s).unwrap_or_else(|e| panic!("{v} vertices, {t} triangles: {e}"));
+        let model = crate::util::object(&s, "model");
+        assert_eq!(prepared.mesh_parts(s.objects[model].mesh), parts, "{v} vertices, {t} triangles");
+        for shading in [Shading::Phong, Shading::Flat] {
+            let mut s = s.clone();
+            s.lighting.as_mut().unwrap().shading = shading;
+            r.capture_prepared(&prepared, &s, &color_only()).unwrap_or_else(|e| panic!("{v} vertices, {t} triangles, {shading:?}: {e}"));
+        }
+        eprintln!("{v} vertices, {t} triangles ({parts} parts), 16x16 Phong + Flat: {:.1} s", time.elapsed().as_secs_f64());
     }
 }
 
-/// Flat's compute pass binds, per range, the vertices that range reads: at most
-/// `max_storage_buffer_binding_size` (4,194,304 vertices). A range spanning exactly that many
-/// renders Flat; one vertex more is refused with `Error::Limit` (Phong draws it still).
+/// Meshes split into parts of 64 vertices (dozens of parts) draw the frames of the whole
+/// meshes byte for byte, in every shading, with halos (the inflated halo meshes are drawn part
+/// by part too) and with masks.
 #[test]
-fn limits_flat_vertex_span_at_the_storage_binding() {
+fn limits_mesh_parts_are_byte_identical() {
+    let r = renderer();
+    let hard = |n: &str| scene::load(&scene::assets_dir().join("scenes/hard").join(format!("{n}.toml"))).unwrap_or_else(|e| panic!("{e}"));
+    for (name, s) in [("lighting", bundled("lighting")), ("stencil", bundled("stencil")), ("folded-lip", hard("folded-lip")), ("halos-8", hard("halos-8"))] {
+        let shadings: &[Option<Shading>] = if s.lighting.is_some() { &[Some(Shading::Phong), Some(Shading::Gouraud), Some(Shading::Flat)] } else { &[None] };
+        for &shading in shadings {
+            let mut s = s.clone();
+            s.size = [200, 200];
+            scene::Overrides { shading, ..Default::default() }.apply(&mut s).unwrap();
+            let whole = r.capture(&s, &CaptureOptions { masks: true, ..color_only() }).unwrap();
+            let prepared = r.prepare_in_parts(&s, 64).unwrap();
+            let most = (0..s.meshes.len()).map(|m| prepared.mesh_parts(m)).max().unwrap();
+            assert!(most > 10, "{name}: split into {most} parts");
+            let parts = r.capture_prepared(&prepared, &s, &CaptureOptions { masks: true, ..color_only() }).unwrap();
+            assert_eq!(whole.color.rgba, parts.color.rgba, "{name} {shading:?}: colour");
+            assert_eq!(whole.masks, parts.masks, "{name} {shading:?}: masks");
+        }
+    }
+}
+
+/// The largest mesh the scene format makes: a sphere of 4096 segments and 4096 rings (16.8 M
+/// vertices, 33.5 M triangles: four mesh parts, 24 Flat ranges) renders in every shading.
+#[test]
+fn limits_largest_sphere_of_the_format_renders_in_every_shading() {
     let _heavy = heavy();
     let r = renderer();
-    let span = (u64::from(r.device().limits().max_storage_buffer_binding_size) / 32) as usize;
-    assert_eq!(span, 4_194_304);
-    let flat = |v: usize| r.capture(&lighting_with(mesh_of(v, 2), [16, 16], Shading::Flat), &color_only());
-    flat(span).expect("a range over 4,194,304 vertices");
-    let e = flat(span + 1).expect_err("past the binding");
-    assert_eq!(limit_of(&e), Some(("max_storage_buffer_binding_size", 128 << 20)), "{e}");
-    r.capture(&lighting_with(mesh_of(span + 1, 2), [16, 16], Shading::Phong), &color_only()).expect("Phong binds no storage");
+    let mesh = scene::primitives::uv_sphere(4096, 4096);
+    let (v, t) = (mesh.positions.len(), mesh.indices.len());
+    let s = lighting_with(mesh, [32, 32], Shading::Phong);
+    let model = crate::util::object(&s, "model");
+    let time = Instant::now();
+    let prepared = r.prepare(&s).expect("prepare");
+    eprintln!("sphere 4096x4096 ({v} vertices, {t} triangles): {} parts, prepared in {:.1} s", prepared.mesh_parts(s.objects[model].mesh), time.elapsed().as_secs_f64());
+    assert!(prepared.mesh_parts(s.objects[model].mesh) >= 4);
+    let mut frames = vec![];
+    for shading in [Shading::Phong, Shading::Gouraud, Shading::Flat] {
+        let mut s = s.clone();
+        s.lighting.as_mut().unwrap().shading = shading;
+        let time = Instant::now();
+        let f = r.capture_prepared(&prepared, &s, &CaptureOptions { masks: true, ..color_only() }).unwrap_or_else(|e| panic!("{shading:?}: {e}"));
+        eprintln!("sphere 4096x4096, 32x32, {shading:?}: {:.1} s", time.elapsed().as_secs_f64());
+        frames.push(f);
+    }
+    let covered = crate::util::pixels_where(&frames[2], |m| m[0] == crate::util::id(model));
+    assert!(covered.len() > 50, "{} pixels", covered.len());
+    for other in &frames[..2] {
+        assert_eq!(other.masks, frames[2].masks, "same coverage");
+        let worst = covered.iter().map(|&(x, y)| (0..3).map(|c| (frames[2].pixel(x, y)[c] as i32 - other.pixel(x, y)[c] as i32).abs()).max().unwrap()).max().unwrap();
+        assert!(worst <= 3, "Flat differs from the smooth frame by {worst}");
+    }
 }
 
 // Textures and objects ---------------------------------------------------------------------

@@ -3,25 +3,15 @@
 //
 // Composed after shaders/common.wgsl, shaders/lighting.wgsl and shaders/lit.wgsl.
 
-// One range of the object's faces (a mesh larger than one storage binding is shaded range by
-// range): the range's indices and faces, and the vertices it reads, from `range.first_vertex`.
-struct FaceRange {
-    first_vertex: u32,
-    pad0: u32,
-    pad1: u32,
-    pad2: u32,
-}
-
 // Interleaved vertices: position (3), normal (3), uv (2).
 @group(3) @binding(0) var<storage, read> vertices: array<f32>;
 @group(3) @binding(1) var<storage, read> indices: array<u32>;
 @group(3) @binding(2) var<storage, read_write> faces: array<FlatFace>;
-@group(3) @binding(3) var<uniform> range: FaceRange;
 
 const FLOATS_PER_VERTEX: u32 = 8u;
 
 fn view_position(i: u32) -> vec3<f32> {
-    let b = (i - range.first_vertex) * FLOATS_PER_VERTEX;
+    let b = i * FLOATS_PER_VERTEX;
     let p = vec3<f32>(vertices[b], vertices[b + 1u], vertices[b + 2u]);
     return (object.view_from_object * vec4<f32>(p, 1.0)).xyz;
 }
