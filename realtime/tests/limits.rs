@@ -421,6 +421,66 @@ fn limits_largest_sphere_of_the_format_renders_in_every_shading() {
     }
 }
 
+/// The scene format's own mesh bounds: a sphere of 4097 segments or rings is refused (exit 2,
+/// naming the field); 4096 is the largest (drawn by
+/// [`limits_largest_sphere_of_the_format_renders_in_every_shading`]).
+#[test]
+fn limits_format_refuses_a_sphere_past_4096() {
+    let d = crate::util::out_dir().join("limits").join("sphere");
+    std::fs::create_dir_all(&d).unwrap();
+    let text = std::fs::read_to_string(scene_path("lighting")).unwrap().replace("../textures/", &format!("{}/textures/", scene::assets_dir().display()));
+    for (mesh, ok) in [("segments = 4097, rings = 16", false), ("segments = 32, rings = 4097", false), ("segments = 3, rings = 2", true)] {
+        let file = d.join("sphere.toml");
+        std::fs::write(&file, text.replacen("segments = 32, rings = 16", mesh, 1)).unwrap();
+        let o = realtime_cli(&["render", file.to_str().unwrap(), "--size", "16x16", "--out", d.join("f.png").to_str().unwrap()]);
+        assert_eq!(o.status.success(), ok, "{mesh}: {}", stderr(&o));
+        if !ok {
+            assert_eq!(o.status.code(), Some(2), "{mesh}: {}", stderr(&o));
+            assert!(stderr(&o).contains("3..=4096") && stderr(&o).contains("objects[0].mesh"), "{mesh}: {}", stderr(&o));
+        }
+    }
+}
+
+/// The binary on the case the issue reports: the lighting scene with a 1.96 M-triangle OBJ as
+/// its model renders in Phong, Gouraud and Flat (exit 0; Flat in two ranges of faces).
+#[test]
+fn limits_cli_renders_a_1_96m_triangle_obj_in_every_shading() {
+    use std::io::Write;
+    let _heavy = heavy();
+    let d = crate::util::out_dir().join("limits").join("obj");
+    std::fs::create_dir_all(&d).unwrap();
+    let mesh = scene::primitives::uv_sphere(1400, 701);
+    let obj = d.join("sphere-1.96m.obj");
+    let mut w = std::io::BufWriter::new(std::fs::File::create(&obj).unwrap());
+    for ((p, n), uv) in mesh.positions.iter().zip(&mesh.normals).zip(&mesh.uvs) {
+        writeln!(w, "v {} {} {}\nvn {} {} {}\nvt {} {}", p[0], p[1], p[2], n[0], n[1], n[2], uv[0], uv[1]).unwrap();
+    }
+    for t in &mesh.indices {
+        let [a, b, c] = t.map(|i| i + 1);
+        writeln!(w, "f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}").unwrap();
+    }
+    drop(w);
+    let text = std::fs::read_to_string(scene_path("lighting")).unwrap();
+    let text = text
+        .replacen("mesh = { kind = \"sphere\", segments = 32, rings = 16 }", &format!("mesh = {{ kind = \"obj\", path = {:?} }}", obj.display().to_string()), 1)
+        .replace("../textures/", &format!("{}/textures/", scene::assets_dir().display()));
+    let file = d.join("lighting-1.96m.toml");
+    std::fs::write(&file, text).unwrap();
+    for shading in ["phong", "gouraud", "flat"] {
+        let png = d.join(format!("{shading}.png"));
+        let t = Instant::now();
+        let o = realtime_cli(&["render", file.to_str().unwrap(), "--shading", shading, "--size", "128x128", "--out", png.to_str().unwrap(), "--json"]);
+        eprintln!("realtime render (1.96 M-triangle OBJ, 128x128) --shading {shading}: {:.1} s", t.elapsed().as_secs_f64());
+        assert!(o.status.success(), "{shading}: exit {:?}: {}", o.status.code(), stderr(&o));
+        assert_eq!(png_size(&png), (128, 128));
+        let record: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+        if shading == "flat" {
+            assert_eq!(record["plan"]["compute"]["dispatches"][0]["faces"], 1_960_000, "{}", record["plan"]["compute"]);
+        }
+    }
+    let _ = std::fs::remove_file(&obj);
+}
+
 // Textures and objects ---------------------------------------------------------------------
 
 /// A texture side of 16384 (`max_texture_dimension_2d`) is drawn; 16385 is refused with
