@@ -24,6 +24,13 @@
 //!    triangle's index in the index buffer — the index the compute pass wrote — and clipping
 //!    does not change it.
 //!
+//! The faces buffers exist only once a frame shades the object Flat (a Phong or Gouraud frame
+//! builds none; the viewer's first Flat frame builds them), and they are split into ranges that
+//! each fit one storage binding (`max_storage_buffer_binding_size`, 128 MiB: 1,398,080 faces),
+//! within the mesh's parts (`crate::prepared`): one dispatch and one `draw_indexed` per range.
+//! The primitive index restarts at 0 in each draw, as the face index does in each range's
+//! buffer, so a range's draw reads its own faces; a mesh in one range draws exactly as before.
+//!
 //! What differs from the geometry shader: the compute pass shades every triangle, visible or
 //! not (the geometry shader ran for every triangle too, before culling), and its results live
 //! in a buffer for the frame instead of in the vertices it emitted.
