@@ -19,9 +19,15 @@ bench: setup
 textures:
 	cargo run -p scene --bin make-textures
 
-# Bounded fuzzing of the scene-file parser and the OBJ loader (60 s each). cargo-fuzz needs
-# nightly features of rustc; RUSTC_BOOTSTRAP=1 lets the stable toolchain build them.
+# Bounded fuzzing of the OBJ loader and the scene-file parser, one after the other on one
+# libFuzzer process each: FUZZ_RUNS inputs per target, each allowed FUZZ_TIMEOUT seconds, so a
+# slow input (a hang) is a failure like a crash, saved under fuzz/artifacts/. The defaults take
+# about 7 min on 2 busy cores (most of it the scene parser); `make fuzz FUZZ_RUNS=100000` is a
+# quick run. cargo-fuzz needs nightly features of rustc; RUSTC_BOOTSTRAP=1 lets the stable
+# toolchain build them.
+FUZZ_RUNS ?= 1000000
+FUZZ_TIMEOUT ?= 5
 fuzz:
 	cargo install cargo-fuzz --locked
-	cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run -O obj -- -max_total_time=60
-	cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run -O scene_file -- -max_total_time=60
+	cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run -O obj -- -runs=$(FUZZ_RUNS) -timeout=$(FUZZ_TIMEOUT)
+	cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run -O scene_file -- -runs=$(FUZZ_RUNS) -timeout=$(FUZZ_TIMEOUT)
