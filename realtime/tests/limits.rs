@@ -390,7 +390,8 @@ fn limits_mesh_parts_are_byte_identical() {
 }
 
 /// The largest mesh the scene format makes: a sphere of 4096 segments and 4096 rings (16.8 M
-/// vertices, 33.5 M triangles: four mesh parts, 24 Flat ranges) renders in every shading.
+/// vertices, 33.5 M triangles: five mesh parts, several Flat ranges each) renders in every
+/// shading.
 #[test]
 fn limits_largest_sphere_of_the_format_renders_in_every_shading() {
     let _heavy = heavy();
