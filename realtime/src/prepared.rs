@@ -36,7 +36,7 @@ pub(crate) fn part_caps(limits: &wgpu::Limits) -> (usize, usize) {
 
 /// Interleaved vertex data (position, normal, uv) of vertices `ids` of `m`.
 fn interleave(m: &scene::Mesh, ids: impl Iterator<Item = usize>) -> Vec<f32> {
-    let mut data = Vec::with_capacity(m.positions.len().min(1 << 20) * 8);
+    let mut data = Vec::with_capacity(ids.size_hint().0 * 8);
     for i in ids {
         data.extend_from_slice(&m.positions[i]);
         data.extend_from_slice(&m.normals[i]);

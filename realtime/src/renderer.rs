@@ -115,7 +115,7 @@ pub struct Renderer {
     pub(crate) sampler: wgpu::Sampler,
     modules: Mutex<HashMap<ModuleKey, wgpu::ShaderModule>>,
     pipelines: Mutex<HashMap<PipelineKey, wgpu::RenderPipeline>>,
-    compute_pipelines: Mutex<HashMap<(bool, SpotModel), wgpu::ComputePipeline>>,
+    compute_pipelines: Mutex<HashMap<(bool, SpotModel, Option<crate::Mutant>), wgpu::ComputePipeline>>,
     /// The stencil view's pass: its bind group layout and its pipeline per colour format.
     stencil_view_layout: wgpu::BindGroupLayout,
     stencil_view_pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
@@ -312,13 +312,27 @@ impl Renderer {
     /// frame a capture at that count draws; see [`crate::CaptureOptions::msaa`]).
     pub fn plan_with_samples(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool, samples: u32) -> FramePlan {
         let depth_format = self.depth_format_for(&Effects::of(scene));
-        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples, view: View::Color })
+        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples, view: View::Color, inject: None })
     }
 
     /// The plan of debug view `view` of `scene` (single-sample; see `scene::view`).
     pub fn plan_with_view(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool, view: View) -> FramePlan {
+        self.plan_with(scene, color_format, masks, 1, view, None)
+    }
+
+    /// The plan a capture with these options draws: `samples` per pixel, view `view`, and the
+    /// mistake `inject` of the catalogue, if any ([`crate::mutants`]).
+    pub fn plan_with(
+        &self,
+        scene: &Scene,
+        color_format: wgpu::TextureFormat,
+        masks: bool,
+        samples: u32,
+        view: View,
+        inject: Option<crate::Mutant>,
+    ) -> FramePlan {
         let depth_format = self.depth_format_for(&Effects::of(scene));
-        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples: 1, view })
+        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples, view, inject })
     }
 
     /// The MSAA sample counts this renderer draws with: 1 and 4, the counts WebGPU guarantees
@@ -501,14 +515,17 @@ impl Renderer {
             bind_group_layouts: &groups,
             immediate_size: 0,
         });
-        let state = key.role.state();
+        let state = key.state();
         let (vs, fs) = key.shader.entry_points(key.view);
-        let constants: Vec<(&str, f64)> = key.shader.constants(key.view).iter().map(|c| (c.name, c.value)).collect();
+        let constants: Vec<(&str, f64)> = key.constants().iter().map(|c| (c.name, c.value)).collect();
         let options = || wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
-        let blend = state.blend.map(|Blend::AlphaOver| {
+        let blend = state.blend.map(|b| {
             let over = wgpu::BlendComponent {
                 src_factor: wgpu::BlendFactor::SrcAlpha,
-                dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                dst_factor: match b {
+                    Blend::AlphaOver => wgpu::BlendFactor::OneMinusSrcAlpha,
+                    Blend::Additive => wgpu::BlendFactor::One,
+                },
                 operation: wgpu::BlendOperation::Add,
             };
             wgpu::BlendState { color: over, alpha: over }
@@ -587,7 +604,7 @@ impl Renderer {
     }
 
     /// The Flat compute pipeline specialised for `(blinn, spot)`, compiled on first use.
-    pub(crate) fn compute_pipeline(&self, key: (bool, SpotModel)) -> Result<wgpu::ComputePipeline, Error> {
+    pub(crate) fn compute_pipeline(&self, key: (bool, SpotModel, Option<crate::Mutant>)) -> Result<wgpu::ComputePipeline, Error> {
         if let Some(p) = self.compute_pipelines.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
             return Ok(p.clone());
         }
@@ -597,13 +614,16 @@ impl Renderer {
         let module = self.module(ModuleKey::FlatCompute)?;
         let compute = self.material_layout(MaterialLayout::FlatCompute);
         let groups = [Some(&self.layouts.frame), Some(&self.layouts.object), Some(&self.layouts.lighting), Some(&compute)];
-        let label = format!("flat: per-face components (blinn {}, spot {})", key.0, crate::plan::spot_name(key.1));
+        let mut label = format!("flat: per-face components (blinn {}, spot {})", key.0, crate::plan::spot_name(key.1));
+        if let Some(m) = key.2 {
+            label += &format!(" inject {m}");
+        }
         let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(&label),
             bind_group_layouts: &groups,
             immediate_size: 0,
         });
-        let constants: Vec<(&str, f64)> = crate::plan::lighting_constants(key.0, key.1).iter().map(|c| (c.name, c.value)).collect();
+        let constants: Vec<(&str, f64)> = crate::plan::with_mutant(crate::plan::lighting_constants(key.0, key.1), key.2).iter().map(|c| (c.name, c.value)).collect();
         let pipeline = self.checked(
             || format!("creating the pipeline {label:?}"),
             || {
@@ -708,6 +728,7 @@ impl Renderer {
                 masks: target.masks.is_some(),
                 samples: target.samples,
                 view: target.view,
+                inject: target.inject,
             },
         );
         let pipelines: Vec<wgpu::RenderPipeline> = plan.draws().map(|d| self.pipeline(&d.key)).collect::<Result<_, _>>()?;
@@ -716,13 +737,13 @@ impl Renderer {
 
         // Flat's faces buffers exist only once a frame shades an object Flat: built here, before
         // anything is recorded, for every object this frame shades Flat.
-        let mut flat = HashMap::new();
+        let mut flat_resources = HashMap::new();
         for d in plan.passes.iter().flat_map(|p| &p.draws).filter(|d| matches!(d.shader, ShaderKind::Lit { shading: Shading::Flat, .. })) {
-            flat.insert(d.object, prepared.flat(self, scene, d.object)?);
+            flat_resources.insert(d.object, prepared.flat(self, scene, d.object)?);
         }
         if let Some(c) = &plan.compute {
             for d in &c.dispatches {
-                if let std::collections::hash_map::Entry::Vacant(e) = flat.entry(d.object) {
+                if let std::collections::hash_map::Entry::Vacant(e) = flat_resources.entry(d.object) {
                     e.insert(prepared.flat(self, scene, d.object)?);
                 }
             }
@@ -738,7 +759,7 @@ impl Renderer {
                 // One dispatch per range of faces (one range unless the mesh is larger than one
                 // storage binding); ranges are multiples of the workgroup size, so only a
                 // part's last range has a partial workgroup.
-                for chunk in &flat[&d.object].chunks {
+                for chunk in &flat_resources[&d.object].chunks {
                     pass.set_bind_group(group::MATERIAL, &chunk.compute_group, &[]);
                     pass.dispatch_workgroups(chunk.faces.div_ceil(flat::WORKGROUP_SIZE), 1, 1);
                 }
@@ -813,7 +834,7 @@ impl Renderer {
                 pass.set_stencil_reference(s.reference);
             }
             let mesh = prepared.mesh_of(draw.object);
-            let flat_ranges = flat.get(&draw.object).filter(|_| matches!(draw.shader, ShaderKind::Lit { shading: Shading::Flat, .. }));
+            let flat_ranges = flat_resources.get(&draw.object).filter(|_| matches!(draw.shader, ShaderKind::Lit { shading: Shading::Flat, .. }));
             // One part unless the mesh passes a buffer limit; parts in triangle order.
             for (p, part) in mesh.parts.iter().enumerate() {
                 pass.set_vertex_buffer(0, part.vertices.slice(..));
@@ -943,6 +964,9 @@ pub struct TargetViews<'a> {
     /// A `StencilOnly` view of `depth` (its texture with `TEXTURE_BINDING` usage), which the
     /// stencil view reads; needed only for that view of a frame with halos.
     pub stencil: Option<&'a wgpu::TextureView>,
+    /// A mistake of the catalogue drawn into the frame ([`crate::mutants`]); `None` (the
+    /// contract) everywhere but `compare mutants` and `--inject`.
+    pub inject: Option<crate::Mutant>,
 }
 
 /// A render pass into `view` alone (no depth), cleared to black: for full-screen passes.
