@@ -13,12 +13,15 @@ use crate::report::{CaseRenderer, Rendered};
 /// The wgpu renderer, headless.
 pub struct Realtime {
     renderer: realtime::Renderer,
+    /// A mistake of the catalogue drawn into every frame (`compare mutants`); `None`: the
+    /// contract.
+    pub inject: Option<realtime::Mutant>,
 }
 
 impl Realtime {
     /// Opens the GPU (lavapipe where there is no GPU).
     pub fn new() -> Result<Self, String> {
-        Ok(Self { renderer: realtime::Renderer::new_headless().map_err(|e| e.to_string())? })
+        Ok(Self { renderer: realtime::Renderer::new_headless().map_err(|e| e.to_string())?, inject: None })
     }
 
     /// The adapter's name, for the report.
@@ -34,7 +37,7 @@ impl CaseRenderer for Realtime {
 
     fn render(&mut self, scene: &Scene, view: scene::View) -> Result<Rendered, String> {
         let t = Instant::now();
-        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, view }).map_err(|e| e.to_string())?;
+        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, view, inject: self.inject }).map_err(|e| e.to_string())?;
         let seconds = t.elapsed().as_secs_f64();
         let masks = f.masks.ok_or("the realtime renderer returned no masks")?;
         let plan = serde_json::to_value(&f.plan).map_err(|e| e.to_string())?;

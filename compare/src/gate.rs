@@ -22,8 +22,20 @@ pub struct Bounds {
     /// Largest share of pixels that differ at all (0 for the exact debug views, stencil bits
     /// and object ids, unless a case says why not).
     pub differing: Option<f64>,
+    /// Bounds on the pixels of one region (`lit`, `glass`, `halo`: an effect's own pixels), so
+    /// that an error is caught where it is, however small its share of the frame.
+    #[serde(default)]
+    pub regions: BTreeMap<String, RegionBounds>,
     /// Why these bounds (shown in the report).
     pub note: Option<String>,
+}
+
+/// Bounds on one region's pixels.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionBounds {
+    /// Largest FLIP mean over the region's pixels (a region without pixels is not checked).
+    pub flip_mean: Option<f64>,
 }
 
 impl Bounds {
@@ -35,6 +47,14 @@ impl Bounds {
             halo_iou: over.halo_iou.or(self.halo_iou),
             object_mismatch: over.object_mismatch.or(self.object_mismatch),
             differing: over.differing.or(self.differing),
+            regions: {
+                let mut r = self.regions.clone();
+                for (name, b) in &over.regions {
+                    let base = r.remove(name).unwrap_or_default();
+                    r.insert(name.clone(), RegionBounds { flip_mean: b.flip_mean.or(base.flip_mean) });
+                }
+                r
+            },
             note: over.note.clone().or_else(|| self.note.clone()),
         }
     }
@@ -62,6 +82,8 @@ pub struct Thresholds {
 pub struct Failure {
     /// Metric name.
     pub metric: String,
+    /// The region it was measured over (`all`, `interior`, `halo`, `glass`, `lit`).
+    pub region: String,
     /// Measured value.
     pub value: f64,
     /// The bound.
@@ -116,31 +138,44 @@ fn glob_match(pattern: &str, text: &str) -> bool {
 /// Checks a comparison against its bounds.
 pub fn check(b: &Bounds, c: &Comparison) -> Vec<Failure> {
     let mut out = vec![];
-    let mut over = |metric: &str, value: f64, bound: f64, worse_when_higher: bool| {
+    let mut over = |metric: &str, region: &str, value: f64, bound: f64, worse_when_higher: bool| {
         let bad = if worse_when_higher { value > bound } else { value < bound };
         if bad || value.is_nan() {
             let by = (value - bound).abs();
             let dir = if worse_when_higher { "above" } else { "below" };
-            out.push(Failure { metric: metric.into(), value, bound, message: format!("{metric} = {value:.6} is {by:.6} {dir} its bound {bound}") });
+            out.push(Failure {
+                metric: metric.into(),
+                region: region.into(),
+                value,
+                bound,
+                message: format!("{metric} = {value:.6} is {by:.6} {dir} its bound {bound}"),
+            });
         }
     };
     if let (Some(bound), Some(all)) = (b.differing, c.region("all")) {
-        over("differing", all.metrics.differing_pixels as f64 / all.metrics.pixels.max(1) as f64, bound, true);
+        over("differing", "all", all.metrics.differing_pixels as f64 / all.metrics.pixels.max(1) as f64, bound, true);
     }
     if let (Some(bound), Some(all)) = (b.flip_mean, c.region("all")) {
-        over("flip_mean", all.flip.mean, bound, true);
+        over("flip_mean", "all", all.flip.mean, bound, true);
     }
     if let (Some(bound), Some(r)) = (b.interior_within_tolerance, c.region("interior")) {
-        over("interior_within_tolerance", 1.0 - r.metrics.over_tolerance, bound, false);
+        over("interior_within_tolerance", "interior", 1.0 - r.metrics.over_tolerance, bound, false);
+    }
+    for (name, rb) in &b.regions {
+        if let (Some(bound), Some(r)) = (rb.flip_mean, c.region(name)) {
+            if r.metrics.pixels > 0 {
+                over(&format!("{name}.flip_mean"), name, r.flip.mean, bound, true);
+            }
+        }
     }
     if let Some(bound) = b.halo_iou {
         for h in &c.halos {
-            over(&format!("halo_iou[bit {}]", h.bit), h.iou, bound, false);
+            over(&format!("halo_iou[bit {}]", h.bit), "halo", h.iou, bound, false);
         }
     }
     if let (Some(bound), Some(n)) = (b.object_mismatch, c.object_mismatch_pixels) {
         let total = (c.size[0] as f64) * (c.size[1] as f64);
-        over("object_mismatch", n as f64 / total, bound, true);
+        over("object_mismatch", "all", n as f64 / total, bound, true);
     }
     out
 }
@@ -213,6 +248,31 @@ mod tests {
         ] {
             assert_eq!(glob_match(p, t), want, "{p:?} vs {t:?}");
         }
+    }
+
+    #[test]
+    fn region_bounds_check_the_regions_pixels_and_merge_per_region() {
+        let t: Thresholds = toml::from_str(
+            "[default.regions.lit]\nflip_mean = 0.01\n[default.regions.glass]\nflip_mean = 0.02\n[cases.\"s/c\"]\nregions.lit.flip_mean = 0.5\n",
+        )
+        .unwrap();
+        let region = |name: &str, flip: f64, pixels: u64| RegionMetrics {
+            region: name.into(),
+            metrics: Metrics { pixels, ..Default::default() },
+            flip: FlipStats { mean: flip, ..Default::default() },
+        };
+        let mut c = comparison(0.0, 0.0, 1.0);
+        c.regions.push(region("lit", 0.03, 10));
+        c.regions.push(region("glass", 0.5, 0));
+        let f = check(&t.bounds("s", "s/x"), &c);
+        assert_eq!(f.len(), 1, "{f:?}");
+        assert_eq!((f[0].metric.as_str(), f[0].region.as_str()), ("lit.flip_mean", "lit"));
+        // A region without pixels is not checked; the case's lit bound replaces the default's
+        // and leaves the glass bound as it was.
+        let b = t.bounds("s", "s/c");
+        assert_eq!(b.regions["lit"].flip_mean, Some(0.5));
+        assert_eq!(b.regions["glass"].flip_mean, Some(0.02));
+        assert!(check(&b, &c).is_empty());
     }
 
     #[test]

@@ -17,5 +17,6 @@ pub mod html;
 pub mod maps;
 pub mod masks;
 pub mod metrics;
+pub mod mutants;
 pub mod report;
 pub mod view;

@@ -72,6 +72,27 @@ enum Command {
         #[arg(long, value_parser = parse_case_set, default_value = "all", value_name = "all|modes|views")]
         cases: compare::report::CaseSet,
     },
+    /// Does the gate catch real bugs? Inject each mistake of the realtime renderer's catalogue
+    /// (`realtime render --inject list`) into the gated report's cases, render them against the
+    /// clean reference, and record what the gate caught; write OUT/index.html and
+    /// OUT/mutants.json. Exit 0 when every mistake is caught and the clean renderer passes,
+    /// 1 otherwise, 2 on an error.
+    Mutants {
+        /// Scene files (default: the bundled scenes and the hard cases).
+        scenes: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "report/mutants")]
+        out: PathBuf,
+        /// Thresholds file of the gate.
+        #[arg(long, default_value = "compare/thresholds.toml")]
+        gate: PathBuf,
+        /// Only the quick subset of cases (a few minutes on 2 cores; the CI run).
+        #[arg(long)]
+        quick: bool,
+        /// Only these mistakes (comma-separated names).
+        #[arg(long, value_delimiter = ',', value_name = "NAMES")]
+        only: Vec<String>,
+    },
     /// Open the realtime viewer with a "reference" panel: the Embree reference of the current
     /// view rendered in the background, then realtime / reference / FLIP / error shown with R,
     /// the metrics and the pixel under the mouse (see docs/debug-views.md).
@@ -177,6 +198,78 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
     })
 }
 
+fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: PathBuf, quick: bool, only: Vec<String>) -> Result<ExitCode> {
+    use compare::backends::{Realtime, Reference};
+    use compare::mutants::{run, MutantsOptions};
+    let thresholds = compare::gate::Thresholds::load(&gate).map_err(anyhow::Error::msg)?;
+    let only = only
+        .iter()
+        .map(|n| realtime::Mutant::by_name(n).ok_or_else(|| anyhow::anyhow!("--only: no mistake {n:?} (see realtime render --inject list)")))
+        .collect::<Result<Vec<_>>>()?;
+    let scenes = if scenes.is_empty() { default_scenes(false)? } else { scenes };
+    let mut realtime = Realtime::new().map_err(anyhow::Error::msg)?;
+    eprintln!(
+        "compare mutants: {} mistakes, {} cases of {} scene files, realtime on {}",
+        if only.is_empty() { realtime::Mutant::ALL.len() } else { only.len() },
+        if quick { "the quick" } else { "every" },
+        scenes.len(),
+        realtime.adapter()
+    );
+    let mut reference = Reference { settings: reference::Settings::default() };
+    let bar = indicatif::ProgressBar::new(0);
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    if !terminal {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} renders [{elapsed}] {msg}").expect("valid template"));
+    let mut last_case = String::new();
+    let mut progress = |done: usize, total: usize, what: &str| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(what.to_string());
+        // Off a terminal: one plain line per case.
+        let case = what.split(':').next().unwrap_or(what).to_string();
+        if !terminal && case != last_case {
+            eprintln!("compare mutants: {done}/{total} renders, {case}");
+            last_case = case;
+        }
+    };
+    let mut opts = MutantsOptions { scenes, thresholds: &thresholds, quick, only, out: &out, progress: &mut progress };
+    let r = run(&mut opts, &mut realtime, &mut reference).map_err(anyhow::Error::msg)?;
+    bar.finish_and_clear();
+    for m in &r.mutants {
+        match (&m.metric, &m.region) {
+            (Some(metric), Some(region)) => println!(
+                "caught  {:28} by {metric} ({region}{}) in {} of {} cases; worst {}",
+                m.name,
+                if m.region_matches { "" } else { ", not its effect's region" },
+                m.cases_caught.len(),
+                m.cases_run,
+                m.worst_case.as_deref().unwrap_or("")
+            ),
+            _ => println!("MISSED  {:28} in {} cases", m.name, m.cases_run),
+        }
+    }
+    for c in &r.false_alarm_cases {
+        println!("FALSE ALARM {c}");
+    }
+    for u in &r.untried {
+        println!("UNTRIED {u}: no case given shows its effect");
+    }
+    let caught = r.mutants.iter().filter(|m| m.caught).count();
+    println!(
+        "{caught} of {} mistakes caught ({:.1} %), {:.1} % through their effect's region; {} false alarms in {} clean cases; {:.1} s",
+        r.mutants.len(),
+        100.0 * r.detection_rate,
+        100.0 * r.region_rate,
+        r.false_alarms,
+        r.clean_cases,
+        r.seconds
+    );
+    println!("mutants: {}", out.join("index.html").display());
+    Ok(if r.passed() { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
 fn cost(scenes: Vec<PathBuf>, out: PathBuf, quick: bool, runs: Option<u64>) -> Result<ExitCode> {
     use compare::cost::{machine, study_scene, write, Grid};
     let mut grid = if quick { Grid::quick() } else { Grid::full() };
@@ -275,6 +368,7 @@ fn main() -> ExitCode {
             realtime::viewer::run_with(options, Box::new(compare::view::ReferencePanel::new())).map(|_| ExitCode::SUCCESS).map_err(anyhow::Error::new)
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
+        Command::Mutants { scenes, out, gate, quick, only } => mutants(scenes, out, gate, quick, only),
     };
     match result {
         Ok(code) => code,

@@ -34,12 +34,15 @@ pub struct CaptureOptions {
     /// What the frame shows (`scene::view`, default the colour); a debug view needs `msaa`
     /// 1. The HDR copy and the masks are of the same view.
     pub view: scene::View,
+    /// A mistake of the catalogue to draw into the frame ([`crate::mutants`]; default `None`,
+    /// the contract).
+    pub inject: Option<crate::Mutant>,
 }
 
 impl Default for CaptureOptions {
     /// Colour only, no MSAA.
     fn default() -> Self {
-        Self { hdr: false, masks: false, msaa: 1, view: scene::View::Color }
+        Self { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject: None }
     }
 }
 
@@ -133,7 +136,7 @@ impl Renderer {
         };
         let target = targets(COLOR_FORMAT, options.masks)?;
         let t = Instant::now();
-        let (plan, _) = self.render(prepared, scene, &TargetViews { view: options.view, ..target.views() })?;
+        let (plan, _) = self.render(prepared, scene, &TargetViews { view: options.view, inject: options.inject, ..target.views() })?;
         self.wait_idle()?;
         let render_ms = ms(t);
         let t = Instant::now();
@@ -151,7 +154,7 @@ impl Renderer {
         if options.masks && samples > 1 {
             let t = Instant::now();
             let target = Offscreen::for_scene(self, scene, COLOR_FORMAT, true)?;
-            self.render(prepared, scene, &TargetViews { view: options.view, ..target.views() })?;
+            self.render(prepared, scene, &TargetViews { view: options.view, inject: options.inject, ..target.views() })?;
             let back = target.read(self)?;
             masks = back.masks.map(|rgba| Image { width: w, height: h, rgba });
             masks_ms = Some(ms(t));
@@ -160,7 +163,7 @@ impl Renderer {
         let (hdr, depth, hdr_ms) = if options.hdr {
             let t = Instant::now();
             let target = targets(HDR_FORMAT, false)?;
-            self.render(prepared, scene, &TargetViews { view: options.view, ..target.views() })?;
+            self.render(prepared, scene, &TargetViews { view: options.view, inject: options.inject, ..target.views() })?;
             let back = target.read(self)?;
             let depth = target.read_depth(self)?;
             (Some(hdr_pixels(&back.color)), depth, Some(ms(t)))

@@ -27,6 +27,7 @@ pub mod error;
 pub mod flat;
 pub mod glass;
 pub mod halo;
+pub mod mutants;
 pub mod opaque;
 pub mod output;
 pub mod plan;
@@ -39,6 +40,7 @@ pub mod viewer;
 
 pub use capture::{CaptureOptions, Frame, Timings};
 pub use error::Error;
+pub use mutants::Mutant;
 pub use plan::{DrawRole, FramePlan, PipelineKey, ShaderKind};
 pub use prepared::Prepared;
 pub use renderer::{Renderer, TargetViews, COLOR_FORMAT, DEPTH_FORMAT, HDR_FORMAT, MASK_FORMAT, VERTEX_BYTES};

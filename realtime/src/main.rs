@@ -63,7 +63,8 @@ fn view(args: ViewArgs) -> Result<()> {
 #[derive(clap::Args)]
 struct RenderArgs {
     /// The scene file (TOML).
-    scene: PathBuf,
+    #[arg(required_unless_present = "inject")]
+    scene: Option<PathBuf>,
     /// Colour frame, RGB8 PNG. Required unless only the plan is asked for.
     #[arg(long, value_name = "FRAME.png")]
     out: Option<PathBuf>,
@@ -105,6 +106,10 @@ struct RenderArgs {
     /// Print a JSON record (plan, adapter, timings, outputs) on stdout.
     #[arg(long, visible_alias = "plan-json")]
     json: bool,
+    /// Draw the frame with one mistake of the catalogue injected (`--inject list` prints it;
+    /// docs/mutants.md describes each).
+    #[arg(long, value_name = "NAME|list")]
+    inject: Option<String>,
 }
 
 /// Opens `path` for writing now, so that an unwritable output fails before the render.
@@ -116,7 +121,13 @@ fn check_writable(path: &Path, what: &str) -> Result<bool> {
 }
 
 fn render(args: RenderArgs) -> Result<()> {
-    let mut scene = scene::load(&args.scene).map_err(anyhow::Error::new)?;
+    if args.inject.as_deref() == Some("list") {
+        print!("{}", realtime::Mutant::list());
+        return Ok(());
+    }
+    let inject = args.inject.as_deref().map(parse_mutant).transpose()?;
+    let Some(path) = &args.scene else { bail!("give a scene file to render (or --inject list for the catalogue)") };
+    let mut scene = scene::load(path).map_err(anyhow::Error::new)?;
     let overrides = Overrides {
         shading: args.shading,
         blinn: if args.blinn {
@@ -150,7 +161,7 @@ fn render(args: RenderArgs) -> Result<()> {
             created.push(p.clone());
         }
     }
-    let result = run(&args, &scene);
+    let result = run(&args, &scene, inject);
     if result.is_err() {
         for p in created {
             let _ = std::fs::remove_file(p);
@@ -159,7 +170,15 @@ fn render(args: RenderArgs) -> Result<()> {
     result
 }
 
-fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
+/// The mistake called `name`, or an error that lists the catalogue's names.
+fn parse_mutant(name: &str) -> Result<realtime::Mutant> {
+    realtime::Mutant::by_name(name).ok_or_else(|| {
+        let names: Vec<&str> = realtime::Mutant::ALL.iter().map(|m| m.name()).collect();
+        anyhow::anyhow!("--inject: no mistake {name:?} in the catalogue; one of: {}", names.join(", "))
+    })
+}
+
+fn run(args: &RenderArgs, scene: &scene::Scene, inject: Option<realtime::Mutant>) -> Result<()> {
     let renderer = realtime::Renderer::new_headless()?;
     let info = renderer.adapter_info().clone();
     renderer.check_samples(args.msaa)?;
@@ -168,10 +187,10 @@ fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
         bail!("--view {} is single-sample (it shows what each pixel centre sees): drop --msaa {}", args.view, args.msaa);
     }
     let (plan, timings) = match &args.out {
-        None if args.view != View::Color => (renderer.plan_with_view(scene, realtime::COLOR_FORMAT, false, args.view), None),
-        None => (renderer.plan_with_samples(scene, realtime::COLOR_FORMAT, false, args.msaa), None),
+        None => (renderer.plan_with(scene, realtime::COLOR_FORMAT, false, args.msaa, args.view, inject), None),
         Some(out) => {
-            let options = realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some(), msaa: args.msaa, view: args.view };
+            let options =
+                realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some(), msaa: args.msaa, view: args.view, inject };
             let frame = renderer.capture(scene, &options)?;
             realtime::output::write_color_png(out, &frame.color).with_context(|| format!("writing {}", out.display()))?;
             if let (Some(path), Some(hdr)) = (&args.exr, &frame.hdr) {
@@ -194,6 +213,7 @@ fn run(args: &RenderArgs, scene: &scene::Scene) -> Result<()> {
     if args.json {
         let record = serde_json::json!({
             "scene": args.scene,
+            "inject": inject,
             "adapter": { "name": info.name, "backend": format!("{:?}", info.backend), "driver": info.driver, "driver_info": info.driver_info },
             "outputs": { "color": args.out, "exr": args.exr, "masks": args.masks },
             "timings": timings,

@@ -7,6 +7,7 @@ use scene::{Effects, LightingEffect, MaterialKind, Scene, Shading, SpotModel, Vi
 use serde::Serialize;
 use std::fmt;
 
+use crate::mutants::Mutant;
 use crate::shaders::Maps;
 
 /// A depth or stencil comparison.
@@ -47,6 +48,8 @@ pub enum Cull {
 pub enum Blend {
     /// `src·α + dst·(1 − α)`, for colour and alpha alike.
     AlphaOver,
+    /// `src·α + dst`: only with the `glass-blend-additive` mistake injected.
+    Additive,
 }
 
 /// Which channel of the mask target a draw writes (with A = 255).
@@ -238,6 +241,15 @@ pub fn lighting_constants(blinn: bool, spot: SpotModel) -> Vec<Constant> {
     vec![Constant { name: "USE_BLINN", value: blinn as u32 as f64 }, Constant { name: "SPOT_MODEL", value: spot }]
 }
 
+/// `constants` with `MUTANT` set for a mistake injected through it (else unchanged: without an
+/// injection no pipeline sets `MUTANT`, whose WGSL default 0 is the contract).
+pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>) -> Vec<Constant> {
+    if let Some(code) = inject.and_then(Mutant::constant) {
+        constants.push(Constant { name: "MUTANT", value: code as f64 });
+    }
+    constants
+}
+
 /// Lower-case name of a spot model.
 pub fn spot_name(spot: SpotModel) -> &'static str {
     match spot {
@@ -273,9 +285,37 @@ pub struct PipelineKey {
     pub samples: u32,
     /// What the frame shows (`scene::view`).
     pub view: View,
+    /// A mistake of the catalogue injected into this pipeline (`None`: the contract).
+    pub inject: Option<Mutant>,
 }
 
 impl PipelineKey {
+    /// The fixed-function state: the role's, as the contract gives it, changed only by an
+    /// injected mistake of pipeline state.
+    pub fn state(&self) -> StatePlan {
+        let mut s = self.role.state();
+        match (self.inject, self.role) {
+            (Some(Mutant::EnemyDepthAlways), DrawRole::Halo { ally: false, .. }) => s.depth_compare = Compare::Always,
+            (Some(Mutant::AllyDepthLess), DrawRole::Halo { ally: true, .. }) => s.depth_compare = Compare::Less,
+            (Some(Mutant::AllyNoWriteOnDepthFail), DrawRole::HaloObject { ally: true, .. }) => {
+                if let Some(st) = s.stencil.as_mut() {
+                    st.depth_fail_op = StencilOp::Keep;
+                }
+            }
+            (Some(Mutant::GlassWritesDepth), DrawRole::Glass) => s.depth_write = true,
+            (Some(Mutant::GlassCullsBack), DrawRole::Glass) => s.cull = Cull::Back,
+            (Some(Mutant::GlassBlendAdditive), DrawRole::Glass) => s.blend = Some(Blend::Additive),
+            _ => {}
+        }
+        s
+    }
+
+    /// The pipeline constants: the shader's for the view, and `MUTANT` where a mistake of the
+    /// catalogue is injected through it.
+    pub fn constants(&self) -> Vec<Constant> {
+        with_mutant(self.shader.constants(self.view), self.inject)
+    }
+
     /// Whether the draw writes the colour target: in a surface view glass and halos (which
     /// own no depth) write none, so the view shows the depth owner behind them.
     pub fn writes_color(&self) -> bool {
@@ -293,6 +333,9 @@ impl PipelineKey {
         }
         if self.samples > 1 {
             s += &format!(" msaa{}", self.samples);
+        }
+        if let Some(m) = self.inject {
+            s += &format!(" inject {m}");
         }
         if self.view.is_surface() {
             s += &format!(" view {}", self.view);
@@ -369,7 +412,7 @@ pub struct ComputePlan {
     pub dispatches: Vec<FaceDispatch>,
     /// `(blinn, spot)` the pipeline is specialised for (not serialised).
     #[serde(skip)]
-    pub key: (bool, SpotModel),
+    pub key: (bool, SpotModel, Option<Mutant>),
 }
 
 /// The formats and size a frame is drawn into.
@@ -388,6 +431,8 @@ pub struct PlanTargets {
     pub samples: u32,
     /// What the frame shows (`scene::view`; debug views are single-sample).
     pub view: View,
+    /// A mistake of the catalogue injected into the frame (`None`: the contract).
+    pub inject: Option<Mutant>,
 }
 
 /// The whole frame: one optional compute pass, then one render pass with one clear and the
@@ -446,6 +491,7 @@ impl FramePlan {
                 masks: targets.masks,
                 samples: targets.samples,
                 view: targets.view,
+                inject: targets.inject,
             };
             let o = &scene.objects[i];
             if matches!(shader, ShaderKind::Lit { shading: Shading::Flat, .. }) && !flat_objects.contains(&i) {
@@ -467,9 +513,9 @@ impl FramePlan {
                 shader,
                 vertex_entry,
                 fragment_entry,
-                constants: shader.constants(targets.view),
+                constants: key.constants(),
                 textures: textures_of(scene, i, shader),
-                state: role.state(),
+                state: key.state(),
                 key,
             }
         };
@@ -489,27 +535,42 @@ impl FramePlan {
             }
         };
 
+        // The `one-stencil-bit` mistake gives every halo object bit 0.
+        let bit = |b: u32| if targets.inject == Some(Mutant::OneStencilBit) { 0 } else { b };
         let opaque: Vec<_> = effects.opaque.iter().map(|&i| draw(i, DrawRole::Opaque, material_shader(i, false))).collect();
         let halo_objects: Vec<_> = effects
             .halos
             .iter()
-            .map(|h| draw(h.object, DrawRole::HaloObject { bit: h.bit, ally: h.see_through }, material_shader(h.object, false)))
+            .map(|h| draw(h.object, DrawRole::HaloObject { bit: bit(h.bit), ally: h.see_through }, material_shader(h.object, false)))
             .collect();
         let glass: Vec<_> = effects.glass.iter().map(|&i| draw(i, DrawRole::Glass, material_shader(i, true))).collect();
-        let halos: Vec<_> =
-            effects.halos.iter().map(|h| draw(h.object, DrawRole::Halo { bit: h.bit, ally: h.see_through }, ShaderKind::Halo)).collect();
+        let halos: Vec<_> = effects
+            .halos
+            .iter()
+            .map(|h| draw(h.object, DrawRole::Halo { bit: bit(h.bit), ally: h.see_through }, ShaderKind::Halo))
+            .collect();
         let markers: Vec<_> = effects
             .light_markers
             .iter()
             .map(|&i| draw(i, DrawRole::LightMarker, ShaderKind::Unlit { textured: false, glass: false }))
             .collect();
-        for (step, name, draws) in [
+        let mut steps = vec![
             (1, "opaque", opaque),
             (2, "halo objects", halo_objects),
             (3, "glass", glass),
             (4, "halos", halos),
             (5, "light markers", markers),
-        ] {
+        ];
+        // Mistakes of draw order: the steps keep their numbers, in the wrong order.
+        match targets.inject {
+            Some(Mutant::HalosBeforeGlass) => steps.swap(2, 3),
+            Some(Mutant::GlassBeforeOpaque) => {
+                let glass = steps.remove(2);
+                steps.insert(0, glass);
+            }
+            _ => {}
+        }
+        for (step, name, draws) in steps {
             if !draws.is_empty() {
                 passes.push(PassPlan { step, name, draws });
             }
@@ -517,7 +578,7 @@ impl FramePlan {
 
         let compute = effects.lighting.filter(|_| !flat_objects.is_empty()).map(|l| ComputePlan {
             label: format!("flat: per-face components ({}, spot {})", if l.blinn { "blinn" } else { "phong highlights" }, spot_name(l.spot)),
-            constants: lighting_constants(l.blinn, l.spot),
+            constants: with_mutant(lighting_constants(l.blinn, l.spot), targets.inject),
             dispatches: flat_objects
                 .iter()
                 .map(|&i| {
@@ -530,7 +591,7 @@ impl FramePlan {
                     }
                 })
                 .collect(),
-            key: (l.blinn, l.spot),
+            key: (l.blinn, l.spot, targets.inject),
         });
 
         let blending = passes.iter().flat_map(|p| &p.draws).any(|d| d.state.blend.is_some());
@@ -627,8 +688,10 @@ impl fmt::Display for StatePlan {
                 Cull::None => "none",
             }
         )?;
-        if let Some(Blend::AlphaOver) = self.blend {
-            write!(f, ", blend src·α + dst·(1−α)")?;
+        match self.blend {
+            Some(Blend::AlphaOver) => write!(f, ", blend src·α + dst·(1−α)")?,
+            Some(Blend::Additive) => write!(f, ", blend src·α + dst")?,
+            None => {}
         }
         match self.stencil {
             None => write!(f, ", no stencil"),

@@ -25,6 +25,13 @@ fn cs_faces(@builtin(global_invocation_id) id: vec3<u32>) {
     let v0 = view_position(indices[3u * f]);
     let v1 = view_position(indices[3u * f + 1u]);
     let v2 = view_position(indices[3u * f + 2u]);
-    let face = flat_face_inputs(v0, v1, v2);
+    var face = flat_face_inputs(v0, v1, v2);
+    if MUTANT == M_FLAT_VERTEX0_NOT_CENTROID {
+        face.centroid = v0;
+    }
+    if MUTANT == M_FLAT_FIRST_VERTEX_NORMAL {
+        let b = indices[3u * f] * FLOATS_PER_VERTEX;
+        face.normal = safe_normalize(object.normal_matrix * vec3<f32>(vertices[b + 3u], vertices[b + 4u], vertices[b + 5u]));
+    }
     faces[f] = FlatFace(block_components(face.centroid, face.normal), face.normal, view_spots(face.centroid));
 }

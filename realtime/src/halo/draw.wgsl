@@ -5,7 +5,15 @@
 
 @vertex
 fn vs_halo(v: VertexInput) -> @builtin(position) vec4<f32> {
-    let p = v.position + safe_normalize(v.normal) * object.halo_thickness;
+    var n = safe_normalize(v.normal);
+    if MUTANT == M_HALO_NORMAL_UNNORMALIZED {
+        n = v.normal;
+    }
+    var thickness = object.halo_thickness;
+    if MUTANT == M_HALO_THICKNESS_0_12 {
+        thickness = 1.2 * object.halo_thickness;
+    }
+    let p = v.position + n * thickness;
     return object.clip_from_object * vec4<f32>(p, 1.0);
 }
 

@@ -20,7 +20,7 @@ fn vs_phong(v: VertexInput) -> PhongVaryings {
     out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
     out.uv = v.uv;
     out.position_view = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
-    out.normal_view = object.normal_matrix * v.normal;
+    out.normal_view = object_normal_view(v.normal);
     return out;
 }
 
@@ -60,7 +60,7 @@ struct GouraudVertex {
 fn gouraud_vertex(v: VertexInput) -> GouraudVertex {
     let p = (object.view_from_object * vec4<f32>(v.position, 1.0)).xyz;
     // block_components normalizes N itself; the views normalize the interpolated N per fragment.
-    let n = object.normal_matrix * v.normal;
+    let n = object_normal_view(v.normal);
     let c = block_components(p, n);
     let clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
     return GouraudVertex(GouraudVaryings(clip, v.uv, c.emission, c.ambient, c.diffuse, c.specular), p, n);
@@ -75,7 +75,10 @@ fn vs_gouraud(v: VertexInput) -> GouraudVaryings {
 fn fs_gouraud(in: GouraudVaryings) -> FragOut {
     let m = sample_maps(in.uv);
     let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
-    let rgb = combine_components(c, m.diffuse.rgb, m.specular);
+    var rgb = combine_components(c, m.diffuse.rgb, m.specular);
+    if MUTANT == M_GOURAUD_ONE_COLOUR {
+        rgb = (c.emission + c.ambient + c.diffuse + c.specular) * m.diffuse.rgb;
+    }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
 }
 

@@ -14,7 +14,7 @@ struct UnlitVaryings {
 // The texture × colour of a fragment at `uv`, discarded below the alpha threshold.
 fn unlit_color(uv: vec2<f32>) -> vec4<f32> {
     let c = sample_color_texture(uv) * object.color;
-    if UNLIT_TEXTURED && c.a < 0.3 {
+    if UNLIT_TEXTURED && alpha_discarded(c.a) {
         discard;
     }
     return c;

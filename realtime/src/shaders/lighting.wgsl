@@ -51,12 +51,50 @@ override USE_BLINN: bool = false;
 // SPOT_OFF, SPOT_OPENGL or SPOT_DIRECT3D.
 override SPOT_MODEL: u32 = 0u;
 
+// A mistake of the catalogue (realtime::mutants), injected by name for `compare mutants`; 0,
+// the default, is the contract, and no pipeline sets it unless a mistake is injected. Each
+// branch on it below is one mistake.
+override MUTANT: u32 = 0u;
+const M_NORMALIZE_BEFORE_RASTER: u32 = 1u;
+const M_NO_NORMAL_MATRIX: u32 = 2u;
+const M_SPOT_DIR_NOT_NEGATED: u32 = 3u;
+const M_D3D_GATED: u32 = 4u;
+const M_OPENGL_NO_EXPONENT: u32 = 5u;
+const M_BLINN_HALF_UNNORMALIZED: u32 = 6u;
+const M_SPECULAR_WITHOUT_NDOTL: u32 = 7u;
+const M_NO_GLOBAL_AMBIENT: u32 = 8u;
+const M_AMBIENT_NOT_SPOTTED: u32 = 9u;
+const M_SHININESS_90PCT: u32 = 10u;
+const M_NO_EMISSION: u32 = 11u;
+const M_WORLD_SPACE_LIGHTS: u32 = 12u;
+const M_SPECULAR_MAP_IGNORED: u32 = 13u;
+const M_DIFFUSE_MAP_ON_SPECULAR: u32 = 14u;
+const M_DIFFUSE_MAP_ON_EMISSION: u32 = 15u;
+const M_ALPHA_THRESHOLD_0_5: u32 = 16u;
+const M_NO_ALPHA_DISCARD: u32 = 17u;
+const M_FLAT_FIRST_VERTEX_NORMAL: u32 = 18u;
+const M_FLAT_VERTEX0_NOT_CENTROID: u32 = 19u;
+const M_GOURAUD_ONE_COLOUR: u32 = 20u;
+const M_HALO_THICKNESS_0_12: u32 = 21u;
+const M_HALO_NORMAL_UNNORMALIZED: u32 = 22u;
+
 // ---- defined values -----------------------------------------------------------------------
 
 // `dot(v, v)` below this is a zero vector (scene::shading::NORMALIZE_MIN_LENGTH_SQUARED).
 const NORMALIZE_MIN_LENGTH_SQUARED: f32 = 1e-30;
 const DEGREES_TO_RADIANS: f32 = 0.017453292519943295;
 const ALPHA_DISCARD_THRESHOLD: f32 = 0.3;
+
+// Whether a texel of alpha `a` is discarded (below ALPHA_DISCARD_THRESHOLD).
+fn alpha_discarded(a: f32) -> bool {
+    if MUTANT == M_NO_ALPHA_DISCARD {
+        return false;
+    }
+    if MUTANT == M_ALPHA_THRESHOLD_0_5 {
+        return a < 0.5;
+    }
+    return a < ALPHA_DISCARD_THRESHOLD;
+}
 
 // WGSL has no isinf / isnan, and a compiler may fold `x != x` away: look at the exponent bits.
 fn is_finite_f32(x: f32) -> bool {
@@ -102,7 +140,7 @@ fn diffuse_factor(n: vec3<f32>, l: vec3<f32>) -> f32 {
 
 // `max(dot(reflect(−L, N), O), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
 fn phong_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f32 {
-    if dot(n, l) <= 0.0 {
+    if dot(n, l) <= 0.0 && MUTANT != M_SPECULAR_WITHOUT_NDOTL {
         return 0.0;
     }
     return safe_pow(max(dot(reflect(-l, n), o), 0.0), shininess);
@@ -110,8 +148,11 @@ fn phong_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f
 
 // `max(dot(normalize(L + O), N), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
 fn blinn_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f32 {
-    if dot(n, l) <= 0.0 {
+    if dot(n, l) <= 0.0 && MUTANT != M_SPECULAR_WITHOUT_NDOTL {
         return 0.0;
+    }
+    if MUTANT == M_BLINN_HALF_UNNORMALIZED {
+        return safe_pow(max(dot(l + o, n), 0.0), shininess);
     }
     return safe_pow(max(dot(safe_normalize(l + o), n), 0.0), shininess);
 }
@@ -126,6 +167,9 @@ fn spot_factor_opengl(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
     if cos_gamma <= cos_delta {
         return 0.0;
     }
+    if MUTANT == M_OPENGL_NO_EXPONENT {
+        return 1.0;
+    }
     return safe_pow(max(cos_gamma, 0.0), exponent);
 }
 
@@ -133,6 +177,9 @@ fn spot_factor_opengl(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
 // inner cone): 1 inside δ, 0 past the outer cone, smooth between; where the edges meet or
 // reverse (openings of 0°, 90° and more) the step of spot_smoothstep, OpenGL's hard cone cosγ > cosδ.
 fn spot_factor_direct3d(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
+    if MUTANT == M_D3D_GATED && cos_gamma <= cos_delta {
+        return 0.0;
+    }
     return spot_smoothstep(spot_direct3d_outer(cos_delta, exponent), cos_delta, cos_gamma);
 }
 
@@ -185,15 +232,23 @@ fn spot_factor(l: vec3<f32>, light: ShadingLight, s: ShadingSettings) -> f32 {
 fn accumulate_light(c: Components, p: vec3<f32>, n: vec3<f32>, o: vec3<f32>, mat: Material, light: ShadingLight, s: ShadingSettings) -> Components {
     let l = safe_normalize(light.position - p);
     let spot = spot_factor(l, light, s);
+    var shininess = mat.shininess;
+    if MUTANT == M_SHININESS_90PCT {
+        shininess = 0.9 * mat.shininess;
+    }
     var spec: f32;
     if USE_BLINN {
-        spec = blinn_specular(n, l, o, mat.shininess);
+        spec = blinn_specular(n, l, o, shininess);
     } else {
-        spec = phong_specular(n, l, o, mat.shininess);
+        spec = phong_specular(n, l, o, shininess);
+    }
+    var ambient_spot = spot;
+    if MUTANT == M_AMBIENT_NOT_SPOTTED {
+        ambient_spot = 1.0;
     }
     return Components(
         c.emission,
-        c.ambient + (mat.ambient * light.ambient) * spot,
+        c.ambient + (mat.ambient * light.ambient) * ambient_spot,
         c.diffuse + (mat.diffuse * light.diffuse) * (spot * diffuse_factor(n, l)),
         c.specular + (mat.specular * light.specular) * (spot * spec),
     );
@@ -209,9 +264,18 @@ fn light_components(
     lights: array<ShadingLight, 3>,
     s: ShadingSettings,
 ) -> Components {
-    let n = safe_normalize(n_in);
+    var n = safe_normalize(n_in);
+    if MUTANT == M_NORMALIZE_BEFORE_RASTER {
+        n = n_in;
+    }
     let o = safe_normalize(-p);
     var c = Components(mat.emission, mat.ambient * s.global_ambient, vec3<f32>(0.0), vec3<f32>(0.0));
+    if MUTANT == M_NO_EMISSION {
+        c.emission = vec3<f32>(0.0);
+    }
+    if MUTANT == M_NO_GLOBAL_AMBIENT {
+        c.ambient = vec3<f32>(0.0);
+    }
     c = accumulate_light(c, p, n, o, mat, lights[0], s);
     c = accumulate_light(c, p, n, o, mat, lights[1], s);
     c = accumulate_light(c, p, n, o, mat, lights[2], s);
@@ -241,5 +305,14 @@ fn flat_face_inputs(v0: vec3<f32>, v1: vec3<f32>, v2: vec3<f32>) -> FaceInputs {
 
 // `emission + (ambient + diffuse) · diffuse_map.rgb + specular · specular_map`.
 fn combine_components(c: Components, diffuse_map: vec3<f32>, specular_map: f32) -> vec3<f32> {
+    if MUTANT == M_SPECULAR_MAP_IGNORED {
+        return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular;
+    }
+    if MUTANT == M_DIFFUSE_MAP_ON_SPECULAR {
+        return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular * specular_map * diffuse_map;
+    }
+    if MUTANT == M_DIFFUSE_MAP_ON_EMISSION {
+        return (c.emission + c.ambient + c.diffuse) * diffuse_map + c.specular * specular_map;
+    }
     return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular * specular_map;
 }

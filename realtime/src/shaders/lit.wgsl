@@ -10,8 +10,30 @@ fn view_light(l: Light) -> ShadingLight {
     if SPOT_MODEL != SPOT_OFF {
         let rot = mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz);
         axis = safe_normalize(rot * (-l.spot_direction));
+        if MUTANT == M_SPOT_DIR_NOT_NEGATED {
+            axis = safe_normalize(rot * l.spot_direction);
+        }
+        if MUTANT == M_WORLD_SPACE_LIGHTS {
+            axis = safe_normalize(-l.spot_direction);
+        }
+    }
+    if MUTANT == M_WORLD_SPACE_LIGHTS {
+        return ShadingLight(l.ambient, l.diffuse, l.specular, l.position, axis);
     }
     return ShadingLight(l.ambient, l.diffuse, l.specular, (m * vec4<f32>(l.position, 1.0)).xyz, axis);
+}
+
+// An object normal in view space, `normal_matrix · n`, not normalized (E19: that is done after
+// rasterization).
+fn object_normal_view(n: vec3<f32>) -> vec3<f32> {
+    if MUTANT == M_NO_NORMAL_MATRIX {
+        let m = object.view_from_object;
+        return mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz) * n;
+    }
+    if MUTANT == M_NORMALIZE_BEFORE_RASTER {
+        return safe_normalize(object.normal_matrix * n);
+    }
+    return object.normal_matrix * n;
 }
 
 fn view_lights() -> array<ShadingLight, 3> {

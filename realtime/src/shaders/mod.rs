@@ -78,7 +78,7 @@ const MAPS_SAMPLING: &str = "struct MapSamples { diffuse: vec4<f32>, specular: f
 fn sample_maps(uv: vec2<f32>) -> MapSamples {
     let d = sample_diffuse_map(uv);
     let s = sample_specular_map(uv);
-    if DIFFUSE_MAP && d.a < ALPHA_DISCARD_THRESHOLD {
+    if DIFFUSE_MAP && alpha_discarded(d.a) {
         discard;
     }
     return MapSamples(d, s);

@@ -156,6 +156,7 @@ impl SceneTarget {
             resolve: None,
             view: scene::View::Color,
             stencil: self.stencil_view.as_ref(),
+            inject: None,
         }
     }
 }

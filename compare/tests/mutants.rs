@@ -1,0 +1,109 @@
+//! The mutation catalogue end to end: every mistake reaches the frame of a quick case it applies
+//! to (and nothing else changes without one), and `compare mutants` records, pages and exits as
+//! it says.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use compare::backends::Realtime;
+use compare::mutants::QUICK_CASES;
+use compare::report::{cases_of, CaseRenderer};
+use realtime::Mutant;
+
+fn temp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("verity-mutants-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The quick cases, each as a scene with its overrides applied.
+fn quick_scenes() -> Vec<(String, scene::Scene)> {
+    let mut paths = scene::bundled_scenes();
+    paths.extend(std::fs::read_dir(scene::assets_dir().join("scenes/hard")).unwrap().map(|e| e.unwrap().path()));
+    let mut out = vec![];
+    for p in paths {
+        let s = scene::load(&p).unwrap();
+        for case in cases_of(&s) {
+            if QUICK_CASES.contains(&case.id().as_str()) {
+                let mut cs = s.clone();
+                case.overrides(None).apply(&mut cs).unwrap();
+                out.push((case.id(), cs));
+            }
+        }
+    }
+    assert_eq!(out.len(), QUICK_CASES.len(), "every quick case found");
+    out
+}
+
+#[test]
+fn every_mistake_changes_a_quick_frame_and_no_injection_changes_none() {
+    let mut r = Realtime::new().unwrap();
+    let scenes = quick_scenes();
+    let mut clean = vec![];
+    for (_, s) in &scenes {
+        r.inject = None;
+        let a = r.render(s, scene::View::Color).unwrap();
+        let b = r.render(s, scene::View::Color).unwrap();
+        assert!(a.color.rgba == b.color.rgba, "a clean frame is reproducible");
+        clean.push(a);
+    }
+    let mut silent = vec![];
+    for &m in Mutant::ALL {
+        r.inject = Some(m);
+        let mut applies = 0;
+        let mut changed = false;
+        for ((_, s), c) in scenes.iter().zip(&clean) {
+            if !m.applies_to(s) {
+                continue;
+            }
+            applies += 1;
+            let f = r.render(s, scene::View::Color).unwrap();
+            changed |= f.color.rgba != c.color.rgba || f.masks.rgba != c.masks.rgba;
+        }
+        if applies == 0 || !changed {
+            silent.push(format!("{m}: applies to {applies} quick cases, changes {}", if changed { "a frame" } else { "none" }));
+        }
+    }
+    assert!(silent.is_empty(), "mistakes the quick cases cannot show:\n{}", silent.join("\n"));
+}
+
+#[test]
+fn plans_without_an_injection_set_no_mutant_constant() {
+    let r = realtime::Renderer::new_headless().unwrap();
+    for (id, s) in quick_scenes() {
+        let plan = r.plan_with(&s, realtime::COLOR_FORMAT, true, 1, scene::View::Color, None);
+        for d in plan.draws() {
+            assert!(d.constants.iter().all(|c| c.name != "MUTANT"), "{id}: {} sets MUTANT", d.label);
+        }
+        let injected = r.plan_with(&s, realtime::COLOR_FORMAT, true, 1, scene::View::Color, Some(Mutant::NoEmission));
+        assert!(injected.draws().all(|d| d.constants.iter().any(|c| c.name == "MUTANT" && c.value == 11.0)), "{id}: every draw of an injected frame sets it");
+    }
+}
+
+#[test]
+fn mutants_cli_records_catches_and_exits() {
+    let bin = || Command::new(env!("CARGO_BIN_EXE_compare"));
+    let d = temp("cli");
+    let scene = scene::assets_dir().join("scenes/hard/emission-maps.toml");
+    // One mistake this scene shows: caught, no false alarm, exit 0.
+    let out = bin().args(["mutants", scene.to_str().unwrap(), "--only", "no-emission", "--out", d.to_str().unwrap()]).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join("mutants.json")).unwrap()).unwrap();
+    let m = &json["mutants"][0];
+    assert_eq!((m["name"].as_str(), m["caught"].as_bool()), (Some("no-emission"), Some(true)), "{json}");
+    assert!(m["metric"].is_string() && m["region"].is_string() && m["worst_case"].is_string(), "{m}");
+    assert_eq!(json["false_alarms"], 0);
+    assert!(d.join("no-emission/realtime.png").exists() && d.join("no-emission/flip.png").exists(), "the worst case's frames");
+    assert!(std::fs::read_to_string(d.join("index.html")).unwrap().contains("1 of 1 mistakes caught"));
+    // A mistake this scene cannot show (no glass): untried, so the run does not pass.
+    let out = bin().args(["mutants", scene.to_str().unwrap(), "--only", "glass-culls-back", "--out", d.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("UNTRIED glass-culls-back"));
+    // Errors: an unknown mistake, a missing scene.
+    let out = bin().args(["mutants", "--only", "nope", "--out", d.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = bin().args(["mutants", "/nonexistent.toml", "--out", d.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
