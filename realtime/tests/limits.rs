@@ -19,6 +19,29 @@ fn heavy() -> MutexGuard<'static, ()> {
     LOCK.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// Whether the renderer runs on lavapipe, whose own figures (2 GiB per allocation, 16384 per
+/// texture side) the tests check; elsewhere they check only that nothing panics and that what
+/// is refused is refused with the right error.
+fn lavapipe() -> bool {
+    renderer().adapter_info().name.contains("llvmpipe")
+}
+
+/// The device's largest texture side (16384 on lavapipe).
+fn max_side() -> u32 {
+    renderer().device().limits().max_texture_dimension_2d
+}
+
+/// On lavapipe, `result` must be `Error::OutOfMemory`; elsewhere (more memory per allocation)
+/// it may also succeed.
+fn out_of_memory_on_lavapipe<T>(what: &str, result: Result<T, Error>) {
+    match result {
+        Err(Error::OutOfMemory { .. }) => {}
+        Ok(_) if !lavapipe() => {}
+        Ok(_) => panic!("{what}: rendered past lavapipe's 2 GiB per texture"),
+        Err(e) => panic!("{what}: {e}"),
+    }
+}
+
 fn sized(name: &str, size: [u32; 2]) -> Scene {
     let mut s = bundled(name);
     s.size = size;
@@ -88,7 +111,9 @@ fn png_size(path: &std::path::Path) -> (u32, u32) {
 fn limits_device_reports_what_docs_limits_says() {
     let l = renderer().device().limits();
     eprintln!("device limits: {l:#?}");
-    assert_eq!(l.max_texture_dimension_2d, 16384, "lavapipe's largest 2D texture side (the frame's limit)");
+    if lavapipe() {
+        assert_eq!(l.max_texture_dimension_2d, 16384, "lavapipe's largest 2D texture side (the frame's limit)");
+    }
     assert_eq!(u64::from(l.max_storage_buffer_binding_size), 128 << 20, "WebGPU's default storage binding");
     assert_eq!(l.max_buffer_size, 256 << 20, "WebGPU's default buffer size");
 }
@@ -146,17 +171,18 @@ fn limits_frame_16384_squared_reads_back_in_strips() {
 #[test]
 fn limits_frame_sides_at_16384_render_and_16385_is_refused() {
     let r = renderer();
-    for size in [[16384, 1], [1, 16384], [16384, 16]] {
+    let max = max_side();
+    for size in [[max, 1], [1, max], [max, 16]] {
         let f = r.capture(&sized("stencil", size), &CaptureOptions { masks: true, hdr: true, ..color_only() }).unwrap_or_else(|e| panic!("{size:?}: {e}"));
         assert_eq!([f.color.width, f.color.height], size);
         assert_eq!(f.hdr.as_ref().map(Vec::len), Some((size[0] * size[1]) as usize));
     }
-    for size in [[16385, 1], [1, 16385], [16385, 16385]] {
+    for size in [[max + 1, 1], [1, max + 1], [max + 1, max + 1]] {
         let e = r.capture(&sized("stencil", size), &color_only()).expect_err("past max_texture_dimension_2d");
-        assert_eq!(limit_of(&e), Some(("max_texture_dimension_2d", 16384)), "{size:?}: {e}");
-        assert!(e.to_string().contains("max_texture_dimension_2d = 16384"), "{e}");
+        assert_eq!(limit_of(&e), Some(("max_texture_dimension_2d", max as u64)), "{size:?}: {e}");
+        assert!(e.to_string().contains(&format!("max_texture_dimension_2d = {max}")), "{e}");
         let e = realtime::Offscreen::new(r, size, COLOR_FORMAT, realtime::DEPTH_FORMAT, false).expect_err("targets refused too");
-        assert_eq!(limit_of(&e), Some(("max_texture_dimension_2d", 16384)), "{e}");
+        assert_eq!(limit_of(&e), Some(("max_texture_dimension_2d", max as u64)), "{e}");
     }
     for size in [[0, 1], [1, 0]] {
         let e = r.capture(&sized("lighting", size), &color_only()).expect_err("no pixels");
@@ -205,9 +231,14 @@ fn limits_msaa4_16384x8192_renders_and_8193_rows_run_out_of_memory() {
     eprintln!("lighting 16384x8192 msaa 4: {:.1} s", t.elapsed().as_secs_f64());
     assert_eq!([f.color.width, f.color.height], [16384, 8192]);
     drop(f);
-    let e = r.capture(&sized("lighting", [16384, 8193]), &CaptureOptions { msaa: 4, ..color_only() }).expect_err("past 2 GiB");
-    assert!(matches!(e, Error::OutOfMemory { .. }), "{e}");
-    assert!(e.to_string().contains("4 samples per pixel"), "{e}");
+    let past = r.capture(&sized("lighting", [16384, 8193]), &CaptureOptions { msaa: 4, ..color_only() });
+    if let Err(e) = &past {
+        assert!(e.to_string().contains("4 samples per pixel"), "{e}");
+    }
+    out_of_memory_on_lavapipe("lighting 16384x8193 msaa 4", past);
+    if !lavapipe() {
+        return;
+    }
     let o = realtime_cli(&["render", &scene_path("lighting"), "--size", "16384x8193", "--msaa", "4", "--out", "/tmp/verity-limits-never.png"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("ran out of memory") && !stderr(&o).contains("panicked"), "{}", stderr(&o));
@@ -235,8 +266,7 @@ fn limits_stencil_and_hdr_msaa4_targets_at_2_gib() {
     drop(f);
     for options in [CaptureOptions { msaa: 4, ..color_only() }, CaptureOptions { msaa: 4, hdr: true, ..color_only() }] {
         let scene = if options.hdr { "lighting" } else { "stencil" };
-        let e = r.capture(&sized(scene, [16384, 4097]), &options).expect_err("past 2 GiB");
-        assert!(matches!(e, Error::OutOfMemory { .. }), "{scene} {options:?}: {e}");
+        out_of_memory_on_lavapipe(&format!("{scene} 16384x4097 {options:?}"), r.capture(&sized(scene, [16384, 4097]), &options));
     }
 }
 
@@ -496,12 +526,13 @@ fn limits_texture_sides_at_16384() {
         s.textures[t] = scene::Texture::new("wide", scene::Image::solid(w, h, [200, 100, 50, 255]));
         s
     };
-    for (w, h) in [(16384, 1), (1, 16384)] {
+    let max = max_side();
+    for (w, h) in [(max, 1), (1, max)] {
         r.capture(&with_map(w, h), &color_only()).unwrap_or_else(|e| panic!("{w}x{h}: {e}"));
     }
-    for (w, h) in [(16385, 1), (1, 16385)] {
+    for (w, h) in [(max + 1, 1), (1, max + 1)] {
         let e = r.capture(&with_map(w, h), &color_only()).expect_err("past max_texture_dimension_2d");
-        assert_eq!(limit_of(&e), Some(("max_texture_dimension_2d", 16384)), "{w}x{h}: {e}");
+        assert_eq!(limit_of(&e), Some(("max_texture_dimension_2d", max as u64)), "{w}x{h}: {e}");
     }
 }
 
