@@ -26,15 +26,17 @@ use crate::report::{cases_of, compare_rendered, save_png, Case, CaseRenderer, Re
 /// The cases of the quick run (`--quick`): a subset of the gated report's cases that still
 /// shows every mistake of the catalogue (chosen from the full run, see docs/mutants.md).
 pub const QUICK_CASES: &[&str] = &[
+    // The bundled scenes, once each (the clean renderer must pass them too).
     "lighting/phong-blinn-direct3d",
-    "lighting/gouraud-phong-opengl",
-    "lighting/flat-blinn-direct3d",
     "stencil/default",
-    "hard/emission-maps/phong-phong-nospot",
+    // A set cover of the full run: each mistake is caught by at least one of these.
+    "hard/emission-maps/flat-blinn-opengl",
+    "hard/emission-maps/gouraud-blinn-nospot",
     "hard/glass-behind/default",
-    "hard/halo-overlap/default",
-    "hard/mirror-scale/phong-phong-opengl",
+    "hard/halos-8/default",
+    "hard/zero-normals/phong-blinn-direct3d",
     "hard/grazing/phong-phong-nospot",
+    "hard/singular-scale/phong-blinn-nospot",
 ];
 
 /// Options of a mutants run.
