@@ -223,10 +223,21 @@ fn gouraud_blend_is_barycentric() {
 
 #[test]
 fn f32_and_f64_agree_on_ordinary_inputs() {
+    // Both lights inside their cones (the spot axis a few degrees off the direction to the
+    // point, within the 20° opening) and near the mirror direction of the eye, so every term
+    // (ambient, diffuse, a real highlight, the spot factor) is compared, in every spot model and
+    // with both highlight models.
     let p = v(0.3, -0.2, -4.0);
-    let n = v(0.1, 0.9, 0.3);
-    let lights = [one_light(v(1.5, 2.0, 1.0), safe_normalize(v(-1.0, -1.0, 0.0))), one_light(v(-1.0, 1.0, -2.0), v(0.0, -1.0, 0.0))];
-    let c64 = light_components(p, n, &mat(), &lights, &settings(SpotModel::OpenGl));
+    let n = safe_normalize(v(0.1, 0.9, 0.3));
+    let o = safe_normalize(-p);
+    let mirror = n.scale(2.0 * n.dot(o)) - o;
+    let off = |d: V, by: V| safe_normalize(d + by);
+    let l1 = off(mirror, v(0.02, 0.0, 0.01));
+    let l2 = off(mirror, v(-0.03, 0.01, 0.02));
+    let lights = [
+        one_light(p + l1.scale(3.0), off(l1, v(0.0, 0.05, 0.05))),
+        one_light(p + l2.scale(5.0), off(l2, v(0.06, 0.0, -0.04))),
+    ];
     let to32 = |x: V| V3::<f32>::from_f64(x.to_f64());
     let m = mat();
     let m32 = ShadingMaterial { emission: to32(m.emission), ambient: to32(m.ambient), diffuse: to32(m.diffuse), specular: to32(m.specular), shininess: 100.0f32 };
@@ -234,11 +245,24 @@ fn f32_and_f64_agree_on_ordinary_inputs() {
         .iter()
         .map(|l| ShadingLight { ambient: to32(l.ambient), diffuse: to32(l.diffuse), specular: to32(l.specular), position: to32(l.position), spot_axis: to32(l.spot_axis) })
         .collect();
-    let s32 = ShadingSettings { global_ambient: V3::splat(0.2f32), blinn: false, spot: SpotModel::OpenGl, spot_exponent: 1.0f32, cos_cutoff: spot_cos_cutoff(20.0f32) };
-    let c32 = light_components(to32(p), to32(n), &m32, &l32, &s32);
-    for (a, b) in [(c64.ambient, c32.ambient), (c64.diffuse, c32.diffuse), (c64.specular, c32.specular)] {
-        for (x, y) in a.to_f64().iter().zip(b.to_f64()) {
-            assert!((x - y).abs() < 1e-5, "f64 {x} vs f32 {y}");
+    for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
+        for blinn in [false, true] {
+            let s64 = ShadingSettings { blinn, ..settings(spot) };
+            let s32 = ShadingSettings { global_ambient: V3::splat(0.2f32), blinn, spot, spot_exponent: 1.0f32, cos_cutoff: spot_cos_cutoff(20.0f32) };
+            for light in &lights {
+                let l = safe_normalize(light.position - p);
+                assert!(spot_factor(l, light, &s64) > 0.9, "{spot:?}: the light is inside its cone");
+            }
+            let c64 = light_components(p, n, &m, &lights, &s64);
+            let c32 = light_components(to32(p), to32(n), &m32, &l32, &s32);
+            // A real highlight and real diffuse light from both lights (one light gives at most
+            // 0.5 specular and 0.8 diffuse in red).
+            assert!(c64.specular.x > 0.6 && c64.diffuse.x > 0.5, "{spot:?} blinn {blinn}: {c64:?}");
+            for (a, b) in [(c64.emission, c32.emission), (c64.ambient, c32.ambient), (c64.diffuse, c32.diffuse), (c64.specular, c32.specular)] {
+                for (x, y) in a.to_f64().iter().zip(b.to_f64()) {
+                    assert!((x - y).abs() < 1e-5 * x.abs().max(1.0), "{spot:?} blinn {blinn}: f64 {x} vs f32 {y}");
+                }
+            }
         }
     }
 }
@@ -335,4 +359,26 @@ proptest! {
         let (centroid, n) = flat_face_inputs([a, b, c]);
         prop_assert!(centroid.is_finite() && n.is_finite());
     }
+}
+
+#[test]
+fn spot_direct3d_outer_edge_rounding_onto_the_inner_one_is_the_hard_cone() {
+    // In f32, cos(0.005°) rounds to exactly 1, so cos δ^(1.01 + c/2) = 1 = cos δ: equal edges.
+    let cd = spot_cos_cutoff(0.005f32);
+    assert_eq!(cd, 1.0f32);
+    assert_eq!(spot_direct3d_outer(cd, 0.0), cd, "the outer edge rounds onto the inner one");
+    for cg in [1.0f32, 0.9999999, 0.5, -1.0] {
+        assert_eq!(spot_factor_direct3d(cg, cd, 0.0), 0.0, "strict step at 1: dark, as OpenGL (cos γ {cg})");
+    }
+    // In f64 the same opening keeps two edges 3.8e-11 apart: a (very thin) band, no step.
+    let cd64 = spot_cos_cutoff(0.005f64);
+    let outer64 = spot_direct3d_outer(cd64, 0.0);
+    assert!(outer64 < cd64 && cd64 < 1.0);
+    assert_eq!(spot_factor_direct3d(1.0, cd64, 0.0), 1.0);
+    let mid = spot_factor_direct3d(0.5 * (outer64 + cd64), cd64, 0.0);
+    assert!((mid - 0.5).abs() < 1e-3, "half-way in the f64 band: {mid}");
+    // c = 500 in f32 flushes the outer cosine of a 60° cone (0.5^251) to 0: a band to 90°.
+    let c60 = spot_cos_cutoff(60.0f32);
+    assert_eq!(spot_direct3d_outer(c60, 500.0), 0.0);
+    assert!(spot_factor_direct3d(0.25f32, c60, 500.0) > 0.0 && spot_factor_direct3d(0.0f32, c60, 500.0) == 0.0);
 }
