@@ -354,7 +354,7 @@ pub enum MeshSpec {
         rings: u32,
     },
     /// [`primitives::cube`].
-    Cube,
+    Cube {},
     /// [`primitives::plane`].
     Plane {
         /// Edge length.
@@ -367,7 +367,7 @@ pub enum MeshSpec {
         uv_repeat: Option<f32>,
     },
     /// [`primitives::ground`].
-    Ground,
+    Ground {},
     /// [`primitives::rock`].
     Rock {
         /// Noise seed.
@@ -377,9 +377,9 @@ pub enum MeshSpec {
         roughness: Option<f32>,
     },
     /// [`primitives::glass_wall`].
-    GlassWall,
+    GlassWall {},
     /// [`primitives::skybox`].
-    Skybox,
+    Skybox {},
 }
 
 mod write;
@@ -495,7 +495,7 @@ impl Resolver<'_> {
                 }
                 (format!("sphere {segments}x{rings}"), primitives::uv_sphere(*segments, *rings), Default::default())
             }
-            MeshSpec::Cube => ("cube".into(), primitives::cube(), Default::default()),
+            MeshSpec::Cube {} => ("cube".into(), primitives::cube(), Default::default()),
             MeshSpec::Plane { size, divisions, uv_repeat } => {
                 let d = divisions.unwrap_or(1);
                 let rep = uv_repeat.unwrap_or(1.0);
@@ -504,7 +504,7 @@ impl Resolver<'_> {
                 }
                 (format!("plane {size}"), primitives::plane(*size, d, rep), Default::default())
             }
-            MeshSpec::Ground => ("ground".into(), primitives::ground(), Default::default()),
+            MeshSpec::Ground {} => ("ground".into(), primitives::ground(), Default::default()),
             MeshSpec::Rock { seed, roughness } => {
                 let r = roughness.unwrap_or(0.25);
                 if !(0.0..=0.9).contains(&r) {
@@ -512,8 +512,8 @@ impl Resolver<'_> {
                 }
                 (format!("rock {seed}"), primitives::rock(*seed, r), Default::default())
             }
-            MeshSpec::GlassWall => ("glass wall".into(), primitives::glass_wall(), Default::default()),
-            MeshSpec::Skybox => ("skybox".into(), primitives::skybox(), Default::default()),
+            MeshSpec::GlassWall {} => ("glass wall".into(), primitives::glass_wall(), Default::default()),
+            MeshSpec::Skybox {} => ("skybox".into(), primitives::skybox(), Default::default()),
         };
         let report = if matches!(key, MeshSpec::Obj { .. }) {
             report

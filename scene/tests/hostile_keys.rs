@@ -103,3 +103,23 @@ fn dotted_keys() {
     let t = edit("stencil.toml", "yaw = 90.0\n", "yaw = 90.0\n\"a\".\"\".b = 1\n");
     assert_unknown(&t, line_of(&t, "\"a\".\"\".b"), "camera.a");
 }
+
+#[test]
+fn unknown_key_in_a_primitive_without_parameters_is_refused() {
+    // `cube`, `ground`, `glass_wall` and `skybox` take no parameters; an extra key used to be
+    // accepted silently (serde ignores the fields of a unit variant of a tagged enum).
+    for (from, to) in [
+        ("mesh = { kind = \"ground\" }", "mesh = { kind = \"ground\", bogus = 1 }"),
+        ("mesh = { kind = \"skybox\" }", "mesh = { kind = \"skybox\", size = 2 }"),
+        ("mesh = { kind = \"glass_wall\" }", "mesh = { kind = \"glass_wall\", panes = 3 }"),
+    ] {
+        let text = edit("stencil.toml", from, to);
+        let err = parse(&text).expect_err(to);
+        let shown = err.to_string();
+        assert_eq!(err.kind, scene::ErrorKind::Invalid, "{shown}");
+        assert_eq!(err.line, Some(line_of(&text, to)), "{shown}");
+        assert!(shown.contains("unknown field"), "{shown}");
+    }
+    // Without the extra key they still load, and a cube still writes back as `kind = "cube"`.
+    assert!(parse(&edit("stencil.toml", "mesh = { kind = \"ground\" }", "mesh = { kind = \"cube\" }")).is_ok());
+}

@@ -91,7 +91,7 @@ fn to_toml_round_trips_the_viewers_edits() {
     // a camera that is not on any grid.
     let mut s = bundled("lighting");
     let model = s.objects.iter().position(|o| o.name == "model").unwrap();
-    s.meshes.push(MeshAsset { name: "cube".into(), mesh: scene::primitives::cube(), report: Default::default(), source: Some(MeshSpec::Cube) });
+    s.meshes.push(MeshAsset { name: "cube".into(), mesh: scene::primitives::cube(), report: Default::default(), source: Some(MeshSpec::Cube {}) });
     s.objects[model].mesh = s.meshes.len() - 1;
     for m in &mut s.materials {
         if let MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {

@@ -39,7 +39,7 @@ impl ModelMeshes {
                 report: Default::default(),
                 source: Some(MeshSpec::Sphere { segments: SPHERE.0, rings: SPHERE.1 }),
             },
-            Model::Cube => MeshAsset { name: "cube".into(), mesh: scene::primitives::cube(), report: Default::default(), source: Some(MeshSpec::Cube) },
+            Model::Cube => MeshAsset { name: "cube".into(), mesh: scene::primitives::cube(), report: Default::default(), source: Some(MeshSpec::Cube {}) },
             Model::Monkey => {
                 let path = suzanne();
                 let (mesh, report) = Mesh::load_obj(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -60,7 +60,7 @@ impl ModelMeshes {
 fn model_of(spec: Option<&MeshSpec>) -> Model {
     match spec {
         Some(MeshSpec::Sphere { segments, rings }) if (*segments, *rings) == SPHERE => Model::Sphere,
-        Some(MeshSpec::Cube) => Model::Cube,
+        Some(MeshSpec::Cube {}) => Model::Cube,
         Some(MeshSpec::Obj { path, normals: None }) if Path::new(path).file_name().is_some_and(|n| n == "suzanne.obj") => Model::Monkey,
         _ => Model::File,
     }
