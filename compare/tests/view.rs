@@ -1,6 +1,6 @@
 //! `compare view`: the viewer with the reference panel, in a real window under Xvfb, driven by
 //! a script. Without `xvfb-run`, or when it cannot start, the test prints `SKIPPED: …` and
-//! passes.
+//! passes — unless `VERITY_REQUIRE_DISPLAY` is set (CI's `.ci/run` sets it): then it fails.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -23,7 +23,7 @@ fn text(b: &[u8]) -> String {
 #[test]
 fn compare_view_script_shows_the_error_map_that_compare_images_computes() {
     if !Command::new("sh").args(["-c", "command -v xvfb-run"]).output().is_ok_and(|o| o.status.success()) {
-        eprintln!("SKIPPED: xvfb-run is not installed (Debian: apt-get install xvfb); the viewer needs a display");
+        realtime::viewer::skip_without_display("xvfb-run is not installed (Debian: apt-get install xvfb); the viewer needs a display");
         return;
     }
     let d = temp("error-map");
@@ -53,7 +53,7 @@ quit
         .expect("run xvfb-run");
     let err = text(&out.stderr);
     if !out.status.success() && (err.contains("Xvfb failed to start") || err.contains("xvfb-run: error")) {
-        eprintln!("SKIPPED: Xvfb did not start: {err}");
+        realtime::viewer::skip_without_display(&format!("Xvfb did not start: {err}"));
         return;
     }
     assert!(out.status.success(), "compare view exited {:?}\nstderr:\n{err}", out.status.code());

@@ -2,7 +2,8 @@
 //! under Xvfb (lavapipe), driven by scripts, its saved frames and screenshots checked against
 //! the headless renderer. Two viewer sessions serve all the window tests (each run costs a few
 //! seconds of X server and device start-up); without `xvfb-run`, or when it cannot start, those
-//! tests print `SKIPPED: …` and pass.
+//! tests print `SKIPPED: …` and pass — unless `VERITY_REQUIRE_DISPLAY` is set (CI's `.ci/run`
+//! sets it), where a missing display fails them.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -40,7 +41,7 @@ fn have_xvfb() -> bool {
 /// why) when Xvfb is missing or does not start.
 fn view_under_xvfb(dir: &Path, script: &str, args: &[&str]) -> Option<Output> {
     if !have_xvfb() {
-        eprintln!("SKIPPED: xvfb-run is not installed (Debian: apt-get install xvfb); the viewer needs a display");
+        realtime::viewer::skip_without_display("xvfb-run is not installed (Debian: apt-get install xvfb); the viewer needs a display");
         return None;
     }
     std::fs::write(dir.join("script.txt"), script).unwrap();
@@ -53,7 +54,7 @@ fn view_under_xvfb(dir: &Path, script: &str, args: &[&str]) -> Option<Output> {
         .expect("run xvfb-run");
     let err = text(&out.stderr);
     if !out.status.success() && (err.contains("Xvfb failed to start") || err.contains("xvfb-run: error")) {
-        eprintln!("SKIPPED: Xvfb did not start: {err}");
+        realtime::viewer::skip_without_display(&format!("Xvfb did not start: {err}"));
         return None;
     }
     assert!(out.status.success(), "realtime view exited {:?}\nstdout:\n{}\nstderr:\n{err}", out.status.code(), text(&out.stdout));

@@ -235,9 +235,17 @@ mod tests {
         assert_eq!((lo[0], hi[0], lo[2], hi[2]), (-30.0, 30.0, -30.0, 30.0));
     }
 
+    /// FNV-1a over the bits of every position, normal, uv and index.
+    fn digest(m: &Mesh) -> u64 {
+        let words = m.positions.iter().chain(&m.normals).flatten().chain(m.uvs.iter().flatten()).map(|x| x.to_bits()).chain(m.indices.iter().flatten().copied());
+        words.flat_map(u32::to_le_bytes).fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+    }
+
     #[test]
     fn rock_is_deterministic_and_seeded() {
-        assert_eq!(rock(3, 0.2), rock(3, 0.2));
+        // Against a stored digest: the same seed gives the same rock on every run and machine
+        // (the stencil scene's frames depend on it), not just twice in one process.
+        assert_eq!(digest(&rock(3, 0.2)), 3_236_557_592_573_175_539, "rock(3, 0.2) changed");
         assert_ne!(rock(3, 0.2).positions, rock(4, 0.2).positions);
         assert_eq!(rock(3, 0.2).indices.len(), 80);
     }

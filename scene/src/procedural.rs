@@ -173,13 +173,8 @@ pub fn write_all(dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn textures_are_deterministic() {
-        for ((n, a), (_, b)) in all().into_iter().zip(all()) {
-            assert_eq!(encode_png(n, &a), encode_png(n, &b), "{n}");
-        }
-    }
-
+    /// Determinism across runs: the generator's output against the committed files (a second
+    /// run in the same process would prove nothing).
     #[test]
     fn committed_textures_match_the_generator() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/textures");

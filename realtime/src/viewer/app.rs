@@ -13,7 +13,7 @@ use winit::window::{CursorGrabMode, Window, WindowId};
 use super::blit::{Blit, Mode};
 use super::controls::{self, Held, Key};
 use super::extension::Extension;
-use super::gpu::{Acquired, Gpu};
+use super::gpu::{Acquired, Gpu, Skip};
 use super::panel_layer::{self, PanelLayer};
 use super::panels::FramePanel;
 use super::scenes::{ModelMeshes, SceneSlot};
@@ -352,7 +352,7 @@ impl App {
             Acquired::Skip(why) => {
                 self.times.interrupt();
                 self.last_frame = None;
-                if why == "minimized" {
+                if why == Skip::Minimized {
                     // Nothing to draw until the window comes back (a Resized event).
                     self.paused = true;
                 } else {

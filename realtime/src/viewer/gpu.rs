@@ -20,10 +20,25 @@ pub enum Acquired {
         /// Suboptimal: reconfigure the surface after presenting it.
         reconfigure: bool,
     },
-    /// No frame now (timeout, occluded, minimized, or a reconfiguration): try again later.
-    Skip(&'static str),
+    /// No frame now: try again later (or, minimized, once the window has a size again).
+    Skip(Skip),
     /// The surface was lost and the window cannot have a new one: it is gone.
     Gone,
+}
+
+/// Why [`Gpu::acquire`] has no texture now.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Skip {
+    /// The window has a zero size: nothing to draw until it is resized.
+    Minimized,
+    /// The surface timed out.
+    Timeout,
+    /// The window is occluded.
+    Occluded,
+    /// The surface was reconfigured (outdated).
+    Outdated,
+    /// The surface was lost and made again.
+    Lost,
 }
 
 /// Instance, surface and renderer of the window.
@@ -142,7 +157,7 @@ impl Gpu {
     pub fn acquire(&mut self) -> Result<Acquired, ViewerError> {
         let [width, height] = self.window_size;
         if width == 0 || height == 0 {
-            return Ok(Acquired::Skip("minimized"));
+            return Ok(Acquired::Skip(Skip::Minimized));
         }
         if [width, height] != self.size() {
             self.resize(width, height);
@@ -150,11 +165,11 @@ impl Gpu {
         Ok(match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(texture) => Acquired::Frame { texture, reconfigure: false },
             wgpu::CurrentSurfaceTexture::Suboptimal(texture) => Acquired::Frame { texture, reconfigure: true },
-            wgpu::CurrentSurfaceTexture::Timeout => Acquired::Skip("timeout"),
-            wgpu::CurrentSurfaceTexture::Occluded => Acquired::Skip("occluded"),
+            wgpu::CurrentSurfaceTexture::Timeout => Acquired::Skip(Skip::Timeout),
+            wgpu::CurrentSurfaceTexture::Occluded => Acquired::Skip(Skip::Occluded),
             wgpu::CurrentSurfaceTexture::Outdated => {
                 self.reconfigure();
-                Acquired::Skip("outdated")
+                Acquired::Skip(Skip::Outdated)
             }
             wgpu::CurrentSurfaceTexture::Lost => {
                 self.surface = self
@@ -169,7 +184,7 @@ impl Gpu {
                     return Err(ViewerError::Surface(format!("the new surface does not offer {:?}", self.config.format)));
                 }
                 self.reconfigure();
-                Acquired::Skip("lost")
+                Acquired::Skip(Skip::Lost)
             }
             wgpu::CurrentSurfaceTexture::Validation => return Err(ViewerError::Surface("validation error while acquiring the surface texture".into())),
         })

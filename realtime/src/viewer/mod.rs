@@ -88,3 +88,15 @@ pub fn run(options: Options) -> Result<Outcome, ViewerError> {
 pub fn run_with(options: Options, extension: Box<dyn Extension>) -> Result<Outcome, ViewerError> {
     app::run(options, Some(extension))
 }
+
+/// The environment variable that makes a missing display an error for the window tests
+/// (`realtime/tests/viewer.rs`, `compare/tests/view.rs`) instead of a skip; CI (`.ci/run`) sets it.
+pub const REQUIRE_DISPLAY: &str = "VERITY_REQUIRE_DISPLAY";
+
+/// For window tests that cannot get a display: prints `SKIPPED: why` and returns, or panics
+/// with `why` when [`REQUIRE_DISPLAY`] is set to anything but empty or `0`.
+pub fn skip_without_display(why: &str) {
+    let required = std::env::var(REQUIRE_DISPLAY).is_ok_and(|v| !v.is_empty() && v != "0");
+    assert!(!required, "{REQUIRE_DISPLAY} is set, so a window test may not skip: {why}");
+    eprintln!("SKIPPED: {why}");
+}
