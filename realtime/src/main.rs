@@ -2,14 +2,12 @@
 //!
 //! Exit codes: 0 on success, 2 on any error (bad scene file, unwritable output, no adapter).
 
-use std::fs::OpenOptions;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
-use scene::overrides::{parse_camera, parse_shading, parse_size, parse_spot};
-use scene::{Overrides, Shading, SpotModel, View};
+use scene::View;
 
 #[derive(Parser)]
 #[command(name = "realtime", version, about = "Verity's wgpu renderer: draws a scene per the frame contract, headless or in a window")]
@@ -68,38 +66,13 @@ struct RenderArgs {
     /// Colour frame, RGB8 PNG. Required unless only the plan is asked for.
     #[arg(long, value_name = "FRAME.png")]
     out: Option<PathBuf>,
-    /// Also write the frame from an Rgba16Float target as f32 RGBA OpenEXR.
-    #[arg(long, value_name = "FRAME.exr")]
-    exr: Option<PathBuf>,
-    /// Also write the mask target as RGBA PNG (R object+1, G halo bit+1, B glass object+1).
-    #[arg(long, value_name = "MASKS.png")]
-    masks: Option<PathBuf>,
-    /// Shading model of lit objects.
-    #[arg(long, value_parser = parse_shading, value_name = "flat|gouraud|phong")]
-    shading: Option<Shading>,
-    /// Blinn highlights.
-    #[arg(long, conflicts_with = "phong_highlights")]
-    blinn: bool,
-    /// Phong highlights.
-    #[arg(long)]
-    phong_highlights: bool,
-    /// Spot model.
-    #[arg(long, value_parser = parse_spot, value_name = "off|opengl|direct3d")]
-    spot: Option<SpotModel>,
-    /// Render size.
-    #[arg(long, value_parser = parse_size, value_name = "WxH")]
-    size: Option<[u32; 2]>,
-    /// A fixed camera: position and target.
-    #[arg(long, value_parser = parse_camera, value_name = "PX,PY,PZ:TX,TY,TZ", allow_hyphen_values = true)]
-    camera: Option<([f64; 3], [f64; 3])>,
+    /// The options `reference render` takes too.
+    #[command(flatten)]
+    options: scene::cli::RenderOptions,
     /// MSAA samples per pixel (1: none; the renderer draws with 1 or 4). Masks are then drawn
     /// in a second, single-sample frame.
     #[arg(long, value_name = "N", default_value_t = 1)]
     msaa: u32,
-    /// Show a debug view instead of the colour (color, stencil, depth, normals, ids, emission,
-    /// ambient, diffuse, specular, spot1..spot3; see docs/debug-views.md). Single-sample.
-    #[arg(long, value_parser = View::parse, default_value = "color", value_name = "NAME")]
-    view: View,
     /// Print the frame plan as a table.
     #[arg(long)]
     plan: bool,
@@ -112,14 +85,6 @@ struct RenderArgs {
     inject: Option<String>,
 }
 
-/// Opens `path` for writing now, so that an unwritable output fails before the render.
-/// Returns whether the file was created by this check (to remove it if the render fails).
-fn check_writable(path: &Path, what: &str) -> Result<bool> {
-    let existed = path.exists();
-    OpenOptions::new().write(true).create(true).truncate(false).open(path).with_context(|| format!("cannot write the {what} {}", path.display()))?;
-    Ok(!existed)
-}
-
 fn render(args: RenderArgs) -> Result<()> {
     if args.inject.as_deref() == Some("list") {
         print!("{}", realtime::Mutant::list());
@@ -128,42 +93,20 @@ fn render(args: RenderArgs) -> Result<()> {
     let inject = args.inject.as_deref().map(parse_mutant).transpose()?;
     let Some(path) = &args.scene else { bail!("give a scene file to render (or --inject list for the catalogue)") };
     let mut scene = scene::load(path).map_err(anyhow::Error::new)?;
-    let overrides = Overrides {
-        shading: args.shading,
-        blinn: if args.blinn {
-            Some(true)
-        } else if args.phong_highlights {
-            Some(false)
-        } else {
-            None
-        },
-        spot: args.spot,
-        size: args.size,
-        camera: args.camera,
-    };
-    overrides.apply(&mut scene)?;
+    args.options.overrides().apply(&mut scene)?;
     if args.out.is_none() && !args.plan && !args.json {
         bail!("nothing to do: give --out FRAME.png (or --plan / --json to print the plan)");
     }
-    if args.out.is_none() && (args.exr.is_some() || args.masks.is_some()) {
+    if args.out.is_none() && (args.options.exr.is_some() || args.options.masks.is_some()) {
         bail!("--exr and --masks need --out FRAME.png too");
     }
-    // (option, what it is, path) of each output asked for.
-    let outputs: Vec<(&str, &str, &PathBuf)> = [("--out", "frame", &args.out), ("--exr", "EXR frame", &args.exr), ("--masks", "mask image", &args.masks)]
-        .into_iter()
-        .filter_map(|(option, what, p)| p.as_ref().map(|p| (option, what, p)))
-        .collect();
-    let named: Vec<(&str, &Path)> = outputs.iter().map(|&(option, _, p)| (option, p.as_path())).collect();
-    scene::overrides::distinct_outputs(&named).map_err(anyhow::Error::msg)?;
-    let mut created = vec![];
-    for &(_, what, p) in &outputs {
-        if check_writable(p, what)? {
-            created.push(p.clone());
-        }
-    }
+    let outputs = args.options.outputs(args.out.as_deref());
+    scene::overrides::check_outputs(&outputs).map_err(anyhow::Error::msg)?;
+    // What a failed render must not leave behind: the outputs that did not exist before it.
+    let new: Vec<PathBuf> = outputs.iter().filter(|(_, _, p)| !p.exists()).map(|(_, _, p)| p.to_path_buf()).collect();
     let result = run(&args, &scene, inject);
     if result.is_err() {
-        for p in created {
+        for p in new {
             let _ = std::fs::remove_file(p);
         }
     }
@@ -183,20 +126,20 @@ fn run(args: &RenderArgs, scene: &scene::Scene, inject: Option<realtime::Mutant>
     let info = renderer.adapter_info().clone();
     renderer.check_samples(args.msaa)?;
     // Also for --plan alone, which draws nothing (a drawn frame is refused by the renderer too).
-    if args.view != View::Color && args.msaa != 1 {
-        bail!("--view {} is single-sample (it shows what each pixel centre sees): drop --msaa {}", args.view, args.msaa);
+    if args.options.view != View::Color && args.msaa != 1 {
+        bail!("--view {} is single-sample (it shows what each pixel centre sees): drop --msaa {}", args.options.view, args.msaa);
     }
     let (plan, timings) = match &args.out {
-        None => (renderer.plan_with(scene, realtime::COLOR_FORMAT, false, args.msaa, args.view, inject), None),
+        None => (renderer.plan_with(scene, realtime::COLOR_FORMAT, false, args.msaa, args.options.view, inject), None),
         Some(out) => {
             let options =
-                realtime::CaptureOptions { hdr: args.exr.is_some(), masks: args.masks.is_some(), msaa: args.msaa, view: args.view, inject };
+                realtime::CaptureOptions { hdr: args.options.exr.is_some(), masks: args.options.masks.is_some(), msaa: args.msaa, view: args.options.view, inject };
             let frame = renderer.capture(scene, &options)?;
             realtime::output::write_color_png(out, &frame.color).with_context(|| format!("writing {}", out.display()))?;
-            if let (Some(path), Some(hdr)) = (&args.exr, &frame.hdr) {
+            if let (Some(path), Some(hdr)) = (&args.options.exr, &frame.hdr) {
                 realtime::output::write_exr(path, scene.size[0], scene.size[1], hdr).with_context(|| format!("writing {}", path.display()))?;
             }
-            if let (Some(path), Some(masks)) = (&args.masks, &frame.masks) {
+            if let (Some(path), Some(masks)) = (&args.options.masks, &frame.masks) {
                 realtime::output::write_rgba_png(path, masks).with_context(|| format!("writing {}", path.display()))?;
             }
             (frame.plan, Some(frame.timings))
@@ -205,9 +148,9 @@ fn run(args: &RenderArgs, scene: &scene::Scene, inject: Option<realtime::Mutant>
     if args.plan {
         print!("{plan}");
     }
-    if args.view != View::Color && !args.json {
-        for line in scene::view::legend(args.view, scene) {
-            println!("{}: {line}", args.view);
+    if args.options.view != View::Color && !args.json {
+        for line in scene::view::legend(args.options.view, scene) {
+            println!("{}: {line}", args.options.view);
         }
     }
     if args.json {
@@ -215,7 +158,7 @@ fn run(args: &RenderArgs, scene: &scene::Scene, inject: Option<realtime::Mutant>
             "scene": args.scene,
             "inject": inject,
             "adapter": { "name": info.name, "backend": format!("{:?}", info.backend), "driver": info.driver, "driver_info": info.driver_info },
-            "outputs": { "color": args.out, "exr": args.exr, "masks": args.masks },
+            "outputs": { "color": args.out, "exr": args.options.exr, "masks": args.options.masks },
             "timings": timings,
             "plan": plan,
         });

@@ -3,7 +3,7 @@
 //! the draw's [`PipelineKey`]), so the plan printed by `realtime render --plan` and asserted by
 //! the tests is the frame that ran, not a description beside it.
 
-use scene::{Effects, LightingEffect, MaterialKind, Scene, Shading, SpotModel, View};
+use scene::{Effects, LightingEffect, MaterialKind, Pass, Scene, Shading, SpotModel, View};
 use serde::Serialize;
 use std::fmt;
 
@@ -134,6 +134,17 @@ impl DrawRole {
             DrawRole::HaloObject { bit, ally } => crate::halo::object_state(bit, ally),
             DrawRole::Glass => crate::glass::state(),
             DrawRole::Halo { bit, ally } => crate::halo::halo_state(bit, ally),
+        }
+    }
+
+    /// The step of the frame contract this role's draws belong to.
+    pub fn pass(self) -> Pass {
+        match self {
+            DrawRole::Opaque => Pass::Opaque,
+            DrawRole::HaloObject { .. } => Pass::HaloObjects,
+            DrawRole::Glass => Pass::Glass,
+            DrawRole::Halo { .. } => Pass::Halos,
+            DrawRole::LightMarker => Pass::LightMarkers,
         }
     }
 
@@ -378,14 +389,23 @@ pub struct DrawPlan {
 }
 
 /// One step of the frame contract: its draws, in file order.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PassPlan {
-    /// Step number of the contract (1..=5).
-    pub step: u32,
-    /// Name: `opaque`, `halo objects`, `glass`, `halos`, `light markers`.
-    pub name: &'static str,
+    /// The step of the contract (serialised as its `step` number and `name`).
+    pub pass: Pass,
     /// Draws.
     pub draws: Vec<DrawPlan>,
+}
+
+impl Serialize for PassPlan {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut s = serializer.serialize_struct("PassPlan", 3)?;
+        s.serialize_field("step", &self.pass.step())?;
+        s.serialize_field("name", self.pass.name())?;
+        s.serialize_field("draws", &self.draws)?;
+        s.end()
+    }
 }
 
 /// One object's dispatch of the Flat compute pass.
@@ -500,9 +520,9 @@ impl FramePlan {
             let (vertex_entry, fragment_entry) = shader.entry_points(targets.view);
             let label = match role {
                 DrawRole::Halo { bit, .. } | DrawRole::HaloObject { bit, .. } => {
-                    format!("{}: {} (object {i}, bit {bit})", role_step_name(role), o.name)
+                    format!("{}: {} (object {i}, bit {bit})", role.pass().draw_name(), o.name)
                 }
-                _ => format!("{}: {} (object {i})", role_step_name(role), o.name),
+                _ => format!("{}: {} (object {i})", role.pass().draw_name(), o.name),
             };
             DrawPlan {
                 label,
@@ -554,13 +574,7 @@ impl FramePlan {
             .iter()
             .map(|&i| draw(i, DrawRole::LightMarker, ShaderKind::Unlit { textured: false, glass: false }))
             .collect();
-        let mut steps = vec![
-            (1, "opaque", opaque),
-            (2, "halo objects", halo_objects),
-            (3, "glass", glass),
-            (4, "halos", halos),
-            (5, "light markers", markers),
-        ];
+        let mut steps = vec![(Pass::Opaque, opaque), (Pass::HaloObjects, halo_objects), (Pass::Glass, glass), (Pass::Halos, halos), (Pass::LightMarkers, markers)];
         // Mistakes of draw order: the steps keep their numbers, in the wrong order.
         match targets.inject {
             Some(Mutant::HalosBeforeGlass) => steps.swap(2, 3),
@@ -570,9 +584,9 @@ impl FramePlan {
             }
             _ => {}
         }
-        for (step, name, draws) in steps {
+        for (pass, draws) in steps {
             if !draws.is_empty() {
-                passes.push(PassPlan { step, name, draws });
+                passes.push(PassPlan { pass, draws });
             }
         }
 
@@ -621,9 +635,9 @@ impl FramePlan {
         self.passes.iter().flat_map(|p| &p.draws)
     }
 
-    /// The step named `name`, if it has draws.
-    pub fn pass(&self, name: &str) -> Option<&PassPlan> {
-        self.passes.iter().find(|p| p.name == name)
+    /// The step `pass`, if it has draws.
+    pub fn pass(&self, pass: Pass) -> Option<&PassPlan> {
+        self.passes.iter().find(|p| p.pass == pass)
     }
 }
 
@@ -634,16 +648,6 @@ fn notes(scene: &Scene) -> Vec<String> {
         notes.push("direct3d = true has no effect: spotlights are off (spotlight = false), so no spot model is evaluated".into());
     }
     notes
-}
-
-fn role_step_name(role: DrawRole) -> &'static str {
-    match role {
-        DrawRole::Opaque => "opaque",
-        DrawRole::HaloObject { .. } => "halo object",
-        DrawRole::Glass => "glass",
-        DrawRole::Halo { .. } => "halo",
-        DrawRole::LightMarker => "light marker",
-    }
 }
 
 /// Names of the textures a draw samples, as its shader binds them.
@@ -753,7 +757,7 @@ impl fmt::Display for FramePlan {
         let [r, g, b, a] = if self.view.is_surface() { [0.0, 0.0, 0.0, 1.0] } else { self.clear_color };
         writeln!(f, "render pass 1: clear colour ({r}, {g}, {b}, {a}), depth 1{}", if self.stencil { ", stencil 0" } else { "" })?;
         for p in &self.passes {
-            writeln!(f, "  {}. {}", p.step, p.name)?;
+            writeln!(f, "  {}. {}", p.pass.step(), p.pass.name())?;
             for d in &p.draws {
                 writeln!(f, "     {:<44} {} tris", d.label, d.triangles)?;
                 writeln!(f, "        pipeline  {}", d.pipeline)?;

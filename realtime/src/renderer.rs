@@ -811,7 +811,7 @@ impl Renderer {
         let mut draws = plan.passes.iter().flat_map(|p| p.draws.iter().enumerate().map(move |(k, d)| (p, k, d))).zip(&pipelines).peekable();
         while let Some(((step, k, draw), pipeline)) = draws.next() {
             if k == 0 {
-                pass.push_debug_group(&format!("step {}: {}", step.step, step.name));
+                pass.push_debug_group(&format!("step {}: {}", step.pass.step(), step.pass.name()));
             }
             pass.push_debug_group(&draw.label);
             pass.set_pipeline(pipeline);

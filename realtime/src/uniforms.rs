@@ -4,7 +4,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4};
-use scene::{MaterialKind, Role, Scene};
+use scene::Scene;
 
 /// `struct Frame` (144 bytes).
 #[repr(C)]
@@ -81,16 +81,7 @@ impl ObjectUniform {
     pub fn of(scene: &Scene, i: usize, clip_from_view: &DMat4, halo_bit: Option<u32>) -> Self {
         let o = &scene.objects[i];
         let (view_from_object, normal_matrix) = scene.view_from_object(i);
-        let color = match (o.role, o.light, &scene.lighting) {
-            (Role::LightMarker, Some(l), Some(lighting)) => {
-                let d = lighting.lights[l].diffuse;
-                [d[0], d[1], d[2], 1.0]
-            }
-            _ => match scene.material_of(i).kind {
-                MaterialKind::Unlit { color, .. } => color,
-                MaterialKind::Lit { .. } => [1.0; 4],
-            },
-        };
+        let color = scene.surface_of(i).unlit_color();
         let (halo_color, halo_thickness) = match o.halo {
             Some(h) => ([h.color[0], h.color[1], h.color[2], 1.0], h.thickness),
             None => ([0.0; 4], 0.0),

@@ -4,11 +4,11 @@
 use realtime::plan::{Blend, Compare, Cull, DrawRole, FramePlan, StencilOp};
 use realtime::{ShaderKind, COLOR_FORMAT};
 use scene::shading::SpotModel;
-use scene::Shading;
+use scene::{Pass, Shading};
 
 use crate::util::{bundled, object, renderer};
 
-fn names(plan: &FramePlan, pass: &str) -> Vec<String> {
+fn names(plan: &FramePlan, pass: Pass) -> Vec<String> {
     plan.pass(pass).map(|p| p.draws.iter().map(|d| d.object_name.clone()).collect()).unwrap_or_default()
 }
 
@@ -19,12 +19,12 @@ fn frame_plan_of_the_stencil_scene() {
     assert!(plan.lighting.is_none() && plan.compute.is_none(), "no lighting, no compute pass: {plan}");
     assert!(plan.stencil && plan.blending && plan.samples_textures && plan.render_passes == 1);
     assert_eq!(plan.depth_format, format!("{:?}", renderer().stencil_format()));
-    let steps: Vec<_> = plan.passes.iter().map(|p| (p.step, p.name)).collect();
+    let steps: Vec<_> = plan.passes.iter().map(|p| (p.pass.step(), p.pass.name())).collect();
     assert_eq!(steps, [(1, "opaque"), (2, "halo objects"), (3, "glass"), (4, "halos")]);
-    assert_eq!(names(&plan, "opaque"), ["ground", "rock", "player", "sky"]);
-    assert_eq!(names(&plan, "halo objects"), ["ally", "enemy in view", "enemy partly hidden"]);
-    assert_eq!(names(&plan, "glass"), ["glass wall"]);
-    assert_eq!(names(&plan, "halos"), ["ally", "enemy in view", "enemy partly hidden"]);
+    assert_eq!(names(&plan, Pass::Opaque), ["ground", "rock", "player", "sky"]);
+    assert_eq!(names(&plan, Pass::HaloObjects), ["ally", "enemy in view", "enemy partly hidden"]);
+    assert_eq!(names(&plan, Pass::Glass), ["glass wall"]);
+    assert_eq!(names(&plan, Pass::Halos), ["ally", "enemy in view", "enemy partly hidden"]);
     for d in plan.draws() {
         assert!(!matches!(d.shader, ShaderKind::Lit { .. }), "{}: nothing is lit", d.label);
         assert!(d.constants.iter().all(|c| c.name != "USE_BLINN" && c.name != "SPOT_MODEL"), "{}: no lighting constants", d.label);
@@ -56,7 +56,7 @@ fn frame_plan_of_the_stencil_scene() {
             DrawRole::LightMarker => panic!("no light markers in the stencil scene"),
         }
     }
-    let halo = plan.pass("halos").unwrap().draws.iter().find(|d| d.object_name == "enemy in view").unwrap();
+    let halo = plan.pass(Pass::Halos).unwrap().draws.iter().find(|d| d.object_name == "enemy in view").unwrap();
     assert_eq!(halo.label, format!("halo: enemy in view (object {}, bit 1)", object(&scene, "enemy in view")));
     assert_eq!(halo.pipeline, "halo: enemy (bit 1): inflated mesh, flat colour");
 }
@@ -74,10 +74,10 @@ fn frame_plan_of_the_lighting_scene_in_every_mode() {
                 assert!(!plan.stencil && !plan.blending, "{mode}: no stencil, no blending");
                 assert_eq!(plan.depth_format, "Depth32Float", "{mode}: a depth format without stencil");
                 assert!(plan.draws().all(|d| d.state.stencil.is_none() && d.state.blend.is_none()), "{mode}");
-                let steps: Vec<_> = plan.passes.iter().map(|p| p.name).collect();
-                assert_eq!(steps, ["opaque", "light markers"], "{mode}");
-                assert_eq!(names(&plan, "light markers"), ["red marker", "green marker", "blue marker"]);
-                let model = &plan.pass("opaque").unwrap().draws[0];
+                let steps: Vec<_> = plan.passes.iter().map(|p| p.pass).collect();
+                assert_eq!(steps, [Pass::Opaque, Pass::LightMarkers], "{mode}");
+                assert_eq!(names(&plan, Pass::LightMarkers), ["red marker", "green marker", "blue marker"]);
+                let model = &plan.pass(Pass::Opaque).unwrap().draws[0];
                 assert_eq!(model.object_name, "model");
                 let ShaderKind::Lit { shading: s, blinn: b, spot: sp, maps } = model.shader else { panic!("{mode}: the model is lit") };
                 assert_eq!((s, b, sp, maps.diffuse, maps.specular), (shading, blinn, spot, true, true), "{mode}");
@@ -105,7 +105,7 @@ fn frame_plan_of_the_lighting_scene_in_every_mode() {
                     (c, _) => panic!("{mode}: compute pass {c:?}"),
                 }
                 assert_eq!(model.textures, ["diffuse map metal_diffuse.png", "specular map metal_specular.png"]);
-                for m in &plan.pass("light markers").unwrap().draws {
+                for m in &plan.pass(Pass::LightMarkers).unwrap().draws {
                     assert_eq!(m.shader, ShaderKind::Unlit { textured: false, glass: false });
                     assert!(m.textures.is_empty());
                 }
@@ -128,7 +128,7 @@ fn frame_plan_without_halos_has_no_stencil_work() {
     let plan = &frame.plan;
     assert_eq!(plan.depth_format, "Depth32Float");
     assert!(!plan.stencil && plan.draws().all(|d| d.state.stencil.is_none()));
-    assert!(plan.pass("halos").is_none() && plan.pass("halo objects").is_none());
+    assert!(plan.pass(Pass::Halos).is_none() && plan.pass(Pass::HaloObjects).is_none());
 }
 
 #[test]
@@ -137,7 +137,7 @@ fn frame_plan_follows_visibility_and_renumbers_bits() {
     let i = object(&scene, "ally");
     scene.objects[i].visible = false;
     let plan = renderer().plan(&scene, COLOR_FORMAT, false);
-    let bits: Vec<_> = plan.pass("halos").unwrap().draws.iter().map(|d| (d.object_name.as_str(), d.state.stencil.unwrap().read_mask)).collect();
+    let bits: Vec<_> = plan.pass(Pass::Halos).unwrap().draws.iter().map(|d| (d.object_name.as_str(), d.state.stencil.unwrap().read_mask)).collect();
     assert_eq!(bits, [("enemy in view", 1), ("enemy partly hidden", 2)]);
 }
 

@@ -7,12 +7,15 @@
 #![deny(missing_docs)]
 
 pub mod camera;
+pub mod cli;
 pub mod effects;
 pub mod file;
 pub mod lighting;
 pub mod mesh;
 pub mod model;
+pub mod output;
 pub mod overrides;
+pub mod pass;
 pub mod primitives;
 pub mod procedural;
 pub mod real;
@@ -25,8 +28,9 @@ pub use effects::{Effects, HaloEffect, LightingEffect};
 pub use file::{load, parse, ErrorKind, SceneError};
 pub use lighting::{Light, LightingBlockRaw, Lighting, LitMaterial, Shading, LIGHTING_BLOCK_SIZE};
 pub use mesh::{Mesh, MeshError, MeshReport, NormalPolicy};
-pub use model::{Halo, Material, MaterialKind, MeshAsset, Object, Role, Scene, Transform};
+pub use model::{Halo, Material, MaterialKind, MeshAsset, Object, ObjectMaterial, Role, Scene, Transform};
 pub use overrides::Overrides;
+pub use pass::Pass;
 pub use real::{Real, V3};
 pub use shading::SpotModel;
 pub use texture::{Image, Texture};

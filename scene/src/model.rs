@@ -197,4 +197,60 @@ impl Scene {
     pub fn visible_objects(&self) -> impl Iterator<Item = (usize, &Object)> {
         self.objects.iter().enumerate().filter(|(_, o)| o.visible)
     }
+
+    /// How object `i` is coloured, the rule both renderers follow: a light marker (role
+    /// `light_marker` with a light, in a scene with lighting) is its light's diffuse colour,
+    /// whatever its material; every other object is its material.
+    pub fn surface_of(&self, i: usize) -> ObjectMaterial {
+        let o = &self.objects[i];
+        if let (Role::LightMarker, Some(l), Some(lighting)) = (o.role, o.light, &self.lighting) {
+            return ObjectMaterial::Marker { color: lighting.lights[l].diffuse };
+        }
+        match self.material_of(i).kind {
+            MaterialKind::Lit { diffuse_map, specular_map } => ObjectMaterial::Lit { diffuse_map, specular_map },
+            MaterialKind::Unlit { color, texture } => ObjectMaterial::Unlit { color, texture },
+        }
+    }
+
+    /// [`Scene::surface_of`] of every object, in file order.
+    pub fn surfaces(&self) -> Vec<ObjectMaterial> {
+        (0..self.objects.len()).map(|i| self.surface_of(i)).collect()
+    }
+}
+
+/// How an object is coloured, resolved from its role, light and material
+/// ([`Scene::surface_of`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ObjectMaterial {
+    /// The lighting equation with optional maps (texture indices).
+    Lit {
+        /// Diffuse map.
+        diffuse_map: Option<usize>,
+        /// Specular map.
+        specular_map: Option<usize>,
+    },
+    /// `texture × color`.
+    Unlit {
+        /// RGBA colour.
+        color: [f64; 4],
+        /// Texture.
+        texture: Option<usize>,
+    },
+    /// A light marker: its light's diffuse colour, unlit.
+    Marker {
+        /// The colour.
+        color: [f64; 3],
+    },
+}
+
+impl ObjectMaterial {
+    /// The colour an unlit draw multiplies its texture (if any) by: the unlit colour, a
+    /// marker's light colour with alpha 1, white for lit objects (unused there).
+    pub fn unlit_color(&self) -> [f64; 4] {
+        match *self {
+            ObjectMaterial::Marker { color } => [color[0], color[1], color[2], 1.0],
+            ObjectMaterial::Unlit { color, .. } => color,
+            ObjectMaterial::Lit { .. } => [1.0; 4],
+        }
+    }
 }

@@ -124,9 +124,65 @@ pub fn distinct_outputs(outputs: &[(&str, &std::path::Path)]) -> Result<(), Stri
     Ok(())
 }
 
+/// The output check of both render commands, before anything is rendered: no two outputs name
+/// one file ([`distinct_outputs`]), and each can be written ([`check_writable`]). `outputs` are
+/// `(option, what it is, path)`, e.g. `("--out", "frame", "f.png")`.
+pub fn check_outputs(outputs: &[(&str, &str, &std::path::Path)]) -> Result<(), String> {
+    let named: Vec<(&str, &std::path::Path)> = outputs.iter().map(|&(option, _, p)| (option, p)).collect();
+    distinct_outputs(&named)?;
+    outputs.iter().try_for_each(|&(_, what, p)| check_writable(p, what))
+}
+
+/// Fails unless `path` (the `what`, e.g. "frame") can be written, without clobbering it or
+/// leaving a file behind: an existing file is opened for writing (not truncated); a new one is
+/// created and removed again. The message is `cannot write the {what} {path}: {why}`.
+pub fn check_writable(path: &std::path::Path, what: &str) -> Result<(), String> {
+    let fail = |why: String| Err(format!("cannot write the {what} {}: {why}", path.display()));
+    if path.is_dir() {
+        return fail("it is a directory".into());
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !parent.is_dir() {
+        return fail(format!("no such directory {}", parent.display()));
+    }
+    let mut open = std::fs::OpenOptions::new();
+    open.write(true);
+    let existed = path.exists();
+    if !existed {
+        open.create_new(true);
+    }
+    match open.open(path) {
+        Ok(_) if !existed => {
+            let _ = std::fs::remove_file(path);
+            Ok(())
+        }
+        Ok(_) => Ok(()),
+        Err(e) => fail(e.to_string()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn check_outputs_names_the_output_and_leaves_nothing_behind() {
+        let dir = std::env::temp_dir().join(format!("scene-check-outputs-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("f.png");
+        check_outputs(&[("--out", "frame", &f)]).unwrap();
+        assert!(!f.exists(), "the check creates nothing");
+        std::fs::write(&f, b"keep").unwrap();
+        check_outputs(&[("--out", "frame", &f)]).unwrap();
+        assert_eq!(std::fs::read(&f).unwrap(), b"keep", "an existing file is not truncated");
+        let e = check_outputs(&[("--out", "frame", std::path::Path::new("/nonexistent-dir/f.png"))]).unwrap_err();
+        assert_eq!(e, "cannot write the frame /nonexistent-dir/f.png: no such directory /nonexistent-dir");
+        let e = check_outputs(&[("--masks", "mask image", &dir)]).unwrap_err();
+        assert!(e.starts_with("cannot write the mask image ") && e.ends_with("it is a directory"), "{e}");
+        let e = check_outputs(&[("--out", "frame", &f), ("--masks", "mask image", &dir.join(".").join("f.png"))]).unwrap_err();
+        assert!(e.contains("--out and --masks both name"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn distinct_outputs_refuses_one_file_named_twice() {
