@@ -339,15 +339,62 @@ impl App {
         result
     }
 
+    /// One frame: acquire the surface, take this frame's input, run the panel, make sure the
+    /// scene and its targets are ready (and the extension's display), encode the scene, the
+    /// panel and the shots asked for, present, then write the files of this frame.
     fn frame_with(&mut self, ws: &mut WindowState, event_loop: &ActiveEventLoop) -> Result<(), ViewerError> {
         let t_start = Instant::now();
-        let (surface_texture, reconfigure) = match ws.gpu.acquire()? {
-            Acquired::Frame { texture, reconfigure } => (texture, reconfigure),
+        let Some((surface_texture, reconfigure)) = self.acquire(ws, event_loop)? else { return Ok(()) };
+        let t_acquired = Instant::now();
+        let scene_name = self.slots[self.current].scene.name.clone();
+        self.times.frame_started(t_start, &scene_name, self.stages);
+        let mut stages = Stages { acquire: ms(t_start, t_acquired), ..Default::default() };
+
+        self.input(t_start)?;
+        let texture_size = surface_texture.texture.size();
+        let size = [texture_size.width, texture_size.height];
+        let panel_output = self.panel(ws, event_loop, size, t_start);
+        self.prepare(ws, size)?;
+        let view = self.frame_panel.view;
+        self.update_extension(ws, size, view);
+        let t_encode = Instant::now();
+        stages.ui = ms(t_acquired, t_encode);
+
+        let shots = self.encode(ws, &surface_texture, size, panel_output.paint_jobs, panel_output.screen, panel_output.textures_changed)?;
+        let t_present = Instant::now();
+        stages.encode = ms(t_encode, t_present);
+        ws.window.pre_present_notify();
+        ws.gpu.renderer.queue().present(surface_texture);
+        stages.present = ms(t_present, Instant::now());
+        for id in &panel_output.to_free {
+            ws.egui_renderer.free_texture(id);
+        }
+        if let Some(e) = ws.gpu_error.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            return Err(ViewerError::Gpu(e));
+        }
+        self.stages = stages;
+
+        self.write_shots(shots, ws.gpu.renderer.device(), view)?;
+        if reconfigure {
+            // Suboptimal: the frame was presented; the next one gets a fresh configuration.
+            ws.gpu.reconfigure();
+        }
+        if self.quit_after_frame {
+            event_loop.exit();
+        }
+        Ok(())
+    }
+
+    /// The surface texture of this frame and whether to reconfigure after presenting it, or
+    /// `None` when there is none now (the window is gone, minimized, or the surface is busy).
+    fn acquire(&mut self, ws: &mut WindowState, event_loop: &ActiveEventLoop) -> Result<Option<(wgpu::SurfaceTexture, bool)>, ViewerError> {
+        match ws.gpu.acquire()? {
+            Acquired::Frame { texture, reconfigure } => Ok(Some((texture, reconfigure))),
             Acquired::Gone => {
                 eprintln!("realtime view: the window is gone");
                 self.paused = true;
                 event_loop.exit();
-                return Ok(());
+                Ok(None)
             }
             Acquired::Skip(why) => {
                 self.times.interrupt();
@@ -358,25 +405,25 @@ impl App {
                 } else {
                     std::thread::sleep(std::time::Duration::from_millis(5));
                 }
-                return Ok(());
+                Ok(None)
             }
-        };
-        let t_acquired = Instant::now();
-        let scene_name = self.slots[self.current].scene.name.clone();
-        self.times.frame_started(t_start, &scene_name, self.stages);
-        let mut stages = Stages { acquire: ms(t_start, t_acquired), ..Default::default() };
+        }
+    }
 
-        // Inputs of this frame: the script's, then held keys.
+    /// Inputs of this frame: the script's, then held keys.
+    fn input(&mut self, t_start: Instant) -> Result<(), ViewerError> {
         self.run_script()?;
         let dt = if self.script.is_some() { SCRIPT_DT } else { self.last_frame.map_or(0.0, |t| t_start.duration_since(t).as_secs_f64().min(0.1)) };
         self.last_frame = Some(t_start);
         if self.held.any() {
             controls::walk(&mut self.slots[self.current].scene, self.held, dt);
         }
-        let texture_size = surface_texture.texture.size();
-        let size = [texture_size.width, texture_size.height];
+        Ok(())
+    }
 
-        // The panel: it writes the values that changed into the scene before the scene is drawn.
+    /// The panel (and the extension's): it writes the values that changed into the scene
+    /// before the scene is drawn, uploads its textures and says what to draw of it.
+    fn panel(&mut self, ws: &mut WindowState, event_loop: &ActiveEventLoop, size: [u32; 2], t_start: Instant) -> PanelOutput {
         let raw_input = egui_input(ws, size);
         let count = self.slots.len();
         let slot = &mut self.slots[self.current];
@@ -462,7 +509,7 @@ impl App {
                 ws.egui_renderer.update_texture(device, queue, id, delta);
             }
         }
-        let to_free = std::mem::take(&mut full_output.textures_delta.free);
+        let to_free = std::mem::take(&mut full_output.textures_delta.free).into_iter().collect();
         if let Err(e) = slot.apply_panels(&before, &mut self.meshes) {
             self.frame_panel.last_saved = Some(e);
         }
@@ -482,8 +529,12 @@ impl App {
         let pixels_per_point = full_output.pixels_per_point;
         let paint_jobs = ws.egui_ctx.tessellate(full_output.shapes, pixels_per_point);
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: size, pixels_per_point };
+        PanelOutput { paint_jobs, screen, textures_changed, to_free }
+    }
 
-        // Scene resources: prepared again only when meshes or textures changed.
+    /// Scene resources (prepared again only when meshes or textures changed), the scene target
+    /// and the panel layer, each made again only when the frame no longer fits it.
+    fn prepare(&mut self, ws: &mut WindowState, size: [u32; 2]) -> Result<(), ViewerError> {
         let renderer = &ws.gpu.renderer;
         let slot = &mut self.slots[self.current];
         if slot.prepared.is_none() {
@@ -495,47 +546,68 @@ impl App {
         }
         let view_format = ws.gpu.view_format;
         if !ws.panel.as_ref().is_some_and(|p| p.fits(size, view_format)) {
-            ws.panel = Some(PanelLayer::new(device, &ws.blit, size, view_format));
+            ws.panel = Some(PanelLayer::new(renderer.device(), &ws.blit, size, view_format));
         }
-        let view = self.frame_panel.view;
-        if let Some(ext) = &mut self.extension {
-            if self.script.is_none() && !self.captured {
-                let over_panel = ws.egui_ctx.is_pointer_over_egui();
-                let pixel = self.cursor.filter(|_| !over_panel).and_then(|[x, y]| {
-                    (x >= 0.0 && y >= 0.0 && (x as u32) < size[0] && (y as u32) < size[1]).then_some([x as u32, y as u32])
-                });
-                ext.pointer(pixel);
-            }
-            ext.update(renderer, &slot.scene, view);
-            match ext.display() {
-                Some((number, image)) if [image.width, image.height] == size => {
-                    if self.overlay.as_ref().is_none_or(|(n, t, _)| *n != number || t.size != size) {
-                        let texture = ColorTexture::new(device, "viewer: extension display", size, crate::COLOR_FORMAT);
-                        queue.write_texture(
-                            texture.texture.as_image_copy(),
-                            &image.rgba,
-                            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * size[0]), rows_per_image: Some(size[1]) },
-                            wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-                        );
-                        let group = ws.blit.bind(device, &texture.view);
-                        self.overlay = Some((number, texture, group));
-                    }
+        Ok(())
+    }
+
+    /// The extension's turn: the pixel under the pointer, an update for the current view, and
+    /// the image it wants shown instead of the frame (uploaded when it changed).
+    fn update_extension(&mut self, ws: &mut WindowState, size: [u32; 2], view: scene::View) {
+        let Some(ext) = &mut self.extension else { return };
+        let renderer = &ws.gpu.renderer;
+        if self.script.is_none() && !self.captured {
+            let over_panel = ws.egui_ctx.is_pointer_over_egui();
+            let pixel = self
+                .cursor
+                .filter(|_| !over_panel)
+                .and_then(|[x, y]| (x >= 0.0 && y >= 0.0 && (x as u32) < size[0] && (y as u32) < size[1]).then_some([x as u32, y as u32]));
+            ext.pointer(pixel);
+        }
+        ext.update(renderer, &self.slots[self.current].scene, view);
+        match ext.display() {
+            Some((number, image)) if [image.width, image.height] == size => {
+                if self.overlay.as_ref().is_none_or(|(n, t, _)| *n != number || t.size != size) {
+                    let device = renderer.device();
+                    let texture = ColorTexture::new(device, "viewer: extension display", size, crate::COLOR_FORMAT);
+                    renderer.queue().write_texture(
+                        texture.texture.as_image_copy(),
+                        &image.rgba,
+                        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * size[0]), rows_per_image: Some(size[1]) },
+                        wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                    );
+                    let group = ws.blit.bind(device, &texture.view);
+                    self.overlay = Some((number, texture, group));
                 }
-                _ => self.overlay = None,
             }
+            _ => self.overlay = None,
         }
-        let target = ws.target.as_ref().expect("made above");
-        let panel = ws.panel.as_mut().expect("made above");
+    }
+
+    /// Records and submits the frame: the scene exactly as the headless path draws it, the
+    /// panel when it changed, the blit and the panel over it into the surface, and the copies
+    /// asked for (screenshot, frame shot, saved frame), whose readbacks it returns.
+    fn encode(
+        &mut self,
+        ws: &mut WindowState,
+        surface_texture: &wgpu::SurfaceTexture,
+        size: [u32; 2],
+        paint_jobs: Vec<egui::ClippedPrimitive>,
+        screen: egui_wgpu::ScreenDescriptor,
+        textures_changed: bool,
+    ) -> Result<Shots, ViewerError> {
+        let renderer = &ws.gpu.renderer;
+        let (device, queue) = (renderer.device(), renderer.queue());
+        let view_format = ws.gpu.view_format;
+        let slot = &self.slots[self.current];
+        let target = ws.target.as_ref().expect("made by prepare");
+        let panel = ws.panel.as_mut().expect("made by prepare");
         let shown = self.overlay.as_ref().map_or(&target.blit_group, |(_, _, g)| g);
         let capture = std::mem::take(&mut self.capture_next).then(|| FrameCapture::start(device));
-        let t_encode = Instant::now();
-        stages.ui = ms(t_acquired, t_encode);
 
-        // Record: the scene exactly as the headless path draws it, the panel when it changed,
-        // the blit and the panel over it.
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
-        let prepared = slot.prepared.as_ref().expect("prepared above");
-        renderer.encode(&mut encoder, prepared, &slot.scene, &crate::TargetViews { view, ..target.views() })?;
+        let prepared = slot.prepared.as_ref().expect("made by prepare");
+        renderer.encode(&mut encoder, prepared, &slot.scene, &crate::TargetViews { view: self.frame_panel.view, ..target.views() })?;
         let signature = panel_layer::signature(&paint_jobs, &screen);
         let mut egui_commands = vec![];
         if panel.stale(signature, textures_changed) {
@@ -544,51 +616,33 @@ impl App {
         }
         let surface_view = surface_texture.texture.create_view(&wgpu::TextureViewDescriptor { format: Some(view_format), ..Default::default() });
         compose(&mut encoder, &surface_view, view_format, &ws.blit, shown, Some(panel));
-        let screenshot = match self.screenshot.take() {
-            Some(path) if matches!(view_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm) => {
-                let copy = ColorTexture::new(device, "viewer: screenshot", size, view_format);
-                compose(&mut encoder, &copy.view, view_format, &ws.blit, shown, Some(panel));
-                Some((path, copy.copy_out(device, &mut encoder)))
+        let mut shot = |path: PathBuf, label: &str, panel: Option<&PanelLayer>| -> Result<(PathBuf, Pending), ViewerError> {
+            // The blit is prepared for the surface's format: the shot is drawn in it too (the
+            // readback turns BGRA into RGBA).
+            if !matches!(view_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm) {
+                return Err(ViewerError::Surface(format!("screenshots need an 8-bit RGBA or BGRA surface, this one is {view_format:?}")));
             }
-            Some(_) => return Err(ViewerError::Surface(format!("screenshots need an 8-bit RGBA or BGRA surface, this one is {view_format:?}"))),
-            None => None,
+            let copy = ColorTexture::new(device, label, size, view_format);
+            compose(&mut encoder, &copy.view, view_format, &ws.blit, shown, panel);
+            Ok((path, copy.copy_out(device, &mut encoder)))
         };
-        // The blit is prepared for the surface's format: the frame shot is drawn in it too (the
-        // readback turns BGRA into RGBA).
-        let frameshot = match self.frameshot.take() {
-            Some(path) if matches!(view_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm) => {
-                let copy = ColorTexture::new(device, "viewer: frame shot", size, view_format);
-                compose(&mut encoder, &copy.view, view_format, &ws.blit, shown, None);
-                Some((path, copy.copy_out(device, &mut encoder)))
-            }
-            Some(_) => return Err(ViewerError::Surface(format!("screenshots need an 8-bit RGBA or BGRA surface, this one is {view_format:?}"))),
-            None => None,
-        };
-        let saved: Option<(PathBuf, Pending, scene::Scene)> =
-            self.save.take().map(|s| (s.png, target.color.copy_out(device, &mut encoder), slot.scene.clone()));
+        let screenshot = self.screenshot.take().map(|p| shot(p, "viewer: screenshot", Some(panel))).transpose()?;
+        let frameshot = self.frameshot.take().map(|p| shot(p, "viewer: frame shot", None)).transpose()?;
+        let saved = self.save.take().map(|s| (s.png, target.color.copy_out(device, &mut encoder), slot.scene.clone()));
         queue.submit(egui_commands.into_iter().chain([encoder.finish()]));
         if capture.is_some() {
             eprintln!("realtime view: F12: this frame went to the graphics debugger, if one is attached (RenderDoc)");
         }
         // Stops the capture: this frame is submitted.
         drop(capture);
-        let t_present = Instant::now();
-        stages.encode = ms(t_encode, t_present);
-        ws.window.pre_present_notify();
-        queue.present(surface_texture);
-        stages.present = ms(t_present, Instant::now());
-        for id in &to_free {
-            ws.egui_renderer.free_texture(id);
-        }
-        if let Some(e) = ws.gpu_error.lock().unwrap_or_else(|p| p.into_inner()).take() {
-            return Err(ViewerError::Gpu(e));
-        }
-        self.stages = stages;
+        Ok(Shots { saved, frameshot, screenshot })
+    }
 
-        // Files of this frame.
-        if let Some((png, pending, scene)) = saved {
-            let written = save_frame(&png, pending, &scene, device);
-            match written {
+    /// The files of this frame, once it is presented: the saved frame and its scene file, the
+    /// frame shot, the screenshot.
+    fn write_shots(&mut self, shots: Shots, device: &wgpu::Device, view: scene::View) -> Result<(), ViewerError> {
+        if let Some((png, pending, scene)) = shots.saved {
+            match save_frame(&png, pending, &scene, device) {
                 Ok(toml) => {
                     // In a debug view the PNG is the view; the scene file renders it again with
                     // `--view NAME`.
@@ -605,25 +659,33 @@ impl App {
                 }
             }
         }
-        if let Some((path, pending)) = frameshot {
+        for (path, pending) in [shots.frameshot, shots.screenshot].into_iter().flatten() {
             let image = pending.finish(device).map_err(ViewerError::Gpu)?;
             write_png(&path, &image).map_err(ViewerError::Command)?;
             self.written.push(path);
-        }
-        if let Some((path, pending)) = screenshot {
-            let image = pending.finish(device).map_err(ViewerError::Gpu)?;
-            write_png(&path, &image).map_err(ViewerError::Command)?;
-            self.written.push(path);
-        }
-        if reconfigure {
-            // Suboptimal: the frame was presented; the next one gets a fresh configuration.
-            ws.gpu.reconfigure();
-        }
-        if self.quit_after_frame {
-            event_loop.exit();
         }
         Ok(())
     }
+}
+
+/// What the panel gives the frame to draw.
+struct PanelOutput {
+    paint_jobs: Vec<egui::ClippedPrimitive>,
+    screen: egui_wgpu::ScreenDescriptor,
+    /// Whether a texture of the panel changed (the layer is then drawn again).
+    textures_changed: bool,
+    /// Textures to free once the frame is presented.
+    to_free: Vec<egui::TextureId>,
+}
+
+/// The readbacks a frame recorded, written once it is presented.
+struct Shots {
+    /// "Save frame": the PNG's path, the frame's readback, the scene that renders it.
+    saved: Option<(PathBuf, Pending, scene::Scene)>,
+    /// `screenshot-frame`: the frame as shown, without the panel.
+    frameshot: Option<(PathBuf, Pending)>,
+    /// `--screenshot` / `screenshot`: the window's contents, panel included.
+    screenshot: Option<(PathBuf, Pending)>,
 }
 
 /// The panel's input of this frame: what `egui_winit::State::take_egui_input` gives, but with
