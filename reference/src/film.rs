@@ -10,13 +10,19 @@
 //! With `N×N` supersampling a pixel is the box-filtered mean of its samples: the mean of the
 //! 8-bit values, rounded again (an MSAA resolve), and the mean of the HDR values. Depth,
 //! normal, object id and masks come from the pixel-centre sample.
+//!
+//! The frame's buffers live here too: a band of rows gets its rows of each buffer
+//! ([`Buffers::bands`]), writes each pixel once ([`BandOut::write`]), and a buffer not asked
+//! for is never allocated.
 
 use std::path::Path;
+
+use glam::DVec3;
 
 use scene::Image;
 
 use crate::stats::Stats;
-use crate::Error;
+use crate::{Error, Outputs};
 
 /// `v` stored in an 8-bit unorm channel: clamped to [0, 1], `floor(v·255 + 0.5)` (NaN → 0).
 #[inline]
@@ -84,6 +90,130 @@ pub struct Frame {
     pub outputs: crate::Outputs,
     /// The plan, settings, rays and times.
     pub stats: Stats,
+}
+
+/// One sample's result.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Sample {
+    pub(crate) color: Color,
+    /// View depth of the final depth owner (0: none).
+    pub(crate) depth: f64,
+    pub(crate) normal: DVec3,
+    /// Object index + 1 of the final depth owner.
+    pub(crate) object: u32,
+    /// Stencil bit + 1 of the last halo drawn.
+    pub(crate) halo_last: u8,
+    /// Object index + 1 of the last glass object composited.
+    pub(crate) glass_last: u8,
+    /// Bit k: halo k was drawn.
+    pub(crate) halos_drawn: u8,
+}
+
+/// The frame's output buffers (empty where the output is not asked for).
+pub(crate) struct Buffers {
+    pub(crate) color: Vec<u8>,
+    pub(crate) hdr64: Vec<[f64; 3]>,
+    pub(crate) depth: Vec<f32>,
+    pub(crate) normal: Vec<[f32; 3]>,
+    pub(crate) object_id: Vec<u32>,
+    pub(crate) halo_bits: Vec<u8>,
+    pub(crate) masks: Vec<u8>,
+}
+
+/// `v` resized to `n` values if `keep`, else emptied (its memory kept only while it is used:
+/// every pixel of a kept buffer is written again, so reused values need no clearing).
+fn sized<T: Clone + Default>(mut v: Vec<T>, n: usize, keep: bool) -> Vec<T> {
+    if !keep {
+        return Vec::new();
+    }
+    if v.len() != n {
+        v = vec![T::default(); n];
+    }
+    v
+}
+
+impl Buffers {
+    /// Buffers for `n` pixels and `outputs`, from those of frame `previous` where it has them.
+    pub(crate) fn new(n: usize, outputs: Outputs, previous: Option<Frame>) -> Self {
+        let p = previous.map(|f| (f.color.rgba, f.hdr64, f.depth, f.normal, f.object_id, f.masks.rgba));
+        let (color, hdr64, depth, normal, object_id, masks) = p.unwrap_or_default();
+        Self {
+            color: sized(color, 4 * n, true),
+            hdr64: sized(hdr64, n, outputs.hdr),
+            depth: sized(depth, n, outputs.layers),
+            normal: sized(normal, n, outputs.layers),
+            object_id: sized(object_id, n, outputs.layers),
+            halo_bits: sized(Vec::new(), n, outputs.layers),
+            masks: sized(masks, 4 * n, outputs.masks),
+        }
+    }
+
+    /// Each band's rows (`rows` pixels) of every buffer.
+    pub(crate) fn bands(&mut self, rows: usize) -> Vec<BandOut<'_>> {
+        fn split<T>(v: &mut [T], per_band: usize) -> Box<dyn Iterator<Item = Option<&mut [T]>> + '_> {
+            if v.is_empty() {
+                Box::new(std::iter::repeat_with(|| None))
+            } else {
+                Box::new(v.chunks_mut(per_band).map(Some))
+            }
+        }
+        let color = self.color.chunks_mut(4 * rows);
+        let mut hdr64 = split(&mut self.hdr64, rows);
+        let mut depth = split(&mut self.depth, rows);
+        let mut normal = split(&mut self.normal, rows);
+        let mut object_id = split(&mut self.object_id, rows);
+        let mut halo_bits = split(&mut self.halo_bits, rows);
+        let mut masks = split(&mut self.masks, 4 * rows);
+        color
+            .map(|c| BandOut {
+                color: bytemuck::cast_slice_mut(c),
+                hdr64: hdr64.next().flatten(),
+                depth: depth.next().flatten(),
+                normal: normal.next().flatten(),
+                object_id: object_id.next().flatten(),
+                halo_bits: halo_bits.next().flatten(),
+                masks: masks.next().flatten().map(bytemuck::cast_slice_mut),
+            })
+            .collect()
+    }
+}
+
+/// One band's rows of every output (`None`: not asked for).
+pub(crate) struct BandOut<'a> {
+    color: &'a mut [[u8; 4]],
+    hdr64: Option<&'a mut [[f64; 3]]>,
+    depth: Option<&'a mut [f32]>,
+    normal: Option<&'a mut [[f32; 3]]>,
+    object_id: Option<&'a mut [u32]>,
+    halo_bits: Option<&'a mut [u8]>,
+    masks: Option<&'a mut [[u8; 4]]>,
+}
+
+impl BandOut<'_> {
+    /// Pixel `i` (within the band): resolved colour, and the centre sample's layers.
+    #[inline(always)]
+    pub(crate) fn write(&mut self, i: usize, hdr: [f64; 3], ldr: [u8; 3], c: &Sample) {
+        // Whole pixels (one 4-byte store each, not four byte stores).
+        self.color[i] = [ldr[0], ldr[1], ldr[2], 255];
+        if let Some(v) = self.hdr64.as_deref_mut() {
+            v[i] = hdr;
+        }
+        if let Some(v) = self.depth.as_deref_mut() {
+            v[i] = c.depth as f32;
+        }
+        if let Some(v) = self.normal.as_deref_mut() {
+            v[i] = c.normal.as_vec3().to_array();
+        }
+        if let Some(v) = self.object_id.as_deref_mut() {
+            v[i] = c.object;
+        }
+        if let Some(v) = self.halo_bits.as_deref_mut() {
+            v[i] = c.halos_drawn;
+        }
+        if let Some(v) = self.masks.as_deref_mut() {
+            v[i] = [c.object.min(255) as u8, c.halo_last, c.glass_last, 255];
+        }
+    }
 }
 
 fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {

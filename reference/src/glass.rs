@@ -16,7 +16,65 @@
 use std::cell::RefCell;
 
 use crate::embree::FilterHit;
+use crate::film::Sample;
 use crate::geometry::LANE_MASK;
+use crate::stats::BandStats;
+use crate::trace::{f32_up, DepthStencil, Hit, Packet, Scratch, Tracer};
+use crate::PACKET;
+
+/// Pass 3 for packet `pk` into `out`: every glass surface in front of the passes-1–2 depth,
+/// blended in draw order. (Lanes index several parallel arrays, hence the index loops.)
+#[allow(clippy::needless_range_loop)]
+pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
+    let Some(gs) = t.geometry.glass.as_ref().filter(|g| pk.meets(g)) else { return };
+    let (near, far) = (t.camera().near, t.camera().far);
+    let mut valid = [0i32; PACKET];
+    let mut tfar = [0f32; PACKET];
+    let mut ng = 0;
+    for lane in 0..PACKET {
+        if pk.valid[lane] != 0 && ds.depth[lane] > near {
+            valid[lane] = -1;
+            tfar[lane] = f32_up(ds.depth[lane].min(far));
+            ng += 1;
+        }
+    }
+    if ng == 0 {
+        return;
+    }
+    clear_candidates();
+    let _ = t.query(&mut scratch.rays, gs, pk, &valid, &tfar, 0);
+    st.rays.glass += ng;
+    take_candidates(&mut scratch.candidates);
+    for l in scratch.per_lane.iter_mut() {
+        l.clear();
+    }
+    let rays = &pk.rays;
+    for c in &scratch.candidates {
+        let lane = c.lane as usize;
+        let gi = gs.geom(c.geom);
+        let tri = gi.triangles[c.prim as usize] as usize;
+        let Some((t, b)) = gi.geometry.intersect(tri, rays.view_dirs[lane]) else { continue };
+        if t >= near && t <= far && t < ds.depth[lane] {
+            scratch.per_lane[lane].push(GlassHit { geom: c.geom, tri: tri as u32, vertices: gi.geometry.indices[tri], t, b });
+        }
+    }
+    for lane in 0..PACKET {
+        let hits = &mut scratch.per_lane[lane];
+        if hits.is_empty() {
+            continue;
+        }
+        into_draw_order(hits);
+        let s = &mut out[lane];
+        for gh in hits.iter() {
+            let gi = gs.geom(gh.geom);
+            let h = Hit { g: &gi.geometry, tri: gh.tri as usize, t: gh.t, b: gh.b };
+            if let Some((rgb, a)) = t.surfaces.glass_color(&h, rays.pixels[lane], rays.centred, st) {
+                s.color = s.color.blend(rgb, a);
+                s.glass_last = (gi.object + 1).min(255) as u8;
+            }
+        }
+    }
+}
 
 /// A glass candidate recorded by the filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

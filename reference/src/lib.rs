@@ -12,13 +12,20 @@
 //! - [`embree`]: the crate's own binding to Embree 4.4;
 //! - [`camera`]: primary rays and sub-pixel samples;
 //! - [`geometry`]: the f64 meshes and the Embree scenes each effect needs;
-//! - [`shading`]: colour at a hit (`scene::shading` in f64 or f32);
+//! - the passes, as the realtime renderer has them: `opaque` (pass 1, and the colour of
+//!   passes 1–2), [`halo`] (pass 2, the halo objects and their stencil bits; pass 4, their
+//!   rings), [`glass`] (pass 3, glass surfaces in draw order), `markers` (pass 5), each with its
+//!   pass function, over what they share (`trace`: the packet in flight, one Embree query,
+//!   exact hits);
+//! - `surface`: what a surface shows (materials, maps, unlit textures, glass colour, debug-view
+//!   values);
+//! - [`shading`]: the lighting equation at a hit (`scene::shading` in f64 or f32);
 //! - [`textures`]: GPU-style sampling and texture derivatives;
-//! - [`halos`]: stencil bits and halo coverage;
-//! - [`glass`]: glass surfaces in draw order;
-//! - [`film`]: how samples are stored, resolved and written;
+//! - [`film`]: how samples are stored, resolved and written, and the frame's buffers;
+//! - [`settings`]: what a render is asked for (settings, outputs, control);
 //! - [`stats`]: the record of a frame;
-//! - [`mod@render`]: the passes, per packet, in parallel ([`render()`]).
+//! - [`mod@render`]: the orchestration: bands in parallel, each packet through the passes
+//!   ([`render()`]).
 //!
 //! ```no_run
 //! let scene = scene::load(std::path::Path::new("assets/scenes/stencil.toml"))?;
@@ -33,14 +40,20 @@ pub mod embree;
 pub mod film;
 pub mod geometry;
 pub mod glass;
-pub mod halos;
+pub mod halo;
+mod markers;
+mod opaque;
 pub mod render;
+pub mod settings;
 pub mod shading;
 pub mod stats;
+mod surface;
 pub mod textures;
+mod trace;
 
 pub use film::Frame;
-pub use render::{render, render_reusing, trace_primary_only, Control, Outputs, PrimaryTiming, Settings};
+pub use render::{render, render_reusing, trace_primary_only, PrimaryTiming};
+pub use settings::{Control, Outputs, Settings};
 pub use stats::Stats;
 
 use std::path::PathBuf;
@@ -95,7 +108,7 @@ pub enum Error {
         /// Why not.
         message: String,
     },
-    /// The render was cancelled through its [`render::Control`].
+    /// The render was cancelled through its [`Control`].
     #[error("the render was cancelled")]
     Cancelled,
     /// A broken invariant (a bug in the reference).

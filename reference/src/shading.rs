@@ -1,5 +1,6 @@
-//! Colour at a hit: the lighting equation of `scene::shading` (never re-implemented here),
-//! evaluated in f64 by default or f32 on request, plus unlit materials and light markers.
+//! The lighting equation at a hit: `scene::shading` (never re-implemented here), evaluated in
+//! f64 by default or f32 on request. What a surface shows otherwise (unlit materials, light
+//! markers, maps, glass, debug views) is [`crate::surface`]'s.
 //!
 //! - **Phong**: `light_components(P, Σ b_i·N_i)` per hit, `P` the exact f64 view-space hit
 //!   point, `N_i = normal_matrix · n_i` (normalized only there, after interpolation: E19).
@@ -8,7 +9,6 @@
 //!   interpolation computes), combined with the maps per hit.
 //! - **Flat**: `flat_face_inputs` (centroid, face normal of the view-space vertices) and
 //!   `light_components` once per face per frame (cached), combined with the maps per hit.
-//! - **Unlit**: `texture.rgb × color.rgb`; light markers their light's diffuse colour.
 //!
 //! In f32 mode the inputs (`P`, `N`, the lighting block) are rounded to f32 and the equation
 //! runs in f32, as a GPU's would; texture filtering stays f64 in both modes.
@@ -266,47 +266,5 @@ impl Shader {
             Shader::F64(s) => s.shading,
             Shader::F32(s) => s.shading,
         }
-    }
-}
-
-/// How an object is coloured, resolved once per frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ObjectMaterial {
-    /// The lighting equation with optional maps (texture indices).
-    Lit {
-        /// Diffuse map.
-        diffuse_map: Option<usize>,
-        /// Specular map.
-        specular_map: Option<usize>,
-    },
-    /// `texture × color`.
-    Unlit {
-        /// RGBA colour.
-        color: [f64; 4],
-        /// Texture.
-        texture: Option<usize>,
-    },
-    /// A light marker: its light's diffuse colour.
-    Marker {
-        /// The colour.
-        color: [f64; 3],
-    },
-}
-
-impl ObjectMaterial {
-    /// The material of every object of `scene`.
-    pub fn of_scene(scene: &Scene) -> Vec<ObjectMaterial> {
-        (0..scene.objects.len())
-            .map(|i| {
-                let o = &scene.objects[i];
-                if let (scene::Role::LightMarker, Some(l), Some(lighting)) = (o.role, o.light, &scene.lighting) {
-                    return ObjectMaterial::Marker { color: lighting.lights[l].diffuse };
-                }
-                match scene.material_of(i).kind {
-                    scene::MaterialKind::Lit { diffuse_map, specular_map } => ObjectMaterial::Lit { diffuse_map, specular_map },
-                    scene::MaterialKind::Unlit { color, texture } => ObjectMaterial::Unlit { color, texture },
-                }
-            })
-            .collect()
     }
 }

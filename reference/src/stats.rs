@@ -110,3 +110,18 @@ pub struct Seconds {
     /// Writing the outputs (filled in by whoever writes them, e.g. the CLI).
     pub write: f64,
 }
+
+/// What one band of rows adds to the stats (summed over the bands when the frame is done).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct BandStats {
+    pub(crate) rays: RayCounts,
+    pub(crate) shading: ShadingCounts,
+    pub(crate) shading_time: std::time::Duration,
+}
+
+impl std::ops::Add for BandStats {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self { rays: self.rays + o.rays, shading: self.shading + o.shading, shading_time: self.shading_time + o.shading_time }
+    }
+}

@@ -14,7 +14,7 @@
 //!   the triangle's uv at the point where the ray through pixel centre `(i, j)` meets the
 //!   triangle's *plane* (barycentrics extrapolated outside the triangle, as helper lanes do).
 //!   Sub-pixel samples use their pixel's derivatives. Each neighbour evaluation counts as one
-//!   texture-derivative ray in the stats.
+//!   texture-derivative ray in the stats (counted by the callers, with the lookups).
 //!
 //! Implementation-defined on a GPU and chosen here: exact f64 filter weights (hardware rounds
 //! them to a few bits of sub-texel precision), the exact `log2` (no LOD approximation or
@@ -157,7 +157,6 @@ pub fn lod(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2]) -> f64 {
 
 /// Trilinear sample at `uv` and level of detail `lod` (already clamped by [`lod`]).
 pub fn sample(texture: &Texture, uv: [f64; 2], lod: f64) -> [f64; 4] {
-    bump(|c| c.samples += 1);
     let last = texture.levels.len() - 1;
     let lod = lod.clamp(0.0, last as f64);
     let d = floor(lod);
@@ -186,7 +185,6 @@ pub fn uv_derivatives(camera: &RayCamera, g: &ObjectGeometry, tri: usize, pixel:
     let own = own.unwrap_or_else(|| at(x, y));
     let (left, right) = if x == x0 { (own, at(x0 + 1, y)) } else { (at(x0, y), own) };
     let (top, bottom) = if y == y0 { (own, at(x, y0 + 1)) } else { (at(x, y0), own) };
-    bump(|c| c.derivative_rays += 2);
     ([right[0] - left[0], right[1] - left[1]], [bottom[0] - top[0], bottom[1] - top[1]])
 }
 
@@ -225,6 +223,11 @@ impl AlphaTest {
         bump(|k| k.alpha_tests += 1);
         with_packet(|p| match p {
             Some(p) => {
+                // One lookup, with the quad's two derivative rays.
+                bump(|k| {
+                    k.samples += 1;
+                    k.derivative_rays += 2;
+                });
                 let lane = (c.ray_id & LANE_MASK) as usize;
                 self.alpha(&self.camera, tri, p.view_dirs[lane], p.pixels[lane], p.centred) >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64
             }

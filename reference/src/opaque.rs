@@ -1,0 +1,82 @@
+//! Pass 1, opaque objects: the nearest front-facing hit of each sample in the opaque Embree
+//! scene (back faces were culled when it was built, alpha holes are rejected by its filters),
+//! and the colour of passes 1–2 once pass 2 has decided which surface owns the depth.
+//!
+//! The light markers are in the same scene (they are drawn with the same state, in pass 5): a
+//! lane whose nearest hit is a marker keeps it for pass 5 and is cast again with the
+//! `SKIP_MARKERS` flag, which the markers' filter rejects, to find the pass-1 surface behind.
+
+use glam::DVec3;
+
+use crate::film::{Color, Sample};
+use crate::geometry::{Surface, SKIP_MARKERS};
+use crate::stats::BandStats;
+use crate::trace::{DepthStencil, Hit, Packet, Scratch, Tracer};
+use crate::PACKET;
+
+/// What pass 1 finds per lane.
+pub(crate) struct Pass1<'g> {
+    /// The nearest pass-1 surface.
+    pub(crate) hits: [Option<Hit<'g>>; PACKET],
+    /// A light marker nearer than it (for pass 5).
+    pub(crate) markers: [Option<Hit<'g>>; PACKET],
+}
+
+/// Pass 1 for packet `pk`. (Lanes index several parallel arrays, hence the index loops.)
+#[allow(clippy::needless_range_loop)]
+pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, st: &mut BandStats, scratch: &mut Scratch) -> Pass1<'a> {
+    let mut hits: [Option<Hit>; PACKET] = [None; PACKET];
+    let mut markers: [Option<Hit>; PACKET] = [None; PACKET];
+    let geometry = t.geometry;
+    let Some(op) = &geometry.opaque else { return Pass1 { hits, markers } };
+    let tfar = [t.far; PACKET];
+    let found = t.query(&mut scratch.rays, op, pk, &pk.valid, &tfar, 0);
+    st.rays.primary += pk.n;
+    let mut recast = [0i32; PACKET];
+    let mut nr = 0;
+    for lane in 0..PACKET {
+        if let Some((gi, tri, h)) = found[lane] {
+            let hit = Tracer::exact(gi, tri, &h, pk.rays.view_dirs[lane]);
+            if gi.surface == Surface::Marker {
+                markers[lane] = Some(hit);
+                recast[lane] = -1;
+                nr += 1;
+            } else {
+                hits[lane] = Some(hit);
+            }
+        }
+    }
+    if nr > 0 {
+        let behind = t.query(&mut scratch.rays, op, pk, &recast, &tfar, SKIP_MARKERS);
+        st.rays.marker_recast += nr;
+        for lane in 0..PACKET {
+            if recast[lane] != 0 {
+                hits[lane] = behind[lane].map(|(gi, tri, h)| Tracer::exact(gi, tri, &h, pk.rays.view_dirs[lane]));
+            }
+        }
+    }
+    Pass1 { hits, markers }
+}
+
+/// The colour of passes 1–2 into `out`: each valid lane's depth owner shaded, or the clear
+/// colour where nothing was hit.
+pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, out: &mut [Sample; PACKET]) {
+    let rays = &pk.rays;
+    for (lane, s) in out.iter_mut().enumerate() {
+        if pk.valid[lane] == 0 {
+            continue;
+        }
+        *s = match &ds.owner[lane] {
+            Some(h) => Sample {
+                color: Color::opaque(t.surfaces.shade(h, rays.view_dirs[lane], rays.pixels[lane], rays.centred, st)),
+                depth: h.t,
+                normal: if t.keep_normal { t.surfaces.normal(h) } else { DVec3::ZERO },
+                object: h.g.object as u32 + 1,
+                halo_last: 0,
+                glass_last: 0,
+                halos_drawn: 0,
+            },
+            None => Sample { color: t.clear, depth: 0.0, normal: DVec3::ZERO, object: 0, halo_last: 0, glass_last: 0, halos_drawn: 0 },
+        };
+    }
+}

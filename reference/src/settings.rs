@@ -1,0 +1,148 @@
+//! What a render is asked for: its [`Settings`], the [`Outputs`] to compute besides the colour,
+//! and the [`Control`] a caller shares with a render in the background. Kept apart from the
+//! renderer so that the public knobs read in one place, without the tracing around them.
+
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+
+use scene::View;
+
+use crate::{Error, Precision};
+
+/// How to render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// `N` for `N × N` stratified samples per pixel (box filter); 1..=16, default 1.
+    pub spp: u32,
+    /// Precision of the lighting equation (default f64).
+    pub precision: Precision,
+    /// Worker threads (default: rayon's global pool).
+    pub threads: Option<usize>,
+    /// Show a progress bar on stderr (indicatif; drawn only when stderr is a terminal).
+    pub progress: bool,
+    /// What the frame shows (`scene::view`; default the colour). Debug views are
+    /// single-sample: `spp` must be 1.
+    pub view: View,
+    /// Cancellation and progress for a render in the background (see [`Control`]).
+    pub control: Option<Control>,
+    /// Which outputs to compute beyond the colour (default: all of them).
+    pub outputs: Outputs,
+}
+
+/// Which of a frame's outputs to compute besides [`Frame::color`] (always computed). A buffer
+/// not asked for is left empty: the frame neither writes nor allocates it. A frame with every
+/// output writes 53 bytes per pixel (34 MB at 800×800), the HDR track and the layers 45 of them.
+///
+/// [`Frame::color`]: crate::Frame::color
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Outputs {
+    /// [`Frame::hdr64`], the HDR track (the EXR, the layers' colour).
+    ///
+    /// [`Frame::hdr64`]: crate::Frame::hdr64
+    pub hdr: bool,
+    /// [`Frame::depth`], [`Frame::normal`], [`Frame::object_id`] and [`Frame::halo_masks`]
+    /// (the layers EXR, [`Frame::write_layers`], also needs `hdr`: it holds the HDR colour).
+    ///
+    /// [`Frame::depth`]: crate::Frame::depth
+    /// [`Frame::normal`]: crate::Frame::normal
+    /// [`Frame::object_id`]: crate::Frame::object_id
+    /// [`Frame::halo_masks`]: crate::Frame::halo_masks
+    /// [`Frame::write_layers`]: crate::Frame::write_layers
+    pub layers: bool,
+    /// [`Frame::masks`] (what `compare` reads besides the colour).
+    ///
+    /// [`Frame::masks`]: crate::Frame::masks
+    pub masks: bool,
+}
+
+impl Outputs {
+    /// Every output.
+    pub const ALL: Outputs = Outputs { hdr: true, layers: true, masks: true };
+    /// The colour alone.
+    pub const COLOR: Outputs = Outputs { hdr: false, layers: false, masks: false };
+    /// The colour and the mask target (what `compare` uses).
+    pub const COLOR_AND_MASKS: Outputs = Outputs { hdr: false, layers: false, masks: true };
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Outputs::ALL
+    }
+}
+
+/// Shared between a render and whoever waits for it: a cancel flag, checked before each band
+/// (a cancelled [`render`](crate::render()) returns [`Error::Cancelled`]), and the bands done
+/// so far.
+#[derive(Clone, Debug, Default)]
+pub struct Control {
+    cancel: Arc<AtomicBool>,
+    done: Arc<AtomicU64>,
+    total: Arc<AtomicU64>,
+}
+
+impl PartialEq for Control {
+    /// The same control (not a copy with equal counts).
+    fn eq(&self, o: &Self) -> bool {
+        Arc::ptr_eq(&self.cancel, &o.cancel)
+    }
+}
+
+impl Control {
+    /// A fresh control: not cancelled, nothing done.
+    pub fn new() -> Control {
+        Control::default()
+    }
+
+    /// Asks the render to stop (it stops before its next band).
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether [`Control::cancel`] was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
+    /// Fraction of the frame's bands done, 0..=1 (0 before the render starts).
+    pub fn progress(&self) -> f64 {
+        let total = self.total.load(Ordering::Relaxed);
+        if total == 0 {
+            0.0
+        } else {
+            self.done.load(Ordering::Relaxed) as f64 / total as f64
+        }
+    }
+
+    /// A render of `bands` bands starts: nothing done yet.
+    pub(crate) fn start(&self, bands: u64) {
+        self.done.store(0, Ordering::Relaxed);
+        self.total.store(bands, Ordering::Relaxed);
+    }
+
+    /// One more band is done.
+    pub(crate) fn band_done(&self) {
+        self.done.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self { spp: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL }
+    }
+}
+
+impl Settings {
+    /// Refuses settings out of range (before anything is built).
+    pub(crate) fn validate(&self) -> Result<(), Error> {
+        if !(1..=16).contains(&self.spp) {
+            return Err(Error::Settings(format!("spp must be 1..=16 (N for N×N samples), got {}", self.spp)));
+        }
+        if self.view != View::Color && self.spp != 1 {
+            return Err(Error::Settings(format!("the {} view is single-sample (it shows what the pixel centre sees): use spp 1, got {}", self.view, self.spp)));
+        }
+        if self.threads == Some(0) {
+            return Err(Error::Settings("threads must be at least 1".into()));
+        }
+        Ok(())
+    }
+}

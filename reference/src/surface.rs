@@ -1,0 +1,208 @@
+//! Surface shading: what a surface shows where a pass meets it. The material of each object
+//! (lit, unlit, light marker), the map factors of lit materials, unlit textures, the colour and
+//! alpha of glass, and the values of the debug views — everything between "this ray meets this
+//! triangle here" ([`Hit`]) and a colour, apart from the lighting equation itself
+//! ([`crate::shading`]).
+//!
+//! Texture lookups take the level of detail from the derivatives of the pixel's 2×2 quad
+//! ([`crate::textures`]); each evaluation counts its lookups and derivative rays in the band's
+//! stats.
+
+use glam::DVec3;
+
+use scene::{view, Scene, Texture, View};
+
+use crate::camera::RayCamera;
+use crate::film::{Color, Sample};
+use crate::shading::{Maps, Shader, SurfacePoint};
+use crate::stats::BandStats;
+use crate::textures::{lod, sample, uv_derivatives};
+use crate::trace::Hit;
+
+/// How an object is coloured, resolved once per frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ObjectMaterial {
+    /// The lighting equation with optional maps (texture indices).
+    Lit {
+        /// Diffuse map.
+        diffuse_map: Option<usize>,
+        /// Specular map.
+        specular_map: Option<usize>,
+    },
+    /// `texture × color`.
+    Unlit {
+        /// RGBA colour.
+        color: [f64; 4],
+        /// Texture.
+        texture: Option<usize>,
+    },
+    /// A light marker: its light's diffuse colour.
+    Marker {
+        /// The colour.
+        color: [f64; 3],
+    },
+}
+
+impl ObjectMaterial {
+    /// The material of every object of `scene`.
+    pub fn of_scene(scene: &Scene) -> Vec<ObjectMaterial> {
+        (0..scene.objects.len())
+            .map(|i| {
+                let o = &scene.objects[i];
+                if let (scene::Role::LightMarker, Some(l), Some(lighting)) = (o.role, o.light, &scene.lighting) {
+                    return ObjectMaterial::Marker { color: lighting.lights[l].diffuse };
+                }
+                match scene.material_of(i).kind {
+                    scene::MaterialKind::Lit { diffuse_map, specular_map } => ObjectMaterial::Lit { diffuse_map, specular_map },
+                    scene::MaterialKind::Unlit { color, texture } => ObjectMaterial::Unlit { color, texture },
+                }
+            })
+            .collect()
+    }
+}
+
+/// Uv at a hit and its quad derivatives `(uv, ddx, ddy)`.
+type TextureCoordinates = ([f64; 2], [f64; 2], [f64; 2]);
+
+/// What the frame's surfaces need to be shaded: their materials, the lit shader (when the scene
+/// is lit), the textures, the camera (for the quads' derivatives) and the frame's view.
+pub(crate) struct Surfaces<'a> {
+    pub(crate) materials: &'a [ObjectMaterial],
+    pub(crate) shader: Option<&'a Shader>,
+    pub(crate) textures: &'a [Texture],
+    pub(crate) camera: &'a RayCamera,
+    pub(crate) view: View,
+    /// The depth view's range (read from every vertex: only for the view that shows it).
+    pub(crate) depth_range: [f64; 2],
+}
+
+impl<'a> Surfaces<'a> {
+    /// The surfaces of `scene` with `materials` and `shader`, seen by `camera` in `view`.
+    pub(crate) fn new(scene: &Scene, materials: &'a [ObjectMaterial], shader: Option<&'a Shader>, textures: &'a [Texture], camera: &'a RayCamera, view: View) -> Self {
+        let depth_range = if view == View::Depth { view::depth_range(scene) } else { [0.0, 1.0] };
+        Self { materials, shader, textures, camera, view, depth_range }
+    }
+
+    /// The colour of the surface `h`, seen along `dir` from pixel `pixel` (`centred`: through
+    /// its centre).
+    pub(crate) fn shade(&self, h: &Hit, dir: DVec3, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> [f64; 3] {
+        let g = h.g;
+        match self.materials[g.object] {
+            ObjectMaterial::Lit { diffuse_map, specular_map } => {
+                let maps = self.maps(h, diffuse_map, specular_map, pixel, centred, st);
+                match self.shader {
+                    Some(s) => s.shade(g, h.tri, h.b, dir * h.t, maps, &mut st.shading),
+                    // A lit material without a lighting block (only a scene built in code can
+                    // have one): no light at all.
+                    None => [0.0; 3],
+                }
+            }
+            ObjectMaterial::Unlit { color, texture } => match texture {
+                Some(t) => {
+                    let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, st), st);
+                    [s[0] * color[0], s[1] * color[1], s[2] * color[2]]
+                }
+                None => [color[0], color[1], color[2]],
+            },
+            ObjectMaterial::Marker { color } => color,
+        }
+    }
+
+    /// The unit view-space normal of surface `h` (the face normal for Flat-shaded lit objects).
+    pub(crate) fn normal(&self, h: &Hit) -> DVec3 {
+        let flat = self.shader.is_some_and(|s| s.shading() == scene::Shading::Flat) && matches!(self.materials[h.g.object], ObjectMaterial::Lit { .. });
+        let n = if flat {
+            let v = h.g.triangle(h.tri);
+            (v[1] - v[0]).cross(v[2] - v[0])
+        } else {
+            h.g.interpolated_normal(h.tri, h.b)
+        };
+        DVec3::from(scene::shading::safe_normalize(scene::V3::<f64>::from_f64(n.to_array())).to_f64())
+    }
+
+    /// What a surface view (`View::is_surface`) shows of sample `s`, whose depth owner is `h`.
+    pub(crate) fn view_color(&self, s: &Sample, h: Option<&Hit>, dir: DVec3, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> Color {
+        let Some(h) = h else { return Color::opaque([0.0; 3]) };
+        let rgb = match self.view {
+            View::Depth => [view::depth_gray(s.depth, self.depth_range); 3],
+            View::Normals => view::normal_color(s.normal.to_array()),
+            View::Ids => {
+                let c = view::id_color(s.object);
+                return Color { hdr: c.map(|v| v as f64 / 255.0), ldr: c };
+            }
+            v => match (self.materials[h.g.object], self.shader) {
+                (ObjectMaterial::Lit { diffuse_map, specular_map }, Some(shader)) => {
+                    let maps = self.maps(h, diffuse_map, specular_map, pixel, centred, st);
+                    let at = SurfacePoint { g: h.g, tri: h.tri, b: h.b, p: dir * h.t };
+                    shader.view_value(v, &at, maps, &mut st.shading).unwrap_or([0.0; 3])
+                }
+                _ => [0.0; 3],
+            },
+        };
+        Color::opaque(rgb)
+    }
+
+    /// Colour and alpha of a glass surface; `None` where it is discarded.
+    pub(crate) fn glass_color(&self, h: &Hit, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> Option<([f64; 3], f64)> {
+        match self.materials[h.g.object] {
+            ObjectMaterial::Unlit { color, texture: Some(t) } => {
+                let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, st), st);
+                let a = s[3] * color[3];
+                (a >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64).then_some(([s[0] * color[0], s[1] * color[1], s[2] * color[2]], a))
+            }
+            ObjectMaterial::Unlit { color, texture: None } => Some(([color[0], color[1], color[2]], color[3])),
+            // Glass is unlit (the scene file refuses lit glass).
+            ObjectMaterial::Lit { .. } | ObjectMaterial::Marker { .. } => None,
+        }
+    }
+
+    /// The map factors of a lit hit.
+    fn maps(&self, h: &Hit, diffuse_map: Option<usize>, specular_map: Option<usize>, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> Maps {
+        let mut maps = Maps::default();
+        if diffuse_map.is_none() && specular_map.is_none() {
+            return maps;
+        }
+        let (uv, ddx, ddy) = self.texture_coordinates(h, pixel, centred, st);
+        let textures = self.textures;
+        // The level of detail depends only on the texture's size and mip count: two maps of
+        // the same size (the usual pair) share one.
+        let mut last: Option<(usize, f64)> = None;
+        let mut lod_of = |t: usize| {
+            let tex = &textures[t];
+            match last {
+                Some((u, l)) if textures[u].size() == tex.size() && textures[u].levels.len() == tex.levels.len() => l,
+                _ => {
+                    let l = lod(tex, ddx, ddy);
+                    last = Some((t, l));
+                    l
+                }
+            }
+        };
+        if let Some(t) = diffuse_map {
+            let s = sample(&textures[t], uv, lod_of(t));
+            st.shading.texture_samples += 1;
+            maps.diffuse = [s[0], s[1], s[2]];
+        }
+        if let Some(t) = specular_map {
+            maps.specular = sample(&textures[t], uv, lod_of(t))[0];
+            st.shading.texture_samples += 1;
+        }
+        maps
+    }
+
+    /// The uv of hit `h` and its derivatives over pixel `pixel`'s quad (`centred`: the sample
+    /// is at the pixel's centre), as the texture lookups there take them.
+    fn texture_coordinates(&self, h: &Hit, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> TextureCoordinates {
+        let uv = h.g.uv(h.tri, h.b);
+        let (ddx, ddy) = uv_derivatives(self.camera, h.g, h.tri, pixel, centred.then_some(uv));
+        st.rays.texture_derivative += 2;
+        (uv, ddx, ddy)
+    }
+
+    /// Texture `t` sampled at `(uv, ddx, ddy)` from [`Surfaces::texture_coordinates`].
+    fn sample_texture(&self, t: usize, &(uv, ddx, ddy): &TextureCoordinates, st: &mut BandStats) -> [f64; 4] {
+        let texture = &self.textures[t];
+        st.shading.texture_samples += 1;
+        sample(texture, uv, lod(texture, ddx, ddy))
+    }
+}
