@@ -411,7 +411,9 @@ enum ScaleFile {
 #[serde(deny_unknown_fields)]
 struct HaloFile {
     color: [Channel; 3],
-    see_through: bool,
+    /// Ally (shows through everything) or enemy; `see_through`, the key's old name, still reads.
+    #[serde(alias = "see_through")]
+    ally: bool,
     thickness: Option<Thickness>,
 }
 
@@ -670,7 +672,7 @@ impl Resolver<'_> {
                         return src.invalid(hf.span(), format!("{field}.halo"), "only opaque objects can have halos");
                     }
                     let h = hf.get_ref();
-                    Some(Halo { color: col3(h.color), see_through: h.see_through, thickness: h.thickness.map_or(HALO_THICKNESS, |t| t.0) })
+                    Some(Halo { color: col3(h.color), see_through: h.ally, thickness: h.thickness.map_or(HALO_THICKNESS, |t| t.0) })
                 }
             };
             let scale = match &o.scale {

@@ -58,7 +58,7 @@ fn empty_key_is_refused_at_once() {
 fn empty_key_in_tables_and_inline_tables() {
     let t = edit("stencil.toml", "player = \"player\"\n", "player = \"player\"\n'' = 2\n");
     assert_unknown(&t, line_is(&t, "'' = 2"), "camera.\"\"");
-    let t = edit("stencil.toml", "see_through = true }", "see_through = true, \"\" = 0 }");
+    let t = edit("stencil.toml", "ally = true }", "ally = true, \"\" = 0 }");
     assert_unknown(&t, line_of(&t, "\"\" = 0"), "objects[4].halo.\"\"");
     let t = edit("stencil.toml", "[materials.rock]\n", "[materials.rock]\n\"\" = \"\"\n");
     assert_unknown(&t, line_is(&t, "\"\" = \"\""), "materials.rock.\"\"");

@@ -83,6 +83,23 @@ fn stencil_scene_has_ally_and_enemies() {
 }
 
 #[test]
+fn halo_key_ally_and_its_old_name_see_through_read_the_same() {
+    let text = std::fs::read_to_string(scenes_dir().join("stencil.toml")).unwrap();
+    assert!(text.contains("ally = true") && !text.contains("see_through"), "the bundled scene spells it ally");
+    let new = parse(&text).unwrap();
+    let old = parse(&text.replace("ally = true }", "see_through = true }").replace("ally = false }", "see_through = false }")).unwrap();
+    let halos = |s: &scene::Scene| s.objects.iter().map(|o| o.halo).collect::<Vec<_>>();
+    assert_eq!(halos(&old), halos(&new), "see_through (the old key) still reads");
+    assert!(halos(&new).iter().flatten().any(|h| h.see_through));
+    // Both names at once is one field given twice.
+    let both = text.replacen("ally = true }", "ally = true, see_through = true }", 1);
+    let err = parse(&both).expect_err("both keys");
+    assert!(err.to_string().contains("duplicate") || err.to_string().contains("ally"), "{err}");
+    // The writer spells it ally.
+    assert!(scene::file::to_toml(&new).unwrap().contains("ally = true"));
+}
+
+#[test]
 fn effects_lighting_scene_needs_no_halo_or_glass_work() {
     let s = scene::load(&scenes_dir().join("lighting.toml")).unwrap();
     let e = Effects::of(&s);
@@ -169,7 +186,7 @@ fn error_more_than_eight_halos() {
     let mut t = std::fs::read_to_string(scenes_dir().join("stencil.toml")).unwrap();
     for i in 0..6 {
         t += &format!(
-            "\n[[objects]]\nname = \"extra {i}\"\nmesh = {{ kind = \"cube\" }}\nmaterial = \"rock\"\nhalo = {{ color = [1.0, 0.0, 0.0], see_through = false }}\n"
+            "\n[[objects]]\nname = \"extra {i}\"\nmesh = {{ kind = \"cube\" }}\nmaterial = \"rock\"\nhalo = {{ color = [1.0, 0.0, 0.0], ally = false }}\n"
         );
     }
     let err = parse(&t).unwrap_err();
