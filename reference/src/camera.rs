@@ -14,7 +14,6 @@
 //! to rounding).
 
 use glam::{DMat4, DVec3};
-use std::cell::RefCell;
 
 use crate::PACKET;
 
@@ -190,8 +189,9 @@ pub fn sample_offsets(n: u32) -> Vec<[f64; 2]> {
     (0..n * n).map(|i| [((i % n) as f64 + 0.5) * step, ((i / n) as f64 + 0.5) * step]).collect()
 }
 
-/// The rays of the packet being traced on this thread, for filter callbacks: Embree hands a
-/// filter only the f32 ray and its id (the lane), so the exact f64 ray and its pixel live here.
+/// The exact rays of a packet: Embree casts their f32 directions, and a filter gets only those
+/// and the lane (the ray id), so the queries carry these to the filters
+/// ([`crate::geometry::FilterContext`]).
 #[derive(Clone, Copy, Debug)]
 pub struct PacketRays {
     /// Exact view-space direction per lane.
@@ -203,18 +203,10 @@ pub struct PacketRays {
     pub centred: bool,
 }
 
-thread_local! {
-    static PACKET_RAYS: RefCell<Option<PacketRays>> = const { RefCell::new(None) };
-}
-
-/// Makes `rays` the packet in flight on this thread (read by [`with_packet`]).
-pub fn set_packet(rays: &PacketRays) {
-    PACKET_RAYS.with(|p| *p.borrow_mut() = Some(*rays));
-}
-
-/// Runs `f` on the packet in flight on this thread (`None` outside a trace).
-pub fn with_packet<R>(f: impl FnOnce(Option<&PacketRays>) -> R) -> R {
-    PACKET_RAYS.with(|p| f(p.borrow().as_ref()))
+impl Default for PacketRays {
+    fn default() -> Self {
+        PacketRays { view_dirs: [DVec3::ZERO; PACKET], pixels: [[0; 2]; PACKET], centred: true }
+    }
 }
 
 #[cfg(test)]

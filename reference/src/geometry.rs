@@ -24,15 +24,23 @@
 //! the colour's alpha for unlit materials, is below 0.3 at some mip level) gets an Embree
 //! filter that samples the alpha at the candidate's exact point, at the LOD the GPU would use
 //! ([`crate::textures::AlphaTest`]), and rejects the hit below 0.3 so the ray continues.
+//!
+//! **What the filters know.** Embree hands a filter the f32 ray, its id (the packet lane and
+//! flags) and the candidate; everything else comes from the query itself: every query of these
+//! scenes passes a [`FilterContext`] (the exact rays of the packet, where the glass filter
+//! records its candidates, where the alpha tests count their work), which Embree carries to the
+//! filters through its ray query context. Nothing is kept per thread.
 
 use glam::DVec3;
+use std::cell::{Cell, RefCell};
 use std::sync::{Arc, OnceLock};
 
 use scene::{Effects, MaterialKind, Mesh, Scene, Texture};
 
-use crate::camera::{PixelRect, RayCamera};
+use crate::camera::{PacketRays, PixelRect, RayCamera};
 use crate::embree;
-use crate::textures::AlphaTest;
+use crate::glass::Candidate;
+use crate::textures::{AlphaTest, TextureCounters};
 use crate::Error;
 
 /// Ray-id flag: the opaque scene's light markers reject this ray (used to find the pass-1 hit
@@ -232,12 +240,24 @@ pub struct GeomInfo {
     pub triangles: Arc<Vec<u32>>,
 }
 
+/// What the filters of the frame's Embree scenes receive from each query: the packet being cast
+/// and where the filters leave what they find.
+#[derive(Debug, Default)]
+pub struct FilterContext {
+    /// The exact rays of the packet (the alpha tests need the f64 ray and its pixel).
+    pub rays: PacketRays,
+    /// The glass candidates recorded so far (the glass filter records every one).
+    pub candidates: RefCell<Vec<Candidate>>,
+    /// The texture work of the alpha tests so far.
+    pub textures: Cell<TextureCounters>,
+}
+
 /// An Embree scene and what is in it.
 pub struct TracedScene {
     /// Which pass it serves.
     pub effect: Effect,
-    /// The committed Embree scene.
-    pub scene: embree::Scene,
+    /// The committed Embree scene, queried with a [`FilterContext`].
+    pub scene: embree::Scene<FilterContext>,
     /// Geometries by Embree geometry id.
     pub geoms: Vec<GeomInfo>,
     /// Pixels its geometry can cover; packets outside it skip the scene.
@@ -324,7 +344,7 @@ pub fn can_discard(texture: &Texture, scale: f64) -> bool {
 struct Builder<'a> {
     scene: &'a Scene,
     camera: &'a RayCamera,
-    builder: embree::SceneBuilder,
+    builder: embree::SceneBuilder<FilterContext>,
     effect: Effect,
     geoms: Vec<GeomInfo>,
     planned: PlannedScene,
@@ -336,7 +356,7 @@ impl<'a> Builder<'a> {
         Ok(Self {
             scene,
             camera,
-            builder: embree::SceneBuilder::new(device()?)?,
+            builder: embree::SceneBuilder::with_context(device()?)?,
             effect,
             geoms: vec![],
             planned: PlannedScene {
@@ -369,7 +389,7 @@ impl<'a> Builder<'a> {
         let world: Vec<[f32; 3]> = g.world_positions.iter().map(|p| p.as_vec3().to_array()).collect();
         let indices: Vec<[u32; 3]> = kept.iter().map(|&t| g.indices[t as usize]).collect();
         let id = match filter {
-            Some(f) => self.builder.add_triangle_mesh_with_filter(&world, &indices, f)?,
+            Some(f) => self.builder.add_triangle_mesh_with_context_filter(&world, &indices, f)?,
             None => self.builder.add_triangle_mesh(&world, &indices)?,
         };
         if id as usize != self.geoms.len() {
@@ -395,7 +415,7 @@ impl<'a> Builder<'a> {
 }
 
 /// An Embree filter closure.
-type Filter = Box<dyn Fn(&embree::FilterHit) -> bool + Send + Sync>;
+type Filter = Box<dyn Fn(&embree::FilterHit, &FilterContext) -> bool + Send + Sync>;
 
 /// The triangles of `g` handed to Embree: the front-facing ones, or all for two-sided meshes.
 fn kept_triangles(g: &ObjectGeometry, two_sided: bool) -> Arc<Vec<u32>> {
@@ -417,7 +437,7 @@ fn alpha_filter(
     }
     planned.alpha_tested.push(scene.objects[g.object].name.clone());
     let test = AlphaTest { camera: *camera, geometry: g.clone(), triangles: kept.clone(), textures: textures.clone(), texture, scale };
-    Some(Box::new(move |c: &embree::FilterHit| test.accepts_candidate(c)))
+    Some(Box::new(move |c: &embree::FilterHit, context: &FilterContext| test.accepts_candidate(c, context)))
 }
 
 /// Builds the geometry of one frame of `scene` (as it stands) seen by `camera`.
@@ -442,7 +462,7 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera) -> Result<Fra
         }
         for &i in &effects.light_markers {
             let g = geometry(i);
-            let skip: Filter = Box::new(|c| c.ray_id & SKIP_MARKERS == 0);
+            let skip: Filter = Box::new(|c, _| c.ray_id & SKIP_MARKERS == 0);
             b.add(&g, kept_triangles(&g, false), Surface::Marker, Some(skip))?;
         }
         Some(b.commit()?)

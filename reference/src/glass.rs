@@ -2,7 +2,7 @@
 //! order — object file order, then triangle index order within an object — not in depth order.
 //!
 //! A ray-cast "nearest hit" cannot give that, so the glass scene's Embree filter records every
-//! candidate of the packet in flight on this thread and rejects it (traversal goes on, and
+//! candidate in the query's context and rejects it (traversal goes on, and
 //! every glass triangle on the ray's segment `[near, min(far, depth))` is seen once; the scene
 //! is built at medium quality, without spatial splits, so no triangle is reported twice).
 //! The renderer then recomputes each candidate exactly (f64), keeps those with `t < depth`
@@ -13,11 +13,9 @@
 //! one object hit at the same depth (relative difference ≤ 1e-9), only the first in triangle
 //! order is composited.
 
-use std::cell::RefCell;
-
 use crate::embree::FilterHit;
 use crate::film::Sample;
-use crate::geometry::LANE_MASK;
+use crate::geometry::{FilterContext, LANE_MASK};
 use crate::stats::BandStats;
 use crate::trace::{f32_up, DepthStencil, Hit, Packet, Scratch, Tracer};
 use crate::PACKET;
@@ -41,10 +39,11 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStat
     if ng == 0 {
         return;
     }
-    clear_candidates();
-    let _ = t.query(&mut scratch.rays, gs, pk, &valid, &tfar, 0);
+    scratch.context.candidates.borrow_mut().clear();
+    let _ = t.query(&mut scratch.rays, gs, pk, &valid, &tfar, 0, &scratch.context);
     st.rays.glass += ng;
-    take_candidates(&mut scratch.candidates);
+    scratch.candidates.clear();
+    scratch.candidates.append(&mut scratch.context.candidates.borrow_mut());
     for l in scratch.per_lane.iter_mut() {
         l.clear();
     }
@@ -87,25 +86,10 @@ pub struct Candidate {
     pub prim: u32,
 }
 
-thread_local! {
-    static CANDIDATES: RefCell<Vec<Candidate>> = const { RefCell::new(Vec::new()) };
-}
-
-/// The glass scene's filter: records the candidate for this thread's packet and rejects it.
-pub fn record_candidate(c: &FilterHit) -> bool {
-    CANDIDATES.with(|v| v.borrow_mut().push(Candidate { lane: c.ray_id & LANE_MASK, geom: c.geom_id, prim: c.prim_id }));
+/// The glass scene's filter: records the candidate in the query's context and rejects it.
+pub fn record_candidate(c: &FilterHit, context: &FilterContext) -> bool {
+    context.candidates.borrow_mut().push(Candidate { lane: c.ray_id & LANE_MASK, geom: c.geom_id, prim: c.prim_id });
     false
-}
-
-/// Forgets this thread's recorded candidates.
-pub fn clear_candidates() {
-    CANDIDATES.with(|v| v.borrow_mut().clear());
-}
-
-/// Moves this thread's recorded candidates into `out` (cleared first).
-pub fn take_candidates(out: &mut Vec<Candidate>) {
-    out.clear();
-    CANDIDATES.with(|v| out.append(&mut v.borrow_mut()));
 }
 
 /// One glass surface on a ray, recomputed exactly.

@@ -46,7 +46,7 @@ pub(crate) fn objects<'a>(t: &Tracer<'a>, pk: &Packet, pass1: &[Option<Hit<'a>>;
         if !pk.meets(hs) {
             continue;
         }
-        let hits = t.query(&mut scratch.rays, hs, pk, &pk.valid, &tfar, 0);
+        let hits = t.query(&mut scratch.rays, hs, pk, &pk.valid, &tfar, 0, &scratch.context);
         st.rays.halo_object += pk.n;
         for lane in 0..PACKET {
             if let Some((gi, tri, h)) = hits[lane] {
@@ -96,7 +96,7 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
         if nc == 0 {
             continue;
         }
-        let hits = t.query(&mut scratch.rays, inf, pk, &hv, &tfar, 0);
+        let hits = t.query(&mut scratch.rays, inf, pk, &hv, &tfar, 0, &scratch.context);
         st.rays.inflated_halo += nc;
         let color = Color::opaque(t.scene.objects[he.object].halo.map_or([0.0; 3], |h| h.color));
         for lane in 0..PACKET {

@@ -24,13 +24,13 @@ use scene::{view, Effects, Scene, View};
 use crate::camera::{sample_offsets, RayCamera};
 use crate::embree::RayHit16;
 use crate::film::{quantize, BandOut, Buffers, Color, Frame, Sample};
-use crate::geometry::{self, FrameGeometry};
+use crate::geometry::{self, FilterContext, FrameGeometry};
 use crate::settings::{Control, Outputs, Settings};
 use crate::shading::{LitShader, Shader};
 use crate::stats::{BandStats, Plan, Seconds, Stats, StatsSettings};
 use crate::surface::{ObjectMaterial, Surfaces};
 use crate::trace::{Scratch, Tracer};
-use crate::{glass, halo, markers, opaque, textures, Error, Precision, PACKET};
+use crate::{glass, halo, markers, opaque, Error, Precision, PACKET};
 
 /// Runs `f` on a pool of `threads` workers (rayon's global pool for `None`).
 fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R, Error> {
@@ -104,6 +104,7 @@ impl Prepared {
 /// inside the frame; the others are left as they were): the contract's passes in order.
 fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
     let pk = t.packet(bx, by, offset);
+    scratch.context.rays = pk.rays;
     let pass1 = opaque::pass(t, &pk, st, scratch);
     let mut ds = halo::objects(t, &pk, &pass1.hits, st, scratch);
     // Shading of passes 1–3 (timed only where there is something to shade).
@@ -137,7 +138,6 @@ fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandSta
 /// Traces band `band` (pixel rows `4·band ..`) into `out` (those rows).
 fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], centre: Option<usize>) -> BandStats {
     let mut st = BandStats::default();
-    let before = textures::counters();
     let mut scratch = Scratch::default();
     let cam = t.camera();
     let (w, h, by) = (cam.width, cam.height, band as u32 * 4);
@@ -182,10 +182,11 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
             }
         }
     }
-    let now = textures::counters();
-    st.rays.texture_derivative += now.derivative_rays - before.derivative_rays;
-    st.shading.texture_samples += now.samples - before.samples;
-    st.shading.alpha_tests += now.alpha_tests - before.alpha_tests;
+    // The alpha tests' work, counted in the queries' context.
+    let filters = scratch.context.textures.get();
+    st.rays.texture_derivative += filters.derivative_rays;
+    st.shading.texture_samples += filters.samples;
+    st.shading.alpha_tests += filters.alpha_tests;
     st
 }
 
@@ -315,9 +316,11 @@ pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryT
                 let mut hits = 0u64;
                 let mut n = 0;
                 let mut rh = RayHit16::new();
+                let mut context = FilterContext::default();
                 for bx in (0..w).step_by(4) {
                     let pk = tracer.packet(bx, band * 4, [0.5, 0.5]);
-                    let r = tracer.query(&mut rh, op, &pk, &pk.valid, &[tracer.far; PACKET], 0);
+                    context.rays = pk.rays;
+                    let r = tracer.query(&mut rh, op, &pk, &pk.valid, &[tracer.far; PACKET], 0, &context);
                     hits += r.iter().filter(|h| h.is_some()).count() as u64;
                     n += pk.n;
                 }

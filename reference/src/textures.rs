@@ -21,16 +21,16 @@
 //! quantization), fine rather than coarse derivatives, and no anisotropic filtering.
 
 use glam::DVec3;
-use std::cell::Cell;
 use std::sync::Arc;
 
 use scene::{Image, Texture};
 
-use crate::camera::{with_packet, RayCamera};
+use crate::camera::RayCamera;
 use crate::embree::FilterHit;
-use crate::geometry::{ObjectGeometry, LANE_MASK};
+use crate::geometry::{FilterContext, ObjectGeometry, LANE_MASK};
 
-/// Work counted on this thread (read by the renderer before and after each band of rows).
+/// Texture work counted by the alpha tests in Embree's filters (kept in the query's
+/// [`FilterContext`], added to the band's stats).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct TextureCounters {
     /// Neighbour-pixel rays intersected with a triangle's plane for derivatives.
@@ -39,23 +39,6 @@ pub struct TextureCounters {
     pub alpha_tests: u64,
     /// Filtered texture lookups (trilinear or bilinear).
     pub samples: u64,
-}
-
-thread_local! {
-    static COUNTERS: Cell<TextureCounters> = const { Cell::new(TextureCounters { derivative_rays: 0, alpha_tests: 0, samples: 0 }) };
-}
-
-/// This thread's counters so far.
-pub fn counters() -> TextureCounters {
-    COUNTERS.with(Cell::get)
-}
-
-fn bump(f: impl FnOnce(&mut TextureCounters)) {
-    COUNTERS.with(|c| {
-        let mut v = c.get();
-        f(&mut v);
-        c.set(v);
-    });
 }
 
 /// Texel `(x, y)` of `level` with repeat addressing, as `texel / 255`.
@@ -216,22 +199,17 @@ impl AlphaTest {
     }
 
     /// Embree filter body: accept the candidate unless its alpha is below 0.3. The exact f64
-    /// ray of the candidate's lane comes from the packet in flight ([`with_packet`]); a query
-    /// made outside a trace accepts every candidate.
-    pub fn accepts_candidate(&self, c: &FilterHit) -> bool {
+    /// ray of the candidate's lane comes from the query's context, which also counts the work.
+    pub fn accepts_candidate(&self, c: &FilterHit, context: &FilterContext) -> bool {
         let tri = self.triangles[c.prim_id as usize] as usize;
-        bump(|k| k.alpha_tests += 1);
-        with_packet(|p| match p {
-            Some(p) => {
-                // One lookup, with the quad's two derivative rays.
-                bump(|k| {
-                    k.samples += 1;
-                    k.derivative_rays += 2;
-                });
-                let lane = (c.ray_id & LANE_MASK) as usize;
-                self.alpha(&self.camera, tri, p.view_dirs[lane], p.pixels[lane], p.centred) >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64
-            }
-            None => true,
-        })
+        let mut work = context.textures.get();
+        // One alpha test: one lookup, with the quad's two derivative rays.
+        work.alpha_tests += 1;
+        work.samples += 1;
+        work.derivative_rays += 2;
+        context.textures.set(work);
+        let p = &context.rays;
+        let lane = (c.ray_id & LANE_MASK) as usize;
+        self.alpha(&self.camera, tri, p.view_dirs[lane], p.pixels[lane], p.centred) >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64
     }
 }

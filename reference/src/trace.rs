@@ -12,10 +12,10 @@ use glam::DVec3;
 
 use scene::{Effects, Scene};
 
-use crate::camera::{self, PacketRays, RayCamera};
+use crate::camera::{PacketRays, RayCamera};
 use crate::embree::{self, RayHit16};
 use crate::film::Color;
-use crate::geometry::{FrameGeometry, GeomInfo, ObjectGeometry, TracedScene};
+use crate::geometry::{FilterContext, FrameGeometry, GeomInfo, ObjectGeometry, TracedScene};
 use crate::glass::{Candidate, GlassHit};
 use crate::surface::Surfaces;
 use crate::PACKET;
@@ -69,6 +69,9 @@ pub(crate) struct Scratch {
     pub(crate) rays: RayHit16,
     pub(crate) candidates: Vec<Candidate>,
     pub(crate) per_lane: [Vec<GlassHit>; PACKET],
+    /// What the queries hand the filters: the packet in flight ([`FilterContext::rays`], set
+    /// per packet), the glass candidates, the alpha tests' work.
+    pub(crate) context: FilterContext,
 }
 
 /// The per-frame state every pass reads.
@@ -121,7 +124,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// Sets up the packet of the 4×4 block at `(bx, by)`, sample `offset`: valid mask, f32
-    /// world directions, and the exact rays (also made the thread's packet in flight).
+    /// world directions, and the exact rays.
     pub(crate) fn packet(&self, bx: u32, by: u32, offset: [f64; 2]) -> Packet {
         let cam = self.camera();
         let mut valid = [0i32; PACKET];
@@ -141,14 +144,14 @@ impl<'a> Tracer<'a> {
             dirs[lane] = cam.world_direction(sx, sy).as_vec3().to_array();
             rays.pixels[lane] = [x, y];
         }
-        camera::set_packet(&rays);
         Packet { bx, by, valid, dirs, rays, n }
     }
 
     /// Nearest hits of the lanes `valid` of packet `pk` in `ts` over `[near, tfar]`, ray ids
-    /// `lane | flags`. `rh` is scratch space (every valid lane is set here; Embree ignores the
-    /// others).
-    pub(crate) fn query<'g>(&self, rh: &mut RayHit16, ts: &'g TracedScene, pk: &Packet, valid: &[i32; PACKET], tfar: &[f32; PACKET], flags: u32) -> Hits<'g> {
+    /// `lane | flags`, the filters given `context` (which holds `pk`'s rays). `rh` is scratch
+    /// space (every valid lane is set here; Embree ignores the others).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn query<'g>(&self, rh: &mut RayHit16, ts: &'g TracedScene, pk: &Packet, valid: &[i32; PACKET], tfar: &[f32; PACKET], flags: u32, context: &FilterContext) -> Hits<'g> {
         for lane in 0..PACKET {
             if valid[lane] != 0 {
                 rh.set(lane, self.eye, pk.dirs[lane], self.near, tfar[lane]);
@@ -156,7 +159,7 @@ impl<'a> Tracer<'a> {
             }
         }
         // Primary rays of a 4×4 tile share their origin and nearly their direction.
-        ts.scene.intersect16_with(valid, rh, crate::embree::Coherence::Coherent);
+        ts.scene.intersect16_in(valid, rh, crate::embree::Coherence::Coherent, context);
         let mut out: Hits<'g> = [None; PACKET];
         for lane in 0..PACKET {
             if valid[lane] == 0 {

@@ -49,14 +49,6 @@ opaque!(
     RTCGeometryTy
 );
 opaque!(
-    /// Opaque target of [`RTCBuffer`].
-    RTCBufferTy
-);
-opaque!(
-    /// Ray query context (`struct RTCRayQueryContext`); only ever handled by pointer here.
-    RTCRayQueryContext
-);
-opaque!(
     /// A ray packet of run-time size N in SoA layout (`struct RTCRayN`); see [`rayn_index`].
     RTCRayN
 );
@@ -83,8 +75,6 @@ pub type RTCDevice = *mut RTCDeviceTy;
 pub type RTCScene = *mut RTCSceneTy;
 /// Embree geometry handle (`RTCGeometry`), reference counted by Embree.
 pub type RTCGeometry = *mut RTCGeometryTy;
-/// Embree buffer handle (`RTCBuffer`), reference counted by Embree.
-pub type RTCBuffer = *mut RTCBufferTy;
 
 macro_rules! c_enum {
     ($(#[$doc:meta])* $name:ident { $($(#[$vdoc:meta])* $variant:ident = $value:expr,)* }) => {
@@ -240,8 +230,6 @@ c_enum!(
     RTCRayQueryFlags {
         /// No flags: incoherent rays.
         NONE = 0,
-        /// Invoke the filter function passed in the arguments for every geometry.
-        INVOKE_ARGUMENT_FILTER = 1 << 1,
         /// Optimize for coherent rays (e.g. primary rays of a tile).
         COHERENT = 1 << 16,
     }
@@ -276,9 +264,6 @@ pub type RTCIntersectFunctionN =
 /// `RTCOccludedFunctionN`: user-geometry occlusion callback (unused by the reference).
 pub type RTCOccludedFunctionN =
     Option<unsafe extern "C" fn(args: *const RTCOccludedFunctionNArguments)>;
-/// `RTCErrorFunction`: called by Embree on every error of a device.
-pub type RTCErrorFunction =
-    Option<unsafe extern "C" fn(user_ptr: *mut c_void, code: RTCError, message: *const c_char)>;
 
 /// `struct RTCFilterFunctionNArguments` (rtcore_common.h).
 #[repr(C)]
@@ -310,6 +295,36 @@ pub const fn rayn_index(field: usize, n: usize, lane: usize) -> usize {
 /// (`RTC_MAX_INSTANCE_LEVEL_COUNT` = 1; rtcore_ray.h `RTCHitN_*` helpers).
 pub const fn hitn_index(field: usize, n: usize, lane: usize) -> usize {
     field * n + lane
+}
+
+/// `struct RTCRayQueryContext` (rtcore_ray.h) with `RTC_MAX_INSTANCE_LEVEL_COUNT` 1 and
+/// instance arrays on: the instance stacks Embree keeps per query. A query's arguments point to
+/// one; Embree hands that very pointer to the filter callbacks, so data placed after it in one
+/// `#[repr(C)]` struct reaches them.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct RTCRayQueryContext {
+    /// Instance ids on the traversal's instance stack.
+    pub instID: [c_uint; RTC_MAX_INSTANCE_LEVEL_COUNT],
+    /// Instance primitive ids (instance arrays) on the stack.
+    pub instPrimID: [c_uint; RTC_MAX_INSTANCE_LEVEL_COUNT],
+}
+
+impl RTCRayQueryContext {
+    /// What `rtcInitRayQueryContext` (an inline function of the header, not exported) writes:
+    /// every id invalid.
+    pub const fn new() -> Self {
+        Self {
+            instID: [RTC_INVALID_GEOMETRY_ID; RTC_MAX_INSTANCE_LEVEL_COUNT],
+            instPrimID: [RTC_INVALID_GEOMETRY_ID; RTC_MAX_INSTANCE_LEVEL_COUNT],
+        }
+    }
+}
+
+impl Default for RTCRayQueryContext {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 /// `struct RTCIntersectArguments` (rtcore_scene.h) with `RTC_MIN_WIDTH` 0.
@@ -548,6 +563,7 @@ const _: () = assert!(size_of::<RTCBounds>() == 32);
 const _: () = assert!(size_of::<RTCIntersectArguments>() == 32);
 const _: () = assert!(size_of::<RTCOccludedArguments>() == 32);
 const _: () = assert!(size_of::<RTCFilterFunctionNArguments>() == 48);
+const _: () = assert!(size_of::<RTCRayQueryContext>() == 8);
 const _: () = assert!(size_of::<RTCError>() == 4 && size_of::<RTCFormat>() == 4);
 
 // Linked by `build.rs` (`rustc-link-lib=dylib=embree4`).
@@ -565,16 +581,10 @@ extern "C" {
     pub fn rtcGetDeviceError(device: RTCDevice) -> RTCError;
     /// Message of this thread's last error for `device` (NULL: device creation). 4.3.3+.
     pub fn rtcGetDeviceLastErrorMessage(device: RTCDevice) -> *const c_char;
-    /// Static name of an error code, e.g. "RTC_ERROR_UNKNOWN". 4.3.3+.
-    pub fn rtcGetErrorString(error: RTCError) -> *const c_char;
-    /// Sets the error callback of a device.
-    pub fn rtcSetDeviceErrorFunction(device: RTCDevice, error: RTCErrorFunction, user_ptr: *mut c_void);
 
     // rtcore_scene.h
     /// Creates a scene.
     pub fn rtcNewScene(device: RTCDevice) -> RTCScene;
-    /// Increments the scene's reference count.
-    pub fn rtcRetainScene(scene: RTCScene);
     /// Decrements the scene's reference count.
     pub fn rtcReleaseScene(scene: RTCScene);
     /// Attaches a geometry and returns its id; the scene retains the geometry.
@@ -640,8 +650,6 @@ extern "C" {
     // rtcore_geometry.h
     /// Creates a geometry of a type.
     pub fn rtcNewGeometry(device: RTCDevice, kind: RTCGeometryType) -> RTCGeometry;
-    /// Increments the geometry's reference count.
-    pub fn rtcRetainGeometry(geometry: RTCGeometry);
     /// Decrements the geometry's reference count.
     pub fn rtcReleaseGeometry(geometry: RTCGeometry);
     /// Commits the geometry.
@@ -655,10 +663,6 @@ extern "C" {
         byte_stride: usize,
         item_count: usize,
     ) -> *mut c_void;
-    /// Sets the geometry build quality.
-    pub fn rtcSetGeometryBuildQuality(geometry: RTCGeometry, quality: RTCBuildQuality);
-    /// Sets the ray mask of the geometry.
-    pub fn rtcSetGeometryMask(geometry: RTCGeometry, mask: c_uint);
     /// Sets the pointer handed to the geometry's callbacks as `geometryUserPtr`.
     pub fn rtcSetGeometryUserData(geometry: RTCGeometry, ptr: *mut c_void);
     /// Sets the filter invoked for every candidate hit of `rtcIntersect*`.
