@@ -41,7 +41,7 @@ use crate::camera::{PacketRays, PixelRect, RayCamera};
 use crate::embree;
 use crate::glass::Candidate;
 use crate::textures::{AlphaTest, TextureCounters};
-use crate::Error;
+use crate::{Error, InternalError};
 
 /// Ray-id flag: the opaque scene's light markers reject this ray (used to find the pass-1 hit
 /// behind a marker).
@@ -393,7 +393,7 @@ impl<'a> Builder<'a> {
             None => self.builder.add_triangle_mesh(&world, &indices)?,
         };
         if id as usize != self.geoms.len() {
-            return Err(Error::Internal(format!("Embree gave geometry id {id}, expected {}", self.geoms.len())));
+            return Err(Error::Internal(InternalError::GeometryId { got: id, expected: self.geoms.len() }));
         }
         self.geoms.push(GeomInfo { object: g.object, surface, geometry: g.clone(), triangles: kept });
         let (lo, hi) = g.world_bounds();

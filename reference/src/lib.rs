@@ -53,7 +53,7 @@ mod trace;
 
 pub use film::Frame;
 pub use render::{render, render_reusing, trace_primary_only, PrimaryTiming};
-pub use settings::{Control, Outputs, Settings};
+pub use settings::{Control, Outputs, Settings, SettingsError};
 pub use stats::Stats;
 
 use std::path::PathBuf;
@@ -74,14 +74,19 @@ pub enum Precision {
 
 impl Precision {
     /// Parses `f32` or `f64`.
-    pub fn parse(s: &str) -> Result<Self, String> {
+    pub fn parse(s: &str) -> Result<Self, ParsePrecisionError> {
         match s {
             "f64" => Ok(Precision::F64),
             "f32" => Ok(Precision::F32),
-            _ => Err(format!("expected f32 or f64, got {s:?}")),
+            _ => Err(ParsePrecisionError(s.to_owned())),
         }
     }
 }
+
+/// A precision name that is neither `f32` nor `f64` (the name as given).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("expected f32 or f64, got {0:?}")]
+pub struct ParsePrecisionError(pub String);
 
 /// Why a frame could not be rendered or written.
 #[derive(Debug, thiserror::Error)]
@@ -91,14 +96,14 @@ pub enum Error {
     Embree(#[from] embree::Error),
     /// A setting is out of range.
     #[error("invalid render settings: {0}")]
-    Settings(String),
+    Settings(settings::SettingsError),
     /// The worker pool could not start.
-    #[error("cannot start {threads} render threads: {message}")]
+    #[error("cannot start {threads} render threads: {reason}")]
     Threads {
         /// Threads asked for.
         threads: usize,
-        /// Why not.
-        message: String,
+        /// Why not (rayon's error, told in this message).
+        reason: rayon::ThreadPoolBuildError,
     },
     /// An output could not be written.
     #[error("cannot write {}: {message}", path.display())]
@@ -113,5 +118,19 @@ pub enum Error {
     Cancelled,
     /// A broken invariant (a bug in the reference).
     #[error("internal error: {0}")]
-    Internal(String),
+    Internal(InternalError),
+}
+
+/// A broken invariant: what the reference found that it never should.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum InternalError {
+    /// Embree numbered a scene's geometries otherwise than in the order they were added.
+    #[error("Embree gave geometry id {got}, expected {expected}")]
+    GeometryId {
+        /// The id Embree returned.
+        got: u32,
+        /// The number of geometries added before it.
+        expected: usize,
+    },
 }

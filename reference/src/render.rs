@@ -40,7 +40,7 @@ fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Res
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
                 .build()
-                .map_err(|e| Error::Threads { threads: n, message: e.to_string() })?;
+                .map_err(|reason| Error::Threads { threads: n, reason })?;
             Ok(pool.install(f))
         }
     }

@@ -135,14 +135,34 @@ impl Settings {
     /// Refuses settings out of range (before anything is built).
     pub(crate) fn validate(&self) -> Result<(), Error> {
         if !(1..=16).contains(&self.spp) {
-            return Err(Error::Settings(format!("spp must be 1..=16 (N for N×N samples), got {}", self.spp)));
+            return Err(Error::Settings(SettingsError::Spp(self.spp)));
         }
         if self.view != View::Color && self.spp != 1 {
-            return Err(Error::Settings(format!("the {} view is single-sample (it shows what the pixel centre sees): use spp 1, got {}", self.view, self.spp)));
+            return Err(Error::Settings(SettingsError::SingleSampleView { view: self.view, spp: self.spp }));
         }
         if self.threads == Some(0) {
-            return Err(Error::Settings("threads must be at least 1".into()));
+            return Err(Error::Settings(SettingsError::NoThreads));
         }
         Ok(())
     }
+}
+
+/// Settings out of range ([`Error::Settings`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SettingsError {
+    /// `spp` outside 1..=16.
+    #[error("spp must be 1..=16 (N for N×N samples), got {0}")]
+    Spp(u32),
+    /// A debug view with supersampling.
+    #[error("the {view} view is single-sample (it shows what the pixel centre sees): use spp 1, got {spp}")]
+    SingleSampleView {
+        /// The view asked for.
+        view: View,
+        /// The samples per side asked for.
+        spp: u32,
+    },
+    /// `threads` is `Some(0)`.
+    #[error("threads must be at least 1")]
+    NoThreads,
 }
