@@ -533,6 +533,61 @@ fn filter_rejecting_hit_lets_ray_reach_geometry_behind() {
     assert_eq!(candidate.direction, DIRECTION);
 }
 
+/// What the context filter below reads and writes: the hole's edge, per query, and the
+/// candidates it saw.
+struct HoleContext {
+    edge: f32,
+    seen: std::cell::RefCell<Vec<(u32, u32)>>,
+}
+
+#[test]
+fn context_filter_reads_and_writes_the_context_each_query_passes() {
+    let device = Device::new().expect("device");
+    let mut builder = SceneBuilder::<HoleContext>::with_context(&device).expect("scene");
+    builder
+        .add_triangle_mesh_with_context_filter(&QUAD, &QUAD_TRIANGLES, |hit: &FilterHit, context: &HoleContext| {
+            context.seen.borrow_mut().push((hit.ray_id, hit.prim_id));
+            !(hit.prim_id == 0 && hit.u < context.edge)
+        })
+        .expect("quad");
+    let backstop = [[-10.0, -10.0, 4.0], [10.0, -10.0, 4.0], [-10.0, 10.0, 4.0], [10.0, 10.0, 4.0]];
+    builder.add_triangle_mesh(&backstop, &[[0, 1, 2], [1, 3, 2]]).expect("backstop");
+    let scene = builder.commit().expect("commit");
+    // (0, 0) meets triangle 0 at u = 0.25: a hole for an edge of 0.5, solid for 0.1.
+    for (edge, geom, t) in [(0.5, 1, 2.0), (0.1, 0, 1.0)] {
+        let context = HoleContext { edge, seen: Default::default() };
+        let mut ray = RayHit::new([0.0, 0.0, 0.0], DIRECTION);
+        ray.ray.id = 7;
+        scene.intersect1_in(&mut ray, Coherence::Incoherent, &context);
+        let hit = ray.hit().expect("a hit");
+        assert_eq!(hit.geom_id, geom, "edge {edge}");
+        assert_close("t", hit.t, t);
+        assert_eq!(context.seen.borrow().as_slice(), &[(7, 0)], "edge {edge}");
+
+        // Packets and occlusion queries carry their context too.
+        let context = HoleContext { edge, seen: Default::default() };
+        let mut rays = RayHit16::new();
+        let mut valid = [0; 16];
+        for lane in [3, 9] {
+            rays.set(lane, [0.0, 0.0, 0.0], DIRECTION, 0.0, f32::INFINITY);
+            rays.ray.id[lane] = lane as u32;
+            valid[lane] = -1;
+        }
+        scene.intersect16_in(&valid, &mut rays, Coherence::Coherent, &context);
+        for lane in [3, 9] {
+            assert_eq!(rays.hit(lane).expect("a hit").geom_id, geom, "edge {edge}, lane {lane}");
+        }
+        let mut seen = context.seen.borrow().clone();
+        seen.sort();
+        assert_eq!(seen, [(3, 0), (9, 0)], "edge {edge}");
+        let context = HoleContext { edge: 1.0, seen: Default::default() };
+        let mut shadow = Ray::new([0.0, 0.0, 0.0], DIRECTION, 0.0, 1.5);
+        scene.occluded1_in(&mut shadow, Coherence::Incoherent, &context);
+        assert!(!shadow.is_occluded(), "the whole of triangle 0 is a hole below the backstop");
+        assert_eq!(context.seen.borrow().len(), 1);
+    }
+}
+
 #[test]
 fn filter_runs_for_packets_occlusion_and_coherent_queries() {
     let (scene, _) = holed_scene();
