@@ -170,7 +170,7 @@ pub fn check(b: &Bounds, c: &Comparison) -> Vec<Failure> {
     }
     if let Some(bound) = b.halo_iou {
         for h in &c.halos {
-            over(&format!("halo_iou[bit {}]", h.bit), "halo", h.iou, bound, false);
+            over(&format!("halo_iou[bit {}]", h.bit), scene::Pass::Halos.name(), h.iou, bound, false);
         }
     }
     if let (Some(bound), Some(n)) = (b.object_mismatch, c.object_mismatch_pixels) {

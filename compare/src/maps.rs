@@ -29,20 +29,15 @@ pub fn abs_heat_rgb8(test: &Frame, reference: &Frame) -> Vec<u8> {
         .collect()
 }
 
-/// Writes RGB8 bytes as a PNG.
+/// Writes RGB8 bytes as a PNG ([`scene::output`]).
 pub fn write_rgb8_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
-    image::save_buffer(path, rgb, width, height, image::ExtendedColorType::Rgb8).map_err(|e| format!("{}: {e}", path.display()))
+    scene::output::write_rgb8_png(path, width, height, rgb).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Writes `test − reference` per channel as an f32 EXR.
 pub fn write_signed_exr(path: &Path, test: &Frame, reference: &Frame) -> Result<(), String> {
-    let w = test.width as usize;
     let diff: Vec<[f32; 3]> = test.rgb.iter().zip(&reference.rgb).map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]]).collect();
-    exr::prelude::write_rgb_file(path, w, test.height as usize, |x, y| {
-        let p = diff[y * w + x];
-        (p[0], p[1], p[2])
-    })
-    .map_err(|e| format!("{}: {e}", path.display()))
+    scene::output::write_rgb_exr(path, test.width, test.height, &diff).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 #[cfg(test)]

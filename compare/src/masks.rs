@@ -4,6 +4,7 @@
 //! (0: none). From a pair of masks come per-halo agreement (IoU, pixels only one side marks)
 //! and the regions that attribute each error to the effect that caused it.
 
+use scene::Pass;
 use serde::Serialize;
 use std::path::Path;
 
@@ -87,8 +88,8 @@ pub struct Regions {
 
 /// Builds the regions from both mask frames and the set of lit object indices:
 /// - `all`: every pixel;
-/// - `halo`: a halo in either frame;
-/// - `glass`: glass in either frame;
+/// - `halos`: a halo in either frame (what [`Pass::Halos`] draws);
+/// - `glass`: glass in either frame (what [`Pass::Glass`] draws);
 /// - `lit`: a lit object owns the pixel in either frame;
 /// - `edges`: the 3×3 neighbourhood holds more than one object id (in either frame) — the
 ///   silhouette edges, where rasterization and ray casting sample coverage differently;
@@ -124,7 +125,7 @@ pub fn regions(test: &Masks, reference: &Masks, lit_objects: &[usize]) -> Region
             interior[i] = !edges[i] && !boundary;
         }
     }
-    Regions { named: vec![("all", vec![true; n]), ("halo", halo), ("glass", glass), ("lit", lit), ("edges", edges), ("interior", interior)] }
+    Regions { named: vec![("all", vec![true; n]), (Pass::Halos.name(), halo), (Pass::Glass.name(), glass), ("lit", lit), ("edges", edges), ("interior", interior)] }
 }
 
 #[cfg(test)]

@@ -134,7 +134,7 @@ fn severity(f: &Failure) -> f64 {
 /// Regions from the narrowest (an effect's own pixels) to the widest.
 fn specificity(region: &str) -> u32 {
     match region {
-        "halo" | "glass" | "lit" => 0,
+        "halos" | "glass" | "lit" => 0,
         "interior" => 1,
         _ => 2,
     }
@@ -346,14 +346,14 @@ mod tests {
         assert_eq!(severity(&failure("flip_mean", "all", 0.01, 0.005)), 2.0);
         // Interior within tolerance 0.99 against 0.999: ten times the allowed share out.
         assert!((severity(&failure("interior_within_tolerance", "interior", 0.99, 0.999)) - 10.0).abs() < 1e-9);
-        assert!((severity(&failure("halo_iou[bit 0]", "halo", 0.9, 0.999)) - 100.0).abs() < 1e-6);
+        assert!((severity(&failure("halo_iou[bit 0]", "halos", 0.9, 0.999)) - 100.0).abs() < 1e-6);
         assert_eq!(severity(&failure("differing", "all", 0.1, 0.0)), f64::INFINITY);
     }
 
     #[test]
     fn narrowest_region_first() {
         assert!(specificity("lit") < specificity("interior") && specificity("interior") < specificity("all"));
-        assert_eq!(specificity("halo"), specificity("glass"));
+        assert_eq!(specificity("halos"), specificity("glass"));
     }
 
     #[test]

@@ -238,12 +238,7 @@ fn lit_objects(scene: &Scene) -> Vec<usize> {
 
 /// Writes `img` as PNG: RGB8 (`rgb_only`) or RGBA8.
 pub(crate) fn save_png(path: &Path, img: &scene::Image, rgb_only: bool) -> Result<(), String> {
-    let r = if rgb_only {
-        let rgb: Vec<u8> = img.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        image::save_buffer(path, &rgb, img.width, img.height, image::ExtendedColorType::Rgb8)
-    } else {
-        image::save_buffer(path, &img.rgba, img.width, img.height, image::ExtendedColorType::Rgba8)
-    };
+    let r = if rgb_only { scene::output::write_color_png(path, img) } else { scene::output::write_rgba_png(path, img) };
     r.map_err(|e| format!("{}: {e}", path.display()))
 }
 

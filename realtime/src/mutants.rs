@@ -29,12 +29,13 @@ pub enum Effect {
 }
 
 impl Effect {
-    /// The report region (`compare`'s region names) where this effect's pixels are.
+    /// The report region (`compare`'s region names) where this effect's pixels are: `lit`, or
+    /// the pass that draws them (`halos`, `glass`; [`scene::Pass::name`]).
     pub fn region(self) -> &'static str {
         match self {
             Effect::Lighting | Effect::Maps | Effect::Interpolation => "lit",
-            Effect::Halos => "halo",
-            Effect::Glass => "glass",
+            Effect::Halos => scene::Pass::Halos.name(),
+            Effect::Glass => scene::Pass::Glass.name(),
         }
     }
 }
