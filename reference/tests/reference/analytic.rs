@@ -356,11 +356,15 @@ fn flat_face_is_constant_and_equals_equation_at_centroid() {
     assert!(per_face.iter().all(|&n| n > 500), "pixels per face {per_face:?}");
 }
 
+/// Determinism that a second identical run in the same process could not show: the frame does
+/// not depend on how its bands are shared out (one worker against several, each taking bands in
+/// whatever order the pool gives them).
 #[test]
-fn lighting_scene_phong_is_deterministic() {
+fn lighting_scene_phong_does_not_depend_on_the_thread_count() {
     let mut scene = bundled("lighting");
     scene.size = [64, 64];
-    let (a, b) = (render(&scene), render(&scene));
-    assert_eq!(a.color, b.color);
-    assert_eq!(a.hdr64, b.hdr64);
+    let with = |threads: usize| reference::render(&scene, &reference::Settings { threads: Some(threads), ..Default::default() }).unwrap_or_else(|e| panic!("render failed: {e}"));
+    let (one, many) = (with(1), with(7));
+    assert_eq!(one.color, many.color);
+    assert_eq!(one.hdr64, many.hdr64);
 }
