@@ -10,7 +10,10 @@ setup:
 report: setup
 	cargo run -p compare -- report --gate compare/thresholds.toml --out report
 
+# The test set-up also installs a browser (scripts/setup-test: chromium, chromium-driver) for the
+# report's page tests; `make report` installs none.
 test: setup
+	bash scripts/setup-test
 	cargo test --workspace
 
 bench: setup

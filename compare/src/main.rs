@@ -71,6 +71,22 @@ enum Command {
         /// debug views) or views (only the debug views, of every scene given).
         #[arg(long, value_parser = parse_case_set, default_value = "all", value_name = "all|modes|views")]
         cases: compare::report::CaseSet,
+        /// Render only shard K of N: every N-th case, from the K-th (1 ≤ K ≤ N); `compare merge`
+        /// combines the shards' folders into the whole report.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<compare::report::Shard>,
+    },
+    /// Combine the output folders of `compare report --shard K/N` (every K of one N) into one
+    /// report: OUT/index.html, the case pages and OUT/report.json, as the unsharded run writes
+    /// them, and its gate verdict: exit 0 when every case holds, 1 when any fails (gated runs),
+    /// 2 on errors or shards that do not make one run.
+    Merge {
+        /// The shards' output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder (may be one of the shards').
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
     },
     /// Does the gate catch real bugs? Inject each mistake of the realtime renderer's catalogue
     /// (`realtime render --inject list`) into the gated report's cases, render them against the
@@ -154,48 +170,93 @@ fn parse_case_set(s: &str) -> Result<compare::report::CaseSet, String> {
     }
 }
 
-fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool, cases: compare::report::CaseSet) -> Result<ExitCode> {
+/// Prints what failed and the verdict of a report's JSON; the exit code.
+fn verdict(json: &serde_json::Value, out: &std::path::Path) -> ExitCode {
+    let (pass, fail, error) = compare::report::counts_of(json);
+    let empty = vec![];
+    for c in json["cases"].as_array().unwrap_or(&empty) {
+        let id = compare::html::case_id(c);
+        for f in c["failures"].as_array().unwrap_or(&empty) {
+            eprintln!("FAIL {id}: {}", f["message"].as_str().unwrap_or(""));
+        }
+        if let Some(e) = c["error"].as_str() {
+            eprintln!("ERROR {id}: {e}");
+        }
+    }
+    for e in json["scene_errors"].as_array().unwrap_or(&empty) {
+        eprintln!("ERROR {}: {}", e[0].as_str().unwrap_or(""), e[1].as_str().unwrap_or(""));
+    }
+    println!("{pass} passed, {fail} failed, {error} errors in {:.1} s", json["seconds"].as_f64().unwrap_or(0.0));
+    println!("report: {}", out.join("index.html").display());
+    if error > 0 {
+        ExitCode::from(2)
+    } else if fail > 0 && json["gated"].as_bool().unwrap_or(false) {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> Result<ExitCode> {
+    let json = compare::report::merge(&dirs, &out).map_err(anyhow::Error::msg)?;
+    eprintln!("compare merge: {} shards, {} cases", dirs.len(), json["cases"].as_array().map_or(0, |c| c.len()));
+    Ok(verdict(&json, &out))
+}
+
+/// Mesa's Vulkan device-selection layer (an implicit layer of every Vulkan application) asks
+/// Wayland and X11 for a display while the loader enumerates devices, and libwayland prints
+/// "error: XDG_RUNTIME_DIR is invalid or not set in the environment." on a headless machine.
+/// With no display to choose a GPU for, the layer has nothing to do: disable it (its own
+/// switch, `NODEVICE_SELECT=1`) unless a display or a device choice is set. Called before any
+/// thread starts.
+fn quiet_vulkan_layers() {
+    let unset = |k: &str| std::env::var_os(k).is_none_or(|v| v.is_empty());
+    if unset("WAYLAND_DISPLAY") && unset("DISPLAY") && unset("MESA_VK_DEVICE_SELECT") && unset("NODEVICE_SELECT") {
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool, cases: compare::report::CaseSet, shard: Option<compare::report::Shard>) -> Result<ExitCode> {
     use compare::backends::{Realtime, Reference};
-    use compare::report::{run, ReportOptions};
+    use compare::report::{run_shard, ReportOptions};
     let thresholds = gate.as_deref().map(compare::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
     let scenes = if scenes.is_empty() { default_scenes(no_hard)? } else { scenes };
     let mut realtime = Realtime::new().map_err(anyhow::Error::msg)?;
     eprintln!("compare: realtime on {}, reference on Embree 4 ({} scene files)", realtime.adapter(), scenes.len());
     let mut reference = Reference { settings: reference::Settings { spp, ..Default::default() } };
+    if let Some(s) = shard {
+        eprintln!("compare: shard {}/{}: every {}-th case from the {}-th", s.index, s.count, s.count, s.index);
+    }
+    // On a terminal a bar (cases, elapsed, estimate, the case drawn now); otherwise one line
+    // per finished scene.
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let bar = indicatif::ProgressBar::new(0);
-    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+    if !terminal {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}").expect("valid template"));
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases [{elapsed} / ~{duration}] {msg}").expect("valid template"));
+    let start = std::time::Instant::now();
+    let (mut scene_now, mut scene_cases, mut scene_start) = (String::new(), 0usize, 0.0f64);
     let mut progress = |done: usize, total: usize, id: &str| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
         bar.set_message(id.to_string());
+        let scene = if done == total { String::new() } else { id.rsplit_once('/').map_or(id, |(s, _)| s).to_string() };
+        if scene != scene_now {
+            let t = start.elapsed().as_secs_f64();
+            if !scene_now.is_empty() {
+                bar.suspend(|| eprintln!("compare: {done}/{total} cases, scene {scene_now} done ({scene_cases} cases in {:.1} s)", t - scene_start));
+            }
+            (scene_now, scene_cases, scene_start) = (scene, 0, t);
+        }
+        scene_cases += 1;
     };
     let mut opts = ReportOptions { scenes, out: &out, size, thresholds: thresholds.as_ref(), progress: &mut progress, cases };
-    let r = run(&mut opts, &mut realtime, &mut reference).map_err(anyhow::Error::msg)?;
+    let r = run_shard(&mut opts, shard, &mut realtime, &mut reference).map_err(anyhow::Error::msg)?;
     bar.finish_and_clear();
-    let (pass, fail, error) = r.counts();
-    for c in &r.cases {
-        for f in &c.failures {
-            eprintln!("FAIL {}: {}", c.case.id(), f.message);
-        }
-        if let Some(e) = &c.error {
-            eprintln!("ERROR {}: {e}", c.case.id());
-        }
-    }
-    for (p, e) in &r.scene_errors {
-        eprintln!("ERROR {p}: {e}");
-    }
-    println!("{pass} passed, {fail} failed, {error} errors in {:.1} s", r.seconds);
-    println!("report: {}", out.join("index.html").display());
-    Ok(if error > 0 {
-        ExitCode::from(2)
-    } else if fail > 0 && thresholds.is_some() {
-        ExitCode::from(1)
-    } else {
-        ExitCode::SUCCESS
-    })
+    let json = serde_json::to_value(&r).context("the report as JSON")?;
+    Ok(verdict(&json, &out))
 }
 
 fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: PathBuf, quick: bool, only: Vec<String>) -> Result<ExitCode> {
@@ -362,7 +423,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Images { a, b, masks, masks_ref, halos, tolerance, out, json } => images(a, b, masks, masks_ref, halos, tolerance, out, json),
-        Command::Report { scenes, out, gate, size, spp, no_hard, cases } => report(scenes, out, gate, size, spp, no_hard, cases),
+        Command::Report { scenes, out, gate, size, spp, no_hard, cases, shard } => {
+            quiet_vulkan_layers();
+            report(scenes, out, gate, size, spp, no_hard, cases, shard)
+        }
+        Command::Merge { dirs, out } => merge(dirs, out),
         Command::View { scene, script, screenshot, save_dir } => {
             let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir };
             realtime::viewer::run_with(options, Box::new(compare::view::ReferencePanel::new())).map(|_| ExitCode::SUCCESS).map_err(anyhow::Error::new)

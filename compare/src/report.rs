@@ -1,6 +1,8 @@
 //! `compare report`: every bundled scene (or those given), in every mode its effects call for,
-//! rendered by both renderers at the same size and camera, compared, gated, and written as an
-//! offline HTML page (`index.html`, images beside it) and `report.json`.
+//! rendered by both renderers at the same size and camera, compared, gated, and written as
+//! offline HTML pages (the overview `index.html`, a page per case with its image comparer,
+//! images beside them) and `report.json`. A run may take one shard of the cases
+//! (`--shard K/N`: every N-th); [`merge`] combines shards into the report of the whole run.
 
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -160,6 +162,141 @@ pub struct CaseResult {
     pub seconds: serde_json::Map<String, serde_json::Value>,
     /// Files of this case, relative to the report folder.
     pub files: Vec<String>,
+    /// Position of the case in the whole run (every shard's cases together), from 0.
+    pub index: usize,
+    /// The modes the case exercises, for the overview's counts and filters (`shading:phong`,
+    /// `highlight:blinn`, `spot:opengl`, `view:depth`, or `scene default`).
+    pub modes: Vec<String>,
+    /// How close the case came to each bound it is gated on, in the gate's order.
+    pub margins: Vec<Margin>,
+}
+
+/// How close one measured value came to its bound.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Margin {
+    /// Metric name, as a failure names it.
+    pub metric: String,
+    /// Region it was measured over.
+    pub region: String,
+    /// Measured value.
+    pub value: f64,
+    /// The bound.
+    pub bound: f64,
+    /// The share of the bound used: value ÷ bound for an upper bound, (1 − value) ÷ (1 − bound)
+    /// for a lower bound on a share (IoU, interior pixels within one step). Above 1 exactly when
+    /// the gate fails it; a bound of 0 (or 1) that is missed uses 1 + the miss, and a NaN value
+    /// 1e6 (JSON has no infinity).
+    pub usage: f64,
+}
+
+fn margin(metric: &str, region: &str, value: f64, bound: f64, worse_when_higher: bool) -> Margin {
+    let usage = if value.is_nan() {
+        1e6
+    } else if worse_when_higher {
+        if bound > 0.0 {
+            value / bound
+        } else if value > bound {
+            1.0 + (value - bound)
+        } else {
+            0.0
+        }
+    } else if bound < 1.0 {
+        (1.0 - value) / (1.0 - bound)
+    } else if value < bound {
+        1.0 + (bound - value)
+    } else {
+        0.0
+    };
+    Margin { metric: metric.into(), region: region.into(), value, bound, usage }
+}
+
+/// Every bound of `b` with the value `c` measured for it, as [`crate::gate::check`] tests them
+/// (a margin's usage is above 1 exactly when `check` names that metric).
+pub fn margins(b: &Bounds, c: &Comparison) -> Vec<Margin> {
+    let mut out = vec![];
+    if let (Some(bound), Some(all)) = (b.differing, c.region("all")) {
+        out.push(margin("differing", "all", all.metrics.differing_pixels as f64 / all.metrics.pixels.max(1) as f64, bound, true));
+    }
+    if let (Some(bound), Some(all)) = (b.flip_mean, c.region("all")) {
+        out.push(margin("flip_mean", "all", all.flip.mean, bound, true));
+    }
+    if let (Some(bound), Some(r)) = (b.interior_within_tolerance, c.region("interior")) {
+        out.push(margin("interior_within_tolerance", "interior", 1.0 - r.metrics.over_tolerance, bound, false));
+    }
+    for (name, rb) in &b.regions {
+        if let (Some(bound), Some(r)) = (rb.flip_mean, c.region(name)) {
+            if r.metrics.pixels > 0 {
+                out.push(margin(&format!("{name}.flip_mean"), name, r.flip.mean, bound, true));
+            }
+        }
+    }
+    if let Some(bound) = b.halo_iou {
+        for h in &c.halos {
+            out.push(margin(&format!("halo_iou[bit {}]", h.bit), scene::Pass::Halos.name(), h.iou, bound, false));
+        }
+    }
+    if let (Some(bound), Some(n)) = (b.object_mismatch, c.object_mismatch_pixels) {
+        let total = (c.size[0] as f64) * (c.size[1] as f64);
+        out.push(margin("object_mismatch", "all", n as f64 / total, bound, true));
+    }
+    out
+}
+
+/// The modes a case exercises (see [`CaseResult::modes`]).
+fn modes_of(case: &Case) -> Vec<String> {
+    let mut m = vec![];
+    if let Some(s) = case.shading {
+        m.push(format!("shading:{}", s.name()));
+    }
+    if let Some(b) = case.blinn {
+        m.push(format!("highlight:{}", if b { "blinn" } else { "phong" }));
+    }
+    if let Some(s) = case.spot {
+        m.push(format!(
+            "spot:{}",
+            match s {
+                SpotModel::Off => "off",
+                SpotModel::OpenGl => "opengl",
+                SpotModel::Direct3D => "direct3d",
+            }
+        ));
+    }
+    if case.view != View::Color {
+        m.push(format!("view:{}", case.view));
+    }
+    if m.is_empty() {
+        m.push("scene default".into());
+    }
+    m
+}
+
+/// One shard of a run: the `index`-th (from 1) of `count`, the cases whose position `i` (from 0)
+/// in the whole run has `i % count == index - 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Shard {
+    /// Which shard, 1..=count.
+    pub index: usize,
+    /// How many shards.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (k, n) = s.split_once('/').ok_or_else(|| format!("expected K/N (e.g. 2/3), got {s:?}"))?;
+        let (index, count): (usize, usize) = (k.trim().parse().map_err(|_| format!("{k:?} is not a number"))?, n.trim().parse().map_err(|_| format!("{n:?} is not a number"))?);
+        if count == 0 || index == 0 || index > count {
+            return Err(format!("shard {index}/{count}: need 1 ≤ K ≤ N"));
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Shard {
+    /// Whether the case at position `i` of the whole run is this shard's.
+    pub fn takes(&self, i: usize) -> bool {
+        i % self.count == self.index - 1
+    }
 }
 
 /// The whole report.
@@ -175,6 +312,12 @@ pub struct Report {
     pub seconds: f64,
     /// Link to the cost-of-accuracy study, when present beside the report.
     pub cost_study: Option<String>,
+    /// Cases of the whole run (all shards together).
+    pub total_cases: usize,
+    /// The shard this run rendered (none: every case).
+    pub shard: Option<Shard>,
+    /// Whether the cases were gated on thresholds.
+    pub gated: bool,
 }
 
 impl Report {
@@ -270,8 +413,9 @@ pub fn masks_view(masks: &scene::Image) -> scene::Image {
     out
 }
 
-/// Runs one case: renders with both, writes the frames, compares, gates.
-fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer, opts: &ReportOptions) -> CaseResult {
+/// Runs one case: renders with both, writes the frames, compares, gates; gives the pixels its
+/// page shows when both frames were drawn and compared.
+fn run_case(scene: &Scene, case: &Case, index: usize, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer, opts: &ReportOptions) -> (CaseResult, Option<crate::html::CasePixels>) {
     let mut bounds = opts.thresholds.map(|t| t.bounds(&case.scene, &case.id())).unwrap_or_default();
     // Stencil bits and object ids are integers: those views must agree exactly.
     if case.view.is_exact() && opts.thresholds.is_some() && bounds.differing.is_none() {
@@ -287,7 +431,11 @@ fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: 
         plans: Default::default(),
         seconds: Default::default(),
         files: vec![],
+        index,
+        modes: modes_of(case),
+        margins: vec![],
     };
+    let mut pixels = None;
     let mut run = |result: &mut CaseResult| -> Result<Comparison, String> {
         let mut s = scene.clone();
         case.overrides(opts.size).apply(&mut s).map_err(|e| e.to_string())?;
@@ -310,26 +458,73 @@ fn run_case(scene: &Scene, case: &Case, test: &mut dyn CaseRenderer, reference: 
             frames.push(out);
         }
         let sides = [0, 1].map(|k| (if k == 0 { test.name() } else { reference.name() }, &frames[k].color, &frames[k].masks));
-        let c = compare_rendered(&s, sides[0], sides[1], Some(&dir))?.comparison;
+        let compared = compare_rendered(&s, sides[0], sides[1], Some(&dir))?;
+        let mut c = compared.comparison;
+        // The maps as the report's other files: relative to the report folder.
+        c.maps = ["flip.png", "abs.png", "signed.exr"].iter().map(|n| PathBuf::from(format!("{rel}/{n}"))).collect();
         for name in ["flip.png", "abs.png", "signed.exr"] {
             result.files.push(format!("{rel}/{name}"));
         }
+        let read = |name: &str| std::fs::read(dir.join(name)).map_err(|e| format!("{}: {e}", dir.join(name).display()));
+        let flip: Vec<u8> = compared.flip.values.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+        pixels = Some(crate::html::CasePixels {
+            width: compared.flip.width,
+            height: compared.flip.height,
+            realtime: read(&format!("{}.png", test.name()))?,
+            reference: read(&format!("{}.png", reference.name()))?,
+            flip: grey_png(compared.flip.width, compared.flip.height, &flip)?,
+            realtime_masks: read(&format!("{}-masks.png", test.name()))?,
+            reference_masks: read(&format!("{}-masks.png", reference.name()))?,
+        });
         Ok(c)
     };
     match run(&mut result) {
         Ok(c) => {
             result.failures = check(&bounds, &c);
+            result.margins = margins(&bounds, &c);
             result.status = if result.failures.is_empty() { Status::Pass } else { Status::Fail };
             result.comparison = Some(c);
         }
-        Err(e) => result.error = Some(e),
+        Err(e) => {
+            result.error = Some(e);
+            pixels = None;
+        }
     }
-    result
+    (result, pixels)
+}
+
+/// A grey 8-bit PNG in memory.
+fn grey_png(width: u32, height: u32, values: &[u8]) -> Result<Vec<u8>, String> {
+    use image::ImageEncoder;
+    let mut out = vec![];
+    image::codecs::png::PngEncoder::new(&mut out).write_image(values, width, height, image::ExtendedColorType::L8).map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+/// Writes the page of one case into its folder.
+fn write_case_page(out: &Path, result: &CaseResult, pixels: Option<&crate::html::CasePixels>) -> Result<(), String> {
+    let json = serde_json::to_value(result).map_err(|e| e.to_string())?;
+    let dir = out.join(crate::html::case_dir(&json));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let p = dir.join("index.html");
+    std::fs::write(&p, crate::html::case_page(&json, pixels)).map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// Writes `report.json` and the overview `index.html` of a report's JSON into `out`.
+fn write_overview(out: &Path, json: &serde_json::Value) -> Result<(), String> {
+    let text = serde_json::to_string_pretty(json).map_err(|e| e.to_string())?;
+    std::fs::write(out.join("report.json"), text).map_err(|e| format!("report.json: {e}"))?;
+    std::fs::write(out.join("index.html"), crate::html::overview(json)).map_err(|e| format!("index.html: {e}"))
 }
 
 /// Runs the report: every case of every scene; a scene or case that fails is recorded and the
-/// others still run. Writes `index.html` and `report.json` into `opts.out`.
+/// others still run. Writes `index.html`, a page per case and `report.json` into `opts.out`.
 pub fn run(opts: &mut ReportOptions, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer) -> Result<Report, String> {
+    run_shard(opts, None, test, reference)
+}
+
+/// [`run`] for one shard of the cases (none: all of them).
+pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer) -> Result<Report, String> {
     let start = Instant::now();
     std::fs::create_dir_all(opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     let mut loaded = vec![];
@@ -354,12 +549,15 @@ pub fn run(opts: &mut ReportOptions, test: &mut dyn CaseRenderer, reference: &mu
             cases.into_iter().map(move |c| (i, c))
         })
         .collect();
+    let mine: Vec<(usize, &(usize, Case))> = all.iter().enumerate().filter(|(k, _)| shard.is_none_or(|s| s.takes(*k))).collect();
     let mut cases = vec![];
-    for (k, (i, case)) in all.iter().enumerate() {
-        (opts.progress)(k, all.len(), &case.id());
-        cases.push(run_case(&loaded[*i], case, test, reference, opts));
+    for (done, (k, (i, case))) in mine.iter().enumerate() {
+        (opts.progress)(done, mine.len(), &case.id());
+        let (result, pixels) = run_case(&loaded[*i], case, *k, test, reference, opts);
+        write_case_page(opts.out, &result, pixels.as_ref())?;
+        cases.push(result);
     }
-    (opts.progress)(all.len(), all.len(), "done");
+    (opts.progress)(mine.len(), mine.len(), "done");
     let cost = opts.out.join("cost/index.md");
     let report = Report {
         cases,
@@ -367,11 +565,109 @@ pub fn run(opts: &mut ReportOptions, test: &mut dyn CaseRenderer, reference: &mu
         size: opts.size,
         seconds: start.elapsed().as_secs_f64(),
         cost_study: cost.exists().then(|| "cost/index.md".to_string()),
+        total_cases: all.len(),
+        shard,
+        gated: opts.thresholds.is_some(),
     };
-    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    std::fs::write(opts.out.join("report.json"), json).map_err(|e| format!("report.json: {e}"))?;
-    std::fs::write(opts.out.join("index.html"), crate::html::page(&report)).map_err(|e| format!("index.html: {e}"))?;
+    write_overview(opts.out, &serde_json::to_value(&report).map_err(|e| e.to_string())?)?;
     Ok(report)
+}
+
+/// Pass, fail and error counts of a report's JSON (scene errors count as errors).
+pub fn counts_of(json: &serde_json::Value) -> (usize, usize, usize) {
+    let cases = json["cases"].as_array().map_or(&[][..], |v| &v[..]);
+    let n = |s: &str| cases.iter().filter(|c| c["status"] == s).count();
+    (n("pass"), n("fail"), n("error") + json["scene_errors"].as_array().map_or(0, |v| v.len()))
+}
+
+/// Combines the outputs of the shards of one run (`report --shard K/N` for every K, in any
+/// order) into `out`: the case folders copied, `report.json` with every case in the order of an
+/// unsharded run and the overview written. The cases' JSON is the unsharded run's (the shards
+/// computed each case alone); `seconds` is the slowest shard's and `shards` says how many there
+/// were. Refuses shards of different runs (shard counts, case totals, sizes or gating), a shard
+/// given twice, a shard missing and a case missing or given twice.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, String> {
+    use serde_json::Value;
+    if dirs.is_empty() {
+        return Err("merge: no shard folders given".into());
+    }
+    let mut shards: Vec<Value> = vec![];
+    for d in dirs {
+        let p = d.join("report.json");
+        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        shards.push(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?);
+    }
+    let first = &shards[0];
+    let count = first["shard"]["count"].as_u64().ok_or_else(|| format!("{}: not a shard (run with --shard K/N)", dirs[0].display()))? as usize;
+    let total = first["total_cases"].as_u64().unwrap_or(0) as usize;
+    let mut seen = vec![false; count];
+    for (d, s) in dirs.iter().zip(&shards) {
+        let what = d.display();
+        if s["shard"]["count"].as_u64() != Some(count as u64) {
+            return Err(format!("{what}: shard of {} shards, the first folder's of {count}", s["shard"]["count"]));
+        }
+        for key in ["total_cases", "size", "gated", "scene_errors"] {
+            if s[key] != first[key] {
+                return Err(format!("{what}: {key} {} differs from the first shard's {} (shards of different runs?)", s[key], first[key]));
+            }
+        }
+        let k = s["shard"]["index"].as_u64().unwrap_or(0) as usize;
+        if k == 0 || k > count || std::mem::replace(&mut seen[k - 1], true) {
+            return Err(format!("{what}: shard {k}/{count} given twice or out of range"));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(format!("shard {}/{count} missing", k + 1));
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut cases: Vec<Value> = vec![];
+    for (d, s) in dirs.iter().zip(&shards) {
+        for c in s["cases"].as_array().map_or(&[][..], |v| &v[..]) {
+            let rel = crate::html::case_dir(c);
+            copy_dir(&d.join(&rel), &out.join(&rel))?;
+            cases.push(c.clone());
+        }
+    }
+    cases.sort_by_key(|c| c["index"].as_u64().unwrap_or(u64::MAX));
+    for (i, c) in cases.iter().enumerate() {
+        if c["index"].as_u64() != Some(i as u64) {
+            return Err(format!("case {i} of {total} missing or given twice (found {} at its place)", crate::html::case_id(c)));
+        }
+    }
+    if cases.len() != total {
+        return Err(format!("{} cases in the shards, the run has {total}", cases.len()));
+    }
+    let seconds = shards.iter().filter_map(|s| s["seconds"].as_f64()).fold(0.0, f64::max);
+    let cost = out.join("cost/index.md");
+    let mut merged = first.clone();
+    merged["cases"] = Value::Array(cases);
+    merged["seconds"] = seconds.into();
+    merged["shard"] = Value::Null;
+    merged["shards"] = count.into();
+    merged["cost_study"] = if cost.exists() { "cost/index.md".into() } else { Value::Null };
+    write_overview(out, &merged)?;
+    Ok(merged)
+}
+
+/// Copies the files of `from` (one level: a case folder) into `to`; nothing when they are the
+/// same folder.
+fn copy_dir(from: &Path, to: &Path) -> Result<(), String> {
+    if !from.exists() {
+        return Ok(());
+    }
+    if let (Ok(a), Ok(b)) = (from.canonicalize(), to.canonicalize()) {
+        if a == b {
+            return Ok(());
+        }
+    }
+    std::fs::create_dir_all(to).map_err(|e| format!("{}: {e}", to.display()))?;
+    for e in std::fs::read_dir(from).map_err(|e| format!("{}: {e}", from.display()))? {
+        let e = e.map_err(|e| format!("{}: {e}", from.display()))?;
+        if e.file_type().is_ok_and(|t| t.is_file()) {
+            std::fs::copy(e.path(), to.join(e.file_name())).map_err(|er| format!("{}: {er}", e.path().display()))?;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -452,20 +748,141 @@ mod tests {
         for c in &report.cases {
             assert!(ids.contains(&c.case.id()));
         }
-        let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-        let mut refs = 0;
-        for part in html.split("src=\"").skip(1).chain(html.split("href=\"").skip(1)) {
-            let target = part.split('"').next().unwrap();
-            if target.starts_with('#') {
-                continue;
+        // The overview and every case page reference only files that exist, and nothing outside.
+        let refs_of = |page: &Path| -> usize {
+            let html = std::fs::read_to_string(page).unwrap();
+            let dir = page.parent().unwrap();
+            let mut refs = 0;
+            for part in html.split("src=\"").skip(1).chain(html.split("href=\"").skip(1)) {
+                let target = part.split('"').next().unwrap();
+                if target.starts_with('#') {
+                    continue;
+                }
+                refs += 1;
+                assert!(dir.join(target).exists(), "{} links {target}, which does not exist", page.display());
+                assert!(!target.contains("://"), "no external resources: {target}");
             }
-            refs += 1;
-            assert!(out.join(target).exists(), "the page links {target}, which does not exist");
-            assert!(!target.contains("://"), "no external resources: {target}");
+            assert!(!html.contains("://"), "{}: no external resources", page.display());
+            refs
+        };
+        assert!(refs_of(&out.join("index.html")) >= 19 * 2 + 13, "a link and a bar per case, a thumbnail per drawn case");
+        for c in &report.cases {
+            let page = out.join(c.case.id()).join("index.html");
+            let refs = refs_of(&page);
+            let html = std::fs::read_to_string(&page).unwrap();
+            if c.status == Status::Pass {
+                assert!(refs >= 9 + 2, "{}: its files, the overview and report.json ({refs} links)", c.case.id());
+                assert_eq!(html.matches("data:image/png;base64,").count(), 5, "{}: both frames, FLIP and both masks", c.case.id());
+            } else {
+                assert!(!html.contains("id=viewport"), "an errored case has no comparer");
+            }
         }
-        assert!(refs > 13 * 5, "every passing case shows its images ({refs} links)");
         assert!(seen >= 19);
         std::fs::remove_dir_all(&out).ok();
+    }
+
+    /// The JSON of a report folder without what depends on the clock.
+    fn timeless(dir: &Path) -> serde_json::Value {
+        let mut j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+        for c in j["cases"].as_array_mut().unwrap() {
+            c["seconds"] = serde_json::Value::Null;
+        }
+        j["seconds"] = serde_json::Value::Null;
+        j
+    }
+
+    #[test]
+    fn three_shards_merge_into_the_unsharded_report() {
+        let dir = scene::assets_dir().join("scenes");
+        let thresholds: Thresholds = toml::from_str("[default]\nflip_mean = 0.005\n").unwrap();
+        let scenes = vec![dir.join("lighting.toml"), dir.join("stencil.toml"), dir.join("missing.toml")];
+        let run_into = |out: &Path, shard: Option<Shard>| {
+            let mut progress = |_: usize, _: usize, _: &str| {};
+            let mut opts = ReportOptions { scenes: scenes.clone(), out, size: Some([8, 8]), thresholds: Some(&thresholds), progress: &mut progress, cases: CaseSet::All };
+            // Flat cases error, the stencil scene fails (its value differs), the rest pass.
+            let mut a = Solid { name: "realtime", value: 100, fail_on: Some(Shading::Flat) };
+            let mut b = Solid { name: "reference", value: 100, fail_on: None };
+            run_shard(&mut opts, shard, &mut a, &mut b).unwrap()
+        };
+        let whole = temp_dir("whole");
+        let full = run_into(&whole, None);
+        let shards: Vec<PathBuf> = (1..=3).map(|k| temp_dir(&format!("shard{k}"))).collect();
+        let mut sizes = vec![];
+        for (k, d) in shards.iter().enumerate() {
+            let r = run_into(d, Some(Shard { index: k + 1, count: 3 }));
+            assert!(r.cases.iter().all(|c| c.index % 3 == k), "shard {}: every third case", k + 1);
+            sizes.push(r.cases.len());
+        }
+        assert_eq!(sizes.iter().sum::<usize>(), full.cases.len());
+        let merged_dir = temp_dir("merged");
+        // Any order of the folders.
+        let merged = merge(&[shards[2].clone(), shards[0].clone(), shards[1].clone()], &merged_dir).unwrap();
+        assert_eq!(counts_of(&merged), full.counts(), "one verdict");
+        let (a, mut b) = (timeless(&whole), timeless(&merged_dir));
+        assert_eq!(b["shards"], 3);
+        b.as_object_mut().unwrap().remove("shards");
+        assert_eq!(a, b, "the merged report.json is the unsharded one");
+        // The case pages are the same pages, and every file is there.
+        for c in &full.cases {
+            let id = c.case.id();
+            assert_eq!(std::fs::read(whole.join(&id).join("index.html")).unwrap(), std::fs::read(merged_dir.join(&id).join("index.html")).unwrap(), "{id}");
+            for f in &c.files {
+                assert!(merged_dir.join(f).exists(), "{f}");
+            }
+        }
+        // Refusals: a shard missing, a shard twice, a folder that is no shard.
+        assert!(merge(&shards[..2], &temp_dir("bad")).unwrap_err().contains("shard 3/3 missing"));
+        assert!(merge(&[shards[0].clone(), shards[0].clone(), shards[1].clone()], &temp_dir("bad")).unwrap_err().contains("twice"));
+        assert!(merge(&[whole.clone()], &temp_dir("bad")).unwrap_err().contains("not a shard"));
+        for d in shards.iter().chain([&whole, &merged_dir]) {
+            std::fs::remove_dir_all(d).ok();
+        }
+        std::fs::remove_dir_all(temp_dir("bad")).ok();
+    }
+
+    #[test]
+    fn shard_parses_k_of_n() {
+        assert_eq!("2/3".parse::<Shard>().unwrap(), Shard { index: 2, count: 3 });
+        for bad in ["0/3", "4/3", "1/0", "3", "a/b"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+        let s = Shard { index: 2, count: 3 };
+        assert_eq!((0..7).filter(|i| s.takes(*i)).collect::<Vec<_>>(), [1, 4]);
+    }
+
+    #[test]
+    fn a_margin_is_over_one_exactly_where_the_gate_fails() {
+        use crate::flip::FlipStats;
+        use crate::images::RegionMetrics;
+        use crate::masks::HaloAgreement;
+        use crate::metrics::Metrics;
+        let t: Thresholds = toml::from_str(
+            "[default]\nflip_mean = 0.005\ninterior_within_tolerance = 0.999\nhalo_iou = 0.999\ndiffering = 0.0\nobject_mismatch = 0.01\n[default.regions.lit]\nflip_mean = 0.015\n",
+        )
+        .unwrap();
+        let b = t.bounds("s", "s/c");
+        for (flip, over, iou, differing, lit, mismatch) in
+            [(0.004, 0.0005, 0.9995, 0, 0.01, 0), (0.006, 0.002, 0.99, 3, 0.02, 5), (0.005, 0.001, 0.999, 0, 0.015, 1), (f64::NAN, 0.0, 1.0, 0, 0.0, 0)]
+        {
+            let region = |name: &str, flip: f64, over: f64| RegionMetrics {
+                region: name.into(),
+                metrics: Metrics { pixels: 100, over_tolerance: over, differing_pixels: differing, ..Default::default() },
+                flip: FlipStats { mean: flip, ..Default::default() },
+            };
+            let c = Comparison {
+                size: [10, 10],
+                regions: vec![region("all", flip, 0.0), region("interior", 0.0, over), region("lit", lit, 0.0)],
+                halos: vec![HaloAgreement { bit: 0, iou, both: 1, only_test: 0, only_reference: 0 }],
+                object_mismatch_pixels: Some(mismatch),
+                maps: vec![],
+            };
+            let failing: Vec<String> = check(&b, &c).into_iter().map(|f| f.metric).collect();
+            let over_one: Vec<String> = margins(&b, &c).into_iter().filter(|m| m.usage > 1.0).map(|m| m.metric).collect();
+            assert_eq!(failing, over_one, "flip {flip}, over {over}, iou {iou}");
+            assert!(margins(&b, &c).iter().all(|m| m.usage.is_finite() && m.usage >= 0.0));
+        }
+        let m = margins(&b, &Comparison { size: [1, 1], regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] });
+        assert!(m.is_empty(), "nothing measured, nothing to show");
     }
 
     #[test]
