@@ -8,7 +8,7 @@ use super::{color_ui, parse_bool, parse_color, parse_number};
 /// Halo and glass controls.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StencilPanel {
-    /// Whether the scene has an ally halo (`see_through = true`).
+    /// Whether the scene has an ally halo (`ally = true` in the scene file).
     pub has_ally: bool,
     /// Whether it has an enemy halo.
     pub has_enemy: bool,
