@@ -99,9 +99,10 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "report/mutants")]
         out: PathBuf,
-        /// Thresholds file of the gate.
-        #[arg(long, default_value = "compare/thresholds.toml")]
-        gate: PathBuf,
+        /// Thresholds file of the gate (default: the project's compare/thresholds.toml, wherever
+        /// the command runs from).
+        #[arg(long)]
+        gate: Option<PathBuf>,
         /// Only the quick subset of cases (a few minutes on 2 cores; the CI run).
         #[arg(long)]
         quick: bool,
@@ -259,9 +260,10 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
     Ok(verdict(&json, &out))
 }
 
-fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: PathBuf, quick: bool, only: Vec<String>) -> Result<ExitCode> {
+fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, quick: bool, only: Vec<String>) -> Result<ExitCode> {
     use compare::backends::{Realtime, Reference};
     use compare::mutants::{run, MutantsOptions};
+    let gate = gate.unwrap_or_else(|| scene::assets_dir().join("../compare/thresholds.toml"));
     let thresholds = compare::gate::Thresholds::load(&gate).map_err(anyhow::Error::msg)?;
     let only = only
         .iter()
