@@ -9,7 +9,7 @@
 //! simulated). A mistake is caught when the gate fails at least one of its cases. Its worst
 //! case is the one it fails most severely (a failure's severity is how far past its bound it
 //! is, relative to the bound's distance from a perfect value), and its flagging bound is the
-//! worst case's failure in the narrowest region (an effect's own pixels — `halo`, `glass`,
+//! worst case's failure in the narrowest region (an effect's own pixels — `halos`, `glass`,
 //! `lit` — before `interior` and `all`), the most severe there.
 
 use serde::Serialize;

@@ -187,9 +187,9 @@ impl Mutant {
         let emission = scene.lighting.as_ref().is_some_and(|l| l.material.emission.iter().any(|&c| c > 0.0));
         match self {
             NormalizeBeforeRaster => lit.is_some_and(|l| l.shading == Shading::Phong),
-            NoNormalMatrix | SpecularWithoutNdotl | NoGlobalAmbient | Shininess90pct | WorldSpaceLights => {
-                lit.is_some_and(|l| l.shading != Shading::Flat || self != NoNormalMatrix)
-            }
+            // Flat lights a face with the normal of its positions, not the normal matrix's.
+            NoNormalMatrix => lit.is_some_and(|l| l.shading != Shading::Flat),
+            SpecularWithoutNdotl | NoGlobalAmbient | Shininess90pct | WorldSpaceLights => lit.is_some(),
             SpotDirNotNegated | AmbientNotSpotted => spot,
             D3dGated => lit.is_some_and(|l| l.spot == SpotModel::Direct3D),
             OpenglNoExponent => lit.is_some_and(|l| l.spot == SpotModel::OpenGl),
