@@ -12,7 +12,7 @@
 //! normal, object id and masks come from the pixel-centre sample.
 //!
 //! The frame's buffers live here too: a band of rows gets its rows of each buffer
-//! ([`Buffers::bands`]), writes each pixel once ([`BandOut::write`]), and a buffer not asked
+//! (`Buffers::bands`), writes each pixel once (`BandOut::write`), and a buffer not asked
 //! for is never allocated.
 
 use std::path::Path;

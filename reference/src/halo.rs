@@ -1,6 +1,6 @@
 //! Passes 2 and 4, the stencil halos: the halo objects (pass 2: the passes-1–2 depth and the
-//! stencil bits they leave, [`objects`]) and their rings (pass 4: where each halo is drawn,
-//! [`rings`]).
+//! stencil bits they leave, `objects`) and their rings (pass 4: where each halo is drawn,
+//! `rings`).
 //!
 //! Stencil bit `k` belongs to the `k`-th halo object (`Effects::halos[k].bit`). As the GPU draws
 //! them (pass op replace, depth test less, after every pass-1 object, in file order):

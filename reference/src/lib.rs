@@ -25,7 +25,8 @@
 //! - [`settings`]: what a render is asked for (settings, outputs, control);
 //! - [`stats`]: the record of a frame;
 //! - [`mod@render`]: the orchestration: bands in parallel, each packet through the passes
-//!   ([`render()`]).
+//!   ([`render()`]), with `progress` (the bar, the caller's control) and `primary` (the
+//!   benchmark's floor, [`trace_primary_only`]).
 //!
 //! ```no_run
 //! let scene = scene::load(std::path::Path::new("assets/scenes/stencil.toml"))?;
@@ -43,6 +44,8 @@ pub mod glass;
 pub mod halo;
 mod markers;
 mod opaque;
+mod primary;
+mod progress;
 pub mod render;
 pub mod settings;
 pub mod shading;
@@ -52,7 +55,8 @@ pub mod textures;
 mod trace;
 
 pub use film::Frame;
-pub use render::{render, render_reusing, trace_primary_only, PrimaryTiming};
+pub use primary::{trace_primary_only, PrimaryTiming};
+pub use render::{render, render_reusing};
 pub use settings::{Control, Outputs, Settings, SettingsError};
 pub use stats::Stats;
 

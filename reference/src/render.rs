@@ -1,18 +1,18 @@
 //! The renderer's orchestration: a frame is prepared (geometry, materials, shader), traced over
 //! bands of 4 pixel rows in parallel (rayon), each band as 4×4 packets (`rtcIntersect16`), and
-//! each packet through the frame contract's passes in the GPU's order ([`trace_packet`]):
+//! each packet through the frame contract's passes in the GPU's order (`trace_packet`):
 //!
-//! 1. **Pass 1** ([`crate::opaque`]) — the opaque scene's nearest front-facing hit (alpha holes
+//! 1. **Pass 1** (`crate::opaque`) — the opaque scene's nearest front-facing hit (alpha holes
 //!    rejected in Embree); a light marker in front is kept for pass 5.
-//! 2. **Pass 2** ([`crate::halo::objects`]) — each halo object's nearest front-facing hit: the
+//! 2. **Pass 2** (`crate::halo::objects`) — each halo object's nearest front-facing hit: the
 //!    passes-1–2 depth, the surface that owns it (whose colour the sample takes), the stencil.
-//! 3. **Pass 3** ([`crate::glass`]) — every glass surface in front of that depth, in draw order,
+//! 3. **Pass 3** (`crate::glass`) — every glass surface in front of that depth, in draw order,
 //!    blended.
-//! 4. **Pass 4** ([`crate::halo::rings`]) — each halo where its stencil bit is clear.
-//! 5. **Pass 5** ([`crate::markers`]) — the light markers in front of everything.
+//! 4. **Pass 4** (`crate::halo::rings`) — each halo where its stencil bit is clear.
+//! 5. **Pass 5** (`crate::markers`) — the light markers in front of everything.
 //!
-//! What a surface shows is [`crate::surface`]'s, how a sample is stored and resolved
-//! [`crate::film`]'s; this module only sequences them, sums the bands' stats and reports
+//! What a surface shows is `crate::surface`'s, how a sample is stored and resolved
+//! `crate::film`'s; this module only sequences them, sums the bands' stats and reports
 //! progress.
 
 use std::time::Instant;
@@ -22,10 +22,10 @@ use rayon::prelude::*;
 use scene::{view, Effects, Scene, View};
 
 use crate::camera::{sample_offsets, RayCamera};
-use crate::embree::RayHit16;
 use crate::film::{quantize, BandOut, Buffers, Color, Frame, Sample};
-use crate::geometry::{self, FilterContext, FrameGeometry};
-use crate::settings::{Control, Outputs, Settings};
+use crate::geometry::{self, FrameGeometry};
+use crate::progress::Progress;
+use crate::settings::{Outputs, Settings};
 use crate::shading::{LitShader, Shader};
 use crate::stats::{BandStats, Plan, Seconds, Stats, StatsSettings};
 use crate::surface::{ObjectMaterial, Surfaces};
@@ -33,7 +33,7 @@ use crate::trace::{Scratch, Tracer};
 use crate::{glass, halo, markers, opaque, Error, Precision, PACKET};
 
 /// Runs `f` on a pool of `threads` workers (rayon's global pool for `None`).
-fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R, Error> {
+pub(crate) fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R, Error> {
     match threads {
         None => Ok(f()),
         Some(n) => {
@@ -65,14 +65,15 @@ pub fn render_reusing(scene: &Scene, settings: &Settings, previous: Frame) -> Re
 }
 
 /// The per-frame state every band reads.
-struct Prepared {
+pub(crate) struct Prepared {
     effects: Effects,
-    geometry: FrameGeometry,
+    pub(crate) geometry: FrameGeometry,
     materials: Vec<ObjectMaterial>,
     shader: Option<Shader>,
 }
 
-fn prepare(scene: &Scene, precision: Precision) -> Result<Prepared, Error> {
+/// Builds what every band reads: the effects, the geometry, the materials, the shader.
+pub(crate) fn prepare(scene: &Scene, precision: Precision) -> Result<Prepared, Error> {
     let effects = Effects::of(scene);
     let camera = RayCamera::new(&scene.camera, scene.size);
     let geometry = geometry::build(scene, &effects, &camera)?;
@@ -94,7 +95,7 @@ fn prepare(scene: &Scene, precision: Precision) -> Result<Prepared, Error> {
 
 impl Prepared {
     /// The tracer of this frame of `scene`, for `view` and `outputs`.
-    fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs) -> Tracer<'a> {
+    pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs) -> Tracer<'a> {
         let surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view);
         Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals)
     }
@@ -203,21 +204,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
     let tracer = prepared.tracer(scene, settings.view, settings.outputs);
     let n_px = (w * h) as usize;
     let bands = h.div_ceil(4) as u64;
-    let progress = if settings.progress {
-        let bar = indicatif::ProgressBar::new(bands);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{spinner} reference {prefix} [{bar:40}] {percent}% {elapsed}/{duration}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-                .progress_chars("=> "),
-        );
-        bar.set_prefix(scene.name.clone());
-        Some(bar)
-    } else {
-        None
-    };
-    if let Some(c) = &settings.control {
-        c.start(bands);
-    }
+    let progress = Progress::start(settings, &scene.name, bands);
     let render_start = Instant::now();
     // Every pixel of every output asked for is written below: a previous frame's buffers
     // need no clearing.
@@ -228,31 +215,22 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         .into_par_iter()
         .enumerate()
         .map(|(band, mut out)| {
-            if settings.control.as_ref().is_some_and(Control::is_cancelled) {
+            if progress.cancelled() {
                 return BandStats::default();
             }
             let st = trace_band(&tracer, band, &mut out, &offsets, centre);
-            if let Some(c) = &settings.control {
-                c.band_done();
-            }
-            if let Some(bar) = &progress {
-                bar.inc(1);
-            }
+            progress.band_done();
             st
         })
         .reduce(BandStats::default, |a, b| a + b);
-    if settings.control.as_ref().is_some_and(Control::is_cancelled) {
-        if let Some(bar) = progress {
-            bar.finish_and_clear();
-        }
+    if progress.cancelled() {
+        progress.finish();
         return Err(Error::Cancelled);
     }
     // Empty without the layers (`halo_bits` is empty then too).
     let halo_masks = prepared.effects.halos.iter().filter(|_| outputs.layers).map(|he| o.halo_bits.iter().map(|b| (b >> he.bit) & 1).collect()).collect();
     let render = render_start.elapsed().as_secs_f64();
-    if let Some(bar) = progress {
-        bar.finish_and_clear();
-    }
+    progress.finish();
 
     let lighting = prepared.effects.lighting;
     let mut shading = band_stats.shading;
@@ -288,46 +266,4 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         outputs,
         stats,
     })
-}
-
-/// Primary rays cast alone, for the benchmark.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PrimaryTiming {
-    /// Rays cast.
-    pub rays: u64,
-    /// Wall-clock seconds of casting them (geometry build excluded).
-    pub seconds: f64,
-}
-
-/// Casts only the primary rays of `scene` (1 per pixel, pixel centres) into its opaque Embree
-/// scene — the same scene, filters, 4×4 packets, bands and threads as [`render`] — and shades
-/// nothing: the floor a frame's time is measured against.
-pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryTiming, Error> {
-    settings.validate()?;
-    in_pool(settings.threads, || {
-        let prepared = prepare(scene, settings.precision)?;
-        let Some(op) = &prepared.geometry.opaque else { return Ok(PrimaryTiming { rays: 0, seconds: 0.0 }) };
-        let tracer = prepared.tracer(scene, View::Color, Outputs::COLOR);
-        let [w, h] = scene.size;
-        let start = Instant::now();
-        let rays: u64 = (0..h.div_ceil(4))
-            .into_par_iter()
-            .map(|band| {
-                let mut hits = 0u64;
-                let mut n = 0;
-                let mut rh = RayHit16::new();
-                let mut context = FilterContext::default();
-                for bx in (0..w).step_by(4) {
-                    let pk = tracer.packet(bx, band * 4, [0.5, 0.5]);
-                    context.rays = pk.rays;
-                    let r = tracer.query(&mut rh, op, &pk, &pk.valid, &[tracer.far; PACKET], 0, &context);
-                    hits += r.iter().filter(|h| h.is_some()).count() as u64;
-                    n += pk.n;
-                }
-                std::hint::black_box(hits);
-                n
-            })
-            .sum();
-        Ok(PrimaryTiming { rays, seconds: start.elapsed().as_secs_f64() })
-    })?
 }

@@ -1,6 +1,6 @@
 //! The lighting equation at a hit: `scene::shading` (never re-implemented here), evaluated in
 //! f64 by default or f32 on request. What a surface shows otherwise (unlit materials, light
-//! markers, maps, glass, debug views) is [`crate::surface`]'s.
+//! markers, maps, glass, debug views) is `crate::surface`'s.
 //!
 //! - **Phong**: `light_components(P, Σ b_i·N_i)` per hit, `P` the exact f64 view-space hit
 //!   point, `N_i = normal_matrix · n_i` (normalized only there, after interpolation: E19).

@@ -8,7 +8,7 @@ use super::error::{null_result_error, take_error};
 use super::{sys, Error};
 
 /// An Embree device: owns Embree's configuration, thread pool and memory. Cloning retains the
-/// same device; the last clone (and the last [`Scene`] made from it) releases it.
+/// same device; the last clone (and the last [`Scene`](super::Scene) made from it) releases it.
 pub struct Device {
     raw: NonNull<sys::RTCDeviceTy>,
 }
@@ -74,7 +74,7 @@ impl Device {
     }
 
     /// Whether this Embree build calls geometry filter functions (needed by
-    /// [`SceneBuilder::add_triangle_mesh_with_filter`]).
+    /// [`SceneBuilder::add_triangle_mesh_with_filter`](super::SceneBuilder::add_triangle_mesh_with_filter)).
     pub fn supports_filter_functions(&self) -> bool {
         self.property(sys::RTCDeviceProperty::FILTER_FUNCTION_SUPPORTED) != 0
     }

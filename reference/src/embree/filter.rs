@@ -21,7 +21,7 @@ use std::marker::PhantomData;
 use super::{sys, GeometryId};
 
 /// A candidate hit handed to a mesh's filter (see
-/// [`SceneBuilder::add_triangle_mesh_with_filter`]).
+/// [`SceneBuilder::add_triangle_mesh_with_filter`](super::SceneBuilder::add_triangle_mesh_with_filter)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilterHit {
     /// Ray origin.

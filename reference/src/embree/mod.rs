@@ -90,7 +90,7 @@ pub use error::Error;
 pub use filter::FilterHit;
 pub use query::Coherence;
 pub use ray::{Hit, Ray, Ray16, Ray4, Ray8, RayHit, RayHit16, RayHit4, RayHit8};
-pub use scene::{Bounds, BuildQuality, Scene, SceneBuilder};
+pub use scene::{Bounds, Scene, SceneBuilder};
 
 /// Geometry id returned by [`SceneBuilder::add_triangle_mesh`], reported in [`Hit::geom_id`].
 pub type GeometryId = u32;

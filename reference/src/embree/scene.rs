@@ -14,28 +14,6 @@ use super::error::{null_result_error, take_error};
 use super::filter::{filter_trampoline, FilterFn, FilterHit};
 use super::{sys, Device, Error, GeometryId};
 
-/// BVH build quality (`RTCBuildQuality`): a trade between build time and ray speed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum BuildQuality {
-    /// Fastest build, slower rays.
-    Low,
-    /// Embree's default.
-    #[default]
-    Medium,
-    /// Spatial-split BVH: slowest build, fastest rays. Filters may then see a hit twice.
-    High,
-}
-
-impl BuildQuality {
-    fn raw(self) -> sys::RTCBuildQuality {
-        match self {
-            BuildQuality::Low => sys::RTCBuildQuality::LOW,
-            BuildQuality::Medium => sys::RTCBuildQuality::MEDIUM,
-            BuildQuality::High => sys::RTCBuildQuality::HIGH,
-        }
-    }
-}
-
 /// Owns an RTCScene handle, the device it came from, and the filter closures its geometries
 /// point to; dropping it releases the scene before the closures are freed.
 struct SceneHandle<C> {
@@ -101,32 +79,6 @@ impl<C: 'static> SceneBuilder<C> {
         Ok(builder)
     }
 
-    /// Sets the BVH build quality of the scene.
-    pub fn set_build_quality(&mut self, quality: BuildQuality) -> Result<&mut Self, Error> {
-        // SAFETY: the scene handle is live and not yet committed.
-        unsafe { sys::rtcSetSceneBuildQuality(self.inner.raw.as_ptr(), quality.raw()) };
-        take_error(self.inner.device.as_raw(), "rtcSetSceneBuildQuality")?;
-        Ok(self)
-    }
-
-    /// Asks for `RTC_SCENE_FLAG_ROBUST`: no optimizations that trade accuracy for speed
-    /// (watertight edges at some cost in speed).
-    pub fn set_robust(&mut self, robust: bool) -> Result<&mut Self, Error> {
-        let raw = self.inner.raw.as_ptr();
-        // SAFETY: the scene handle is live and not yet committed.
-        unsafe {
-            let flags = sys::rtcGetSceneFlags(raw);
-            let flags = if robust {
-                flags | sys::RTCSceneFlags::ROBUST
-            } else {
-                sys::RTCSceneFlags(flags.0 & !sys::RTCSceneFlags::ROBUST.0)
-            };
-            sys::rtcSetSceneFlags(raw, flags);
-        }
-        take_error(self.inner.device.as_raw(), "rtcSetSceneFlags")?;
-        Ok(self)
-    }
-
     /// Adds a triangle mesh (copied into Embree) and returns its geometry id. Triangles index
     /// `positions`; they are hit from both sides. Rejects empty meshes, indices out of range
     /// and non-finite positions before calling Embree.
@@ -142,8 +94,8 @@ impl<C: 'static> SceneBuilder<C> {
     /// for every candidate hit on this mesh in every query (`intersect*` and `occluded*`):
     /// return `true` to accept the hit, `false` to let the ray pass through (an alpha-texture
     /// hole); traversal then continues behind the candidate. Candidates arrive in no
-    /// particular order, possibly beyond the closest hit, and (with [`BuildQuality::High`])
-    /// possibly twice, so the filter must be a pure function of the candidate. It runs on the
+    /// particular order, possibly beyond the closest hit, and (in a spatial-split BVH) possibly
+    /// twice, so the filter must be a pure function of the candidate. It runs on the
     /// querying thread; a panic in it aborts the process.
     pub fn add_triangle_mesh_with_filter<F>(
         &mut self,

@@ -57,10 +57,6 @@ opaque!(
     RTCHitN
 );
 opaque!(
-    /// Combined ray/hit packet of run-time size N (`struct RTCRayHitN`).
-    RTCRayHitN
-);
-opaque!(
     /// Arguments of a user-geometry intersect callback; not used by the reference.
     RTCIntersectFunctionNArguments
 );
@@ -155,45 +151,6 @@ c_enum!(
         FLOAT4 = 0x9004,
     }
 );
-
-c_enum!(
-    /// `enum RTCBuildQuality` (rtcore_common.h).
-    RTCBuildQuality {
-        /// Fast build, slower traversal.
-        LOW = 0,
-        /// The default.
-        MEDIUM = 1,
-        /// Slow build (spatial splits), fastest traversal.
-        HIGH = 2,
-        /// Refit an existing BVH (dynamic scenes only).
-        REFIT = 3,
-    }
-);
-
-c_enum!(
-    /// `enum RTCSceneFlags` (rtcore_scene.h); combine with `|`.
-    RTCSceneFlags {
-        /// No flags.
-        NONE = 0,
-        /// The scene will be rebuilt often.
-        DYNAMIC = 1 << 0,
-        /// Use a more compact BVH at some cost in speed.
-        COMPACT = 1 << 1,
-        /// Avoid optimizations that reduce arithmetic accuracy.
-        ROBUST = 1 << 2,
-        /// Invoke the filter function passed in the query arguments.
-        FILTER_FUNCTION_IN_ARGUMENTS = 1 << 3,
-        /// GPU only.
-        PREFETCH_USM_SHARED_ON_GPU = 1 << 4,
-    }
-);
-
-impl std::ops::BitOr for RTCSceneFlags {
-    type Output = Self;
-    fn bitor(self, rhs: Self) -> Self {
-        Self(self.0 | rhs.0)
-    }
-}
 
 c_enum!(
     /// `enum RTCGeometryType` (rtcore_geometry.h), the subset the reference uses.
@@ -591,12 +548,6 @@ extern "C" {
     pub fn rtcAttachGeometry(scene: RTCScene, geometry: RTCGeometry) -> c_uint;
     /// Commits (builds) the scene.
     pub fn rtcCommitScene(scene: RTCScene);
-    /// Sets the scene build quality.
-    pub fn rtcSetSceneBuildQuality(scene: RTCScene, quality: RTCBuildQuality);
-    /// Sets the scene flags.
-    pub fn rtcSetSceneFlags(scene: RTCScene, flags: RTCSceneFlags);
-    /// Returns the scene flags.
-    pub fn rtcGetSceneFlags(scene: RTCScene) -> RTCSceneFlags;
     /// Bounds of a committed scene.
     pub fn rtcGetSceneBounds(scene: RTCScene, bounds_o: *mut RTCBounds);
 
