@@ -139,41 +139,12 @@ impl<C: 'static> SceneBuilder<C> {
         );
         let g = geometry.0.as_ptr();
 
-        // SAFETY: `g` is a live triangle geometry; Embree allocates `len` items of 12 bytes
-        // (over-allocated for 16-byte loads) and returns a pointer aligned for them, or NULL.
-        let vertices = unsafe {
-            sys::rtcSetNewGeometryBuffer(
-                g,
-                sys::RTCBufferType::VERTEX,
-                0,
-                sys::RTCFormat::FLOAT3,
-                std::mem::size_of::<[f32; 3]>(),
-                positions.len(),
-            )
-        } as *mut [f32; 3];
-        if vertices.is_null() {
-            return Err(null_result_error(device, "rtcSetNewGeometryBuffer(VERTEX)"));
+        // SAFETY: `g` is a live triangle geometry of `device`; positions are FLOAT3 items and
+        // indices UINT3 items, 12 bytes each, as the formats say.
+        unsafe {
+            copy_into_new_buffer(g, device, sys::RTCBufferType::VERTEX, sys::RTCFormat::FLOAT3, positions, "rtcSetNewGeometryBuffer(VERTEX)")?;
+            copy_into_new_buffer(g, device, sys::RTCBufferType::INDEX, sys::RTCFormat::UINT3, indices, "rtcSetNewGeometryBuffer(INDEX)")?;
         }
-        // SAFETY: the buffer holds `positions.len()` items of `[f32; 3]` (see above) and does
-        // not overlap the caller's slice.
-        unsafe { ptr::copy_nonoverlapping(positions.as_ptr(), vertices, positions.len()) };
-
-        // SAFETY: as for the vertex buffer, with 12-byte UINT3 items.
-        let triangles = unsafe {
-            sys::rtcSetNewGeometryBuffer(
-                g,
-                sys::RTCBufferType::INDEX,
-                0,
-                sys::RTCFormat::UINT3,
-                std::mem::size_of::<[u32; 3]>(),
-                indices.len(),
-            )
-        } as *mut [u32; 3];
-        if triangles.is_null() {
-            return Err(null_result_error(device, "rtcSetNewGeometryBuffer(INDEX)"));
-        }
-        // SAFETY: the buffer holds `indices.len()` items of `[u32; 3]`.
-        unsafe { ptr::copy_nonoverlapping(indices.as_ptr(), triangles, indices.len()) };
 
         if let Some(filter) = &filter {
             let user = &**filter as *const Box<FilterFn<C>> as *mut c_void;
@@ -221,6 +192,34 @@ impl<C> fmt::Debug for SceneBuilder<C> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("SceneBuilder").field("meshes", &self.meshes).finish_non_exhaustive()
     }
+}
+
+/// Allocates geometry `g`'s buffer `kind` for `items` (in `format`) and copies them in; `call`
+/// names the call in the error.
+///
+/// # Safety
+///
+/// `g` must be a live geometry of `device`, and `T` the item `format` describes (12 bytes:
+/// `[f32; 3]` for FLOAT3, `[u32; 3]` for UINT3).
+unsafe fn copy_into_new_buffer<T: Copy>(
+    g: sys::RTCGeometry,
+    device: sys::RTCDevice,
+    kind: sys::RTCBufferType,
+    format: sys::RTCFormat,
+    items: &[T],
+    call: &'static str,
+) -> Result<(), Error> {
+    // SAFETY: `g` is live (the caller's promise); Embree allocates `items.len()` items of
+    // `size_of::<T>()` bytes (over-allocated for 16-byte loads) and returns a pointer aligned
+    // for them, or NULL.
+    let buffer = unsafe { sys::rtcSetNewGeometryBuffer(g, kind, 0, format, std::mem::size_of::<T>(), items.len()) } as *mut T;
+    if buffer.is_null() {
+        return Err(null_result_error(device, call));
+    }
+    // SAFETY: the buffer holds `items.len()` items of `T` (see above) and does not overlap the
+    // caller's slice.
+    unsafe { ptr::copy_nonoverlapping(items.as_ptr(), buffer, items.len()) };
+    Ok(())
 }
 
 fn validate_mesh(positions: &[[f32; 3]], indices: &[[u32; 3]]) -> Result<(), Error> {
