@@ -97,27 +97,17 @@ impl<C: 'static> SceneBuilder<C> {
     /// particular order, possibly beyond the closest hit, and (in a spatial-split BVH) possibly
     /// twice, so the filter must be a pure function of the candidate. It runs on the
     /// querying thread; a panic in it aborts the process.
-    pub fn add_triangle_mesh_with_filter<F>(
-        &mut self,
-        positions: &[[f32; 3]],
-        indices: &[[u32; 3]],
-        filter: F,
-    ) -> Result<GeometryId, Error>
+    pub fn add_triangle_mesh_with_filter<F>(&mut self, positions: &[[f32; 3]], indices: &[[u32; 3]], filter: F) -> Result<GeometryId, Error>
     where
         F: Fn(&FilterHit) -> bool + Send + Sync + 'static,
     {
-        self.add_mesh(positions, indices, Some(Box::new(Box::new(move |hit: &FilterHit, _: &C| filter(hit)))))
+        self.add_triangle_mesh_with_context_filter(positions, indices, move |hit: &FilterHit, _: &C| filter(hit))
     }
 
     /// Like [`add_triangle_mesh_with_filter`](Self::add_triangle_mesh_with_filter), with a
     /// filter that also receives the context of the query in flight (the `&C` given to
     /// `intersect16_in` and the other `_in` queries).
-    pub fn add_triangle_mesh_with_context_filter<F>(
-        &mut self,
-        positions: &[[f32; 3]],
-        indices: &[[u32; 3]],
-        filter: F,
-    ) -> Result<GeometryId, Error>
+    pub fn add_triangle_mesh_with_context_filter<F>(&mut self, positions: &[[f32; 3]], indices: &[[u32; 3]], filter: F) -> Result<GeometryId, Error>
     where
         F: Fn(&FilterHit, &C) -> bool + Send + Sync + 'static,
     {
