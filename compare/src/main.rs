@@ -247,7 +247,7 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
         if scene != scene_now {
             let t = start.elapsed().as_secs_f64();
             if !scene_now.is_empty() {
-                bar.suspend(|| eprintln!("compare: {done}/{total} cases, scene {scene_now} done ({scene_cases} cases in {:.1} s)", t - scene_start));
+                bar.suspend(|| eprintln!("compare: {done}/{total} cases, scene {scene_now} drawn ({scene_cases} cases in {:.1} s)", t - scene_start));
             }
             (scene_now, scene_cases, scene_start) = (scene, 0, t);
         }
@@ -256,6 +256,22 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
     let mut opts = ReportOptions { scenes, out: &out, size, thresholds: thresholds.as_ref(), progress: &mut progress, cases };
     let r = run_shard(&mut opts, shard, &mut realtime, &mut reference).map_err(anyhow::Error::msg)?;
     bar.finish_and_clear();
+    // Where the time went: each stage summed over the cases (drawing runs on one thread, the
+    // comparison, encoding and pages on one worker per core meanwhile, so the sums exceed the
+    // wall-clock time when the workers overlap the drawing).
+    let mut stages: Vec<(String, f64)> = vec![];
+    for c in &r.cases {
+        for (k, v) in &c.seconds {
+            match stages.iter_mut().find(|(n, _)| n == k) {
+                Some(e) => e.1 += v.as_f64().unwrap_or(0.0),
+                None => stages.push((k.clone(), v.as_f64().unwrap_or(0.0))),
+            }
+        }
+    }
+    let order = |k: &str| ["realtime", "reference", "compare", "encode", "page"].iter().position(|s| *s == k).unwrap_or(usize::MAX);
+    stages.sort_by_key(|(k, _)| order(k));
+    let parts: Vec<String> = stages.iter().map(|(k, v)| format!("{k} {v:.1} s")).collect();
+    eprintln!("compare: {:.1} s wall-clock; summed over the cases: {}", r.seconds, parts.join(", "));
     let json = serde_json::to_value(&r).context("the report as JSON")?;
     Ok(verdict(&json, &out))
 }

@@ -413,9 +413,21 @@ pub fn masks_view(masks: &scene::Image) -> scene::Image {
     out
 }
 
-/// Runs one case: renders with both, writes the frames, compares, gates; gives the pixels its
-/// page shows when both frames were drawn and compared.
-fn run_case(scene: &Scene, case: &Case, index: usize, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer, opts: &ReportOptions) -> (CaseResult, Option<crate::html::CasePixels>) {
+/// A case whose frames are drawn, waiting for its comparison, files and page.
+struct Drawn {
+    /// The scene with the case's overrides applied.
+    scene: Scene,
+    /// The result so far: plans and render times.
+    result: CaseResult,
+    /// The bounds the case is gated on.
+    bounds: Bounds,
+    /// Test and reference frames, with the renderers' names.
+    frames: [(&'static str, Rendered); 2],
+}
+
+/// Draws one case with both renderers, on the caller's thread (the renderers are not `Send`):
+/// the drawn case, or its result when it could not be drawn.
+fn draw_case(scene: &Scene, case: &Case, index: usize, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer, opts: &ReportOptions) -> Result<Drawn, CaseResult> {
     let mut bounds = opts.thresholds.map(|t| t.bounds(&case.scene, &case.id())).unwrap_or_default();
     // Stencil bits and object ids are integers: those views must agree exactly.
     if case.view.is_exact() && opts.thresholds.is_some() && bounds.differing.is_none() {
@@ -435,86 +447,156 @@ fn run_case(scene: &Scene, case: &Case, index: usize, test: &mut dyn CaseRendere
         modes: modes_of(case),
         margins: vec![],
     };
-    let mut pixels = None;
-    let mut run = |result: &mut CaseResult| -> Result<Comparison, String> {
-        let mut s = scene.clone();
-        case.overrides(opts.size).apply(&mut s).map_err(|e| e.to_string())?;
-        let rel = format!("{}/{}", case.scene, case.name);
-        let dir = opts.out.join(&rel);
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        let mut frames = vec![];
-        for k in 0..2 {
-            let r: &mut dyn CaseRenderer = if k == 0 { &mut *test } else { &mut *reference };
-            let name = r.name();
-            let out = r.render(&s, case.view).map_err(|e| format!("{name}: {e}"))?;
-            save_png(&dir.join(format!("{name}.png")), &out.color, true)?;
-            save_png(&dir.join(format!("{name}-masks.png")), &out.masks, false)?;
-            save_png(&dir.join(format!("{name}-masks-view.png")), &masks_view(&out.masks), true)?;
-            result.files.push(format!("{rel}/{name}.png"));
-            result.files.push(format!("{rel}/{name}-masks.png"));
-            result.files.push(format!("{rel}/{name}-masks-view.png"));
-            result.plans.insert(name.into(), out.plan.clone());
-            result.seconds.insert(name.into(), out.seconds.into());
-            frames.push(out);
+    let mut s = scene.clone();
+    if let Err(e) = case.overrides(opts.size).apply(&mut s) {
+        result.error = Some(e.to_string());
+        return Err(result);
+    }
+    let draw = |r: &mut dyn CaseRenderer, result: &mut CaseResult| -> Result<(&'static str, Rendered), String> {
+        let name = r.name();
+        let out = r.render(&s, case.view).map_err(|e| format!("{name}: {e}"))?;
+        result.plans.insert(name.into(), out.plan.clone());
+        result.seconds.insert(name.into(), out.seconds.into());
+        Ok((name, out))
+    };
+    let a = draw(test, &mut result);
+    let b = a.as_ref().ok().map(|_| draw(reference, &mut result));
+    match (a, b) {
+        (Ok(a), Some(Ok(b))) => Ok(Drawn { scene: s, result, bounds, frames: [a, b] }),
+        (Err(e), _) | (_, Some(Err(e))) => {
+            result.error = Some(e);
+            Err(result)
         }
-        let sides = [0, 1].map(|k| (if k == 0 { test.name() } else { reference.name() }, &frames[k].color, &frames[k].masks));
-        let compared = compare_rendered(&s, sides[0], sides[1], Some(&dir))?;
+        (Ok(_), None) => unreachable!("the reference is drawn after the test frame"),
+    }
+}
+
+/// Compares a drawn case, gates it, writes its files and its page (on a worker thread). An
+/// error writing the case's files makes the case an error; one writing its page ends the run.
+fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, String> {
+    let Drawn { scene: s, mut result, bounds, frames } = d;
+    let rel = result.case.id();
+    let dir = out.join(&rel);
+    let mut stage: Vec<(&str, f64)> = vec![];
+    let mut files = vec![];
+    let mut outcome = || -> Result<(Comparison, crate::html::CasePixels), String> {
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let t = Instant::now();
+        let sides = [0, 1].map(|k| (frames[k].0, &frames[k].1.color, &frames[k].1.masks));
+        let compared = compare_rendered(&s, sides[0], sides[1], None)?;
+        stage.push(("compare", t.elapsed().as_secs_f64()));
+        let t = Instant::now();
+        let (w, h) = (compared.flip.width, compared.flip.height);
+        let mut write = |name: String, bytes: &[u8]| -> Result<(), String> {
+            let p = dir.join(&name);
+            std::fs::write(&p, bytes).map_err(|e| format!("{}: {e}", p.display()))?;
+            files.push(format!("{rel}/{name}"));
+            Ok(())
+        };
+        let mut colours = vec![];
+        let mut masks = vec![];
+        for (name, f) in &frames {
+            let c = png(&rgb_of(&f.color), w, h, image::ExtendedColorType::Rgb8)?;
+            let m = png(&f.masks.rgba, w, h, image::ExtendedColorType::Rgba8)?;
+            write(format!("{name}.png"), &c)?;
+            write(format!("{name}-masks.png"), &m)?;
+            write(format!("{name}-masks-view.png"), &png(&rgb_of(&masks_view(&f.masks)), w, h, image::ExtendedColorType::Rgb8)?)?;
+            colours.push(c);
+            masks.push(m);
+        }
+        write("flip.png".into(), &png(&compared.flip.magma_rgb8(), w, h, image::ExtendedColorType::Rgb8)?)?;
+        write("abs.png".into(), &png(&crate::maps::abs_heat_rgb8(&compared.test, &compared.reference), w, h, image::ExtendedColorType::Rgb8)?)?;
+        crate::maps::write_signed_exr(&dir.join("signed.exr"), &compared.test, &compared.reference)?;
+        files.push(format!("{rel}/signed.exr"));
+        let flip: Vec<u8> = compared.flip.values.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+        let [realtime_masks, reference_masks]: [Vec<u8>; 2] = masks.try_into().expect("two sides");
+        let [realtime, reference]: [Vec<u8>; 2] = colours.try_into().expect("two sides");
+        let pixels = crate::html::CasePixels { width: w, height: h, realtime, reference, flip: png(&flip, w, h, image::ExtendedColorType::L8)?, realtime_masks, reference_masks };
+        stage.push(("encode", t.elapsed().as_secs_f64()));
         let mut c = compared.comparison;
         // The maps as the report's other files: relative to the report folder.
         c.maps = ["flip.png", "abs.png", "signed.exr"].iter().map(|n| PathBuf::from(format!("{rel}/{n}"))).collect();
-        for name in ["flip.png", "abs.png", "signed.exr"] {
-            result.files.push(format!("{rel}/{name}"));
-        }
-        let read = |name: &str| std::fs::read(dir.join(name)).map_err(|e| format!("{}: {e}", dir.join(name).display()));
-        let flip: Vec<u8> = compared.flip.values.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-        pixels = Some(crate::html::CasePixels {
-            width: compared.flip.width,
-            height: compared.flip.height,
-            realtime: read(&format!("{}.png", test.name()))?,
-            reference: read(&format!("{}.png", reference.name()))?,
-            flip: grey_png(compared.flip.width, compared.flip.height, &flip)?,
-            realtime_masks: read(&format!("{}-masks.png", test.name()))?,
-            reference_masks: read(&format!("{}-masks.png", reference.name()))?,
-        });
-        Ok(c)
+        Ok((c, pixels))
     };
-    match run(&mut result) {
-        Ok(c) => {
+    let outcome = outcome();
+    result.files = files;
+    let pixels = match outcome {
+        Ok((c, pixels)) => {
             result.failures = check(&bounds, &c);
             result.margins = margins(&bounds, &c);
             result.status = if result.failures.is_empty() { Status::Pass } else { Status::Fail };
             result.comparison = Some(c);
+            Some(pixels)
         }
         Err(e) => {
             result.error = Some(e);
-            pixels = None;
+            None
         }
+    };
+    for (k, v) in stage {
+        result.seconds.insert(k.into(), v.into());
     }
-    (result, pixels)
+    write_case_page(out, &result, pixels.as_ref())?;
+    Ok(result)
 }
 
-/// A grey 8-bit PNG in memory.
-fn grey_png(width: u32, height: u32, values: &[u8]) -> Result<Vec<u8>, String> {
+/// The RGB bytes of an RGBA image.
+fn rgb_of(img: &scene::Image) -> Vec<u8> {
+    img.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+/// A PNG in memory, for the report's files and pages: the fast deflate level with adaptive row
+/// filters (the same pixels as [`scene::output`] writes, at a fifth of its encoding time and
+/// files about a quarter larger).
+fn png(bytes: &[u8], width: u32, height: u32, kind: image::ExtendedColorType) -> Result<Vec<u8>, String> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     use image::ImageEncoder;
-    let mut out = vec![];
-    image::codecs::png::PngEncoder::new(&mut out).write_image(values, width, height, image::ExtendedColorType::L8).map_err(|e| e.to_string())?;
+    let mut out = Vec::with_capacity(bytes.len() / 2);
+    PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive).write_image(bytes, width, height, kind).map_err(|e| e.to_string())?;
     Ok(out)
 }
 
 /// Writes the page of one case into its folder.
+///
+/// Also writes the case's JSON as `case.json` beside it, the very text `report.json` holds for
+/// the case: `compare merge` copies that text, since parsing a number and printing it again
+/// may change its last digit (serde_json's default parser is not exact), and a merged report
+/// must be the unsharded one.
 fn write_case_page(out: &Path, result: &CaseResult, pixels: Option<&crate::html::CasePixels>) -> Result<(), String> {
     let json = serde_json::to_value(result).map_err(|e| e.to_string())?;
     let dir = out.join(crate::html::case_dir(&json));
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let p = dir.join("case.json");
+    std::fs::write(&p, case_text(result)?).map_err(|e| format!("{}: {e}", p.display()))?;
     let p = dir.join("index.html");
     std::fs::write(&p, crate::html::case_page(&json, pixels)).map_err(|e| format!("{}: {e}", p.display()))
 }
 
-/// Writes `report.json` and the overview `index.html` of a report's JSON into `out`.
-fn write_overview(out: &Path, json: &serde_json::Value) -> Result<(), String> {
-    let text = serde_json::to_string_pretty(json).map_err(|e| e.to_string())?;
+/// The JSON text of one case, as `report.json` and `case.json` hold it.
+fn case_text(result: &CaseResult) -> Result<String, String> {
+    serde_json::to_string(result).map_err(|e| e.to_string())
+}
+
+/// Writes `report.json` (the fields of `header` but `cases`, then the cases' texts in order, one
+/// per line) and the overview `index.html` drawn from it into `out`.
+fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String]) -> Result<(), String> {
+    let mut head = header.clone();
+    let fields = head.as_object_mut().ok_or("the report is not a JSON object")?;
+    fields.remove("cases");
+    let rest = serde_json::to_string(fields).map_err(|e| e.to_string())?;
+    let mut text = String::from("{\"cases\":[\n");
+    text += &case_texts.join(",\n");
+    text += "\n]";
+    if rest.len() > 2 {
+        text += ",";
+        text += &rest[1..];
+    } else {
+        text += "}";
+    }
+    text += "\n";
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("report.json: {e}"))?;
     std::fs::write(out.join("report.json"), text).map_err(|e| format!("report.json: {e}"))?;
-    std::fs::write(out.join("index.html"), crate::html::overview(json)).map_err(|e| format!("index.html: {e}"))
+    std::fs::write(out.join("index.html"), crate::html::overview(&json)).map_err(|e| format!("index.html: {e}"))
 }
 
 /// Runs the report: every case of every scene; a scene or case that fails is recorded and the
@@ -550,13 +632,47 @@ pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn 
         })
         .collect();
     let mine: Vec<(usize, &(usize, Case))> = all.iter().enumerate().filter(|(k, _)| shard.is_none_or(|s| s.takes(*k))).collect();
-    let mut cases = vec![];
-    for (done, (k, (i, case))) in mine.iter().enumerate() {
-        (opts.progress)(done, mine.len(), &case.id());
-        let (result, pixels) = run_case(&loaded[*i], case, *k, test, reference, opts);
-        write_case_page(opts.out, &result, pixels.as_ref())?;
-        cases.push(result);
-    }
+    // The renderers draw on this thread, one case after the other; workers (one per core)
+    // compare, encode and write each drawn case meanwhile. At most `workers` drawn cases wait.
+    let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(1, 8);
+    let out = opts.out;
+    let (job_tx, job_rx) = std::sync::mpsc::sync_channel::<Drawn>(workers);
+    let job_rx = std::sync::Mutex::new(job_rx);
+    let (res_tx, res_rx) = std::sync::mpsc::channel::<Result<CaseResult, String>>();
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            let (res_tx, job_rx) = (res_tx.clone(), &job_rx);
+            scope.spawn(move || loop {
+                let job = job_rx.lock().map_err(|_| ()).and_then(|rx| rx.recv().map_err(|_| ()));
+                match job {
+                    Ok(d) => {
+                        if res_tx.send(finish_case(d, out)).is_err() {
+                            break;
+                        }
+                    }
+                    Err(()) => break,
+                }
+            });
+        }
+        for (done, (k, (i, case))) in mine.iter().enumerate() {
+            (opts.progress)(done, mine.len(), &case.id());
+            match draw_case(&loaded[*i], case, *k, test, reference, opts) {
+                Ok(d) => {
+                    if job_tx.send(d).is_err() {
+                        break;
+                    }
+                }
+                Err(r) => {
+                    let page = write_case_page(out, &r, None).map(|_| r);
+                    let _ = res_tx.send(page);
+                }
+            }
+        }
+        drop(job_tx);
+    });
+    drop(res_tx);
+    let mut cases = res_rx.into_iter().collect::<Result<Vec<CaseResult>, String>>()?;
+    cases.sort_by_key(|c| c.index);
     (opts.progress)(mine.len(), mine.len(), "done");
     let cost = opts.out.join("cost/index.md");
     let report = Report {
@@ -569,7 +685,8 @@ pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn 
         shard,
         gated: opts.thresholds.is_some(),
     };
-    write_overview(opts.out, &serde_json::to_value(&report).map_err(|e| e.to_string())?)?;
+    let texts = report.cases.iter().map(case_text).collect::<Result<Vec<_>, _>>()?;
+    write_overview(opts.out, &serde_json::to_value(&report).map_err(|e| e.to_string())?, &texts)?;
     Ok(report)
 }
 
@@ -620,15 +737,19 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, String> 
         return Err(format!("shard {}/{count} missing", k + 1));
     }
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut cases: Vec<Value> = vec![];
+    // Each case with its text, as its shard wrote it.
+    let mut cases: Vec<(Value, String)> = vec![];
     for (d, s) in dirs.iter().zip(&shards) {
         for c in s["cases"].as_array().map_or(&[][..], |v| &v[..]) {
             let rel = crate::html::case_dir(c);
+            let p = d.join(&rel).join("case.json");
+            let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
             copy_dir(&d.join(&rel), &out.join(&rel))?;
-            cases.push(c.clone());
+            cases.push((c.clone(), text.trim_end().to_string()));
         }
     }
-    cases.sort_by_key(|c| c["index"].as_u64().unwrap_or(u64::MAX));
+    cases.sort_by_key(|c| c.0["index"].as_u64().unwrap_or(u64::MAX));
+    let (cases, texts): (Vec<Value>, Vec<String>) = cases.into_iter().unzip();
     for (i, c) in cases.iter().enumerate() {
         if c["index"].as_u64() != Some(i as u64) {
             return Err(format!("case {i} of {total} missing or given twice (found {} at its place)", crate::html::case_id(c)));
@@ -640,12 +761,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, String> 
     let seconds = shards.iter().filter_map(|s| s["seconds"].as_f64()).fold(0.0, f64::max);
     let cost = out.join("cost/index.md");
     let mut merged = first.clone();
-    merged["cases"] = Value::Array(cases);
+    merged["cases"] = Value::Array(vec![]);
     merged["seconds"] = seconds.into();
     merged["shard"] = Value::Null;
     merged["shards"] = count.into();
     merged["cost_study"] = if cost.exists() { "cost/index.md".into() } else { Value::Null };
-    write_overview(out, &merged)?;
+    write_overview(out, &merged, &texts)?;
+    merged["cases"] = Value::Array(cases);
     Ok(merged)
 }
 
