@@ -333,16 +333,19 @@ pub fn case_page(c: &Value, pixels: Option<&CasePixels>) -> String {
     if let Some(e) = c["error"].as_str() {
         h += &format!("<p class=error>{}</p>", esc(e));
     }
+    // What the gate said: beside the comparer when there is one, so that the viewport fits a
+    // laptop screen below the title.
+    let mut verdict = String::new();
     let fails = c["failures"].as_array().unwrap_or(&empty);
     if !fails.is_empty() {
-        h += "<ul id=failures>";
+        verdict += "<ul id=failures>";
         for x in fails {
-            h += &format!("<li class=fail>{} (region {})</li>", esc(s(x, "message")), esc(s(x, "region")));
+            verdict += &format!("<li class=fail>{} (region {})</li>", esc(s(x, "message")), esc(s(x, "region")));
         }
-        h += "</ul>";
+        verdict += "</ul>";
     }
     if let Some(m) = closest(c) {
-        h += &format!(
+        verdict += &format!(
             "<p id=closest>Closest to its bound: <b>{}</b> over <i>{}</i> = {} against {} ({} of the bound).</p>",
             esc(s(m, "metric")),
             esc(s(m, "region")),
@@ -352,7 +355,10 @@ pub fn case_page(c: &Value, pixels: Option<&CasePixels>) -> String {
         );
     }
     if let Some(note) = c["bounds"]["note"].as_str() {
-        h += &format!("<p>Bounds: {}</p>", esc(note));
+        verdict += &format!("<p>Bounds: {}</p>", esc(note));
+    }
+    if pixels.is_none() {
+        h += &verdict;
     }
     if let Some(px) = pixels {
         let uri = |b: &[u8]| format!("data:image/png;base64,{}", base64(b));
@@ -374,6 +380,7 @@ pub fn case_page(c: &Value, pixels: Option<&CasePixels>) -> String {
         h += "<p class=keys><kbd>1</kbd>–<kbd>4</kbd> view · <kbd>Shift</kbd>+<kbd>1</kbd>–<kbd>4</kbd> view right of the handle · drag the handle to swipe, <kbd>S</kbd> halves · wheel zooms to pixels · drag pans · <kbd>F</kbd> fits · arrows move the probe</p>";
         h += &format!("<table id=probe><tbody><tr><td>pixel</td><td id=p-xy>move the mouse over the image</td></tr><tr><td>realtime (8-bit)</td><td id=p-rt></td></tr><tr><td>reference (8-bit)</td><td id=p-ref></td></tr><tr><td>error (realtime − reference, steps)</td><td id=p-err></td></tr><tr><td>FLIP (to 1/255)</td><td id=p-flip></td></tr><tr><td>realtime masks</td><td id=p-mrt></td></tr><tr><td>reference masks</td><td id=p-mref></td></tr></tbody></table>");
         h += &format!("<p class=keys>FLIP map in magma (black 0, white 1); error map: the largest channel error, one step visibly red, white from 16 steps. {} × {} pixels.</p>", px.width, px.height);
+        h += &verdict;
         h += "</div></div>";
         let json = data.to_string().replace("</", "<\\/");
         h += &format!("<script id=verity-data type=application/json>{json}</script><script>{CASE_JS}</script>");

@@ -378,6 +378,11 @@ fn report_pages_work_in_a_real_browser() {
     d.click(&format!("#cases a[href=\"{id}/index.html\"]"));
     d.wait("return document.getElementById('viewport') !== null && document.getElementById('viewport').dataset.ready === '1'");
     let case_dir = out.0.join(&id);
+    // Fitted: the frame fills the viewport's width or height, centred.
+    let fit = d.js("const r = document.getElementById('viewport').getBoundingClientRect(); const s = verity.state; return [r.width, r.height, s.zoom * verity.width, s.zoom * verity.height, s.ox, s.oy]");
+    let fit: Vec<f64> = fit.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!(((fit[2] - fit[0]).abs() < 1.0 || (fit[3] - fit[1]).abs() < 1.0) && fit[2] <= fit[0] + 1.0 && fit[3] <= fit[1] + 1.0, "fitted: {fit:?}");
+    assert!(fit[0] >= 500.0 && fit[0] <= 1366.0 - 300.0, "a large viewport beside the side panel on a 1366 × 860 window: {fit:?}");
     assert_eq!(d.js("return document.getElementById('status').textContent"), "fail");
     // Keys 1–4 switch the view, Shift+N the one right of the handle.
     let view = |d: &Driver| d.js("return document.getElementById('viewport').dataset.view");

@@ -103,6 +103,9 @@
   function draw() {
     if (!st.ready) return;
     const s = size();
+    // The canvas follows the viewport's size (a resize the observer has not reported yet).
+    const want = Math.max(1, Math.round(s[0] * (window.devicePixelRatio || 1)));
+    if (canvas.width !== want) resize();
     const dpr = canvas.width / s[0];
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.clearRect(0, 0, canvas.width, canvas.height);
