@@ -204,19 +204,6 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> Result<ExitCode> {
     Ok(verdict(&json, &out))
 }
 
-/// Mesa's Vulkan device-selection layer (an implicit layer of every Vulkan application) asks
-/// Wayland and X11 for a display while the loader enumerates devices, and libwayland prints
-/// "error: XDG_RUNTIME_DIR is invalid or not set in the environment." on a headless machine.
-/// With no display to choose a GPU for, the layer has nothing to do: disable it (its own
-/// switch, `NODEVICE_SELECT=1`) unless a display or a device choice is set. Called before any
-/// thread starts.
-fn quiet_vulkan_layers() {
-    let unset = |k: &str| std::env::var_os(k).is_none_or(|v| v.is_empty());
-    if unset("WAYLAND_DISPLAY") && unset("DISPLAY") && unset("MESA_VK_DEVICE_SELECT") && unset("NODEVICE_SELECT") {
-        std::env::set_var("NODEVICE_SELECT", "1");
-    }
-}
-
 #[allow(clippy::too_many_arguments)]
 fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool, cases: compare::report::CaseSet, shard: Option<compare::report::Shard>) -> Result<ExitCode> {
     use compare::backends::{Realtime, Reference};
@@ -439,12 +426,12 @@ fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<Path
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // No "XDG_RUNTIME_DIR is invalid" from Mesa's device-select layer on headless runs (a
+    // window's subcommand has a display, and then this does nothing).
+    realtime::quiet_device_select();
     let result = match cli.command {
         Command::Images { a, b, masks, masks_ref, halos, tolerance, out, json } => images(a, b, masks, masks_ref, halos, tolerance, out, json),
-        Command::Report { scenes, out, gate, size, spp, no_hard, cases, shard } => {
-            quiet_vulkan_layers();
-            report(scenes, out, gate, size, spp, no_hard, cases, shard)
-        }
+        Command::Report { scenes, out, gate, size, spp, no_hard, cases, shard } => report(scenes, out, gate, size, spp, no_hard, cases, shard),
         Command::Merge { dirs, out } => merge(dirs, out),
         Command::View { scene, script, screenshot, save_dir } => {
             let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir };

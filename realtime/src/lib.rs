@@ -43,5 +43,5 @@ pub use error::Error;
 pub use mutants::Mutant;
 pub use plan::{DrawRole, FramePlan, PipelineKey, ShaderKind};
 pub use prepared::Prepared;
-pub use renderer::{Renderer, TargetViews, COLOR_FORMAT, DEPTH_FORMAT, HDR_FORMAT, MASK_FORMAT, VERTEX_BYTES};
+pub use renderer::{quiet_device_select, Renderer, TargetViews, COLOR_FORMAT, DEPTH_FORMAT, HDR_FORMAT, MASK_FORMAT, VERTEX_BYTES};
 pub use target::{Offscreen, Readback};

@@ -184,6 +184,8 @@ fn run(args: &RenderArgs, scene: &scene::Scene, inject: Option<realtime::Mutant>
 }
 
 fn main() -> ExitCode {
+    // No "XDG_RUNTIME_DIR is invalid" from Mesa's device-select layer on headless runs.
+    realtime::quiet_device_select();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render(args),

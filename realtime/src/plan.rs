@@ -561,13 +561,13 @@ impl FramePlan {
         let halo_objects: Vec<_> = effects
             .halos
             .iter()
-            .map(|h| draw(h.object, DrawRole::HaloObject { bit: bit(h.bit), ally: h.see_through }, material_shader(h.object, false)))
+            .map(|h| draw(h.object, DrawRole::HaloObject { bit: bit(h.bit), ally: h.ally }, material_shader(h.object, false)))
             .collect();
         let glass: Vec<_> = effects.glass.iter().map(|&i| draw(i, DrawRole::Glass, material_shader(i, true))).collect();
         let halos: Vec<_> = effects
             .halos
             .iter()
-            .map(|h| draw(h.object, DrawRole::Halo { bit: bit(h.bit), ally: h.see_through }, ShaderKind::Halo))
+            .map(|h| draw(h.object, DrawRole::Halo { bit: bit(h.bit), ally: h.ally }, ShaderKind::Halo))
             .collect();
         let markers: Vec<_> = effects
             .light_markers

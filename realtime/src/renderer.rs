@@ -134,6 +134,7 @@ impl Renderer {
     /// A renderer on the first suitable adapter, without a window: Vulkan, Metal or DX12
     /// first, then GL; `WGPU_BACKEND` and the other `wgpu` environment variables apply.
     pub fn new_headless() -> Result<Renderer, Error> {
+        quiet_device_select();
         let from_env = std::env::var_os("WGPU_BACKEND").is_some();
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         if !from_env {
@@ -967,6 +968,23 @@ pub struct TargetViews<'a> {
     /// A mistake of the catalogue drawn into the frame ([`crate::mutants`]); `None` (the
     /// contract) everywhere but `compare mutants` and `--inject`.
     pub inject: Option<crate::Mutant>,
+}
+
+/// Mesa's Vulkan device-selection layer (an implicit layer of every Vulkan application) asks
+/// Wayland and X11 for a display while the loader enumerates devices, and libwayland prints
+/// "error: XDG_RUNTIME_DIR is invalid or not set in the environment." on a headless machine,
+/// once per instance. With no display to choose a GPU for, the layer has nothing to do: a
+/// headless renderer disables it (its own switch, `NODEVICE_SELECT=1`) unless a display or a
+/// device choice is set — once per process, before the first instance. Binaries call it first
+/// thing in `main`, before any thread starts; [`Renderer::new_headless`] calls it too.
+pub fn quiet_device_select() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let unset = |k: &str| std::env::var_os(k).is_none_or(|v| v.is_empty());
+        if unset("WAYLAND_DISPLAY") && unset("DISPLAY") && unset("MESA_VK_DEVICE_SELECT") && unset("NODEVICE_SELECT") {
+            std::env::set_var("NODEVICE_SELECT", "1");
+        }
+    });
 }
 
 /// A render pass into `view` alone (no depth), cleared to black: for full-screen passes.

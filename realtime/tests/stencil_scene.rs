@@ -143,7 +143,7 @@ fn stencil_halos_show_through_the_glass_and_its_frame() {
         let name = &scene.objects[h.object].name;
         let through = pixels_where(frame, |m| m[1] == h.bit as u8 + 1 && m[2] == id(glass));
         assert!(through.len() > 50, "halo of {name} seen through the glass: {} pixels", through.len());
-        let colour = if h.see_through { BLUE } else { RED };
+        let colour = if h.ally { BLUE } else { RED };
         for &(x, y) in &through {
             assert_eq!(frame.pixel(x, y), colour, "halo of {name} at ({x}, {y}) behind the glass is not tinted by it");
         }

@@ -22,7 +22,7 @@ use glam::DVec3;
 use scene::Image;
 
 use crate::stats::Stats;
-use crate::{Error, Outputs};
+use crate::{Error, Outputs, WriteReason};
 
 /// `v` stored in an 8-bit unorm channel: clamped to [0, 1], `floor(v·255 + 0.5)` (NaN → 0).
 #[inline]
@@ -216,21 +216,13 @@ impl BandOut<'_> {
     }
 }
 
-fn write_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Write { path: path.to_path_buf(), message: e.to_string() }
+fn write_error(path: &Path, e: impl Into<WriteReason>) -> Error {
+    Error::Write { path: path.to_path_buf(), reason: e.into() }
 }
 
 /// The error for writing `path` from an output the frame was rendered without.
-fn not_computed(path: &Path, what: &str, field: &str) -> Error {
-    write_error(path, format!("the frame was rendered without {what} (Settings::outputs.{field} was false)"))
-}
-
-fn png(path: &Path, width: u32, height: u32, data: &[u8], color: image::ExtendedColorType) -> Result<(), Error> {
-    use image::ImageEncoder;
-    let file = std::fs::File::create(path).map_err(|e| write_error(path, e))?;
-    image::codecs::png::PngEncoder::new(std::io::BufWriter::new(file))
-        .write_image(data, width, height, color)
-        .map_err(|e| write_error(path, e))
+fn not_computed(path: &Path, what: &'static str, field: &'static str) -> Error {
+    write_error(path, WriteReason::NotComputed { what, field })
 }
 
 impl Frame {
@@ -255,8 +247,7 @@ impl Frame {
 
     /// Writes the colour as an RGB8 PNG.
     pub fn write_png(&self, path: &Path) -> Result<(), Error> {
-        let rgb: Vec<u8> = self.color.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        png(path, self.width(), self.height(), &rgb, image::ExtendedColorType::Rgb8)
+        scene::output::write_color_png(path, &self.color).map_err(|e| write_error(path, e))
     }
 
     /// Writes the mask target as an RGBA8 PNG.
@@ -264,7 +255,7 @@ impl Frame {
         if !self.outputs.masks || self.masks.rgba.len() != 4 * self.pixels() {
             return Err(not_computed(path, "its mask target", "masks"));
         }
-        png(path, self.width(), self.height(), &self.masks.rgba, image::ExtendedColorType::Rgba8)
+        scene::output::write_rgba_png(path, &self.masks).map_err(|e| write_error(path, e))
     }
 
     /// The HDR colour as f32 RGBA (alpha 1), rows top to bottom: [`Frame::hdr64`] rounded
@@ -278,12 +269,7 @@ impl Frame {
         if !self.has_hdr() {
             return Err(not_computed(path, "its HDR track", "hdr"));
         }
-        let w = self.width() as usize;
-        exr::prelude::write_rgba_file(path, w, self.height() as usize, |x, y| {
-            let p = self.hdr64[y * w + x];
-            (p[0] as f32, p[1] as f32, p[2] as f32, 1.0)
-        })
-        .map_err(|e| write_error(path, e))
+        scene::output::write_exr(path, self.width(), self.height(), &self.hdr()).map_err(|e| write_error(path, e))
     }
 
     /// Writes the layers EXR: `R`, `G`, `B` (HDR colour), `depth.Z`, `normal.X/Y/Z`, `id.Y`
@@ -314,7 +300,7 @@ impl Frame {
             channels.push(f(format!("halo{k}.Y"), m.iter().map(|&v| v as f32).collect()));
         }
         let layer = Layer::new((w, h), LayerAttributes::named("reference"), Encoding::FAST_LOSSLESS, AnyChannels::sort(SmallVec::from_vec(channels)));
-        Image::from_layer(layer).write().to_file(path).map_err(|e| write_error(path, e))
+        Image::from_layer(layer).write().to_file(path).map_err(|e| write_error(path, scene::output::WriteError::from(e)))
     }
 }
 

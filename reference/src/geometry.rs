@@ -35,7 +35,7 @@ use glam::DVec3;
 use std::cell::{Cell, RefCell};
 use std::sync::{Arc, OnceLock};
 
-use scene::{Effects, MaterialKind, Mesh, Scene, Texture};
+use scene::{Effects, MaterialKind, Mesh, Pass, Scene, Texture};
 
 use crate::camera::{PacketRays, PixelRect, RayCamera};
 use crate::embree;
@@ -202,38 +202,13 @@ impl ObjectGeometry {
     }
 }
 
-/// Which pass an Embree scene serves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Effect {
-    /// Pass 1 (and the light markers of pass 5).
-    Opaque,
-    /// Pass 2: one halo object.
-    HaloObject,
-    /// Pass 3.
-    Glass,
-    /// Pass 4: one halo's inflated mesh.
-    InflatedHalo,
-}
-
-/// What a geometry of an Embree scene is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Surface {
-    /// An object's own mesh.
-    Object,
-    /// A light marker (in the opaque scene).
-    Marker,
-    /// A halo's inflated mesh.
-    Inflated,
-}
-
 /// One geometry of an Embree scene.
 #[derive(Clone, Debug)]
 pub struct GeomInfo {
     /// The scene object it belongs to.
     pub object: usize,
-    /// What it is.
-    pub surface: Surface,
+    /// The pass that draws it (the opaque scene also holds the light markers of pass 5).
+    pub pass: Pass,
     /// Its f64 mesh.
     pub geometry: Arc<ObjectGeometry>,
     /// Embree primitive id → the mesh's triangle index (culling keeps a subset).
@@ -255,7 +230,7 @@ pub struct FilterContext {
 /// An Embree scene and what is in it.
 pub struct TracedScene {
     /// Which pass it serves.
-    pub effect: Effect,
+    pub pass: Pass,
     /// The committed Embree scene, queried with a [`FilterContext`].
     pub scene: embree::Scene<FilterContext>,
     /// Geometries by Embree geometry id.
@@ -280,7 +255,7 @@ pub struct PlannedScene {
     /// Its name (`opaque`, `halo object "ally"`, `glass`, `inflated halo "ally"`).
     pub name: String,
     /// Which pass it serves.
-    pub effect: Effect,
+    pub pass: Pass,
     /// The objects in it, by name.
     pub objects: Vec<String>,
     /// Triangles handed to Embree.
@@ -345,23 +320,23 @@ struct Builder<'a> {
     scene: &'a Scene,
     camera: &'a RayCamera,
     builder: embree::SceneBuilder<FilterContext>,
-    effect: Effect,
+    pass: Pass,
     geoms: Vec<GeomInfo>,
     planned: PlannedScene,
     bounds: Option<(DVec3, DVec3)>,
 }
 
 impl<'a> Builder<'a> {
-    fn new(scene: &'a Scene, camera: &'a RayCamera, effect: Effect, name: String) -> Result<Self, Error> {
+    fn new(scene: &'a Scene, camera: &'a RayCamera, pass: Pass, name: String) -> Result<Self, Error> {
         Ok(Self {
             scene,
             camera,
             builder: embree::SceneBuilder::with_context(device()?)?,
-            effect,
+            pass,
             geoms: vec![],
             planned: PlannedScene {
                 name,
-                effect,
+                pass,
                 objects: vec![],
                 triangles: 0,
                 culled_back_faces: 0,
@@ -377,7 +352,7 @@ impl<'a> Builder<'a> {
         &mut self,
         g: &Arc<ObjectGeometry>,
         kept: Arc<Vec<u32>>,
-        surface: Surface,
+        pass: Pass,
         filter: Option<Filter>,
     ) -> Result<(), Error> {
         self.planned.objects.push(self.scene.objects[g.object].name.clone());
@@ -395,7 +370,7 @@ impl<'a> Builder<'a> {
         if id as usize != self.geoms.len() {
             return Err(Error::Internal(InternalError::GeometryId { got: id, expected: self.geoms.len() }));
         }
-        self.geoms.push(GeomInfo { object: g.object, surface, geometry: g.clone(), triangles: kept });
+        self.geoms.push(GeomInfo { object: g.object, pass, geometry: g.clone(), triangles: kept });
         let (lo, hi) = g.world_bounds();
         self.bounds = Some(match self.bounds {
             None => (lo, hi),
@@ -410,7 +385,7 @@ impl<'a> Builder<'a> {
             None => PixelRect { x0: 0, y0: 0, x1: 0, y1: 0 },
         };
         self.planned.screen_rect = rect;
-        Ok(TracedScene { effect: self.effect, scene: self.builder.commit()?, geoms: self.geoms, rect, planned: self.planned })
+        Ok(TracedScene { pass: self.pass, scene: self.builder.commit()?, geoms: self.geoms, rect, planned: self.planned })
     }
 }
 
@@ -453,17 +428,17 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera) -> Result<Fra
     let opaque = if effects.opaque.is_empty() && effects.light_markers.is_empty() {
         None
     } else {
-        let mut b = Builder::new(scene, camera, Effect::Opaque, "opaque".into())?;
+        let mut b = Builder::new(scene, camera, Pass::Opaque, Pass::Opaque.name().into())?;
         for &i in &effects.opaque {
             let g = geometry(i);
             let kept = kept_triangles(&g, false);
             let f = alpha_filter(scene, camera, &g, &kept, &textures, &mut b.planned);
-            b.add(&g, kept, Surface::Object, f)?;
+            b.add(&g, kept, Pass::Opaque, f)?;
         }
         for &i in &effects.light_markers {
             let g = geometry(i);
             let skip: Filter = Box::new(|c, _| c.ray_id & SKIP_MARKERS == 0);
-            b.add(&g, kept_triangles(&g, false), Surface::Marker, Some(skip))?;
+            b.add(&g, kept_triangles(&g, false), Pass::LightMarkers, Some(skip))?;
         }
         Some(b.commit()?)
     };
@@ -473,28 +448,28 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera) -> Result<Fra
     for h in &effects.halos {
         let name = &scene.objects[h.object].name;
         let g = geometry(h.object);
-        let mut b = Builder::new(scene, camera, Effect::HaloObject, format!("halo object {name:?}"))?;
+        let mut b = Builder::new(scene, camera, Pass::HaloObjects, format!("{} {name:?}", Pass::HaloObjects.draw_name()))?;
         let kept = kept_triangles(&g, false);
         let f = alpha_filter(scene, camera, &g, &kept, &textures, &mut b.planned);
-        b.add(&g, kept, Surface::Object, f)?;
+        b.add(&g, kept, Pass::HaloObjects, f)?;
         halo_objects.push(b.commit()?);
 
         let halo = scene.objects[h.object].halo.expect("a halo effect's object has a halo");
         let mesh = scene.meshes[scene.objects[h.object].mesh].mesh.inflated(halo.thickness as f32);
         let gi = Arc::new(ObjectGeometry::new(scene, h.object, &mesh));
-        let mut b = Builder::new(scene, camera, Effect::InflatedHalo, format!("inflated halo {name:?}"))?;
-        b.add(&gi, kept_triangles(&gi, false), Surface::Inflated, None)?;
+        let mut b = Builder::new(scene, camera, Pass::Halos, format!("{} {name:?}", Pass::Halos.draw_name()))?;
+        b.add(&gi, kept_triangles(&gi, false), Pass::Halos, None)?;
         inflated.push(b.commit()?);
     }
 
     let glass = if effects.glass.is_empty() {
         None
     } else {
-        let mut b = Builder::new(scene, camera, Effect::Glass, "glass".into())?;
+        let mut b = Builder::new(scene, camera, Pass::Glass, Pass::Glass.name().into())?;
         for &i in &effects.glass {
             let g = geometry(i);
             let record: Filter = Box::new(crate::glass::record_candidate);
-            b.add(&g, kept_triangles(&g, true), Surface::Object, Some(record))?;
+            b.add(&g, kept_triangles(&g, true), Pass::Glass, Some(record))?;
         }
         Some(b.commit()?)
     };

@@ -47,7 +47,7 @@ pub(crate) fn objects<'a>(t: &Tracer<'a>, pk: &Packet, pass1: &[Option<Hit<'a>>;
             continue;
         }
         let hits = t.query(&mut scratch.rays, hs, pk, &pk.valid, &tfar, 0, &scratch.context);
-        st.rays.halo_object += pk.n;
+        st.rays.halo_objects += pk.n;
         for lane in 0..PACKET {
             if let Some((gi, tri, h)) = hits[lane] {
                 let hit = Tracer::exact(gi, tri, &h, pk.rays.view_dirs[lane]);
@@ -84,7 +84,7 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
             if pk.valid[lane] == 0 || ds.stencil[lane] & (1 << he.bit) != 0 {
                 continue;
             }
-            if !he.see_through {
+            if !he.ally {
                 if ds.depth[lane] <= near {
                     continue;
                 }
@@ -97,7 +97,7 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
             continue;
         }
         let hits = t.query(&mut scratch.rays, inf, pk, &hv, &tfar, 0, &scratch.context);
-        st.rays.inflated_halo += nc;
+        st.rays.halos += nc;
         let color = Color::opaque(t.scene.objects[he.object].halo.map_or([0.0; 3], |h| h.color));
         for lane in 0..PACKET {
             let Some((gi, tri, h)) = hits[lane] else { continue };
@@ -119,7 +119,7 @@ pub fn stencil_bits(halos: &[HaloEffect], t_pass1: f64, t_halo: &[f64]) -> u8 {
     let mut depth = t_pass1;
     for (h, &t) in halos.iter().zip(t_halo) {
         if t.is_finite() {
-            if h.see_through || t < depth {
+            if h.ally || t < depth {
                 bits |= 1 << h.bit;
             }
             depth = depth.min(t);
@@ -131,7 +131,7 @@ pub fn stencil_bits(halos: &[HaloEffect], t_pass1: f64, t_halo: &[f64]) -> u8 {
 /// Whether halo `halo` is drawn at a sample with stencil `bits`, passes-1–2 depth `depth`
 /// (∞ for none) and nearest front-facing inflated-mesh hit `t_inflated` (∞ for none).
 pub fn halo_drawn(halo: &HaloEffect, bits: u8, depth: f64, t_inflated: f64) -> bool {
-    bits & (1 << halo.bit) == 0 && t_inflated.is_finite() && (halo.see_through || t_inflated < depth)
+    bits & (1 << halo.bit) == 0 && t_inflated.is_finite() && (halo.ally || t_inflated < depth)
 }
 
 #[cfg(test)]
@@ -142,9 +142,9 @@ mod tests {
 
     fn halos() -> Vec<HaloEffect> {
         vec![
-            HaloEffect { object: 3, bit: 0, see_through: true },
-            HaloEffect { object: 4, bit: 1, see_through: false },
-            HaloEffect { object: 5, bit: 2, see_through: false },
+            HaloEffect { object: 3, bit: 0, ally: true },
+            HaloEffect { object: 4, bit: 1, ally: false },
+            HaloEffect { object: 5, bit: 2, ally: false },
         ]
     }
 

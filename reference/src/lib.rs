@@ -110,12 +110,12 @@ pub enum Error {
         reason: rayon::ThreadPoolBuildError,
     },
     /// An output could not be written.
-    #[error("cannot write {}: {message}", path.display())]
+    #[error("cannot write {}: {reason}", path.display())]
     Write {
         /// The file.
         path: PathBuf,
         /// Why not.
-        message: String,
+        reason: WriteReason,
     },
     /// The render was cancelled through its [`Control`].
     #[error("the render was cancelled")]
@@ -123,6 +123,22 @@ pub enum Error {
     /// A broken invariant (a bug in the reference).
     #[error("internal error: {0}")]
     Internal(InternalError),
+}
+
+/// Why an output could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteReason {
+    /// Encoding or the file itself (the project's one PNG/EXR writer, `scene::output`).
+    #[error(transparent)]
+    Output(#[from] scene::output::WriteError),
+    /// The frame was rendered without what this output needs.
+    #[error("the frame was rendered without {what} (Settings::outputs.{field} was false)")]
+    NotComputed {
+        /// What is missing ("its HDR track").
+        what: &'static str,
+        /// The [`Outputs`] field that was false.
+        field: &'static str,
+    },
 }
 
 /// A broken invariant: what the reference found that it never should.

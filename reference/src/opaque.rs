@@ -9,7 +9,7 @@
 use glam::DVec3;
 
 use crate::film::{Color, Sample};
-use crate::geometry::{Surface, SKIP_MARKERS};
+use crate::geometry::SKIP_MARKERS;
 use crate::stats::BandStats;
 use crate::trace::{DepthStencil, Hit, Packet, Scratch, Tracer};
 use crate::PACKET;
@@ -37,7 +37,7 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, st: &mut BandStats, scratch:
     for lane in 0..PACKET {
         if let Some((gi, tri, h)) = found[lane] {
             let hit = Tracer::exact(gi, tri, &h, pk.rays.view_dirs[lane]);
-            if gi.surface == Surface::Marker {
+            if gi.pass == scene::Pass::LightMarkers {
                 markers[lane] = Some(hit);
                 recast[lane] = -1;
                 nr += 1;

@@ -77,7 +77,7 @@ pub(crate) fn prepare(scene: &Scene, precision: Precision) -> Result<Prepared, E
     let effects = Effects::of(scene);
     let camera = RayCamera::new(&scene.camera, scene.size);
     let geometry = geometry::build(scene, &effects, &camera)?;
-    let materials = ObjectMaterial::of_scene(scene);
+    let materials = scene.surfaces();
     let shader = match (&effects.lighting, &scene.lighting) {
         (Some(_), Some(lighting)) => {
             let lit: Vec<usize> = (0..scene.objects.len())

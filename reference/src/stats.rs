@@ -39,8 +39,8 @@ pub struct Plan {
 
 impl Plan {
     /// The planned scenes serving `effect`.
-    pub fn scenes_for(&self, effect: crate::geometry::Effect) -> impl Iterator<Item = &PlannedScene> {
-        self.scenes.iter().filter(move |s| s.effect == effect)
+    pub fn scenes_for(&self, pass: scene::Pass) -> impl Iterator<Item = &PlannedScene> {
+        self.scenes.iter().filter(move |s| s.pass == pass)
     }
 }
 
@@ -75,11 +75,11 @@ pub struct RayCounts {
     /// Re-cast camera rays that skip light markers, to find the pass-1 hit behind one.
     pub marker_recast: u64,
     /// Camera rays into halo objects' scenes (pass 2).
-    pub halo_object: u64,
+    pub halo_objects: u64,
     /// Camera rays into the glass scene (pass 3).
     pub glass: u64,
     /// Camera rays into inflated halo meshes (pass 4).
-    pub inflated_halo: u64,
+    pub halos: u64,
     /// Neighbour-pixel rays intersected with a triangle's plane for texture derivatives.
     pub texture_derivative: u64,
 }
@@ -90,9 +90,9 @@ impl std::ops::Add for RayCounts {
         Self {
             primary: self.primary + o.primary,
             marker_recast: self.marker_recast + o.marker_recast,
-            halo_object: self.halo_object + o.halo_object,
+            halo_objects: self.halo_objects + o.halo_objects,
             glass: self.glass + o.glass,
-            inflated_halo: self.inflated_halo + o.inflated_halo,
+            halos: self.halos + o.halos,
             texture_derivative: self.texture_derivative + o.texture_derivative,
         }
     }

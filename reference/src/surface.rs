@@ -19,47 +19,9 @@ use crate::stats::BandStats;
 use crate::textures::{lod, sample, uv_derivatives};
 use crate::trace::Hit;
 
-/// How an object is coloured, resolved once per frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ObjectMaterial {
-    /// The lighting equation with optional maps (texture indices).
-    Lit {
-        /// Diffuse map.
-        diffuse_map: Option<usize>,
-        /// Specular map.
-        specular_map: Option<usize>,
-    },
-    /// `texture × color`.
-    Unlit {
-        /// RGBA colour.
-        color: [f64; 4],
-        /// Texture.
-        texture: Option<usize>,
-    },
-    /// A light marker: its light's diffuse colour.
-    Marker {
-        /// The colour.
-        color: [f64; 3],
-    },
-}
-
-impl ObjectMaterial {
-    /// The material of every object of `scene`.
-    pub fn of_scene(scene: &Scene) -> Vec<ObjectMaterial> {
-        (0..scene.objects.len())
-            .map(|i| {
-                let o = &scene.objects[i];
-                if let (scene::Role::LightMarker, Some(l), Some(lighting)) = (o.role, o.light, &scene.lighting) {
-                    return ObjectMaterial::Marker { color: lighting.lights[l].diffuse };
-                }
-                match scene.material_of(i).kind {
-                    scene::MaterialKind::Lit { diffuse_map, specular_map } => ObjectMaterial::Lit { diffuse_map, specular_map },
-                    scene::MaterialKind::Unlit { color, texture } => ObjectMaterial::Unlit { color, texture },
-                }
-            })
-            .collect()
-    }
-}
+/// How an object is coloured: the scene's own rule (`scene::Scene::surface_of`), resolved once
+/// per frame; the realtime renderer's uniforms take the same.
+pub use scene::ObjectMaterial;
 
 /// Uv at a hit and its quad derivatives `(uv, ddx, ddy)`.
 type TextureCoordinates = ([f64; 2], [f64; 2], [f64; 2]);

@@ -16,7 +16,7 @@ pub struct HaloEffect {
     /// Stencil bit `k`: the object writes `1 << k`.
     pub bit: u32,
     /// Ally (shows through everything) or enemy.
-    pub see_through: bool,
+    pub ally: bool,
 }
 
 /// Lighting work: the shading model and the switches that change the shader.
@@ -69,7 +69,7 @@ impl Effects {
             match o.role {
                 Role::Opaque if o.halo.is_some() => {
                     let bit = e.halos.len() as u32;
-                    e.halos.push(HaloEffect { object: i, bit, see_through: o.halo.is_some_and(|h| h.see_through) });
+                    e.halos.push(HaloEffect { object: i, bit, ally: o.halo.is_some_and(|h| h.ally) });
                 }
                 Role::Opaque => e.opaque.push(i),
                 Role::Glass => e.glass.push(i),

@@ -672,7 +672,7 @@ impl Resolver<'_> {
                         return src.invalid(hf.span(), format!("{field}.halo"), "only opaque objects can have halos");
                     }
                     let h = hf.get_ref();
-                    Some(Halo { color: col3(h.color), see_through: h.ally, thickness: h.thickness.map_or(HALO_THICKNESS, |t| t.0) })
+                    Some(Halo { color: col3(h.color), ally: h.ally, thickness: h.thickness.map_or(HALO_THICKNESS, |t| t.0) })
                 }
             };
             let scale = match &o.scale {

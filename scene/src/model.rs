@@ -97,7 +97,7 @@ pub struct Halo {
     /// Flat RGB colour.
     pub color: [f64; 3],
     /// Ally (true): shows through everything. Enemy (false): only where nothing hides it.
-    pub see_through: bool,
+    pub ally: bool,
     /// Inflation along the normalized object normal, object space (the original's 0.1).
     pub thickness: f64,
 }

@@ -299,7 +299,7 @@ pub fn legend(view: View, scene: &Scene) -> Vec<LegendLine> {
                 .map(|h| LegendLine {
                     key: format!("bit {}", h.bit),
                     color: Some(STENCIL_PALETTE[h.bit as usize].map(|v| (v * 255.0).round() as u8)),
-                    text: format!("{} ({})", scene.objects[h.object].name, if h.see_through { "ally" } else { "enemy" }),
+                    text: format!("{} ({})", scene.objects[h.object].name, if h.ally { "ally" } else { "enemy" }),
                 })
                 .collect()
         }

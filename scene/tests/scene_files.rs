@@ -61,7 +61,7 @@ fn lighting_scene_has_the_original_defaults() {
 #[test]
 fn stencil_scene_has_ally_and_enemies() {
     let s = scene::load(&scenes_dir().join("stencil.toml")).unwrap();
-    let halos: Vec<_> = s.objects.iter().filter_map(|o| o.halo.map(|h| (o.name.as_str(), h.see_through, h.color))).collect();
+    let halos: Vec<_> = s.objects.iter().filter_map(|o| o.halo.map(|h| (o.name.as_str(), h.ally, h.color))).collect();
     assert_eq!(halos.len(), 3);
     assert_eq!(halos.iter().filter(|h| h.1).count(), 1, "one ally");
     for (name, ally, color) in halos {
@@ -90,7 +90,7 @@ fn halo_key_ally_and_its_old_name_see_through_read_the_same() {
     let old = parse(&text.replace("ally = true }", "see_through = true }").replace("ally = false }", "see_through = false }")).unwrap();
     let halos = |s: &scene::Scene| s.objects.iter().map(|o| o.halo).collect::<Vec<_>>();
     assert_eq!(halos(&old), halos(&new), "see_through (the old key) still reads");
-    assert!(halos(&new).iter().flatten().any(|h| h.see_through));
+    assert!(halos(&new).iter().flatten().any(|h| h.ally));
     // Both names at once is one field given twice.
     let both = text.replacen("ally = true }", "ally = true, see_through = true }", 1);
     let err = parse(&both).expect_err("both keys");
@@ -117,7 +117,7 @@ fn effects_stencil_scene_needs_no_spotlight_work() {
     let e = Effects::of(&s);
     assert!(e.lighting.is_none() && !e.spotlights());
     assert!(!e.diffuse_maps && !e.specular_maps && e.unlit_textures);
-    let bits: Vec<_> = e.halos.iter().map(|h| (h.bit, h.see_through)).collect();
+    let bits: Vec<_> = e.halos.iter().map(|h| (h.bit, h.ally)).collect();
     assert_eq!(bits, vec![(0, true), (1, false), (2, false)]);
     assert_eq!(e.glass.len(), 1);
     assert!(e.light_markers.is_empty());

@@ -89,13 +89,13 @@ fn stencil_view_shows_each_halo_bit_over_its_silhouette_and_nowhere_else() {
         let silhouette: Vec<bool> = solo.rgba.chunks_exact(4).map(|p| p[0] == id).collect();
         let visible: Vec<bool> = masks.rgba.chunks_exact(4).map(|p| p[0] == id).collect();
         // Ally: the whole silhouette, hidden or not; enemy: where it is the nearest surface.
-        let expected = if h.see_through { &silhouette } else { &visible };
+        let expected = if h.ally { &silhouette } else { &visible };
         let hidden = silhouette.iter().zip(&visible).filter(|(s, v)| **s && !**v).count();
         let name = &scene.objects[h.object].name;
         assert!(expected.iter().any(|&e| e), "{name} is on screen");
         let wrong: Vec<usize> = (0..expected.len()).filter(|&i| ((rt_bits[i] >> h.bit) & 1 == 1) != expected[i]).collect();
         assert!(wrong.is_empty(), "{name} (bit {}): {} pixels where the bit and the silhouette disagree, first {:?}", h.bit, wrong.len(), wrong.first().map(|i| (i % 400, i / 400)));
-        if h.see_through {
+        if h.ally {
             assert!(hidden > 0, "the ally is partly hidden, so its bit shows through the rock");
         }
     }

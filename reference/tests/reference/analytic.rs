@@ -186,7 +186,7 @@ fn spot_cone_edge_falls_on_predicted_conic() {
 
 /// A sphere of radius 1.2 (256×128 segments) at the origin seen head-on from distance 4, with
 /// a halo (ally or enemy).
-fn sphere_scene(see_through: bool) -> scene::Scene {
+fn sphere_scene(ally: bool) -> scene::Scene {
     let text = format!(
         r#"
 name = "sphere"
@@ -203,7 +203,7 @@ name = "ball"
 mesh = {{ kind = "sphere", segments = 256, rings = 128 }}
 material = "m"
 scale = 1.2
-halo = {{ color = [0.0, 0.0, 1.0], see_through = {see_through} }}
+halo = {{ color = [0.0, 0.0, 1.0], ally = {ally} }}
 "#
     );
     parse_scene(&temp_dir("sphere"), &text)
@@ -217,8 +217,8 @@ fn projected_radius(scene: &scene::Scene, r: f64, dist: f64) -> f64 {
 
 #[test]
 fn sphere_covers_analytic_disc_and_halo_ring() {
-    for see_through in [true, false] {
-        let scene = sphere_scene(see_through);
+    for ally in [true, false] {
+        let scene = sphere_scene(ally);
         let frame = render(&scene);
         let r = projected_radius(&scene, 1.2, 4.0);
         let rh = projected_radius(&scene, 1.2 * (1.0 + scene::model::HALO_THICKNESS), 4.0);
@@ -236,7 +236,7 @@ fn sphere_covers_analytic_disc_and_halo_ring() {
                     assert_eq!(id, 0, "pixel ({x}, {y}) at {d:.2} px is outside the disc (radius {r:.2})");
                 }
                 if d > r + 1.0 && d < rh - 1.0 {
-                    assert_eq!(halo, 1, "pixel ({x}, {y}) at {d:.2} px is in the ring {r:.2}..{rh:.2}, see_through {see_through}");
+                    assert_eq!(halo, 1, "pixel ({x}, {y}) at {d:.2} px is in the ring {r:.2}..{rh:.2}, ally {ally}");
                     assert_eq!(frame.color.rgba[i * 4..i * 4 + 3], [0, 0, 255], "ring pixels are the halo's blue");
                     ring += 1;
                 } else if d > rh + 1.0 {

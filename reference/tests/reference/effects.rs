@@ -1,7 +1,7 @@
 //! The effects record: each bundled scene builds and casts what its effects call for, and
 //! nothing else.
 
-use reference::geometry::Effect;
+use scene::Pass;
 
 use crate::util::bundled;
 
@@ -18,13 +18,13 @@ fn effects_lighting_builds_no_halo_or_glass_geometry_and_casts_no_such_rays() {
         scene.lighting.as_mut().unwrap().spot = spot;
         let frame = crate::util::render(&scene);
         let st = &frame.stats;
-        let effects: Vec<Effect> = st.plan.scenes.iter().map(|s| s.effect).collect();
-        assert_eq!(effects, vec![Effect::Opaque], "plan {:?}", st.plan.scenes);
+        let effects: Vec<Pass> = st.plan.scenes.iter().map(|s| s.pass).collect();
+        assert_eq!(effects, vec![Pass::Opaque], "plan {:?}", st.plan.scenes);
         assert_eq!(st.plan.scenes[0].objects, vec!["model", "red marker", "green marker", "blue marker"]);
         assert_eq!(st.plan.scenes[0].alpha_tested, vec!["model"], "the metal map has holes");
         assert!(st.plan.scenes[0].culled_back_faces > 0);
         let r = &st.rays;
-        assert_eq!((r.halo_object, r.glass, r.inflated_halo), (0, 0, 0), "{r:?}");
+        assert_eq!((r.halo_objects, r.glass, r.halos), (0, 0, 0), "{r:?}");
         assert_eq!(r.primary, 96 * 96);
         assert!(r.texture_derivative > 0, "the maps are sampled with derivatives: {r:?}");
         assert!(st.shading.lit_evaluations > 0);
@@ -61,22 +61,22 @@ fn effects_stencil_builds_halo_glass_and_inflated_scenes_and_no_lighting_work() 
     let scene = small("stencil");
     let st = crate::util::render(&scene).stats;
     let count = |e| st.plan.scenes_for(e).count();
-    assert_eq!((count(Effect::Opaque), count(Effect::HaloObject), count(Effect::Glass), count(Effect::InflatedHalo)), (1, 3, 1, 3), "{:?}", st.plan.scenes);
-    let opaque = st.plan.scenes_for(Effect::Opaque).next().unwrap();
+    assert_eq!((count(Pass::Opaque), count(Pass::HaloObjects), count(Pass::Glass), count(Pass::Halos)), (1, 3, 1, 3), "{:?}", st.plan.scenes);
+    let opaque = st.plan.scenes_for(Pass::Opaque).next().unwrap();
     let effects = scene::Effects::of(&scene);
     let names = |v: &[usize]| v.iter().map(|&i| scene.objects[i].name.clone()).collect::<Vec<_>>();
     assert_eq!(opaque.objects, names(&effects.opaque), "pass-1 objects in file order");
     assert_eq!(names(&effects.opaque).len(), 4, "sky, ground, rock, player");
     assert!(opaque.alpha_tested.is_empty(), "no stencil texture has alpha below 0.3: {:?}", opaque.alpha_tested);
-    let glass = st.plan.scenes_for(Effect::Glass).next().unwrap();
+    let glass = st.plan.scenes_for(Pass::Glass).next().unwrap();
     assert_eq!((glass.triangles, glass.culled_back_faces), (2, 0), "glass is two-sided");
     let monkey = scene.meshes[scene.objects[effects.halos[0].object].mesh].mesh.indices.len();
-    for s in st.plan.scenes_for(Effect::InflatedHalo) {
+    for s in st.plan.scenes_for(Pass::Halos) {
         assert_eq!(s.triangles + s.culled_back_faces, monkey, "{s:?}");
     }
     let r = &st.rays;
     assert_eq!(r.primary, 96 * 96);
-    assert!(r.halo_object > 0 && r.glass > 0 && r.inflated_halo > 0, "{r:?}");
+    assert!(r.halo_objects > 0 && r.glass > 0 && r.halos > 0, "{r:?}");
     assert_eq!(r.marker_recast, 0);
     let s = &st.shading;
     assert_eq!((s.lit_evaluations, s.gouraud_vertices, s.flat_faces, s.spot_evaluations), (0, 0, 0, 0), "no lighting work: {s:?}");
@@ -92,5 +92,5 @@ fn effects_stats_serialize_to_json() {
         assert!(json.get(key).is_some(), "stats JSON lacks {key}: {json}");
     }
     assert_eq!(json["settings"]["precision"], "f64");
-    assert_eq!(json["plan"]["scenes"][1]["effect"], "halo_object");
+    assert_eq!(json["plan"]["scenes"][1]["pass"], "halo_objects");
 }

@@ -198,7 +198,7 @@ pub fn to_toml(scene: &Scene) -> Result<String, WriteError> {
                 "halo".into(),
                 Value::Table(table([
                     ("color", floats(h.color)),
-                    ("ally", Value::Boolean(h.see_through)),
+                    ("ally", Value::Boolean(h.ally)),
                     ("thickness", Value::Float(h.thickness)),
                 ])),
             );

@@ -32,8 +32,8 @@ impl StencilPanel {
         if halos.is_empty() && glass.is_empty() {
             return None;
         }
-        let ally = halos.iter().find(|h| h.see_through);
-        let enemy = halos.iter().find(|h| !h.see_through);
+        let ally = halos.iter().find(|h| h.ally);
+        let enemy = halos.iter().find(|h| !h.ally);
         Some(Self {
             has_ally: ally.is_some(),
             has_enemy: enemy.is_some(),
@@ -50,10 +50,10 @@ impl StencilPanel {
     pub fn write_changes(&self, before: &Self, scene: &mut Scene) {
         for o in &mut scene.objects {
             if let Some(h) = &mut o.halo {
-                if h.see_through && self.ally_color != before.ally_color {
+                if h.ally && self.ally_color != before.ally_color {
                     h.color = self.ally_color;
                 }
-                if !h.see_through && self.enemy_color != before.enemy_color {
+                if !h.ally && self.enemy_color != before.enemy_color {
                     h.color = self.enemy_color;
                 }
                 if self.halo_thickness != before.halo_thickness {
@@ -117,7 +117,7 @@ mod tests {
         p.write_changes(&before, &mut s);
         for o in &s.objects {
             if let Some(h) = o.halo {
-                assert_eq!(h.color, if h.see_through { [0.0, 0.0, 1.0] } else { [0.0, 1.0, 0.0] }, "{}", o.name);
+                assert_eq!(h.color, if h.ally { [0.0, 0.0, 1.0] } else { [0.0, 1.0, 0.0] }, "{}", o.name);
             }
             if o.role == Role::Glass {
                 assert!(!o.visible);
