@@ -12,6 +12,12 @@ const OPENING: f64 = 20.0;
 const EXPONENT: f64 = 4.0;
 
 fn ring_scene() -> scene::Scene {
+    // The block has exactly three lights: the other two are black, far from the plane.
+    let dark: String = [5.0, -5.0]
+        .iter()
+        .enumerate()
+        .map(|(k, z)| format!("[[lighting.lights]]\nname = \"off{k}\"\nambient = [0.0, 0.0, 0.0]\ndiffuse = [0.0, 0.0, 0.0]\nspecular = [0.0, 0.0, 0.0]\nposition = [0.0, 5.0, {z}]\norientation = [0.0, 0.0]\n"))
+        .collect();
     let text = format!(
         r#"
 name = "direct3d-ring"
@@ -40,21 +46,7 @@ diffuse = [1.0, 0.9, 0.8]
 specular = [0.0, 0.0, 0.0]
 position = [0.0, {HEIGHT}, 0.0]
 orientation = [0.0, 0.0]
-[[lighting.lights]]
-name = "off1"
-ambient = [0.0, 0.0, 0.0]
-diffuse = [0.0, 0.0, 0.0]
-specular = [0.0, 0.0, 0.0]
-position = [0.0, 5.0, 5.0]
-orientation = [0.0, 0.0]
-[[lighting.lights]]
-name = "off2"
-ambient = [0.0, 0.0, 0.0]
-diffuse = [0.0, 0.0, 0.0]
-specular = [0.0, 0.0, 0.0]
-position = [0.0, 5.0, -5.0]
-orientation = [0.0, 0.0]
-[materials.m]
+{dark}[materials.m]
 lit = true
 [[objects]]
 name = "plane"
