@@ -1,6 +1,6 @@
 //! The mutation catalogue end to end: every mistake reaches the frame of a quick case it applies
-//! to (and nothing else changes without one), and `compare mutants` records, pages and exits as
-//! it says.
+//! to, no plan without an injection sets the `MUTANT` constant (so a clean frame is the
+//! contract's), and `compare mutants` records, pages and exits as it says.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -37,7 +37,7 @@ fn quick_scenes() -> Vec<(String, scene::Scene)> {
 }
 
 #[test]
-fn every_mistake_changes_a_quick_frame_and_no_injection_changes_none() {
+fn every_mistake_changes_a_quick_frame_and_clean_frames_are_reproducible() {
     let mut r = Realtime::new().unwrap();
     let scenes = quick_scenes();
     let mut clean = vec![];
