@@ -86,11 +86,11 @@ impl View {
     }
 
     /// The view of `name`, or an error listing the names.
-    pub fn parse(name: &str) -> Result<View, String> {
-        View::ALL.into_iter().find(|v| v.name() == name.trim().to_ascii_lowercase()).ok_or_else(|| {
-            let names: Vec<String> = View::ALL.iter().map(|v| v.name()).collect();
-            format!("unknown view {name:?}: expected one of {}", names.join(", "))
-        })
+    pub fn parse(name: &str) -> Result<View, UnknownView> {
+        View::ALL
+            .into_iter()
+            .find(|v| v.name() == name.trim().to_ascii_lowercase())
+            .ok_or_else(|| UnknownView(name.to_string()))
     }
 
     /// The code the shaders switch on (`VIEW` in `view.wgsl`).
@@ -154,16 +154,26 @@ impl From<View> for String {
     }
 }
 
+/// A view name that is none of [`View::ALL`] (the name as given); the message lists the names.
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+#[error("unknown view {:?}: expected one of {}", .0, view_names())]
+pub struct UnknownView(pub String);
+
+/// Every view name, comma-separated.
+fn view_names() -> String {
+    View::ALL.iter().map(|v| v.name()).collect::<Vec<_>>().join(", ")
+}
+
 impl TryFrom<String> for View {
-    type Error = String;
-    fn try_from(s: String) -> Result<View, String> {
+    type Error = UnknownView;
+    fn try_from(s: String) -> Result<View, UnknownView> {
         View::parse(&s)
     }
 }
 
 impl std::str::FromStr for View {
-    type Err = String;
-    fn from_str(s: &str) -> Result<View, String> {
+    type Err = UnknownView;
+    fn from_str(s: &str) -> Result<View, UnknownView> {
         View::parse(s)
     }
 }
@@ -330,7 +340,7 @@ mod tests {
             assert_eq!(View::parse(&v.name()), Ok(v));
             assert!(codes.insert(v.code()), "code of {v} repeats");
         }
-        let err = View::parse("albedo").unwrap_err();
+        let err = View::parse("albedo").unwrap_err().to_string();
         assert!(err.contains("stencil") && err.contains("spot3"), "{err}");
     }
 

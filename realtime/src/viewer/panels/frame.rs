@@ -73,7 +73,7 @@ impl FramePanel {
     pub fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
         match field {
             "view" => {
-                self.view = scene::View::parse(value)?;
+                self.view = scene::View::parse(value).map_err(|e| e.to_string())?;
                 Ok(())
             }
             _ => Err(format!("no field frame.{field}: view")),

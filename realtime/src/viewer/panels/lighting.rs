@@ -231,7 +231,7 @@ impl LightingPanel {
             "diffuse" => self.diffuse = parse_color(value)?,
             "specular" => self.specular = parse_color(value)?,
             "shininess" => self.shininess = parse_number(value, 0.0..=1000.0)?,
-            "shading" => self.shading = scene::overrides::parse_shading(&value.trim().to_ascii_lowercase())?,
+            "shading" => self.shading = scene::overrides::parse_shading(&value.trim().to_ascii_lowercase()).map_err(|e| e.to_string())?,
             "global_ambient" => self.global_ambient = parse_color(value)?,
             "blinn" => self.blinn = parse_bool(value)?,
             "spotlight" => self.spotlight = parse_bool(value)?,
