@@ -12,6 +12,7 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Instant;
 
+use realtime::viewer::panels::SetError;
 use realtime::viewer::Extension;
 use scene::{Image, Scene, View};
 
@@ -353,16 +354,16 @@ impl Extension for ReferencePanel {
         self.pointer = pixel;
     }
 
-    fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
+    fn set(&mut self, field: &str, value: &str) -> Result<(), SetError> {
         match field {
             "display" => {
-                self.display = Display::parse(value)?;
+                self.display = Display::parse(value).map_err(|e| SetError::Other(e.into()))?;
                 self.refresh_shown();
             }
             "auto" => self.auto = realtime::viewer::panels::parse_bool(value)?,
             "render" => self.render_now = true,
             "export" => self.export = Some(PathBuf::from(value.trim())),
-            _ => return Err(format!("no field reference.{field}: display, auto, render, export")),
+            _ => return Err(SetError::NoPanelField { panel: "reference", field: field.to_string(), fields: "display, auto, render, export" }),
         }
         Ok(())
     }

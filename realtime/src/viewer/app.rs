@@ -511,7 +511,7 @@ impl App {
         }
         let to_free = std::mem::take(&mut full_output.textures_delta.free).into_iter().collect();
         if let Err(e) = slot.apply_panels(&before, &mut self.meshes) {
-            self.frame_panel.last_saved = Some(e);
+            self.frame_panel.last_saved = Some(e.to_string());
         }
         if std::mem::take(&mut self.frame_panel.save_requested) {
             self.save = Some(SaveRequest { png: self.next_save_path() });
@@ -652,16 +652,16 @@ impl App {
                     self.written.push(png);
                     self.written.push(toml);
                 }
-                Err(e) if self.script.is_some() => return Err(ViewerError::Command(e)),
+                Err(e) if self.script.is_some() => return Err(ViewerError::Command(e.to_string())),
                 Err(e) => {
                     eprintln!("realtime view: {e}");
-                    self.frame_panel.last_saved = Some(e);
+                    self.frame_panel.last_saved = Some(e.to_string());
                 }
             }
         }
         for (path, pending) in [shots.frameshot, shots.screenshot].into_iter().flatten() {
-            let image = pending.finish(device).map_err(ViewerError::Gpu)?;
-            write_png(&path, &image).map_err(ViewerError::Command)?;
+            let image = pending.finish(device).map_err(|e| ViewerError::Gpu(e.to_string()))?;
+            write_png(&path, &image).map_err(|e| ViewerError::Command(e.to_string()))?;
             self.written.push(path);
         }
         Ok(())
@@ -740,20 +740,35 @@ fn compose(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, format:
     }
 }
 
-fn write_png(path: &Path, image: &scene::Image) -> Result<(), String> {
+/// Why a saved frame, frame shot or screenshot is not written.
+#[derive(Debug, thiserror::Error)]
+enum SaveError {
+    #[error("cannot make {}: {source}", .dir.display())]
+    MakeDir { dir: PathBuf, source: std::io::Error },
+    #[error("cannot write {}: {source}", .path.display())]
+    Png { path: PathBuf, source: crate::output::WriteError },
+    #[error("cannot write the scene of {}: {source}", .png.display())]
+    SceneText { png: PathBuf, source: scene::file::WriteError },
+    #[error("cannot write {}: {source}", .path.display())]
+    SceneFile { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Readback(#[from] super::target::ReadbackError),
+}
+
+fn write_png(path: &Path, image: &scene::Image) -> Result<(), SaveError> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|source| SaveError::MakeDir { dir: dir.to_path_buf(), source })?;
     }
-    crate::output::write_color_png(path, image).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    crate::output::write_color_png(path, image).map_err(|source| SaveError::Png { path: path.to_path_buf(), source })
 }
 
 /// Writes the frame as `png` and the scene that renders it as the `.toml` beside it.
-fn save_frame(png: &Path, pending: Pending, scene: &scene::Scene, device: &wgpu::Device) -> Result<PathBuf, String> {
+fn save_frame(png: &Path, pending: Pending, scene: &scene::Scene, device: &wgpu::Device) -> Result<PathBuf, SaveError> {
     let image = pending.finish(device)?;
     let toml_path = png.with_extension("toml");
-    let text = scene::file::to_toml(scene).map_err(|e| format!("cannot write the scene of {}: {e}", png.display()))?;
+    let text = scene::file::to_toml(scene).map_err(|source| SaveError::SceneText { png: png.to_path_buf(), source })?;
     write_png(png, &image)?;
-    std::fs::write(&toml_path, text).map_err(|e| format!("cannot write {}: {e}", toml_path.display()))?;
+    std::fs::write(&toml_path, text).map_err(|source| SaveError::SceneFile { path: toml_path.clone(), source })?;
     Ok(toml_path)
 }
 

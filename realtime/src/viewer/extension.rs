@@ -8,6 +8,7 @@
 
 use scene::{Image, Scene, View};
 
+use super::panels::SetError;
 use crate::Renderer;
 
 /// A panel added to the viewer (see the module docs).
@@ -35,8 +36,9 @@ pub trait Extension {
     /// The frame pixel under the mouse (`None`: not over the frame, or over a panel).
     fn pointer(&mut self, pixel: Option<[u32; 2]>);
 
-    /// A script's `set NAME.FIELD VALUE` (`field` without the prefix).
-    fn set(&mut self, field: &str, value: &str) -> Result<(), String>;
+    /// A script's `set NAME.FIELD VALUE` (`field` without the prefix); an error of the
+    /// extension's own goes in [`SetError::Other`].
+    fn set(&mut self, field: &str, value: &str) -> Result<(), SetError>;
 
     /// Whether background work is running (a script's `idle` waits until it is not).
     fn busy(&self) -> bool;

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use scene::file::MeshSpec;
 use scene::{MaterialKind, Mesh, MeshAsset, Role, Scene};
 
-use super::panels::{LightPanel, LightingPanel, Model, StencilPanel};
+use super::panels::{LightPanel, LightingPanel, Model, SetError, StencilPanel};
 use crate::Prepared;
 
 /// The sphere of the original's model choice (as in `assets/scenes/lighting.toml`).
@@ -25,14 +25,68 @@ fn suzanne() -> PathBuf {
     scene::assets_dir().join("models").join("suzanne.obj")
 }
 
+/// Why a panel model's mesh cannot be had.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    /// The scene file's own model is the scene's, not the cache's.
+    #[error("the file's own model is not cached")]
+    FileNotCached,
+    /// The model's OBJ file does not load.
+    #[error("{}: {source}", .path.display())]
+    Load {
+        /// The OBJ file.
+        path: PathBuf,
+        /// Why it does not load.
+        source: scene::MeshError,
+    },
+}
+
+/// Why a script's `set PANEL.FIELD VALUE` does not apply to a scene.
+#[derive(Debug, thiserror::Error)]
+pub enum SlotSetError {
+    /// A name without a `.`.
+    #[error("{0:?}: expected PANEL.FIELD")]
+    NotPanelField(String),
+    /// A `light.` name without the light's name.
+    #[error("{0:?}: expected light.NAME.FIELD, e.g. light.red.position")]
+    NotLightField(String),
+    /// The scene has no such panel (`panel`: what the panel is, e.g. "lighting").
+    #[error("scene {scene:?} has no {panel} panel")]
+    NoPanel {
+        /// The scene's name.
+        scene: String,
+        /// The panel, in words.
+        panel: &'static str,
+    },
+    /// The scene has no light of that name.
+    #[error("scene {scene:?} has no light {light:?} (lights: {})", .lights.join(", "))]
+    NoLight {
+        /// The scene's name.
+        scene: String,
+        /// The light as written.
+        light: String,
+        /// The scene's lights.
+        lights: Vec<String>,
+    },
+    /// No panel of that name.
+    #[error("no panel {0:?}: lighting, light, stencil")]
+    NoSuchPanel(String),
+    /// The panel refuses the value.
+    #[error(transparent)]
+    Set(#[from] SetError),
+    /// The new model's mesh cannot be had.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
 impl ModelMeshes {
     /// The mesh of `model` (sphere and cube generated, suzanne loaded), cached.
-    pub fn get(&mut self, model: Model) -> Result<MeshAsset, String> {
+    pub fn get(&mut self, model: Model) -> Result<MeshAsset, ModelError> {
         if let Some(m) = self.cache.get(&model) {
             return Ok(m.clone());
         }
         let asset = match model {
-            Model::File => return Err("the file's own model is not cached".into()),
+            Model::File => return Err(ModelError::FileNotCached),
             Model::Sphere => MeshAsset {
                 name: format!("sphere {}x{}", SPHERE.0, SPHERE.1),
                 mesh: scene::primitives::uv_sphere(SPHERE.0, SPHERE.1),
@@ -42,7 +96,7 @@ impl ModelMeshes {
             Model::Cube => MeshAsset { name: "cube".into(), mesh: scene::primitives::cube(), report: Default::default(), source: Some(MeshSpec::Cube {}) },
             Model::Monkey => {
                 let path = suzanne();
-                let (mesh, report) = Mesh::load_obj(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let (mesh, report) = Mesh::load_obj(&path).map_err(|source| ModelError::Load { path: path.clone(), source })?;
                 MeshAsset {
                     name: "suzanne.obj".into(),
                     mesh,
@@ -133,7 +187,7 @@ impl SceneSlot {
 
     /// Writes into the scene the panel values that differ from `before`; a new model mesh or
     /// lightmaps drop the GPU resources so that they are prepared again.
-    pub fn apply_panels(&mut self, before: &Panels, meshes: &mut ModelMeshes) -> Result<(), String> {
+    pub fn apply_panels(&mut self, before: &Panels, meshes: &mut ModelMeshes) -> Result<(), ModelError> {
         if self.panels == *before {
             return Ok(());
         }
@@ -158,7 +212,7 @@ impl SceneSlot {
         Ok(())
     }
 
-    fn set_model(&mut self, model: Model, meshes: &mut ModelMeshes) -> Result<(), String> {
+    fn set_model(&mut self, model: Model, meshes: &mut ModelMeshes) -> Result<(), ModelError> {
         for &i in &self.models {
             let index = match self.model_meshes.get(&(i, model)) {
                 Some(&k) => k,
@@ -185,27 +239,27 @@ impl SceneSlot {
 
     /// Sets a panel value by its script name (`lighting.FIELD`, `light.NAME.FIELD`,
     /// `stencil.FIELD`), as if typed into the panel.
-    pub fn set(&mut self, name: &str, value: &str, meshes: &mut ModelMeshes) -> Result<(), String> {
+    pub fn set(&mut self, name: &str, value: &str, meshes: &mut ModelMeshes) -> Result<(), SlotSetError> {
         let before = self.panels.clone();
-        let (panel, field) = name.split_once('.').ok_or_else(|| format!("{name:?}: expected PANEL.FIELD"))?;
+        let (panel, field) = name.split_once('.').ok_or_else(|| SlotSetError::NotPanelField(name.to_string()))?;
         let scene = self.scene.name.clone();
         match panel {
-            "lighting" => self.panels.lighting.as_mut().ok_or_else(|| format!("scene {scene:?} has no lighting panel"))?.set(field, value)?,
+            "lighting" => self.panels.lighting.as_mut().ok_or_else(|| SlotSetError::NoPanel { scene: scene.clone(), panel: "lighting" })?.set(field, value)?,
             "light" => {
-                let (light, field) = field.split_once('.').ok_or_else(|| format!("{name:?}: expected light.NAME.FIELD, e.g. light.red.position"))?;
+                let (light, field) = field.split_once('.').ok_or_else(|| SlotSetError::NotLightField(name.to_string()))?;
                 let names: Vec<String> = self.panels.lights.iter().map(|l| l.name.clone()).collect();
                 let p = self
                     .panels
                     .lights
                     .iter_mut()
                     .find(|l| l.name == light)
-                    .ok_or_else(|| format!("scene {scene:?} has no light {light:?} (lights: {})", names.join(", ")))?;
+                    .ok_or_else(|| SlotSetError::NoLight { scene: scene.clone(), light: light.to_string(), lights: names })?;
                 p.set(field, value)?;
             }
-            "stencil" => self.panels.stencil.as_mut().ok_or_else(|| format!("scene {scene:?} has no halo or glass panel"))?.set(field, value)?,
-            _ => return Err(format!("no panel {panel:?}: lighting, light, stencil")),
+            "stencil" => self.panels.stencil.as_mut().ok_or_else(|| SlotSetError::NoPanel { scene: scene.clone(), panel: "halo or glass" })?.set(field, value)?,
+            _ => return Err(SlotSetError::NoSuchPanel(panel.to_string())),
         }
-        self.apply_panels(&before, meshes)
+        Ok(self.apply_panels(&before, meshes)?)
     }
 }
 
@@ -247,7 +301,7 @@ mod tests {
         assert_eq!(s.scene.lighting.as_ref().unwrap().lights[1].position, [1.0, 2.0, 3.0]);
         s.set("lighting.shading", "gouraud", &mut meshes).unwrap();
         assert_eq!(s.scene.lighting.as_ref().unwrap().shading, scene::Shading::Gouraud);
-        assert!(s.set("light.pink.position", "1,2,3", &mut meshes).unwrap_err().contains("red, green, blue"));
+        assert!(s.set("light.pink.position", "1,2,3", &mut meshes).unwrap_err().to_string().contains("red, green, blue"));
         assert!(s.set("stencil.glass", "off", &mut meshes).is_err(), "no glass in the lighting scene");
         s.set("lighting.lightmaps", "on", &mut meshes).unwrap();
         assert!(s.scene.materials.iter().any(|m| matches!(m.kind, MaterialKind::Lit { diffuse_map: Some(_), specular_map: Some(_) })));

@@ -67,24 +67,41 @@ pub struct Pending {
     bgra: bool,
 }
 
+/// Why a readback does not come back.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadbackError {
+    /// Waiting for the GPU failed.
+    #[error("waiting for the GPU: {0}")]
+    Poll(wgpu::PollError),
+    /// The buffer could not be mapped.
+    #[error("mapping the readback: {0}")]
+    Map(wgpu::BufferAsyncError),
+    /// The map callback never ran.
+    #[error("the GPU did not map the readback buffer")]
+    NotMapped,
+    /// The mapped range cannot be read.
+    #[error("{0}")]
+    Range(wgpu::MapRangeError),
+}
+
 impl Pending {
     /// Waits for the copy and returns the image (RGBA, alpha forced to 255 as in the capture).
-    pub fn finish(self, device: &wgpu::Device) -> Result<scene::Image, String> {
+    pub fn finish(self, device: &wgpu::Device) -> Result<scene::Image, ReadbackError> {
         let (tx, rx) = std::sync::mpsc::channel();
         self.buffer.map_async(wgpu::MapMode::Read, .., move |r| {
             let _ = tx.send(r);
         });
-        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("waiting for the GPU: {e}"))?;
+        device.poll(wgpu::PollType::wait_indefinitely()).map_err(ReadbackError::Poll)?;
         match rx.try_recv() {
             Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(format!("mapping the readback: {e}")),
-            Err(_) => return Err("the GPU did not map the readback buffer".into()),
+            Ok(Err(e)) => return Err(ReadbackError::Map(e)),
+            Err(_) => return Err(ReadbackError::NotMapped),
         }
         let [w, h] = self.size;
         let row = (w * 4) as usize;
         let mut rgba = Vec::with_capacity(row * h as usize);
         {
-            let mapped = self.buffer.get_mapped_range(..).map_err(|e| e.to_string())?;
+            let mapped = self.buffer.get_mapped_range(..).map_err(ReadbackError::Range)?;
             for y in 0..h as usize {
                 let start = y * self.padded_row as usize;
                 rgba.extend_from_slice(&mapped[start..start + row]);

@@ -70,13 +70,13 @@ impl FramePanel {
     }
 
     /// A script's `set frame.FIELD VALUE`: `view` (a view name).
-    pub fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
+    pub fn set(&mut self, field: &str, value: &str) -> Result<(), super::SetError> {
         match field {
             "view" => {
-                self.view = scene::View::parse(value).map_err(|e| e.to_string())?;
+                self.view = scene::View::parse(value)?;
                 Ok(())
             }
-            _ => Err(format!("no field frame.{field}: view")),
+            _ => Err(super::SetError::NoPanelField { panel: "frame", field: field.to_string(), fields: "view" }),
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use scene::Light;
 
-use super::{color_ui, parse_color, parse_numbers, vec3_ui, ANY};
+use super::{color_ui, parse_color, parse_numbers, vec3_ui, SetError, ANY};
 
 /// One light's values.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -63,14 +63,14 @@ impl LightPanel {
     }
 
     /// Sets a field by its script name.
-    pub fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
+    pub fn set(&mut self, field: &str, value: &str) -> Result<(), SetError> {
         match field {
             "ambient" => self.ambient = parse_color(value)?,
             "diffuse" => self.diffuse = parse_color(value)?,
             "specular" => self.specular = parse_color(value)?,
             "position" => self.position = parse_numbers::<3>(value, ANY)?,
             "orientation" => self.orientation = parse_numbers::<2>(value, ANY)?,
-            _ => return Err(format!("no field {field:?}: ambient, diffuse, specular, position, orientation")),
+            _ => return Err(SetError::NoField { field: field.to_string(), fields: "ambient, diffuse, specular, position, orientation" }),
         }
         Ok(())
     }

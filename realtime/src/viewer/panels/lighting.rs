@@ -3,7 +3,7 @@
 
 use scene::{Lighting, Shading, SpotModel};
 
-use super::{color_ui, parse_bool, parse_color, parse_number};
+use super::{color_ui, parse_bool, parse_color, parse_number, SetError};
 
 /// The lit model's mesh.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -216,7 +216,7 @@ impl LightingPanel {
     }
 
     /// Sets a field by its script name.
-    pub fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
+    pub fn set(&mut self, field: &str, value: &str) -> Result<(), SetError> {
         match field {
             "model" => {
                 let v = value.trim().to_ascii_lowercase();
@@ -224,14 +224,14 @@ impl LightingPanel {
                     .into_iter()
                     .chain(self.has_file_model.then_some(Model::File))
                     .find(|m| m.name() == v)
-                    .ok_or_else(|| format!("expected sphere, cube or monkey, got {value:?}"))?;
+                    .ok_or_else(|| SetError::Choice { expected: "sphere, cube or monkey", got: value.to_string() })?;
             }
             "emission" => self.emission = parse_color(value)?,
             "ambient" => self.ambient = parse_color(value)?,
             "diffuse" => self.diffuse = parse_color(value)?,
             "specular" => self.specular = parse_color(value)?,
             "shininess" => self.shininess = parse_number(value, 0.0..=1000.0)?,
-            "shading" => self.shading = scene::overrides::parse_shading(&value.trim().to_ascii_lowercase()).map_err(|e| e.to_string())?,
+            "shading" => self.shading = scene::overrides::parse_shading(&value.trim().to_ascii_lowercase())?,
             "global_ambient" => self.global_ambient = parse_color(value)?,
             "blinn" => self.blinn = parse_bool(value)?,
             "spotlight" => self.spotlight = parse_bool(value)?,
@@ -239,11 +239,12 @@ impl LightingPanel {
             "spot_exponent" => self.spot_exponent = parse_number(value, 0.0..=500.0)?,
             "spot_opening" => self.spot_opening = parse_number(value, 0.0..=360.0)?,
             "lightmaps" if self.has_lightmaps => self.lightmaps = parse_bool(value)?,
-            "lightmaps" => return Err("this scene has no lightmaps".into()),
+            "lightmaps" => return Err(SetError::NoLightmaps),
             _ => {
-                return Err(format!(
-                    "no field {field:?}: model, emission, ambient, diffuse, specular, shininess, shading, global_ambient, blinn, spotlight, direct3d, spot_exponent, spot_opening, lightmaps"
-                ))
+                return Err(SetError::NoField {
+                    field: field.to_string(),
+                    fields: "model, emission, ambient, diffuse, specular, shininess, shading, global_ambient, blinn, spotlight, direct3d, spot_exponent, spot_opening, lightmaps",
+                })
             }
         }
         Ok(())

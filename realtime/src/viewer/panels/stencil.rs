@@ -3,7 +3,7 @@
 
 use scene::{Role, Scene};
 
-use super::{color_ui, parse_bool, parse_color, parse_number};
+use super::{color_ui, parse_bool, parse_color, parse_number, SetError};
 
 /// Halo and glass controls.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -88,14 +88,14 @@ impl StencilPanel {
     }
 
     /// Sets a field by its script name.
-    pub fn set(&mut self, field: &str, value: &str) -> Result<(), String> {
+    pub fn set(&mut self, field: &str, value: &str) -> Result<(), SetError> {
         match field {
             "ally_color" if self.has_ally => self.ally_color = parse_color(value)?,
             "enemy_color" if self.has_enemy => self.enemy_color = parse_color(value)?,
             "halo_thickness" if self.has_ally || self.has_enemy => self.halo_thickness = parse_number(value, 0.0..=10.0)?,
             "glass" if self.has_glass => self.glass = parse_bool(value)?,
-            "ally_color" | "enemy_color" | "halo_thickness" | "glass" => return Err(format!("this scene has nothing that {field} changes")),
-            _ => return Err(format!("no field {field:?}: ally_color, enemy_color, halo_thickness, glass")),
+            "ally_color" | "enemy_color" | "halo_thickness" | "glass" => return Err(SetError::NothingToChange(field.to_string())),
+            _ => return Err(SetError::NoField { field: field.to_string(), fields: "ally_color, enemy_color, halo_thickness, glass" }),
         }
         Ok(())
     }
