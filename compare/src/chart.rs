@@ -32,10 +32,20 @@ fn ensure_font() {
     });
 }
 
+/// A chart that cannot be drawn: `{path}: {why}` (plotters' message).
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {reason}", .path.display())]
+pub struct ChartError {
+    /// The chart's file.
+    pub path: std::path::PathBuf,
+    /// What plotters reported.
+    pub reason: String,
+}
+
 /// Draws the chart of `rows` into `path` (`.svg` or `.png`).
-pub fn draw(path: &Path, title: &str, rows: &[Row]) -> Result<(), String> {
+pub fn draw(path: &Path, title: &str, rows: &[Row]) -> Result<(), ChartError> {
     ensure_font();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let err = |e: &dyn std::fmt::Display| ChartError { path: path.to_path_buf(), reason: e.to_string() };
     let svg = path.extension().is_some_and(|e| e == "svg");
     if svg {
         let root = SVGBackend::new(path, (1100, 750)).into_drawing_area();

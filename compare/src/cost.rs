@@ -369,7 +369,7 @@ pub fn write(dir: &Path, studies: &mut [SceneStudy], machine: &str) -> Result<Pa
         let stem = s.scene.replace('/', "-");
         for ext in ["svg", "png"] {
             let name = format!("chart-{stem}.{ext}");
-            crate::chart::draw(&dir.join(&name), &s.scene, &s.rows)?;
+            crate::chart::draw(&dir.join(&name), &s.scene, &s.rows).map_err(|e| e.to_string())?;
             s.charts.push(name);
         }
     }

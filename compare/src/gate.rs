@@ -92,11 +92,32 @@ pub struct Failure {
     pub message: String,
 }
 
+/// A thresholds file that does not load: `{path}: {why}`.
+#[derive(Debug, thiserror::Error)]
+pub enum ThresholdsError {
+    /// It cannot be read.
+    #[error("{}: {source}", .path.display())]
+    Read {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// It is not a thresholds file.
+    #[error("{}: {source}", .path.display())]
+    Parse {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        source: toml::de::Error,
+    },
+}
+
 impl Thresholds {
     /// Reads a thresholds file.
-    pub fn load(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    pub fn load(path: &Path) -> Result<Self, ThresholdsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ThresholdsError::Read { path: path.to_path_buf(), source })?;
+        toml::from_str(&text).map_err(|source| ThresholdsError::Parse { path: path.to_path_buf(), source })
     }
 
     /// The bounds of a case: default, then the scene's, then every case pattern that matches

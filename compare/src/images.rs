@@ -57,13 +57,39 @@ pub struct Inputs<'a> {
     pub maps_dir: Option<&'a Path>,
 }
 
+/// Why two frames cannot be compared, or their maps not written.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// A mask frame of another size than the frames.
+    #[error("mask size {}x{} / {}x{} differs from the frame size {}x{}", .test[0], .test[1], .reference[0], .reference[1], .frame[0], .frame[1])]
+    MaskSize {
+        /// The test mask's size.
+        test: [u32; 2],
+        /// The reference mask's size.
+        reference: [u32; 2],
+        /// The frames' size.
+        frame: [u32; 2],
+    },
+    /// The maps' folder cannot be made.
+    #[error("{}: {source}", .dir.display())]
+    MapsDir {
+        /// The folder.
+        dir: std::path::PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A map cannot be written.
+    #[error(transparent)]
+    Map(#[from] maps::MapWriteError),
+}
+
 /// Compares two frames (already checked comparable).
-pub fn compare(inputs: &Inputs) -> Result<Comparison, String> {
+pub fn compare(inputs: &Inputs) -> Result<Comparison, CompareError> {
     compare_keeping_flip(inputs).map(|(c, _)| c)
 }
 
 /// [`compare`], also giving the FLIP map it computed (for a caller that shows it).
-pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), String> {
+pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), CompareError> {
     let (t, r) = (inputs.test, inputs.reference);
     let flip = flip_map(t, r);
     let mut out = Comparison { size: [t.width, t.height], regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] };
@@ -75,7 +101,7 @@ pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), St
         }),
         Some((mt, mr, halos, lit)) => {
             if (mt.width, mt.height) != (t.width, t.height) || (mr.width, mr.height) != (t.width, t.height) {
-                return Err(format!("mask size {}x{} / {}x{} differs from the frame size {}x{}", mt.width, mt.height, mr.width, mr.height, t.width, t.height));
+                return Err(CompareError::MaskSize { test: [mt.width, mt.height], reference: [mr.width, mr.height], frame: [t.width, t.height] });
             }
             for (name, sel) in regions(mt, mr, lit).named {
                 out.regions.push(RegionMetrics {
@@ -89,7 +115,7 @@ pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), St
         }
     }
     if let Some(dir) = inputs.maps_dir {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|source| CompareError::MapsDir { dir: dir.to_path_buf(), source })?;
         let (w, h) = (t.width, t.height);
         let p = dir.join("flip.png");
         maps::write_rgb8_png(&p, w, h, &flip.magma_rgb8())?;

@@ -29,15 +29,25 @@ pub fn abs_heat_rgb8(test: &Frame, reference: &Frame) -> Vec<u8> {
         .collect()
 }
 
+/// A map that cannot be written: `{path}: {why}`.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", .path.display())]
+pub struct MapWriteError {
+    /// The map's file.
+    pub path: std::path::PathBuf,
+    /// Why it cannot be written.
+    pub source: scene::output::WriteError,
+}
+
 /// Writes RGB8 bytes as a PNG ([`scene::output`]).
-pub fn write_rgb8_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
-    scene::output::write_rgb8_png(path, width, height, rgb).map_err(|e| format!("{}: {e}", path.display()))
+pub fn write_rgb8_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), MapWriteError> {
+    scene::output::write_rgb8_png(path, width, height, rgb).map_err(|source| MapWriteError { path: path.to_path_buf(), source })
 }
 
 /// Writes `test − reference` per channel as an f32 EXR.
-pub fn write_signed_exr(path: &Path, test: &Frame, reference: &Frame) -> Result<(), String> {
+pub fn write_signed_exr(path: &Path, test: &Frame, reference: &Frame) -> Result<(), MapWriteError> {
     let diff: Vec<[f32; 3]> = test.rgb.iter().zip(&reference.rgb).map(|(a, b)| [a[0] - b[0], a[1] - b[1], a[2] - b[2]]).collect();
-    scene::output::write_rgb_exr(path, test.width, test.height, &diff).map_err(|e| format!("{}: {e}", path.display()))
+    scene::output::write_rgb_exr(path, test.width, test.height, &diff).map_err(|source| MapWriteError { path: path.to_path_buf(), source })
 }
 
 #[cfg(test)]

@@ -37,10 +37,20 @@ impl Masks {
     }
 
     /// Loads a mask PNG.
-    pub fn load(path: &Path) -> Result<Self, String> {
-        let img = scene::Image::load_png(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn load(path: &Path) -> Result<Self, MaskLoadError> {
+        let img = scene::Image::load_png(path).map_err(|source| MaskLoadError { path: path.to_path_buf(), source })?;
         Ok(Self::from_image(&img))
     }
+}
+
+/// A mask PNG that does not load: `{path}: {why}`.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", .path.display())]
+pub struct MaskLoadError {
+    /// The mask file.
+    pub path: std::path::PathBuf,
+    /// Why it does not load.
+    pub source: scene::texture::TextureError,
 }
 
 /// Agreement of one halo between two mask frames.

@@ -371,7 +371,7 @@ pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, maps_dir: Op
     let lit = lit_objects(scene);
     let halos = Effects::of(scene).halos.len() as u32;
     let (comparison, flip) =
-        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
+        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir }).map_err(|e| e.to_string())?;
     Ok(Compared { comparison, flip, test: ft, reference: fr, reference_masks: mr })
 }
 
@@ -506,7 +506,7 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, String> {
         }
         write("flip.png".into(), &png(&compared.flip.magma_rgb8(), w, h, image::ExtendedColorType::Rgb8)?)?;
         write("abs.png".into(), &png(&crate::maps::abs_heat_rgb8(&compared.test, &compared.reference), w, h, image::ExtendedColorType::Rgb8)?)?;
-        crate::maps::write_signed_exr(&dir.join("signed.exr"), &compared.test, &compared.reference)?;
+        crate::maps::write_signed_exr(&dir.join("signed.exr"), &compared.test, &compared.reference).map_err(|e| e.to_string())?;
         files.push(format!("{rel}/signed.exr"));
         let flip: Vec<u8> = compared.flip.values.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
         let [realtime_masks, reference_masks]: [Vec<u8>; 2] = masks.try_into().expect("two sides");
