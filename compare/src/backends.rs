@@ -8,7 +8,7 @@ use std::time::Instant;
 use scene::Scene;
 
 use crate::cost::{CostBackend, Precision};
-use crate::report::{CaseRenderer, Rendered};
+use crate::report::{CaseRenderer, RenderError, Rendered};
 
 /// The wgpu renderer, headless.
 pub struct Realtime {
@@ -20,8 +20,8 @@ pub struct Realtime {
 
 impl Realtime {
     /// Opens the GPU (lavapipe where there is no GPU).
-    pub fn new() -> Result<Self, String> {
-        Ok(Self { renderer: realtime::Renderer::new_headless().map_err(|e| e.to_string())?, inject: None })
+    pub fn new() -> Result<Self, realtime::Error> {
+        Ok(Self { renderer: realtime::Renderer::new_headless()?, inject: None })
     }
 
     /// The adapter's name, for the report.
@@ -35,12 +35,12 @@ impl CaseRenderer for Realtime {
         "realtime"
     }
 
-    fn render(&mut self, scene: &Scene, view: scene::View) -> Result<Rendered, String> {
+    fn render(&mut self, scene: &Scene, view: scene::View) -> Result<Rendered, RenderError> {
         let t = Instant::now();
-        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, view, inject: self.inject }).map_err(|e| e.to_string())?;
+        let f = self.renderer.capture(scene, &realtime::CaptureOptions { hdr: false, masks: true, msaa: 1, view, inject: self.inject })?;
         let seconds = t.elapsed().as_secs_f64();
-        let masks = f.masks.ok_or("the realtime renderer returned no masks")?;
-        let plan = serde_json::to_value(&f.plan).map_err(|e| e.to_string())?;
+        let masks = f.masks.ok_or(RenderError::NoMasks)?;
+        let plan = serde_json::to_value(&f.plan)?;
         Ok(Rendered { color: f.color, masks, plan, seconds })
     }
 }
@@ -57,15 +57,15 @@ impl CaseRenderer for Reference {
         "reference"
     }
 
-    fn render(&mut self, scene: &Scene, view: scene::View) -> Result<Rendered, String> {
+    fn render(&mut self, scene: &Scene, view: scene::View) -> Result<Rendered, RenderError> {
         let t = Instant::now();
         // Debug views are single-sample.
         let spp = if view == scene::View::Color { self.settings.spp } else { 1 };
         // The report reads the colour and the mask target only.
         let outputs = reference::Outputs::COLOR_AND_MASKS;
-        let f = reference::render(scene, &reference::Settings { view, spp, outputs, ..self.settings.clone() }).map_err(|e| e.to_string())?;
+        let f = reference::render(scene, &reference::Settings { view, spp, outputs, ..self.settings.clone() })?;
         let seconds = t.elapsed().as_secs_f64();
-        let plan = serde_json::to_value(&f.stats).map_err(|e| e.to_string())?;
+        let plan = serde_json::to_value(&f.stats)?;
         Ok(Rendered { color: f.color, masks: f.masks, plan, seconds })
     }
 }
@@ -85,7 +85,7 @@ pub struct CostRenderers {
 
 impl CostRenderers {
     /// Opens the GPU for the realtime side.
-    pub fn new() -> Result<Self, String> {
+    pub fn new() -> Result<Self, realtime::Error> {
         Ok(Self { realtime: Realtime::new()? })
     }
 

@@ -29,12 +29,32 @@ pub struct Rendered {
     pub seconds: f64,
 }
 
+/// Why a [`CaseRenderer`] draws no frame.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The realtime renderer failed.
+    #[error(transparent)]
+    Realtime(#[from] realtime::Error),
+    /// The reference failed.
+    #[error(transparent)]
+    Reference(#[from] reference::Error),
+    /// The realtime capture came back without its mask target.
+    #[error("the realtime renderer returned no masks")]
+    NoMasks,
+    /// The plan does not serialise.
+    #[error(transparent)]
+    Plan(#[from] serde_json::Error),
+    /// Another renderer's own reason (a test double's).
+    #[error("{0}")]
+    Other(String),
+}
+
 /// A renderer the report can drive.
 pub trait CaseRenderer {
     /// Short name ("realtime", "reference").
     fn name(&self) -> &'static str;
     /// Renders `view` of `scene` as it stands (overrides applied).
-    fn render(&mut self, scene: &Scene, view: View) -> Result<Rendered, String>;
+    fn render(&mut self, scene: &Scene, view: View) -> Result<Rendered, RenderError>;
 }
 
 /// One case: a scene and the overrides that select its mode.
@@ -807,10 +827,10 @@ mod tests {
         fn name(&self) -> &'static str {
             self.name
         }
-        fn render(&mut self, scene: &Scene, _view: View) -> Result<Rendered, String> {
+        fn render(&mut self, scene: &Scene, _view: View) -> Result<Rendered, RenderError> {
             if let (Some(f), Some(l)) = (self.fail_on, &scene.lighting) {
                 if l.shading == f {
-                    return Err(format!("{} refuses {}", self.name, f.name()));
+                    return Err(RenderError::Other(format!("{} refuses {}", self.name, f.name())));
                 }
             }
             let [w, h] = scene.size;

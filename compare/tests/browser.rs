@@ -12,7 +12,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use compare::gate::Thresholds;
-use compare::report::{run, CaseRenderer, CaseSet, ReportOptions, Rendered, Status};
+use compare::report::{run, CaseRenderer, CaseSet, RenderError, ReportOptions, Rendered, Status};
 use serde_json::{json, Value};
 
 /// Draws a pattern that differs per pixel, so that a probe at the wrong pixel reads other
@@ -26,7 +26,7 @@ impl CaseRenderer for Pattern {
     fn name(&self) -> &'static str {
         self.name
     }
-    fn render(&mut self, scene: &scene::Scene, _view: scene::View) -> Result<Rendered, String> {
+    fn render(&mut self, scene: &scene::Scene, _view: scene::View) -> Result<Rendered, RenderError> {
         let [w, h] = scene.size;
         let flat = scene.lighting.as_ref().is_some_and(|l| l.shading == scene::Shading::Flat);
         let off = if flat { self.offset } else { 0 };
