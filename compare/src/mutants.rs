@@ -179,7 +179,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         (opts.progress)(done, total, &format!("{id}: reference"));
         let r = reference.render(s, View::Color).map_err(|e| format!("{id}: reference: {e}"))?;
         let gate = |test: &Rendered| -> Result<Vec<Failure>, String> {
-            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), None)?;
+            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), None).map_err(|e| e.to_string())?;
             Ok(check(&bounds, &c.comparison))
         };
         realtime.inject = None;
@@ -257,9 +257,9 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         let dir = opts.out.join(mutants[k].name());
         std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         let (_, r) = &references[w.reference_index];
-        save_png(&dir.join("realtime.png"), &w.test.color, true)?;
-        save_png(&dir.join("reference.png"), &r.color, true)?;
-        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), Some(&dir))?;
+        save_png(&dir.join("realtime.png"), &w.test.color, true).map_err(|e| e.to_string())?;
+        save_png(&dir.join("reference.png"), &r.color, true).map_err(|e| e.to_string())?;
+        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), Some(&dir)).map_err(|e| e.to_string())?;
     }
     let tried: Vec<&MutantResult> = out.iter().filter(|m| m.cases_run > 0).collect();
     let caught: Vec<&&MutantResult> = tried.iter().filter(|m| m.caught).collect();

@@ -300,13 +300,33 @@ pub struct Shard {
     pub count: usize,
 }
 
+/// Why a `--shard K/N` does not parse.
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum ShardError {
+    /// No `/`.
+    #[error("expected K/N (e.g. 2/3), got {0:?}")]
+    Shape(String),
+    /// K or N is not a number.
+    #[error("{0:?} is not a number")]
+    NotANumber(String),
+    /// Not 1 ≤ K ≤ N.
+    #[error("shard {index}/{count}: need 1 ≤ K ≤ N")]
+    Range {
+        /// K.
+        index: usize,
+        /// N.
+        count: usize,
+    },
+}
+
 impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let (k, n) = s.split_once('/').ok_or_else(|| format!("expected K/N (e.g. 2/3), got {s:?}"))?;
-        let (index, count): (usize, usize) = (k.trim().parse().map_err(|_| format!("{k:?} is not a number"))?, n.trim().parse().map_err(|_| format!("{n:?} is not a number"))?);
+    type Err = ShardError;
+    fn from_str(s: &str) -> Result<Self, ShardError> {
+        let (k, n) = s.split_once('/').ok_or_else(|| ShardError::Shape(s.to_string()))?;
+        let number = |t: &str| t.trim().parse::<usize>().map_err(|_| ShardError::NotANumber(t.to_string()));
+        let (index, count) = (number(k)?, number(n)?);
         if count == 0 || index == 0 || index > count {
-            return Err(format!("shard {index}/{count}: need 1 ≤ K ≤ N"));
+            return Err(ShardError::Range { index, count });
         }
         Ok(Shard { index, count })
     }
@@ -378,20 +398,41 @@ pub struct Compared {
     pub reference_masks: Masks,
 }
 
+/// Why [`compare_rendered`] has no comparison.
+#[derive(Debug, thiserror::Error)]
+pub enum ComparedError {
+    /// The two frames cannot be compared (size, format).
+    #[error(transparent)]
+    Frames(#[from] crate::frame::FrameError),
+    /// The comparison or its maps failed.
+    #[error(transparent)]
+    Compare(#[from] crate::images::CompareError),
+}
+
+/// A PNG that cannot be written: `{path}: {why}`.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", .path.display())]
+pub struct PngWriteError {
+    /// The file.
+    pub path: PathBuf,
+    /// Why.
+    pub source: scene::output::WriteError,
+}
+
 /// One renderer's frame of a case: its name (for errors), colour and mask frames.
 pub type Side<'a> = (&'a str, &'a scene::Image, &'a scene::Image);
 
 /// Compares the test and reference colour frames of `scene` with their mask frames: per
 /// region, per halo, with the scene's lit objects; error maps written into `maps_dir` if
 /// given. Frames of different sizes are an error naming both sides.
-pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, maps_dir: Option<&Path>) -> Result<Compared, String> {
+pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, maps_dir: Option<&Path>) -> Result<Compared, ComparedError> {
     let (ft, fr) = (Frame::from_image(test.1), Frame::from_image(reference.1));
-    ft.check_comparable(test.0, &fr, reference.0).map_err(|e| e.to_string())?;
+    ft.check_comparable(test.0, &fr, reference.0)?;
     let (mt, mr) = (Masks::from_image(test.2), Masks::from_image(reference.2));
     let lit = lit_objects(scene);
     let halos = Effects::of(scene).halos.len() as u32;
     let (comparison, flip) =
-        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir }).map_err(|e| e.to_string())?;
+        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
     Ok(Compared { comparison, flip, test: ft, reference: fr, reference_masks: mr })
 }
 
@@ -400,9 +441,9 @@ fn lit_objects(scene: &Scene) -> Vec<usize> {
 }
 
 /// Writes `img` as PNG: RGB8 (`rgb_only`) or RGBA8.
-pub(crate) fn save_png(path: &Path, img: &scene::Image, rgb_only: bool) -> Result<(), String> {
+pub(crate) fn save_png(path: &Path, img: &scene::Image, rgb_only: bool) -> Result<(), PngWriteError> {
     let r = if rgb_only { scene::output::write_color_png(path, img) } else { scene::output::write_rgba_png(path, img) };
-    r.map_err(|e| format!("{}: {e}", path.display()))
+    r.map_err(|source| PngWriteError { path: path.to_path_buf(), source })
 }
 
 /// A false-colour picture of a mask frame for the page (the raw masks store small ids that
@@ -503,7 +544,7 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, String> {
         std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         let t = Instant::now();
         let sides = [0, 1].map(|k| (frames[k].0, &frames[k].1.color, &frames[k].1.masks));
-        let compared = compare_rendered(&s, sides[0], sides[1], None)?;
+        let compared = compare_rendered(&s, sides[0], sides[1], None).map_err(|e| e.to_string())?;
         stage.push(("compare", t.elapsed().as_secs_f64()));
         let t = Instant::now();
         let (w, h) = (compared.flip.width, compared.flip.height);

@@ -141,7 +141,7 @@ fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_mask
     let settings = reference::Settings { view, control: Some(control), threads: Some(threads), outputs, ..Default::default() };
     let frame = reference::render(&scene, &settings).map_err(|e| e.to_string())?;
     let reference_seconds = t.elapsed().as_secs_f64();
-    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None)?;
+    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None).map_err(|e| e.to_string())?;
     let (w, h) = (c.test.width, c.test.height);
     Ok(Done {
         key,
@@ -197,7 +197,7 @@ impl ReferencePanel {
         let d = self.done.as_ref().filter(|_| self.current).ok_or("nothing to export: the reference of the current view is not done (use idle first)")?;
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         for (name, img) in [("realtime.png", &d.realtime), ("reference.png", &d.reference), ("flip.png", &d.flip), ("abs.png", &d.error)] {
-            save_png(&dir.join(name), img, true)?;
+            save_png(&dir.join(name), img, true).map_err(|e| e.to_string())?;
         }
         Ok(())
     }
