@@ -47,9 +47,34 @@ impl Display {
         }
     }
 
-    fn parse(s: &str) -> Result<Display, String> {
-        Display::ALL.into_iter().find(|d| d.name() == s.trim()).ok_or_else(|| format!("unknown display {s:?}: realtime, reference, flip, error"))
+    fn parse(s: &str) -> Result<Display, UnknownDisplay> {
+        Display::ALL.into_iter().find(|d| d.name() == s.trim()).ok_or_else(|| UnknownDisplay(s.to_string()))
     }
+}
+
+/// A `reference.display` value that is no display (the value as written).
+#[derive(Debug, thiserror::Error)]
+#[error("unknown display {0:?}: realtime, reference, flip, error")]
+pub struct UnknownDisplay(pub String);
+
+/// Why a background comparison has no result.
+#[derive(Debug, thiserror::Error)]
+enum JobError {
+    #[error(transparent)]
+    Reference(#[from] reference::Error),
+    #[error(transparent)]
+    Compared(#[from] crate::report::ComparedError),
+}
+
+/// Why `reference.export` writes nothing.
+#[derive(Debug, thiserror::Error)]
+enum ExportError {
+    #[error("nothing to export: the reference of the current view is not done (use idle first)")]
+    NotDone,
+    #[error("{}: {source}", .dir.display())]
+    Dir { dir: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Png(#[from] crate::report::PngWriteError),
 }
 
 /// A finished comparison of one scene state.
@@ -70,7 +95,7 @@ struct Done {
 struct Job {
     key: String,
     control: reference::Control,
-    handle: JoinHandle<Result<Done, String>>,
+    handle: JoinHandle<Result<Done, JobError>>,
     started: Instant,
 }
 
@@ -132,16 +157,16 @@ fn rgba(w: u32, h: u32, rgb: &[u8]) -> Image {
 }
 
 /// Renders `scene` with the reference and compares the realtime frame with it.
-fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_masks: Image, control: reference::Control) -> Result<Done, String> {
+fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_masks: Image, control: reference::Control) -> Result<Done, JobError> {
     let t = Instant::now();
     // One core is left to the viewer, so that it keeps drawing while the reference renders.
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1));
     // The comparison reads the colour and the mask target only.
     let outputs = reference::Outputs::COLOR_AND_MASKS;
     let settings = reference::Settings { view, control: Some(control), threads: Some(threads), outputs, ..Default::default() };
-    let frame = reference::render(&scene, &settings).map_err(|e| e.to_string())?;
+    let frame = reference::render(&scene, &settings)?;
     let reference_seconds = t.elapsed().as_secs_f64();
-    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None).map_err(|e| e.to_string())?;
+    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None)?;
     let (w, h) = (c.test.width, c.test.height);
     Ok(Done {
         key,
@@ -181,7 +206,7 @@ impl ReferencePanel {
                 self.message = Some(format!("reference {:.2} s, compared", done.reference_seconds));
                 self.done = Some(Arc::new(done));
             }
-            Ok(Err(e)) if e == reference::Error::Cancelled.to_string() => self.message = Some("cancelled: the view changed".into()),
+            Ok(Err(JobError::Reference(reference::Error::Cancelled))) => self.message = Some("cancelled: the view changed".into()),
             Ok(Err(e)) => {
                 self.message = Some(format!("failed: {e}"));
                 self.failed = Some(job.key);
@@ -193,11 +218,11 @@ impl ReferencePanel {
         }
     }
 
-    fn write_export(&self, dir: &Path) -> Result<(), String> {
-        let d = self.done.as_ref().filter(|_| self.current).ok_or("nothing to export: the reference of the current view is not done (use idle first)")?;
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    fn write_export(&self, dir: &Path) -> Result<(), ExportError> {
+        let d = self.done.as_ref().filter(|_| self.current).ok_or(ExportError::NotDone)?;
+        std::fs::create_dir_all(dir).map_err(|source| ExportError::Dir { dir: dir.to_path_buf(), source })?;
         for (name, img) in [("realtime.png", &d.realtime), ("reference.png", &d.reference), ("flip.png", &d.flip), ("abs.png", &d.error)] {
-            save_png(&dir.join(name), img, true).map_err(|e| e.to_string())?;
+            save_png(&dir.join(name), img, true)?;
         }
         Ok(())
     }
@@ -293,7 +318,7 @@ impl Extension for ReferencePanel {
         }
         if let Some(dir) = self.export.take() {
             if let Err(e) = self.write_export(&dir) {
-                self.message = Some(e);
+                self.message = Some(e.to_string());
             }
         }
     }
@@ -357,7 +382,7 @@ impl Extension for ReferencePanel {
     fn set(&mut self, field: &str, value: &str) -> Result<(), SetError> {
         match field {
             "display" => {
-                self.display = Display::parse(value).map_err(|e| SetError::Other(e.into()))?;
+                self.display = Display::parse(value).map_err(|e| SetError::Other(Box::new(e)))?;
                 self.refresh_shown();
             }
             "auto" => self.auto = realtime::viewer::panels::parse_bool(value)?,
