@@ -149,21 +149,65 @@ struct Worst {
     reference_index: usize,
 }
 
+/// Why a mutants run stops.
+#[derive(Debug, thiserror::Error)]
+pub enum MutantsError {
+    /// A folder cannot be made.
+    #[error("{}: {source}", .dir.display())]
+    Dir {
+        /// The folder.
+        dir: std::path::PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A scene does not load.
+    #[error(transparent)]
+    Scene(#[from] scene::SceneError),
+    /// A case's overrides do not apply.
+    #[error(transparent)]
+    Overrides(#[from] scene::overrides::OverrideError),
+    /// A renderer fails on a case (`what`: the case, with the mistake, and the renderer).
+    #[error("{what}: {source}")]
+    Render {
+        /// E.g. `lighting/phong: reference` or `lighting/phong with M: realtime`.
+        what: String,
+        /// Why.
+        source: crate::report::RenderError,
+    },
+    /// Two frames cannot be compared.
+    #[error(transparent)]
+    Compared(#[from] crate::report::ComparedError),
+    /// A worst-case frame cannot be written.
+    #[error(transparent)]
+    Png(#[from] crate::report::PngWriteError),
+    /// The report does not serialise.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// A page file (`mutants.json`, `index.html`) cannot be written.
+    #[error("{name}: {source}")]
+    Page {
+        /// The file's name.
+        name: &'static str,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
 /// Runs every mistake over the cases of `opts.scenes` (see the module docs).
-pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut Reference) -> Result<MutantsReport, String> {
+pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut Reference) -> Result<MutantsReport, MutantsError> {
     let start = Instant::now();
-    std::fs::create_dir_all(opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    std::fs::create_dir_all(opts.out).map_err(|source| MutantsError::Dir { dir: opts.out.to_path_buf(), source })?;
     let mutants: Vec<Mutant> = if opts.only.is_empty() { Mutant::ALL.to_vec() } else { opts.only.clone() };
     // Every case of every scene, its overrides applied.
     let mut cases: Vec<(Case, Scene)> = vec![];
     for p in &opts.scenes {
-        let s = scene::load(p).map_err(|e| e.to_string())?;
+        let s = scene::load(p)?;
         for case in cases_of(&s) {
             if opts.quick && !QUICK_CASES.contains(&case.id().as_str()) {
                 continue;
             }
             let mut cs = s.clone();
-            case.overrides(None).apply(&mut cs).map_err(|e| e.to_string())?;
+            case.overrides(None).apply(&mut cs)?;
             cases.push((case, cs));
         }
     }
@@ -177,13 +221,13 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         let id = case.id();
         let bounds = opts.thresholds.bounds(&case.scene, &id);
         (opts.progress)(done, total, &format!("{id}: reference"));
-        let r = reference.render(s, View::Color).map_err(|e| format!("{id}: reference: {e}"))?;
-        let gate = |test: &Rendered| -> Result<Vec<Failure>, String> {
-            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), None).map_err(|e| e.to_string())?;
+        let r = reference.render(s, View::Color).map_err(|source| MutantsError::Render { what: format!("{id}: reference"), source })?;
+        let gate = |test: &Rendered| -> Result<Vec<Failure>, MutantsError> {
+            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), None)?;
             Ok(check(&bounds, &c.comparison))
         };
         realtime.inject = None;
-        let clean = realtime.render(s, View::Color).map_err(|e| format!("{id}: realtime: {e}"))?;
+        let clean = realtime.render(s, View::Color).map_err(|source| MutantsError::Render { what: format!("{id}: realtime"), source })?;
         let failures = gate(&clean)?;
         clean_cases += 1;
         done += 1;
@@ -197,7 +241,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
             }
             (opts.progress)(done, total, &format!("{id}: {m}"));
             realtime.inject = Some(m);
-            let test = realtime.render(s, View::Color).map_err(|e| format!("{id} with {m}: realtime: {e}"))?;
+            let test = realtime.render(s, View::Color).map_err(|source| MutantsError::Render { what: format!("{id} with {m}: realtime"), source })?;
             let failures = gate(&test)?;
             done += 1;
             let entry = &mut results[k];
@@ -255,11 +299,11 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
     for (k, w) in worst.iter().enumerate() {
         let Some(w) = w else { continue };
         let dir = opts.out.join(mutants[k].name());
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(|source| MutantsError::Dir { dir: dir.clone(), source })?;
         let (_, r) = &references[w.reference_index];
-        save_png(&dir.join("realtime.png"), &w.test.color, true).map_err(|e| e.to_string())?;
-        save_png(&dir.join("reference.png"), &r.color, true).map_err(|e| e.to_string())?;
-        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), Some(&dir)).map_err(|e| e.to_string())?;
+        save_png(&dir.join("realtime.png"), &w.test.color, true)?;
+        save_png(&dir.join("reference.png"), &r.color, true)?;
+        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), Some(&dir))?;
     }
     let tried: Vec<&MutantResult> = out.iter().filter(|m| m.cases_run > 0).collect();
     let caught: Vec<&&MutantResult> = tried.iter().filter(|m| m.caught).collect();
@@ -274,9 +318,9 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         untried,
         mutants: out,
     };
-    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    std::fs::write(opts.out.join("mutants.json"), json).map_err(|e| format!("mutants.json: {e}"))?;
-    std::fs::write(opts.out.join("index.html"), page(&report)).map_err(|e| format!("index.html: {e}"))?;
+    let json = serde_json::to_string_pretty(&report)?;
+    std::fs::write(opts.out.join("mutants.json"), json).map_err(|source| MutantsError::Page { name: "mutants.json", source })?;
+    std::fs::write(opts.out.join("index.html"), page(&report)).map_err(|source| MutantsError::Page { name: "index.html", source })?;
     Ok(report)
 }
 
