@@ -362,19 +362,41 @@ pub fn machine(adapter: &str) -> String {
     s
 }
 
+/// Why the study's files are not written.
+#[derive(Debug, thiserror::Error)]
+pub enum CostWriteError {
+    /// The folder cannot be made.
+    #[error("{}: {source}", .dir.display())]
+    Dir {
+        /// The folder.
+        dir: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A chart cannot be drawn.
+    #[error(transparent)]
+    Chart(#[from] crate::chart::ChartError),
+    /// The JSON does not serialise.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// `cost.json` or the reading cannot be written.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
 /// Writes the table, JSON, charts and reading into `dir`; returns the study with chart names.
-pub fn write(dir: &Path, studies: &mut [SceneStudy], machine: &str) -> Result<PathBuf, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn write(dir: &Path, studies: &mut [SceneStudy], machine: &str) -> Result<PathBuf, CostWriteError> {
+    std::fs::create_dir_all(dir).map_err(|source| CostWriteError::Dir { dir: dir.to_path_buf(), source })?;
     for s in studies.iter_mut() {
         let stem = s.scene.replace('/', "-");
         for ext in ["svg", "png"] {
             let name = format!("chart-{stem}.{ext}");
-            crate::chart::draw(&dir.join(&name), &s.scene, &s.rows).map_err(|e| e.to_string())?;
+            crate::chart::draw(&dir.join(&name), &s.scene, &s.rows)?;
             s.charts.push(name);
         }
     }
-    let json = serde_json::to_string_pretty(&serde_json::json!({ "machine": machine, "scenes": &*studies })).map_err(|e| e.to_string())?;
-    std::fs::write(dir.join("cost.json"), json).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&serde_json::json!({ "machine": machine, "scenes": &*studies }))?;
+    std::fs::write(dir.join("cost.json"), json)?;
     let mut md = format!("# What accuracy costs in time\n\nMeasured on {machine}. Time is per frame: realtime = render and readback of the colour frame; reference = the whole ray-cast colour frame. Median (min–max) of repeated runs in one process.\n");
     for s in studies.iter() {
         md += &format!("\n## {}\n\n", s.scene);
@@ -393,6 +415,6 @@ pub fn write(dir: &Path, studies: &mut [SceneStudy], machine: &str) -> Result<Pa
         }
     }
     let index = dir.join("index.md");
-    std::fs::write(&index, md).map_err(|e| e.to_string())?;
+    std::fs::write(&index, md)?;
     Ok(index)
 }
