@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use scene::Scene;
 
-use crate::cost::{CostBackend, Precision};
+use crate::cost::{CostBackend, CostError, Precision};
 use crate::report::{CaseRenderer, RenderError, Rendered};
 
 /// The wgpu renderer, headless.
@@ -102,21 +102,21 @@ fn side(spp: u32) -> Option<u32> {
 }
 
 impl CostBackend for CostRenderers {
-    fn realtime(&mut self, scene: &Scene, msaa: u32, runs: usize) -> Result<(scene::Image, Vec<f64>), String> {
+    fn realtime(&mut self, scene: &Scene, msaa: u32, runs: usize) -> Result<(scene::Image, Vec<f64>), CostError> {
         let r = &self.realtime.renderer;
-        let prepared = r.prepare(scene).map_err(|e| e.to_string())?;
+        let prepared = r.prepare(scene)?;
         let options = realtime::CaptureOptions { hdr: false, masks: false, msaa, ..Default::default() };
-        let mut frame = r.capture_prepared(&prepared, scene, &options).map_err(|e| e.to_string())?;
+        let mut frame = r.capture_prepared(&prepared, scene, &options)?;
         let mut secs = Vec::with_capacity(runs);
         for _ in 0..runs.max(1) {
-            frame = r.capture_prepared(&prepared, scene, &options).map_err(|e| e.to_string())?;
+            frame = r.capture_prepared(&prepared, scene, &options)?;
             secs.push((frame.timings.render_ms + frame.timings.readback_ms) / 1e3);
         }
         Ok((frame.color, secs))
     }
 
-    fn reference(&mut self, scene: &Scene, spp: u32, precision: Precision, runs: usize) -> Result<(scene::Image, Vec<f64>), String> {
-        let n = side(spp).ok_or_else(|| format!("{spp} samples per pixel is not N×N"))?;
+    fn reference(&mut self, scene: &Scene, spp: u32, precision: Precision, runs: usize) -> Result<(scene::Image, Vec<f64>), CostError> {
+        let n = side(spp).ok_or(CostError::NotSquare(spp))?;
         let settings = reference::Settings {
             spp: n,
             precision: match precision {
@@ -131,7 +131,7 @@ impl CostBackend for CostRenderers {
         let mut secs = Vec::with_capacity(runs);
         for _ in 0..runs.max(1) {
             let t = Instant::now();
-            let f = reference::render(scene, &settings).map_err(|e| e.to_string())?;
+            let f = reference::render(scene, &settings)?;
             secs.push(t.elapsed().as_secs_f64());
             last = Some(f.color);
         }

@@ -69,12 +69,32 @@ impl Setting {
     }
 }
 
+/// Why a scene's cost study stops.
+#[derive(Debug, thiserror::Error)]
+pub enum CostError {
+    /// The grid names no reference sample count.
+    #[error("the grid has no reference samples")]
+    NoSamples,
+    /// A setting's shading does not apply to the scene.
+    #[error(transparent)]
+    Overrides(#[from] scene::overrides::OverrideError),
+    /// The realtime renderer failed.
+    #[error(transparent)]
+    Realtime(#[from] realtime::Error),
+    /// The reference failed.
+    #[error(transparent)]
+    Reference(#[from] reference::Error),
+    /// A sample count the reference cannot lay out as an N×N grid.
+    #[error("{0} samples per pixel is not N×N")]
+    NotSquare(u32),
+}
+
 /// Renders a setting `runs` times: the last frame and each run's seconds.
 pub trait CostBackend {
     /// The realtime renderer at `msaa` samples.
-    fn realtime(&mut self, scene: &Scene, msaa: u32, runs: usize) -> Result<(scene::Image, Vec<f64>), String>;
+    fn realtime(&mut self, scene: &Scene, msaa: u32, runs: usize) -> Result<(scene::Image, Vec<f64>), CostError>;
     /// The reference at `spp` samples per pixel.
-    fn reference(&mut self, scene: &Scene, spp: u32, precision: Precision, runs: usize) -> Result<(scene::Image, Vec<f64>), String>;
+    fn reference(&mut self, scene: &Scene, spp: u32, precision: Precision, runs: usize) -> Result<(scene::Image, Vec<f64>), CostError>;
 }
 
 /// The grid of one scene.
@@ -195,7 +215,7 @@ pub fn mark_pareto(rows: &mut [Row]) {
 }
 
 /// Measures one scene.
-pub fn study_scene(scene: &Scene, grid: &Grid, backend: &mut dyn CostBackend, progress: &mut dyn FnMut(&str)) -> Result<SceneStudy, String> {
+pub fn study_scene(scene: &Scene, grid: &Grid, backend: &mut dyn CostBackend, progress: &mut dyn FnMut(&str)) -> Result<SceneStudy, CostError> {
     let mut base = scene.clone();
     base.size = grid.size;
     let sphere = sphere_model(&base).is_some();
@@ -205,11 +225,11 @@ pub fn study_scene(scene: &Scene, grid: &Grid, backend: &mut dyn CostBackend, pr
         Some(t) => with_tessellation(&base, t),
         None => base.clone(),
     };
-    let best_spp = *grid.spp.iter().max().ok_or("the grid has no reference samples")?;
+    let best_spp = *grid.spp.iter().max().ok_or(CostError::NoSamples)?;
     let best_tess = if sphere { finest } else { None };
     let mut best_scene = tess_of(best_tess);
     if lit {
-        scene::Overrides { shading: Some(Shading::Phong), ..Default::default() }.apply(&mut best_scene).map_err(|e| e.to_string())?;
+        scene::Overrides { shading: Some(Shading::Phong), ..Default::default() }.apply(&mut best_scene)?;
     }
     progress(&format!("{}: best reference", scene.name));
     let (best_img, _) = backend.reference(&best_scene, best_spp, Precision::F64, 1)?;
@@ -244,14 +264,14 @@ pub fn study_scene(scene: &Scene, grid: &Grid, backend: &mut dyn CostBackend, pr
             Setting::Realtime { shading, msaa, tessellation } => {
                 let mut s = tess_of(*tessellation);
                 if shading.is_some() {
-                    scene::Overrides { shading: *shading, ..Default::default() }.apply(&mut s).map_err(|e| e.to_string())?;
+                    scene::Overrides { shading: *shading, ..Default::default() }.apply(&mut s)?;
                 }
                 backend.realtime(&s, *msaa, grid.runs)?
             }
             Setting::Reference { spp, precision, tessellation } => {
                 let mut s = tess_of(*tessellation);
                 if lit {
-                    scene::Overrides { shading: Some(Shading::Phong), ..Default::default() }.apply(&mut s).map_err(|e| e.to_string())?;
+                    scene::Overrides { shading: Some(Shading::Phong), ..Default::default() }.apply(&mut s)?;
                 }
                 backend.reference(&s, *spp, *precision, grid.runs)?
             }
