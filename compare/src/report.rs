@@ -638,13 +638,76 @@ fn case_text(result: &CaseResult) -> Result<String, String> {
     serde_json::to_string(result).map_err(|e| e.to_string())
 }
 
+/// A report file or folder that cannot be read, made or written: `{path}: {why}`.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", .path.display())]
+pub struct FileError {
+    /// The file or folder.
+    pub path: PathBuf,
+    /// Why.
+    pub source: std::io::Error,
+}
+
+/// The [`FileError`] of `path`, for `map_err`.
+fn file_error(path: &Path) -> impl FnOnce(std::io::Error) -> FileError + '_ {
+    move |source| FileError { path: path.to_path_buf(), source }
+}
+
+/// Why `report.json` and the overview are not written.
+#[derive(Debug, thiserror::Error)]
+pub enum OverviewError {
+    /// The header is not an object.
+    #[error("the report is not a JSON object")]
+    NotAnObject,
+    /// The header does not serialise.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// The assembled `report.json` does not parse back.
+    #[error("report.json: {0}")]
+    Reparse(serde_json::Error),
+    /// A page file (`report.json`, `index.html`) cannot be written.
+    #[error("{name}: {source}")]
+    Write {
+        /// The file's name.
+        name: &'static str,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+/// Why shards do not merge ([`merge`]).
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// No folders.
+    #[error("merge: no shard folders given")]
+    NoShards,
+    /// A file or folder cannot be read or made.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A shard's `report.json` does not parse.
+    #[error("{}: {source}", .path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: serde_json::Error,
+    },
+    /// The shards do not fit together (another run's shard, one missing or given twice, a
+    /// case missing): the message says which.
+    #[error("{0}")]
+    Mismatch(String),
+    /// The merged overview cannot be written.
+    #[error(transparent)]
+    Overview(#[from] OverviewError),
+}
+
 /// Writes `report.json` (the fields of `header` but `cases`, then the cases' texts in order, one
 /// per line) and the overview `index.html` drawn from it into `out`.
-fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String]) -> Result<(), String> {
+fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String]) -> Result<(), OverviewError> {
     let mut head = header.clone();
-    let fields = head.as_object_mut().ok_or("the report is not a JSON object")?;
+    let fields = head.as_object_mut().ok_or(OverviewError::NotAnObject)?;
     fields.remove("cases");
-    let rest = serde_json::to_string(fields).map_err(|e| e.to_string())?;
+    let rest = serde_json::to_string(fields)?;
     let mut text = String::from("{\"cases\":[\n");
     text += &case_texts.join(",\n");
     text += "\n]";
@@ -655,9 +718,9 @@ fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String])
         text += "}";
     }
     text += "\n";
-    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("report.json: {e}"))?;
-    std::fs::write(out.join("report.json"), text).map_err(|e| format!("report.json: {e}"))?;
-    std::fs::write(out.join("index.html"), crate::html::overview(&json)).map_err(|e| format!("index.html: {e}"))
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(OverviewError::Reparse)?;
+    std::fs::write(out.join("report.json"), text).map_err(|source| OverviewError::Write { name: "report.json", source })?;
+    std::fs::write(out.join("index.html"), crate::html::overview(&json)).map_err(|source| OverviewError::Write { name: "index.html", source })
 }
 
 /// Runs the report: every case of every scene; a scene or case that fails is recorded and the
@@ -747,7 +810,7 @@ pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn 
         gated: opts.thresholds.is_some(),
     };
     let texts = report.cases.iter().map(case_text).collect::<Result<Vec<_>, _>>()?;
-    write_overview(opts.out, &serde_json::to_value(&report).map_err(|e| e.to_string())?, &texts)?;
+    write_overview(opts.out, &serde_json::to_value(&report).map_err(|e| e.to_string())?, &texts).map_err(|e| e.to_string())?;
     Ok(report)
 }
 
@@ -764,47 +827,47 @@ pub fn counts_of(json: &serde_json::Value) -> (usize, usize, usize) {
 /// computed each case alone); `seconds` is the slowest shard's and `shards` says how many there
 /// were. Refuses shards of different runs (shard counts, case totals, sizes or gating), a shard
 /// given twice, a shard missing and a case missing or given twice.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, String> {
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, MergeError> {
     use serde_json::Value;
     if dirs.is_empty() {
-        return Err("merge: no shard folders given".into());
+        return Err(MergeError::NoShards);
     }
     let mut shards: Vec<Value> = vec![];
     for d in dirs {
         let p = d.join("report.json");
-        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        shards.push(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?);
+        let text = std::fs::read_to_string(&p).map_err(file_error(&p))?;
+        shards.push(serde_json::from_str(&text).map_err(|source| MergeError::Parse { path: p.clone(), source })?);
     }
     let first = &shards[0];
-    let count = first["shard"]["count"].as_u64().ok_or_else(|| format!("{}: not a shard (run with --shard K/N)", dirs[0].display()))? as usize;
+    let count = first["shard"]["count"].as_u64().ok_or_else(|| MergeError::Mismatch(format!("{}: not a shard (run with --shard K/N)", dirs[0].display())))? as usize;
     let total = first["total_cases"].as_u64().unwrap_or(0) as usize;
     let mut seen = vec![false; count];
     for (d, s) in dirs.iter().zip(&shards) {
         let what = d.display();
         if s["shard"]["count"].as_u64() != Some(count as u64) {
-            return Err(format!("{what}: shard of {} shards, the first folder's of {count}", s["shard"]["count"]));
+            return Err(MergeError::Mismatch(format!("{what}: shard of {} shards, the first folder's of {count}", s["shard"]["count"])));
         }
         for key in ["total_cases", "size", "gated", "scene_errors"] {
             if s[key] != first[key] {
-                return Err(format!("{what}: {key} {} differs from the first shard's {} (shards of different runs?)", s[key], first[key]));
+                return Err(MergeError::Mismatch(format!("{what}: {key} {} differs from the first shard's {} (shards of different runs?)", s[key], first[key])));
             }
         }
         let k = s["shard"]["index"].as_u64().unwrap_or(0) as usize;
         if k == 0 || k > count || std::mem::replace(&mut seen[k - 1], true) {
-            return Err(format!("{what}: shard {k}/{count} given twice or out of range"));
+            return Err(MergeError::Mismatch(format!("{what}: shard {k}/{count} given twice or out of range")));
         }
     }
     if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(format!("shard {}/{count} missing", k + 1));
+        return Err(MergeError::Mismatch(format!("shard {}/{count} missing", k + 1)));
     }
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(file_error(out))?;
     // Each case with its text, as its shard wrote it.
     let mut cases: Vec<(Value, String)> = vec![];
     for (d, s) in dirs.iter().zip(&shards) {
         for c in s["cases"].as_array().map_or(&[][..], |v| &v[..]) {
             let rel = crate::html::case_dir(c);
             let p = d.join(&rel).join("case.json");
-            let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let text = std::fs::read_to_string(&p).map_err(file_error(&p))?;
             copy_dir(&d.join(&rel), &out.join(&rel))?;
             cases.push((c.clone(), text.trim_end().to_string()));
         }
@@ -813,11 +876,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, String> 
     let (cases, texts): (Vec<Value>, Vec<String>) = cases.into_iter().unzip();
     for (i, c) in cases.iter().enumerate() {
         if c["index"].as_u64() != Some(i as u64) {
-            return Err(format!("case {i} of {total} missing or given twice (found {} at its place)", crate::html::case_id(c)));
+            return Err(MergeError::Mismatch(format!("case {i} of {total} missing or given twice (found {} at its place)", crate::html::case_id(c))));
         }
     }
     if cases.len() != total {
-        return Err(format!("{} cases in the shards, the run has {total}", cases.len()));
+        return Err(MergeError::Mismatch(format!("{} cases in the shards, the run has {total}", cases.len())));
     }
     let seconds = shards.iter().filter_map(|s| s["seconds"].as_f64()).fold(0.0, f64::max);
     let cost = out.join("cost/index.md");
@@ -834,7 +897,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, String> 
 
 /// Copies the files of `from` (one level: a case folder) into `to`; nothing when they are the
 /// same folder.
-fn copy_dir(from: &Path, to: &Path) -> Result<(), String> {
+fn copy_dir(from: &Path, to: &Path) -> Result<(), FileError> {
     if !from.exists() {
         return Ok(());
     }
@@ -843,11 +906,11 @@ fn copy_dir(from: &Path, to: &Path) -> Result<(), String> {
             return Ok(());
         }
     }
-    std::fs::create_dir_all(to).map_err(|e| format!("{}: {e}", to.display()))?;
-    for e in std::fs::read_dir(from).map_err(|e| format!("{}: {e}", from.display()))? {
-        let e = e.map_err(|e| format!("{}: {e}", from.display()))?;
+    std::fs::create_dir_all(to).map_err(file_error(to))?;
+    for e in std::fs::read_dir(from).map_err(file_error(from))? {
+        let e = e.map_err(file_error(from))?;
         if e.file_type().is_ok_and(|t| t.is_file()) {
-            std::fs::copy(e.path(), to.join(e.file_name())).map_err(|er| format!("{}: {er}", e.path().display()))?;
+            std::fs::copy(e.path(), to.join(e.file_name())).map_err(file_error(&e.path()))?;
         }
     }
     Ok(())
@@ -1014,9 +1077,9 @@ mod tests {
             }
         }
         // Refusals: a shard missing, a shard twice, a folder that is no shard.
-        assert!(merge(&shards[..2], &temp_dir("bad")).unwrap_err().contains("shard 3/3 missing"));
-        assert!(merge(&[shards[0].clone(), shards[0].clone(), shards[1].clone()], &temp_dir("bad")).unwrap_err().contains("twice"));
-        assert!(merge(&[whole.clone()], &temp_dir("bad")).unwrap_err().contains("not a shard"));
+        assert!(merge(&shards[..2], &temp_dir("bad")).unwrap_err().to_string().contains("shard 3/3 missing"));
+        assert!(merge(&[shards[0].clone(), shards[0].clone(), shards[1].clone()], &temp_dir("bad")).unwrap_err().to_string().contains("twice"));
+        assert!(merge(&[whole.clone()], &temp_dir("bad")).unwrap_err().to_string().contains("not a shard"));
         for d in shards.iter().chain([&whole, &merged_dir]) {
             std::fs::remove_dir_all(d).ok();
         }
