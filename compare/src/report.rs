@@ -513,9 +513,9 @@ fn draw_case(scene: &Scene, case: &Case, index: usize, test: &mut dyn CaseRender
         result.error = Some(e.to_string());
         return Err(result);
     }
-    let draw = |r: &mut dyn CaseRenderer, result: &mut CaseResult| -> Result<(&'static str, Rendered), String> {
+    let draw = |r: &mut dyn CaseRenderer, result: &mut CaseResult| -> Result<(&'static str, Rendered), CaseError> {
         let name = r.name();
-        let out = r.render(&s, case.view).map_err(|e| format!("{name}: {e}"))?;
+        let out = r.render(&s, case.view).map_err(|source| CaseError::Render { renderer: name, source })?;
         result.plans.insert(name.into(), out.plan.clone());
         result.seconds.insert(name.into(), out.seconds.into());
         Ok((name, out))
@@ -525,7 +525,7 @@ fn draw_case(scene: &Scene, case: &Case, index: usize, test: &mut dyn CaseRender
     match (a, b) {
         (Ok(a), Some(Ok(b))) => Ok(Drawn { scene: s, result, bounds, frames: [a, b] }),
         (Err(e), _) | (_, Some(Err(e))) => {
-            result.error = Some(e);
+            result.error = Some(e.to_string());
             Err(result)
         }
         (Ok(_), None) => unreachable!("the reference is drawn after the test frame"),
@@ -534,23 +534,23 @@ fn draw_case(scene: &Scene, case: &Case, index: usize, test: &mut dyn CaseRender
 
 /// Compares a drawn case, gates it, writes its files and its page (on a worker thread). An
 /// error writing the case's files makes the case an error; one writing its page ends the run.
-fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, String> {
+fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, RunError> {
     let Drawn { scene: s, mut result, bounds, frames } = d;
     let rel = result.case.id();
     let dir = out.join(&rel);
     let mut stage: Vec<(&str, f64)> = vec![];
     let mut files = vec![];
-    let mut outcome = || -> Result<(Comparison, crate::html::CasePixels), String> {
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut outcome = || -> Result<(Comparison, crate::html::CasePixels), CaseError> {
+        std::fs::create_dir_all(&dir).map_err(file_error(&dir))?;
         let t = Instant::now();
         let sides = [0, 1].map(|k| (frames[k].0, &frames[k].1.color, &frames[k].1.masks));
-        let compared = compare_rendered(&s, sides[0], sides[1], None).map_err(|e| e.to_string())?;
+        let compared = compare_rendered(&s, sides[0], sides[1], None)?;
         stage.push(("compare", t.elapsed().as_secs_f64()));
         let t = Instant::now();
         let (w, h) = (compared.flip.width, compared.flip.height);
-        let mut write = |name: String, bytes: &[u8]| -> Result<(), String> {
+        let mut write = |name: String, bytes: &[u8]| -> Result<(), CaseError> {
             let p = dir.join(&name);
-            std::fs::write(&p, bytes).map_err(|e| format!("{}: {e}", p.display()))?;
+            std::fs::write(&p, bytes).map_err(file_error(&p))?;
             files.push(format!("{rel}/{name}"));
             Ok(())
         };
@@ -567,7 +567,7 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, String> {
         }
         write("flip.png".into(), &png(&compared.flip.magma_rgb8(), w, h, image::ExtendedColorType::Rgb8)?)?;
         write("abs.png".into(), &png(&crate::maps::abs_heat_rgb8(&compared.test, &compared.reference), w, h, image::ExtendedColorType::Rgb8)?)?;
-        crate::maps::write_signed_exr(&dir.join("signed.exr"), &compared.test, &compared.reference).map_err(|e| e.to_string())?;
+        crate::maps::write_signed_exr(&dir.join("signed.exr"), &compared.test, &compared.reference)?;
         files.push(format!("{rel}/signed.exr"));
         let flip: Vec<u8> = compared.flip.values.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
         let [realtime_masks, reference_masks]: [Vec<u8>; 2] = masks.try_into().expect("two sides");
@@ -590,7 +590,7 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, String> {
             Some(pixels)
         }
         Err(e) => {
-            result.error = Some(e);
+            result.error = Some(e.to_string());
             None
         }
     };
@@ -609,11 +609,11 @@ fn rgb_of(img: &scene::Image) -> Vec<u8> {
 /// A PNG in memory, for the report's files and pages: the fast deflate level with adaptive row
 /// filters (the same pixels as [`scene::output`] writes, at a fifth of its encoding time and
 /// files about a quarter larger).
-fn png(bytes: &[u8], width: u32, height: u32, kind: image::ExtendedColorType) -> Result<Vec<u8>, String> {
+fn png(bytes: &[u8], width: u32, height: u32, kind: image::ExtendedColorType) -> Result<Vec<u8>, image::ImageError> {
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     use image::ImageEncoder;
     let mut out = Vec::with_capacity(bytes.len() / 2);
-    PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive).write_image(bytes, width, height, kind).map_err(|e| e.to_string())?;
+    PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive).write_image(bytes, width, height, kind)?;
     Ok(out)
 }
 
@@ -623,19 +623,19 @@ fn png(bytes: &[u8], width: u32, height: u32, kind: image::ExtendedColorType) ->
 /// the case: `compare merge` copies that text, since parsing a number and printing it again
 /// may change its last digit (serde_json's default parser is not exact), and a merged report
 /// must be the unsharded one.
-fn write_case_page(out: &Path, result: &CaseResult, pixels: Option<&crate::html::CasePixels>) -> Result<(), String> {
-    let json = serde_json::to_value(result).map_err(|e| e.to_string())?;
+fn write_case_page(out: &Path, result: &CaseResult, pixels: Option<&crate::html::CasePixels>) -> Result<(), RunError> {
+    let json = serde_json::to_value(result)?;
     let dir = out.join(crate::html::case_dir(&json));
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    std::fs::create_dir_all(&dir).map_err(file_error(&dir))?;
     let p = dir.join("case.json");
-    std::fs::write(&p, case_text(result)?).map_err(|e| format!("{}: {e}", p.display()))?;
+    std::fs::write(&p, case_text(result)?).map_err(file_error(&p))?;
     let p = dir.join("index.html");
-    std::fs::write(&p, crate::html::case_page(&json, pixels)).map_err(|e| format!("{}: {e}", p.display()))
+    Ok(std::fs::write(&p, crate::html::case_page(&json, pixels)).map_err(file_error(&p))?)
 }
 
 /// The JSON text of one case, as `report.json` and `case.json` hold it.
-fn case_text(result: &CaseResult) -> Result<String, String> {
-    serde_json::to_string(result).map_err(|e| e.to_string())
+fn case_text(result: &CaseResult) -> Result<String, serde_json::Error> {
+    serde_json::to_string(result)
 }
 
 /// A report file or folder that cannot be read, made or written: `{path}: {why}`.
@@ -673,6 +673,45 @@ pub enum OverviewError {
         /// Why.
         source: std::io::Error,
     },
+}
+
+/// Why one case is an error (recorded in its result; the run goes on).
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    /// A renderer failed: `{renderer}: {why}`.
+    #[error("{renderer}: {source}")]
+    Render {
+        /// `realtime` or `reference`.
+        renderer: &'static str,
+        /// Why.
+        source: RenderError,
+    },
+    /// The two frames cannot be compared.
+    #[error(transparent)]
+    Compared(#[from] ComparedError),
+    /// A file of the case cannot be written.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A PNG of the case cannot be encoded.
+    #[error(transparent)]
+    Encode(#[from] image::ImageError),
+    /// The signed-difference map cannot be written.
+    #[error(transparent)]
+    Map(#[from] crate::maps::MapWriteError),
+}
+
+/// Why a report run stops (a case that fails is recorded in the report instead).
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// A folder or page cannot be made or written.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A case or the report does not serialise.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// `report.json` or the overview cannot be written.
+    #[error(transparent)]
+    Overview(#[from] OverviewError),
 }
 
 /// Why shards do not merge ([`merge`]).
@@ -725,14 +764,14 @@ fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String])
 
 /// Runs the report: every case of every scene; a scene or case that fails is recorded and the
 /// others still run. Writes `index.html`, a page per case and `report.json` into `opts.out`.
-pub fn run(opts: &mut ReportOptions, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer) -> Result<Report, String> {
+pub fn run(opts: &mut ReportOptions, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer) -> Result<Report, RunError> {
     run_shard(opts, None, test, reference)
 }
 
 /// [`run`] for one shard of the cases (none: all of them).
-pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer) -> Result<Report, String> {
+pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn CaseRenderer, reference: &mut dyn CaseRenderer) -> Result<Report, RunError> {
     let start = Instant::now();
-    std::fs::create_dir_all(opts.out).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    std::fs::create_dir_all(opts.out).map_err(file_error(opts.out))?;
     let mut loaded = vec![];
     let mut scene_errors = vec![];
     for p in &opts.scenes {
@@ -762,7 +801,7 @@ pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn 
     let out = opts.out;
     let (job_tx, job_rx) = std::sync::mpsc::sync_channel::<Drawn>(workers);
     let job_rx = std::sync::Mutex::new(job_rx);
-    let (res_tx, res_rx) = std::sync::mpsc::channel::<Result<CaseResult, String>>();
+    let (res_tx, res_rx) = std::sync::mpsc::channel::<Result<CaseResult, RunError>>();
     std::thread::scope(|scope| {
         for _ in 0..workers {
             let (res_tx, job_rx) = (res_tx.clone(), &job_rx);
@@ -795,7 +834,7 @@ pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn 
         drop(job_tx);
     });
     drop(res_tx);
-    let mut cases = res_rx.into_iter().collect::<Result<Vec<CaseResult>, String>>()?;
+    let mut cases = res_rx.into_iter().collect::<Result<Vec<CaseResult>, RunError>>()?;
     cases.sort_by_key(|c| c.index);
     (opts.progress)(mine.len(), mine.len(), "done");
     let cost = opts.out.join("cost/index.md");
@@ -810,7 +849,7 @@ pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn 
         gated: opts.thresholds.is_some(),
     };
     let texts = report.cases.iter().map(case_text).collect::<Result<Vec<_>, _>>()?;
-    write_overview(opts.out, &serde_json::to_value(&report).map_err(|e| e.to_string())?, &texts).map_err(|e| e.to_string())?;
+    write_overview(opts.out, &serde_json::to_value(&report)?, &texts)?;
     Ok(report)
 }
 
