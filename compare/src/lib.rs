@@ -9,6 +9,7 @@
 pub mod backends;
 pub mod chart;
 pub mod cost;
+pub mod explain;
 pub mod flip;
 pub mod images;
 pub mod frame;

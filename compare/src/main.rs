@@ -110,6 +110,47 @@ enum Command {
         #[arg(long, value_delimiter = ',', value_name = "NAMES")]
         only: Vec<String>,
     },
+    /// Which known mistake explains FRAME, a frame of SCENE drawn wrong (by the realtime
+    /// renderer or any other program, at the scene's size and camera)? The reference renders
+    /// the contract and each mistake of the catalogue that can change the scene; the frame is
+    /// compared with each, and the hypotheses are printed best first (pairs are tried when no
+    /// single mistake reaches the noise floor). Exit 0 when the closest hypothesis reaches the
+    /// floor, 1 when none does, 2 on an error (an unreadable frame, another size).
+    Explain {
+        /// The frame to explain (PNG or EXR).
+        frame: PathBuf,
+        /// The scene it shows.
+        scene: PathBuf,
+        /// Shading model the frame was drawn with.
+        #[arg(long, value_parser = scene::overrides::parse_shading, value_name = "flat|gouraud|phong")]
+        shading: Option<scene::Shading>,
+        /// Blinn highlights.
+        #[arg(long, conflicts_with = "phong_highlights")]
+        blinn: bool,
+        /// Phong highlights (overrides the scene's `blinn = true`).
+        #[arg(long)]
+        phong_highlights: bool,
+        /// Spot model.
+        #[arg(long, value_parser = scene::overrides::parse_spot, value_name = "off|opengl|direct3d")]
+        spot: Option<scene::SpotModel>,
+        /// Frame size (default: the scene's).
+        #[arg(long, value_parser = scene::overrides::parse_size, value_name = "WxH")]
+        size: Option<[u32; 2]>,
+        /// The camera the frame was drawn from: position and target.
+        #[arg(long, value_parser = scene::overrides::parse_camera, value_name = "PX,PY,PZ:TX,TY,TZ", allow_hyphen_values = true)]
+        camera: Option<([f64; 3], [f64; 3])>,
+        /// The noise floor: a FLIP mean at or below it is explained (default: the gate's FLIP
+        /// bound for the scene).
+        #[arg(long)]
+        floor: Option<f64>,
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Also write OUT/index.html (the frame, the closest hypothesis's reference, both FLIP
+        /// maps, the ranking) and OUT/explain.json.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
     /// Open the realtime viewer with a "reference" panel: the Embree reference of the current
     /// view rendered in the background, then realtime / reference / FLIP / error shown with R,
     /// the metrics and the pixel under the mouse (see docs/debug-views.md).
@@ -424,6 +465,32 @@ fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<Path
     Ok(if all.metrics.over_tolerance_pixels == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
+/// `compare explain`: the table or JSON on stdout, progress on stderr.
+fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: scene::Overrides, floor: Option<f64>, json: bool, out: Option<&std::path::Path>) -> Result<ExitCode> {
+    let mut scene = scene::load(scene_path)?;
+    overrides.apply(&mut scene)?;
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let mut progress = |done: usize, total: usize, what: &str| {
+        if tty {
+            eprint!("\rexplain: {done}/{total} {what:<40}");
+        }
+    };
+    let e = compare::explain::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, floor, out, progress: &mut progress })?;
+    if tty {
+        eprint!("\r{:<60}\r", "");
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&e)?);
+    } else {
+        print!("{}", e.table());
+        eprintln!("explain: {} hypotheses in {:.2} s", e.hypotheses.len(), e.seconds);
+    }
+    if let Some(out) = out {
+        eprintln!("explain: wrote {}", out.join("index.html").display());
+    }
+    Ok(if e.explained { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // No "XDG_RUNTIME_DIR is invalid" from Mesa's device-select layer on headless runs (a
@@ -439,6 +506,10 @@ fn main() -> ExitCode {
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
         Command::Mutants { scenes, out, gate, quick, only } => mutants(scenes, out, gate, quick, only),
+        Command::Explain { frame, scene, shading, blinn, phong_highlights, spot, size, camera, floor, json, out } => {
+            let overrides = scene::Overrides { shading, blinn: if blinn { Some(true) } else { phong_highlights.then_some(false) }, spot, size, camera };
+            explain(&frame, &scene, overrides, floor, json, out.as_deref())
+        }
     };
     match result {
         Ok(code) => code,

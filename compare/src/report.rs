@@ -436,7 +436,7 @@ pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, maps_dir: Op
     Ok(Compared { comparison, flip, test: ft, reference: fr, reference_masks: mr })
 }
 
-fn lit_objects(scene: &Scene) -> Vec<usize> {
+pub(crate) fn lit_objects(scene: &Scene) -> Vec<usize> {
     scene.objects.iter().enumerate().filter(|(_, o)| matches!(scene.materials[o.material].kind, MaterialKind::Lit { .. })).map(|(i, _)| i).collect()
 }
 

@@ -7,7 +7,7 @@ use scene::{Effects, LightingEffect, MaterialKind, Pass, Scene, Shading, SpotMod
 use serde::Serialize;
 use std::fmt;
 
-use crate::mutants::Mutant;
+use crate::mutants::{Inject, Mutant};
 use crate::shaders::Maps;
 
 /// A depth or stencil comparison.

@@ -62,6 +62,15 @@ impl Color {
         let ldr = [0, 1, 2].map(|k| quantize(src[k].clamp(0.0, 1.0) * a + self.ldr[k] as f64 / 255.0 * (1.0 - a)));
         Self { hdr, ldr }
     }
+
+    /// `src·α + dst`: additive blending, a mistake of the catalogue (`glass-blend-additive`;
+    /// the 8-bit target clamps the sum).
+    pub fn blend_additive(self, src: [f64; 3], alpha: f64) -> Self {
+        let a = alpha.clamp(0.0, 1.0);
+        let hdr = [0, 1, 2].map(|k| src[k] * alpha + self.hdr[k]);
+        let ldr = [0, 1, 2].map(|k| quantize((src[k].clamp(0.0, 1.0) * a + self.ldr[k] as f64 / 255.0).min(1.0)));
+        Self { hdr, ldr }
+    }
 }
 
 /// A rendered frame and everything the reference knows about it. Outputs not asked for

@@ -35,6 +35,7 @@ use glam::DVec3;
 use std::cell::{Cell, RefCell};
 use std::sync::{Arc, OnceLock};
 
+use scene::mutants::{Mutant, Mutants};
 use scene::{Effects, MaterialKind, Mesh, Pass, Scene, Texture};
 
 use crate::camera::{PacketRays, PixelRect, RayCamera};
@@ -312,12 +313,19 @@ pub fn alpha_source(scene: &Scene, object: usize) -> Option<(usize, f64)> {
 /// only averages texels, so if every texel of every level is at or above the threshold, no
 /// sample is below it.
 pub fn can_discard(texture: &Texture, scale: f64) -> bool {
+    can_discard_below(texture, scale, scene::shading::ALPHA_DISCARD_THRESHOLD as f64)
+}
+
+/// [`can_discard`] for alpha threshold `threshold`.
+pub fn can_discard_below(texture: &Texture, scale: f64, threshold: f64) -> bool {
     let min = texture.levels.iter().flat_map(|l| l.rgba.chunks_exact(4).map(|p| p[3])).min().unwrap_or(255);
-    (min as f64 / 255.0) * scale < scene::shading::ALPHA_DISCARD_THRESHOLD as f64 + 1e-9
+    (min as f64 / 255.0) * scale < threshold + 1e-9
 }
 
 struct Builder<'a> {
     scene: &'a Scene,
+    /// The alpha test's threshold (`None`: no discard, no filter).
+    alpha_threshold: Option<f64>,
     camera: &'a RayCamera,
     builder: embree::SceneBuilder<FilterContext>,
     pass: Pass,
@@ -327,9 +335,10 @@ struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    fn new(scene: &'a Scene, camera: &'a RayCamera, pass: Pass, name: String) -> Result<Self, Error> {
+    fn new(scene: &'a Scene, camera: &'a RayCamera, pass: Pass, name: String, alpha_threshold: Option<f64>) -> Result<Self, Error> {
         Ok(Self {
             scene,
+            alpha_threshold,
             camera,
             builder: embree::SceneBuilder::with_context(device()?)?,
             pass,
@@ -397,26 +406,24 @@ fn kept_triangles(g: &ObjectGeometry, two_sided: bool) -> Arc<Vec<u32>> {
     Arc::new((0..g.indices.len()).filter(|&t| two_sided || g.front_facing(t)).map(|t| t as u32).collect())
 }
 
-/// The alpha-discard filter of object `g`, if its material can discard.
-fn alpha_filter(
-    scene: &Scene,
-    camera: &RayCamera,
-    g: &Arc<ObjectGeometry>,
-    kept: &Arc<Vec<u32>>,
-    textures: &Arc<[Texture]>,
-    planned: &mut PlannedScene,
-) -> Option<Filter> {
+/// The alpha-discard filter of object `g` in builder `b`, if its material can discard.
+fn alpha_filter(b: &mut Builder, g: &Arc<ObjectGeometry>, kept: &Arc<Vec<u32>>, textures: &Arc<[Texture]>) -> Option<Filter> {
+    let (scene, camera) = (b.scene, b.camera);
+    let threshold = b.alpha_threshold?;
     let (texture, scale) = alpha_source(scene, g.object)?;
-    if !can_discard(&textures[texture], scale) {
+    if !can_discard_below(&textures[texture], scale, threshold) {
         return None;
     }
-    planned.alpha_tested.push(scene.objects[g.object].name.clone());
-    let test = AlphaTest { camera: *camera, geometry: g.clone(), triangles: kept.clone(), textures: textures.clone(), texture, scale };
+    b.planned.alpha_tested.push(scene.objects[g.object].name.clone());
+    let test = AlphaTest { camera: *camera, geometry: g.clone(), triangles: kept.clone(), textures: textures.clone(), texture, scale, threshold };
     Some(Box::new(move |c: &embree::FilterHit, context: &FilterContext| test.accepts_candidate(c, context)))
 }
 
-/// Builds the geometry of one frame of `scene` (as it stands) seen by `camera`.
-pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera) -> Result<FrameGeometry, Error> {
+/// Builds the geometry of one frame of `scene` (as it stands) seen by `camera`, with mistake
+/// `mistake` of the catalogue where it changes the geometry (`crate::mistakes`: the alpha test,
+/// the halo meshes, the glass's culling).
+pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera, mistake: Mutants) -> Result<FrameGeometry, Error> {
+    let alpha = crate::mistakes::alpha_threshold(mistake);
     let textures: Arc<[Texture]> = scene.textures.clone().into();
     let mut objects: Vec<Option<Arc<ObjectGeometry>>> = vec![None; scene.objects.len()];
     let used = effects.opaque.iter().chain(effects.halos.iter().map(|h| &h.object)).chain(&effects.glass).chain(&effects.light_markers);
@@ -428,11 +435,11 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera) -> Result<Fra
     let opaque = if effects.opaque.is_empty() && effects.light_markers.is_empty() {
         None
     } else {
-        let mut b = Builder::new(scene, camera, Pass::Opaque, Pass::Opaque.name().into())?;
+        let mut b = Builder::new(scene, camera, Pass::Opaque, Pass::Opaque.name().into(), alpha)?;
         for &i in &effects.opaque {
             let g = geometry(i);
             let kept = kept_triangles(&g, false);
-            let f = alpha_filter(scene, camera, &g, &kept, &textures, &mut b.planned);
+            let f = alpha_filter(&mut b, &g, &kept, &textures);
             b.add(&g, kept, Pass::Opaque, f)?;
         }
         for &i in &effects.light_markers {
@@ -448,16 +455,16 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera) -> Result<Fra
     for h in &effects.halos {
         let name = &scene.objects[h.object].name;
         let g = geometry(h.object);
-        let mut b = Builder::new(scene, camera, Pass::HaloObjects, format!("{} {name:?}", Pass::HaloObjects.draw_name()))?;
+        let mut b = Builder::new(scene, camera, Pass::HaloObjects, format!("{} {name:?}", Pass::HaloObjects.draw_name()), alpha)?;
         let kept = kept_triangles(&g, false);
-        let f = alpha_filter(scene, camera, &g, &kept, &textures, &mut b.planned);
+        let f = alpha_filter(&mut b, &g, &kept, &textures);
         b.add(&g, kept, Pass::HaloObjects, f)?;
         halo_objects.push(b.commit()?);
 
         let halo = scene.objects[h.object].halo.expect("a halo effect's object has a halo");
-        let mesh = scene.meshes[scene.objects[h.object].mesh].mesh.inflated(halo.thickness as f32);
+        let mesh = crate::mistakes::inflated(&scene.meshes[scene.objects[h.object].mesh].mesh, halo.thickness as f32, mistake);
         let gi = Arc::new(ObjectGeometry::new(scene, h.object, &mesh));
-        let mut b = Builder::new(scene, camera, Pass::Halos, format!("{} {name:?}", Pass::Halos.draw_name()))?;
+        let mut b = Builder::new(scene, camera, Pass::Halos, format!("{} {name:?}", Pass::Halos.draw_name()), alpha)?;
         b.add(&gi, kept_triangles(&gi, false), Pass::Halos, None)?;
         inflated.push(b.commit()?);
     }
@@ -465,11 +472,12 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera) -> Result<Fra
     let glass = if effects.glass.is_empty() {
         None
     } else {
-        let mut b = Builder::new(scene, camera, Pass::Glass, Pass::Glass.name().into())?;
+        let mut b = Builder::new(scene, camera, Pass::Glass, Pass::Glass.name().into(), alpha)?;
         for &i in &effects.glass {
             let g = geometry(i);
             let record: Filter = Box::new(crate::glass::record_candidate);
-            b.add(&g, kept_triangles(&g, true), Pass::Glass, Some(record))?;
+            let two_sided = !mistake.has(Mutant::GlassCullsBack);
+            b.add(&g, kept_triangles(&g, two_sided), Pass::Glass, Some(record))?;
         }
         Some(b.commit()?)
     };

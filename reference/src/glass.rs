@@ -23,14 +23,22 @@ use crate::PACKET;
 /// Pass 3 for packet `pk` into `out`: every glass surface in front of the passes-1–2 depth,
 /// blended in draw order. (Lanes index several parallel arrays, hence the index loops.)
 #[allow(clippy::needless_range_loop)]
-pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
+///
+/// The catalogue's mistakes of this pass (`crate::mistakes::PassMistakes`): glass drawn
+/// before the opaque objects shows only where no opaque or halo object is hit; glass that
+/// writes depth hides what its later draws and the later passes find behind it (the depth
+/// `ds` leaves for them); additive blending adds instead of mixing.
+pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &mut DepthStencil, st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
+    let mistakes = t.mistakes;
     let Some(gs) = t.geometry.glass.as_ref().filter(|g| pk.meets(g)) else { return };
     let (near, far) = (t.camera().near, t.camera().far);
     let mut valid = [0i32; PACKET];
     let mut tfar = [0f32; PACKET];
     let mut ng = 0;
     for lane in 0..PACKET {
-        if pk.valid[lane] != 0 && ds.depth[lane] > near {
+        // Drawn first, glass is overwritten wherever passes 1–2 draw anything.
+        let overwritten = mistakes.glass_first && ds.depth[lane].is_finite();
+        if pk.valid[lane] != 0 && ds.depth[lane] > near && !overwritten {
             valid[lane] = -1;
             tfar[lane] = f32_up(ds.depth[lane].min(far));
             ng += 1;
@@ -65,11 +73,17 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStat
         into_draw_order(hits);
         let s = &mut out[lane];
         for gh in hits.iter() {
+            if mistakes.glass_writes_depth && gh.t >= ds.depth[lane] {
+                continue;
+            }
             let gi = gs.geom(gh.geom);
             let h = Hit { g: &gi.geometry, tri: gh.tri as usize, t: gh.t, b: gh.b };
             if let Some((rgb, a)) = t.surfaces.glass_color(&h, rays.pixels[lane], rays.centred, st) {
-                s.color = s.color.blend(rgb, a);
+                s.color = if mistakes.glass_additive { s.color.blend_additive(rgb, a) } else { s.color.blend(rgb, a) };
                 s.glass_last = (gi.object + 1).min(255) as u8;
+                if mistakes.glass_writes_depth {
+                    ds.depth[lane] = gh.t;
+                }
             }
         }
     }

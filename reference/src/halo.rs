@@ -19,6 +19,7 @@ use scene::model::MAX_HALOS;
 use scene::HaloEffect;
 
 use crate::film::{Color, Sample};
+use crate::mistakes::PassMistakes;
 use crate::stats::BandStats;
 use crate::trace::{f32_up, DepthStencil, Hit, Packet, Scratch, Tracer};
 use crate::PACKET;
@@ -60,7 +61,7 @@ pub(crate) fn objects<'a>(t: &Tracer<'a>, pk: &Packet, pass1: &[Option<Hit<'a>>;
     }
     for lane in 0..PACKET {
         if pk.valid[lane] != 0 {
-            ds.stencil[lane] = stencil_bits(&t.effects.halos, t1[lane], &th[lane][..nh]);
+            ds.stencil[lane] = stencil_bits_with(&t.effects.halos, t1[lane], &th[lane][..nh], &t.mistakes);
         }
     }
     ds
@@ -72,8 +73,10 @@ pub(crate) fn objects<'a>(t: &Tracer<'a>, pk: &Packet, pass1: &[Option<Hit<'a>>;
 #[allow(clippy::needless_range_loop)]
 pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
     let (near, far) = (t.camera().near, t.camera().far);
+    let mistakes = &t.mistakes;
     for (k, inf) in t.geometry.inflated.iter().enumerate() {
         let he = &t.effects.halos[k];
+        let bit = mistakes.bit(he.bit);
         if !pk.meets(inf) {
             continue;
         }
@@ -81,10 +84,10 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
         let mut tfar = [t.far; PACKET];
         let mut nc = 0;
         for lane in 0..PACKET {
-            if pk.valid[lane] == 0 || ds.stencil[lane] & (1 << he.bit) != 0 {
+            if pk.valid[lane] == 0 || ds.stencil[lane] & (1 << bit) != 0 {
                 continue;
             }
-            if !he.ally {
+            if mistakes.halo_depth_tested(he.ally) {
                 if ds.depth[lane] <= near {
                     continue;
                 }
@@ -102,11 +105,11 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
         for lane in 0..PACKET {
             let Some((gi, tri, h)) = hits[lane] else { continue };
             let hit = Tracer::exact(gi, tri, &h, pk.rays.view_dirs[lane]);
-            if hit.t >= near && hit.t <= far && halo_drawn(he, ds.stencil[lane], ds.depth[lane], hit.t) {
+            if hit.t >= near && hit.t <= far && halo_drawn_with(he, ds.stencil[lane], ds.depth[lane], hit.t, mistakes) {
                 let s = &mut out[lane];
                 s.color = color;
-                s.halo_last = he.bit as u8 + 1;
-                s.halos_drawn |= 1 << he.bit;
+                s.halo_last = bit as u8 + 1;
+                s.halos_drawn |= 1 << bit;
             }
         }
     }
@@ -115,12 +118,18 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
 /// The stencil after pass 2 at one sample: `t_pass1` is the nearest pass-1 hit (∞ for none),
 /// `t_halo[k]` the nearest front-facing hit of halo object `k` (∞ for none).
 pub fn stencil_bits(halos: &[HaloEffect], t_pass1: f64, t_halo: &[f64]) -> u8 {
+    stencil_bits_with(halos, t_pass1, t_halo, &PassMistakes::default())
+}
+
+/// [`stencil_bits`] with the catalogue's mistakes of pass logic `m` (one bit for all, the
+/// ally keeping the stencil on depth failure).
+pub fn stencil_bits_with(halos: &[HaloEffect], t_pass1: f64, t_halo: &[f64], m: &PassMistakes) -> u8 {
     let mut bits = 0u8;
     let mut depth = t_pass1;
     for (h, &t) in halos.iter().zip(t_halo) {
         if t.is_finite() {
-            if h.ally || t < depth {
-                bits |= 1 << h.bit;
+            if m.marks_hidden(h.ally) || t < depth {
+                bits |= 1 << m.bit(h.bit);
             }
             depth = depth.min(t);
         }
@@ -131,7 +140,13 @@ pub fn stencil_bits(halos: &[HaloEffect], t_pass1: f64, t_halo: &[f64]) -> u8 {
 /// Whether halo `halo` is drawn at a sample with stencil `bits`, passes-1–2 depth `depth`
 /// (∞ for none) and nearest front-facing inflated-mesh hit `t_inflated` (∞ for none).
 pub fn halo_drawn(halo: &HaloEffect, bits: u8, depth: f64, t_inflated: f64) -> bool {
-    bits & (1 << halo.bit) == 0 && t_inflated.is_finite() && (halo.ally || t_inflated < depth)
+    halo_drawn_with(halo, bits, depth, t_inflated, &PassMistakes::default())
+}
+
+/// [`halo_drawn`] with the catalogue's mistakes of pass logic `m` (one bit for all, the depth
+/// test of the ally's or the enemies' halos changed).
+pub fn halo_drawn_with(halo: &HaloEffect, bits: u8, depth: f64, t_inflated: f64, m: &PassMistakes) -> bool {
+    bits & (1 << m.bit(halo.bit)) == 0 && t_inflated.is_finite() && (!m.halo_depth_tested(halo.ally) || t_inflated < depth)
 }
 
 #[cfg(test)]

@@ -20,6 +20,8 @@
 //! - `surface`: what a surface shows (materials, maps, unlit textures, glass colour, debug-view
 //!   values);
 //! - [`shading`]: the lighting equation at a hit (`scene::shading` in f64 or f32);
+//! - [`mistakes`]: the catalogue's mistakes as alternative evaluations of the shading and the
+//!   passes (`Settings::mistake`, what `compare explain` renders);
 //! - [`textures`]: GPU-style sampling and texture derivatives;
 //! - [`film`]: how samples are stored, resolved and written, and the frame's buffers;
 //! - [`settings`]: what a render is asked for (settings, outputs, control);
@@ -43,6 +45,7 @@ pub mod geometry;
 pub mod glass;
 pub mod halo;
 mod markers;
+pub mod mistakes;
 mod opaque;
 mod primary;
 mod progress;

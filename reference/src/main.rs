@@ -5,7 +5,7 @@
 //!     [--masks MASKS.png] [--shading flat|gouraud|phong] [--blinn | --phong-highlights]
 //!     [--spot off|opengl|direct3d]
 //!     [--spp N] [--precision f32|f64] [--size WxH] [--camera PX,PY,PZ:TX,TY,TZ]
-//!     [--view NAME] [--stats STATS.json] [--threads N]
+//!     [--view NAME] [--stats STATS.json] [--threads N] [--inject NAME]
 //! ```
 //!
 //! Option names are the realtime renderer's where they overlap (both flatten
@@ -62,6 +62,11 @@ struct RenderArgs {
     /// Worker threads (default: one per core).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// Render the contract with a mistake of the catalogue instead (the names of
+    /// `realtime render --inject`, listed by `realtime render --inject list`); repeat it to
+    /// make several.
+    #[arg(long, value_parser = scene::mutants::Mutant::parse, value_name = "NAME")]
+    inject: Vec<scene::mutants::Mutant>,
 }
 
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
@@ -88,6 +93,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         view: args.options.view,
         control: None,
         outputs,
+        mistakes: scene::mutants::Mutants::of(&args.inject),
     };
     let mut frame = reference::render(&scene, &settings)?;
 

@@ -29,7 +29,7 @@ pub struct PrimaryTiming {
 pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryTiming, Error> {
     settings.validate()?;
     in_pool(settings.threads, || {
-        let prepared = prepare(scene, settings.precision)?;
+        let prepared = prepare(scene, settings.precision, settings.mistakes)?;
         let Some(op) = &prepared.geometry.opaque else { return Ok(PrimaryTiming { rays: 0, seconds: 0.0 }) };
         let tracer = prepared.tracer(scene, View::Color, Outputs::COLOR);
         let [w, h] = scene.size;

@@ -30,7 +30,9 @@ use crate::shading::{LitShader, Shader};
 use crate::stats::{BandStats, Plan, Seconds, Stats, StatsSettings};
 use crate::surface::{ObjectMaterial, Surfaces};
 use crate::trace::{Scratch, Tracer};
+use crate::mistakes::{self, PassMistakes};
 use crate::{glass, halo, markers, opaque, Error, Precision, PACKET};
+use scene::mutants::Mutants;
 
 /// Runs `f` on a pool of `threads` workers (rayon's global pool for `None`).
 pub(crate) fn in_pool<R: Send>(threads: Option<usize>, f: impl FnOnce() -> R + Send) -> Result<R, Error> {
@@ -70,13 +72,17 @@ pub(crate) struct Prepared {
     pub(crate) geometry: FrameGeometry,
     materials: Vec<ObjectMaterial>,
     shader: Option<Shader>,
+    /// The mistake's changes of pass logic (none for the contract).
+    mistakes: PassMistakes,
+    /// The alpha test's threshold (`None`: no discard).
+    alpha_threshold: Option<f64>,
 }
 
 /// Builds what every band reads: the effects, the geometry, the materials, the shader.
-pub(crate) fn prepare(scene: &Scene, precision: Precision) -> Result<Prepared, Error> {
+pub(crate) fn prepare(scene: &Scene, precision: Precision, mistake: Mutants) -> Result<Prepared, Error> {
     let effects = Effects::of(scene);
     let camera = RayCamera::new(&scene.camera, scene.size);
-    let geometry = geometry::build(scene, &effects, &camera)?;
+    let geometry = geometry::build(scene, &effects, &camera, mistake)?;
     let materials = scene.surfaces();
     let shader = match (&effects.lighting, &scene.lighting) {
         (Some(_), Some(lighting)) => {
@@ -84,20 +90,20 @@ pub(crate) fn prepare(scene: &Scene, precision: Precision) -> Result<Prepared, E
                 .filter(|&i| geometry.objects[i].is_some() && matches!(materials[i], ObjectMaterial::Lit { .. }))
                 .collect();
             Some(match precision {
-                Precision::F64 => Shader::F64(LitShader::new(scene, lighting, &geometry, &lit)),
-                Precision::F32 => Shader::F32(LitShader::new(scene, lighting, &geometry, &lit)),
+                Precision::F64 => Shader::F64(LitShader::new(scene, lighting, &geometry, &lit, mistake)),
+                Precision::F32 => Shader::F32(LitShader::new(scene, lighting, &geometry, &lit, mistake)),
             })
         }
         _ => None,
     };
-    Ok(Prepared { effects, geometry, materials, shader })
+    Ok(Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: mistakes::alpha_threshold(mistake) })
 }
 
 impl Prepared {
     /// The tracer of this frame of `scene`, for `view` and `outputs`.
     pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs) -> Tracer<'a> {
-        let surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view);
-        Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals)
+        let surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view, self.alpha_threshold);
+        Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals, self.mistakes)
     }
 }
 
@@ -111,11 +117,17 @@ fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandSta
     // Shading of passes 1–3 (timed only where there is something to shade).
     let start = (ds.owner.iter().any(Option::is_some) || t.geometry.glass.is_some()).then(Instant::now);
     opaque::color(t, &pk, &ds, st, out);
-    glass::pass(t, &pk, &ds, st, scratch, out);
+    // (The `halos-before-glass` mistake draws pass 4 before pass 3, so the glass tints them.)
+    if t.mistakes.halos_before_glass {
+        halo::rings(t, &pk, &ds, st, scratch, out);
+    }
+    glass::pass(t, &pk, &mut ds, st, scratch, out);
     if let Some(start) = start {
         st.shading_time += start.elapsed();
     }
-    halo::rings(t, &pk, &ds, st, scratch, out);
+    if !t.mistakes.halos_before_glass {
+        halo::rings(t, &pk, &ds, st, scratch, out);
+    }
     markers::pass(t, &pk, &pass1.markers, &mut ds, st, out);
 
     // A debug view replaces the colour: the stencil bits after pass 2, or what it shows of the
@@ -193,7 +205,7 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
 
 fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -> Result<Frame, Error> {
     let build_start = Instant::now();
-    let prepared = prepare(scene, settings.precision)?;
+    let prepared = prepare(scene, settings.precision, settings.mistakes)?;
     let build = build_start.elapsed().as_secs_f64();
 
     let [w, h] = scene.size;

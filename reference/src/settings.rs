@@ -27,6 +27,10 @@ pub struct Settings {
     pub control: Option<Control>,
     /// Which outputs to compute beyond the colour (default: all of them).
     pub outputs: Outputs,
+    /// Mistakes of the catalogue to make instead of the contract (`scene::mutants`; default
+    /// none, the contract): what `compare explain` renders to name the mistake behind a wrong
+    /// frame.
+    pub mistakes: scene::mutants::Mutants,
 }
 
 /// Which of a frame's outputs to compute besides [`Frame::color`] (always computed). A buffer
@@ -127,7 +131,7 @@ impl Control {
 
 impl Default for Settings {
     fn default() -> Self {
-        Self { spp: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL }
+        Self { spp: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL, mistakes: scene::mutants::Mutants::NONE }
     }
 }
 

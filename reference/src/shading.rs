@@ -16,11 +16,13 @@
 use glam::DVec3;
 
 use scene::shading::{
-    combine_components, flat_face_inputs, light_components, safe_normalize, spot_factor, Components, ShadingLight, ShadingMaterial, ShadingSettings,
+    flat_face_inputs, safe_normalize, spot_factor, Components, ShadingLight, ShadingMaterial, ShadingSettings,
 };
 use scene::{Lighting, Real, Scene, Shading, SpotModel, View, V3};
 
 use crate::geometry::{FrameGeometry, ObjectGeometry};
+use crate::mistakes;
+use scene::mutants::Mutants;
 
 /// Counts of lighting-equation evaluations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -82,6 +84,11 @@ pub struct LitShader<T: Real> {
     per_face: Vec<Vec<Components<T>>>,
     /// The counts of the caches' construction.
     pub cache_counts: ShadingCounts,
+    /// The catalogue's mistake evaluated instead of the contract (`crate::mistakes`).
+    mistake: Mutants,
+    /// Per object, the vertex normals the mistake interpolates instead of the contract's
+    /// `view_normals` (empty: the contract's).
+    normals: Vec<Vec<DVec3>>,
 }
 
 #[inline]
@@ -95,28 +102,39 @@ fn out<T: Real>(v: V3<T>) -> [f64; 3] {
 }
 
 impl<T: Real> LitShader<T> {
-    /// The shader of `lighting` for the lit objects `lit` of `geometry`.
-    pub fn new(scene: &Scene, lighting: &Lighting, geometry: &FrameGeometry, lit: &[usize]) -> Self {
+    /// The shader of `lighting` for the lit objects `lit` of `geometry`, with `mistake` of the
+    /// catalogue instead of the contract where it changes the equation or its inputs.
+    pub fn new(scene: &Scene, lighting: &Lighting, geometry: &FrameGeometry, lit: &[usize], mistake: Mutants) -> Self {
         let mut s = Self {
             shading: lighting.shading,
             material: lighting.shading_material(),
-            lights: lighting.shading_lights(&scene.camera.view_from_world()),
+            lights: mistakes::shading_lights(lighting, &scene.camera.view_from_world(), mistake),
             settings: lighting.shading_settings(),
             per_vertex: vec![vec![]; scene.objects.len()],
             per_face: vec![vec![]; scene.objects.len()],
             cache_counts: ShadingCounts::default(),
+            mistake,
+            normals: vec![vec![]; scene.objects.len()],
         };
+        for &i in lit {
+            let Some(g) = &geometry.objects[i] else { continue };
+            let object_normals = &scene.meshes[scene.objects[i].mesh].mesh.normals;
+            if let Some(n) = mistakes::vertex_normals(mistake, &scene.view_from_object(i).0, object_normals, &g.view_normals) {
+                s.normals[i] = n;
+            }
+        }
         let spot = if s.settings.spot == SpotModel::Off { 0 } else { s.lights.len() as u64 };
         for &i in lit {
             let Some(g) = &geometry.objects[i] else { continue };
             match s.shading {
                 Shading::Phong => {}
                 Shading::Gouraud => {
+                    let normals = if s.normals[i].is_empty() { &g.view_normals } else { &s.normals[i] };
                     s.per_vertex[i] = g
                         .view_positions
                         .iter()
-                        .zip(&g.view_normals)
-                        .map(|(p, n)| light_components(v3(*p), v3(*n), &s.material, &s.lights, &s.settings))
+                        .zip(normals)
+                        .map(|(p, n)| mistakes::light_components(v3(*p), v3(*n), &s.material, &s.lights, &s.settings, mistake))
                         .collect();
                     s.cache_counts.gouraud_vertices += g.view_positions.len() as u64;
                     s.cache_counts.spot_evaluations += spot * g.view_positions.len() as u64;
@@ -124,8 +142,9 @@ impl<T: Real> LitShader<T> {
                 Shading::Flat => {
                     s.per_face[i] = (0..g.indices.len())
                         .map(|t| {
-                            let (centroid, normal) = flat_face_inputs(g.triangle(t).map(v3::<T>));
-                            light_components(centroid, normal, &s.material, &s.lights, &s.settings)
+                            let n0 = v3::<T>(g.view_normals[g.indices[t][0] as usize]);
+                            let (centroid, normal) = mistakes::flat_inputs(g.triangle(t).map(v3::<T>), n0, mistake);
+                            mistakes::light_components(centroid, normal, &s.material, &s.lights, &s.settings, mistake)
                         })
                         .collect();
                     s.cache_counts.flat_faces += g.indices.len() as u64;
@@ -146,7 +165,14 @@ impl<T: Real> LitShader<T> {
                 if self.settings.spot != SpotModel::Off {
                     counts.spot_evaluations += self.lights.len() as u64;
                 }
-                light_components(v3(p), v3(g.interpolated_normal(tri, b)), &self.material, &self.lights, &self.settings)
+                let n = match &self.normals[g.object] {
+                    n if n.is_empty() => g.interpolated_normal(tri, b),
+                    n => {
+                        let [i0, i1, i2] = g.indices[tri].map(|i| i as usize);
+                        n[i0] * b[0] + n[i1] * b[1] + n[i2] * b[2]
+                    }
+                };
+                mistakes::light_components(v3(p), v3(n), &self.material, &self.lights, &self.settings, self.mistake)
             }
             Shading::Gouraud => {
                 let c = &self.per_vertex[g.object];
@@ -162,7 +188,7 @@ impl<T: Real> LitShader<T> {
     pub fn shade(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> [f64; 3] {
         let c = self.components(g, tri, b, p, counts);
         let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
-        out(combine_components(&c, d, T::from_f64(maps.specular)))
+        out(mistakes::combine(&c, d, T::from_f64(maps.specular), self.shading, self.mistake))
     }
 }
 

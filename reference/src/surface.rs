@@ -36,13 +36,24 @@ pub(crate) struct Surfaces<'a> {
     pub(crate) view: View,
     /// The depth view's range (read from every vertex: only for the view that shows it).
     pub(crate) depth_range: [f64; 2],
+    /// Glass texels with alpha below this are discarded (`None`: none is).
+    alpha_threshold: Option<f64>,
 }
 
 impl<'a> Surfaces<'a> {
-    /// The surfaces of `scene` with `materials` and `shader`, seen by `camera` in `view`.
-    pub(crate) fn new(scene: &Scene, materials: &'a [ObjectMaterial], shader: Option<&'a Shader>, textures: &'a [Texture], camera: &'a RayCamera, view: View) -> Self {
+    /// The surfaces of `scene` with `materials` and `shader`, seen by `camera` in `view`, glass
+    /// discarded below `alpha_threshold`.
+    pub(crate) fn new(
+        scene: &Scene,
+        materials: &'a [ObjectMaterial],
+        shader: Option<&'a Shader>,
+        textures: &'a [Texture],
+        camera: &'a RayCamera,
+        view: View,
+        alpha_threshold: Option<f64>,
+    ) -> Self {
         let depth_range = if view == View::Depth { view::depth_range(scene) } else { [0.0, 1.0] };
-        Self { materials, shader, textures, camera, view, depth_range }
+        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold }
     }
 
     /// The colour of the surface `h`, seen along `dir` from pixel `pixel` (`centred`: through
@@ -110,7 +121,7 @@ impl<'a> Surfaces<'a> {
             ObjectMaterial::Unlit { color, texture: Some(t) } => {
                 let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, st), st);
                 let a = s[3] * color[3];
-                (a >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64).then_some(([s[0] * color[0], s[1] * color[1], s[2] * color[2]], a))
+                self.alpha_threshold.is_none_or(|min| a >= min).then_some(([s[0] * color[0], s[1] * color[1], s[2] * color[2]], a))
             }
             ObjectMaterial::Unlit { color, texture: None } => Some(([color[0], color[1], color[2]], color[3])),
             // Glass is unlit (the scene file refuses lit glass).

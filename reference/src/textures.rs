@@ -185,6 +185,8 @@ pub struct AlphaTest {
     pub texture: usize,
     /// Factor on the texture's alpha (the unlit colour's alpha; 1 for diffuse maps).
     pub scale: f64,
+    /// Alpha below this is discarded (the contract's 0.3, `ALPHA_DISCARD_THRESHOLD`).
+    pub threshold: f64,
 }
 
 impl AlphaTest {
@@ -210,6 +212,6 @@ impl AlphaTest {
         context.textures.set(work);
         let p = &context.rays;
         let lane = (c.ray_id & LANE_MASK) as usize;
-        self.alpha(&self.camera, tri, p.view_dirs[lane], p.pixels[lane], p.centred) >= scene::shading::ALPHA_DISCARD_THRESHOLD as f64
+        self.alpha(&self.camera, tri, p.view_dirs[lane], p.pixels[lane], p.centred) >= self.threshold
     }
 }

@@ -17,6 +17,7 @@ use crate::embree::{self, RayHit16};
 use crate::film::Color;
 use crate::geometry::{FilterContext, FrameGeometry, GeomInfo, ObjectGeometry, TracedScene};
 use crate::glass::{Candidate, GlassHit};
+use crate::mistakes::PassMistakes;
 use crate::surface::Surfaces;
 use crate::PACKET;
 
@@ -88,6 +89,8 @@ pub(crate) struct Tracer<'a> {
     pub(crate) clear: Color,
     /// Whether a sample's normal is used (the layers, the normals view).
     pub(crate) keep_normal: bool,
+    /// The mistake's changes of pass logic (none for the contract).
+    pub(crate) mistakes: PassMistakes,
 }
 
 /// `v` as f32, rounded up (so a `tfar` from an f64 depth never cuts a hit the exact test keeps).
@@ -102,7 +105,7 @@ pub(crate) fn f32_up(v: f64) -> f32 {
 
 impl<'a> Tracer<'a> {
     /// The tracer of `scene`'s frame: its effects, geometry and surfaces.
-    pub(crate) fn new(scene: &'a Scene, effects: &'a Effects, geometry: &'a FrameGeometry, surfaces: Surfaces<'a>, keep_normal: bool) -> Self {
+    pub(crate) fn new(scene: &'a Scene, effects: &'a Effects, geometry: &'a FrameGeometry, surfaces: Surfaces<'a>, keep_normal: bool, mistakes: PassMistakes) -> Self {
         let cam = &geometry.camera;
         let c = scene.clear_color;
         Self {
@@ -115,6 +118,7 @@ impl<'a> Tracer<'a> {
             far: f32_up(cam.far),
             clear: Color::opaque([c[0], c[1], c[2]]),
             keep_normal,
+            mistakes,
         }
     }
 

@@ -11,6 +11,7 @@ pub mod cli;
 pub mod effects;
 pub mod file;
 pub mod lighting;
+pub mod mutants;
 pub mod mesh;
 pub mod model;
 pub mod output;

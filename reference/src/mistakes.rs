@@ -1,0 +1,257 @@
+//! The catalogue's mistakes (`scene::mutants`) as alternative evaluations of the reference's
+//! shading and pass logic: `Settings::mistakes` renders "the contract with mistake M", which
+//! `compare explain` compares with a wrong frame to name the mistake behind it.
+//!
+//! Each mistake is written here as the realtime renderer's injection makes it (the `MUTANT`
+//! branches of its WGSL, or its plan's changed state and draw order), in the reference's terms:
+//!
+//! - **the lighting equation** ([`light_components`], [`shading_lights`], [`combine`]): the
+//!   same sum as `scene::shading::light_components`, with the one term, factor or input the
+//!   mistake changes; without a mistake of the equation, `scene::shading`'s own functions run;
+//! - **the normals and faces** ([`vertex_normals`], [`flat_inputs`]): what Phong, Gouraud and
+//!   Flat are fed;
+//! - **the alpha test** ([`alpha_threshold`]) and **the halo meshes** ([`inflated`]);
+//! - **pass logic** (the passes read [`PassMistakes`]): depth tests, stencil bits, culling,
+//!   blending and draw order.
+//!
+//! Mistakes combine (a [`Mutants`] set: `compare explain` tries pairs). Every mistake of the
+//! catalogue is evaluated (none is left out): the catalogue holds no
+//! mistake that only a rasterizer can make, such as a depth-buffer format.
+
+use glam::{DMat4, DVec3};
+
+use scene::mutants::Mutants;
+use scene::shading::{
+    blinn_specular, diffuse_factor, flat_face_inputs, phong_specular, reflect, safe_normalize, safe_pow, spot_direct3d_outer, spot_factor, spot_smoothstep,
+    Components, ShadingLight, ShadingMaterial, ShadingSettings,
+};
+use scene::{Lighting, Mesh, Real, Shading, SpotModel, V3};
+
+use scene::mutants::Mutant::*;
+
+/// Whether `m` changes the lighting equation's sum itself (not only its inputs).
+fn in_equation(m: Mutants) -> bool {
+    [NormalizeBeforeRaster, D3dGated, OpenglNoExponent, BlinnHalfUnnormalized, SpecularWithoutNdotl, NoGlobalAmbient, AmbientNotSpotted, Shininess90pct, NoEmission]
+        .iter()
+        .any(|&x| m.has(x))
+}
+
+/// The spot factor of one light with mistake `m` (`l` from the point to the light).
+fn spot<T: Real>(l: V3<T>, light: &ShadingLight<T>, s: &ShadingSettings<T>, m: Mutants) -> T {
+    let cos_gamma = l.dot(light.spot_axis);
+    match s.spot {
+        // The cone's edge kept, the exponent forgotten.
+        SpotModel::OpenGl if m.has(OpenglNoExponent) => {
+            if cos_gamma <= s.cos_cutoff {
+                T::ZERO
+            } else {
+                T::ONE
+            }
+        }
+        // The smoothstep evaluated only inside the inner cone: a hard disc.
+        SpotModel::Direct3D if m.has(D3dGated) => {
+            if cos_gamma <= s.cos_cutoff {
+                T::ZERO
+            } else {
+                spot_smoothstep(spot_direct3d_outer(s.cos_cutoff, s.spot_exponent), s.cos_cutoff, cos_gamma)
+            }
+        }
+        _ => spot_factor(l, light, s),
+    }
+}
+
+/// The highlight of one light with mistake `m`.
+fn specular<T: Real>(n: V3<T>, l: V3<T>, o: V3<T>, shininess: T, blinn: bool, m: Mutants) -> T {
+    let (gated, unnormalized) = (!m.has(SpecularWithoutNdotl), m.has(BlinnHalfUnnormalized));
+    if gated && !unnormalized {
+        return if blinn { blinn_specular(n, l, o, shininess) } else { phong_specular(n, l, o, shininess) };
+    }
+    // The N·L gate left out, or Blinn's half vector not normalized.
+    if gated && n.dot(l) <= T::ZERO {
+        return T::ZERO;
+    }
+    let cos = match (blinn, unnormalized) {
+        (true, true) => (l + o).dot(n),
+        (true, false) => safe_normalize(l + o).dot(n),
+        (false, _) => reflect(-l, n).dot(o),
+    };
+    safe_pow(cos.max(T::ZERO), shininess)
+}
+
+/// `scene::shading::light_components` with mistake `m` (the contract's own function where `m`
+/// does not change the sum).
+pub fn light_components<T: Real>(p: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, lights: &[ShadingLight<T>], s: &ShadingSettings<T>, m: Mutants) -> Components<T> {
+    if !in_equation(m) {
+        return scene::shading::light_components(p, n, mat, lights, s);
+    }
+    // Interpolated normals used as they arrive, never renormalized.
+    let n = if m.has(NormalizeBeforeRaster) { n } else { safe_normalize(n) };
+    let o = safe_normalize(-p);
+    let shininess = if m.has(Shininess90pct) { T::from_f64(0.9) * mat.shininess } else { mat.shininess };
+    let mut c = Components {
+        emission: if m.has(NoEmission) { V3::ZERO } else { mat.emission },
+        ambient: if m.has(NoGlobalAmbient) { V3::ZERO } else { mat.ambient.mul_elem(s.global_ambient) },
+        diffuse: V3::ZERO,
+        specular: V3::ZERO,
+    };
+    for light in lights {
+        let l = safe_normalize(light.position - p);
+        let f = spot(l, light, s, m);
+        let spec = specular(n, l, o, shininess, s.blinn, m);
+        let ambient_spot = if m.has(AmbientNotSpotted) { T::ONE } else { f };
+        c.ambient = c.ambient + mat.ambient.mul_elem(light.ambient).scale(ambient_spot);
+        c.diffuse = c.diffuse + mat.diffuse.mul_elem(light.diffuse).scale(f * diffuse_factor(n, l));
+        c.specular = c.specular + mat.specular.mul_elem(light.specular).scale(f * spec);
+    }
+    c
+}
+
+/// The lights in view space with mistake `m`: the spot axis without its minus, or positions
+/// and axes left in world space.
+pub fn shading_lights<T: Real>(lighting: &Lighting, view_from_world: &DMat4, m: Mutants) -> Vec<ShadingLight<T>> {
+    let mut lights = lighting.shading_lights::<T>(view_from_world);
+    let spotted = lighting.spot != SpotModel::Off;
+    for (light, l) in lights.iter_mut().zip(&lighting.lights) {
+        let axis = |d: DVec3| V3::from_f64(safe_normalize(V3::<f64>::from_f64(d.to_array())).to_f64());
+        if m.has(SpotDirNotNegated) && spotted {
+            light.spot_axis = axis(view_from_world.transform_vector3(l.spot_direction()));
+        }
+        if m.has(WorldSpaceLights) {
+            light.position = V3::from_f64(l.position);
+            if spotted {
+                light.spot_axis = axis(if m.has(SpotDirNotNegated) { l.spot_direction() } else { -l.spot_direction() });
+            }
+        }
+    }
+    lights
+}
+
+/// The final colour from the components and the maps, with mistake `m` of shading model
+/// `shading` (the contract's `emission + (ambient + diffuse)·D + specular·S` otherwise).
+pub fn combine<T: Real>(c: &Components<T>, d: V3<T>, s: T, shading: Shading, m: Mutants) -> V3<T> {
+    // One summed colour per vertex: the fragment can only scale all of it by the map.
+    if m.has(GouraudOneColour) && shading == Shading::Gouraud {
+        return (c.emission + c.ambient + c.diffuse + c.specular).mul_elem(d);
+    }
+    let s = if m.has(SpecularMapIgnored) { T::ONE } else { s };
+    let specular = if m.has(DiffuseMapOnSpecular) { c.specular.scale(s).mul_elem(d) } else { c.specular.scale(s) };
+    let emission = if m.has(DiffuseMapOnEmission) { c.emission.mul_elem(d) } else { c.emission };
+    emission + (c.ambient + c.diffuse).mul_elem(d) + specular
+}
+
+/// The view-space vertex normals the lit shader interpolates, when mistake `m` changes them
+/// (`None`: the contract's `normal_matrix · n`, unnormalized): the model-view 3×3 instead of
+/// the normal matrix, or the normal matrix's result normalized per vertex.
+pub fn vertex_normals(m: Mutants, view_from_object: &DMat4, object_normals: &[[f32; 3]], contract: &[DVec3]) -> Option<Vec<DVec3>> {
+    let transformed: Vec<DVec3> = if m.has(NoNormalMatrix) {
+        object_normals.iter().map(|n| view_from_object.transform_vector3(DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64))).collect()
+    } else if m.has(NormalizeBeforeRaster) {
+        contract.to_vec()
+    } else {
+        return None;
+    };
+    Some(if m.has(NormalizeBeforeRaster) { transformed.into_iter().map(normalized).collect() } else { transformed })
+}
+
+fn normalized(n: DVec3) -> DVec3 {
+    DVec3::from(safe_normalize(V3::<f64>::from_f64(n.to_array())).to_f64())
+}
+
+/// Where Flat shading evaluates a face (its view-space corners `v`, the normal-matrix normal
+/// `n0` of its first vertex) with mistake `m`: the centroid and face normal, or the first
+/// vertex's position or normal instead.
+pub fn flat_inputs<T: Real>(v: [V3<T>; 3], n0: V3<T>, m: Mutants) -> (V3<T>, V3<T>) {
+    let (centroid, normal) = flat_face_inputs(v);
+    let p = if m.has(FlatVertex0NotCentroid) { v[0] } else { centroid };
+    (p, if m.has(FlatFirstVertexNormal) { safe_normalize(n0) } else { normal })
+}
+
+/// The alpha below which a texel is discarded with mistake `m` (`None`: nothing is).
+pub fn alpha_threshold(m: Mutants) -> Option<f64> {
+    if m.has(NoAlphaDiscard) {
+        None
+    } else if m.has(AlphaThreshold05) {
+        Some(0.5)
+    } else {
+        Some(scene::shading::ALPHA_DISCARD_THRESHOLD as f64)
+    }
+}
+
+/// The halo mesh of `mesh` inflated by `thickness` with mistake `m`: along the normal as
+/// stored, or by 1.2 times the thickness (the contract: `Mesh::inflated`).
+pub fn inflated(mesh: &Mesh, thickness: f32, m: Mutants) -> Mesh {
+    let thickness = if m.has(HaloThickness012) { 1.2 * thickness } else { thickness };
+    if !m.has(HaloNormalUnnormalized) {
+        return mesh.inflated(thickness);
+    }
+    let mut out = mesh.clone();
+    for (p, n) in out.positions.iter_mut().zip(&mesh.normals) {
+        for k in 0..3 {
+            p[k] += n[k] * thickness;
+        }
+    }
+    out
+}
+
+/// The mistakes of pass logic, as the passes read them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PassMistakes {
+    /// Enemies' halos with depth test always (`enemy-depth-always`).
+    pub enemy_halo_always: bool,
+    /// The ally's halo with depth test less (`ally-depth-less`).
+    pub ally_halo_less: bool,
+    /// The ally's halo object keeps the stencil on depth failure (`ally-no-write-on-depth-fail`).
+    pub ally_keeps_on_depth_fail: bool,
+    /// Every halo object and halo on bit 0 (`one-stencil-bit`).
+    pub one_stencil_bit: bool,
+    /// Halos drawn before the glass (`halos-before-glass`).
+    pub halos_before_glass: bool,
+    /// Glass writes depth (`glass-writes-depth`).
+    pub glass_writes_depth: bool,
+    /// Glass back faces culled (`glass-culls-back`).
+    pub glass_culls_back: bool,
+    /// Glass blended additively (`glass-blend-additive`).
+    pub glass_additive: bool,
+    /// Glass drawn before the opaque objects (`glass-before-opaque`).
+    pub glass_first: bool,
+}
+
+impl PassMistakes {
+    /// The pass logic the mistakes `m` change.
+    pub fn of(m: Mutants) -> Self {
+        PassMistakes {
+            enemy_halo_always: m.has(EnemyDepthAlways),
+            ally_halo_less: m.has(AllyDepthLess),
+            ally_keeps_on_depth_fail: m.has(AllyNoWriteOnDepthFail),
+            one_stencil_bit: m.has(OneStencilBit),
+            halos_before_glass: m.has(HalosBeforeGlass),
+            glass_writes_depth: m.has(GlassWritesDepth),
+            glass_culls_back: m.has(GlassCullsBack),
+            glass_additive: m.has(GlassBlendAdditive),
+            glass_first: m.has(GlassBeforeOpaque),
+        }
+    }
+
+    /// The stencil bit a halo object or halo of bit `bit` uses.
+    pub fn bit(&self, bit: u32) -> u32 {
+        if self.one_stencil_bit {
+            0
+        } else {
+            bit
+        }
+    }
+
+    /// Whether a halo (`ally` or enemy) is depth-tested against the passes-1–2 depth.
+    pub fn halo_depth_tested(&self, ally: bool) -> bool {
+        if ally {
+            self.ally_halo_less
+        } else {
+            !self.enemy_halo_always
+        }
+    }
+
+    /// Whether a halo object sets its bit where it is hidden (replace on depth failure).
+    pub fn marks_hidden(&self, ally: bool) -> bool {
+        ally && !self.ally_keeps_on_depth_fail
+    }
+}
