@@ -16,6 +16,7 @@ use realtime::viewer::panels::SetError;
 use realtime::viewer::Extension;
 use scene::{Image, Scene, View};
 
+use crate::explain::{ExplainError, Explanation};
 use crate::images::Comparison;
 use crate::maps;
 use crate::masks::Masks;
@@ -120,6 +121,12 @@ pub struct ReferencePanel {
     export: Option<PathBuf>,
     /// The state whose render failed (not tried again until the state changes).
     failed: Option<String>,
+    /// "Explain" asked for the current frame.
+    explain_now: bool,
+    /// `compare explain` of a state's realtime frame, in flight.
+    explaining: Option<(String, JoinHandle<Result<Explanation, ExplainError>>)>,
+    /// The last explanation, and the state it explains.
+    explanation: Option<(String, Explanation)>,
 }
 
 impl Default for ReferencePanel {
@@ -139,6 +146,9 @@ impl Default for ReferencePanel {
             message: None,
             export: None,
             failed: None,
+            explain_now: false,
+            explaining: None,
+            explanation: None,
         }
     }
 }
@@ -215,6 +225,75 @@ impl ReferencePanel {
                 self.message = Some("failed: the render thread panicked".into());
                 self.failed = Some(job.key);
             }
+        }
+    }
+
+    /// Starts "Explain" on the current realtime frame (colour view, reference done), and
+    /// collects the explanation when its thread is done.
+    fn update_explain(&mut self, scene: &Scene, view: View) {
+        if let Some((key, handle)) = self.explaining.take_if(|(_, h)| h.is_finished()) {
+            match handle.join() {
+                Ok(Ok(e)) => self.explanation = Some((key, e)),
+                Ok(Err(e)) => self.message = Some(format!("explain failed: {e}")),
+                Err(_) => self.message = Some("explain failed: its thread panicked".into()),
+            }
+        }
+        if !self.explain_now {
+            return;
+        }
+        if view != View::Color {
+            self.explain_now = false;
+            self.message = Some(format!("explain: the colour view only (this is the {view} view)"));
+            return;
+        }
+        // Asked before the reference of this view is done: it starts once it is.
+        let Some(d) = self.done.clone().filter(|_| self.current && self.explaining.is_none()) else { return };
+        self.explain_now = false;
+        let (key, scene) = (d.key.clone(), scene.clone());
+        self.explaining = Some((
+            key,
+            std::thread::spawn(move || {
+                let frame = crate::frame::Frame::from_image(&d.realtime);
+                let label = PathBuf::from("the realtime frame");
+                crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, floor: None, out: None, progress: &mut |_, _, _| {} })
+            }),
+        ));
+    }
+
+    /// The explanation of the current view, if one is done.
+    pub fn explanation(&self) -> Option<&Explanation> {
+        self.explanation.as_ref().filter(|(k, _)| self.current && self.done.as_ref().is_some_and(|d| &d.key == k)).map(|(_, e)| e)
+    }
+
+    fn explain_ui(&mut self, ui: &mut egui::Ui) {
+        ui.separator();
+        let can = self.current && self.explaining.is_none();
+        let hint = "Which mistake of the catalogue explains the realtime frame: the reference renders the contract and each mistake that applies, best match first (compare explain)";
+        ui.horizontal(|ui| {
+            if ui.add_enabled(can, egui::Button::new("Explain")).on_hover_text(hint).clicked() {
+                self.explain_now = true;
+            }
+            if self.explaining.is_some() {
+                ui.spinner();
+                ui.label("explaining…");
+            }
+        });
+        if let Some(e) = self.explanation() {
+            let verdict = if e.explained { "closest" } else { "no hypothesis reaches the noise floor; closest" };
+            let tied = if e.tied.is_empty() { String::new() } else { format!(" (tied with {})", e.tied.join(", ")) };
+            ui.label(format!("{verdict}: {}{tied}", e.closest));
+            egui::Grid::new("explain").striped(true).show(ui, |ui| {
+                ui.label("hypothesis");
+                ui.label("FLIP");
+                ui.label("interior");
+                ui.end_row();
+                for h in e.hypotheses.iter().take(5) {
+                    ui.label(h.name.as_str());
+                    ui.label(format!("{:.5}", h.flip_mean));
+                    ui.label(format!("{:.2} %", h.interior_within_tolerance * 100.0));
+                    ui.end_row();
+                }
+            });
         }
     }
 
@@ -321,6 +400,7 @@ impl Extension for ReferencePanel {
                 self.message = Some(e.to_string());
             }
         }
+        self.update_explain(scene, view);
     }
 
     fn ui(&mut self, ui: &mut egui::Ui) {
@@ -363,6 +443,7 @@ impl Extension for ReferencePanel {
                 Self::readout_ui(ui, &d, p);
             }
         }
+        self.explain_ui(ui);
     }
 
     fn display(&self) -> Option<(u64, &Image)> {
@@ -388,13 +469,44 @@ impl Extension for ReferencePanel {
             "auto" => self.auto = realtime::viewer::panels::parse_bool(value)?,
             "render" => self.render_now = true,
             "export" => self.export = Some(PathBuf::from(value.trim())),
-            _ => return Err(SetError::NoPanelField { panel: "reference", field: field.to_string(), fields: "display, auto, render, export" }),
+            "explain" => self.explain_now = true,
+            _ => return Err(SetError::NoPanelField { panel: "reference", field: field.to_string(), fields: "display, auto, render, export, explain" }),
         }
         Ok(())
     }
 
     fn busy(&self) -> bool {
         // Also busy while a render is wanted but not started yet (the scene must hold still).
-        self.job.is_some() || self.render_now || (self.auto && !self.current && self.failed != self.seen)
+        self.job.is_some() || self.render_now || (self.auto && !self.current && self.failed != self.seen) || self.explain_now || self.explaining.is_some()
+    }
+}
+
+#[cfg(test)]
+mod explain_tests {
+    use super::*;
+
+    /// "Explain" on the panel explains the realtime frame of the current view: asked before the
+    /// reference is done, it waits for it, and a clean frame is explained by the contract.
+    #[test]
+    fn explain_button_explains_the_current_frame() {
+        let renderer = realtime::Renderer::new_headless().unwrap();
+        let mut scene = scene::load(&scene::assets_dir().join("scenes/lighting.toml")).unwrap();
+        scene::Overrides { size: Some([200, 200]), ..Default::default() }.apply(&mut scene).unwrap();
+        let mut panel = ReferencePanel::new();
+        panel.set("explain", "").unwrap();
+        let start = Instant::now();
+        while panel.busy() {
+            panel.update(&renderer, &scene, View::Color);
+            assert!(start.elapsed().as_secs() < 120, "explain did not finish");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let e = panel.explanation().expect("an explanation of the current view");
+        assert_eq!(e.closest, "contract");
+        assert!(e.hypotheses.len() > 5, "the lighting scene's mistakes were tried");
+        // Another view of the scene: the explanation is not of it.
+        let mut moved = scene.clone();
+        moved.size = [160, 160];
+        panel.update(&renderer, &moved, View::Color);
+        assert!(panel.explanation().is_none());
     }
 }
