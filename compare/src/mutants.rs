@@ -1,5 +1,5 @@
 //! `compare mutants`: does the gate catch real bugs? Each mistake of the realtime renderer's
-//! catalogue (`realtime::mutants`) is injected in turn, the gated report's cases are rendered
+//! catalogue (`scene::mutants`, injected as `realtime::mutants` says) is injected in turn, the gated report's cases are rendered
 //! with it against the clean reference, and the gate's verdict is recorded — as mutation
 //! testing measures a test suite.
 //!
