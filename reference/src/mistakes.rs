@@ -255,3 +255,129 @@ impl PassMistakes {
         ally && !self.ally_keeps_on_depth_fail
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Each alternative evaluation against values worked out here from what the mistake does
+    //! (not from the contract's functions), and the contract left alone without a mistake.
+    use super::*;
+    use scene::mutants::Mutant;
+
+    type V = V3<f64>;
+
+    fn one(m: Mutant) -> Mutants {
+        Mutants::from(m)
+    }
+
+    fn material() -> ShadingMaterial<f64> {
+        ShadingMaterial { emission: V::splat(0.1), ambient: V::splat(0.2), diffuse: V::splat(0.5), specular: V::splat(0.4), shininess: 10.0 }
+    }
+
+    fn light(position: V, axis: V) -> ShadingLight<f64> {
+        ShadingLight { ambient: V::splat(0.3), diffuse: V::splat(1.0), specular: V::splat(1.0), position, spot_axis: axis }
+    }
+
+    fn settings(spot: SpotModel) -> ShadingSettings<f64> {
+        ShadingSettings { global_ambient: V::splat(0.2), blinn: false, spot, spot_exponent: 2.0, cos_cutoff: (20f64).to_radians().cos() }
+    }
+
+    #[test]
+    fn without_a_mistake_the_contract_runs() {
+        let (p, n) = (V::new(0.1, -0.2, -3.0), V::new(0.2, 0.3, 1.0));
+        let lights = [light(V::new(1.0, 2.0, 0.0), V::new(0.3, 0.6, 0.7))];
+        for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
+            let s = settings(spot);
+            let want = scene::shading::light_components(p, n, &material(), &lights, &s);
+            assert_eq!(light_components(p, n, &material(), &lights, &s, Mutants::NONE), want);
+        }
+    }
+
+    #[test]
+    fn terms_left_out_or_changed() {
+        // A point lit head-on by a light on its normal, seen along the normal: N·L = 1, R·O = 1.
+        let (p, n) = (V::new(0.0, 0.0, -2.0), V::new(0.0, 0.0, 1.0));
+        let lights = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
+        let s = settings(SpotModel::Off);
+        let c = |m| light_components(p, n, &material(), &lights, &s, one(m));
+        // emission 0.1; ambient 0.2·0.2 + 0.2·0.3 = 0.1; diffuse 0.5; specular 0.4.
+        assert!((c(Mutant::NoEmission).emission.x - 0.0).abs() < 1e-15);
+        assert!((c(Mutant::NoGlobalAmbient).ambient.x - 0.06).abs() < 1e-15, "only the light's 0.2·0.3");
+        assert!((c(Mutant::Shininess90pct).specular.x - 0.4).abs() < 1e-12, "1^9 is still 1 head-on");
+        // A light just below the surface's plane (N·L < 0) with the eye on the reflection's
+        // side: p = (0, 2, −0.2), light at p + (0, 1, −0.1). L = (0, 1, −0.1)/√1.01,
+        // reflect(−L, N) = (0, −1, −0.1)/√1.01, O = (0, −2, 0.2)/√4.04, R·O = 1.98/2.02.
+        let p = V::new(0.0, 2.0, -0.2);
+        let below = [light(V::new(0.0, 3.0, -0.3), V::new(0.0, 0.0, 1.0))];
+        let contract = light_components(p, n, &material(), &below, &s, Mutants::NONE);
+        let wrong = light_components(p, n, &material(), &below, &s, one(Mutant::SpecularWithoutNdotl));
+        assert_eq!(contract.specular.x, 0.0, "no highlight where N·L ≤ 0");
+        assert!((wrong.specular.x - 0.4 * (1.98f64 / 2.02).powf(10.0)).abs() < 1e-12, "{}", wrong.specular.x);
+        assert_eq!(wrong.diffuse.x, 0.0, "the diffuse term stays clamped");
+    }
+
+    #[test]
+    fn spot_mistakes_follow_their_description() {
+        let s = |spot| ShadingSettings { spot_exponent: 2.0, ..settings(spot) };
+        let axis = V::new(0.0, 0.0, 1.0);
+        let l_at = |deg: f64| V::new(deg.to_radians().sin(), 0.0, deg.to_radians().cos());
+        let lt = light(V::ZERO, axis);
+        // OpenGL without the exponent: 1 anywhere inside the 20° cone, 0 outside.
+        assert_eq!(spot(l_at(10.0), &lt, &s(SpotModel::OpenGl), one(Mutant::OpenglNoExponent)), 1.0);
+        assert_eq!(spot(l_at(25.0), &lt, &s(SpotModel::OpenGl), one(Mutant::OpenglNoExponent)), 0.0);
+        // Direct3D gated by the inner cone: 0 in the band (21°, inside the outer cone
+        // cos20°^(1.01 + 1) ≈ cos 28.6°), where the annex's factor is strictly between 0 and 1.
+        let cos_d: f64 = (20f64).to_radians().cos();
+        let outer = cos_d.powf(2.01);
+        let x = (21f64).to_radians().cos();
+        let t = ((x - outer) / (cos_d - outer)).clamp(0.0, 1.0);
+        let annex = t * t * (3.0 - 2.0 * t);
+        assert!(annex > 0.0 && annex < 1.0);
+        assert!((spot(l_at(21.0), &lt, &s(SpotModel::Direct3D), Mutants::NONE) - annex).abs() < 1e-12);
+        assert_eq!(spot(l_at(21.0), &lt, &s(SpotModel::Direct3D), one(Mutant::D3dGated)), 0.0);
+        assert_eq!(spot(l_at(10.0), &lt, &s(SpotModel::Direct3D), one(Mutant::D3dGated)), 1.0);
+    }
+
+    #[test]
+    fn maps_combined_wrongly() {
+        let c = Components { emission: V::splat(0.1), ambient: V::splat(0.2), diffuse: V::splat(0.3), specular: V::splat(0.4) };
+        let (d, sm) = (V::splat(0.5), 0.25);
+        let f = |m| combine(&c, d, sm, Shading::Phong, one(m)).x;
+        assert!((combine(&c, d, sm, Shading::Phong, Mutants::NONE).x - (0.1 + 0.5 * 0.5 + 0.4 * 0.25)).abs() < 1e-15);
+        assert!((f(Mutant::SpecularMapIgnored) - (0.1 + 0.25 + 0.4)).abs() < 1e-15);
+        assert!((f(Mutant::DiffuseMapOnSpecular) - (0.1 + 0.25 + 0.4 * 0.25 * 0.5)).abs() < 1e-15);
+        assert!((f(Mutant::DiffuseMapOnEmission) - (0.05 + 0.25 + 0.1)).abs() < 1e-15);
+        assert!((combine(&c, d, sm, Shading::Gouraud, one(Mutant::GouraudOneColour)).x - 1.0 * 0.5).abs() < 1e-15);
+        assert!((combine(&c, d, sm, Shading::Phong, one(Mutant::GouraudOneColour)).x - 0.45).abs() < 1e-15, "Gouraud's alone");
+    }
+
+    #[test]
+    fn alpha_and_halo_meshes() {
+        assert_eq!(alpha_threshold(Mutants::NONE), Some(0.3f32 as f64));
+        assert_eq!(alpha_threshold(one(Mutant::AlphaThreshold05)), Some(0.5));
+        assert_eq!(alpha_threshold(one(Mutant::NoAlphaDiscard)), None);
+        let (mut mesh, _) = Mesh::parse_obj(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n".as_slice()).unwrap();
+        // Normals as stored may be of any length (a mesh built in code, a loader that does not
+        // normalize).
+        for n in &mut mesh.normals {
+            *n = [0.0, 0.0, 2.0];
+        }
+        let z = |m: Mutants| inflated(&mesh, 0.1, m).positions[0][2];
+        assert!((z(Mutants::NONE) - 0.1).abs() < 1e-7, "along the unit normal");
+        assert!((z(one(Mutant::HaloThickness012)) - 0.12).abs() < 1e-7);
+        assert!((z(one(Mutant::HaloNormalUnnormalized)) - 0.2).abs() < 1e-7, "along the stored normal of length 2");
+    }
+
+    #[test]
+    fn pass_logic() {
+        let none = PassMistakes::of(Mutants::NONE);
+        assert_eq!(none, PassMistakes::default());
+        assert!(none.halo_depth_tested(false) && !none.halo_depth_tested(true) && none.marks_hidden(true) && !none.marks_hidden(false));
+        assert_eq!(none.bit(3), 3);
+        assert!(!PassMistakes::of(one(Mutant::EnemyDepthAlways)).halo_depth_tested(false));
+        assert!(PassMistakes::of(one(Mutant::AllyDepthLess)).halo_depth_tested(true));
+        assert!(!PassMistakes::of(one(Mutant::AllyNoWriteOnDepthFail)).marks_hidden(true));
+        assert_eq!(PassMistakes::of(one(Mutant::OneStencilBit)).bit(3), 0);
+        let both = PassMistakes::of(Mutants::of(&[Mutant::GlassWritesDepth, Mutant::GlassBlendAdditive]));
+        assert!(both.glass_writes_depth && both.glass_additive && !both.glass_first);
+    }
+}
