@@ -404,15 +404,15 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
     };
     let page = format!(
         "<!doctype html><html><head><meta charset=utf-8><title>explain: {scene}</title><style>\
-body{{font:14px system-ui,sans-serif;margin:1.5em;background:#fafafa}}figure{{display:inline-block;margin:0 1em 1em 0}}\
-img{{max-width:400px;image-rendering:pixelated;border:1px solid #ccc}}table{{border-collapse:collapse}}\
+body{{font:14px system-ui,sans-serif;margin:1.5em;background:#fafafa}}\
+.grid{{display:grid;grid-template-columns:repeat(3,minmax(0,360px));gap:0 1em}}figure{{margin:0 0 1em 0}}img{{width:100%;image-rendering:pixelated;border:1px solid #ccc}}table{{border-collapse:collapse}}\
 td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}}tr.best{{background:#e6f4e6}}</style></head><body>\
 <h1>Which mistake explains {frame}?</h1><p>{verdict}. Scene <code>{scene}</code>, {w}×{h}, {n} hypotheses in {secs:.1} s.</p>\
-<figure><img src=frame.png alt=frame><figcaption>the frame</figcaption></figure>\
+<div class=grid><figure><img src=frame.png alt=frame><figcaption>the frame</figcaption></figure>\
 <figure><img src=closest.png alt=closest><figcaption>the reference with {closest}</figcaption></figure>\
 <figure><img src=flip-closest.png alt='FLIP closest'><figcaption>FLIP: frame vs {closest}</figcaption></figure>\
-<figure><img src=contract.png alt=contract><figcaption>the reference (contract)</figcaption></figure>\
-<figure><img src=flip-contract.png alt='FLIP contract'><figcaption>FLIP: frame vs the contract</figcaption></figure>\
+<div></div><figure><img src=contract.png alt=contract><figcaption>the reference (contract)</figcaption></figure>\
+<figure><img src=flip-contract.png alt='FLIP contract'><figcaption>FLIP: frame vs the contract</figcaption></figure></div>\
 <h2>Hypotheses, best first</h2><table><tr><th>rank</th><th>hypothesis</th><th>FLIP mean</th><th>interior within 1/255</th>\
 <th>gain over the contract</th><th>regions (FLIP mean)</th></tr>\n{rows}</table></body></html>\n",
         scene = esc(&e.scene),
