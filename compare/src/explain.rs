@@ -533,6 +533,19 @@ mod tests {
         }
     }
 
+    #[test]
+    fn floor_follows_the_frames_mode() {
+        // The gate loosens the FLIP bound of cone-edge's Gouraud/OpenGL cases alone (vertices
+        // on the hard cone's edge): the floor of a frame in that mode is that bound, not the
+        // scene's.
+        let mut s = scene::load(&scene::assets_dir().join("scenes/hard/cone-edge.toml")).unwrap();
+        let mode = |shading, spot| scene::Overrides { shading: Some(shading), blinn: Some(false), spot: Some(spot), ..Default::default() };
+        mode(scene::Shading::Phong, scene::SpotModel::Off).apply(&mut s).unwrap();
+        let plain = noise_floor(&s);
+        mode(scene::Shading::Gouraud, scene::SpotModel::OpenGl).apply(&mut s).unwrap();
+        assert!(noise_floor(&s) > 2.0 * plain, "{} vs {plain}", noise_floor(&s));
+    }
+
     fn h(name: &str, mistakes: Vec<Mutant>, flip: f64, mae: f64) -> Hypothesis {
         let regions = vec![RegionScore { region: "all", pixels: 1, flip_mean: flip, within_tolerance: 1.0, mean_abs: mae }];
         Hypothesis { name: name.into(), mistakes, flip_mean: flip, interior_within_tolerance: 1.0, gain: 0.0, regions, seconds: 0.0 }
