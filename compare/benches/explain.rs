@@ -26,10 +26,12 @@ fn main() {
     ];
     if !quick {
         // The modes in which the other mistakes show: OpenGL's exponent, Phong highlights,
-        // Gouraud's and Flat's own mistakes.
+        // Gouraud's and Flat's own mistakes; and no spot at all, where lights left in world
+        // space and a spot axis without its minus no longer look alike.
         cases.push(("lighting/phong-phong-opengl".into(), lighting.clone(), mode(Shading::Phong, false, SpotModel::OpenGl)));
         cases.push(("lighting/gouraud-phong-opengl".into(), lighting.clone(), mode(Shading::Gouraud, false, SpotModel::OpenGl)));
-        cases.push(("lighting/flat-blinn-direct3d".into(), lighting, mode(Shading::Flat, true, SpotModel::Direct3D)));
+        cases.push(("lighting/flat-blinn-direct3d".into(), lighting.clone(), mode(Shading::Flat, true, SpotModel::Direct3D)));
+        cases.push(("lighting/phong-phong-nospot".into(), lighting, mode(Shading::Phong, false, SpotModel::Off)));
     }
     println!("{:<32} {:<28} {:>9} {:<28} {:>5} {:>7}", "case", "drawn", "changed", "closest", "rank", "seconds");
     let rows = confusion(&cases, &[], &mut |r| {
