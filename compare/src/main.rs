@@ -141,7 +141,7 @@ enum Command {
         camera: Option<([f64; 3], [f64; 3])>,
         /// The noise floor: a FLIP mean at or below it is explained (default: the gate's FLIP
         /// bound for the scene).
-        #[arg(long)]
+        #[arg(long, value_parser = parse_floor, value_name = "FLIP")]
         floor: Option<f64>,
         /// Print JSON instead of the table.
         #[arg(long)]
@@ -200,6 +200,13 @@ fn default_scenes(no_hard: bool) -> Result<Vec<PathBuf>> {
         scenes.extend(hard);
     }
     Ok(scenes)
+}
+
+fn parse_floor(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("expected a FLIP mean between 0 and 1, got {s:?}")),
+    }
 }
 
 fn parse_case_set(s: &str) -> Result<compare::report::CaseSet, String> {

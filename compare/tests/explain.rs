@@ -149,6 +149,9 @@ fn end_to_end_on_a_frame_written_by_a_mutant() {
     let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene));
     assert_eq!(code, 2);
     assert!(stderr.contains("400x400") && stderr.contains("800x800"), "{stderr}");
+    let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene).args(["--size", "400x400", "--floor", "nan"]));
+    assert_eq!(code, 2);
+    assert!(stderr.contains("between 0 and 1"), "{stderr}");
     let junk = d.join("junk.png");
     std::fs::write(&junk, b"not a png").unwrap();
     let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&junk).arg(&scene));
