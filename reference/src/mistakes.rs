@@ -29,12 +29,17 @@ use scene::{Lighting, Mesh, Real, Shading, SpotModel, V3};
 
 use scene::mutants::Mutant::*;
 
-/// Whether `m` changes the lighting equation's sum itself (not only its inputs).
-fn in_equation(m: Mutants) -> bool {
-    [NormalizeBeforeRaster, D3dGated, OpenglNoExponent, BlinnHalfUnnormalized, SpecularWithoutNdotl, NoGlobalAmbient, AmbientNotSpotted, Shininess90pct, NoEmission]
-        .iter()
-        .any(|&x| m.has(x))
-}
+/// The mistakes that change the lighting equation's sum itself (not only its inputs).
+const IN_EQUATION: Mutants = Mutants::NONE
+    .with(NormalizeBeforeRaster)
+    .with(D3dGated)
+    .with(OpenglNoExponent)
+    .with(BlinnHalfUnnormalized)
+    .with(SpecularWithoutNdotl)
+    .with(NoGlobalAmbient)
+    .with(AmbientNotSpotted)
+    .with(Shininess90pct)
+    .with(NoEmission);
 
 /// The spot factor of one light with mistake `m` (`l` from the point to the light).
 fn spot<T: Real>(l: V3<T>, light: &ShadingLight<T>, s: &ShadingSettings<T>, m: Mutants) -> T {
@@ -81,7 +86,7 @@ fn specular<T: Real>(n: V3<T>, l: V3<T>, o: V3<T>, shininess: T, blinn: bool, m:
 /// `scene::shading::light_components` with mistake `m` (the contract's own function where `m`
 /// does not change the sum).
 pub fn light_components<T: Real>(p: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, lights: &[ShadingLight<T>], s: &ShadingSettings<T>, m: Mutants) -> Components<T> {
-    if !in_equation(m) {
+    if !m.intersects(IN_EQUATION) {
         return scene::shading::light_components(p, n, mat, lights, s);
     }
     // Interpolated normals used as they arrive, never renormalized.

@@ -213,13 +213,18 @@ impl Mutants {
     }
 
     /// This set and `m`.
-    pub fn with(self, m: Mutant) -> Mutants {
+    pub const fn with(self, m: Mutant) -> Mutants {
         Mutants(self.0 | 1 << m as u64)
     }
 
     /// Whether `m` is in the set.
-    pub fn has(self, m: Mutant) -> bool {
+    pub const fn has(self, m: Mutant) -> bool {
         self.0 & (1 << m as u64) != 0
+    }
+
+    /// Whether the two sets share a mistake.
+    pub const fn intersects(self, other: Mutants) -> bool {
+        self.0 & other.0 != 0
     }
 
     /// Whether the set is empty (the contract).
@@ -293,6 +298,7 @@ mod tests {
         assert_eq!(s.iter().collect::<Vec<_>>(), [Mutant::NoEmission, Mutant::GlassCullsBack]);
         assert_eq!(s.to_string(), "no-emission+glass-culls-back");
         assert_eq!(Mutants::NONE.to_string(), "contract");
+        assert!(s.intersects(Mutants::from(Mutant::NoEmission)) && !s.intersects(Mutants::from(Mutant::D3dGated)));
         for &m in Mutant::ALL {
             assert_eq!(Mutants::from(m).iter().collect::<Vec<_>>(), [m], "{m}");
         }
