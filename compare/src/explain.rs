@@ -22,6 +22,7 @@ use scene::mutants::{Mutant, Mutants};
 use scene::{Effects, Scene};
 
 use crate::flip::{flip_map, FlipMap};
+use crate::html::esc;
 use crate::frame::{Frame, FrameError};
 use crate::masks::{regions, Masks};
 use crate::metrics::{self, DEFAULT_TOLERANCE};
@@ -175,14 +176,7 @@ pub enum ExplainError {
 pub fn noise_floor(scene: &Scene) -> f64 {
     let thresholds: crate::gate::Thresholds = toml::from_str(THRESHOLDS).expect("the bundled thresholds parse (tested)");
     let case = match &scene.lighting {
-        Some(l) if Effects::of(scene).lighting.is_some() => {
-            let spot = match l.spot {
-                scene::SpotModel::Off => "nospot",
-                scene::SpotModel::OpenGl => "opengl",
-                scene::SpotModel::Direct3D => "direct3d",
-            };
-            format!("{}/{}-{}-{spot}", scene.name, l.shading.name(), if l.blinn { "blinn" } else { "phong" })
-        }
+        Some(l) if Effects::of(scene).lighting.is_some() => format!("{}/{}", scene.name, crate::report::mode_name(l.shading, l.blinn, l.spot)),
         _ => format!("{}/default", scene.name),
     };
     thresholds.bounds(&scene.name, &case).flip_mean.unwrap_or(0.005)
@@ -208,12 +202,7 @@ impl Judge<'_> {
             .iter()
             .map(|(name, sel)| {
                 let m = metrics::compute(self.frame, reference, Some(sel), DEFAULT_TOLERANCE);
-                let (mut sum, mut n) = (0.0f64, 0u64);
-                for (v, _) in flip.values.iter().zip(sel).filter(|(_, &s)| s) {
-                    sum += *v as f64;
-                    n += 1;
-                }
-                RegionScore { region: name, pixels: m.pixels, flip_mean: if n == 0 { 0.0 } else { sum / n as f64 }, within_tolerance: 1.0 - m.over_tolerance, mean_abs: m.mean_abs }
+                RegionScore { region: name, pixels: m.pixels, flip_mean: flip.mean(Some(sel)), within_tolerance: 1.0 - m.over_tolerance, mean_abs: m.mean_abs }
             })
             .collect();
         (scores, flip)
@@ -382,7 +371,6 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
     png("flip-closest.png", &best_flip.magma_rgb8())?;
     let json = serde_json::to_string_pretty(e).expect("an explanation serialises");
     std::fs::write(out.join("explain.json"), json + "\n").map_err(io(&out.join("explain.json")))?;
-    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
     let mut rows = String::new();
     for (i, hy) in e.hypotheses.iter().enumerate() {
         let regions: Vec<String> = hy.regions.iter().filter(|r| r.region != "all").map(|r| format!("{} {:.4}", r.region, r.flip_mean)).collect();
@@ -498,9 +486,7 @@ pub fn confusion(
 
 /// Share of pixels where `a` and `b` differ by more than one 8-bit step on some channel.
 fn changed_share(a: &Frame, b: &Frame) -> f64 {
-    let step = 1.0 / 255.0 + metrics::TOLERANCE_SLACK;
-    let n = a.rgb.iter().zip(&b.rgb).filter(|(p, q)| (0..3).any(|k| ((p[k] - q[k]).abs() as f64) > step)).count();
-    n as f64 / a.rgb.len().max(1) as f64
+    metrics::compute(a, b, None, DEFAULT_TOLERANCE).over_tolerance
 }
 
 /// Why a confusion run stops.

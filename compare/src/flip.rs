@@ -68,6 +68,20 @@ impl FlipMap {
         stats_of(&mut values)
     }
 
+    /// The mean over the pixels where `region` is true (all without a region; 0 for an empty
+    /// region): [`FlipStats::mean`] without the percentiles' selections.
+    pub fn mean(&self, region: Option<&[bool]>) -> f64 {
+        let (sum, n) = match region {
+            None => (self.values.iter().map(|&v| v as f64).sum::<f64>(), self.values.len()),
+            Some(r) => self.values.iter().zip(r).filter(|(_, &k)| k).fold((0.0, 0), |(s, n), (&v, _)| (s + v as f64, n + 1)),
+        };
+        if n == 0 {
+            0.0
+        } else {
+            sum / n as f64
+        }
+    }
+
     /// The map in FLIP's magma colour map, RGB8.
     pub fn magma_rgb8(&self) -> Vec<u8> {
         let img = nv_flip::FlipImageFloat::with_data(self.width, self.height, &self.values);
@@ -132,6 +146,16 @@ mod tests {
         assert_eq!(all(&m.stats(Some(&half))), [0.0; 7]);
         // An empty region: 0 for every statistic, no NaN.
         assert_eq!(all(&m.stats(Some(&[false; 32 * 32]))), [0.0; 7]);
+    }
+
+    /// The region mean alone, worked by hand: 0.1, 0.2, 0.3, 0.4 over the even pixels is 0.2;
+    /// the whole map 0.25; an empty region 0.
+    #[test]
+    fn mean_over_a_region() {
+        let m = map(vec![0.1, 0.2, 0.3, 0.4]);
+        assert!((m.mean(Some(&[true, false, true, false])) - 0.2).abs() < 1e-7);
+        assert!((m.mean(None) - 0.25).abs() < 1e-7);
+        assert_eq!(m.mean(Some(&[false; 4])), 0.0);
     }
 
     /// 100 values 0.01, 0.02, …, 1.00 (in any order), worked by hand: the ⌈p·100⌉-th smallest

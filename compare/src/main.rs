@@ -121,24 +121,9 @@ enum Command {
         frame: PathBuf,
         /// The scene it shows.
         scene: PathBuf,
-        /// Shading model the frame was drawn with.
-        #[arg(long, value_parser = scene::overrides::parse_shading, value_name = "flat|gouraud|phong")]
-        shading: Option<scene::Shading>,
-        /// Blinn highlights.
-        #[arg(long, conflicts_with = "phong_highlights")]
-        blinn: bool,
-        /// Phong highlights (overrides the scene's `blinn = true`).
-        #[arg(long)]
-        phong_highlights: bool,
-        /// Spot model.
-        #[arg(long, value_parser = scene::overrides::parse_spot, value_name = "off|opengl|direct3d")]
-        spot: Option<scene::SpotModel>,
-        /// Frame size (default: the scene's).
-        #[arg(long, value_parser = scene::overrides::parse_size, value_name = "WxH")]
-        size: Option<[u32; 2]>,
-        /// The camera the frame was drawn from: position and target.
-        #[arg(long, value_parser = scene::overrides::parse_camera, value_name = "PX,PY,PZ:TX,TY,TZ", allow_hyphen_values = true)]
-        camera: Option<([f64; 3], [f64; 3])>,
+        /// The mode, size and camera the frame was drawn with.
+        #[command(flatten)]
+        mode: scene::cli::ModeOptions,
         /// The noise floor: a FLIP mean at or below it is explained (default: the gate's FLIP
         /// bound for the scene).
         #[arg(long, value_parser = parse_floor, value_name = "FLIP")]
@@ -513,10 +498,7 @@ fn main() -> ExitCode {
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
         Command::Mutants { scenes, out, gate, quick, only } => mutants(scenes, out, gate, quick, only),
-        Command::Explain { frame, scene, shading, blinn, phong_highlights, spot, size, camera, floor, json, out } => {
-            let overrides = scene::Overrides { shading, blinn: if blinn { Some(true) } else { phong_highlights.then_some(false) }, spot, size, camera };
-            explain(&frame, &scene, overrides, floor, json, out.as_deref())
-        }
+        Command::Explain { frame, scene, mode, floor, json, out } => explain(&frame, &scene, mode.overrides(), floor, json, out.as_deref()),
     };
     match result {
         Ok(code) => code,

@@ -20,6 +20,7 @@ use realtime::Mutant;
 use scene::{Scene, View};
 
 use crate::backends::{Realtime, Reference};
+use crate::html::esc;
 use crate::gate::{check, Failure, Thresholds};
 use crate::report::{cases_of, compare_rendered, save_png, Case, CaseRenderer, Rendered};
 
@@ -322,10 +323,6 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
     std::fs::write(opts.out.join("mutants.json"), json).map_err(|source| MutantsError::Page { name: "mutants.json", source })?;
     std::fs::write(opts.out.join("index.html"), page(&report)).map_err(|source| MutantsError::Page { name: "index.html", source })?;
     Ok(report)
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 /// The page: the rates, then one row per mistake with its verdict and its worst case's frames.

@@ -86,6 +86,16 @@ impl Case {
     }
 }
 
+/// The name of a lit mode, as the cases are named: `phong-blinn-direct3d`, `flat-phong-nospot`.
+pub fn mode_name(shading: Shading, blinn: bool, spot: SpotModel) -> String {
+    let spot = match spot {
+        SpotModel::Off => "nospot",
+        SpotModel::OpenGl => "opengl",
+        SpotModel::Direct3D => "direct3d",
+    };
+    format!("{}-{}-{spot}", shading.name(), if blinn { "blinn" } else { "phong" })
+}
+
 /// The cases of a scene: with lit objects, every shading model × both highlight models × the
 /// three spot settings (off, OpenGL, Direct3D); otherwise the scene as it is.
 pub fn cases_of(scene: &Scene) -> Vec<Case> {
@@ -97,14 +107,9 @@ pub fn cases_of(scene: &Scene) -> Vec<Case> {
     for shading in Shading::ALL {
         for blinn in [false, true] {
             for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
-                let spot_name = match spot {
-                    SpotModel::Off => "nospot",
-                    SpotModel::OpenGl => "opengl",
-                    SpotModel::Direct3D => "direct3d",
-                };
                 out.push(Case {
                     scene: scene.name.clone(),
-                    name: format!("{}-{}-{}", shading.name(), if blinn { "blinn" } else { "phong" }, spot_name),
+                    name: mode_name(shading, blinn, spot),
                     shading: Some(shading),
                     blinn: Some(blinn),
                     spot: Some(spot),

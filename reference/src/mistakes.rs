@@ -27,6 +27,8 @@ use scene::shading::{
 };
 use scene::{Lighting, Mesh, Real, Shading, SpotModel, V3};
 
+use crate::shading::safe_unit;
+
 use scene::mutants::Mutant::*;
 
 /// The mistakes that change the lighting equation's sum itself (not only its inputs).
@@ -117,7 +119,7 @@ pub fn shading_lights<T: Real>(lighting: &Lighting, view_from_world: &DMat4, m: 
     let mut lights = lighting.shading_lights::<T>(view_from_world);
     let spotted = lighting.spot != SpotModel::Off;
     for (light, l) in lights.iter_mut().zip(&lighting.lights) {
-        let axis = |d: DVec3| V3::from_f64(safe_normalize(V3::<f64>::from_f64(d.to_array())).to_f64());
+        let axis = |d: DVec3| V3::from_f64(safe_unit(d).to_array());
         if m.has(SpotDirNotNegated) && spotted {
             light.spot_axis = axis(view_from_world.transform_vector3(l.spot_direction()));
         }
@@ -155,11 +157,7 @@ pub fn vertex_normals(m: Mutants, view_from_object: &DMat4, object_normals: &[[f
     } else {
         return None;
     };
-    Some(if m.has(NormalizeBeforeRaster) { transformed.into_iter().map(normalized).collect() } else { transformed })
-}
-
-fn normalized(n: DVec3) -> DVec3 {
-    DVec3::from(safe_normalize(V3::<f64>::from_f64(n.to_array())).to_f64())
+    Some(if m.has(NormalizeBeforeRaster) { transformed.into_iter().map(safe_unit).collect() } else { transformed })
 }
 
 /// Where Flat shading evaluates a face (its view-space corners `v`, the normal-matrix normal

@@ -91,6 +91,12 @@ pub struct LitShader<T: Real> {
     normals: Vec<Vec<DVec3>>,
 }
 
+/// `scene::shading::safe_normalize` of an f64 vector (the zero vector for a degenerate one).
+#[inline]
+pub(crate) fn safe_unit(v: DVec3) -> DVec3 {
+    DVec3::from(safe_normalize(V3::<f64>::from_f64(v.to_array())).to_f64())
+}
+
 #[inline]
 fn v3<T: Real>(v: DVec3) -> V3<T> {
     V3::new(T::from_f64(v.x), T::from_f64(v.y), T::from_f64(v.z))

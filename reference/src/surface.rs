@@ -90,7 +90,7 @@ impl<'a> Surfaces<'a> {
         } else {
             h.g.interpolated_normal(h.tri, h.b)
         };
-        DVec3::from(scene::shading::safe_normalize(scene::V3::<f64>::from_f64(n.to_array())).to_f64())
+        crate::shading::safe_unit(n)
     }
 
     /// What a surface view (`View::is_surface`) shows of sample `s`, whose depth owner is `h`.

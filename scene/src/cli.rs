@@ -17,6 +17,19 @@ pub struct RenderOptions {
     /// Also write the mask target as RGBA8 PNG (R object+1, G halo bit+1, B glass object+1).
     #[arg(long, value_name = "MASKS.png")]
     pub masks: Option<PathBuf>,
+    /// The mode, size and camera of the frame.
+    #[command(flatten)]
+    pub mode: ModeOptions,
+    /// Show a debug view instead of the colour (color, stencil, depth, normals, ids, emission,
+    /// ambient, diffuse, specular, spot1..spot3; see docs/debug-views.md). Single-sample.
+    #[arg(long, value_parser = View::parse, default_value = "color", value_name = "NAME")]
+    pub view: View,
+}
+
+/// What a frame is drawn in: the scene's overrides (shading, highlights, spot model, size,
+/// camera), taken by both render commands and by `compare explain` (a frame's mode).
+#[derive(Clone, Debug, clap::Args)]
+pub struct ModeOptions {
     /// Shading model of lit objects.
     #[arg(long, value_parser = parse_shading, value_name = "flat|gouraud|phong")]
     pub shading: Option<Shading>,
@@ -35,13 +48,9 @@ pub struct RenderOptions {
     /// A fixed camera: position and target.
     #[arg(long, value_parser = parse_camera, value_name = "PX,PY,PZ:TX,TY,TZ", allow_hyphen_values = true)]
     pub camera: Option<([f64; 3], [f64; 3])>,
-    /// Show a debug view instead of the colour (color, stencil, depth, normals, ids, emission,
-    /// ambient, diffuse, specular, spot1..spot3; see docs/debug-views.md). Single-sample.
-    #[arg(long, value_parser = View::parse, default_value = "color", value_name = "NAME")]
-    pub view: View,
 }
 
-impl RenderOptions {
+impl ModeOptions {
     /// What these options change in a loaded scene.
     pub fn overrides(&self) -> Overrides {
         Overrides {
@@ -51,6 +60,13 @@ impl RenderOptions {
             size: self.size,
             camera: self.camera,
         }
+    }
+}
+
+impl RenderOptions {
+    /// What these options change in a loaded scene.
+    pub fn overrides(&self) -> Overrides {
+        self.mode.overrides()
     }
 
     /// `(option, what it is, path)` of `--out` (when given) and of this group's outputs, for
