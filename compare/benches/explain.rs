@@ -1,74 +1,86 @@
-//! `compare explain`'s measure: each bundled scene in the modes that show every mistake of the
-//! catalogue, drawn by the realtime renderer clean and with each mistake that applies, each
-//! frame explained. Prints one line per frame (the mistake drawn, the closest hypothesis, the
-//! drawn one's rank, the time), the confusion table of the mistakes that show, and the figures
-//! the targets name: the share ranked first (target ≥ 90 %), whether the clean frames are
-//! explained by the contract, and the time per 800×800 frame (target ≤ 10 s on 2 cores) and per
-//! hypothesis. `--quick` runs one case per scene.
+//! `compare explain`'s measure on frames drawn as another program draws them: the realtime
+//! renderer with 4× MSAA (the original's framebuffer) and the bundled scenes' samplers (the
+//! original's), each case drawn clean, with each variant and with each mistake of the catalogue
+//! that applies, each frame explained with the reference's 4× MSAA pattern. Prints one line
+//! per frame (what was drawn, the verdict, the closest hypothesis, whether explain said what was
+//! drawn, the time), then the figures: correct frames (clean and variants) accepted with their
+//! variants named and nothing else, frames with one mistake explained by it, the confusions,
+//! and the time per frame.
+//!
+//! Cases: the lighting scene in all 18 modes and the stencil scene. Options: `--quick` (two
+//! lighting modes and the stencil scene), `--size WxH` (default 400x400: every entry still
+//! shows at that size and the run takes minutes, not an hour; 800x800 is the scenes' own),
+//! `--msaa 1|4` (default 4).
 
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use compare::explain::confusion;
 use scene::{Overrides, Shading, SpotModel};
 
-fn mode(shading: Shading, blinn: bool, spot: SpotModel) -> Overrides {
-    Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), ..Default::default() }
-}
-
 fn main() {
-    let quick = std::env::args().any(|a| a == "--quick");
+    let args: Vec<String> = std::env::args().collect();
+    let value = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1)).cloned();
+    let quick = args.iter().any(|a| a == "--quick");
+    let size = value("--size").map(|s| scene::overrides::parse_size(&s).unwrap_or_else(|e| panic!("--size: {e}"))).unwrap_or([400, 400]);
+    let msaa: u32 = value("--msaa").map_or(4, |m| m.parse().expect("--msaa 1|4"));
     let scenes = scene::bundled_scenes();
     let (lighting, stencil) = (scenes[0].clone(), scenes[1].clone());
-    let mut cases: Vec<(String, PathBuf, Overrides)> = vec![
-        ("lighting/phong-blinn-direct3d".into(), lighting.clone(), mode(Shading::Phong, true, SpotModel::Direct3D)),
-        ("stencil/default".into(), stencil, Overrides::default()),
-    ];
-    if !quick {
-        // The modes in which the other mistakes show: OpenGL's exponent, Phong highlights,
-        // Gouraud's and Flat's own mistakes; and no spot at all, where lights left in world
-        // space and a spot axis without its minus no longer look alike.
-        cases.push(("lighting/phong-phong-opengl".into(), lighting.clone(), mode(Shading::Phong, false, SpotModel::OpenGl)));
-        cases.push(("lighting/gouraud-phong-opengl".into(), lighting.clone(), mode(Shading::Gouraud, false, SpotModel::OpenGl)));
-        cases.push(("lighting/flat-blinn-direct3d".into(), lighting.clone(), mode(Shading::Flat, true, SpotModel::Direct3D)));
-        cases.push(("lighting/phong-phong-nospot".into(), lighting, mode(Shading::Phong, false, SpotModel::Off)));
+    let mode = |shading: Shading, blinn: bool, spot: SpotModel| Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), size: Some(size), camera: None };
+    let mut cases: Vec<(String, PathBuf, Overrides)> = vec![];
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        for blinn in [false, true] {
+            for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
+                if quick && !matches!((shading, blinn, spot), (Shading::Phong, true, SpotModel::Direct3D) | (Shading::Gouraud, false, SpotModel::OpenGl)) {
+                    continue;
+                }
+                cases.push((format!("lighting/{}", compare::report::mode_name(shading, blinn, spot)), lighting.clone(), mode(shading, blinn, spot)));
+            }
+        }
     }
-    println!("{:<32} {:<28} {:>9} {:<28} {:>5} {:>7}", "case", "drawn", "changed", "closest", "rank", "seconds");
-    let rows = confusion(&cases, &[], &mut |r| {
-        println!("{:<32} {:<28} {:>8.4}% {:<28} {:>5} {:>7.2}{}", r.case, r.drawn, r.changed * 100.0, r.closest, r.rank, r.seconds, if r.shows { "" } else { "  (does not show)" });
+    cases.push(("stencil/default".into(), stencil, Overrides { size: Some(size), ..Default::default() }));
+    println!("{} cases at {}x{}, realtime and reference with {}", cases.len(), size[0], size[1], if msaa == 4 { "4x MSAA" } else { "no MSAA" });
+    println!("{:<32} {:<28} {:>9} {:<13} {:<40} {:>5} {:>7}", "case", "drawn", "changed", "verdict", "closest", "right", "seconds");
+    let rows = confusion(&cases, &[], msaa, &mut |r| {
+        println!(
+            "{:<32} {:<28} {:>8.4}% {:<13} {:<40} {:>5} {:>7.2}{}",
+            r.case,
+            r.drawn,
+            r.changed * 100.0,
+            format!("{:?}", r.verdict),
+            r.closest,
+            if r.right { "yes" } else { "NO" },
+            r.seconds,
+            if r.shows { "" } else { "  (does not show)" }
+        );
     })
     .unwrap_or_else(|e| panic!("confusion run: {e}"));
 
-    let mistakes: Vec<_> = rows.iter().filter(|r| r.drawn != "contract" && r.shows).collect();
-    let first = mistakes.iter().filter(|r| r.rank == 1).count();
-    let tied = mistakes.iter().filter(|r| r.rank != 1 && r.first_or_tied).count();
-    let clean: Vec<_> = rows.iter().filter(|r| r.drawn == "contract").collect();
-    let clean_ok = clean.iter().filter(|r| r.closest == "contract").count();
+    let share = |rows: &[&compare::explain::ConfusionRow]| {
+        let right = rows.iter().filter(|r| r.right).count();
+        format!("{right} of {} ({:.1} %)", rows.len(), 100.0 * right as f64 / rows.len().max(1) as f64)
+    };
+    let clean: Vec<_> = rows.iter().filter(|r| r.kind.is_none()).collect();
+    let variants: Vec<_> = rows.iter().filter(|r| r.kind == Some(scene::mutants::Kind::Variant)).collect();
+    let shown_variants: Vec<_> = variants.iter().copied().filter(|r| r.shows).collect();
+    let mistakes: Vec<_> = rows.iter().filter(|r| r.kind == Some(scene::mutants::Kind::Mistake) && r.shows).collect();
+    let hidden = rows.iter().filter(|r| r.kind == Some(scene::mutants::Kind::Mistake) && !r.shows).count();
+    println!("\nclean frames that conform, no variant named: {}", share(&clean));
+    println!("variant frames that conform (with the variant named where it shows): {}; of those where it shows: {}", share(&variants), share(&shown_variants));
+    println!("frames with one mistake that shows, explained by it: {} ({hidden} frames where the mistake does not show)", share(&mistakes));
+    let wrong: Vec<&compare::explain::ConfusionRow> = mistakes.iter().chain(&variants).chain(&clean).copied().filter(|r| !r.right).collect();
+    if !wrong.is_empty() {
+        println!("\nframes where explain did not say what was drawn:\n| case | drawn | verdict | closest | tied |\n|---|---|---|---|---|");
+        for r in wrong {
+            println!("| {} | {} | {:?} | {} | {} |", r.case, r.drawn, r.verdict, r.closest, r.tied.join(", "));
+        }
+    }
     let seconds: f64 = rows.iter().map(|r| r.seconds).sum();
     let hypotheses: usize = rows.iter().map(|r| r.hypotheses).sum();
     let slowest = rows.iter().map(|r| r.seconds).fold(0.0, f64::max);
-
-    println!("\nconfusion (drawn -> closest, the mistakes that show):");
-    let mut table: BTreeMap<(&str, &str), usize> = BTreeMap::new();
-    for r in &mistakes {
-        *table.entry((r.drawn.as_str(), r.closest.as_str())).or_default() += 1;
-    }
-    println!("| drawn | closest | frames |\n|---|---|---|");
-    for ((d, c), n) in &table {
-        println!("| {d} | {}{c} | {n} |", if d == c { "" } else { "**≠** " });
-    }
     println!(
-        "\nranked first: {first} of {} frames whose mistake shows ({:.1} %; target >= 90 %); {} frames of mistakes that do not show",
-        mistakes.len(),
-        100.0 * first as f64 / mistakes.len().max(1) as f64,
-        rows.iter().filter(|r| !r.shows).count()
-    );
-    println!("tied for first (the frame cannot tell the two apart): {tied} more");
-    println!("clean frames explained by the contract: {clean_ok} of {}", clean.len());
-    println!(
-        "time: {:.2} s per frame (slowest {slowest:.2} s; target <= 10 s), {:.3} s per hypothesis, {} frames, {hypotheses} hypotheses",
+        "\ntime: {:.2} s per frame (slowest {slowest:.2} s), {:.3} s per hypothesis, {} frames, {hypotheses} hypotheses",
         seconds / rows.len() as f64,
-        seconds / hypotheses as f64,
+        seconds / hypotheses.max(1) as f64,
         rows.len()
     );
 }

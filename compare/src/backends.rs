@@ -41,7 +41,7 @@ impl CaseRenderer for Realtime {
         let seconds = t.elapsed().as_secs_f64();
         let masks = f.masks.ok_or(RenderError::NoMasks)?;
         let plan = serde_json::to_value(&f.plan)?;
-        Ok(Rendered { color: f.color, masks, plan, seconds })
+        Ok(Rendered { color: f.color, masks, plan, seconds, highlights: None })
     }
 }
 
@@ -64,10 +64,25 @@ impl CaseRenderer for Reference {
         // The report reads the colour and the mask target only.
         let outputs = reference::Outputs::COLOR_AND_MASKS;
         let f = reference::render(scene, &reference::Settings { view, spp, outputs, ..self.settings.clone() })?;
+        let highlights = highlights_of(scene, view, &self.settings)?;
         let seconds = t.elapsed().as_secs_f64();
         let plan = serde_json::to_value(&f.stats)?;
-        Ok(Rendered { color: f.color, masks: f.masks, plan, seconds })
+        Ok(Rendered { color: f.color, masks: f.masks, plan, seconds, highlights })
     }
+}
+
+/// The `highlights` region of a lit colour frame of `scene`: the reference's `specular` view
+/// (one sample per pixel, the colour alone) thresholded ([`crate::masks::highlights`]).
+/// `None` for a debug view or a scene without lighting.
+pub fn highlights_of(scene: &Scene, view: scene::View, settings: &reference::Settings) -> Result<Option<Vec<bool>>, reference::Error> {
+    if view != scene::View::Color || scene::Effects::of(scene).lighting.is_none() {
+        return Ok(None);
+    }
+    let spec = reference::render(
+        scene,
+        &reference::Settings { view: scene::View::Specular, spp: 1, msaa: 1, outputs: reference::Outputs::COLOR, mistakes: scene::mutants::Mutants::NONE, ..settings.clone() },
+    )?;
+    Ok(Some(crate::masks::highlights(&spec.color)))
 }
 
 /// Both real renderers for the cost study ([`crate::cost::study_scene`]).

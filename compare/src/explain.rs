@@ -1,44 +1,94 @@
-//! `compare explain`: which known mistake explains a frame that differs from the contract.
+//! `compare explain`: which known mistakes (and which variants) explain a frame that differs
+//! from the contract.
 //!
-//! Given a frame of a scene (Verity's realtime renderer's, or another program's saved at the
-//! scene's size and camera), the reference renders the scene under the contract and under
-//! every mistake of the catalogue (`scene::mutants`) that can change it ([`Mutant::applies_to`]:
+//! Given a frame of a scene (Verity's realtime renderer's, or another program's screenshot at
+//! the scene's size and camera), the reference renders the scene under the contract and under
+//! every entry of the catalogue (`scene::mutants`) that can change it ([`Mutant::applies_to`]:
 //! only the effects the scene calls for are simulated), each as its own alternative evaluation
-//! (`reference::mistakes`). The frame is compared with each of them, and the hypotheses are
-//! ranked by FLIP mean over the frame, best first: the closest is the mistake the frame most
-//! likely holds. When even the closest stays above the noise floor (the gate's FLIP bound for
-//! the scene: what a correct frame reaches), no single mistake explains the frame and pairs
-//! are tried greedily: the closest mistake with each other one.
+//! (`reference::mistakes`). The catalogue holds mistakes and **variants** (the choices the
+//! statement leaves open): a variant is searched like a mistake but reported apart.
 //!
-//! The regions are the contract's (its mask frame for both sides): the frame's own masks are
-//! not needed, so a frame from any program can be explained. Only the contract's render
-//! computes masks; the hypotheses' renders compute the colour alone, into reused buffers.
+//! **Explained means: the gate passes.** A hypothesis explains the frame exactly when the gate,
+//! with the scene's bounds in the thresholds file (`compare/thresholds.toml` by default), would
+//! pass the frame against that hypothesis's reference: the whole frame's FLIP mean, the
+//! interior within one step, and every region's bound (`lit`, `glass`, `halos`, and
+//! `highlights`, where the specular term is a visible share of the colour). Halo IoU and object
+//! ids need the frame's own masks, which a screenshot has not, so they are not checked here.
+//! The verdict:
+//! - **conforms**: the contract passes, or the contract with variants only (a correct frame;
+//!   its variants are named), exit 0;
+//! - **explained**: a hypothesis with mistakes passes (the fewest mistakes that do), exit 0;
+//! - **not explained**: nothing passes (the closest by FLIP is shown), exit 1.
+//!
+//! The search: the contract and every single entry; when none passes, pairs of the closest
+//! single with every other one. Hypotheses whose frames agree (FLIP within [`TIE`] and the same
+//! verdict) are folded into one row: the frame cannot tell them apart.
+//!
+//! The regions are the contract's (its mask frame for both sides), so a frame from any program
+//! can be explained. Pixels under `--ignore` rectangles (a UI panel over the frame) are taken
+//! from each hypothesis's reference before it is compared, so they count in no region and
+//! spread no FLIP error into their neighbours. With `msaa = 4` the reference renders the GPU's
+//! 4× MSAA pattern (the original's framebuffer), so that edges compare edge for edge.
 
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use scene::mutants::{Mutant, Mutants};
+use scene::mutants::{Kind, Mutant, Mutants};
 use scene::{Effects, Scene};
 
-use crate::flip::{flip_map, FlipMap};
-use crate::html::esc;
+use crate::flip::{flip_map, FlipMap, FlipStats};
 use crate::frame::{Frame, FrameError};
+use crate::gate::{check, Bounds, Thresholds};
+use crate::html::esc;
+use crate::images::{Comparison, RegionMetrics};
 use crate::masks::{regions, Masks};
 use crate::metrics::{self, DEFAULT_TOLERANCE};
 
-/// Hypotheses whose FLIP means differ by at most this much are tied: the frame cannot tell
-/// them apart (e.g. a spot axis reversed, or lights left in world space, when either way the
-/// cones point away from everything seen).
+/// Hypotheses whose FLIP means differ by at most this much (and that the gate judges alike)
+/// are tied: the frame cannot tell them apart (e.g. a spot axis reversed, or lights left in
+/// world space, when either way the cones point away from everything seen; or the many
+/// mistakes that change nothing in this frame, tied with the contract).
 pub const TIE: f64 = 1e-5;
 
-/// The gate's thresholds as bundled (the noise floor's source).
+/// The gate's thresholds as bundled (the default bounds).
 const THRESHOLDS: &str = include_str!("../thresholds.toml");
+
+/// A rectangle of the frame to leave out (`--ignore X,Y,W,H`: a UI panel over the frame).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Rect {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Width.
+    pub w: u32,
+    /// Height.
+    pub h: u32,
+}
+
+impl Rect {
+    /// Parses `X,Y,W,H` (pixels, from the top-left corner; W and H at least 1).
+    pub fn parse(s: &str) -> Result<Rect, String> {
+        let v: Vec<u32> = s.split(',').map(|p| p.trim().parse::<u32>()).collect::<Result<_, _>>().map_err(|_| format!("{s:?}: expected X,Y,W,H in whole pixels, e.g. 0,0,320,400"))?;
+        match v[..] {
+            [x, y, w, h] if w > 0 && h > 0 => Ok(Rect { x, y, w, h }),
+            [_, _, _, _] => Err(format!("{s:?}: the width and height must be at least 1")),
+            _ => Err(format!("{s:?}: expected four numbers X,Y,W,H")),
+        }
+    }
+
+    /// Whether pixel `(x, y)` is inside.
+    pub fn contains(&self, x: u32, y: u32) -> bool {
+        x >= self.x && y >= self.y && x - self.x < self.w && y - self.y < self.h
+    }
+}
 
 /// How one region of the frame agrees with a hypothesis.
 #[derive(Clone, Debug, Serialize)]
 pub struct RegionScore {
-    /// `all`, `halos`, `glass`, `lit`, `edges` or `interior` (only the regions with pixels).
+    /// `all`, `halos`, `glass`, `lit`, `edges`, `interior` or `highlights` (only the regions
+    /// with pixels).
     pub region: &'static str,
     /// Pixels in it.
     pub pixels: u64,
@@ -50,14 +100,40 @@ pub struct RegionScore {
     pub mean_abs: f64,
 }
 
-/// One hypothesis: the contract, or the contract with one or two mistakes.
+/// One entry of the catalogue a hypothesis holds, as a student reads it.
+#[derive(Clone, Debug, Serialize)]
+pub struct Entry {
+    /// Its name (`--inject NAME`).
+    pub name: &'static str,
+    /// Mistake or variant.
+    pub kind: Kind,
+    /// The requirement it breaks (E1–E22, annex B); for a variant, what the statement leaves
+    /// open.
+    pub breaks: &'static str,
+    /// What it is, in words.
+    pub what: &'static str,
+}
+
+impl Entry {
+    fn of(m: Mutant) -> Entry {
+        Entry { name: m.name(), kind: m.kind(), breaks: m.breaks(), what: m.models() }
+    }
+}
+
+/// One hypothesis: the contract, or the contract with one or two entries of the catalogue.
 #[derive(Clone, Debug, Serialize)]
 pub struct Hypothesis {
-    /// `contract`, a mistake's name, or two joined by `+`.
+    /// `contract`, an entry's name, or two joined by `+`.
     pub name: String,
-    /// The mistakes (empty for the contract).
+    /// The mistakes it holds (empty for the contract and for variants alone).
     pub mistakes: Vec<Mutant>,
-    /// FLIP mean over the whole frame (the ranking's key).
+    /// The variants it holds.
+    pub variants: Vec<Mutant>,
+    /// Whether the gate passes the frame against this hypothesis's reference.
+    pub passes: bool,
+    /// The gate's failures when it does not (`lit.flip_mean = 0.021 is 0.006 above …`).
+    pub failures: Vec<String>,
+    /// FLIP mean over the whole frame.
     pub flip_mean: f64,
     /// Share of interior pixels within one 8-bit step.
     pub interior_within_tolerance: f64,
@@ -70,6 +146,39 @@ pub struct Hypothesis {
     pub seconds: f64,
 }
 
+impl Hypothesis {
+    /// Its mistakes and variants, in catalogue order.
+    pub fn members(&self) -> Vec<Mutant> {
+        let mut v: Vec<Mutant> = self.mistakes.iter().chain(&self.variants).copied().collect();
+        v.sort_by_key(|&m| m as usize);
+        v
+    }
+}
+
+/// A row of the folded ranking: hypotheses the frame cannot tell apart, the first standing
+/// for them.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    /// The hypotheses' names, the representative first.
+    pub hypotheses: Vec<String>,
+    /// The representative's FLIP mean.
+    pub flip_mean: f64,
+    /// Whether the gate passes them.
+    pub passes: bool,
+}
+
+/// What the frame is, in the gate's words.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The contract, or the contract with variants only, passes: a correct frame.
+    Conforms,
+    /// A hypothesis with mistakes passes: the frame holds them.
+    Explained,
+    /// No hypothesis passes.
+    NotExplained,
+}
+
 /// What `explain` found.
 #[derive(Clone, Debug, Serialize)]
 pub struct Explanation {
@@ -77,21 +186,33 @@ pub struct Explanation {
     pub frame: PathBuf,
     /// The scene's name.
     pub scene: String,
+    /// The gate's case whose bounds apply (`scene/mode`).
+    pub case: String,
     /// Width and height.
     pub size: [u32; 2],
+    /// The reference's sample pattern: 1 (pixel centres) or 4 (4× MSAA).
+    pub msaa: u32,
+    /// Rectangles left out of the comparison.
+    pub ignored: Vec<Rect>,
+    /// The gate's bounds the hypotheses are judged by.
+    pub bounds: Bounds,
+    /// Conforms, explained, or not explained.
+    pub verdict: Verdict,
+    /// Whether the verdict is not [`Verdict::NotExplained`].
+    pub explained: bool,
+    /// The closest hypothesis's name.
+    pub closest: String,
+    /// Its mistakes and variants, as a student reads them.
+    pub entries: Vec<Entry>,
+    /// The others that explain the frame as well as the closest one (FLIP mean within
+    /// [`TIE`], the same verdict): entries this frame cannot tell apart.
+    pub tied: Vec<String>,
+    /// Whether pairs were tried (no single hypothesis passed).
+    pub pairs_tried: bool,
     /// Every hypothesis tried, best first (the contract among them, as `contract`).
     pub hypotheses: Vec<Hypothesis>,
-    /// The best hypothesis's name.
-    pub closest: String,
-    /// The others that explain the frame as well as the closest one (FLIP mean within
-    /// [`TIE`]): mistakes this frame cannot tell apart.
-    pub tied: Vec<String>,
-    /// The noise floor: a FLIP mean at or below it is what a correct frame reaches.
-    pub floor: f64,
-    /// Whether the closest hypothesis reaches the floor.
-    pub explained: bool,
-    /// Whether pairs were tried (no single mistake reached the floor).
-    pub pairs_tried: bool,
+    /// The ranking folded: hypotheses that tie in one row.
+    pub rows: Vec<Row>,
     /// Seconds in all.
     pub seconds: f64,
 }
@@ -99,32 +220,60 @@ pub struct Explanation {
 impl Explanation {
     /// The contract's hypothesis.
     pub fn contract(&self) -> &Hypothesis {
-        self.hypotheses.iter().find(|h| h.mistakes.is_empty()).expect("the contract is always tried")
+        self.hypotheses.iter().find(|h| h.mistakes.is_empty() && h.variants.is_empty()).expect("the contract is always tried")
     }
 
-    /// The short table `compare explain` prints.
+    /// The verdict in a sentence: "conforms, with the variant ambient-not-spotted".
+    pub fn sentence(&self) -> String {
+        let best = &self.hypotheses[0];
+        let names = |v: &[Mutant]| v.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ");
+        let with_variants = if best.variants.is_empty() {
+            String::new()
+        } else {
+            format!(", with the variant{} {}", if best.variants.len() > 1 { "s" } else { "" }, names(&best.variants))
+        };
+        match self.verdict {
+            Verdict::Conforms => format!("conforms{with_variants}"),
+            Verdict::Explained => format!("explained by {}{with_variants}", names(&best.mistakes)),
+            Verdict::NotExplained => format!("not explained: no hypothesis passes the gate; closest {}", best.name),
+        }
+    }
+
+    /// The short table `compare explain` prints: the verdict, what each named entry is, and the
+    /// folded ranking.
     pub fn table(&self) -> String {
         let best = &self.hypotheses[0];
         let c = self.contract();
         let mut s = format!(
-            "closest: {}{}, FLIP {:.4}, {:.2} % within 1/255; the contract: FLIP {:.4}{}\n",
-            best.name,
-            if self.tied.is_empty() { String::new() } else { format!(" (tied with {})", self.tied.join(", ")) },
+            "{}: FLIP {:.4}, {:.2} % within 1/255; the contract: FLIP {:.4}{}\n",
+            self.sentence(),
             best.flip_mean,
             best.interior_within_tolerance * 100.0,
             c.flip_mean,
-            if self.explained { String::new() } else { format!(" (nothing reaches the noise floor {:.4})", self.floor) }
+            if c.passes { String::new() } else { format!(" (fails: {})", c.failures.join("; ")) }
         );
-        s += &format!("{:<4} {:<52} {:>8} {:>9} {:>9}  regions (FLIP)\n", "rank", "hypothesis", "FLIP", "interior", "gain");
-        for (i, h) in self.hypotheses.iter().enumerate() {
+        for e in &self.entries {
+            s += &format!("  {}: {} — {}\n", e.name, if e.kind == Kind::Variant { format!("variant ({})", e.breaks) } else { e.breaks.to_owned() }, e.what);
+        }
+        if !self.tied.is_empty() {
+            s += &format!("  the frame cannot tell it from: {}\n", self.tied.join(", "));
+        }
+        s += &format!("{:<4} {:<44} {:>8} {:>9} {:>9} {:>5}  regions (FLIP)\n", "rank", "hypothesis", "FLIP", "interior", "gain", "gate");
+        for (i, row) in self.rows.iter().enumerate() {
+            let h = self.hypotheses.iter().find(|h| h.name == row.hypotheses[0]).expect("a row's hypotheses are tried");
             let regions: Vec<String> = h.regions.iter().filter(|r| r.region != "all").map(|r| format!("{} {:.4}", r.region, r.flip_mean)).collect();
+            let name = match row.hypotheses.len() {
+                1 => h.name.clone(),
+                n => format!("{} (= {} more)", h.name, n - 1),
+            };
             s += &format!(
-                "{:<4} {:<52} {:>8.5} {:>8.3}% {:>+9.5}  {}\n",
+                "{:<4} {:<44} {:>8.5} {:>8.3}% {:>+9.5} {:>5}  {}\n",
                 i + 1,
-                h.name,
+                name,
                 h.flip_mean,
                 h.interior_within_tolerance * 100.0,
                 h.gain,
+                if h.passes { "pass" } else { "fail" },
                 regions.join(", ")
             );
         }
@@ -139,7 +288,7 @@ pub enum ExplainError {
     #[error("cannot read the frame: {0}")]
     Frame(#[from] FrameError),
     /// The frame is not the scene's size.
-    #[error("{} is {}x{}, the scene renders {}x{}: save the frame at the scene's size (or pass --size)", .path.display(), .frame[0], .frame[1], .scene[0], .scene[1])]
+    #[error("{} is {}x{}, the scene renders {}x{}: save the frame at the scene's size (or pass --size WxH); a window's screenshot must be its drawing area alone, without its title bar or borders", .path.display(), .frame[0], .frame[1], .scene[0], .scene[1])]
     Size {
         /// The frame.
         path: PathBuf,
@@ -147,6 +296,22 @@ pub enum ExplainError {
         frame: [u32; 2],
         /// The scene's.
         scene: [u32; 2],
+    },
+    /// Every pixel the comparison looks at has one colour.
+    #[error("{} is blank: every pixel outside the ignored rectangles is ({}, {}, {}); a window captured before it drew, or a screenshot of another window?", .path.display(), .rgb[0], .rgb[1], .rgb[2])]
+    Blank {
+        /// The frame.
+        path: PathBuf,
+        /// Its one colour, 8-bit.
+        rgb: [u8; 3],
+    },
+    /// The ignored rectangles leave nothing to compare, or one lies outside the frame.
+    #[error("--ignore {rect}: {why}")]
+    Ignore {
+        /// The rectangle as given.
+        rect: String,
+        /// Why.
+        why: String,
     },
     /// The reference failed.
     #[error("the reference ({hypothesis}): {source}")]
@@ -172,40 +337,68 @@ pub enum ExplainError {
     Map(#[from] crate::maps::MapWriteError),
 }
 
-/// The noise floor of `scene`: the gate's FLIP bound for its case in the bundled thresholds.
-pub fn noise_floor(scene: &Scene) -> f64 {
-    let thresholds: crate::gate::Thresholds = toml::from_str(THRESHOLDS).expect("the bundled thresholds parse (tested)");
-    let case = match &scene.lighting {
-        Some(l) if Effects::of(scene).lighting.is_some() => format!("{}/{}", scene.name, crate::report::mode_name(l.shading, l.blinn, l.spot)),
-        _ => format!("{}/default", scene.name),
-    };
-    thresholds.bounds(&scene.name, &case).flip_mean.unwrap_or(0.005)
+/// The bundled thresholds (`compare/thresholds.toml` as built).
+pub fn bundled_thresholds() -> Thresholds {
+    toml::from_str(THRESHOLDS).expect("the bundled thresholds parse (tested)")
 }
 
-/// The mistakes that can change a frame of `scene` (in catalogue order).
+/// The gate's case of a frame of `scene` (its overrides applied): `scene/mode`, or
+/// `scene/default` without lighting.
+pub fn case_of(scene: &Scene) -> String {
+    match &scene.lighting {
+        Some(l) if Effects::of(scene).lighting.is_some() => format!("{}/{}", scene.name, crate::report::mode_name(l.shading, l.blinn, l.spot)),
+        _ => format!("{}/default", scene.name),
+    }
+}
+
+/// The gate's bounds for a frame of `scene` in `thresholds`.
+pub fn bounds_of(scene: &Scene, thresholds: &Thresholds) -> Bounds {
+    thresholds.bounds(&scene.name, &case_of(scene))
+}
+
+/// The entries of the catalogue that can change a frame of `scene` (in catalogue order):
+/// mistakes and variants.
 pub fn candidates(scene: &Scene) -> Vec<Mutant> {
     Mutant::ALL.iter().copied().filter(|m| m.applies_to(scene)).collect()
 }
 
-/// What the comparisons share: the frame and the contract's regions.
+/// What the comparisons share: the frame, the ignored pixels, the contract's regions, the
+/// gate's bounds.
 struct Judge<'a> {
     frame: &'a Frame,
+    /// Per pixel, whether it is ignored (empty: none is).
+    ignored: Vec<bool>,
     regions: Vec<(&'static str, Vec<bool>)>,
+    bounds: Bounds,
 }
 
 impl Judge<'_> {
-    /// The frame against `reference`: per region, and the FLIP map.
-    fn score(&self, reference: &Frame) -> (Vec<RegionScore>, FlipMap) {
-        let flip = flip_map(self.frame, reference);
-        let scores = self
-            .regions
-            .iter()
-            .map(|(name, sel)| {
-                let m = metrics::compute(self.frame, reference, Some(sel), DEFAULT_TOLERANCE);
-                RegionScore { region: name, pixels: m.pixels, flip_mean: flip.mean(Some(sel)), within_tolerance: 1.0 - m.over_tolerance, mean_abs: m.mean_abs }
-            })
-            .collect();
-        (scores, flip)
+    /// The frame as compared with `reference`: its ignored pixels taken from the reference.
+    fn frame_against(&self, reference: &Frame) -> std::borrow::Cow<'_, Frame> {
+        if self.ignored.is_empty() {
+            return std::borrow::Cow::Borrowed(self.frame);
+        }
+        let mut f = self.frame.clone();
+        for (i, _) in self.ignored.iter().enumerate().filter(|(_, &k)| k) {
+            f.rgb[i] = reference.rgb[i];
+        }
+        std::borrow::Cow::Owned(f)
+    }
+
+    /// The frame against `reference`: per region, the gate's verdict, and the FLIP map.
+    fn score(&self, reference: &Frame) -> (Vec<RegionScore>, Vec<String>, FlipMap) {
+        let frame = self.frame_against(reference);
+        let flip = flip_map(&frame, reference);
+        let mut scores = vec![];
+        let mut comparison = Comparison { size: [frame.width, frame.height], regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] };
+        for (name, sel) in &self.regions {
+            let m = metrics::compute(&frame, reference, Some(sel), DEFAULT_TOLERANCE);
+            let mean = flip.mean(Some(sel));
+            scores.push(RegionScore { region: name, pixels: m.pixels, flip_mean: mean, within_tolerance: 1.0 - m.over_tolerance, mean_abs: m.mean_abs });
+            comparison.regions.push(RegionMetrics { region: (*name).into(), metrics: m, flip: FlipStats { mean, ..Default::default() } });
+        }
+        let failures = check(&self.bounds, &comparison).into_iter().map(|f| format!("{} ({})", f.message, f.region)).collect();
+        (scores, failures, flip)
     }
 }
 
@@ -215,8 +408,12 @@ pub struct ExplainOptions<'a> {
     pub frame: &'a Path,
     /// The scene, its overrides applied (the mode the frame was drawn in).
     pub scene: &'a Scene,
-    /// The noise floor (default: [`noise_floor`]).
-    pub floor: Option<f64>,
+    /// The gate (default: the bundled `compare/thresholds.toml`).
+    pub thresholds: Option<&'a Thresholds>,
+    /// The reference's sample pattern: 1, or 4 for a frame drawn with 4× MSAA.
+    pub msaa: u32,
+    /// Rectangles of the frame to leave out (a UI panel).
+    pub ignore: &'a [Rect],
     /// Folder for the page (`index.html`, `explain.json`, the pictures); none: no page.
     pub out: Option<&'a Path>,
     /// Progress: (hypotheses done, hypotheses planned, what now).
@@ -224,10 +421,11 @@ pub struct ExplainOptions<'a> {
 }
 
 /// Renders the reference of `scene` with `mistakes`, into `previous`'s buffers.
-fn render(scene: &Scene, mistakes: Mutants, masks: bool, previous: Option<reference::Frame>) -> Result<reference::Frame, ExplainError> {
+fn render(scene: &Scene, mistakes: Mutants, masks: bool, msaa: u32, previous: Option<reference::Frame>) -> Result<reference::Frame, ExplainError> {
     let settings = reference::Settings {
         outputs: if masks { reference::Outputs::COLOR_AND_MASKS } else { reference::Outputs::COLOR },
         mistakes,
+        msaa,
         ..Default::default()
     };
     let r = match previous {
@@ -239,7 +437,7 @@ fn render(scene: &Scene, mistakes: Mutants, masks: bool, previous: Option<refere
 
 /// Renders each of `sets` (one after the other, each into the previous one's buffers: the
 /// reference parallelises within a frame), then compares the frame with them in parallel.
-fn evaluate(scene: &Scene, judge: &Judge, sets: Vec<Vec<Mutant>>, progress: &mut dyn FnMut(usize, usize, &str), done: usize, total: usize) -> Result<Vec<Hypothesis>, ExplainError> {
+fn evaluate(scene: &Scene, judge: &Judge, msaa: u32, sets: Vec<Vec<Mutant>>, progress: &mut dyn FnMut(usize, usize, &str), done: usize, total: usize) -> Result<Vec<Hypothesis>, ExplainError> {
     use rayon::prelude::*;
     let mut buffers: Option<reference::Frame> = None;
     let mut rendered = Vec::with_capacity(sets.len());
@@ -247,7 +445,7 @@ fn evaluate(scene: &Scene, judge: &Judge, sets: Vec<Vec<Mutant>>, progress: &mut
         let name = Mutants::of(&set).to_string();
         progress(done + i, total, &name);
         let t = Instant::now();
-        let r = render(scene, Mutants::of(&set), false, buffers.take())?;
+        let r = render(scene, Mutants::of(&set), false, msaa, buffers.take())?;
         rendered.push((set, Frame::from_image(&r.color), t.elapsed().as_secs_f64()));
         buffers = Some(r);
     }
@@ -256,8 +454,8 @@ fn evaluate(scene: &Scene, judge: &Judge, sets: Vec<Vec<Mutant>>, progress: &mut
         .into_par_iter()
         .map(|(set, frame, render_seconds)| {
             let t = Instant::now();
-            let (scores, _) = judge.score(&frame);
-            hypothesis(set, scores, render_seconds + t.elapsed().as_secs_f64())
+            let (scores, failures, _) = judge.score(&frame);
+            hypothesis(set, scores, failures, render_seconds + t.elapsed().as_secs_f64())
         })
         .collect())
 }
@@ -268,6 +466,26 @@ pub fn explain(opts: &mut ExplainOptions) -> Result<Explanation, ExplainError> {
     explain_frame(&frame, opts)
 }
 
+/// Per pixel, whether one of `rects` covers it (empty when there are none); an error for a
+/// rectangle outside the frame or rectangles that cover all of it.
+fn ignored_pixels(rects: &[Rect], size: [u32; 2]) -> Result<Vec<bool>, ExplainError> {
+    if rects.is_empty() {
+        return Ok(vec![]);
+    }
+    let [w, h] = size;
+    for r in rects {
+        if r.x >= w || r.y >= h {
+            return Err(ExplainError::Ignore { rect: format!("{},{},{},{}", r.x, r.y, r.w, r.h), why: format!("it starts outside the {w}x{h} frame") });
+        }
+    }
+    let mask: Vec<bool> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| rects.iter().any(|r| r.contains(x, y))).collect();
+    if mask.iter().all(|&k| k) {
+        let r = rects[0];
+        return Err(ExplainError::Ignore { rect: format!("{},{},{},{}", r.x, r.y, r.w, r.h), why: "the rectangles cover the whole frame: nothing is left to compare".into() });
+    }
+    Ok(mask)
+}
+
 /// Explains `frame` (already read; `opts.frame` only names it): every hypothesis, best first.
 pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explanation, ExplainError> {
     let start = Instant::now();
@@ -275,24 +493,52 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     if [frame.width, frame.height] != scene.size {
         return Err(ExplainError::Size { path: opts.frame.to_path_buf(), frame: [frame.width, frame.height], scene: scene.size });
     }
-    let floor = opts.floor.unwrap_or_else(|| noise_floor(scene));
+    let ignored = ignored_pixels(opts.ignore, scene.size)?;
+    let rgb8 = |p: [f32; 3]| p.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8);
+    let mut seen = frame.rgb.iter().enumerate().filter(|(i, _)| !ignored.get(*i).copied().unwrap_or(false)).map(|(_, p)| rgb8(*p));
+    let first = seen.next().expect("some pixel is not ignored");
+    if seen.all(|p| p == first) {
+        return Err(ExplainError::Blank { path: opts.frame.to_path_buf(), rgb: first });
+    }
+    let bundled;
+    let thresholds = match opts.thresholds {
+        Some(t) => t,
+        None => {
+            bundled = bundled_thresholds();
+            &bundled
+        }
+    };
+    let bounds = bounds_of(scene, thresholds);
+    let msaa = opts.msaa;
     let singles = candidates(scene);
     let total = 1 + singles.len();
     (opts.progress)(0, total, "contract");
 
     let t = Instant::now();
-    let contract = render(scene, Mutants::NONE, true, None)?;
+    let contract = render(scene, Mutants::NONE, true, msaa, None)?;
     let masks = Masks::from_image(&contract.masks);
     let lit = crate::report::lit_objects(scene);
-    let judge = Judge { frame, regions: regions(&masks, &masks, &lit).named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect() };
-    let (scores, _) = judge.score(&Frame::from_image(&contract.color));
-    let mut hypotheses = vec![hypothesis(vec![], scores, t.elapsed().as_secs_f64())];
-    hypotheses.extend(evaluate(scene, &judge, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total)?);
+    let mut named = regions(&masks, &masks, &lit).named;
+    let highlights = crate::backends::highlights_of(scene, scene::View::Color, &reference::Settings::default())
+        .map_err(|source| ExplainError::Reference { hypothesis: "contract (its specular term)".into(), source })?;
+    if let Some(h) = highlights {
+        crate::masks::push_highlights(&mut named, &h);
+    }
+    for (_, sel) in named.iter_mut() {
+        for (k, &ig) in sel.iter_mut().zip(&ignored) {
+            *k &= !ig;
+        }
+    }
+    let judge = Judge { frame, ignored, regions: named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect(), bounds: bounds.clone() };
+    let contract_frame = Frame::from_image(&contract.color);
+    let (scores, failures, _) = judge.score(&contract_frame);
+    let mut hypotheses = vec![hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64())];
+    hypotheses.extend(evaluate(scene, &judge, msaa, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total)?);
     rank(&mut hypotheses);
-    // No single mistake reaches the floor: the closest one with each other one.
-    let pairs_tried = hypotheses[0].flip_mean > floor && !singles.is_empty();
+    // No single hypothesis passes: the closest one with each other one.
+    let pairs_tried = !hypotheses[0].passes && !singles.is_empty();
     if pairs_tried {
-        let first = hypotheses.iter().find(|h| h.mistakes.len() == 1).map(|h| h.mistakes[0]).expect("singles were tried");
+        let first = hypotheses.iter().find(|h| h.members().len() == 1).map(|h| h.members()[0]).expect("singles were tried");
         let pairs: Vec<Vec<Mutant>> = singles
             .iter()
             .filter(|&&m| m != first)
@@ -303,57 +549,108 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
             })
             .collect();
         let n = pairs.len();
-        hypotheses.extend(evaluate(scene, &judge, pairs, opts.progress, total, total + n)?);
+        hypotheses.extend(evaluate(scene, &judge, msaa, pairs, opts.progress, total, total + n)?);
         rank(&mut hypotheses);
     }
-    let contract_fm = hypotheses.iter().find(|h| h.mistakes.is_empty()).map_or(0.0, |h| h.flip_mean);
+    let contract_fm = hypotheses.iter().find(|h| h.members().is_empty()).map_or(0.0, |h| h.flip_mean);
     for h in &mut hypotheses {
         h.gain = contract_fm - h.flip_mean;
     }
+    let best = &hypotheses[0];
+    let verdict = match (best.passes, best.mistakes.is_empty()) {
+        (true, true) => Verdict::Conforms,
+        (true, false) => Verdict::Explained,
+        (false, _) => Verdict::NotExplained,
+    };
+    let rows = fold(&hypotheses);
     let e = Explanation {
         frame: opts.frame.to_path_buf(),
         scene: scene.name.clone(),
+        case: case_of(scene),
         size: scene.size,
-        closest: hypotheses[0].name.clone(),
-        tied: hypotheses[1..].iter().filter(|h| h.flip_mean - hypotheses[0].flip_mean <= TIE).map(|h| h.name.clone()).collect(),
-        explained: hypotheses[0].flip_mean <= floor,
-        floor,
+        msaa,
+        ignored: opts.ignore.to_vec(),
+        bounds,
+        verdict,
+        explained: verdict != Verdict::NotExplained,
+        closest: best.name.clone(),
+        entries: best.members().into_iter().map(Entry::of).collect(),
+        tied: rows[0].hypotheses[1..].to_vec(),
         pairs_tried,
+        rows,
         hypotheses,
         seconds: start.elapsed().as_secs_f64(),
     };
     if let Some(out) = opts.out {
         // The closest hypothesis rendered again (cheaper than keeping every frame).
-        let closest = render(scene, Mutants::of(&e.hypotheses[0].mistakes), false, None)?;
-        let contract_frame = Frame::from_image(&contract.color);
+        let closest = render(scene, Mutants::of(&e.hypotheses[0].members()), false, msaa, None)?;
         let closest_frame = Frame::from_image(&closest.color);
-        write_page(out, &e, frame, &contract.color, &flip_map(frame, &contract_frame), &closest.color, &flip_map(frame, &closest_frame))?;
+        let shown = |r: &Frame| judge.frame_against(r).into_owned();
+        write_page(out, &e, frame, &contract.color, &flip_map(&shown(&contract_frame), &contract_frame), &closest.color, &flip_map(&shown(&closest_frame), &closest_frame))?;
     }
     Ok(e)
 }
 
-fn hypothesis(mistakes: Vec<Mutant>, regions: Vec<RegionScore>, seconds: f64) -> Hypothesis {
+fn hypothesis(set: Vec<Mutant>, regions: Vec<RegionScore>, failures: Vec<String>, seconds: f64) -> Hypothesis {
     let of = |name: &str| regions.iter().find(|r| r.region == name);
+    let (variants, mistakes) = set.iter().partition(|m| m.is_variant());
     Hypothesis {
-        name: Mutants::of(&mistakes).to_string(),
+        name: Mutants::of(&set).to_string(),
         flip_mean: of("all").map_or(0.0, |r| r.flip_mean),
         interior_within_tolerance: of("interior").map_or(1.0, |r| r.within_tolerance),
         gain: 0.0,
+        passes: failures.is_empty(),
+        failures,
         mistakes,
+        variants,
         regions,
         seconds,
     }
 }
 
-/// Best first: the lowest FLIP mean, then the lowest mean error, then the fewest mistakes (the
-/// contract before a mistake that changes nothing in this frame).
+/// Best first. Hypotheses the gate passes come first, the fewest mistakes first (a mistake is
+/// named only when the frame needs it), then the lowest FLIP mean; one within [`TIE`] of the
+/// best of its group with fewer entries goes before it (a variant is named only when the frame
+/// tells it from the contract). The others follow by FLIP mean, then mean error, then the
+/// fewest entries (the contract before an entry that changes nothing in this frame).
 fn rank(h: &mut [Hypothesis]) {
     let mae = |h: &Hypothesis| h.regions.first().map_or(0.0, |r| r.mean_abs);
-    h.sort_by(|a, b| a.flip_mean.total_cmp(&b.flip_mean).then(mae(a).total_cmp(&mae(b))).then(a.mistakes.len().cmp(&b.mistakes.len())));
+    let group = |h: &Hypothesis| if h.passes { (0, h.mistakes.len()) } else { (1, 0) };
+    h.sort_by(|a, b| {
+        group(a).cmp(&group(b)).then(a.flip_mean.total_cmp(&b.flip_mean)).then(mae(a).total_cmp(&mae(b))).then(a.members().len().cmp(&b.members().len()))
+    });
+    // Within the best group, the fewest entries among those tied with its best.
+    let g = group(&h[0]);
+    let best = h[0].flip_mean;
+    if let Some(i) = (0..h.len()).take_while(|&i| group(&h[i]) == g && h[i].flip_mean - best <= TIE).min_by_key(|&i| (h[i].members().len(), i)) {
+        h[..=i].rotate_right(1);
+    }
 }
 
-/// Writes the page: the frame, the contract and the closest hypothesis's reference, both FLIP
-/// maps, the ranking; and `explain.json`.
+/// The ranking folded into rows: each hypothesis joins the row of the first one before it with
+/// the same gate verdict and a FLIP mean within [`TIE`].
+fn fold(h: &[Hypothesis]) -> Vec<Row> {
+    let mut rows: Vec<Row> = vec![];
+    for x in h {
+        match rows.iter_mut().find(|r| r.passes == x.passes && (x.flip_mean - r.flip_mean).abs() <= TIE) {
+            Some(r) => r.hypotheses.push(x.name.clone()),
+            None => rows.push(Row { hypotheses: vec![x.name.clone()], flip_mean: x.flip_mean, passes: x.passes }),
+        }
+    }
+    rows
+}
+
+/// What an entry is, for the page: "E17, annex B.2: …" or "variant: … (…)".
+fn entry_html(e: &Entry) -> String {
+    match e.kind {
+        Kind::Mistake => format!("<li><b>{}</b> — {}: {}</li>", esc(e.name), esc(e.breaks), esc(e.what)),
+        Kind::Variant => format!("<li><b>{}</b> — a variant, not a mistake: {} <i>({})</i></li>", esc(e.name), esc(e.what), esc(e.breaks)),
+    }
+}
+
+/// Writes the page: the verdict in words, what each named entry breaks, the frame, the contract
+/// and the closest hypothesis's reference, both FLIP maps, the folded ranking; and
+/// `explain.json`.
 fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Image, contract_flip: &FlipMap, best: &scene::Image, best_flip: &FlipMap) -> Result<(), ExplainError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
@@ -372,39 +669,61 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
     let json = serde_json::to_string_pretty(e).expect("an explanation serialises");
     std::fs::write(out.join("explain.json"), json + "\n").map_err(io(&out.join("explain.json")))?;
     let mut rows = String::new();
-    for (i, hy) in e.hypotheses.iter().enumerate() {
+    for (i, row) in e.rows.iter().enumerate() {
+        let hy = e.hypotheses.iter().find(|h| h.name == row.hypotheses[0]).expect("a row's hypotheses are tried");
         let regions: Vec<String> = hy.regions.iter().filter(|r| r.region != "all").map(|r| format!("{} {:.4}", r.region, r.flip_mean)).collect();
+        let name = if row.hypotheses.len() == 1 {
+            esc(&hy.name)
+        } else {
+            format!("{} <details><summary>and {} more the frame cannot tell apart</summary>{}</details>", esc(&hy.name), row.hypotheses.len() - 1, esc(&row.hypotheses[1..].join(", ")))
+        };
+        let gate = if hy.passes { "passes".to_owned() } else { format!("<span title='{}'>fails</span>", esc(&hy.failures.join("; "))) };
         rows += &format!(
-            "<tr{}><td>{}</td><td>{}</td><td>{:.5}</td><td>{:.3} %</td><td>{:+.5}</td><td>{}</td></tr>\n",
+            "<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{:.5}</td><td>{:.3} %</td><td>{:+.5}</td><td>{}</td></tr>\n",
             if i == 0 { " class=best" } else { "" },
             i + 1,
-            esc(&hy.name),
+            name,
+            gate,
             hy.flip_mean,
             hy.interior_within_tolerance * 100.0,
             hy.gain,
             esc(&regions.join(", "))
         );
     }
-    let verdict = if e.explained {
-        format!("closest: <b>{}</b> (FLIP {:.4}; the contract: {:.4})", esc(&e.closest), e.hypotheses[0].flip_mean, e.contract().flip_mean)
+    let closest = &e.hypotheses[0];
+    let entries: String = e.entries.iter().map(entry_html).collect();
+    let why = match e.verdict {
+        Verdict::Conforms if closest.variants.is_empty() => "The gate passes the frame against the contract: it is correct.".to_owned(),
+        Verdict::Conforms => "The gate passes the frame against the contract with these variants — choices the statement leaves open, which a correct build may make:".to_owned(),
+        Verdict::Explained => "The gate fails the frame against the contract, and passes it against the contract with these changes:".to_owned(),
+        Verdict::NotExplained => format!("No hypothesis passes the gate (the contract fails: {}). The closest:", esc(&e.contract().failures.join("; "))),
+    };
+    let tied = if e.tied.is_empty() { String::new() } else { format!("<p>The frame cannot tell this from: {}.</p>", esc(&e.tied.join(", "))) };
+    let ignored = if e.ignored.is_empty() {
+        String::new()
     } else {
-        format!("no hypothesis reaches the noise floor {:.4}; closest: <b>{}</b> (FLIP {:.4})", e.floor, esc(&e.closest), e.hypotheses[0].flip_mean)
+        format!(", {} ignored rectangle{} (taken from each reference)", e.ignored.len(), if e.ignored.len() > 1 { "s" } else { "" })
     };
     let page = format!(
         "<!doctype html><html><head><meta charset=utf-8><title>explain: {scene}</title><style>\
-body{{font:14px system-ui,sans-serif;margin:1.5em;background:#fafafa}}\
+body{{font:14px system-ui,sans-serif;margin:1.5em;background:#fafafa;max-width:1200px}}\
 .grid{{display:grid;grid-template-columns:repeat(3,minmax(0,360px));gap:0 1em}}figure{{margin:0 0 1em 0}}img{{width:100%;image-rendering:pixelated;border:1px solid #ccc}}table{{border-collapse:collapse}}\
-td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}}tr.best{{background:#e6f4e6}}</style></head><body>\
-<h1>Which mistake explains {frame}?</h1><p>{verdict}. Scene <code>{scene}</code>, {w}×{h}, {n} hypotheses in {secs:.1} s.</p>\
+td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left;vertical-align:top}}tr.best{{background:#e6f4e6}}details{{display:inline}}summary{{color:#555;cursor:pointer}}\
+.verdict{{font-size:1.3em}}</style></head><body>\
+<h1>What explains {frame}?</h1><p class=verdict><b>{sentence}</b></p><p>{why}</p><ul>{entries}</ul>{tied}\
+<p>Judged by the gate's bounds for <code>{case}</code>; scene <code>{scene}</code>, {w}×{h}, the reference {pattern}{ignored}; {n} hypotheses in {secs:.1} s.</p>\
 <div class=grid><figure><img src=frame.png alt=frame><figcaption>the frame</figcaption></figure>\
 <figure><img src=closest.png alt=closest><figcaption>the reference with {closest}</figcaption></figure>\
 <figure><img src=flip-closest.png alt='FLIP closest'><figcaption>FLIP: frame vs {closest}</figcaption></figure>\
 <div></div><figure><img src=contract.png alt=contract><figcaption>the reference (contract)</figcaption></figure>\
 <figure><img src=flip-contract.png alt='FLIP contract'><figcaption>FLIP: frame vs the contract</figcaption></figure></div>\
-<h2>Hypotheses, best first</h2><table><tr><th>rank</th><th>hypothesis</th><th>FLIP mean</th><th>interior within 1/255</th>\
+<h2>Hypotheses, best first</h2><table><tr><th>rank</th><th>hypothesis</th><th>gate</th><th>FLIP mean</th><th>interior within 1/255</th>\
 <th>gain over the contract</th><th>regions (FLIP mean)</th></tr>\n{rows}</table></body></html>\n",
         scene = esc(&e.scene),
+        case = esc(&e.case),
         frame = esc(&e.frame.display().to_string()),
+        sentence = esc(&e.sentence()),
+        pattern = if e.msaa == 4 { "with 4× MSAA" } else { "at pixel centres" },
         closest = esc(&e.closest),
         n = e.hypotheses.len(),
         secs = e.seconds,
@@ -412,25 +731,33 @@ td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}}tr.best{{ba
     std::fs::write(out.join("index.html"), page).map_err(io(&out.join("index.html")))
 }
 
-/// One frame of a confusion run ([`confusion`]): a realtime frame drawn with a mistake (or
-/// clean), and what `explain` made of it.
+/// One frame of a confusion run ([`confusion`]): a realtime frame drawn with an entry of the
+/// catalogue (or clean), and what `explain` made of it.
 #[derive(Clone, Debug, Serialize)]
 pub struct ConfusionRow {
     /// The case (`scene/mode`).
     pub case: String,
-    /// The mistake drawn (`contract`: the clean frame).
+    /// The entry drawn (`contract`: the clean frame).
     pub drawn: String,
+    /// Whether it is a mistake, a variant, or the clean frame (`None`).
+    pub kind: Option<Kind>,
     /// Share of pixels where the drawn frame differs from the clean one by more than one 8-bit
     /// step (0 for the clean frame).
     pub changed: f64,
-    /// Whether the mistake shows in this frame (at least [`SHOWS`] of its pixels changed).
+    /// Whether the entry shows in this frame (at least [`SHOWS`] of its pixels changed).
     pub shows: bool,
+    /// The verdict.
+    pub verdict: Verdict,
     /// The closest hypothesis.
     pub closest: String,
-    /// The drawn mistake's rank among the hypotheses (1: closest).
+    /// Those the frame cannot tell from it.
+    pub tied: Vec<String>,
+    /// Whether `explain` said what was drawn: a clean frame conforms with no variant named; a
+    /// variant that shows conforms with that variant named (one that does not show: conforms);
+    /// a mistake that shows is explained by it (first or tied), with no other entry.
+    pub right: bool,
+    /// The drawn entry's rank among the hypotheses (1: closest).
     pub rank: usize,
-    /// Whether the drawn mistake is the closest or tied with it.
-    pub first_or_tied: bool,
     /// Hypotheses tried.
     pub hypotheses: usize,
     /// Seconds `explain` took.
@@ -440,39 +767,59 @@ pub struct ConfusionRow {
 /// The share of a frame's pixels a mistake must change to show in it (64 pixels of 800×800).
 pub const SHOWS: f64 = 1e-4;
 
-/// Draws each case (a scene file, a mode's overrides) clean and with every mistake of the
-/// catalogue that applies (`only`: these alone), with the realtime renderer, and explains each
-/// frame: the measure of `explain` (docs/explain.md).
+/// Whether the explanation `e` of a frame drawn with `drawn` (`None`: clean) that changes
+/// the clean frame visibly (`shows`) says what was drawn (see [`ConfusionRow::right`]).
+pub fn says_what_was_drawn(e: &Explanation, drawn: Option<Mutant>, shows: bool) -> bool {
+    let best = &e.hypotheses[0];
+    let named = |m: Mutant| best.members() == [m] || e.tied.iter().any(|t| t == m.name());
+    match drawn {
+        None => e.verdict == Verdict::Conforms && best.variants.is_empty(),
+        Some(m) if !shows => e.verdict == Verdict::Conforms || named(m),
+        Some(m) if m.is_variant() => e.verdict == Verdict::Conforms && named(m),
+        Some(m) => e.verdict == Verdict::Explained && named(m),
+    }
+}
+
+/// Draws each case (a scene file, a mode's overrides) clean and with every entry of the
+/// catalogue that applies (`only`: these alone), with the realtime renderer at `msaa` samples
+/// (4: as the original's framebuffer draws), and explains each frame with the reference at the
+/// same sample pattern: the measure of `explain` (docs/explain.md).
 pub fn confusion(
     cases: &[(String, PathBuf, scene::Overrides)],
     only: &[Mutant],
+    msaa: u32,
     progress: &mut dyn FnMut(&ConfusionRow),
 ) -> Result<Vec<ConfusionRow>, ConfusionError> {
     let renderer = realtime::Renderer::new_headless()?;
+    let thresholds = bundled_thresholds();
     let mut rows = vec![];
     for (case, path, overrides) in cases {
         let mut scene = scene::load(path)?;
         overrides.apply(&mut scene)?;
         let draw = |inject: Option<Mutant>| -> Result<Frame, ConfusionError> {
-            let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject };
+            let o = realtime::CaptureOptions { hdr: false, masks: false, msaa, view: scene::View::Color, inject };
             Ok(Frame::from_image(&renderer.capture(&scene, &o)?.color))
         };
         let clean = draw(None)?;
-        let mistakes: Vec<Option<Mutant>> = std::iter::once(None).chain(candidates(&scene).into_iter().filter(|m| only.is_empty() || only.contains(m)).map(Some)).collect();
-        for drawn in mistakes {
+        let drawn_all: Vec<Option<Mutant>> = std::iter::once(None).chain(candidates(&scene).into_iter().filter(|m| only.is_empty() || only.contains(m)).map(Some)).collect();
+        for drawn in drawn_all {
             let frame = if drawn.is_some() { draw(drawn)? } else { clean.clone() };
             let changed = changed_share(&frame, &clean);
+            let shows = drawn.is_none() || changed >= SHOWS;
             let name = drawn.map_or_else(|| "contract".to_owned(), |m| m.name().to_owned());
             let label = PathBuf::from(format!("{case} with {name}"));
-            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, floor: None, out: None, progress: &mut |_, _, _| {} })?;
+            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, thresholds: Some(&thresholds), msaa, ignore: &[], out: None, progress: &mut |_, _, _| {} })?;
             let rank = e.hypotheses.iter().position(|h| h.name == name).map_or(usize::MAX, |i| i + 1);
             let row = ConfusionRow {
                 case: case.clone(),
-                drawn: name.clone(),
+                drawn: name,
+                kind: drawn.map(Mutant::kind),
                 changed,
-                shows: drawn.is_none() || changed >= SHOWS,
-                first_or_tied: rank == 1 || e.tied.contains(&name),
+                shows,
+                verdict: e.verdict,
+                right: says_what_was_drawn(&e, drawn, shows),
                 closest: e.closest.clone(),
+                tied: e.tied.clone(),
                 rank,
                 hypotheses: e.hypotheses.len(),
                 seconds: e.seconds,
@@ -511,42 +858,109 @@ mod tests {
     use super::*;
 
     #[test]
-    fn bundled_thresholds_give_each_bundled_scene_a_floor() {
+    fn bundled_thresholds_bound_each_bundled_scene() {
+        let t = bundled_thresholds();
         for p in scene::bundled_scenes() {
             let s = scene::load(&p).unwrap();
-            let f = noise_floor(&s);
-            assert!(f > 0.0 && f <= 0.02, "{}: floor {f}", s.name);
+            let f = bounds_of(&s, &t).flip_mean.unwrap();
+            assert!(f > 0.0 && f <= 0.02, "{}: FLIP bound {f}", s.name);
         }
     }
 
     #[test]
-    fn floor_follows_the_frames_mode() {
+    fn bounds_follow_the_frames_mode() {
         // The gate loosens the FLIP bound of cone-edge's Gouraud/OpenGL cases alone (vertices
-        // on the hard cone's edge): the floor of a frame in that mode is that bound, not the
-        // scene's.
+        // on the hard cone's edge): a frame in that mode is judged by that bound.
+        let t = bundled_thresholds();
         let mut s = scene::load(&scene::assets_dir().join("scenes/hard/cone-edge.toml")).unwrap();
         let mode = |shading, spot| scene::Overrides { shading: Some(shading), blinn: Some(false), spot: Some(spot), ..Default::default() };
         mode(scene::Shading::Phong, scene::SpotModel::Off).apply(&mut s).unwrap();
-        let plain = noise_floor(&s);
+        let plain = bounds_of(&s, &t).flip_mean.unwrap();
         mode(scene::Shading::Gouraud, scene::SpotModel::OpenGl).apply(&mut s).unwrap();
-        assert!(noise_floor(&s) > 2.0 * plain, "{} vs {plain}", noise_floor(&s));
+        assert_eq!(case_of(&s), "hard/cone-edge/gouraud-phong-opengl");
+        assert!(bounds_of(&s, &t).flip_mean.unwrap() > 2.0 * plain);
     }
 
-    fn h(name: &str, mistakes: Vec<Mutant>, flip: f64, mae: f64) -> Hypothesis {
+    fn h(name: &str, set: Vec<Mutant>, flip: f64, mae: f64, passes: bool) -> Hypothesis {
         let regions = vec![RegionScore { region: "all", pixels: 1, flip_mean: flip, within_tolerance: 1.0, mean_abs: mae }];
-        Hypothesis { name: name.into(), mistakes, flip_mean: flip, interior_within_tolerance: 1.0, gain: 0.0, regions, seconds: 0.0 }
+        let h = hypothesis(set, regions, if passes { vec![] } else { vec!["fails".into()] }, 0.0);
+        assert_eq!(h.name, name, "a hypothesis is named after its set");
+        h
+    }
+
+    fn names(v: &[Hypothesis]) -> Vec<&str> {
+        v.iter().map(|h| h.name.as_str()).collect()
     }
 
     #[test]
-    fn ranking_is_flip_then_error_then_fewest_mistakes() {
+    fn failing_hypotheses_rank_by_flip_then_error_then_fewest_entries() {
         let mut v = vec![
-            h("no-emission", vec![Mutant::NoEmission], 0.002, 0.1),
-            h("contract", vec![], 0.002, 0.1),
-            h("d3d-gated", vec![Mutant::D3dGated], 0.001, 0.5),
-            h("no-global-ambient", vec![Mutant::NoGlobalAmbient], 0.002, 0.05),
+            h("no-emission", vec![Mutant::NoEmission], 0.002, 0.1, false),
+            h("contract", vec![], 0.002, 0.1, false),
+            h("d3d-gated", vec![Mutant::D3dGated], 0.001, 0.5, false),
+            h("no-global-ambient", vec![Mutant::NoGlobalAmbient], 0.002, 0.05, false),
         ];
         rank(&mut v);
-        let names: Vec<&str> = v.iter().map(|h| h.name.as_str()).collect();
-        assert_eq!(names, ["d3d-gated", "no-global-ambient", "contract", "no-emission"]);
+        assert_eq!(names(&v), ["d3d-gated", "no-global-ambient", "contract", "no-emission"]);
+    }
+
+    #[test]
+    fn passing_comes_first_with_the_fewest_mistakes() {
+        // A pair that passes with a lower FLIP does not beat a single mistake that passes; a
+        // failing hypothesis with the lowest FLIP of all does not beat either.
+        let mut v = vec![
+            h("d3d-gated+no-emission", vec![Mutant::D3dGated, Mutant::NoEmission], 0.001, 0.1, true),
+            h("d3d-gated", vec![Mutant::D3dGated], 0.002, 0.1, true),
+            h("no-global-ambient", vec![Mutant::NoGlobalAmbient], 0.0005, 0.1, false),
+            h("contract", vec![], 0.01, 0.1, false),
+        ];
+        rank(&mut v);
+        assert_eq!(names(&v), ["d3d-gated", "d3d-gated+no-emission", "no-global-ambient", "contract"]);
+    }
+
+    #[test]
+    fn a_variant_is_named_only_when_the_frame_tells_it_from_the_contract() {
+        let variant = Mutant::AmbientNotSpotted;
+        assert!(variant.is_variant());
+        // Tied with the contract: the contract, which holds nothing.
+        let mut v = vec![h("ambient-not-spotted", vec![variant], 0.001, 0.1, true), h("contract", vec![], 0.001 + TIE / 2.0, 0.1, true)];
+        rank(&mut v);
+        assert_eq!(v[0].name, "contract");
+        // Clearly closer: the variant, both passing (no mistake either way).
+        let mut v = vec![h("contract", vec![], 0.004, 0.1, true), h("ambient-not-spotted", vec![variant], 0.001, 0.1, true)];
+        rank(&mut v);
+        assert_eq!(v[0].name, "ambient-not-spotted");
+        assert!(v[0].mistakes.is_empty() && v[0].variants == [variant], "a variant is no mistake");
+    }
+
+    #[test]
+    fn ties_fold_into_one_row() {
+        let mut v = vec![
+            h("contract", vec![], 0.001, 0.1, true),
+            h("no-emission", vec![Mutant::NoEmission], 0.001, 0.1, true),
+            h("specular-map-ignored", vec![Mutant::SpecularMapIgnored], 0.001 + TIE / 3.0, 0.1, true),
+            h("d3d-gated", vec![Mutant::D3dGated], 0.02, 0.1, false),
+            h("opengl-no-exponent", vec![Mutant::OpenglNoExponent], 0.001, 0.1, false),
+        ];
+        rank(&mut v);
+        let rows = fold(&v);
+        assert_eq!(rows.len(), 3, "{rows:?}");
+        assert_eq!(rows[0].hypotheses, ["contract", "no-emission", "specular-map-ignored"]);
+        assert_eq!(rows[1].hypotheses, ["opengl-no-exponent"], "a failing hypothesis never joins a passing row");
+    }
+
+    #[test]
+    fn ignore_rectangles_parse_and_are_checked() {
+        assert_eq!(Rect::parse("0,10, 320,400"), Ok(Rect { x: 0, y: 10, w: 320, h: 400 }));
+        for bad in ["1,2,3", "a,b,c,d", "0,0,0,5", "-1,0,2,2", "1,2,3,4,5"] {
+            assert!(Rect::parse(bad).is_err(), "{bad}");
+        }
+        let r = Rect { x: 2, y: 1, w: 3, h: 2 };
+        assert!(r.contains(2, 1) && r.contains(4, 2) && !r.contains(5, 2) && !r.contains(2, 3) && !r.contains(1, 1));
+        let m = ignored_pixels(&[r], [8, 4]).unwrap();
+        assert_eq!(m.iter().filter(|&&k| k).count(), 6);
+        assert!(m[8 + 2] && !m[8 + 5]);
+        assert!(matches!(ignored_pixels(&[Rect { x: 8, y: 0, w: 1, h: 1 }], [8, 4]), Err(ExplainError::Ignore { .. })), "outside");
+        assert!(matches!(ignored_pixels(&[Rect { x: 0, y: 0, w: 9, h: 9 }], [8, 4]), Err(ExplainError::Ignore { .. })), "everything");
     }
 }

@@ -51,6 +51,9 @@ pub struct Inputs<'a> {
     pub reference: &'a Frame,
     /// Both mask frames, with the number of halos and the lit objects.
     pub masks: Option<(&'a Masks, &'a Masks, u32, &'a [usize])>,
+    /// The `highlights` region ([`crate::masks::highlights`], from the reference), with masks:
+    /// a region of its own where the scene is lit.
+    pub highlights: Option<&'a [bool]>,
     /// Tolerance for "over tolerance".
     pub tolerance: f64,
     /// Where to write `flip.png`, `abs.png`, `signed.exr` (none: no maps).
@@ -103,7 +106,11 @@ pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), Co
             if (mt.width, mt.height) != (t.width, t.height) || (mr.width, mr.height) != (t.width, t.height) {
                 return Err(CompareError::MaskSize { test: [mt.width, mt.height], reference: [mr.width, mr.height], frame: [t.width, t.height] });
             }
-            for (name, sel) in regions(mt, mr, lit).named {
+            let mut named = regions(mt, mr, lit).named;
+            if let Some(h) = inputs.highlights {
+                crate::masks::push_highlights(&mut named, h);
+            }
+            for (name, sel) in named {
                 out.regions.push(RegionMetrics {
                     region: name.into(),
                     metrics: metrics::compute(t, r, Some(&sel), inputs.tolerance),

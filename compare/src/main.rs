@@ -110,29 +110,40 @@ enum Command {
         #[arg(long, value_delimiter = ',', value_name = "NAMES")]
         only: Vec<String>,
     },
-    /// Which known mistake explains FRAME, a frame of SCENE drawn wrong (by the realtime
-    /// renderer or any other program, at the scene's size and camera)? The reference renders
-    /// the contract and each mistake of the catalogue that can change the scene; the frame is
-    /// compared with each, and the hypotheses are printed best first (pairs are tried when no
-    /// single mistake reaches the noise floor). Exit 0 when the closest hypothesis reaches the
-    /// floor, 1 when none does, 2 on an error (an unreadable frame, another size).
+    /// What explains FRAME, a frame of SCENE (drawn by the realtime renderer or any other
+    /// program — a screenshot of one's own build — at the scene's size and camera)? The
+    /// reference renders the contract and each mistake and variant of the catalogue that can
+    /// change the scene; a hypothesis explains the frame when the gate (the scene's bounds in
+    /// the thresholds file) passes the frame against it. Prints the verdict — conforms (with
+    /// the variants it takes), explained by mistakes, or not explained — what each named
+    /// entry breaks, and the hypotheses best first (ties folded; pairs when no single one
+    /// passes). Exit 0 when a hypothesis passes (conforms or explained), 1 when none does, 2 on
+    /// an error (an unreadable, blank or other-sized frame). See docs/your-build.md.
     Explain {
-        /// The frame to explain (PNG or EXR).
+        /// The frame to explain (PNG, RGB or RGBA, or EXR).
         frame: PathBuf,
         /// The scene it shows.
         scene: PathBuf,
         /// The mode, size and camera the frame was drawn with.
         #[command(flatten)]
         mode: scene::cli::ModeOptions,
-        /// The noise floor: a FLIP mean at or below it is explained (default: the gate's FLIP
-        /// bound for the scene).
-        #[arg(long, value_parser = parse_floor, value_name = "FLIP")]
-        floor: Option<f64>,
+        /// The frame was drawn with 4× MSAA (as the assignment's program draws): the reference
+        /// renders the GPU's 4× pattern, so that edges compare edge for edge. 1: no MSAA.
+        #[arg(long, default_value_t = 1, value_parser = parse_msaa, value_name = "1|4")]
+        msaa: u32,
+        /// A rectangle of the frame to leave out, in pixels from the top-left corner: a UI
+        /// panel drawn over the frame (repeatable).
+        #[arg(long, value_parser = compare::explain::Rect::parse, value_name = "X,Y,W,H")]
+        ignore: Vec<compare::explain::Rect>,
+        /// The gate whose bounds decide what explains the frame (default: the bundled
+        /// compare/thresholds.toml).
+        #[arg(long, value_name = "THRESHOLDS.toml")]
+        gate: Option<PathBuf>,
         /// Print JSON instead of the table.
         #[arg(long)]
         json: bool,
-        /// Also write OUT/index.html (the frame, the closest hypothesis's reference, both FLIP
-        /// maps, the ranking) and OUT/explain.json.
+        /// Also write OUT/index.html (the verdict, the frame, the closest hypothesis's
+        /// reference, both FLIP maps, the ranking) and OUT/explain.json.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
@@ -187,10 +198,11 @@ fn default_scenes(no_hard: bool) -> Result<Vec<PathBuf>> {
     Ok(scenes)
 }
 
-fn parse_floor(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && (0.0..=1.0).contains(&v) => Ok(v),
-        _ => Err(format!("expected a FLIP mean between 0 and 1, got {s:?}")),
+fn parse_msaa(s: &str) -> Result<u32, String> {
+    match s {
+        "1" => Ok(1),
+        "4" => Ok(4),
+        _ => Err(format!("expected 1 (no MSAA) or 4 (4× MSAA), got {s:?}")),
     }
 }
 
@@ -309,7 +321,7 @@ fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, quick: boo
     let mut realtime = Realtime::new().map_err(anyhow::Error::msg)?;
     eprintln!(
         "compare mutants: {} mistakes, {} cases of {} scene files, realtime on {}",
-        if only.is_empty() { realtime::Mutant::ALL.len() } else { only.len() },
+        if only.is_empty() { realtime::Mutant::mistakes().count() } else { only.len() },
         if quick { "the quick" } else { "every" },
         scenes.len(),
         realtime.adapter()
@@ -444,6 +456,7 @@ fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<Path
         test: &fa,
         reference: &fb,
         masks: loaded.as_ref().map(|(a, b, n)| (a, b, *n, &[][..])),
+        highlights: None,
         tolerance,
         maps_dir: Some(&out),
     })
@@ -458,16 +471,18 @@ fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<Path
 }
 
 /// `compare explain`: the table or JSON on stdout, progress on stderr.
-fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: scene::Overrides, floor: Option<f64>, json: bool, out: Option<&std::path::Path>) -> Result<ExitCode> {
+#[allow(clippy::too_many_arguments)]
+fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: scene::Overrides, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>) -> Result<ExitCode> {
     let mut scene = scene::load(scene_path)?;
     overrides.apply(&mut scene)?;
+    let thresholds = gate.map(compare::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
     let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut progress = |done: usize, total: usize, what: &str| {
         if tty {
             eprint!("\rexplain: {done}/{total} {what:<40}");
         }
     };
-    let e = compare::explain::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, floor, out, progress: &mut progress })?;
+    let e = compare::explain::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress })?;
     if tty {
         eprint!("\r{:<60}\r", "");
     }
@@ -493,12 +508,12 @@ fn main() -> ExitCode {
         Command::Report { scenes, out, gate, size, spp, no_hard, cases, shard } => report(scenes, out, gate, size, spp, no_hard, cases, shard),
         Command::Merge { dirs, out } => merge(dirs, out),
         Command::View { scene, script, screenshot, save_dir } => {
-            let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir };
+            let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir, inject: None };
             realtime::viewer::run_with(options, Box::new(compare::view::ReferencePanel::new())).map(|_| ExitCode::SUCCESS).map_err(anyhow::Error::new)
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
         Command::Mutants { scenes, out, gate, quick, only } => mutants(scenes, out, gate, quick, only),
-        Command::Explain { frame, scene, mode, floor, json, out } => explain(&frame, &scene, mode.overrides(), floor, json, out.as_deref()),
+        Command::Explain { frame, scene, mode, msaa, ignore, gate, json, out } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, out.as_deref()),
     };
     match result {
         Ok(code) => code,

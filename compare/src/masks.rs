@@ -138,6 +138,32 @@ pub fn regions(test: &Masks, reference: &Masks, lit_objects: &[usize]) -> Region
     Regions { named: vec![("all", vec![true; n]), (Pass::Halos.name(), halo), (Pass::Glass.name(), glass), ("lit", lit), ("edges", edges), ("interior", interior)] }
 }
 
+/// A highlights pixel has a specular term (× specular map) of at least this much on some
+/// channel: at least 26 of its 8-bit steps come from the highlight, a visible share of the
+/// colour.
+pub const HIGHLIGHT_MIN: f64 = 0.1;
+
+/// The `highlights` region from the reference's `specular` debug view (the specular term ×
+/// the specular map, per pixel): where any channel reaches [`HIGHLIGHT_MIN`]. So that a mistake
+/// of the highlights alone (their colour, their exponent, their gate) is caught where it is,
+/// however few pixels the highlights cover.
+pub fn highlights(specular: &scene::Image) -> Vec<bool> {
+    let min = (HIGHLIGHT_MIN * 255.0).ceil() as u8;
+    specular.rgba.chunks_exact(4).map(|p| p[0] >= min || p[1] >= min || p[2] >= min).collect()
+}
+
+/// Adds the `highlights` region to `named` (the regions of [`regions`]): the highlight pixels
+/// off the object edges (an edge pixel's colour is a mix of two surfaces, whose error the
+/// `edges` region judges).
+pub fn push_highlights(named: &mut Vec<(&'static str, Vec<bool>)>, highlights: &[bool]) {
+    let edges = named.iter().find(|(n, _)| *n == "edges").map(|(_, e)| e.clone());
+    let sel = match edges {
+        Some(e) => highlights.iter().zip(&e).map(|(&h, &e)| h && !e).collect(),
+        None => highlights.to_vec(),
+    };
+    named.push(("highlights", sel));
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -198,7 +198,8 @@ pub enum MutantsError {
 pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut Reference) -> Result<MutantsReport, MutantsError> {
     let start = Instant::now();
     std::fs::create_dir_all(opts.out).map_err(|source| MutantsError::Dir { dir: opts.out.to_path_buf(), source })?;
-    let mutants: Vec<Mutant> = if opts.only.is_empty() { Mutant::ALL.to_vec() } else { opts.only.clone() };
+    // The catalogue's mistakes: its variants are correct frames, not something to catch.
+    let mutants: Vec<Mutant> = if opts.only.is_empty() { Mutant::mistakes().collect() } else { opts.only.clone() };
     // Every case of every scene, its overrides applied.
     let mut cases: Vec<(Case, Scene)> = vec![];
     for p in &opts.scenes {
@@ -224,7 +225,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         (opts.progress)(done, total, &format!("{id}: reference"));
         let r = reference.render(s, View::Color).map_err(|source| MutantsError::Render { what: format!("{id}: reference"), source })?;
         let gate = |test: &Rendered| -> Result<Vec<Failure>, MutantsError> {
-            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), None)?;
+            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None)?;
             Ok(check(&bounds, &c.comparison))
         };
         realtime.inject = None;
@@ -304,7 +305,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         let (_, r) = &references[w.reference_index];
         save_png(&dir.join("realtime.png"), &w.test.color, true)?;
         save_png(&dir.join("reference.png"), &r.color, true)?;
-        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), Some(&dir))?;
+        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), Some(&dir))?;
     }
     let tried: Vec<&MutantResult> = out.iter().filter(|m| m.cases_run > 0).collect();
     let caught: Vec<&&MutantResult> = tried.iter().filter(|m| m.caught).collect();

@@ -27,6 +27,9 @@ pub struct Rendered {
     pub plan: serde_json::Value,
     /// Seconds spent rendering (not counting set-up shared across cases).
     pub seconds: f64,
+    /// The `highlights` region (the reference's, of a lit colour frame; see
+    /// [`crate::masks::highlights`]): `None` from the test side and where nothing is lit.
+    pub highlights: Option<Vec<bool>>,
 }
 
 /// Why a [`CaseRenderer`] draws no frame.
@@ -428,16 +431,17 @@ pub struct PngWriteError {
 pub type Side<'a> = (&'a str, &'a scene::Image, &'a scene::Image);
 
 /// Compares the test and reference colour frames of `scene` with their mask frames: per
-/// region, per halo, with the scene's lit objects; error maps written into `maps_dir` if
-/// given. Frames of different sizes are an error naming both sides.
-pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, maps_dir: Option<&Path>) -> Result<Compared, ComparedError> {
+/// region (`highlights` too, where the reference gives it), per halo, with the scene's lit
+/// objects; error maps written into `maps_dir` if given. Frames of different sizes are an
+/// error naming both sides.
+pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, highlights: Option<&[bool]>, maps_dir: Option<&Path>) -> Result<Compared, ComparedError> {
     let (ft, fr) = (Frame::from_image(test.1), Frame::from_image(reference.1));
     ft.check_comparable(test.0, &fr, reference.0)?;
     let (mt, mr) = (Masks::from_image(test.2), Masks::from_image(reference.2));
     let lit = lit_objects(scene);
     let halos = Effects::of(scene).halos.len() as u32;
     let (comparison, flip) =
-        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
+        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), highlights: highlights.filter(|h| h.len() == mt.object.len()), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
     Ok(Compared { comparison, flip, test: ft, reference: fr, reference_masks: mr })
 }
 
@@ -549,7 +553,7 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, RunError> {
         std::fs::create_dir_all(&dir).map_err(file_error(&dir))?;
         let t = Instant::now();
         let sides = [0, 1].map(|k| (frames[k].0, &frames[k].1.color, &frames[k].1.masks));
-        let compared = compare_rendered(&s, sides[0], sides[1], None)?;
+        let compared = compare_rendered(&s, sides[0], sides[1], frames[1].1.highlights.as_deref(), None)?;
         stage.push(("compare", t.elapsed().as_secs_f64()));
         let t = Instant::now();
         let (w, h) = (compared.flip.width, compared.flip.height);
@@ -987,6 +991,7 @@ mod tests {
                 masks: scene::Image::solid(w, h, [1, 0, 0, 255]),
                 plan: serde_json::json!({ "renderer": self.name }),
                 seconds: 0.0,
+                highlights: None,
             })
         }
     }

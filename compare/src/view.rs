@@ -176,7 +176,7 @@ fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_mask
     let settings = reference::Settings { view, control: Some(control), threads: Some(threads), outputs, ..Default::default() };
     let frame = reference::render(&scene, &settings)?;
     let reference_seconds = t.elapsed().as_secs_f64();
-    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None)?;
+    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None, None)?;
     let (w, h) = (c.test.width, c.test.height);
     Ok(Done {
         key,
@@ -255,7 +255,7 @@ impl ReferencePanel {
             std::thread::spawn(move || {
                 let frame = crate::frame::Frame::from_image(&d.realtime);
                 let label = PathBuf::from("the realtime frame");
-                crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, floor: None, out: None, progress: &mut |_, _, _| {} })
+                crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {} })
             }),
         ));
     }
@@ -279,16 +279,21 @@ impl ReferencePanel {
             }
         });
         if let Some(e) = self.explanation() {
-            let verdict = if e.explained { "closest" } else { "no hypothesis reaches the noise floor; closest" };
-            let tied = if e.tied.is_empty() { String::new() } else { format!(" (tied with {})", e.tied.join(", ")) };
-            ui.label(format!("{verdict}: {}{tied}", e.closest));
+            ui.label(egui::RichText::new(e.sentence()).strong());
+            for entry in &e.entries {
+                ui.label(format!("{}: {}", entry.name, entry.what)).on_hover_text(entry.breaks);
+            }
             egui::Grid::new("explain").striped(true).show(ui, |ui| {
                 ui.label("hypothesis");
+                ui.label("gate");
                 ui.label("FLIP");
                 ui.label("interior");
                 ui.end_row();
-                for h in e.hypotheses.iter().take(5) {
-                    ui.label(h.name.as_str());
+                for row in e.rows.iter().take(5) {
+                    let Some(h) = e.hypotheses.iter().find(|h| h.name == row.hypotheses[0]) else { continue };
+                    let name = if row.hypotheses.len() > 1 { format!("{} (= {} more)", h.name, row.hypotheses.len() - 1) } else { h.name.clone() };
+                    ui.label(name).on_hover_text(row.hypotheses.join(", "));
+                    ui.label(if h.passes { "pass" } else { "fail" }).on_hover_text(h.failures.join("\n"));
                     ui.label(format!("{:.5}", h.flip_mean));
                     ui.label(format!("{:.2} %", h.interior_within_tolerance * 100.0));
                     ui.end_row();

@@ -1,13 +1,16 @@
 //! `compare explain` names the mistake behind a frame: for each effect family (lighting, maps,
 //! interpolation, halos, glass) a realtime frame drawn with one mistake of the catalogue is
 //! explained by that mistake, ahead of the contract and every other hypothesis; a clean frame
-//! is explained by the contract; and end to end, the binary on a frame written by
-//! `realtime render --inject`, its JSON, its page and its exit codes.
+//! conforms; a frame drawn with a variant conforms with that variant named; a 4× MSAA frame is
+//! compared edge for edge; "explained" is the gate's verdict (a frame the gate fails against
+//! every hypothesis is not explained); and end to end, the binary on a frame written by
+//! `realtime render --inject`, on a screenshot with a panel over it, its JSON, its page and its
+//! exit codes.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use compare::explain::{explain_frame, ExplainOptions, Explanation};
+use compare::explain::{explain_frame, ExplainOptions, Explanation, Verdict};
 use compare::frame::Frame;
 use scene::mutants::Mutant;
 use scene::{Overrides, Shading, SpotModel};
@@ -31,29 +34,39 @@ fn scene(name: &str, shading: Option<Shading>) -> scene::Scene {
     s
 }
 
-fn explain(scene: &scene::Scene, inject: Option<Mutant>) -> Explanation {
+fn draw(scene: &scene::Scene, inject: Option<Mutant>, msaa: u32) -> Frame {
     let renderer = realtime::Renderer::new_headless().unwrap();
-    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject };
-    let frame = Frame::from_image(&renderer.capture(scene, &o).unwrap().color);
-    let label = PathBuf::from("frame.png");
-    explain_frame(&frame, &mut ExplainOptions { frame: &label, scene, floor: None, out: None, progress: &mut |_, _, _| {} }).unwrap()
+    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa, view: scene::View::Color, inject };
+    Frame::from_image(&renderer.capture(scene, &o).unwrap().color)
 }
 
-/// The drawn mistake is the closest hypothesis, reaches the noise floor, and explains the frame
-/// clearly better than the contract.
+fn explain_drawn(scene: &scene::Scene, frame: &Frame, msaa: u32) -> Explanation {
+    let label = PathBuf::from("frame.png");
+    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa, ignore: &[], out: None, progress: &mut |_, _, _| {} }).unwrap()
+}
+
+fn explain(scene: &scene::Scene, inject: Option<Mutant>) -> Explanation {
+    explain_drawn(scene, &draw(scene, inject, 1), 1)
+}
+
+/// The drawn mistake is the closest hypothesis, the gate passes the frame against it (and not
+/// against the contract), and where the effect is the contract explains the frame clearly worse.
 fn assert_explained_by(scene: &scene::Scene, m: Mutant) {
     assert!(m.applies_to(scene), "{m} applies to {}", scene.name);
     let e = explain(scene, Some(m));
     let names: Vec<&str> = e.hypotheses.iter().map(|h| h.name.as_str()).collect();
     assert_eq!(e.closest, m.name(), "{m}: ranking {names:?}");
-    assert!(e.explained, "{m}: FLIP {} above the floor {}", e.hypotheses[0].flip_mean, e.floor);
+    assert_eq!(e.verdict, Verdict::Explained, "{m}: {}", e.table());
+    assert!(e.hypotheses[0].passes && !e.contract().passes, "{m}: the gate passes it against {m} and fails it against the contract");
+    assert_eq!(e.entries.len(), 1);
+    assert_eq!((e.entries[0].name, e.entries[0].breaks), (m.name(), m.breaks()), "the requirement it breaks is named");
     // Where the effect is (its region: a halo mistake changes few of the frame's pixels), the
     // contract explains the frame clearly worse.
     let region = |h: &compare::explain::Hypothesis| h.regions.iter().find(|r| r.region == m.effect().region()).map(|r| r.flip_mean).unwrap();
     let (contract, best) = (region(e.contract()), region(&e.hypotheses[0]));
     assert!(contract > 2.0 * best, "{m}: in {}, the contract (FLIP {contract}) against the closest ({best})", m.effect().region());
     assert!(e.hypotheses[0].gain > 0.0);
-    assert!(e.hypotheses.len() > 5 && e.hypotheses.iter().all(|h| h.mistakes.len() <= 1), "singles only when one explains the frame");
+    assert!(!e.pairs_tried && e.hypotheses.len() > 5 && e.hypotheses.iter().all(|h| h.members().len() <= 1), "singles only when one explains the frame");
 }
 
 #[test]
@@ -82,14 +95,68 @@ fn glass_mistake_is_named() {
 }
 
 #[test]
-fn clean_frame_is_explained_by_the_contract() {
+fn clean_frame_conforms() {
     let s = scene("stencil.toml", None);
     let e = explain(&s, None);
     assert_eq!(e.closest, "contract");
-    assert!(e.explained);
+    assert_eq!(e.verdict, Verdict::Conforms);
+    assert!(e.entries.is_empty() && e.sentence() == "conforms", "{}", e.sentence());
     // Only the effects the stencil scene calls for are simulated: no lighting mistake.
-    assert!(e.hypotheses.iter().all(|h| h.mistakes.iter().all(|m| m.applies_to(&s))));
+    assert!(e.hypotheses.iter().all(|h| h.members().iter().all(|m| m.applies_to(&s))));
     assert!(!e.hypotheses.iter().any(|h| h.name == "d3d-gated"), "the stencil scene has no Direct3D spot");
+}
+
+/// A frame drawn with a variant — the other side of a choice the statement leaves open — is a
+/// correct frame: it conforms, with that variant named, and no mistake.
+fn assert_conforms_with(scene: &scene::Scene, v: Mutant) {
+    assert!(v.is_variant() && v.applies_to(scene));
+    let e = explain(scene, Some(v));
+    assert_eq!(e.verdict, Verdict::Conforms, "{v}: {}", e.table());
+    assert_eq!(e.closest, v.name(), "{v}: {}", e.table());
+    assert!(e.hypotheses[0].mistakes.is_empty() && e.hypotheses[0].variants == [v]);
+    assert_eq!(e.sentence(), format!("conforms, with the variant {v}"));
+    assert!(e.explained);
+}
+
+#[test]
+fn ambient_not_spotted_is_a_variant() {
+    assert_conforms_with(&scene("lighting.toml", Some(Shading::Phong)), Mutant::AmbientNotSpotted);
+}
+
+#[test]
+fn the_spot_facing_gate_is_a_variant() {
+    assert_conforms_with(&scene("lighting.toml", Some(Shading::Gouraud)), Mutant::SpotFacingGate);
+}
+
+#[test]
+fn a_4x_msaa_frame_is_compared_edge_for_edge() {
+    // The lighting scene drawn with 4× MSAA (as the original's framebuffer): against the
+    // reference at pixel centres its edges differ; against the reference's 4× pattern they
+    // agree, and the frame conforms.
+    let s = scene("lighting.toml", Some(Shading::Phong));
+    let frame = draw(&s, None, 4);
+    let edges = |e: &Explanation| e.contract().regions.iter().find(|r| r.region == "edges").map(|r| r.flip_mean).unwrap();
+    let centred = explain_drawn(&s, &frame, 1);
+    let msaa = explain_drawn(&s, &frame, 4);
+    assert_eq!(msaa.verdict, Verdict::Conforms, "{}", msaa.table());
+    assert_eq!(msaa.closest, "contract");
+    assert!(edges(&msaa) * 3.0 < edges(&centred), "edges FLIP {} with the 4× pattern, {} at pixel centres", edges(&msaa), edges(&centred));
+}
+
+#[test]
+fn explained_means_the_gate_passes() {
+    // Highlights in the lights' diffuse colour instead of their specular one: no entry of the
+    // catalogue, and a frame every hypothesis's reference fails in the highlights region. The
+    // frame is not explained, whatever hypothesis comes closest by FLIP.
+    let s = scene("lighting.toml", Some(Shading::Phong));
+    let mut wrong = s.clone();
+    for l in &mut wrong.lighting.as_mut().unwrap().lights {
+        l.specular = l.diffuse;
+    }
+    let e = explain_drawn(&s, &draw(&wrong, None, 1), 1);
+    assert_eq!(e.verdict, Verdict::NotExplained, "{}", e.table());
+    assert!(!e.explained && e.hypotheses.iter().all(|h| !h.passes));
+    assert!(e.contract().failures.iter().any(|f| f.contains("highlights")), "the highlights region fails: {:?}", e.contract().failures);
 }
 
 fn run(c: &mut Command) -> (i32, String, String) {
@@ -133,7 +200,9 @@ fn end_to_end_on_a_frame_written_by_a_mutant() {
     for k in ["flip_mean", "interior_within_tolerance", "regions"] {
         assert!(!h[0][k].is_null(), "{k}");
     }
-    assert!(h.windows(2).all(|w| w[0]["flip_mean"].as_f64() <= w[1]["flip_mean"].as_f64()), "sorted by FLIP");
+    assert_eq!(json["verdict"], "explained");
+    assert_eq!(h[0]["passes"], true);
+    assert!(json["rows"].as_array().unwrap().len() < h.len(), "ties folded into rows");
     let page = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(page.contains("opengl-no-exponent") && page.contains("closest.png") && page.contains("flip-contract.png"));
     for f in ["frame.png", "closest.png", "contract.png", "flip-closest.png", "flip-contract.png", "explain.json"] {
@@ -143,15 +212,21 @@ fn end_to_end_on_a_frame_written_by_a_mutant() {
     // The table names the closest hypothesis and the contract.
     let (code, stdout, _) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene).args(["--size", "400x400", "--spot", "opengl"]));
     assert_eq!(code, 0);
-    assert!(stdout.starts_with("closest: opengl-no-exponent, FLIP ") && stdout.contains("the contract: FLIP "), "{stdout}");
+    assert!(stdout.starts_with("explained by opengl-no-exponent: FLIP ") && stdout.contains("the contract: FLIP "), "{stdout}");
+    assert!(stdout.contains("opengl-no-exponent: E17, annex B.2"), "the requirement it breaks, in words: {stdout}");
 
     // Another size, an unreadable file: clear errors, exit 2.
     let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene));
     assert_eq!(code, 2);
     assert!(stderr.contains("400x400") && stderr.contains("800x800"), "{stderr}");
-    let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene).args(["--size", "400x400", "--floor", "nan"]));
+    let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene).args(["--size", "400x400", "--msaa", "2"]));
     assert_eq!(code, 2);
-    assert!(stderr.contains("between 0 and 1"), "{stderr}");
+    assert!(stderr.contains("1 (no MSAA) or 4"), "{stderr}");
+    let blank = d.join("blank.png");
+    image::RgbImage::from_pixel(400, 400, image::Rgb([255, 255, 255])).save(&blank).unwrap();
+    let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&blank).arg(&scene).args(["--size", "400x400"]));
+    assert_eq!(code, 2);
+    assert!(stderr.contains("blank") && stderr.contains("(255, 255, 255)"), "{stderr}");
     let junk = d.join("junk.png");
     std::fs::write(&junk, b"not a png").unwrap();
     let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&junk).arg(&scene));
@@ -168,8 +243,43 @@ fn two_mistakes_are_found_as_a_pair() {
     let settings = reference::Settings { outputs: reference::Outputs::COLOR, mistakes: both, ..Default::default() };
     let frame = Frame::from_image(&reference::render(&s, &settings).unwrap().color);
     let label = PathBuf::from("two.png");
-    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, floor: None, out: None, progress: &mut |_, _, _| {} }).unwrap();
+    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {} }).unwrap();
     assert!(e.pairs_tried, "no single mistake explains it");
     assert_eq!(e.closest, both.to_string());
-    assert!(e.explained);
+    assert_eq!(e.verdict, Verdict::Explained);
+}
+
+#[test]
+fn a_screenshot_with_a_panel_over_it() {
+    // As a user grabs their own window: an RGBA PNG, a UI panel drawn over its top-left corner.
+    // Without --ignore the panel fails the gate against every hypothesis; with it the frame
+    // conforms, and the page says so.
+    let d = temp("panel");
+    let s = scene("lighting.toml", Some(Shading::Phong));
+    let renderer = realtime::Renderer::new_headless().unwrap();
+    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject: None };
+    let mut img = renderer.capture(&s, &o).unwrap().color;
+    for y in 0..120 {
+        for x in 0..160 {
+            let i = 4 * (y * img.width as usize + x);
+            img.rgba[i..i + 4].copy_from_slice(&[40, 40, 48, 255]);
+        }
+    }
+    let shot = d.join("screenshot.png");
+    image::RgbaImage::from_raw(img.width, img.height, img.rgba).unwrap().save(&shot).unwrap();
+    let scene_file = scene::assets_dir().join("scenes/lighting.toml");
+    let args = ["--size", "400x400", "--shading", "phong", "--blinn", "--spot", "direct3d"];
+    let (code, stdout, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&shot).arg(&scene_file).args(args));
+    assert_eq!(code, 1, "the panel is no mistake of the catalogue: {stdout}{stderr}");
+    let out = d.join("page");
+    let (code, stdout, stderr) =
+        run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&shot).arg(&scene_file).args(args).args(["--ignore", "0,0,160,120", "--out"]).arg(&out));
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.starts_with("conforms: FLIP "), "{stdout}");
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(page.contains("<b>conforms</b>") && page.contains("1 ignored rectangle"), "the page reads as its verdict");
+    // A rectangle outside the frame is an error.
+    let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&shot).arg(&scene_file).args(args).args(["--ignore", "400,0,10,10"]));
+    assert_eq!(code, 2);
+    assert!(stderr.contains("outside the 400x400 frame"), "{stderr}");
 }

@@ -41,6 +41,10 @@ struct ViewArgs {
     /// Where "Save frame" writes frame-N.png and frame-N.toml (default: the current folder).
     #[arg(long, value_name = "DIR")]
     save_dir: Option<PathBuf>,
+    /// Draw every frame with a mistake (or variant) of the catalogue, as `render --inject`
+    /// does: a window that stands in for another build of the assignment.
+    #[arg(long, value_parser = realtime::Mutant::parse, value_name = "NAME")]
+    inject: Option<realtime::Mutant>,
 }
 
 fn view(args: ViewArgs) -> Result<()> {
@@ -50,6 +54,7 @@ fn view(args: ViewArgs) -> Result<()> {
         screenshot: args.screenshot,
         report_frame_times: args.report_frame_times,
         save_dir: args.save_dir,
+        inject: args.inject,
     };
     let outcome = realtime::viewer::run(options)?;
     if let Some(report) = outcome.frame_times {

@@ -45,6 +45,7 @@ impl Inject for Mutant {
             SpecularWithoutNdotl => Constant(7),
             NoGlobalAmbient => Constant(8),
             AmbientNotSpotted => Constant(9),
+            SpotFacingGate => Constant(23),
             Shininess90pct => Constant(10),
             NoEmission => Constant(11),
             WorldSpaceLights => Constant(12),

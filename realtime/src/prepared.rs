@@ -328,7 +328,9 @@ impl Prepared {
         });
 
         let view = |t: usize| &textures[t].1;
-        let sampler_entry = wgpu::BindGroupEntry { binding: SAMPLER_BINDING, resource: wgpu::BindingResource::Sampler(&r.sampler) };
+        // A material's textures share its sampler state (the scene file names it per material).
+        let samplers: Vec<wgpu::Sampler> = scene.textures.iter().map(|t| r.sampler(t.sampler)).collect();
+        let sampler_entry = |t: usize| wgpu::BindGroupEntry { binding: SAMPLER_BINDING, resource: wgpu::BindingResource::Sampler(&samplers[t]) };
         let mut objects = Vec::with_capacity(scene.objects.len());
         for o in &scene.objects {
             let mut res = ObjectResources::default();
@@ -338,7 +340,7 @@ impl Prepared {
                         label: Some(&format!("unlit texture: {}", o.name)),
                         layout: &r.material_layout(MaterialLayout::UnlitTexture),
                         entries: &[
-                            sampler_entry.clone(),
+                            sampler_entry(t),
                             wgpu::BindGroupEntry { binding: DIFFUSE_MAP_BINDING, resource: wgpu::BindingResource::TextureView(view(t)) },
                         ],
                     }));
@@ -347,8 +349,8 @@ impl Prepared {
                 MaterialKind::Lit { diffuse_map, specular_map } => {
                     let maps = Maps { diffuse: diffuse_map.is_some(), specular: specular_map.is_some() };
                     let mut map_entries = vec![];
-                    if maps.diffuse || maps.specular {
-                        map_entries.push(sampler_entry.clone());
+                    if let Some(t) = diffuse_map.or(specular_map) {
+                        map_entries.push(sampler_entry(t));
                     }
                     if let Some(t) = diffuse_map {
                         map_entries.push(wgpu::BindGroupEntry { binding: DIFFUSE_MAP_BINDING, resource: wgpu::BindingResource::TextureView(view(t)) });
@@ -486,8 +488,9 @@ impl Prepared {
         let chunk = self.flat_chunk_faces as usize;
         let maps = Maps { diffuse: lit.diffuse.is_some(), specular: lit.specular.is_some() };
         let mut map_entries = vec![];
-        if maps.diffuse || maps.specular {
-            map_entries.push(wgpu::BindGroupEntry { binding: SAMPLER_BINDING, resource: wgpu::BindingResource::Sampler(&r.sampler) });
+        let sampler = lit.diffuse.or(lit.specular).map(|t| r.sampler(scene.textures[t].sampler));
+        if let Some(sampler) = &sampler {
+            map_entries.push(wgpu::BindGroupEntry { binding: SAMPLER_BINDING, resource: wgpu::BindingResource::Sampler(sampler) });
         }
         if let Some(t) = lit.diffuse {
             map_entries.push(wgpu::BindGroupEntry { binding: DIFFUSE_MAP_BINDING, resource: wgpu::BindingResource::TextureView(&self.textures[t].1) });

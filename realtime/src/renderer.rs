@@ -102,7 +102,7 @@ pub(crate) struct Layouts {
 
 /// The wgpu renderer of the frame contract.
 ///
-/// Owns the device and queue, the bind group layouts, one sampler, and the caches of shader
+/// Owns the device and queue, the bind group layouts, a sampler per sampler state, and the caches of shader
 /// modules and pipelines (compiled on first use, kept for the renderer's life). Scene data
 /// lives in a [`Prepared`]. `Renderer` is `Send + Sync`: tests share one.
 pub struct Renderer {
@@ -112,7 +112,8 @@ pub struct Renderer {
     stencil_format: wgpu::TextureFormat,
     uniform_alignment: u64,
     pub(crate) layouts: Layouts,
-    pub(crate) sampler: wgpu::Sampler,
+    /// One sampler per texture sampler state (`scene::texture::Sampler`), made on first use.
+    samplers: Mutex<HashMap<scene::texture::Sampler, wgpu::Sampler>>,
     modules: Mutex<HashMap<ModuleKey, wgpu::ShaderModule>>,
     pipelines: Mutex<HashMap<PipelineKey, wgpu::RenderPipeline>>,
     compute_pipelines: Mutex<HashMap<(bool, SpotModel, Option<crate::Mutant>), wgpu::ComputePipeline>>,
@@ -131,6 +132,44 @@ impl std::fmt::Debug for Renderer {
 const WANTED_FEATURES: wgpu::Features = wgpu::Features::PRIMITIVE_INDEX.union(wgpu::Features::DEPTH32FLOAT_STENCIL8);
 
 impl Renderer {
+    /// The sampler of sampler state `state` (made on first use): the texture object's state of
+    /// the original (`glTexParameter`) as a wgpu sampler. No mipmaps is level 0 alone
+    /// (`lod_max_clamp = 0`), as `GL_LINEAR` minification reads level 0 only.
+    pub(crate) fn sampler(&self, state: scene::texture::Sampler) -> wgpu::Sampler {
+        use scene::texture::{Filter, Mipmaps, Wrap};
+        let mut cache = self.samplers.lock().expect("sampler cache");
+        cache
+            .entry(state)
+            .or_insert_with(|| {
+                let filter = match state.filter {
+                    Filter::Linear => wgpu::FilterMode::Linear,
+                    Filter::Nearest => wgpu::FilterMode::Nearest,
+                };
+                let address = match state.wrap {
+                    Wrap::Repeat => wgpu::AddressMode::Repeat,
+                    Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+                };
+                let (mipmap_filter, lod_max_clamp) = match state.mipmaps {
+                    Mipmaps::None => (wgpu::MipmapFilterMode::Nearest, 0.0),
+                    Mipmaps::Nearest => (wgpu::MipmapFilterMode::Nearest, 32.0),
+                    Mipmaps::Linear => (wgpu::MipmapFilterMode::Linear, 32.0),
+                };
+                self.device.create_sampler(&wgpu::SamplerDescriptor {
+                    label: Some(&format!("textures: {}", state.label())),
+                    address_mode_u: address,
+                    address_mode_v: address,
+                    address_mode_w: address,
+                    mag_filter: filter,
+                    min_filter: filter,
+                    mipmap_filter,
+                    lod_min_clamp: 0.0,
+                    lod_max_clamp,
+                    ..Default::default()
+                })
+            })
+            .clone()
+    }
+
     /// A renderer on the first suitable adapter, without a window: Vulkan, Metal or DX12
     /// first, then GL; `WGPU_BACKEND` and the other `wgpu` environment variables apply.
     pub fn new_headless() -> Result<Renderer, Error> {
@@ -208,16 +247,6 @@ impl Renderer {
             }),
             materials: Mutex::new(HashMap::new()),
         };
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("textures: repeat, linear, linear mipmaps"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            address_mode_w: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        });
         let stencil_view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("view stencil: the stencil aspect"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -240,7 +269,7 @@ impl Renderer {
             stencil_format,
             uniform_alignment,
             layouts,
-            sampler,
+            samplers: Mutex::new(HashMap::new()),
             modules: Mutex::new(HashMap::new()),
             pipelines: Mutex::new(HashMap::new()),
             compute_pipelines: Mutex::new(HashMap::new()),

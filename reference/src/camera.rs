@@ -189,23 +189,34 @@ pub fn sample_offsets(n: u32) -> Vec<[f64; 2]> {
     (0..n * n).map(|i| [((i % n) as f64 + 0.5) * step, ((i / n) as f64 + 0.5) * step]).collect()
 }
 
+/// The standard sample positions of 4× MSAA (Vulkan's and Direct3D's, which OpenGL drivers use
+/// for a 4-sample framebuffer), in `[0, 1)²` from the pixel's top-left corner: a rotated grid.
+pub const MSAA4_POSITIONS: [[f64; 2]; 4] = [[0.375, 0.125], [0.875, 0.375], [0.125, 0.625], [0.625, 0.875]];
+
 /// The exact rays of a packet: Embree casts their f32 directions, and a filter gets only those
 /// and the lane (the ray id), so the queries carry these to the filters
 /// ([`crate::geometry::FilterContext`]).
 #[derive(Clone, Copy, Debug)]
 pub struct PacketRays {
-    /// Exact view-space direction per lane.
+    /// Exact view-space direction per lane (what decides visibility: the sample's position).
     pub view_dirs: [DVec3; PACKET],
+    /// Where each lane is shaded: its own ray (`view_dirs`) with supersampling, the pixel
+    /// centre's ray with MSAA (a fragment is shaded once, at the centre, for every sample its
+    /// primitive covers; the hit triangle's plane is met there, barycentrics extrapolated).
+    pub shade_dirs: [DVec3; PACKET],
     /// Pixel per lane (its quad gives the texture derivatives).
     pub pixels: [[u32; 2]; PACKET],
-    /// Whether the rays pass through their pixels' centres (then a hit's own uv is the
-    /// centre's, reused by the derivatives).
+    /// Whether the shading rays pass through their pixels' centres (then a hit's own uv is
+    /// the centre's, reused by the derivatives).
     pub centred: bool,
+    /// Whether the shading rays differ from the visibility rays (MSAA): a hit is then shaded
+    /// where the centre's ray meets its triangle's plane.
+    pub shade_at_centre: bool,
 }
 
 impl Default for PacketRays {
     fn default() -> Self {
-        PacketRays { view_dirs: [DVec3::ZERO; PACKET], pixels: [[0; 2]; PACKET], centred: true }
+        PacketRays { view_dirs: [DVec3::ZERO; PACKET], shade_dirs: [DVec3::ZERO; PACKET], pixels: [[0; 2]; PACKET], centred: true, shade_at_centre: false }
     }
 }
 

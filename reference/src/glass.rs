@@ -78,7 +78,7 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &mut DepthStencil, st: &mut Band
             }
             let gi = gs.geom(gh.geom);
             let h = Hit { g: &gi.geometry, tri: gh.tri as usize, t: gh.t, b: gh.b };
-            if let Some((rgb, a)) = t.surfaces.glass_color(&h, rays.pixels[lane], rays.centred, st) {
+            if let Some((rgb, a)) = t.surfaces.glass_color(&h.shaded(rays, lane).0, rays.pixels[lane], rays.centred, st) {
                 s.color = if mistakes.glass_additive { s.color.blend_additive(rgb, a) } else { s.color.blend(rgb, a) };
                 s.glass_last = (gi.object + 1).min(255) as u8;
                 if mistakes.glass_writes_depth {

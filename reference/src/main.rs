@@ -4,7 +4,7 @@
 //! reference render SCENE --out FRAME.png [--exr FRAME.exr] [--layers LAYERS.exr]
 //!     [--masks MASKS.png] [--shading flat|gouraud|phong] [--blinn | --phong-highlights]
 //!     [--spot off|opengl|direct3d]
-//!     [--spp N] [--precision f32|f64] [--size WxH] [--camera PX,PY,PZ:TX,TY,TZ]
+//!     [--spp N | --msaa 4] [--precision f32|f64] [--size WxH] [--camera PX,PY,PZ:TX,TY,TZ]
 //!     [--view NAME] [--stats STATS.json] [--threads N] [--inject NAME]
 //! ```
 //!
@@ -53,6 +53,11 @@ struct RenderArgs {
     /// N for N×N stratified samples per pixel (1..=16).
     #[arg(long, default_value_t = 1, value_name = "N")]
     spp: u32,
+    /// 4: the GPU's 4× MSAA pattern (`realtime render --msaa 4`, the original's framebuffer):
+    /// visibility at the four standard sample positions, shading once per pixel and primitive
+    /// at the pixel centre, the samples averaged. 1: off.
+    #[arg(long, default_value_t = 1, value_name = "1|4")]
+    msaa: u32,
     /// Precision of the lighting equation.
     #[arg(long, value_parser = Precision::parse, default_value = "f64", value_name = "f32|f64")]
     precision: Precision,
@@ -87,6 +92,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let outputs = Outputs { hdr: args.options.exr.is_some() || args.layers.is_some(), layers: args.layers.is_some(), masks: args.options.masks.is_some() };
     let settings = Settings {
         spp: args.spp,
+        msaa: args.msaa,
         precision: args.precision,
         threads: args.threads,
         progress: std::io::stderr().is_terminal(),
@@ -120,12 +126,13 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     }
     let s = &frame.stats.seconds;
     eprintln!(
-        "reference: {} {}x{} spp {}x{}: build {:.3} s, render {:.3} s, write {:.3} s -> {}",
+        "reference: {} {}x{} spp {}x{}{}: build {:.3} s, render {:.3} s, write {:.3} s -> {}",
         scene.name,
         frame.width(),
         frame.height(),
         args.spp,
         args.spp,
+        if args.msaa == 4 { ", 4x MSAA" } else { "" },
         s.build,
         s.render,
         s.write,

@@ -17,7 +17,8 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, markers: &[Option<Hit<'a>>; 
         if m.t < ds.depth[lane] {
             ds.owner[lane] = Some(*m);
             let s = &mut out[lane];
-            s.color = Color::opaque(t.surfaces.shade(m, rays.view_dirs[lane], rays.pixels[lane], rays.centred, st));
+            let (at, dir) = m.shaded(rays, lane);
+            s.color = Color::opaque(t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st));
             s.depth = m.t;
             s.normal = if t.keep_normal { t.surfaces.normal(m) } else { DVec3::ZERO };
             s.object = m.g.object as u32 + 1;

@@ -40,6 +40,7 @@ const IN_EQUATION: Mutants = Mutants::NONE
     .with(SpecularWithoutNdotl)
     .with(NoGlobalAmbient)
     .with(AmbientNotSpotted)
+    .with(SpotFacingGate)
     .with(Shininess90pct)
     .with(NoEmission);
 
@@ -65,6 +66,16 @@ fn spot<T: Real>(l: V3<T>, light: &ShadingLight<T>, s: &ShadingSettings<T>, m: M
         }
         _ => spot_factor(l, light, s),
     }
+}
+
+/// The spot factor with mistake or variant `m`, for a point with unit normal `n`: the course
+/// code's `dot(D, N) ≥ 0` gate (variant `spot-facing-gate`) zeroes it where the surface faces
+/// away from the spot's axis `D`.
+fn gated_spot<T: Real>(l: V3<T>, n: V3<T>, light: &ShadingLight<T>, s: &ShadingSettings<T>, m: Mutants) -> T {
+    if m.has(SpotFacingGate) && s.spot != SpotModel::Off && light.spot_axis.dot(n) < T::ZERO {
+        return T::ZERO;
+    }
+    spot(l, light, s, m)
 }
 
 /// The highlight of one light with mistake `m`.
@@ -103,7 +114,7 @@ pub fn light_components<T: Real>(p: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, l
     };
     for light in lights {
         let l = safe_normalize(light.position - p);
-        let f = spot(l, light, s, m);
+        let f = gated_spot(l, n, light, s, m);
         let spec = specular(n, l, o, shininess, s.blinn, m);
         let ambient_spot = if m.has(AmbientNotSpotted) { T::ONE } else { f };
         c.ambient = c.ambient + mat.ambient.mul_elem(light.ambient).scale(ambient_spot);

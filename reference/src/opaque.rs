@@ -68,7 +68,10 @@ pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
         }
         *s = match &ds.owner[lane] {
             Some(h) => Sample {
-                color: Color::opaque(t.surfaces.shade(h, rays.view_dirs[lane], rays.pixels[lane], rays.centred, st)),
+                color: {
+                    let (at, dir) = h.shaded(rays, lane);
+                    Color::opaque(t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st))
+                },
                 depth: h.t,
                 normal: if t.keep_normal { t.surfaces.normal(h) } else { DVec3::ZERO },
                 object: h.g.object as u32 + 1,

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 use scene::{view, Effects, Scene, View};
 
-use crate::camera::{sample_offsets, RayCamera};
+use crate::camera::{sample_offsets, RayCamera, MSAA4_POSITIONS};
 use crate::film::{quantize, BandOut, Buffers, Color, Frame, Sample};
 use crate::geometry::{self, FrameGeometry};
 use crate::progress::Progress;
@@ -210,10 +210,13 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
 
     let [w, h] = scene.size;
     let n = settings.spp;
-    let offsets = sample_offsets(n);
-    // The pixel-centre sample is one of the grid's for odd N; for even N it is traced apart.
-    let centre = (n % 2 == 1).then_some(((n / 2) * n + n / 2) as usize);
-    let tracer = prepared.tracer(scene, settings.view, settings.outputs);
+    let msaa = settings.msaa == 4;
+    let offsets = if msaa { MSAA4_POSITIONS.to_vec() } else { sample_offsets(n) };
+    // The pixel-centre sample is one of the grid's for odd N; for even N and MSAA it is traced
+    // apart (it gives the masks).
+    let centre = (!msaa && n % 2 == 1).then_some(((n / 2) * n + n / 2) as usize);
+    let mut tracer = prepared.tracer(scene, settings.view, settings.outputs);
+    tracer.shade_at_centre = msaa;
     let n_px = (w * h) as usize;
     let bands = h.div_ceil(4) as u64;
     let progress = Progress::start(settings, &scene.name, bands);
@@ -254,6 +257,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         plan: Plan { effects: prepared.effects.clone(), scenes: prepared.geometry.plan() },
         settings: StatsSettings {
             spp: n,
+            msaa: settings.msaa,
             precision: settings.precision,
             size: [w, h],
             shading: lighting.map(|l| l.shading),

@@ -14,6 +14,11 @@ use crate::{Error, Precision};
 pub struct Settings {
     /// `N` for `N × N` stratified samples per pixel (box filter); 1..=16, default 1.
     pub spp: u32,
+    /// `4` for the GPU's 4× MSAA instead: the four standard sample positions
+    /// ([`crate::camera::MSAA4_POSITIONS`]) decide visibility (depth, stencil, coverage), each
+    /// pixel is shaded once per primitive at its centre, and the samples are averaged (the
+    /// resolve). `1` (the default): no MSAA. With `4`, `spp` must be 1.
+    pub msaa: u32,
     /// Precision of the lighting equation (default f64).
     pub precision: Precision,
     /// Worker threads (default: rayon's global pool).
@@ -131,7 +136,7 @@ impl Control {
 
 impl Default for Settings {
     fn default() -> Self {
-        Self { spp: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL, mistakes: scene::mutants::Mutants::NONE }
+        Self { spp: 1, msaa: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL, mistakes: scene::mutants::Mutants::NONE }
     }
 }
 
@@ -141,7 +146,13 @@ impl Settings {
         if !(1..=16).contains(&self.spp) {
             return Err(Error::Settings(SettingsError::Spp(self.spp)));
         }
-        if self.view != View::Color && self.spp != 1 {
+        if self.msaa != 1 && self.msaa != 4 {
+            return Err(Error::Settings(SettingsError::Msaa(self.msaa)));
+        }
+        if self.msaa == 4 && self.spp != 1 {
+            return Err(Error::Settings(SettingsError::MsaaAndSpp(self.spp)));
+        }
+        if self.view != View::Color && (self.spp != 1 || self.msaa != 1) {
             return Err(Error::Settings(SettingsError::SingleSampleView { view: self.view, spp: self.spp }));
         }
         if self.threads == Some(0) {
@@ -166,6 +177,12 @@ pub enum SettingsError {
         /// The samples per side asked for.
         spp: u32,
     },
+    /// `msaa` other than 1 or 4.
+    #[error("msaa must be 1 (off) or 4 (the standard 4× pattern), got {0}")]
+    Msaa(u32),
+    /// MSAA and supersampling at once.
+    #[error("msaa 4 takes the GPU's four sample positions: it cannot be combined with spp {0} (use spp 1)")]
+    MsaaAndSpp(u32),
     /// `threads` is `Some(0)`.
     #[error("threads must be at least 1")]
     NoThreads,

@@ -49,6 +49,8 @@ impl Plan {
 pub struct StatsSettings {
     /// Samples per pixel along each axis (`spp × spp` samples).
     pub spp: u32,
+    /// 4 with the 4× MSAA pattern, else 1.
+    pub msaa: u32,
     /// Shading precision.
     pub precision: Precision,
     /// Frame size.

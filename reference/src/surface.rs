@@ -72,7 +72,7 @@ impl<'a> Surfaces<'a> {
             }
             ObjectMaterial::Unlit { color, texture } => match texture {
                 Some(t) => {
-                    let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, st), st);
+                    let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, self.textures[t].sampler.uses_lod(), st), st);
                     [s[0] * color[0], s[1] * color[1], s[2] * color[2]]
                 }
                 None => [color[0], color[1], color[2]],
@@ -119,7 +119,7 @@ impl<'a> Surfaces<'a> {
     pub(crate) fn glass_color(&self, h: &Hit, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> Option<([f64; 3], f64)> {
         match self.materials[h.g.object] {
             ObjectMaterial::Unlit { color, texture: Some(t) } => {
-                let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, st), st);
+                let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, self.textures[t].sampler.uses_lod(), st), st);
                 let a = s[3] * color[3];
                 self.alpha_threshold.is_none_or(|min| a >= min).then_some(([s[0] * color[0], s[1] * color[1], s[2] * color[2]], a))
             }
@@ -135,15 +135,16 @@ impl<'a> Surfaces<'a> {
         if diffuse_map.is_none() && specular_map.is_none() {
             return maps;
         }
-        let (uv, ddx, ddy) = self.texture_coordinates(h, pixel, centred, st);
         let textures = self.textures;
+        let uses_lod = diffuse_map.into_iter().chain(specular_map).any(|t| textures[t].sampler.uses_lod());
+        let (uv, ddx, ddy) = self.texture_coordinates(h, pixel, centred, uses_lod, st);
         // The level of detail depends only on the texture's size and mip count: two maps of
         // the same size (the usual pair) share one.
         let mut last: Option<(usize, f64)> = None;
         let mut lod_of = |t: usize| {
             let tex = &textures[t];
             match last {
-                Some((u, l)) if textures[u].size() == tex.size() && textures[u].levels.len() == tex.levels.len() => l,
+                Some((u, l)) if textures[u].size() == tex.size() && textures[u].levels.len() == tex.levels.len() && textures[u].sampler.mipmaps == tex.sampler.mipmaps => l,
                 _ => {
                     let l = lod(tex, ddx, ddy);
                     last = Some((t, l));
@@ -164,9 +165,13 @@ impl<'a> Surfaces<'a> {
     }
 
     /// The uv of hit `h` and its derivatives over pixel `pixel`'s quad (`centred`: the sample
-    /// is at the pixel's centre), as the texture lookups there take them.
-    fn texture_coordinates(&self, h: &Hit, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> TextureCoordinates {
+    /// is at the pixel's centre), as the texture lookups there take them; without a level of
+    /// detail to choose (`uses_lod` false: no mipmaps), no derivatives (zero).
+    fn texture_coordinates(&self, h: &Hit, pixel: [u32; 2], centred: bool, uses_lod: bool, st: &mut BandStats) -> TextureCoordinates {
         let uv = h.g.uv(h.tri, h.b);
+        if !uses_lod {
+            return (uv, [0.0; 2], [0.0; 2]);
+        }
         let (ddx, ddy) = uv_derivatives(self.camera, h.g, h.tri, pixel, centred.then_some(uv));
         st.rays.texture_derivative += 2;
         (uv, ddx, ddy)

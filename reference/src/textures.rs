@@ -1,13 +1,19 @@
-//! Texture sampling as the GPU samples an `Rgba8Unorm` texture with repeat addressing, linear
-//! filtering and linear mipmap filtering — including the level of detail, which a GPU derives
-//! from the 2×2 pixel quad a fragment is shaded in.
+//! Texture sampling as the GPU samples an `Rgba8Unorm` texture with the texture's sampler
+//! state ([`scene::texture::Sampler`]: filter, mipmaps, addressing) — including the level of
+//! detail, which a GPU derives from the 2×2 pixel quad a fragment is shaded in.
 //!
-//! - Values are `texel / 255`; addressing wraps (`i mod size`).
-//! - Bilinear: texel centres at `(i + 0.5) / size`, i.e. `x = u·w − 0.5`, weights `fract(x)`.
-//! - Trilinear: `λ = log2(ρ)`, `ρ = max(|∂uv/∂x · size|, |∂uv/∂y · size|)` (lengths of the
-//!   derivative vectors in texels), clamped to `[0, levels − 1]`; the two levels `⌊λ⌋` and
-//!   `⌊λ⌋ + 1` blended by `fract(λ)`. A non-finite derivative (a neighbour ray parallel to the
-//!   triangle's plane) takes the coarsest level, the limit of a growing footprint.
+//! - Values are `texel / 255`; addressing wraps (`i mod size`) or clamps to the edge texels
+//!   (`clamp(i, 0, size − 1)`), per the sampler.
+//! - Linear (bilinear): texel centres at `(i + 0.5) / size`, i.e. `x = u·w − 0.5`, weights
+//!   `fract(x)`. Nearest: texel `⌊u·w⌋`.
+//! - No mipmaps: level 0, whatever the footprint (`GL_LINEAR` minification; the original's
+//!   lightmaps, rock, monkeys, glass and sky). The quad's derivatives are then not needed and
+//!   not computed.
+//! - Linear mipmaps (trilinear): `λ = log2(ρ)`, `ρ = max(|∂uv/∂x · size|, |∂uv/∂y · size|)`
+//!   (lengths of the derivative vectors in texels), clamped to `[0, levels − 1]`; the two levels
+//!   `⌊λ⌋` and `⌊λ⌋ + 1` blended by `fract(λ)`. Nearest mipmap: level `⌈λ + ½⌉ − 1` (Vulkan's
+//!   rounding). A non-finite derivative (a neighbour ray parallel to the triangle's plane)
+//!   takes the coarsest level, the limit of a growing footprint.
 //! - Derivatives: the GPU's fine derivatives within the quad. For pixel `(x, y)` and the
 //!   triangle it samples, with quad origin `(x0, y0) = (x & !1, y & !1)`:
 //!   `ddx = uv(x0 + 1, y) − uv(x0, y)`, `ddy = uv(x, y0 + 1) − uv(x, y0)`, where `uv(i, j)` is
@@ -23,6 +29,7 @@
 use glam::DVec3;
 use std::sync::Arc;
 
+use scene::texture::{Filter, Mipmaps, Wrap};
 use scene::{Image, Texture};
 
 use crate::camera::RayCamera;
@@ -71,41 +78,60 @@ fn floor(x: f64) -> f64 {
     }
 }
 
-/// Texel columns (or rows) `⌊x⌋ mod n` and `(⌊x⌋ + 1) mod n` for a floored coordinate `x0`
-/// (repeat addressing; a mask for power-of-two sizes).
+/// Texel columns (or rows) `⌊x⌋` and `⌊x⌋ + 1` for a floored coordinate `x0`, wrapped
+/// (`mod n`; a mask for power-of-two sizes) or clamped to `0..n`.
 #[inline(always)]
-fn wrap_pair(x0: f64, n: u32) -> (usize, usize) {
+fn texel_pair(x0: f64, n: u32, wrap: Wrap) -> (usize, usize) {
     // A saturating cast keeps absurd coordinates finite; wrapping brings them in range.
     let i = x0 as i64;
-    if n.is_power_of_two() {
-        let m = n as i64 - 1;
-        ((i & m) as usize, (i.wrapping_add(1) & m) as usize)
-    } else {
-        let a = i.rem_euclid(n as i64) as usize;
-        (a, if a + 1 == n as usize { 0 } else { a + 1 })
+    match wrap {
+        Wrap::ClampToEdge => {
+            let last = n as i64 - 1;
+            (i.clamp(0, last) as usize, i.saturating_add(1).clamp(0, last) as usize)
+        }
+        Wrap::Repeat if n.is_power_of_two() => {
+            let m = n as i64 - 1;
+            ((i & m) as usize, (i.wrapping_add(1) & m) as usize)
+        }
+        Wrap::Repeat => {
+            let a = i.rem_euclid(n as i64) as usize;
+            (a, if a + 1 == n as usize { 0 } else { a + 1 })
+        }
     }
 }
 
-/// Bilinear filter of one level at `uv` in texel units (0..=255): texel centres at
-/// `(i + 0.5) / size`, wrapping, the four texels weighted by `fract`.
+/// One level filtered at `uv`, in texel units (0..=255): bilinear (texel centres at
+/// `(i + 0.5) / size`, the four texels weighted by `fract`) or nearest (texel `⌊u·w⌋`),
+/// addressed by `wrap`.
 #[inline(always)]
-fn bilinear_texels(level: &Image, uv: [f64; 2]) -> [f64; 4] {
+fn filter_texels(level: &Image, uv: [f64; 2], filter: Filter, wrap: Wrap) -> [f64; 4] {
     let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
-    let x = finite(uv[0]) * level.width as f64 - 0.5;
-    let y = finite(uv[1]) * level.height as f64 - 0.5;
-    let (x0, y0) = (floor(x), floor(y));
-    let (fx, fy) = (x - x0, y - y0);
-    let (xa, xb) = wrap_pair(x0, level.width);
-    let (ya, yb) = wrap_pair(y0, level.height);
     let w = level.width as usize;
     let px = |x: usize, y: usize| {
         let i = (y * w + x) * 4;
         let p: [u8; 4] = level.rgba[i..i + 4].try_into().expect("4 bytes");
         p.map(f64::from)
     };
+    if filter == Filter::Nearest {
+        let (xa, _) = texel_pair(floor(finite(uv[0]) * level.width as f64), level.width, wrap);
+        let (ya, _) = texel_pair(floor(finite(uv[1]) * level.height as f64), level.height, wrap);
+        return px(xa, ya);
+    }
+    let x = finite(uv[0]) * level.width as f64 - 0.5;
+    let y = finite(uv[1]) * level.height as f64 - 0.5;
+    let (x0, y0) = (floor(x), floor(y));
+    let (fx, fy) = (x - x0, y - y0);
+    let (xa, xb) = texel_pair(x0, level.width, wrap);
+    let (ya, yb) = texel_pair(y0, level.height, wrap);
     let top = lerp4(px(xa, ya), px(xb, ya), fx);
     let bottom = lerp4(px(xa, yb), px(xb, yb), fx);
     lerp4(top, bottom, fy)
+}
+
+/// Bilinear filter of one level at `uv` with repeat addressing, in texel units.
+#[inline(always)]
+fn bilinear_texels(level: &Image, uv: [f64; 2]) -> [f64; 4] {
+    filter_texels(level, uv, Filter::Linear, Wrap::Repeat)
 }
 
 #[inline]
@@ -120,8 +146,12 @@ pub fn bilinear(level: &Image, uv: [f64; 2]) -> [f64; 4] {
     unorm(bilinear_texels(level, uv))
 }
 
-/// The level of detail `λ` for uv derivatives `ddx`, `ddy` (see the module docs).
+/// The level of detail `λ` for uv derivatives `ddx`, `ddy` (see the module docs); 0 for a
+/// texture sampled without mipmaps.
 pub fn lod(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2]) -> f64 {
+    if !texture.sampler.uses_lod() {
+        return 0.0;
+    }
     let (w, h) = texture.size();
     let (w, h) = (w as f64, h as f64);
     let max = (texture.levels.len() - 1) as f64;
@@ -138,18 +168,28 @@ pub fn lod(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2]) -> f64 {
     (0.5 * rho2.log2()).clamp(0.0, max)
 }
 
-/// Trilinear sample at `uv` and level of detail `lod` (already clamped by [`lod`]).
+/// `texture` sampled at `uv` and level of detail `lod` (from [`lod`]) with its sampler state:
+/// filter, mipmaps, addressing.
 pub fn sample(texture: &Texture, uv: [f64; 2], lod: f64) -> [f64; 4] {
+    let sampler = texture.sampler;
     let last = texture.levels.len() - 1;
     let lod = lod.clamp(0.0, last as f64);
-    let d = floor(lod);
-    let f = lod - d;
-    let d = d as usize;
-    let a = bilinear_texels(&texture.levels[d], uv);
-    if f == 0.0 || d >= last {
-        return unorm(a);
+    let one = |level: usize| filter_texels(&texture.levels[level], uv, sampler.filter, sampler.wrap);
+    match sampler.mipmaps {
+        Mipmaps::None => unorm(one(0)),
+        // ⌈λ + ½⌉ − 1: λ = 0.5 still takes level 0.
+        Mipmaps::Nearest => unorm(one(((lod + 0.5).ceil() - 1.0).max(0.0) as usize)),
+        Mipmaps::Linear => {
+            let d = floor(lod);
+            let f = lod - d;
+            let d = d as usize;
+            let a = one(d);
+            if f == 0.0 || d >= last {
+                return unorm(a);
+            }
+            unorm(lerp4(a, one(d + 1), f))
+        }
     }
-    unorm(lerp4(a, bilinear_texels(&texture.levels[d + 1], uv), f))
 }
 
 /// The uv of triangle `tri` of `g` where the view ray `dir` meets its plane.
@@ -195,8 +235,11 @@ impl AlphaTest {
     pub fn alpha(&self, camera: &RayCamera, tri: usize, dir: DVec3, pixel: [u32; 2], centred: bool) -> f64 {
         let g = &self.geometry;
         let uv = plane_uv(g, tri, dir);
-        let (ddx, ddy) = uv_derivatives(camera, g, tri, pixel, centred.then_some(uv));
         let tex = &self.textures[self.texture];
+        if !tex.sampler.uses_lod() {
+            return sample(tex, uv, 0.0)[3] * self.scale;
+        }
+        let (ddx, ddy) = uv_derivatives(camera, g, tri, pixel, centred.then_some(uv));
         sample(tex, uv, lod(tex, ddx, ddy))[3] * self.scale
     }
 
@@ -208,10 +251,14 @@ impl AlphaTest {
         // One alpha test: one lookup, with the quad's two derivative rays.
         work.alpha_tests += 1;
         work.samples += 1;
-        work.derivative_rays += 2;
+        if self.textures[self.texture].sampler.uses_lod() {
+            work.derivative_rays += 2;
+        }
         context.textures.set(work);
         let p = &context.rays;
         let lane = (c.ray_id & LANE_MASK) as usize;
-        self.alpha(&self.camera, tri, p.view_dirs[lane], p.pixels[lane], p.centred) >= self.threshold
+        // With MSAA the fragment's alpha is its pixel centre's: a discard drops every sample
+        // its primitive covers.
+        self.alpha(&self.camera, tri, p.shade_dirs[lane], p.pixels[lane], p.centred) >= self.threshold
     }
 }

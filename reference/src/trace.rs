@@ -30,6 +30,23 @@ pub(crate) struct Hit<'g> {
     pub(crate) b: [f64; 3],
 }
 
+impl<'g> Hit<'g> {
+    /// Where lane `lane` of `rays` shades this hit, and along which ray: the hit itself with
+    /// supersampling; with MSAA the point where the pixel centre's ray meets the hit
+    /// triangle's plane (the sample's own hit where that ray is parallel to the plane).
+    #[inline]
+    pub(crate) fn shaded(&self, rays: &PacketRays, lane: usize) -> (Hit<'g>, DVec3) {
+        if !rays.shade_at_centre {
+            return (*self, rays.view_dirs[lane]);
+        }
+        let dir = rays.shade_dirs[lane];
+        match self.g.intersect(self.tri, dir) {
+            Some((t, b)) if t.is_finite() && t > 0.0 && b.iter().all(|v| v.is_finite()) => (Hit { t, b, ..*self }, dir),
+            _ => (*self, rays.view_dirs[lane]),
+        }
+    }
+}
+
 /// Per lane, Embree's nearest hit: the geometry, the triangle's index in its mesh, the hit.
 pub(crate) type Hits<'g> = [Option<(&'g GeomInfo, usize, embree::Hit)>; PACKET];
 
@@ -89,6 +106,8 @@ pub(crate) struct Tracer<'a> {
     pub(crate) clear: Color,
     /// Whether a sample's normal is used (the layers, the normals view).
     pub(crate) keep_normal: bool,
+    /// MSAA: samples are shaded at their pixel's centre ([`Hit::shaded`]).
+    pub(crate) shade_at_centre: bool,
     /// The mistake's changes of pass logic (none for the contract).
     pub(crate) mistakes: PassMistakes,
 }
@@ -118,6 +137,7 @@ impl<'a> Tracer<'a> {
             far: f32_up(cam.far),
             clear: Color::opaque([c[0], c[1], c[2]]),
             keep_normal,
+            shade_at_centre: false,
             mistakes,
         }
     }
@@ -133,8 +153,9 @@ impl<'a> Tracer<'a> {
         let cam = self.camera();
         let mut valid = [0i32; PACKET];
         let mut dirs = [[0f32; 3]; PACKET];
-        let centred = offset == [0.5, 0.5];
-        let mut rays = PacketRays { view_dirs: [DVec3::ZERO; PACKET], pixels: [[0; 2]; PACKET], centred };
+        let shade_at_centre = self.shade_at_centre && offset != [0.5, 0.5];
+        let centred = offset == [0.5, 0.5] || shade_at_centre;
+        let mut rays = PacketRays { view_dirs: [DVec3::ZERO; PACKET], shade_dirs: [DVec3::ZERO; PACKET], pixels: [[0; 2]; PACKET], centred, shade_at_centre };
         let mut n = 0;
         for lane in 0..PACKET {
             let (x, y) = (bx + (lane % 4) as u32, by + (lane / 4) as u32);
@@ -145,6 +166,7 @@ impl<'a> Tracer<'a> {
             n += 1;
             let (sx, sy) = (x as f64 + offset[0], y as f64 + offset[1]);
             rays.view_dirs[lane] = cam.view_direction(sx, sy);
+            rays.shade_dirs[lane] = if shade_at_centre { cam.view_direction(x as f64 + 0.5, y as f64 + 0.5) } else { rays.view_dirs[lane] };
             dirs[lane] = cam.world_direction(sx, sy).as_vec3().to_array();
             rays.pixels[lane] = [x, y];
         }

@@ -12,7 +12,7 @@ use crate::lighting::{Light, LitMaterial, Lighting, Shading};
 use crate::mesh::Mesh;
 use crate::model::{Halo, Material, MaterialKind, MeshAsset, Object, Role, Scene, Transform, HALO_THICKNESS, MAX_HALOS};
 use crate::primitives;
-use crate::texture::Texture;
+use crate::texture::{Sampler, Texture};
 
 /// What kind of problem a scene file has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -330,6 +330,9 @@ struct MaterialFile {
     texture: Option<Spanned<String>>,
     diffuse_map: Option<Spanned<String>>,
     specular_map: Option<Spanned<String>>,
+    /// The sampler state of its textures (default the contract's: linear, linear mipmaps,
+    /// repeat).
+    sampler: Option<Sampler>,
 }
 
 /// An object's `mesh = { kind = … }` as the file gives it: an OBJ file or a generated
@@ -455,20 +458,25 @@ struct Resolver<'a> {
     meshes: Vec<MeshAsset>,
     mesh_keys: Vec<MeshSpec>,
     textures: Vec<Texture>,
-    texture_keys: Vec<PathBuf>,
+    /// One texture per file and sampler state (an OpenGL texture object carries its sampler
+    /// state, so one image sampled two ways is two textures).
+    texture_keys: Vec<(PathBuf, Sampler)>,
 }
 
 impl Resolver<'_> {
-    fn texture(&mut self, path: &Spanned<String>, field: String) -> Result<usize, SceneError> {
+    fn texture(&mut self, path: &Spanned<String>, field: String, sampler: Sampler) -> Result<usize, SceneError> {
         let full = self.dir.join(path.get_ref());
-        if let Some(i) = self.texture_keys.iter().position(|k| *k == full) {
+        if let Some(i) = self.texture_keys.iter().position(|(k, s)| *k == full && *s == sampler) {
             return Ok(i);
         }
-        let tex = Texture::load(&full).map_err(|e| {
-            self.src.error(ErrorKind::Asset, Some(path.span()), Some(field), format!("{}: {e}", full.display()))
-        })?;
-        self.textures.push(tex);
-        self.texture_keys.push(full);
+        let tex = match self.texture_keys.iter().position(|(k, _)| *k == full) {
+            Some(i) => self.textures[i].clone(),
+            None => Texture::load(&full).map_err(|e| {
+                self.src.error(ErrorKind::Asset, Some(path.span()), Some(field), format!("{}: {e}", full.display()))
+            })?,
+        };
+        self.textures.push(tex.with_sampler(sampler));
+        self.texture_keys.push((full, sampler));
         Ok(self.textures.len() - 1)
     }
 
@@ -584,6 +592,7 @@ impl Resolver<'_> {
             let span = m.span();
             let field = format!("materials.{name}");
             let mf = m.get_ref();
+            let sampler = mf.sampler.unwrap_or_default();
             let kind = if mf.lit {
                 if mf.color.is_some() || mf.texture.is_some() {
                     return src.invalid(span, field, "a lit material takes its colours from the lighting block: use diffuse_map / specular_map, not color / texture");
@@ -592,8 +601,8 @@ impl Resolver<'_> {
                     return src.invalid(span, field, "a lit material needs a [lighting] block");
                 }
                 MaterialKind::Lit {
-                    diffuse_map: mf.diffuse_map.as_ref().map(|p| self.texture(p, format!("{field}.diffuse_map"))).transpose()?,
-                    specular_map: mf.specular_map.as_ref().map(|p| self.texture(p, format!("{field}.specular_map"))).transpose()?,
+                    diffuse_map: mf.diffuse_map.as_ref().map(|p| self.texture(p, format!("{field}.diffuse_map"), sampler)).transpose()?,
+                    specular_map: mf.specular_map.as_ref().map(|p| self.texture(p, format!("{field}.specular_map"), sampler)).transpose()?,
                 }
             } else {
                 if mf.diffuse_map.is_some() || mf.specular_map.is_some() {
@@ -601,7 +610,7 @@ impl Resolver<'_> {
                 }
                 MaterialKind::Unlit {
                     color: mf.color.map_or([1.0; 4], |c| c.map(|x| x.0)),
-                    texture: mf.texture.as_ref().map(|p| self.texture(p, format!("{field}.texture"))).transpose()?,
+                    texture: mf.texture.as_ref().map(|p| self.texture(p, format!("{field}.texture"), sampler)).transpose()?,
                 }
             };
             materials.push(Material { name: name.clone(), kind });

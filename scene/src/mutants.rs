@@ -6,6 +6,14 @@
 //! (`compare explain`).
 //!
 //! Each mistake is one people make implementing this assignment or a renderer like it.
+//!
+//! The catalogue also holds the **variants**: the choices the statement leaves open, which a
+//! correct build may take either way (`shared` facts of the original: does the spot scale a
+//! light's ambient term? the course code's `dot(D, N) ≥ 0` gate on the spot). The contract
+//! takes one side of each (its default); a variant is the other side. Both renderers draw a
+//! variant as they draw a mistake, but a variant is never a mistake: `compare mutants` does not
+//! ask the gate to catch it, and `compare explain` reports a frame explained by the contract
+//! and variants as a correct frame, naming its variants ([`Kind`]).
 
 use serde::Serialize;
 use std::fmt;
@@ -38,8 +46,18 @@ impl Effect {
     }
 }
 
+/// Whether an entry of the catalogue is a mistake or a variant (an open choice of the statement).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    /// Breaks a requirement of the statement: a frame with it is wrong.
+    Mistake,
+    /// The other side of a choice the statement leaves open: a frame with it is correct.
+    Variant,
+}
+
 macro_rules! catalogue {
-    ($( $variant:ident = $name:literal, $effect:ident, $breaks:literal, $models:literal; )*) => {
+    ($( $variant:ident = $name:literal, $kind:ident, $effect:ident, $breaks:literal, $models:literal; )*) => {
         /// One mistake of the catalogue.
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         pub enum Mutant {
@@ -58,12 +76,18 @@ macro_rules! catalogue {
                 match self { $(Mutant::$variant => $name),* }
             }
 
+            /// A mistake, or a variant.
+            pub fn kind(self) -> Kind {
+                match self { $(Mutant::$variant => Kind::$kind),* }
+            }
+
             /// The effect it breaks.
             pub fn effect(self) -> Effect {
                 match self { $(Mutant::$variant => Effect::$effect),* }
             }
 
-            /// The requirement of the assignment (E1–E22, annex B) or the contract it breaks.
+            /// The requirement of the assignment (E1–E22, annex B) or the contract it breaks; for
+            /// a variant, what the statement leaves open.
             pub fn breaks(self) -> &'static str {
                 match self { $(Mutant::$variant => $breaks),* }
             }
@@ -77,67 +101,69 @@ macro_rules! catalogue {
 }
 
 catalogue! {
-    NormalizeBeforeRaster = "normalize-before-raster", Lighting, "E19",
+    NormalizeBeforeRaster = "normalize-before-raster", Mistake, Lighting, "E19",
         "N normalized per vertex and interpolated, never renormalized per fragment (shorter normals inside triangles)";
-    NoNormalMatrix = "no-normal-matrix", Lighting, "Part 2: apply the normal matrix",
+    NoNormalMatrix = "no-normal-matrix", Mistake, Lighting, "Part 2: apply the normal matrix",
         "normals transformed by the model-view 3x3 instead of its inverse transpose (wrong under non-uniform scales)";
-    SpotDirNotNegated = "spot-dir-not-negated", Lighting, "annex B.2 (spotDir = mat3(view) * -spotDirection)",
+    SpotDirNotNegated = "spot-dir-not-negated", Mistake, Lighting, "annex B.2 (spotDir = mat3(view) * -spotDirection)",
         "the spot axis D taken as mat3(view) * spotDirection, without the minus: the cone points away from where it shines";
-    D3dGated = "d3d-gated", Lighting, "E17, annex B.2 (Direct3D)",
+    D3dGated = "d3d-gated", Mistake, Lighting, "E17, annex B.2 (Direct3D)",
         "the Direct3D smoothstep evaluated only inside the inner cone (cos γ > cos δ): a hard disc, the band and the exponent lost";
-    OpenglNoExponent = "opengl-no-exponent", Lighting, "E17, annex B.2 (OpenGL cos(γ)^c)",
+    OpenglNoExponent = "opengl-no-exponent", Mistake, Lighting, "E17, annex B.2 (OpenGL cos(γ)^c)",
         "the OpenGL spot factor 1 inside the cone, the exponent c ignored";
-    BlinnHalfUnnormalized = "blinn-half-unnormalized", Lighting, "E16, annex B.1 (B = normalize(L + O))",
+    BlinnHalfUnnormalized = "blinn-half-unnormalized", Mistake, Lighting, "E16, annex B.1 (B = normalize(L + O))",
         "Blinn's half vector L + O used without normalizing it";
-    SpecularWithoutNdotl = "specular-without-ndotl", Lighting, "E13 (no highlight where N·L ≤ 0)",
+    SpecularWithoutNdotl = "specular-without-ndotl", Mistake, Lighting, "E13 (no highlight where N·L ≤ 0)",
         "highlights computed where the light is behind the surface (N·L ≤ 0)";
-    NoGlobalAmbient = "no-global-ambient", Lighting, "E20 (mat.ambient · light_model_ambient)",
+    NoGlobalAmbient = "no-global-ambient", Mistake, Lighting, "E20 (mat.ambient · light_model_ambient)",
         "the global ambient term mat.ambient · light_model_ambient left out";
-    AmbientNotSpotted = "ambient-not-spotted", Lighting, "E17 (the spot scales the whole light)",
-        "the spot factor applied to the diffuse and specular terms but not to the light's ambient term";
-    Shininess90pct = "shininess-90pct", Lighting, "E20 (the material's shininess)",
+    AmbientNotSpotted = "ambient-not-spotted", Variant, Lighting, "annex B.2 leaves open which terms the spot factor scales (\"multiplies the spot's light intensity\"); the contract scales the whole light, as OpenGL's fixed function does",
+        "the spot factor applied to the light's diffuse and specular terms only, not to its ambient term (the course's example shaders)";
+    SpotFacingGate = "spot-facing-gate", Variant, Lighting, "annex B.2 does not gate the spot on the surface's orientation; the course's example code does (dot(D, N) >= 0)",
+        "the spot factor set to 0 where the surface faces away from the spot's axis (dot(D, N) < 0), as the course's example code does";
+    Shininess90pct = "shininess-90pct", Mistake, Lighting, "E20 (the material's shininess)",
         "the highlight exponent off by 10 % (e.g. a shininess slider mapped to the wrong range)";
-    NoEmission = "no-emission", Lighting, "E20 (the material's emission)",
+    NoEmission = "no-emission", Mistake, Lighting, "E20 (the material's emission)",
         "the material's emission left out of the sum";
-    WorldSpaceLights = "world-space-lights", Lighting, "E18 (lighting in view space)",
+    WorldSpaceLights = "world-space-lights", Mistake, Lighting, "E18 (lighting in view space)",
         "light positions and spot directions used in world space while P and N are in view space (the view transform forgotten)";
-    SpecularMapIgnored = "specular-map-ignored", Maps, "E21 (the specular map on the specular term)",
+    SpecularMapIgnored = "specular-map-ignored", Mistake, Maps, "E21 (the specular map on the specular term)",
         "the specular map bound but never applied";
-    DiffuseMapOnSpecular = "diffuse-map-on-specular", Maps, "E21, E22 (the diffuse map only on ambient and diffuse)",
+    DiffuseMapOnSpecular = "diffuse-map-on-specular", Mistake, Maps, "E21, E22 (the diffuse map only on ambient and diffuse)",
         "the diffuse map multiplied into the specular term too";
-    DiffuseMapOnEmission = "diffuse-map-on-emission", Maps, "E21 (the diffuse map only on ambient and diffuse)",
+    DiffuseMapOnEmission = "diffuse-map-on-emission", Mistake, Maps, "E21 (the diffuse map only on ambient and diffuse)",
         "the diffuse map multiplied into the emission too";
-    AlphaThreshold05 = "alpha-threshold-0.5", Maps, "Part 2: discard where alpha < 0.3",
+    AlphaThreshold05 = "alpha-threshold-0.5", Mistake, Maps, "Part 2: discard where alpha < 0.3",
         "the alpha discard threshold 0.5 instead of 0.3";
-    NoAlphaDiscard = "no-alpha-discard", Maps, "Part 2: discard where alpha < 0.3",
+    NoAlphaDiscard = "no-alpha-discard", Mistake, Maps, "Part 2: discard where alpha < 0.3",
         "the alpha discard left out (holes in the diffuse map drawn)";
-    FlatFirstVertexNormal = "flat-first-vertex-normal", Interpolation, "E15 (face normal cross(v1 − v0, v2 − v0))",
+    FlatFirstVertexNormal = "flat-first-vertex-normal", Mistake, Interpolation, "E15 (face normal cross(v1 − v0, v2 − v0))",
         "Flat shading with the first vertex's normal instead of the face normal";
-    FlatVertex0NotCentroid = "flat-vertex0-not-centroid", Interpolation, "E15 (lit at the face's centre)",
+    FlatVertex0NotCentroid = "flat-vertex0-not-centroid", Mistake, Interpolation, "E15 (lit at the face's centre)",
         "Flat shading evaluated at the first vertex instead of the face's centroid";
-    GouraudOneColour = "gouraud-one-colour", Interpolation, "E14, E21 (four components sent separately)",
+    GouraudOneColour = "gouraud-one-colour", Mistake, Interpolation, "E14, E21 (four components sent separately)",
         "Gouraud sends one summed colour, so the fragment applies the diffuse map to emission and specular too";
-    EnemyDepthAlways = "enemy-depth-always", Halos, "E6 (an enemy's halo only where nothing hides it)",
+    EnemyDepthAlways = "enemy-depth-always", Mistake, Halos, "E6 (an enemy's halo only where nothing hides it)",
         "the enemies' halos drawn with depth test always, like the ally's: visible through walls";
-    AllyDepthLess = "ally-depth-less", Halos, "E7 (the ally's halo visible through everything)",
+    AllyDepthLess = "ally-depth-less", Mistake, Halos, "E7 (the ally's halo visible through everything)",
         "the ally's halo drawn with depth test less, like an enemy's: hidden behind obstacles";
-    OneStencilBit = "one-stencil-bit", Halos, "E3, E5 (one stencil bit per monkey)",
+    OneStencilBit = "one-stencil-bit", Mistake, Halos, "E3, E5 (one stencil bit per monkey)",
         "every halo object writes and every halo reads bit 0: one monkey's silhouette suppresses another's halo";
-    HaloThickness012 = "halo-thickness-0.12", Halos, "E2 (inflation by 0.1)",
+    HaloThickness012 = "halo-thickness-0.12", Mistake, Halos, "E2 (inflation by 0.1)",
         "the halo inflated by 0.12 instead of 0.1";
-    HalosBeforeGlass = "halos-before-glass", Halos, "E11 (halos seen through the glass, drawn after it)",
+    HalosBeforeGlass = "halos-before-glass", Mistake, Halos, "E11 (halos seen through the glass, drawn after it)",
         "the halos drawn before the glass, so the glass tints them";
-    AllyNoWriteOnDepthFail = "ally-no-write-on-depth-fail", Halos, "E7 (the ally's whole silhouette marked)",
+    AllyNoWriteOnDepthFail = "ally-no-write-on-depth-fail", Mistake, Halos, "E7 (the ally's whole silhouette marked)",
         "the ally keeps the stencil on depth failure, so where it is hidden its halo fills its silhouette";
-    HaloNormalUnnormalized = "halo-normal-unnormalized", Halos, "E2 (\"n'oubliez pas de normaliser votre normale\")",
+    HaloNormalUnnormalized = "halo-normal-unnormalized", Mistake, Halos, "E2 (\"n'oubliez pas de normaliser votre normale\")",
         "the halo inflated along the normal as stored, not normalized";
-    GlassWritesDepth = "glass-writes-depth", Glass, "E11 (glass writes no depth, halos show through it)",
+    GlassWritesDepth = "glass-writes-depth", Mistake, Glass, "E11 (glass writes no depth, halos show through it)",
         "the glass drawn with depth writes on: halos and markers behind it disappear";
-    GlassCullsBack = "glass-culls-back", Glass, "E12 (the wall visible from both sides)",
+    GlassCullsBack = "glass-culls-back", Mistake, Glass, "E12 (the wall visible from both sides)",
         "the glass drawn with back faces culled: invisible from behind";
-    GlassBlendAdditive = "glass-blend-additive", Glass, "E10 (src·α + dst·(1 − α))",
+    GlassBlendAdditive = "glass-blend-additive", Mistake, Glass, "E10 (src·α + dst·(1 − α))",
         "the glass blended additively (src·α + dst) instead of over";
-    GlassBeforeOpaque = "glass-before-opaque", Glass, "E10, E11 (glass after every opaque object)",
+    GlassBeforeOpaque = "glass-before-opaque", Mistake, Glass, "E10, E11 (glass after every opaque object)",
         "the glass drawn before the opaque objects, which then overwrite it (it writes no depth)";
 }
 
@@ -168,7 +194,7 @@ impl Mutant {
             // Flat lights a face with the normal of its positions, not the normal matrix's.
             NoNormalMatrix => lit.is_some_and(|l| l.shading != Shading::Flat),
             SpecularWithoutNdotl | NoGlobalAmbient | Shininess90pct | WorldSpaceLights => lit.is_some(),
-            SpotDirNotNegated | AmbientNotSpotted => spot,
+            SpotDirNotNegated | AmbientNotSpotted | SpotFacingGate => spot,
             D3dGated => lit.is_some_and(|l| l.spot == SpotModel::Direct3D),
             OpenglNoExponent => lit.is_some_and(|l| l.spot == SpotModel::OpenGl),
             BlinnHalfUnnormalized => lit.is_some_and(|l| l.blinn),
@@ -188,13 +214,39 @@ impl Mutant {
         }
     }
 
-    /// The catalogue, one line per mistake (what `--inject list` prints).
+    /// Whether it is a variant (an open choice, never a mistake).
+    pub fn is_variant(self) -> bool {
+        self.kind() == Kind::Variant
+    }
+
+    /// The mistakes of the catalogue (no variant), in catalogue order.
+    pub fn mistakes() -> impl Iterator<Item = Mutant> {
+        Mutant::ALL.iter().copied().filter(|m| !m.is_variant())
+    }
+
+    /// The variants of the catalogue, in catalogue order.
+    pub fn variants() -> impl Iterator<Item = Mutant> {
+        Mutant::ALL.iter().copied().filter(|m| m.is_variant())
+    }
+
+    /// The requirement and what it is, in a sentence: "E17, annex B.2 (Direct3D): the Direct3D
+    /// smoothstep evaluated only inside the inner cone …" (a variant: "variant: …").
+    pub fn sentence(self) -> String {
+        match self.kind() {
+            Kind::Mistake => format!("{}: {}", self.breaks(), self.models()),
+            Kind::Variant => format!("variant: {} ({})", self.models(), self.breaks()),
+        }
+    }
+
+    /// The catalogue, one line per entry (what `--inject list` prints): the mistakes, then the
+    /// variants.
     pub fn list() -> String {
         let width = Mutant::ALL.iter().map(|m| m.name().len()).max().unwrap_or(0);
-        Mutant::ALL
-            .iter()
-            .map(|m| format!("{:width$}  [{}] {} — breaks {}\n", m.name(), m.effect().region(), m.models(), m.breaks()))
-            .collect()
+        let line = |m: Mutant| match m.kind() {
+            Kind::Mistake => format!("{:width$}  [{}] {} — breaks {}\n", m.name(), m.effect().region(), m.models(), m.breaks()),
+            Kind::Variant => format!("{:width$}  [{}] variant: {} — {}\n", m.name(), m.effect().region(), m.models(), m.breaks()),
+        };
+        Mutant::mistakes().chain(Mutant::variants()).map(line).collect()
     }
 }
 

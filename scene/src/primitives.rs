@@ -156,8 +156,10 @@ pub fn rock(seed: u32, roughness: f32) -> Mesh {
         for v in [a, b, c] {
             p.push(v);
             n.push(f);
-            // Planar projection: the rock texture is noise, so seams do not show.
-            uv.push([v[0] * 0.5 + v[2] * 0.25, v[1] * 0.5 + v[2] * 0.25]);
+            // Planar projection: the rock texture is noise, so seams do not show. Centred and
+            // within (0, 1) (|v| ≤ 1 + roughness), so that clamp-to-edge sampling, the
+            // original's, never reaches the edge texels.
+            uv.push([0.5 + v[0] * 0.25 + v[2] * 0.125, 0.5 + v[1] * 0.25 + v[2] * 0.125]);
         }
         idx.push([base, base + 1, base + 2]);
     }
@@ -245,9 +247,19 @@ mod tests {
     fn rock_is_deterministic_and_seeded() {
         // Against a stored digest: the same seed gives the same rock on every run and machine
         // (the stencil scene's frames depend on it), not just twice in one process.
-        assert_eq!(digest(&rock(3, 0.2)), 3_236_557_592_573_175_539, "rock(3, 0.2) changed");
+        assert_eq!(digest(&rock(3, 0.2)), 2_048_111_916_414_413_831, "rock(3, 0.2) changed");
         assert_ne!(rock(3, 0.2).positions, rock(4, 0.2).positions);
         assert_eq!(rock(3, 0.2).indices.len(), 80);
+    }
+
+    #[test]
+    fn rock_uvs_stay_inside_the_texture() {
+        // Sampled clamp-to-edge (the original's state): a uv outside (0, 1) would smear the
+        // edge texels over the rock.
+        for seed in 0..20 {
+            let m = rock(seed, 0.25);
+            assert!(m.uvs.iter().flatten().all(|&c| c > 0.0 && c < 1.0), "rock({seed}) has a uv outside (0, 1)");
+        }
     }
 
     #[test]

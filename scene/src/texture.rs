@@ -1,8 +1,13 @@
-//! Textures: RGBA8 images (PNG), their mip chains, and the sampling rule both renderers follow
-//! (`Rgba8Unorm`, repeat addressing, linear filtering, linear between mip levels).
+//! Textures: RGBA8 images (PNG), their mip chains, and the sampler state both renderers follow
+//! ([`Sampler`]: by default `Rgba8Unorm` with repeat addressing, linear filtering, linear
+//! between mip levels; a material may name the original's `GL_LINEAR`, no mipmaps,
+//! clamp-to-edge).
 //!
 //! The mip chain is built here, once, with a 2×2 box filter rounded to nearest, and uploaded
-//! as is by the realtime renderer: both renderers then filter the very same texels.
+//! as is by the realtime renderer: both renderers then filter the very same texels. (The
+//! original program lets the driver build its ground's chain with `glGenerateMipmap`, whose
+//! filter is the driver's choice: the contract takes this box chain in its place, see
+//! `docs/frame-contract.md`.)
 
 use std::path::Path;
 
@@ -73,7 +78,89 @@ impl Image {
     }
 }
 
-/// A texture: its full mip chain, level 0 first, down to 1×1.
+/// How texels are filtered within a level (OpenGL's `GL_LINEAR` / `GL_NEAREST`, for both
+/// minification and magnification).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Filter {
+    /// Bilinear: the four nearest texels weighted by the sample's position between their centres.
+    #[default]
+    Linear,
+    /// The texel the sample falls in.
+    Nearest,
+}
+
+/// How mip levels are used: not at all (`GL_LINEAR` as the minification filter: level 0 only),
+/// the nearest level (`GL_*_MIPMAP_NEAREST`), or the two nearest blended
+/// (`GL_*_MIPMAP_LINEAR`, trilinear).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mipmaps {
+    /// Level 0 only, whatever the footprint (no derivatives needed).
+    None,
+    /// The level nearest to the level of detail.
+    Nearest,
+    /// The two levels around the level of detail, blended by its fraction.
+    #[default]
+    Linear,
+}
+
+/// Addressing outside `[0, 1]` (both axes alike).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Wrap {
+    /// `GL_REPEAT`: the texture tiles.
+    #[default]
+    Repeat,
+    /// `GL_CLAMP_TO_EDGE`: texel indices clamped to the edge texels.
+    ClampToEdge,
+}
+
+/// A texture's sampler state, as an OpenGL texture object carries it (`glTexParameter`):
+/// filter, mipmaps and addressing. The default is the contract's (repeat, linear, linear
+/// mipmaps); [`Sampler::ORIGINAL`] is what the original program sets on every texture it does
+/// not mipmap (`GL_LINEAR`, no mipmaps, `GL_CLAMP_TO_EDGE`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sampler {
+    /// Filter within a level.
+    pub filter: Filter,
+    /// Use of the mip chain.
+    pub mipmaps: Mipmaps,
+    /// Addressing.
+    pub wrap: Wrap,
+}
+
+impl Sampler {
+    /// The original program's state for its lightmaps, rock, monkeys, glass and sky:
+    /// `GL_LINEAR` both ways, no mipmaps, `GL_CLAMP_TO_EDGE`.
+    pub const ORIGINAL: Sampler = Sampler { filter: Filter::Linear, mipmaps: Mipmaps::None, wrap: Wrap::ClampToEdge };
+
+    /// Whether a lookup needs a level of detail (and so the quad's derivatives).
+    pub fn uses_lod(self) -> bool {
+        self.mipmaps != Mipmaps::None
+    }
+
+    /// A short label: `linear, linear mipmaps, repeat`.
+    pub fn label(self) -> String {
+        let f = match self.filter {
+            Filter::Linear => "linear",
+            Filter::Nearest => "nearest",
+        };
+        let m = match self.mipmaps {
+            Mipmaps::None => "no mipmaps",
+            Mipmaps::Nearest => "nearest mipmap",
+            Mipmaps::Linear => "linear mipmaps",
+        };
+        let w = match self.wrap {
+            Wrap::Repeat => "repeat",
+            Wrap::ClampToEdge => "clamp to edge",
+        };
+        format!("{f}, {m}, {w}")
+    }
+}
+
+/// A texture: its full mip chain, level 0 first, down to 1×1, and its sampler state.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Texture {
     /// Where it came from (file name or generator name), for reports.
@@ -83,6 +170,8 @@ pub struct Texture {
     /// The file it was loaded from (`None` for one built in code), so that a scene can be
     /// written back ([`crate::file::to_toml`]).
     pub source: Option<std::path::PathBuf>,
+    /// How it is sampled (the material's `sampler`; default the contract's).
+    pub sampler: Sampler,
 }
 
 impl Texture {
@@ -93,13 +182,18 @@ impl Texture {
             let next = levels.last().expect("non-empty").downsample();
             levels.push(next);
         }
-        Self { name: name.into(), levels, source: None }
+        Self { name: name.into(), levels, source: None, sampler: Sampler::default() }
     }
 
     /// Loads a PNG and builds its mip chain.
     pub fn load(path: &Path) -> Result<Self, TextureError> {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         Ok(Self { source: Some(path.to_path_buf()), ..Self::new(name, Image::load_png(path)?) })
+    }
+
+    /// The same texture with sampler state `sampler`.
+    pub fn with_sampler(self, sampler: Sampler) -> Self {
+        Self { sampler, ..self }
     }
 
     /// Level 0 size.

@@ -322,3 +322,41 @@ fn hard_halos_eight_uses_every_bit() {
     let bits: Vec<u32> = Effects::of(&s).halos.iter().map(|h| h.bit).collect();
     assert_eq!(bits, (0..8).collect::<Vec<_>>());
 }
+
+#[test]
+fn samplers_are_the_originals_in_the_bundled_scenes_and_read_and_write() {
+    use scene::texture::{Filter, Mipmaps, Sampler, Wrap};
+    // original.md: the lightmaps, rock, monkeys, glass GL_LINEAR, no mipmaps, clamp to edge;
+    // the ground mipmapped, trilinear, repeating.
+    let lighting = scene::load(&scenes_dir().join("lighting.toml")).unwrap();
+    assert!(lighting.textures.iter().all(|t| t.sampler == Sampler::ORIGINAL), "lightmaps: {:?}", lighting.textures.iter().map(|t| t.sampler).collect::<Vec<_>>());
+    let stencil = scene::load(&scenes_dir().join("stencil.toml")).unwrap();
+    let of = |material: &str| {
+        let m = stencil.materials.iter().find(|m| m.name == material).unwrap();
+        match m.kind {
+            MaterialKind::Unlit { texture: Some(t), .. } => stencil.textures[t].sampler,
+            _ => panic!("{material} is textured"),
+        }
+    };
+    assert_eq!(of("ground"), Sampler { filter: Filter::Linear, mipmaps: Mipmaps::Linear, wrap: Wrap::Repeat });
+    for m in ["rock", "monkey", "glass", "sky"] {
+        assert_eq!(of(m), Sampler::ORIGINAL, "{m}");
+    }
+    // One image sampled two ways is two textures (an OpenGL texture object holds its state).
+    let text = std::fs::read_to_string(scenes_dir().join("stencil.toml")).unwrap();
+    let two = text.replacen("texture = \"../textures/rock.png\"\nsampler = { filter = \"linear\", mipmaps = \"none\", wrap = \"clamp_to_edge\" }", "texture = \"../textures/rock.png\"\nsampler = { filter = \"nearest\" }", 1);
+    assert_ne!(two, text);
+    let s = parse(&two).unwrap();
+    let rocks: Vec<_> = s.textures.iter().filter(|t| t.name == "rock.png").map(|t| t.sampler).collect();
+    assert_eq!(rocks.len(), 2, "{rocks:?}");
+    assert!(rocks.contains(&Sampler { filter: Filter::Nearest, ..Sampler::default() }) && rocks.contains(&Sampler::ORIGINAL), "{rocks:?}");
+    // Written back, the states read the same (the default is not written).
+    let again = parse(&scene::file::to_toml(&s).unwrap()).unwrap();
+    assert_eq!(again.textures.iter().map(|t| t.sampler).collect::<Vec<_>>(), s.textures.iter().map(|t| t.sampler).collect::<Vec<_>>());
+    // An unknown value or field names the material.
+    for bad in ["sampler = { wrap = \"mirror\" }", "sampler = { filtre = \"linear\" }"] {
+        let t = edit("specular_map = \"../textures/metal_specular.png\"\nsampler = { filter = \"linear\", mipmaps = \"none\", wrap = \"clamp_to_edge\" }", &format!("specular_map = \"../textures/metal_specular.png\"\n{bad}"));
+        let err = parse(&t).expect_err(bad).to_string();
+        assert!(err.contains("materials") || err.contains("sampler"), "{bad}: {err}");
+    }
+}

@@ -64,6 +64,8 @@ const M_BLINN_HALF_UNNORMALIZED: u32 = 6u;
 const M_SPECULAR_WITHOUT_NDOTL: u32 = 7u;
 const M_NO_GLOBAL_AMBIENT: u32 = 8u;
 const M_AMBIENT_NOT_SPOTTED: u32 = 9u;
+// A variant, not a mistake: the course code's dot(D, N) >= 0 gate on the spot.
+const M_SPOT_FACING_GATE: u32 = 23u;
 const M_SHININESS_90PCT: u32 = 10u;
 const M_NO_EMISSION: u32 = 11u;
 const M_WORLD_SPACE_LIGHTS: u32 = 12u;
@@ -231,7 +233,10 @@ fn spot_factor(l: vec3<f32>, light: ShadingLight, s: ShadingSettings) -> f32 {
 // Light `light`'s terms added to `c` (one step of the sum over lights in light_components).
 fn accumulate_light(c: Components, p: vec3<f32>, n: vec3<f32>, o: vec3<f32>, mat: Material, light: ShadingLight, s: ShadingSettings) -> Components {
     let l = safe_normalize(light.position - p);
-    let spot = spot_factor(l, light, s);
+    var spot = spot_factor(l, light, s);
+    if MUTANT == M_SPOT_FACING_GATE && SPOT_MODEL != SPOT_OFF && dot(light.spot_axis, n) < 0.0 {
+        spot = 0.0;
+    }
     var shininess = mat.shininess;
     if MUTANT == M_SHININESS_90PCT {
         shininess = 0.9 * mat.shininess;

@@ -607,7 +607,7 @@ impl App {
 
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("viewer frame") });
         let prepared = slot.prepared.as_ref().expect("made by prepare");
-        renderer.encode(&mut encoder, prepared, &slot.scene, &crate::TargetViews { view: self.frame_panel.view, ..target.views() })?;
+        renderer.encode(&mut encoder, prepared, &slot.scene, &crate::TargetViews { view: self.frame_panel.view, inject: self.options.inject, ..target.views() })?;
         let signature = panel_layer::signature(&paint_jobs, &screen);
         let mut egui_commands = vec![];
         if panel.stale(signature, textures_changed) {

@@ -40,6 +40,10 @@ pub struct Options {
     pub report_frame_times: bool,
     /// Where "Save frame" writes `frame-N.png` and `frame-N.toml` (default: the current folder).
     pub save_dir: Option<PathBuf>,
+    /// An entry of the catalogue of mistakes and variants drawn into every frame (as
+    /// `realtime render --inject`): a stand-in for someone else's build, for trying
+    /// `compare explain` on a real window's screenshot. `None`: the contract.
+    pub inject: Option<crate::Mutant>,
 }
 
 /// Why the viewer stopped with an error.

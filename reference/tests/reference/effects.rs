@@ -26,7 +26,15 @@ fn effects_lighting_builds_no_halo_or_glass_geometry_and_casts_no_such_rays() {
         let r = &st.rays;
         assert_eq!((r.halo_objects, r.glass, r.halos), (0, 0, 0), "{r:?}");
         assert_eq!(r.primary, 96 * 96);
-        assert!(r.texture_derivative > 0, "the maps are sampled with derivatives: {r:?}");
+        // Simulate only what is called for: the original's lightmaps have no mipmaps, so no
+        // level of detail is chosen and no derivative ray is cast; with mipmaps they are.
+        assert_eq!(r.texture_derivative, 0, "no mipmaps, no derivatives: {r:?}");
+        let mut mipmapped = scene.clone();
+        for t in &mut mipmapped.textures {
+            t.sampler = scene::texture::Sampler::default();
+        }
+        let d = crate::util::render(&mipmapped).stats.rays.texture_derivative;
+        assert!(d > 0, "mipmapped maps are sampled with derivatives: {d}");
         assert!(st.shading.lit_evaluations > 0);
         if spot == scene::SpotModel::Off {
             assert_eq!(st.shading.spot_evaluations, 0, "no spot work with spotlights off");

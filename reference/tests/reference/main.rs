@@ -3,6 +3,7 @@
 //! outputs, outputs on request, textures, and the command line.
 
 mod analytic;
+mod msaa;
 mod cli;
 mod effects;
 mod finite;

@@ -162,3 +162,51 @@ translation = [0.0, 0.0, -2.0]
     assert!((frame.depth[hole] - 5.0).abs() < 1e-5 && (frame.depth[solid] - 3.0).abs() < 1e-5, "depths {} {}", frame.depth[hole], frame.depth[solid]);
     assert!(frame.stats.shading.alpha_tests > 0);
 }
+
+fn with(sampler: scene::texture::Sampler) -> Texture {
+    ramp().with_sampler(sampler)
+}
+
+#[test]
+fn sampler_clamp_to_edge_holds_the_edge_texels() {
+    use scene::texture::{Sampler, Wrap};
+    let clamp = with(Sampler { wrap: Wrap::ClampToEdge, ..Sampler::default() });
+    // uv (0, 0): between the corner texels with repeat (above), texel (0, 0) itself clamped.
+    assert_eq!(sample(&clamp, [0.0, 0.0], 0.0), texel(&clamp, 0, 0));
+    // Past the far edge, and far outside: the last texel of each axis.
+    assert_eq!(sample(&clamp, [1.0, 1.0], 0.0), texel(&clamp, 7, 3));
+    assert_eq!(sample(&clamp, [-3.0, 0.5 / 4.0], 0.0), texel(&clamp, 0, 0));
+    assert_eq!(sample(&clamp, [25.0, 2.5 / 4.0], 0.0), texel(&clamp, 7, 2));
+    // Inside, a half-way blend of two texels as with repeat.
+    let got = sample(&clamp, [1.0 / 8.0, 0.5 / 4.0], 0.0);
+    let (a, b) = (texel(&clamp, 0, 0), texel(&clamp, 1, 0));
+    assert!((0..4).all(|k| (got[k] - (a[k] + b[k]) / 2.0).abs() < 1e-15), "{got:?}");
+}
+
+#[test]
+fn sampler_without_mipmaps_reads_level_zero_whatever_the_footprint() {
+    use scene::texture::Sampler;
+    let t = Texture::new("checker", Image { width: 4, height: 4, rgba: (0..16u32).flat_map(|i| { let v = if (i % 4 + i / 4) % 2 == 0 { 200 } else { 40 }; [v, v, v, 255] }).collect() });
+    let original = t.clone().with_sampler(Sampler::ORIGINAL);
+    // A footprint of four texels is level 2 with mipmaps, level 0 (its λ is 0) without.
+    assert_eq!(lod(&t, [1.0, 0.0], [0.0, 1.0]), 2.0);
+    assert_eq!(lod(&original, [1.0, 0.0], [0.0, 1.0]), 0.0);
+    let uv = [0.375, 0.375];
+    assert_eq!(sample(&original, uv, 2.0), t.levels[0].texel(1, 1).map(|v| v as f64 / 255.0), "level 0, not the 1×1 mean");
+    assert_ne!(sample(&t, uv, 2.0), sample(&original, uv, 2.0));
+}
+
+#[test]
+fn sampler_nearest_filter_and_nearest_mipmap() {
+    use scene::texture::{Filter, Mipmaps, Sampler};
+    let nearest = with(Sampler { filter: Filter::Nearest, ..Sampler::default() });
+    // The texel the point falls in: ⌊u·w⌋, ⌊v·h⌋ (no blend between centres).
+    assert_eq!(sample(&nearest, [2.0 / 8.0 + 1e-9, 1.0 / 4.0 + 1e-9], 0.0), texel(&nearest, 2, 1));
+    assert_eq!(sample(&nearest, [2.0 / 8.0 - 1e-9, 1.0 / 4.0 - 1e-9], 0.0), texel(&nearest, 1, 0));
+    // Nearest mipmap: level ⌈λ + ½⌉ − 1, so λ = 0.5 still reads level 0 and 0.51 level 1.
+    let mip = with(Sampler { mipmaps: Mipmaps::Nearest, ..Sampler::default() });
+    let uv = [0.3, 0.6];
+    assert_eq!(sample(&mip, uv, 0.5), bilinear(&mip.levels[0], uv));
+    assert_eq!(sample(&mip, uv, 0.51), bilinear(&mip.levels[1], uv));
+    assert_eq!(sample(&mip, uv, 1.49), bilinear(&mip.levels[1], uv));
+}

@@ -168,6 +168,15 @@ pub fn to_toml(scene: &Scene) -> Result<String, WriteError> {
                 }
             }
         }
+        // The sampler state of its textures (they share one: the file names it per material).
+        let sampler = match m.kind {
+            MaterialKind::Lit { diffuse_map, specular_map } => diffuse_map.or(specular_map),
+            MaterialKind::Unlit { texture, .. } => texture,
+        }
+        .map(|t| scene.textures[t].sampler);
+        if let Some(s) = sampler.filter(|s| *s != crate::texture::Sampler::default()) {
+            t.insert("sampler".into(), Value::try_from(s).expect("a sampler serialises"));
+        }
         materials.insert(m.name.clone(), Value::Table(t));
     }
     if !materials.is_empty() {
