@@ -37,7 +37,7 @@ use std::time::Instant;
 use scene::mutants::{Kind, Mutant, Mutants};
 use scene::{Effects, Scene};
 
-use crate::flip::{flip_map, FlipMap, FlipStats};
+use crate::flip::{flip_map, flip_map_changed, FlipMap, FlipStats};
 use crate::frame::{Frame, FrameError};
 use crate::gate::{check, Bounds, Thresholds};
 use crate::html::esc;
@@ -262,9 +262,10 @@ impl Explanation {
         for (i, row) in self.rows.iter().enumerate() {
             let h = self.hypotheses.iter().find(|h| h.name == row.hypotheses[0]).expect("a row's hypotheses are tried");
             let regions: Vec<String> = h.regions.iter().filter(|r| r.region != "all").map(|r| format!("{} {:.4}", r.region, r.flip_mean)).collect();
+            let tag = if h.mistakes.is_empty() && !h.variants.is_empty() { " [variant]" } else { "" };
             let name = match row.hypotheses.len() {
-                1 => h.name.clone(),
-                n => format!("{} (= {} more)", h.name, n - 1),
+                1 => format!("{}{tag}", h.name),
+                n => format!("{}{tag} (= {} more)", h.name, n - 1),
             };
             s += &format!(
                 "{:<4} {:<44} {:>8.5} {:>8.3}% {:>+9.5} {:>5}  {}\n",
@@ -363,13 +364,17 @@ pub fn candidates(scene: &Scene) -> Vec<Mutant> {
 }
 
 /// What the comparisons share: the frame, the ignored pixels, the contract's regions, the
-/// gate's bounds.
+/// gate's bounds, and the contract's comparison, from which each hypothesis's FLIP map is
+/// computed again only where its frame differs ([`flip_map_changed`]: bit for bit the whole
+/// frame's).
 struct Judge<'a> {
     frame: &'a Frame,
     /// Per pixel, whether it is ignored (empty: none is).
     ignored: Vec<bool>,
     regions: Vec<(&'static str, Vec<bool>)>,
     bounds: Bounds,
+    /// The frame as compared with the contract, the contract's reference, their FLIP map.
+    base: Option<(Frame, Frame, FlipMap)>,
 }
 
 impl Judge<'_> {
@@ -388,7 +393,10 @@ impl Judge<'_> {
     /// The frame against `reference`: per region, the gate's verdict, and the FLIP map.
     fn score(&self, reference: &Frame) -> (Vec<RegionScore>, Vec<String>, FlipMap) {
         let frame = self.frame_against(reference);
-        let flip = flip_map(&frame, reference);
+        let flip = match &self.base {
+            Some((base_test, base_reference, base)) => flip_map_changed(&frame, reference, base, base_test, base_reference),
+            None => flip_map(&frame, reference),
+        };
         let mut scores = vec![];
         let mut comparison = Comparison { size: [frame.width, frame.height], regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] };
         for (name, sel) in &self.regions {
@@ -529,8 +537,11 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
             *k &= !ig;
         }
     }
-    let judge = Judge { frame, ignored, regions: named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect(), bounds: bounds.clone() };
+    let mut judge = Judge { frame, ignored, regions: named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect(), bounds: bounds.clone(), base: None };
     let contract_frame = Frame::from_image(&contract.color);
+    let base_test = judge.frame_against(&contract_frame).into_owned();
+    let base_flip = flip_map(&base_test, &contract_frame);
+    judge.base = Some((base_test, contract_frame.clone(), base_flip));
     let (scores, failures, _) = judge.score(&contract_frame);
     let mut hypotheses = vec![hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64())];
     hypotheses.extend(evaluate(scene, &judge, msaa, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total)?);
@@ -661,7 +672,21 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
     let png = |name: &str, rgb: &[u8]| -> Result<(), ExplainError> {
         Ok(crate::maps::write_rgb8_png(&out.join(name), w, h, rgb)?)
     };
-    png("frame.png", &frame.to_rgb8())?;
+    // The frame as given, the ignored rectangles outlined in magenta.
+    let mut shown = frame.to_rgb8();
+    for r in &e.ignored {
+        let (x1, y1) = ((r.x + r.w).min(w) - 1, (r.y + r.h).min(h) - 1);
+        for y in r.y..=y1 {
+            for x in r.x..=x1 {
+                let border = x < r.x + 2 || y < r.y + 2 || x + 2 > x1 || y + 2 > y1;
+                if border {
+                    let i = 3 * (y * w + x) as usize;
+                    shown[i..i + 3].copy_from_slice(&[255, 0, 255]);
+                }
+            }
+        }
+    }
+    png("frame.png", &shown)?;
     crate::report::save_png(&out.join("contract.png"), contract, true)?;
     crate::report::save_png(&out.join("closest.png"), best, true)?;
     png("flip-contract.png", &contract_flip.magma_rgb8())?;
@@ -672,10 +697,11 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
     for (i, row) in e.rows.iter().enumerate() {
         let hy = e.hypotheses.iter().find(|h| h.name == row.hypotheses[0]).expect("a row's hypotheses are tried");
         let regions: Vec<String> = hy.regions.iter().filter(|r| r.region != "all").map(|r| format!("{} {:.4}", r.region, r.flip_mean)).collect();
+        let tag = if hy.mistakes.is_empty() && !hy.variants.is_empty() { " <small title='a choice the statement leaves open: not a mistake'>(variant)</small>" } else { "" };
         let name = if row.hypotheses.len() == 1 {
-            esc(&hy.name)
+            format!("{}{tag}", esc(&hy.name))
         } else {
-            format!("{} <details><summary>and {} more the frame cannot tell apart</summary>{}</details>", esc(&hy.name), row.hypotheses.len() - 1, esc(&row.hypotheses[1..].join(", ")))
+            format!("{}{tag} <details><summary>and {} more the frame cannot tell apart</summary>{}</details>", esc(&hy.name), row.hypotheses.len() - 1, esc(&row.hypotheses[1..].join(", ")))
         };
         let gate = if hy.passes { "passes".to_owned() } else { format!("<span title='{}'>fails</span>", esc(&hy.failures.join("; "))) };
         rows += &format!(
@@ -712,7 +738,7 @@ td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left;vertical-ali
 .verdict{{font-size:1.3em}}</style></head><body>\
 <h1>What explains {frame}?</h1><p class=verdict><b>{sentence}</b></p><p>{why}</p><ul>{entries}</ul>{tied}\
 <p>Judged by the gate's bounds for <code>{case}</code>; scene <code>{scene}</code>, {w}×{h}, the reference {pattern}{ignored}; {n} hypotheses in {secs:.1} s.</p>\
-<div class=grid><figure><img src=frame.png alt=frame><figcaption>the frame</figcaption></figure>\
+<div class=grid><figure><img src=frame.png alt=frame><figcaption>the frame{outlined}</figcaption></figure>\
 <figure><img src=closest.png alt=closest><figcaption>the reference with {closest}</figcaption></figure>\
 <figure><img src=flip-closest.png alt='FLIP closest'><figcaption>FLIP: frame vs {closest}</figcaption></figure>\
 <div></div><figure><img src=contract.png alt=contract><figcaption>the reference (contract)</figcaption></figure>\
@@ -724,6 +750,7 @@ td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left;vertical-ali
         frame = esc(&e.frame.display().to_string()),
         sentence = esc(&e.sentence()),
         pattern = if e.msaa == 4 { "with 4× MSAA" } else { "at pixel centres" },
+        outlined = if e.ignored.is_empty() { "" } else { " (ignored: outlined in magenta)" },
         closest = esc(&e.closest),
         n = e.hypotheses.len(),
         secs = e.seconds,

@@ -89,6 +89,78 @@ impl FlipMap {
     }
 }
 
+/// How far a pixel's FLIP value reaches: nv-flip's spatial (contrast sensitivity) filter and its
+/// feature (edge and point) filter, both separable with clamp-to-edge sampling, have radii of
+/// `⌈3·√(max b / 2π²)·ppd⌉` and `⌈3·½·0.082·ppd⌉` pixels (10 and 9 at 67 pixels per degree);
+/// everything after them is per pixel. So a pixel's value depends only on the pixels within
+/// this many of it (Chebyshev distance), taken with margin.
+pub const FLIP_REACH: u32 = 16;
+
+/// Side of the tiles [`flip_map_changed`] recomputes.
+const TILE: u32 = 32;
+
+/// The FLIP map of `test` against `reference`, from `base`, the map of `base_test` against
+/// `base_reference`, recomputing only where it can differ: around the pixels whose 8-bit values
+/// differ between `(test, reference)` and `(base_test, base_reference)`. Tiles within
+/// [`FLIP_REACH`] of a changed pixel are computed again on a crop that reaches
+/// [`FLIP_REACH`] beyond them (so the crop's own edges, where nv-flip clamps, are too far to
+/// matter, and where a crop meets the frame's edge it clamps there as the whole frame does);
+/// the rest is `base`'s. Bit for bit the whole frame's [`flip_map`] (tested).
+pub fn flip_map_changed(test: &Frame, reference: &Frame, base: &FlipMap, base_test: &Frame, base_reference: &Frame) -> FlipMap {
+    let (w, h) = (test.width, test.height);
+    debug_assert!([reference.width, base_test.width, base_reference.width, base.width] == [w; 4]);
+    let to8 = |p: [f32; 3]| p.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8);
+    let (tw, th) = (w.div_ceil(TILE), h.div_ceil(TILE));
+    let mut dirty = vec![false; (tw * th) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            if to8(test.rgb[i]) == to8(base_test.rgb[i]) && to8(reference.rgb[i]) == to8(base_reference.rgb[i]) {
+                continue;
+            }
+            let (x0, x1) = (x.saturating_sub(FLIP_REACH) / TILE, (x + FLIP_REACH).min(w - 1) / TILE);
+            let (y0, y1) = (y.saturating_sub(FLIP_REACH) / TILE, (y + FLIP_REACH).min(h - 1) / TILE);
+            for ty in y0..=y1 {
+                for tx in x0..=x1 {
+                    dirty[(ty * tw + tx) as usize] = true;
+                }
+            }
+        }
+    }
+    let mut out = FlipMap { width: w, height: h, values: base.values.clone() };
+    // One crop per run of dirty tiles in a tile row.
+    for ty in 0..th {
+        let mut tx = 0;
+        while tx < tw {
+            if !dirty[(ty * tw + tx) as usize] {
+                tx += 1;
+                continue;
+            }
+            let start = tx;
+            while tx < tw && dirty[(ty * tw + tx) as usize] {
+                tx += 1;
+            }
+            let (rx0, rx1) = (start * TILE, (tx * TILE).min(w));
+            let (ry0, ry1) = (ty * TILE, ((ty + 1) * TILE).min(h));
+            let (cx0, cx1) = (rx0.saturating_sub(FLIP_REACH), (rx1 + FLIP_REACH).min(w));
+            let (cy0, cy1) = (ry0.saturating_sub(FLIP_REACH), (ry1 + FLIP_REACH).min(h));
+            let crop = |f: &Frame| -> Vec<u8> {
+                (cy0..cy1).flat_map(|y| (cx0..cx1).flat_map(move |x| to8(f.rgb[(y * w + x) as usize]))).collect()
+            };
+            let cw = cx1 - cx0;
+            let r = nv_flip::FlipImageRgb8::with_data(cw, cy1 - cy0, &crop(reference));
+            let t = nv_flip::FlipImageRgb8::with_data(cw, cy1 - cy0, &crop(test));
+            let values = nv_flip::flip(r, t, PIXELS_PER_DEGREE).to_vec();
+            for y in ry0..ry1 {
+                let from = ((y - cy0) * cw + (rx0 - cx0)) as usize;
+                let to = (y * w + rx0) as usize;
+                out.values[to..to + (rx1 - rx0) as usize].copy_from_slice(&values[from..from + (rx1 - rx0) as usize]);
+            }
+        }
+    }
+    out
+}
+
 /// [`FlipStats`] of `values` (FLIP values, ≥ 0), which it reorders.
 fn stats_of(values: &mut [f32]) -> FlipStats {
     if values.is_empty() {
@@ -121,6 +193,42 @@ fn percentiles<const N: usize>(values: &mut [f32], qs: [f64; N]) -> [f32; N] {
 mod tests {
     use super::*;
     use crate::frame::Format;
+
+    /// A busy frame (every pixel its own colour), and `base` changed in small patches: at a
+    /// corner, on an edge, in the middle, and one pixel; the incremental map equals the whole
+    /// frame's bit for bit, and so does it with nothing changed and with everything changed.
+    #[test]
+    fn flip_of_the_changed_pixels_is_the_whole_frames() {
+        let (w, h) = (150u32, 97u32);
+        let px = |i: usize, k: u32| ((i as u32).wrapping_mul(2654435761).wrapping_add(k * 40503) >> 7 & 255) as f32 / 255.0;
+        let base_ref = frame(w, h, |i| [px(i, 0), px(i, 1), px(i, 2)]);
+        let test = frame(w, h, |i| [px(i, 3), px(i, 1), px(i, 5)]);
+        let base = flip_map(&test, &base_ref);
+        let patch = |f: &Frame, rects: &[(u32, u32, u32, u32)]| {
+            let mut g = f.clone();
+            for &(x0, y0, rw, rh) in rects {
+                for y in y0..y0 + rh {
+                    for x in x0..x0 + rw {
+                        let i = (y * w + x) as usize;
+                        g.rgb[i] = [1.0 - g.rgb[i][0], g.rgb[i][2], 0.5];
+                    }
+                }
+            }
+            g
+        };
+        for rects in [vec![], vec![(0, 0, 5, 4)], vec![(w - 3, 40, 3, 9), (70, 45, 1, 1)], vec![(60, h - 1, 30, 1), (10, 10, 40, 30)], vec![(0, 0, w, h)]] {
+            let reference = patch(&base_ref, &rects);
+            let full = flip_map(&test, &reference);
+            let inc = flip_map_changed(&test, &reference, &base, &test, &base_ref);
+            let differ = full.values.iter().zip(&inc.values).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+            assert_eq!(differ, 0, "{rects:?}: {differ} pixels differ from the whole frame's FLIP");
+        }
+        // The test frame may change too (an ignored panel taken from each reference).
+        let test2 = patch(&test, &[(20, 20, 8, 8)]);
+        let full = flip_map(&test2, &base_ref);
+        let inc = flip_map_changed(&test2, &base_ref, &base, &test, &base_ref);
+        assert!(full.values.iter().zip(&inc.values).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
 
     fn frame(w: u32, h: u32, f: impl Fn(usize) -> [f32; 3]) -> Frame {
         Frame { width: w, height: h, rgb: (0..(w * h) as usize).map(f).collect(), format: Format::Png }

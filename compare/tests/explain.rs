@@ -283,3 +283,39 @@ fn a_screenshot_with_a_panel_over_it() {
     assert_eq!(code, 2);
     assert!(stderr.contains("outside the 400x400 frame"), "{stderr}");
 }
+
+#[test]
+fn lit_light_markers_are_a_variant() {
+    // The original's skeleton draws the markers through the model's lit shader with emission =
+    // the light's colour: a correct build, whatever the shading model.
+    assert_conforms_with(&scene("lighting.toml", Some(Shading::Flat)), Mutant::MarkersLit);
+}
+
+#[test]
+fn flip_of_the_changed_pixels_is_the_whole_frames_for_every_hypothesis() {
+    // explain scores each hypothesis from the contract's FLIP map, again only where its frame
+    // differs (compare::flip::flip_map_changed): for every entry of the catalogue on the
+    // bundled scenes, bit for bit the whole frame's FLIP.
+    use compare::flip::{flip_map, flip_map_changed};
+    let small = |name: &str, shading: Option<Shading>| {
+        let mut s = scene(name, shading);
+        Overrides { size: Some([160, 160]), ..Default::default() }.apply(&mut s).unwrap();
+        s
+    };
+    for s in [small("lighting.toml", Some(Shading::Phong)), small("lighting.toml", Some(Shading::Flat)), small("stencil.toml", None)] {
+        let frame = draw(&s, None, 1);
+        let render = |m: scene::mutants::Mutants| Frame::from_image(&reference::render(&s, &reference::Settings { outputs: reference::Outputs::COLOR, mistakes: m, ..Default::default() }).unwrap().color);
+        let contract = render(scene::mutants::Mutants::NONE);
+        let base = flip_map(&frame, &contract);
+        let mut checked = 0;
+        for m in compare::explain::candidates(&s) {
+            let h = render(m.into());
+            let full = flip_map(&frame, &h);
+            let inc = flip_map_changed(&frame, &h, &base, &frame, &contract);
+            let differ = full.values.iter().zip(&inc.values).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+            assert_eq!(differ, 0, "{}: {m}: {differ} pixels differ", s.name);
+            checked += 1;
+        }
+        assert!(checked > 5, "{}: {checked} entries", s.name);
+    }
+}

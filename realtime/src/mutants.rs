@@ -46,6 +46,7 @@ impl Inject for Mutant {
             NoGlobalAmbient => Constant(8),
             AmbientNotSpotted => Constant(9),
             SpotFacingGate => Constant(23),
+            MarkersLit => Constant(24),
             Shininess90pct => Constant(10),
             NoEmission => Constant(11),
             WorldSpaceLights => Constant(12),

@@ -569,11 +569,13 @@ impl FramePlan {
             .iter()
             .map(|h| draw(h.object, DrawRole::Halo { bit: bit(h.bit), ally: h.ally }, ShaderKind::Halo))
             .collect();
-        let markers: Vec<_> = effects
-            .light_markers
-            .iter()
-            .map(|&i| draw(i, DrawRole::LightMarker, ShaderKind::Unlit { textured: false, glass: false }))
-            .collect();
+        // The `markers-lit` variant draws the markers through the lit shader (no maps), as the
+        // original's skeleton does; the contract draws them unlit.
+        let marker_shader = match (targets.inject, effects.lighting) {
+            (Some(Mutant::MarkersLit), Some(l)) => ShaderKind::Lit { shading: l.shading, blinn: l.blinn, spot: l.spot, maps: Maps { diffuse: false, specular: false } },
+            _ => ShaderKind::Unlit { textured: false, glass: false },
+        };
+        let markers: Vec<_> = effects.light_markers.iter().map(|&i| draw(i, DrawRole::LightMarker, marker_shader)).collect();
         let mut steps = vec![(Pass::Opaque, opaque), (Pass::HaloObjects, halo_objects), (Pass::Glass, glass), (Pass::Halos, halos), (Pass::LightMarkers, markers)];
         // Mistakes of draw order: the steps keep their numbers, in the wrong order.
         match targets.inject {

@@ -345,6 +345,11 @@ impl Prepared {
                         ],
                     }));
                 }
+                // A light marker of a lit scene: unlit, or lit without maps by the
+                // `markers-lit` variant (which then needs its Flat resources).
+                MaterialKind::Unlit { texture: None, .. } if o.role == scene::Role::LightMarker && scene.lighting.is_some() => {
+                    res.lit = Some(LitMaps { diffuse: None, specular: None });
+                }
                 MaterialKind::Unlit { texture: None, .. } => {}
                 MaterialKind::Lit { diffuse_map, specular_map } => {
                     let maps = Maps { diffuse: diffuse_map.is_some(), specular: specular_map.is_some() };

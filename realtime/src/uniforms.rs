@@ -38,8 +38,9 @@ pub struct ObjectUniform {
     pub object_id: u32,
     /// offset 216
     pub halo_bit: u32,
-    /// padding to 224
-    pub _pad: u32,
+    /// offset 220: 1 for a light marker (the `markers-lit` variant lights it with `color` as
+    /// its emission), else 0
+    pub marker: u32,
 }
 
 const _: () = assert!(std::mem::size_of::<FrameUniform>() == 144);
@@ -95,7 +96,7 @@ impl ObjectUniform {
             halo_thickness: halo_thickness as f32,
             object_id: i as u32,
             halo_bit: halo_bit.unwrap_or(0),
-            _pad: 0,
+            marker: (o.role == scene::Role::LightMarker) as u32,
         }
     }
 }

@@ -76,6 +76,8 @@ pub(crate) struct Prepared {
     mistakes: PassMistakes,
     /// The alpha test's threshold (`None`: no discard).
     alpha_threshold: Option<f64>,
+    /// The `markers-lit` variant.
+    markers_lit: bool,
 }
 
 /// Builds what every band reads: the effects, the geometry, the materials, the shader.
@@ -86,8 +88,10 @@ pub(crate) fn prepare(scene: &Scene, precision: Precision, mistake: Mutants) -> 
     let materials = scene.surfaces();
     let shader = match (&effects.lighting, &scene.lighting) {
         (Some(_), Some(lighting)) => {
+            // The `markers-lit` variant shades the light markers too.
+            let markers_lit = mistake.has(scene::mutants::Mutant::MarkersLit);
             let lit: Vec<usize> = (0..scene.objects.len())
-                .filter(|&i| geometry.objects[i].is_some() && matches!(materials[i], ObjectMaterial::Lit { .. }))
+                .filter(|&i| geometry.objects[i].is_some() && (matches!(materials[i], ObjectMaterial::Lit { .. }) || (markers_lit && matches!(materials[i], ObjectMaterial::Marker { .. }))))
                 .collect();
             Some(match precision {
                 Precision::F64 => Shader::F64(LitShader::new(scene, lighting, &geometry, &lit, mistake)),
@@ -96,13 +100,14 @@ pub(crate) fn prepare(scene: &Scene, precision: Precision, mistake: Mutants) -> 
         }
         _ => None,
     };
-    Ok(Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: mistakes::alpha_threshold(mistake) })
+    Ok(Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: mistakes::alpha_threshold(mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) })
 }
 
 impl Prepared {
     /// The tracer of this frame of `scene`, for `view` and `outputs`.
     pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs) -> Tracer<'a> {
-        let surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view, self.alpha_threshold);
+        let mut surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view, self.alpha_threshold);
+        surfaces.markers_lit = self.markers_lit;
         Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals, self.mistakes)
     }
 }

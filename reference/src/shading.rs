@@ -189,6 +189,14 @@ impl<T: Real> LitShader<T> {
         }
     }
 
+    /// A light marker lit as the `markers-lit` variant lights it: the equation with the model's
+    /// material, `emission` (its light's diffuse colour) in place of the material's, no maps.
+    pub fn shade_marker(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, emission: [f64; 3], counts: &mut ShadingCounts) -> [f64; 3] {
+        let mut c = self.components(g, tri, b, p, counts);
+        c.emission = V3::new(T::from_f64(emission[0]), T::from_f64(emission[1]), T::from_f64(emission[2]));
+        out(mistakes::combine(&c, V3::new(T::ONE, T::ONE, T::ONE), T::ONE, self.shading, self.mistake))
+    }
+
     /// The colour at a hit, combined with the maps.
     #[inline]
     pub fn shade(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> [f64; 3] {
@@ -273,6 +281,14 @@ impl Shader {
         match self {
             Shader::F64(s) => s.shade(g, tri, b, p, maps, counts),
             Shader::F32(s) => s.shade(g, tri, b, p, maps, counts),
+        }
+    }
+
+    /// See [`LitShader::shade_marker`].
+    pub fn shade_marker(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, emission: [f64; 3], counts: &mut ShadingCounts) -> [f64; 3] {
+        match self {
+            Shader::F64(s) => s.shade_marker(g, tri, b, p, emission, counts),
+            Shader::F32(s) => s.shade_marker(g, tri, b, p, emission, counts),
         }
     }
 

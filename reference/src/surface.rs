@@ -38,6 +38,8 @@ pub(crate) struct Surfaces<'a> {
     pub(crate) depth_range: [f64; 2],
     /// Glass texels with alpha below this are discarded (`None`: none is).
     alpha_threshold: Option<f64>,
+    /// The `markers-lit` variant: light markers lit (the shader then caches them too).
+    pub(crate) markers_lit: bool,
 }
 
 impl<'a> Surfaces<'a> {
@@ -53,7 +55,7 @@ impl<'a> Surfaces<'a> {
         alpha_threshold: Option<f64>,
     ) -> Self {
         let depth_range = if view == View::Depth { view::depth_range(scene) } else { [0.0, 1.0] };
-        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold }
+        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold, markers_lit: false }
     }
 
     /// The colour of the surface `h`, seen along `dir` from pixel `pixel` (`centred`: through
@@ -77,7 +79,10 @@ impl<'a> Surfaces<'a> {
                 }
                 None => [color[0], color[1], color[2]],
             },
-            ObjectMaterial::Marker { color } => color,
+            ObjectMaterial::Marker { color } => match self.shader {
+                Some(s) if self.markers_lit => s.shade_marker(g, h.tri, h.b, dir * h.t, color, &mut st.shading),
+                _ => color,
+            },
         }
     }
 

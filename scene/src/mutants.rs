@@ -119,6 +119,8 @@ catalogue! {
         "the global ambient term mat.ambient · light_model_ambient left out";
     AmbientNotSpotted = "ambient-not-spotted", Variant, Lighting, "annex B.2 leaves open which terms the spot factor scales (\"multiplies the spot's light intensity\"); the contract scales the whole light, as OpenGL's fixed function does",
         "the spot factor applied to the light's diffuse and specular terms only, not to its ambient term (the course's example shaders)";
+    MarkersLit = "markers-lit", Variant, Lighting, "the statement leaves the light markers to the skeleton, which draws them through the model's lit shader with the material's emission set to the light's diffuse colour; the contract draws them unlit in that colour",
+        "the light markers drawn lit: the model's material, with the light's diffuse colour as emission and no maps, in the scene's shading model (the original's skeleton)";
     SpotFacingGate = "spot-facing-gate", Variant, Lighting, "annex B.2 does not gate the spot on the surface's orientation; the course's example code does (dot(D, N) >= 0)",
         "the spot factor set to 0 where the surface faces away from the spot's axis (dot(D, N) < 0), as the course's example code does";
     Shininess90pct = "shininess-90pct", Mistake, Lighting, "E20 (the material's shininess)",
@@ -195,6 +197,7 @@ impl Mutant {
             NoNormalMatrix => lit.is_some_and(|l| l.shading != Shading::Flat),
             SpecularWithoutNdotl | NoGlobalAmbient | Shininess90pct | WorldSpaceLights => lit.is_some(),
             SpotDirNotNegated | AmbientNotSpotted | SpotFacingGate => spot,
+            MarkersLit => lit.is_some() && !e.light_markers.is_empty(),
             D3dGated => lit.is_some_and(|l| l.spot == SpotModel::Direct3D),
             OpenglNoExponent => lit.is_some_and(|l| l.spot == SpotModel::OpenGl),
             BlinnHalfUnnormalized => lit.is_some_and(|l| l.blinn),
@@ -340,6 +343,24 @@ mod tests {
         }
         assert_eq!(Mutant::by_name("nope"), None);
         assert!(Mutant::parse("nope").unwrap_err().to_string().contains("no-emission"), "the error lists the names");
+    }
+
+    #[test]
+    fn variants_are_the_statements_open_choices_and_listed_apart() {
+        // original.md: the spot on the ambient term, the course code's dot(D, N) gate, and the
+        // markers drawn lit are conventions a correct build may take, not mistakes.
+        let variants: Vec<&str> = Mutant::variants().map(|m| m.name()).collect();
+        assert_eq!(variants, ["ambient-not-spotted", "markers-lit", "spot-facing-gate"]);
+        assert!(Mutant::mistakes().all(|m| !m.is_variant()) && Mutant::mistakes().count() + variants.len() == Mutant::ALL.len());
+        for m in Mutant::variants() {
+            assert!(m.sentence().starts_with("variant: "), "{m}: {}", m.sentence());
+        }
+        assert!(Mutant::D3dGated.sentence().starts_with("E17, annex B.2"), "a mistake's sentence starts with the requirement it breaks");
+        // `--inject list`: every mistake, then every variant, marked.
+        let list = Mutant::list();
+        let first_variant = list.lines().position(|l| l.contains("variant: ")).unwrap();
+        assert_eq!(first_variant, Mutant::mistakes().count());
+        assert_eq!(list.lines().filter(|l| l.contains("variant: ")).count(), variants.len());
     }
 
     #[test]

@@ -25,7 +25,7 @@ fn vs_flat(v: VertexInput) -> FlatVaryings {
 fn fs_flat(in: FlatVaryings, @builtin(primitive_index) face: u32) -> FragOut {
     let m = sample_maps(in.uv);
     let f = faces[face];
-    var rgb = combine_components(f.components, m.diffuse.rgb, m.specular);
+    var rgb = combine_components(object_components(f.components), m.diffuse.rgb, m.specular);
     if view_is_surface() {
         rgb = view_lit(f.components, m.diffuse.rgb, m.specular, f.spots, f.normal, in.clip.z, object.object_id);
     }

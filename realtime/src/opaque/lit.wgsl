@@ -27,7 +27,7 @@ fn vs_phong(v: VertexInput) -> PhongVaryings {
 @fragment
 fn fs_phong(in: PhongVaryings) -> FragOut {
     let m = sample_maps(in.uv);
-    let c = block_components(in.position_view, in.normal_view);
+    let c = object_components(block_components(in.position_view, in.normal_view));
     var rgb = combine_components(c, m.diffuse.rgb, m.specular);
     if view_is_surface() {
         var spots = vec3<f32>(0.0);
@@ -74,7 +74,7 @@ fn vs_gouraud(v: VertexInput) -> GouraudVaryings {
 @fragment
 fn fs_gouraud(in: GouraudVaryings) -> FragOut {
     let m = sample_maps(in.uv);
-    let c = Components(in.emission, in.ambient, in.diffuse, in.specular);
+    let c = object_components(Components(in.emission, in.ambient, in.diffuse, in.specular));
     var rgb = combine_components(c, m.diffuse.rgb, m.specular);
     if MUTANT == M_GOURAUD_ONE_COLOUR {
         rgb = (c.emission + c.ambient + c.diffuse + c.specular) * m.diffuse.rgb;

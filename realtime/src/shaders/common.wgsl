@@ -26,6 +26,8 @@ struct Object {
     object_id: u32,
     // Stencil bit of its halo (mask G = halo_bit + 1).
     halo_bit: u32,
+    // 1 for a light marker (the markers-lit variant lights it, its colour as the emission).
+    marker: u32,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;

@@ -66,6 +66,9 @@ const M_NO_GLOBAL_AMBIENT: u32 = 8u;
 const M_AMBIENT_NOT_SPOTTED: u32 = 9u;
 // A variant, not a mistake: the course code's dot(D, N) >= 0 gate on the spot.
 const M_SPOT_FACING_GATE: u32 = 23u;
+// A variant, not a mistake: the light markers drawn through the lit shader, emission = their
+// light's diffuse colour (the original's skeleton).
+const M_MARKERS_LIT: u32 = 24u;
 const M_SHININESS_90PCT: u32 = 10u;
 const M_NO_EMISSION: u32 = 11u;
 const M_WORLD_SPACE_LIGHTS: u32 = 12u;
@@ -309,6 +312,17 @@ fn flat_face_inputs(v0: vec3<f32>, v1: vec3<f32>, v2: vec3<f32>) -> FaceInputs {
 }
 
 // `emission + (ambient + diffuse) · diffuse_map.rgb + specular · specular_map`.
+// The components of the object being drawn: a light marker lit by the `markers-lit` variant
+// takes its light's diffuse colour (its unlit colour) as the emission, the model's material for
+// the rest.
+fn object_components(c: Components) -> Components {
+    var out = c;
+    if MUTANT == M_MARKERS_LIT && object.marker != 0u {
+        out.emission = object.color.rgb;
+    }
+    return out;
+}
+
 fn combine_components(c: Components, diffuse_map: vec3<f32>, specular_map: f32) -> vec3<f32> {
     if MUTANT == M_SPECULAR_MAP_IGNORED {
         return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular;
