@@ -61,28 +61,24 @@ impl CaseRenderer for Reference {
         let t = Instant::now();
         // Debug views are single-sample.
         let spp = if view == scene::View::Color { self.settings.spp } else { 1 };
-        // The report reads the colour and the mask target only.
-        let outputs = reference::Outputs::COLOR_AND_MASKS;
+        // The report reads the colour, the mask target and (for the highlights region of a lit
+        // colour frame) the specular term.
+        let outputs = if view == scene::View::Color { reference::Outputs::COMPARE } else { reference::Outputs::COLOR_AND_MASKS };
         let f = reference::render(scene, &reference::Settings { view, spp, outputs, ..self.settings.clone() })?;
-        let highlights = highlights_of(scene, view, &self.settings)?;
+        let highlights = highlights_of(scene, &f);
         let seconds = t.elapsed().as_secs_f64();
         let plan = serde_json::to_value(&f.stats)?;
         Ok(Rendered { color: f.color, masks: f.masks, plan, seconds, highlights })
     }
 }
 
-/// The `highlights` region of a lit colour frame of `scene`: the reference's `specular` view
-/// (one sample per pixel, the colour alone) thresholded ([`crate::masks::highlights`]).
-/// `None` for a debug view or a scene without lighting.
-pub fn highlights_of(scene: &Scene, view: scene::View, settings: &reference::Settings) -> Result<Option<Vec<bool>>, reference::Error> {
-    if view != scene::View::Color || scene::Effects::of(scene).lighting.is_none() {
-        return Ok(None);
-    }
-    let spec = reference::render(
-        scene,
-        &reference::Settings { view: scene::View::Specular, spp: 1, msaa: 1, outputs: reference::Outputs::COLOR, mistakes: scene::mutants::Mutants::NONE, ..settings.clone() },
-    )?;
-    Ok(Some(crate::masks::highlights(&spec.color)))
+/// The `highlights` region of reference frame `f` of `scene` (rendered with
+/// [`reference::Outputs::specular`]): its specular term thresholded
+/// ([`crate::masks::highlights`]). `None` for a scene without lighting or a frame without the
+/// specular term (a debug view).
+pub fn highlights_of(scene: &Scene, f: &reference::Frame) -> Option<Vec<bool>> {
+    let n = f.color.rgba.len() / 4;
+    (scene::Effects::of(scene).lighting.is_some() && f.specular.len() == n).then(|| crate::masks::highlights(&f.specular))
 }
 
 /// Both real renderers for the cost study ([`crate::cost::study_scene`]).

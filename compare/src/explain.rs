@@ -431,7 +431,8 @@ pub struct ExplainOptions<'a> {
 /// Renders the reference of `scene` with `mistakes`, into `previous`'s buffers.
 fn render(scene: &Scene, mistakes: Mutants, masks: bool, msaa: u32, previous: Option<reference::Frame>) -> Result<reference::Frame, ExplainError> {
     let settings = reference::Settings {
-        outputs: if masks { reference::Outputs::COLOR_AND_MASKS } else { reference::Outputs::COLOR },
+        // The contract's render also gives the regions: its masks and its specular term.
+        outputs: if masks { reference::Outputs::COMPARE } else { reference::Outputs::COLOR },
         mistakes,
         msaa,
         ..Default::default()
@@ -527,9 +528,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     let masks = Masks::from_image(&contract.masks);
     let lit = crate::report::lit_objects(scene);
     let mut named = regions(&masks, &masks, &lit).named;
-    let highlights = crate::backends::highlights_of(scene, scene::View::Color, &reference::Settings::default())
-        .map_err(|source| ExplainError::Reference { hypothesis: "contract (its specular term)".into(), source })?;
-    if let Some(h) = highlights {
+    if let Some(h) = crate::backends::highlights_of(scene, &contract) {
         crate::masks::push_highlights(&mut named, &h);
     }
     for (_, sel) in named.iter_mut() {

@@ -143,13 +143,14 @@ pub fn regions(test: &Masks, reference: &Masks, lit_objects: &[usize]) -> Region
 /// colour.
 pub const HIGHLIGHT_MIN: f64 = 0.1;
 
-/// The `highlights` region from the reference's `specular` debug view (the specular term ×
-/// the specular map, per pixel): where any channel reaches [`HIGHLIGHT_MIN`]. So that a mistake
-/// of the highlights alone (their colour, their exponent, their gate) is caught where it is,
-/// however few pixels the highlights cover.
-pub fn highlights(specular: &scene::Image) -> Vec<bool> {
+/// The `highlights` region from the reference's specular term (`reference::Frame::specular`:
+/// per pixel the specular term × the specular map, its brightest channel, 8-bit — what the
+/// `specular` view shows): where it reaches [`HIGHLIGHT_MIN`]. So that a mistake of the
+/// highlights alone (their colour, their exponent, their gate) is caught where it is, however
+/// few pixels the highlights cover.
+pub fn highlights(specular: &[u8]) -> Vec<bool> {
     let min = (HIGHLIGHT_MIN * 255.0).ceil() as u8;
-    specular.rgba.chunks_exact(4).map(|p| p[0] >= min || p[1] >= min || p[2] >= min).collect()
+    specular.iter().map(|&v| v >= min).collect()
 }
 
 /// Adds the `highlights` region to `named` (the regions of [`regions`]): the highlight pixels

@@ -95,6 +95,11 @@ pub struct Frame {
     /// the final opaque depth (passes 1, 2, 5), G = stencil bit + 1 of the last halo drawn,
     /// B = object index + 1 of the last glass object composited, A = 255 (0 = none).
     pub masks: Image,
+    /// Per pixel, the specular term × specular map of the surface owning the final depth,
+    /// its brightest channel, 8-bit (`floor(v·255 + 0.5)`, clamped): what the `specular` view
+    /// shows there (0 for unlit surfaces and the background). Empty unless
+    /// [`crate::Outputs::specular`]; from the pixel-centre sample.
+    pub specular: Vec<u8>,
     /// Which outputs besides the colour were computed.
     pub outputs: crate::Outputs,
     /// The plan, settings, rays and times.
@@ -116,6 +121,9 @@ pub(crate) struct Sample {
     pub(crate) glass_last: u8,
     /// Bit k: halo k was drawn.
     pub(crate) halos_drawn: u8,
+    /// The depth owner's specular term × specular map, brightest channel, 8-bit (0 where
+    /// the owner is not lit or it is not asked for).
+    pub(crate) specular: u8,
 }
 
 /// The frame's output buffers (empty where the output is not asked for).
@@ -127,6 +135,7 @@ pub(crate) struct Buffers {
     pub(crate) object_id: Vec<u32>,
     pub(crate) halo_bits: Vec<u8>,
     pub(crate) masks: Vec<u8>,
+    pub(crate) specular: Vec<u8>,
 }
 
 /// `v` resized to `n` values if `keep`, else emptied (its memory kept only while it is used:
@@ -144,8 +153,8 @@ fn sized<T: Clone + Default>(mut v: Vec<T>, n: usize, keep: bool) -> Vec<T> {
 impl Buffers {
     /// Buffers for `n` pixels and `outputs`, from those of frame `previous` where it has them.
     pub(crate) fn new(n: usize, outputs: Outputs, previous: Option<Frame>) -> Self {
-        let p = previous.map(|f| (f.color.rgba, f.hdr64, f.depth, f.normal, f.object_id, f.masks.rgba));
-        let (color, hdr64, depth, normal, object_id, masks) = p.unwrap_or_default();
+        let p = previous.map(|f| (f.color.rgba, f.hdr64, f.depth, f.normal, f.object_id, f.masks.rgba, f.specular));
+        let (color, hdr64, depth, normal, object_id, masks, specular) = p.unwrap_or_default();
         Self {
             color: sized(color, 4 * n, true),
             hdr64: sized(hdr64, n, outputs.hdr),
@@ -154,6 +163,7 @@ impl Buffers {
             object_id: sized(object_id, n, outputs.layers),
             halo_bits: sized(Vec::new(), n, outputs.layers),
             masks: sized(masks, 4 * n, outputs.masks),
+            specular: sized(specular, n, outputs.specular),
         }
     }
 
@@ -173,6 +183,7 @@ impl Buffers {
         let mut object_id = split(&mut self.object_id, rows);
         let mut halo_bits = split(&mut self.halo_bits, rows);
         let mut masks = split(&mut self.masks, 4 * rows);
+        let mut specular = split(&mut self.specular, rows);
         color
             .map(|c| BandOut {
                 color: bytemuck::cast_slice_mut(c),
@@ -182,6 +193,7 @@ impl Buffers {
                 object_id: object_id.next().flatten(),
                 halo_bits: halo_bits.next().flatten(),
                 masks: masks.next().flatten().map(bytemuck::cast_slice_mut),
+                specular: specular.next().flatten(),
             })
             .collect()
     }
@@ -196,6 +208,7 @@ pub(crate) struct BandOut<'a> {
     object_id: Option<&'a mut [u32]>,
     halo_bits: Option<&'a mut [u8]>,
     masks: Option<&'a mut [[u8; 4]]>,
+    specular: Option<&'a mut [u8]>,
 }
 
 impl BandOut<'_> {
@@ -221,6 +234,9 @@ impl BandOut<'_> {
         }
         if let Some(v) = self.masks.as_deref_mut() {
             v[i] = [c.object.min(255) as u8, c.halo_last, c.glass_last, 255];
+        }
+        if let Some(v) = self.specular.as_deref_mut() {
+            v[i] = c.specular;
         }
     }
 }

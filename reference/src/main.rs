@@ -89,7 +89,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
     args.options.overrides().apply(&mut scene)?;
 
     // Only what is written is computed.
-    let outputs = Outputs { hdr: args.options.exr.is_some() || args.layers.is_some(), layers: args.layers.is_some(), masks: args.options.masks.is_some() };
+    let outputs = Outputs { hdr: args.options.exr.is_some() || args.layers.is_some(), layers: args.layers.is_some(), masks: args.options.masks.is_some(), specular: false };
     let settings = Settings {
         spp: args.spp,
         msaa: args.msaa,

@@ -22,6 +22,8 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, markers: &[Option<Hit<'a>>; 
             s.depth = m.t;
             s.normal = if t.keep_normal { t.surfaces.normal(m) } else { DVec3::ZERO };
             s.object = m.g.object as u32 + 1;
+            // A marker owns the depth now: what the specular view shows of it (nothing).
+            s.specular = 0;
         }
     }
 }

@@ -67,19 +67,25 @@ pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
             continue;
         }
         *s = match &ds.owner[lane] {
-            Some(h) => Sample {
-                color: {
-                    let (at, dir) = h.shaded(rays, lane);
-                    Color::opaque(t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st))
-                },
-                depth: h.t,
-                normal: if t.keep_normal { t.surfaces.normal(h) } else { DVec3::ZERO },
-                object: h.g.object as u32 + 1,
-                halo_last: 0,
-                glass_last: 0,
-                halos_drawn: 0,
-            },
-            None => Sample { color: t.clear, depth: 0.0, normal: DVec3::ZERO, object: 0, halo_last: 0, glass_last: 0, halos_drawn: 0 },
+            Some(h) => {
+                let (at, dir) = h.shaded(rays, lane);
+                let (rgb, specular) = if t.keep_specular {
+                    t.surfaces.shade_with_specular(&at, dir, rays.pixels[lane], rays.centred, st)
+                } else {
+                    (t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st), 0.0)
+                };
+                Sample {
+                    color: Color::opaque(rgb),
+                    depth: h.t,
+                    normal: if t.keep_normal { t.surfaces.normal(h) } else { DVec3::ZERO },
+                    object: h.g.object as u32 + 1,
+                    halo_last: 0,
+                    glass_last: 0,
+                    halos_drawn: 0,
+                    specular: crate::film::quantize(specular),
+                }
+            }
+            None => Sample { color: t.clear, depth: 0.0, normal: DVec3::ZERO, object: 0, halo_last: 0, glass_last: 0, halos_drawn: 0, specular: 0 },
         };
     }
 }

@@ -108,7 +108,9 @@ impl Prepared {
     pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs) -> Tracer<'a> {
         let mut surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view, self.alpha_threshold);
         surfaces.markers_lit = self.markers_lit;
-        Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals, self.mistakes)
+        let mut t = Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals, self.mistakes);
+        t.keep_specular = outputs.specular && view == View::Color;
+        t
     }
 }
 
@@ -284,6 +286,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         object_id: o.object_id,
         halo_masks,
         masks: scene::Image { width: if outputs.masks { w } else { 0 }, height: if outputs.masks { h } else { 0 }, rgba: o.masks },
+        specular: o.specular,
         outputs,
         stats,
     })

@@ -62,15 +62,23 @@ pub struct Outputs {
     ///
     /// [`Frame::masks`]: crate::Frame::masks
     pub masks: bool,
+    /// [`Frame::specular`]: the depth owner's specular term × specular map per pixel (what the
+    /// `specular` view shows, its brightest channel), from which `compare` takes its
+    /// `highlights` region.
+    ///
+    /// [`Frame::specular`]: crate::Frame::specular
+    pub specular: bool,
 }
 
 impl Outputs {
     /// Every output.
-    pub const ALL: Outputs = Outputs { hdr: true, layers: true, masks: true };
+    pub const ALL: Outputs = Outputs { hdr: true, layers: true, masks: true, specular: true };
     /// The colour alone.
-    pub const COLOR: Outputs = Outputs { hdr: false, layers: false, masks: false };
-    /// The colour and the mask target (what `compare` uses).
-    pub const COLOR_AND_MASKS: Outputs = Outputs { hdr: false, layers: false, masks: true };
+    pub const COLOR: Outputs = Outputs { hdr: false, layers: false, masks: false, specular: false };
+    /// The colour and the mask target.
+    pub const COLOR_AND_MASKS: Outputs = Outputs { hdr: false, layers: false, masks: true, specular: false };
+    /// The colour, the mask target and the specular term (what `compare` uses).
+    pub const COMPARE: Outputs = Outputs { hdr: false, layers: false, masks: true, specular: true };
 }
 
 impl Default for Outputs {

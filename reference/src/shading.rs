@@ -197,6 +197,16 @@ impl<T: Real> LitShader<T> {
         out(mistakes::combine(&c, V3::new(T::ONE, T::ONE, T::ONE), T::ONE, self.shading, self.mistake))
     }
 
+    /// [`LitShader::shade`] and the specular term × specular map, its brightest channel (as
+    /// the `specular` view shows it), from one evaluation of the components.
+    pub fn shade_with_specular(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> ([f64; 3], f64) {
+        let c = self.components(g, tri, b, p, counts);
+        let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
+        let s = T::from_f64(maps.specular);
+        let spec = out(c.specular.scale(s));
+        (out(mistakes::combine(&c, d, s, self.shading, self.mistake)), spec[0].max(spec[1]).max(spec[2]))
+    }
+
     /// The colour at a hit, combined with the maps.
     #[inline]
     pub fn shade(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> [f64; 3] {
@@ -281,6 +291,14 @@ impl Shader {
         match self {
             Shader::F64(s) => s.shade(g, tri, b, p, maps, counts),
             Shader::F32(s) => s.shade(g, tri, b, p, maps, counts),
+        }
+    }
+
+    /// See [`LitShader::shade_with_specular`].
+    pub fn shade_with_specular(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> ([f64; 3], f64) {
+        match self {
+            Shader::F64(s) => s.shade_with_specular(g, tri, b, p, maps, counts),
+            Shader::F32(s) => s.shade_with_specular(g, tri, b, p, maps, counts),
         }
     }
 

@@ -86,6 +86,18 @@ impl<'a> Surfaces<'a> {
         }
     }
 
+    /// [`Surfaces::shade`] and the specular term × specular map there, its brightest channel
+    /// (what the `specular` view shows; 0 for a surface that is not lit).
+    pub(crate) fn shade_with_specular(&self, h: &Hit, dir: DVec3, pixel: [u32; 2], centred: bool, st: &mut BandStats) -> ([f64; 3], f64) {
+        match (self.materials[h.g.object], self.shader) {
+            (ObjectMaterial::Lit { diffuse_map, specular_map }, Some(s)) => {
+                let maps = self.maps(h, diffuse_map, specular_map, pixel, centred, st);
+                s.shade_with_specular(h.g, h.tri, h.b, dir * h.t, maps, &mut st.shading)
+            }
+            _ => (self.shade(h, dir, pixel, centred, st), 0.0),
+        }
+    }
+
     /// The unit view-space normal of surface `h` (the face normal for Flat-shaded lit objects).
     pub(crate) fn normal(&self, h: &Hit) -> DVec3 {
         let flat = self.shader.is_some_and(|s| s.shading() == scene::Shading::Flat) && matches!(self.materials[h.g.object], ObjectMaterial::Lit { .. });

@@ -108,6 +108,8 @@ pub(crate) struct Tracer<'a> {
     pub(crate) keep_normal: bool,
     /// MSAA: samples are shaded at their pixel's centre ([`Hit::shaded`]).
     pub(crate) shade_at_centre: bool,
+    /// Whether a sample's specular term is kept ([`crate::Outputs::specular`]).
+    pub(crate) keep_specular: bool,
     /// The mistake's changes of pass logic (none for the contract).
     pub(crate) mistakes: PassMistakes,
 }
@@ -138,6 +140,7 @@ impl<'a> Tracer<'a> {
             clear: Color::opaque([c[0], c[1], c[2]]),
             keep_normal,
             shade_at_centre: false,
+            keep_specular: false,
             mistakes,
         }
     }

@@ -9,7 +9,7 @@ use crate::util::{bundled, temp_dir};
 
 /// Every subset of the three optional outputs.
 fn subsets() -> Vec<Outputs> {
-    (0..8).map(|k| Outputs { hdr: k & 1 != 0, layers: k & 2 != 0, masks: k & 4 != 0 }).collect()
+    (0..16).map(|k| Outputs { hdr: k & 1 != 0, layers: k & 2 != 0, masks: k & 4 != 0, specular: k & 8 != 0 }).collect()
 }
 
 /// A bundled scene at a size that is not a multiple of the 4×4 packet either way (the last
@@ -33,6 +33,7 @@ fn assert_holds(f: &Frame, full: &Frame, o: Outputs, what: &str) {
     let layers = |f: &Frame| (f.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(), f.normal.clone(), f.object_id.clone(), f.halo_masks.clone());
     let none = (vec![], vec![], vec![], vec![]);
     assert_eq!(layers(f), if o.layers { layers(full) } else { none }, "{what}: layers");
+    assert_eq!(f.specular, if o.specular { full.specular.clone() } else { vec![] }, "{what}: specular");
     if o.masks {
         assert_eq!(f.masks, full.masks, "{what}: masks");
     } else {
@@ -66,7 +67,7 @@ fn outputs_change_between_reused_frames_of_other_scenes() {
     assert_ne!(full[0].color, full[1].color);
     assert_ne!(full[0].masks, full[1].masks);
     let mut frame = render(&scenes[1], &Settings::default()).unwrap();
-    let steps = [Outputs::COLOR, Outputs::ALL, Outputs::ALL, Outputs::COLOR_AND_MASKS, Outputs { hdr: true, layers: true, masks: false }, Outputs::ALL];
+    let steps = [Outputs::COLOR, Outputs::ALL, Outputs::ALL, Outputs::COLOR_AND_MASKS, Outputs { hdr: true, layers: true, masks: false, specular: false }, Outputs::ALL];
     for (k, o) in steps.into_iter().enumerate() {
         let i = k % 2;
         poison(&mut frame);
@@ -118,7 +119,7 @@ fn outputs_not_computed_refuse_to_be_written() {
         assert!(!dir.join(file).exists(), "{file} created anyway");
     }
     // The HDR track alone is enough for the EXR, not for the layers.
-    let hdr = render(&small("stencil"), &Settings { outputs: Outputs { hdr: true, layers: false, masks: false }, ..Default::default() }).unwrap();
+    let hdr = render(&small("stencil"), &Settings { outputs: Outputs { hdr: true, layers: false, masks: false, specular: false }, ..Default::default() }).unwrap();
     hdr.write_exr(&dir.join("h.exr")).unwrap();
     let e = hdr.write_layers(&dir.join("l.exr")).expect_err("layers").to_string();
     assert!(e.contains("Settings::outputs.layers"), "{e}");
@@ -129,4 +130,24 @@ fn outputs_not_computed_refuse_to_be_written() {
     cut.masks.rgba.truncate(8);
     assert!(cut.write_exr(&dir.join("c.exr")).is_err() && cut.write_layers(&dir.join("c-l.exr")).is_err());
     assert!(cut.write_masks(&dir.join("c-m.png")).is_err());
+}
+
+#[test]
+fn the_specular_output_is_the_specular_views_brightest_channel() {
+    // What compare's highlights region reads: per pixel, what the `specular` debug view shows
+    // there (the depth owner's specular term × specular map), its brightest channel; 0 off the
+    // lit surfaces. Lighting in each shading model (a spot, Blinn), the stencil scene (no light).
+    for shading in scene::Shading::ALL {
+        let mut s = small("lighting");
+        s.size = [64, 48];
+        let l = s.lighting.as_mut().unwrap();
+        (l.shading, l.blinn, l.spot) = (shading, true, scene::SpotModel::Direct3D);
+        let f = render(&s, &Settings { outputs: Outputs::COMPARE, ..Default::default() }).unwrap();
+        let view = render(&s, &Settings { view: scene::View::Specular, outputs: Outputs::COLOR, ..Default::default() }).unwrap();
+        let brightest: Vec<u8> = view.color.rgba.chunks_exact(4).map(|p| p[0].max(p[1]).max(p[2])).collect();
+        assert_eq!(f.specular, brightest, "{shading:?}");
+        assert!(f.specular.iter().any(|&v| v > 25), "{shading:?}: some highlight");
+    }
+    let f = render(&small("stencil"), &Settings { outputs: Outputs::COMPARE, ..Default::default() }).unwrap();
+    assert!(f.specular.iter().all(|&v| v == 0), "nothing is lit in the stencil scene");
 }
