@@ -110,6 +110,7 @@ fn uniforms_wgsl_match_rust_layout() {
             ("halo_thickness", offset_of!(ObjectUniform, halo_thickness)),
             ("object_id", offset_of!(ObjectUniform, object_id)),
             ("halo_bit", offset_of!(ObjectUniform, halo_bit)),
+            ("marker", offset_of!(ObjectUniform, marker)),
         ],
     );
 }

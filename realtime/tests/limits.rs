@@ -309,7 +309,14 @@ fn limits_flat_gouraud_phong_render_a_mesh_past_the_storage_binding() {
     assert_eq!(triangles, 1_960_000);
     assert!(triangles as u64 * realtime::flat::FACE_BYTES > u64::from(r.device().limits().max_storage_buffer_binding_size));
     let mut frames: Vec<(Shading, Frame)> = vec![];
-    let scene = lighting_with(mesh, [128, 128], Shading::Phong);
+    let mut scene = lighting_with(mesh, [128, 128], Shading::Phong);
+    // The maps mipmapped (the contract's default sampler): minified about 8× here, the
+    // original's unmipmapped maps alias from pixel to pixel, which is not what this test is
+    // about (with them, single texels of the specular map at full strength made Flat and
+    // Gouraud differ by 4 steps on one pixel of 1109).
+    for t in &mut scene.textures {
+        t.sampler = scene::texture::Sampler::default();
+    }
     let model = crate::util::object(&scene, "model");
     let prepared = r.prepare(&scene).expect("prepare");
     for shading in [Shading::Phong, Shading::Gouraud, Shading::Flat, Shading::Flat] {

@@ -55,5 +55,5 @@ pub fn compute_source() -> String {
 
 /// The module of Flat draw pipelines.
 pub fn draw_source(maps: Maps, masks: bool) -> String {
-    shaders::compose(&[shaders::COMMON, shaders::LIGHTING, shaders::VIEW, &shaders::maps_snippet(maps), shaders::mask_snippet(masks), DRAW_WGSL])
+    shaders::compose(&[shaders::COMMON, shaders::LIGHTING, shaders::MARKERS, shaders::VIEW, &shaders::maps_snippet(maps), shaders::mask_snippet(masks), DRAW_WGSL])
 }

@@ -21,6 +21,7 @@ pub fn lit_source(maps: Maps, masks: bool) -> String {
     shaders::compose(&[
         shaders::COMMON,
         shaders::LIGHTING,
+        shaders::MARKERS,
         shaders::VIEW,
         shaders::LIT,
         &shaders::maps_snippet(maps),

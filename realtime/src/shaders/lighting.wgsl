@@ -312,17 +312,6 @@ fn flat_face_inputs(v0: vec3<f32>, v1: vec3<f32>, v2: vec3<f32>) -> FaceInputs {
 }
 
 // `emission + (ambient + diffuse) · diffuse_map.rgb + specular · specular_map`.
-// The components of the object being drawn: a light marker lit by the `markers-lit` variant
-// takes its light's diffuse colour (its unlit colour) as the emission, the model's material for
-// the rest.
-fn object_components(c: Components) -> Components {
-    var out = c;
-    if MUTANT == M_MARKERS_LIT && object.marker != 0u {
-        out.emission = object.color.rgb;
-    }
-    return out;
-}
-
 fn combine_components(c: Components, diffuse_map: vec3<f32>, specular_map: f32) -> vec3<f32> {
     if MUTANT == M_SPECULAR_MAP_IGNORED {
         return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular;

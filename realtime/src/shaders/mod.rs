@@ -14,6 +14,9 @@ pub const COMMON: &str = include_str!("common.wgsl");
 pub const LIGHTING: &str = include_str!("lighting.wgsl");
 /// The block's binding and view-space lights for lit pipelines (`shaders/lit.wgsl`).
 pub const LIT: &str = include_str!("lit.wgsl");
+/// `object_components`: a light marker lit by the `markers-lit` variant takes its colour as the
+/// emission (`shaders/markers.wgsl`; the lit draw modules).
+pub const MARKERS: &str = include_str!("markers.wgsl");
 /// The debug views' pipeline constant `VIEW` and colourings (`shaders/view.wgsl`): WGSL twins
 /// of `scene::view`. Every draw module includes it.
 pub const VIEW: &str = include_str!("view.wgsl");

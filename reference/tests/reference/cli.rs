@@ -31,7 +31,7 @@ fn cli_render_writes_every_output() {
     assert_eq!(stats["settings"]["spp"], 2);
     assert_eq!(stats["settings"]["size"], serde_json::json!([48, 32]));
     assert!(stats["seconds"]["write"].as_f64().unwrap() > 0.0);
-    assert_eq!(stats["settings"]["outputs"], serde_json::json!({"hdr": true, "layers": true, "masks": true}));
+    assert_eq!(stats["settings"]["outputs"], serde_json::json!({"hdr": true, "layers": true, "masks": true, "specular": false}));
 }
 
 #[test]
@@ -52,7 +52,7 @@ fn cli_lighting_options_apply() {
     assert_eq!(s["settings"]["blinn"], true);
     assert_eq!(s["settings"]["precision"], "f32");
     // Only the PNG was asked for: nothing else is computed.
-    assert_eq!(s["settings"]["outputs"], serde_json::json!({"hdr": false, "layers": false, "masks": false}));
+    assert_eq!(s["settings"]["outputs"], serde_json::json!({"hdr": false, "layers": false, "masks": false, "specular": false}));
 }
 
 #[test]
