@@ -291,7 +291,8 @@ impl ReferencePanel {
                 ui.end_row();
                 for row in e.rows.iter().take(5) {
                     let Some(h) = e.hypotheses.iter().find(|h| h.name == row.hypotheses[0]) else { continue };
-                    let name = if row.hypotheses.len() > 1 { format!("{} (= {} more)", h.name, row.hypotheses.len() - 1) } else { h.name.clone() };
+                    let tag = if h.mistakes.is_empty() && !h.variants.is_empty() { " [variant]" } else { "" };
+                    let name = if row.hypotheses.len() > 1 { format!("{}{tag} (= {} more)", h.name, row.hypotheses.len() - 1) } else { format!("{}{tag}", h.name) };
                     ui.label(name).on_hover_text(row.hypotheses.join(", "));
                     ui.label(if h.passes { "pass" } else { "fail" }).on_hover_text(h.failures.join("\n"));
                     ui.label(format!("{:.5}", h.flip_mean));
