@@ -11,7 +11,7 @@ use glam::DVec3;
 use crate::film::{Color, Sample};
 use crate::geometry::SKIP_MARKERS;
 use crate::stats::BandStats;
-use crate::trace::{DepthStencil, Hit, Packet, Scratch, Tracer};
+use crate::trace::{DepthStencil, Hit, Packet, Scratch, Shaded, Tracer};
 use crate::PACKET;
 
 /// What pass 1 finds per lane.
@@ -59,20 +59,31 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, st: &mut BandStats, scratch:
 }
 
 /// The colour of passes 1–2 into `out`: each valid lane's depth owner shaded, or the clear
-/// colour where nothing was hit.
-pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, out: &mut [Sample; PACKET]) {
+/// colour where nothing was hit. Under MSAA a lane whose owner is the triangle `shaded` holds
+/// for it (shaded at the same pixel centre by an earlier sample) takes that colour.
+pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, out: &mut [Sample; PACKET], shaded: &mut [Shaded; PACKET]) {
     let rays = &pk.rays;
+    let reuse = rays.shade_at_centre;
     for (lane, s) in out.iter_mut().enumerate() {
         if pk.valid[lane] == 0 {
             continue;
         }
         *s = match &ds.owner[lane] {
             Some(h) => {
-                let (at, dir) = h.shaded(rays, lane);
-                let (rgb, specular) = if t.keep_specular {
-                    t.surfaces.shade_with_specular(&at, dir, rays.pixels[lane], rays.centred, st)
-                } else {
-                    (t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st), 0.0)
+                let (rgb, specular) = match shaded[lane] {
+                    Some((object, tri, rgb, specular)) if reuse && object == h.g.object && tri == h.tri => (rgb, specular),
+                    _ => {
+                        let (at, dir) = h.shaded(rays, lane);
+                        let (rgb, specular) = if t.keep_specular {
+                            t.surfaces.shade_with_specular(&at, dir, rays.pixels[lane], rays.centred, st)
+                        } else {
+                            (t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st), 0.0)
+                        };
+                        if reuse {
+                            shaded[lane] = Some((h.g.object, h.tri, rgb, specular));
+                        }
+                        (rgb, specular)
+                    }
                 };
                 Sample {
                     color: Color::opaque(rgb),

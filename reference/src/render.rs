@@ -123,7 +123,7 @@ fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandSta
     let mut ds = halo::objects(t, &pk, &pass1.hits, st, scratch);
     // Shading of passes 1–3 (timed only where there is something to shade).
     let start = (ds.owner.iter().any(Option::is_some) || t.geometry.glass.is_some()).then(Instant::now);
-    opaque::color(t, &pk, &ds, st, out);
+    opaque::color(t, &pk, &ds, st, out, &mut scratch.shaded);
     // (The `halos-before-glass` mistake draws pass 4 before pass 3, so the glass tints them.)
     if t.mistakes.halos_before_glass {
         halo::rings(t, &pk, &ds, st, scratch, out);
@@ -156,7 +156,9 @@ fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandSta
 }
 
 /// Traces band `band` (pixel rows `4·band ..`) into `out` (those rows).
-fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], centre: Option<usize>) -> BandStats {
+/// `centre`: which of `offsets` is the pixel centre, `None` when none is (then the centre is
+/// traced apart where an output needs it: `centre_outputs`).
+fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], centre: Option<usize>, centre_outputs: bool) -> BandStats {
     let mut st = BandStats::default();
     let mut scratch = Scratch::default();
     let cam = t.camera();
@@ -170,6 +172,8 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
     let (mut hdr, mut ldr) = ([[0.0f64; 3]; PACKET], [[0.0f64; 3]; PACKET]);
     for bx in (0..w).step_by(4) {
         let cols = (w - bx).min(4) as usize;
+        // MSAA's shading of this block's pixels, per primitive (`opaque::color`).
+        scratch.shaded = [None; PACKET];
         if single {
             // One sample, the pixel centre: its colours are the pixel's as they are.
             trace_packet(t, bx, by, offsets[0], &mut st, &mut scratch, &mut centre_samples);
@@ -186,7 +190,9 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
                     }
                 }
             }
-            if centre.is_none() {
+            // The layers, the masks and the specular term are the centre's; the colour alone
+            // needs no centre sample.
+            if centre.is_none() && centre_outputs {
                 trace_packet(t, bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
             }
         }
@@ -240,7 +246,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
             if progress.cancelled() {
                 return BandStats::default();
             }
-            let st = trace_band(&tracer, band, &mut out, &offsets, centre);
+            let st = trace_band(&tracer, band, &mut out, &offsets, centre, outputs.layers || outputs.masks || outputs.specular);
             progress.band_done();
             st
         })

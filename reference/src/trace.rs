@@ -81,9 +81,17 @@ pub(crate) struct DepthStencil<'g> {
     pub(crate) stencil: [u8; PACKET],
 }
 
+/// A lane's surface shaded at its pixel centre under MSAA: object, triangle, colour, specular
+/// term. MSAA shades once per pixel and primitive, so every sample of the pixel that hits the
+/// same triangle takes this colour (exactly what shading it again would give).
+pub(crate) type Shaded = Option<(usize, usize, [f64; 3], f64)>;
+
 /// Per-band buffers reused from packet to packet.
 #[derive(Default)]
 pub(crate) struct Scratch {
+    /// Under MSAA, per lane of the 4×4 block being traced, the surface last shaded there
+    /// (cleared when the band moves to the next block).
+    pub(crate) shaded: [Shaded; PACKET],
     pub(crate) rays: RayHit16,
     pub(crate) candidates: Vec<Candidate>,
     pub(crate) per_lane: [Vec<GlassHit>; PACKET],

@@ -111,3 +111,17 @@ fn msaa_settings_are_checked() {
         assert!(matches!(e, reference::Error::Settings(_)), "{e}");
     }
 }
+
+#[test]
+fn an_msaa_frame_is_the_same_with_or_without_its_centre_sample() {
+    // The colour is the four samples' resolve; the centre sample is traced only for the
+    // outputs that are the centre's (layers, masks, the specular term).
+    for name in ["lighting", "stencil"] {
+        let mut s = crate::util::bundled(name);
+        s.size = [61, 43];
+        let all = render(&s, &Settings { msaa: 4, outputs: Outputs::ALL, ..Default::default() }).unwrap();
+        let color = render(&s, &Settings { msaa: 4, outputs: Outputs::COLOR, ..Default::default() }).unwrap();
+        assert_eq!(all.color, color.color, "{name}");
+        assert!(color.stats.rays.primary < all.stats.rays.primary, "{name}: no centre rays for the colour alone");
+    }
+}
