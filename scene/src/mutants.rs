@@ -8,8 +8,9 @@
 //! Each mistake is one people make implementing this assignment or a renderer like it.
 //!
 //! The catalogue also holds the **variants**: the choices the statement leaves open, which a
-//! correct build may take either way (`shared` facts of the original: does the spot scale a
-//! light's ambient term? the course code's `dot(D, N) ≥ 0` gate on the spot). The contract
+//! correct build may take either way (the original program's conventions: does the spot scale a
+//! light's ambient term? the course code's `dot(D, N) ≥ 0` gate on the spot? the light markers
+//! lit, as the skeleton draws them, or unlit?). The contract
 //! takes one side of each (its default); a variant is the other side. Both renderers draw a
 //! variant as they draw a mistake, but a variant is never a mistake: `compare mutants` does not
 //! ask the gate to catch it, and `compare explain` reports a frame explained by the contract
