@@ -171,12 +171,14 @@ fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_mask
     let t = Instant::now();
     // One core is left to the viewer, so that it keeps drawing while the reference renders.
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1));
-    // The comparison reads the colour and the mask target only.
-    let outputs = reference::Outputs::COLOR_AND_MASKS;
+    // The comparison reads the colour, the mask target and (for the colour view) the specular
+    // term, as the report's does.
+    let outputs = if view == View::Color { reference::Outputs::COMPARE } else { reference::Outputs::COLOR_AND_MASKS };
     let settings = reference::Settings { view, control: Some(control), threads: Some(threads), outputs, ..Default::default() };
     let frame = reference::render(&scene, &settings)?;
     let reference_seconds = t.elapsed().as_secs_f64();
-    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), None, None)?;
+    let highlights = crate::backends::highlights_of(&scene, &frame);
+    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), highlights.as_deref(), None)?;
     let (w, h) = (c.test.width, c.test.height);
     Ok(Done {
         key,
