@@ -35,6 +35,25 @@ fn cli_render_writes_every_output() {
 }
 
 #[test]
+fn cli_msaa_4_renders_the_gpu_pattern_and_records_it() {
+    let dir = temp_dir("cli-msaa");
+    let stats = dir.join("s.json");
+    let out = reference()
+        .args(["render", &scene_path("lighting.toml"), "--out"])
+        .arg(dir.join("f.png"))
+        .args(["--msaa", "4", "--size", "40x30", "--stats"])
+        .arg(&stats)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("4x MSAA"), "the summary says so");
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(stats).unwrap()).unwrap();
+    assert_eq!(s["settings"]["msaa"], 4);
+    // Four samples per pixel, the colour alone: no centre sample.
+    assert_eq!(s["rays"]["primary"], 4 * 40 * 30);
+}
+
+#[test]
 fn cli_lighting_options_apply() {
     let dir = temp_dir("cli-lighting");
     let stats = dir.join("s.json");
@@ -99,7 +118,10 @@ fn cli_one_file_for_two_outputs_exits_2_before_rendering() {
 fn cli_bad_options_exit_2() {
     let dir = temp_dir("cli-bad");
     let f = dir.join("f.png").display().to_string();
-    let cases: [&[&str]; 9] = [
+    let cases: [&[&str]; 12] = [
+        &["--msaa", "3"],
+        &["--msaa", "4", "--spp", "2"],
+        &["--msaa", "4", "--view", "depth"],
         &["--view", "albedo"],
         &["--view", "depth", "--spp", "2"],
         &["--spp", "0"],
