@@ -84,6 +84,13 @@ impl Rect {
     }
 }
 
+impl std::fmt::Display for Rect {
+    /// `X,Y,W,H`, as `--ignore` takes it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{},{},{},{}", self.x, self.y, self.w, self.h)
+    }
+}
+
 /// How one region of the frame agrees with a hypothesis.
 #[derive(Clone, Debug, Serialize)]
 pub struct RegionScore {
@@ -147,6 +154,11 @@ pub struct Hypothesis {
 }
 
 impl Hypothesis {
+    /// Whether it holds variants and no mistake (a correct frame's other conventions).
+    pub fn variants_only(&self) -> bool {
+        self.mistakes.is_empty() && !self.variants.is_empty()
+    }
+
     /// Its mistakes and variants, in catalogue order.
     pub fn members(&self) -> Vec<Mutant> {
         let mut v: Vec<Mutant> = self.mistakes.iter().chain(&self.variants).copied().collect();
@@ -223,6 +235,22 @@ impl Explanation {
         self.hypotheses.iter().find(|h| h.mistakes.is_empty() && h.variants.is_empty()).expect("the contract is always tried")
     }
 
+    /// The hypothesis standing for `row` (its first).
+    pub fn hypothesis_of(&self, row: &Row) -> &Hypothesis {
+        self.hypotheses.iter().find(|h| h.name == row.hypotheses[0]).expect("a row's hypotheses are tried")
+    }
+
+    /// `row` as the table and the viewer's panel name it: its first hypothesis, `[variant]`
+    /// when it holds variants alone, and how many more it stands for.
+    pub fn row_label(&self, row: &Row) -> String {
+        let h = self.hypothesis_of(row);
+        let tag = if h.variants_only() { " [variant]" } else { "" };
+        match row.hypotheses.len() {
+            1 => format!("{}{tag}", h.name),
+            n => format!("{}{tag} (= {} more)", h.name, n - 1),
+        }
+    }
+
     /// The verdict in a sentence: "conforms, with the variant ambient-not-spotted".
     pub fn sentence(&self) -> String {
         let best = &self.hypotheses[0];
@@ -260,17 +288,12 @@ impl Explanation {
         }
         s += &format!("{:<4} {:<44} {:>8} {:>9} {:>9} {:>5}  regions (FLIP)\n", "rank", "hypothesis", "FLIP", "interior", "gain", "gate");
         for (i, row) in self.rows.iter().enumerate() {
-            let h = self.hypotheses.iter().find(|h| h.name == row.hypotheses[0]).expect("a row's hypotheses are tried");
+            let h = self.hypothesis_of(row);
             let regions: Vec<String> = h.regions.iter().filter(|r| r.region != "all").map(|r| format!("{} {:.4}", r.region, r.flip_mean)).collect();
-            let tag = if h.mistakes.is_empty() && !h.variants.is_empty() { " [variant]" } else { "" };
-            let name = match row.hypotheses.len() {
-                1 => format!("{}{tag}", h.name),
-                n => format!("{}{tag} (= {} more)", h.name, n - 1),
-            };
             s += &format!(
                 "{:<4} {:<44} {:>8.5} {:>8.3}% {:>+9.5} {:>5}  {}\n",
                 i + 1,
-                name,
+                self.row_label(row),
                 h.flip_mean,
                 h.interior_within_tolerance * 100.0,
                 h.gain,
@@ -484,13 +507,12 @@ fn ignored_pixels(rects: &[Rect], size: [u32; 2]) -> Result<Vec<bool>, ExplainEr
     let [w, h] = size;
     for r in rects {
         if r.x >= w || r.y >= h {
-            return Err(ExplainError::Ignore { rect: format!("{},{},{},{}", r.x, r.y, r.w, r.h), why: format!("it starts outside the {w}x{h} frame") });
+            return Err(ExplainError::Ignore { rect: r.to_string(), why: format!("it starts outside the {w}x{h} frame") });
         }
     }
     let mask: Vec<bool> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| rects.iter().any(|r| r.contains(x, y))).collect();
     if mask.iter().all(|&k| k) {
-        let r = rects[0];
-        return Err(ExplainError::Ignore { rect: format!("{},{},{},{}", r.x, r.y, r.w, r.h), why: "the rectangles cover the whole frame: nothing is left to compare".into() });
+        return Err(ExplainError::Ignore { rect: rects[0].to_string(), why: "the rectangles cover the whole frame: nothing is left to compare".into() });
     }
     Ok(mask)
 }
@@ -503,8 +525,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         return Err(ExplainError::Size { path: opts.frame.to_path_buf(), frame: [frame.width, frame.height], scene: scene.size });
     }
     let ignored = ignored_pixels(opts.ignore, scene.size)?;
-    let rgb8 = |p: [f32; 3]| p.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8);
-    let mut seen = frame.rgb.iter().enumerate().filter(|(i, _)| !ignored.get(*i).copied().unwrap_or(false)).map(|(_, p)| rgb8(*p));
+    let mut seen = frame.rgb.iter().enumerate().filter(|(i, _)| !ignored.get(*i).copied().unwrap_or(false)).map(|(_, &p)| crate::frame::rgb8(p));
     let first = seen.next().expect("some pixel is not ignored");
     if seen.all(|p| p == first) {
         return Err(ExplainError::Blank { path: opts.frame.to_path_buf(), rgb: first });
@@ -694,9 +715,9 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
     std::fs::write(out.join("explain.json"), json + "\n").map_err(io(&out.join("explain.json")))?;
     let mut rows = String::new();
     for (i, row) in e.rows.iter().enumerate() {
-        let hy = e.hypotheses.iter().find(|h| h.name == row.hypotheses[0]).expect("a row's hypotheses are tried");
+        let hy = e.hypothesis_of(row);
         let regions: Vec<String> = hy.regions.iter().filter(|r| r.region != "all").map(|r| format!("{} {:.4}", r.region, r.flip_mean)).collect();
-        let tag = if hy.mistakes.is_empty() && !hy.variants.is_empty() { " <small title='a choice the statement leaves open: not a mistake'>(variant)</small>" } else { "" };
+        let tag = if hy.variants_only() { " <small title='a choice the statement leaves open: not a mistake'>(variant)</small>" } else { "" };
         let name = if row.hypotheses.len() == 1 {
             format!("{}{tag}", esc(&hy.name))
         } else {

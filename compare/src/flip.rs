@@ -109,7 +109,7 @@ const TILE: u32 = 32;
 pub fn flip_map_changed(test: &Frame, reference: &Frame, base: &FlipMap, base_test: &Frame, base_reference: &Frame) -> FlipMap {
     let (w, h) = (test.width, test.height);
     debug_assert!([reference.width, base_test.width, base_reference.width, base.width] == [w; 4]);
-    let to8 = |p: [f32; 3]| p.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8);
+    let to8 = crate::frame::rgb8;
     let (tw, th) = (w.div_ceil(TILE), h.div_ceil(TILE));
     let mut dirty = vec![false; (tw * th) as usize];
     for y in 0..h {

@@ -110,6 +110,12 @@ impl Frame {
 
     /// 8-bit RGB bytes (clamped, rounded), as FLIP and the PNG maps take them.
     pub fn to_rgb8(&self) -> Vec<u8> {
-        self.rgb.iter().flat_map(|p| p.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)).collect()
+        self.rgb.iter().flat_map(|&p| rgb8(p)).collect()
     }
+}
+
+/// A pixel as 8-bit RGB (clamped, rounded): what [`Frame::to_rgb8`] gives for it.
+#[inline]
+pub fn rgb8(p: [f32; 3]) -> [u8; 3] {
+    p.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)
 }

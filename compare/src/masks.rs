@@ -157,9 +157,8 @@ pub fn highlights(specular: &[u8]) -> Vec<bool> {
 /// off the object edges (an edge pixel's colour is a mix of two surfaces, whose error the
 /// `edges` region judges).
 pub fn push_highlights(named: &mut Vec<(&'static str, Vec<bool>)>, highlights: &[bool]) {
-    let edges = named.iter().find(|(n, _)| *n == "edges").map(|(_, e)| e.clone());
-    let sel = match edges {
-        Some(e) => highlights.iter().zip(&e).map(|(&h, &e)| h && !e).collect(),
+    let sel = match named.iter().find(|(n, _)| *n == "edges") {
+        Some((_, edges)) => highlights.iter().zip(edges).map(|(&h, &e)| h && !e).collect(),
         None => highlights.to_vec(),
     };
     named.push(("highlights", sel));

@@ -292,10 +292,8 @@ impl ReferencePanel {
                 ui.label("interior");
                 ui.end_row();
                 for row in e.rows.iter().take(5) {
-                    let Some(h) = e.hypotheses.iter().find(|h| h.name == row.hypotheses[0]) else { continue };
-                    let tag = if h.mistakes.is_empty() && !h.variants.is_empty() { " [variant]" } else { "" };
-                    let name = if row.hypotheses.len() > 1 { format!("{}{tag} (= {} more)", h.name, row.hypotheses.len() - 1) } else { format!("{}{tag}", h.name) };
-                    ui.label(name).on_hover_text(row.hypotheses.join(", "));
+                    let h = e.hypothesis_of(row);
+                    ui.label(e.row_label(row)).on_hover_text(row.hypotheses.join(", "));
                     ui.label(if h.passes { "pass" } else { "fail" }).on_hover_text(h.failures.join("\n"));
                     ui.label(format!("{:.5}", h.flip_mean));
                     ui.label(format!("{:.2} %", h.interior_within_tolerance * 100.0));

@@ -104,12 +104,14 @@ pub(crate) fn prepare(scene: &Scene, precision: Precision, mistake: Mutants) -> 
 }
 
 impl Prepared {
-    /// The tracer of this frame of `scene`, for `view` and `outputs`.
-    pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs) -> Tracer<'a> {
+    /// The tracer of this frame of `scene`, for `view`, `outputs` and `msaa` (4: samples
+    /// shaded at their pixel's centre).
+    pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs, msaa: u32) -> Tracer<'a> {
         let mut surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view, self.alpha_threshold);
         surfaces.markers_lit = self.markers_lit;
         let mut t = Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals, self.mistakes);
         t.keep_specular = outputs.specular && view == View::Color;
+        t.shade_at_centre = msaa == 4;
         t
     }
 }
@@ -228,8 +230,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
     // The pixel-centre sample is one of the grid's for odd N; for even N and MSAA it is traced
     // apart (it gives the masks).
     let centre = (!msaa && n % 2 == 1).then_some(((n / 2) * n + n / 2) as usize);
-    let mut tracer = prepared.tracer(scene, settings.view, settings.outputs);
-    tracer.shade_at_centre = msaa;
+    let tracer = prepared.tracer(scene, settings.view, settings.outputs, settings.msaa);
     let n_px = (w * h) as usize;
     let bands = h.div_ceil(4) as u64;
     let progress = Progress::start(settings, &scene.name, bands);

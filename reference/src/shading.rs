@@ -201,19 +201,28 @@ impl<T: Real> LitShader<T> {
     /// the `specular` view shows it), from one evaluation of the components.
     pub fn shade_with_specular(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> ([f64; 3], f64) {
         let c = self.components(g, tri, b, p, counts);
-        let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
-        let s = T::from_f64(maps.specular);
-        let spec = out(c.specular.scale(s));
-        (out(mistakes::combine(&c, d, s, self.shading, self.mistake)), spec[0].max(spec[1]).max(spec[2]))
+        let spec = specular_term(&c, maps);
+        (self.combined(&c, maps), spec[0].max(spec[1]).max(spec[2]))
     }
 
     /// The colour at a hit, combined with the maps.
     #[inline]
     pub fn shade(&self, g: &ObjectGeometry, tri: usize, b: [f64; 3], p: DVec3, maps: Maps, counts: &mut ShadingCounts) -> [f64; 3] {
-        let c = self.components(g, tri, b, p, counts);
-        let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
-        out(mistakes::combine(&c, d, T::from_f64(maps.specular), self.shading, self.mistake))
+        self.combined(&self.components(g, tri, b, p, counts), maps)
     }
+
+    /// The four components `c` combined with the maps (the frame's colour before the target).
+    #[inline]
+    fn combined(&self, c: &Components<T>, maps: Maps) -> [f64; 3] {
+        let d = V3::new(T::from_f64(maps.diffuse[0]), T::from_f64(maps.diffuse[1]), T::from_f64(maps.diffuse[2]));
+        out(mistakes::combine(c, d, T::from_f64(maps.specular), self.shading, self.mistake))
+    }
+}
+
+/// The specular term × the specular map, as it enters the sum (what the `specular` view shows).
+#[inline]
+fn specular_term<T: Real>(c: &Components<T>, maps: Maps) -> [f64; 3] {
+    out(c.specular.scale(T::from_f64(maps.specular)))
 }
 
 impl<T: Real> LitShader<T> {
@@ -237,7 +246,7 @@ impl<T: Real> LitShader<T> {
             View::Emission => Some(out(c.emission)),
             View::Ambient => Some(out(c.ambient.mul_elem(d))),
             View::Diffuse => Some(out(c.diffuse.mul_elem(d))),
-            View::Specular => Some(out(c.specular.scale(T::from_f64(maps.specular)))),
+            View::Specular => Some(specular_term(&c, maps)),
             _ => None,
         };
         match view {
