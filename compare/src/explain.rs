@@ -37,11 +37,12 @@ use std::time::Instant;
 use scene::mutants::{Kind, Mutant, Mutants};
 use scene::{Effects, Scene};
 
-use crate::flip::{flip_map, flip_map_changed, FlipMap, FlipStats};
+use crate::flip::FlipMap;
+pub use crate::score::RegionScore;
+use crate::score::Judge;
 use crate::frame::{Frame, FrameError};
-use crate::gate::{check, Bounds, Thresholds};
+use crate::gate::{Bounds, Thresholds};
 use crate::html::esc;
-use crate::images::{Comparison, RegionMetrics};
 use crate::masks::{regions, Masks};
 use crate::metrics::{self, DEFAULT_TOLERANCE};
 
@@ -89,22 +90,6 @@ impl std::fmt::Display for Rect {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{},{},{},{}", self.x, self.y, self.w, self.h)
     }
-}
-
-/// How one region of the frame agrees with a hypothesis.
-#[derive(Clone, Debug, Serialize)]
-pub struct RegionScore {
-    /// `all`, `halos`, `glass`, `lit`, `edges`, `interior` or `highlights` (only the regions
-    /// with pixels).
-    pub region: &'static str,
-    /// Pixels in it.
-    pub pixels: u64,
-    /// FLIP mean over it.
-    pub flip_mean: f64,
-    /// Share (0..1) of its pixels within one 8-bit step on every channel.
-    pub within_tolerance: f64,
-    /// Mean absolute error over its channels.
-    pub mean_abs: f64,
 }
 
 /// One entry of the catalogue a hypothesis holds, as a student reads it.
@@ -386,53 +371,6 @@ pub fn candidates(scene: &Scene) -> Vec<Mutant> {
     Mutant::ALL.iter().copied().filter(|m| m.applies_to(scene)).collect()
 }
 
-/// What the comparisons share: the frame, the ignored pixels, the contract's regions, the
-/// gate's bounds, and the contract's comparison, from which each hypothesis's FLIP map is
-/// computed again only where its frame differs ([`flip_map_changed`]: bit for bit the whole
-/// frame's).
-struct Judge<'a> {
-    frame: &'a Frame,
-    /// Per pixel, whether it is ignored (empty: none is).
-    ignored: Vec<bool>,
-    regions: Vec<(&'static str, Vec<bool>)>,
-    bounds: Bounds,
-    /// The frame as compared with the contract, the contract's reference, their FLIP map.
-    base: Option<(Frame, Frame, FlipMap)>,
-}
-
-impl Judge<'_> {
-    /// The frame as compared with `reference`: its ignored pixels taken from the reference.
-    fn frame_against(&self, reference: &Frame) -> std::borrow::Cow<'_, Frame> {
-        if self.ignored.is_empty() {
-            return std::borrow::Cow::Borrowed(self.frame);
-        }
-        let mut f = self.frame.clone();
-        for (i, _) in self.ignored.iter().enumerate().filter(|(_, &k)| k) {
-            f.rgb[i] = reference.rgb[i];
-        }
-        std::borrow::Cow::Owned(f)
-    }
-
-    /// The frame against `reference`: per region, the gate's verdict, and the FLIP map.
-    fn score(&self, reference: &Frame) -> (Vec<RegionScore>, Vec<String>, FlipMap) {
-        let frame = self.frame_against(reference);
-        let flip = match &self.base {
-            Some((base_test, base_reference, base)) => flip_map_changed(&frame, reference, base, base_test, base_reference),
-            None => flip_map(&frame, reference),
-        };
-        let mut scores = vec![];
-        let mut comparison = Comparison { size: [frame.width, frame.height], regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] };
-        for (name, sel) in &self.regions {
-            let m = metrics::compute(&frame, reference, Some(sel), DEFAULT_TOLERANCE);
-            let mean = flip.mean(Some(sel));
-            scores.push(RegionScore { region: name, pixels: m.pixels, flip_mean: mean, within_tolerance: 1.0 - m.over_tolerance, mean_abs: m.mean_abs });
-            comparison.regions.push(RegionMetrics { region: (*name).into(), metrics: m, flip: FlipStats { mean, ..Default::default() } });
-        }
-        let failures = check(&self.bounds, &comparison).into_iter().map(|f| format!("{} ({})", f.message, f.region)).collect();
-        (scores, failures, flip)
-    }
-}
-
 /// Options of [`explain`].
 pub struct ExplainOptions<'a> {
     /// The frame (PNG or EXR) at the scene's size.
@@ -451,25 +389,24 @@ pub struct ExplainOptions<'a> {
     pub progress: &'a mut dyn FnMut(usize, usize, &str),
 }
 
-/// Renders the reference of `scene` with `mistakes`, into `previous`'s buffers.
-fn render(scene: &Scene, mistakes: Mutants, masks: bool, msaa: u32, previous: Option<reference::Frame>) -> Result<reference::Frame, ExplainError> {
-    let settings = reference::Settings {
-        // The contract's render also gives the regions: its masks and its specular term.
-        outputs: if masks { reference::Outputs::COMPARE } else { reference::Outputs::COLOR },
-        mistakes,
-        msaa,
-        ..Default::default()
-    };
-    let r = match previous {
-        Some(p) => reference::render_reusing(scene, &settings, p),
-        None => reference::render(scene, &settings),
-    };
-    r.map_err(|source| ExplainError::Reference { hypothesis: mistakes.to_string(), source })
+/// Renders the contract's reference of `scene` (its colour, masks and specular term: the
+/// regions), kept for the hypotheses ([`reference::Contract`]).
+fn render_contract(scene: &Scene, msaa: u32) -> Result<(reference::Frame, reference::Contract), ExplainError> {
+    let settings = reference::Settings { outputs: reference::Outputs::COMPARE, msaa, ..Default::default() };
+    reference::render_contract(scene, &settings).map_err(|source| ExplainError::Reference { hypothesis: "contract".into(), source })
 }
 
-/// Renders each of `sets` (one after the other, each into the previous one's buffers: the
-/// reference parallelises within a frame), then compares the frame with them in parallel.
-fn evaluate(scene: &Scene, judge: &Judge, msaa: u32, sets: Vec<Vec<Mutant>>, progress: &mut dyn FnMut(usize, usize, &str), done: usize, total: usize) -> Result<Vec<Hypothesis>, ExplainError> {
+/// Renders the reference of `scene` with `mistakes` from `contract` (the blocks they change
+/// traced again), into `previous`'s buffers.
+fn render(contract: &reference::Contract, scene: &Scene, mistakes: Mutants, previous: Option<reference::Frame>) -> Result<reference::Frame, ExplainError> {
+    contract.render(scene, mistakes, previous).map_err(|source| ExplainError::Reference { hypothesis: mistakes.to_string(), source })
+}
+
+/// Renders each of `sets` from the contract (one after the other, each into the previous
+/// one's buffers: the reference parallelises within a frame), then scores the frame against
+/// them in parallel, each from the contract's comparison ([`Judge`]).
+#[allow(clippy::too_many_arguments)]
+fn evaluate(scene: &Scene, judge: &Judge, contract: &reference::Contract, sets: Vec<Vec<Mutant>>, progress: &mut dyn FnMut(usize, usize, &str), done: usize, total: usize) -> Result<Vec<Hypothesis>, ExplainError> {
     use rayon::prelude::*;
     let mut buffers: Option<reference::Frame> = None;
     let mut rendered = Vec::with_capacity(sets.len());
@@ -477,16 +414,16 @@ fn evaluate(scene: &Scene, judge: &Judge, msaa: u32, sets: Vec<Vec<Mutant>>, pro
         let name = Mutants::of(&set).to_string();
         progress(done + i, total, &name);
         let t = Instant::now();
-        let r = render(scene, Mutants::of(&set), false, msaa, buffers.take())?;
-        rendered.push((set, Frame::from_image(&r.color), t.elapsed().as_secs_f64()));
+        let r = render(contract, scene, Mutants::of(&set), buffers.take())?;
+        rendered.push((set, r.color.rgba.clone(), t.elapsed().as_secs_f64()));
         buffers = Some(r);
     }
     progress(done + rendered.len(), total, "comparing");
     Ok(rendered
         .into_par_iter()
-        .map(|(set, frame, render_seconds)| {
+        .map(|(set, rgba, render_seconds)| {
             let t = Instant::now();
-            let (scores, failures, _) = judge.score(&frame);
+            let (scores, failures, _) = judge.score(&rgba);
             hypothesis(set, scores, failures, render_seconds + t.elapsed().as_secs_f64())
         })
         .collect())
@@ -545,7 +482,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     (opts.progress)(0, total, "contract");
 
     let t = Instant::now();
-    let contract = render(scene, Mutants::NONE, true, msaa, None)?;
+    let (contract, kept) = render_contract(scene, msaa)?;
     let masks = Masks::from_image(&contract.masks);
     let lit = crate::report::lit_objects(scene);
     let mut named = regions(&masks, &masks, &lit).named;
@@ -557,14 +494,12 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
             *k &= !ig;
         }
     }
-    let mut judge = Judge { frame, ignored, regions: named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect(), bounds: bounds.clone(), base: None };
-    let contract_frame = Frame::from_image(&contract.color);
-    let base_test = judge.frame_against(&contract_frame).into_owned();
-    let base_flip = flip_map(&base_test, &contract_frame);
-    judge.base = Some((base_test, contract_frame.clone(), base_flip));
-    let (scores, failures, _) = judge.score(&contract_frame);
+    let regions: Vec<(&'static str, Vec<bool>)> = named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect();
+    let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone());
+    let (scores, failures, contract_flip) = judge.score(&contract.color.rgba);
+    judge.keep_as_base(&contract.color.rgba, contract_flip.clone());
     let mut hypotheses = vec![hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64())];
-    hypotheses.extend(evaluate(scene, &judge, msaa, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total)?);
+    hypotheses.extend(evaluate(scene, &judge, &kept, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total)?);
     rank(&mut hypotheses);
     // No single hypothesis passes: the closest one with each other one.
     let pairs_tried = !hypotheses[0].passes && !singles.is_empty();
@@ -580,7 +515,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
             })
             .collect();
         let n = pairs.len();
-        hypotheses.extend(evaluate(scene, &judge, msaa, pairs, opts.progress, total, total + n)?);
+        hypotheses.extend(evaluate(scene, &judge, &kept, pairs, opts.progress, total, total + n)?);
         rank(&mut hypotheses);
     }
     let contract_fm = hypotheses.iter().find(|h| h.members().is_empty()).map_or(0.0, |h| h.flip_mean);
@@ -614,10 +549,9 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     };
     if let Some(out) = opts.out {
         // The closest hypothesis rendered again (cheaper than keeping every frame).
-        let closest = render(scene, Mutants::of(&e.hypotheses[0].members()), false, msaa, None)?;
-        let closest_frame = Frame::from_image(&closest.color);
-        let shown = |r: &Frame| judge.frame_against(r).into_owned();
-        write_page(out, &e, frame, &contract.color, &flip_map(&shown(&contract_frame), &contract_frame), &closest.color, &flip_map(&shown(&closest_frame), &closest_frame))?;
+        let closest = render(&kept, scene, Mutants::of(&e.hypotheses[0].members()), None)?;
+        let (_, _, closest_flip) = judge.score(&closest.color.rgba);
+        write_page(out, &e, frame, &contract.color, &contract_flip, &closest.color, &closest_flip)?;
     }
     Ok(e)
 }

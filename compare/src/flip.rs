@@ -36,6 +36,7 @@ pub struct FlipStats {
 }
 
 /// A FLIP error map: one value in [0, 1] per pixel.
+#[derive(Clone, Debug, PartialEq)]
 pub struct FlipMap {
     /// Width.
     pub width: u32,
@@ -93,32 +94,44 @@ impl FlipMap {
 /// feature (edge and point) filter, both separable with clamp-to-edge sampling, have radii of
 /// `⌈3·√(max b / 2π²)·ppd⌉` and `⌈3·½·0.082·ppd⌉` pixels (10 and 9 at 67 pixels per degree);
 /// everything after them is per pixel. So a pixel's value depends only on the pixels within
-/// this many of it (Chebyshev distance), taken with margin.
-pub const FLIP_REACH: u32 = 16;
+/// this many of it (Chebyshev distance), with a margin of 2 (the tests fail at 8).
+pub const FLIP_REACH: u32 = 12;
 
-/// Side of the tiles [`flip_map_changed`] recomputes.
-const TILE: u32 = 32;
+/// Side of the tiles [`flip_map_changed`] recomputes (and `compare explain` keeps statistics of).
+pub const TILE: u32 = 16;
 
-/// The FLIP map of `test` against `reference`, from `base`, the map of `base_test` against
-/// `base_reference`, recomputing only where it can differ: around the pixels whose 8-bit values
-/// differ between `(test, reference)` and `(base_test, base_reference)`. Tiles within
-/// [`FLIP_REACH`] of a changed pixel are computed again on a crop that reaches
-/// [`FLIP_REACH`] beyond them (so the crop's own edges, where nv-flip clamps, are too far to
-/// matter, and where a crop meets the frame's edge it clamps there as the whole frame does);
-/// the rest is `base`'s. Bit for bit the whole frame's [`flip_map`] (tested).
-pub fn flip_map_changed(test: &Frame, reference: &Frame, base: &FlipMap, base_test: &Frame, base_reference: &Frame) -> FlipMap {
-    let (w, h) = (test.width, test.height);
-    debug_assert!([reference.width, base_test.width, base_reference.width, base.width] == [w; 4]);
-    let to8 = crate::frame::rgb8;
+/// The FLIP map of `test` against `reference` (8-bit RGB pixels, rows top to bottom, `w × h`):
+/// 0 wherever the two agree on every pixel within [`FLIP_REACH`] (FLIP of identical
+/// neighbourhoods is exactly 0), the tiles around their differences computed on crops
+/// ([`recompute_tiles`], in parallel, large ones cut into strips). Bit for bit [`flip_map`] of
+/// the same pixels (tested).
+pub fn flip_map_rgb8(test: &[[u8; 3]], reference: &[[u8; 3]], w: u32, h: u32) -> FlipMap {
+    let mut map = FlipMap { width: w, height: h, values: vec![0.0; (w * h) as usize] };
+    let dirty = dirty_tiles(w, h, |i| test[i] != reference[i]);
+    recompute_tiles(&mut map, test, reference, &dirty);
+    map
+}
+
+/// Per tile of `w × h` (row-major, [`TILE`] pixels a side), whether it lies within
+/// [`FLIP_REACH`] of a pixel `i` (row-major index) where `changed(i)` holds: the tiles whose
+/// FLIP values a change there can reach.
+pub fn dirty_tiles(w: u32, h: u32, changed: impl Fn(usize) -> bool) -> Vec<bool> {
     let (tw, th) = (w.div_ceil(TILE), h.div_ceil(TILE));
     let mut dirty = vec![false; (tw * th) as usize];
     for y in 0..h {
-        for x in 0..w {
-            let i = (y * w + x) as usize;
-            if to8(test.rgb[i]) == to8(base_test.rgb[i]) && to8(reference.rgb[i]) == to8(base_reference.rgb[i]) {
+        let row = (y * w) as usize;
+        let mut x = 0;
+        while x < w {
+            if !changed(row + x as usize) {
+                x += 1;
                 continue;
             }
-            let (x0, x1) = (x.saturating_sub(FLIP_REACH) / TILE, (x + FLIP_REACH).min(w - 1) / TILE);
+            // A run of changed pixels marks the same tiles as its two ends.
+            let x_start = x;
+            while x < w && changed(row + x as usize) {
+                x += 1;
+            }
+            let (x0, x1) = (x_start.saturating_sub(FLIP_REACH) / TILE, (x - 1 + FLIP_REACH).min(w - 1) / TILE);
             let (y0, y1) = (y.saturating_sub(FLIP_REACH) / TILE, (y + FLIP_REACH).min(h - 1) / TILE);
             for ty in y0..=y1 {
                 for tx in x0..=x1 {
@@ -127,37 +140,93 @@ pub fn flip_map_changed(test: &Frame, reference: &Frame, base: &FlipMap, base_te
             }
         }
     }
-    let mut out = FlipMap { width: w, height: h, values: base.values.clone() };
-    // One crop per run of dirty tiles in a tile row.
-    for ty in 0..th {
-        let mut tx = 0;
-        while tx < tw {
-            if !dirty[(ty * tw + tx) as usize] {
-                tx += 1;
-                continue;
+    dirty
+}
+
+/// Rectangles of tiles `[tx0, tx1) × [ty0, ty1)` covering the `dirty` tiles (of a `tw`-wide
+/// grid): the bounding box of each 8-connected group, large boxes cut into strips of at most
+/// `max_rows` tile rows (so that two cores share one large change).
+fn tile_boxes(dirty: &[bool], tw: u32, max_rows: u32) -> Vec<[u32; 4]> {
+    let th = dirty.len() as u32 / tw.max(1);
+    let mut seen = vec![false; dirty.len()];
+    let mut boxes = vec![];
+    for start in 0..dirty.len() {
+        if !dirty[start] || seen[start] {
+            continue;
+        }
+        let (mut bx, mut stack) = ([u32::MAX, u32::MAX, 0, 0], vec![start]);
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            let (x, y) = (i as u32 % tw, i as u32 / tw);
+            bx = [bx[0].min(x), bx[1].min(y), bx[2].max(x + 1), bx[3].max(y + 1)];
+            for ny in y.saturating_sub(1)..(y + 2).min(th) {
+                for nx in x.saturating_sub(1)..(x + 2).min(tw) {
+                    let j = (ny * tw + nx) as usize;
+                    if dirty[j] && !seen[j] {
+                        seen[j] = true;
+                        stack.push(j);
+                    }
+                }
             }
-            let start = tx;
-            while tx < tw && dirty[(ty * tw + tx) as usize] {
-                tx += 1;
-            }
-            let (rx0, rx1) = (start * TILE, (tx * TILE).min(w));
-            let (ry0, ry1) = (ty * TILE, ((ty + 1) * TILE).min(h));
+        }
+        let [x0, y0, x1, y1] = bx;
+        let mut y = y0;
+        while y < y1 {
+            let rows = (y1 - y).div_ceil((y1 - y).div_ceil(max_rows.max(1)));
+            boxes.push([x0, y, x1, y + rows]);
+            y += rows;
+        }
+    }
+    boxes
+}
+
+/// Recomputes `map` (FLIP of `test` against `reference`, 8-bit RGB, the map's size) over the
+/// `dirty` tiles: each box of [`tile_boxes`] on a crop reaching [`FLIP_REACH`] beyond it (so the
+/// crop's own edges, where nv-flip clamps, are too far to matter, and where a crop meets the
+/// frame's edge it clamps there as the whole frame does), the boxes in parallel. Every value
+/// written is the whole frame's, bit for bit.
+pub fn recompute_tiles(map: &mut FlipMap, test: &[[u8; 3]], reference: &[[u8; 3]], dirty: &[bool]) {
+    use rayon::prelude::*;
+    let (w, h) = (map.width, map.height);
+    let tw = w.div_ceil(TILE);
+    let max_rows = (h.div_ceil(TILE) / rayon::current_num_threads() as u32).max(4);
+    let crops: Vec<([u32; 4], Vec<f32>, u32)> = tile_boxes(dirty, tw, max_rows)
+        .into_par_iter()
+        .map(|[tx0, ty0, tx1, ty1]| {
+            let (rx0, rx1, ry0, ry1) = (tx0 * TILE, (tx1 * TILE).min(w), ty0 * TILE, (ty1 * TILE).min(h));
             let (cx0, cx1) = (rx0.saturating_sub(FLIP_REACH), (rx1 + FLIP_REACH).min(w));
             let (cy0, cy1) = (ry0.saturating_sub(FLIP_REACH), (ry1 + FLIP_REACH).min(h));
-            let crop = |f: &Frame| -> Vec<u8> {
-                (cy0..cy1).flat_map(|y| (cx0..cx1).flat_map(move |x| to8(f.rgb[(y * w + x) as usize]))).collect()
-            };
+            let crop = |f: &[[u8; 3]]| -> Vec<u8> { (cy0..cy1).flat_map(|y| f[(y * w + cx0) as usize..(y * w + cx1) as usize].iter().flatten().copied()).collect() };
             let cw = cx1 - cx0;
             let r = nv_flip::FlipImageRgb8::with_data(cw, cy1 - cy0, &crop(reference));
             let t = nv_flip::FlipImageRgb8::with_data(cw, cy1 - cy0, &crop(test));
             let values = nv_flip::flip(r, t, PIXELS_PER_DEGREE).to_vec();
-            for y in ry0..ry1 {
-                let from = ((y - cy0) * cw + (rx0 - cx0)) as usize;
-                let to = (y * w + rx0) as usize;
-                out.values[to..to + (rx1 - rx0) as usize].copy_from_slice(&values[from..from + (rx1 - rx0) as usize]);
-            }
+            ([rx0, ry0, rx1, ry1], values, cw)
+        })
+        .collect();
+    for ([rx0, ry0, rx1, ry1], values, cw) in crops {
+        let (cx0, cy0) = (rx0.saturating_sub(FLIP_REACH), ry0.saturating_sub(FLIP_REACH));
+        for y in ry0..ry1 {
+            let from = ((y - cy0) * cw + (rx0 - cx0)) as usize;
+            let to = (y * w + rx0) as usize;
+            map.values[to..to + (rx1 - rx0) as usize].copy_from_slice(&values[from..from + (rx1 - rx0) as usize]);
         }
     }
+}
+
+/// The FLIP map of `test` against `reference`, from `base`, the map of `base_test` against
+/// `base_reference`, recomputing only where it can differ: around the pixels whose 8-bit values
+/// differ between `(test, reference)` and `(base_test, base_reference)` ([`dirty_tiles`],
+/// [`recompute_tiles`]); the rest is `base`'s. Bit for bit the whole frame's [`flip_map`]
+/// (tested).
+pub fn flip_map_changed(test: &Frame, reference: &Frame, base: &FlipMap, base_test: &Frame, base_reference: &Frame) -> FlipMap {
+    let (w, h) = (test.width, test.height);
+    debug_assert!([reference.width, base_test.width, base_reference.width, base.width] == [w; 4]);
+    let to8 = |f: &Frame| -> Vec<[u8; 3]> { f.rgb.iter().map(|&p| crate::frame::rgb8(p)).collect() };
+    let (t8, r8, bt8, br8) = (to8(test), to8(reference), to8(base_test), to8(base_reference));
+    let dirty = dirty_tiles(w, h, |i| t8[i] != bt8[i] || r8[i] != br8[i]);
+    let mut out = FlipMap { width: w, height: h, values: base.values.clone() };
+    recompute_tiles(&mut out, &t8, &r8, &dirty);
     out
 }
 
@@ -228,6 +297,34 @@ mod tests {
         let full = flip_map(&test2, &base_ref);
         let inc = flip_map_changed(&test2, &base_ref, &base, &test, &base_ref);
         assert!(full.values.iter().zip(&inc.values).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    /// The whole frame in parallel strips (each its own crop) equals the one call, bit for bit;
+    /// the frame is tall enough to be cut into several strips. And where the frames agree in
+    /// large parts (a busy frame, and one that differs only in two patches), the map computed
+    /// only around the differences is the whole frame's too.
+    #[test]
+    fn flip_in_strips_and_around_differences_is_the_whole_frames() {
+        let (w, h) = (90u32, 9 * TILE + 7);
+        let px = |i: usize, k: u32| ((i as u32).wrapping_mul(2246822519).wrapping_add(k * 7919) >> 9 & 255) as f32 / 255.0;
+        let reference = frame(w, h, |i| [px(i, 0), px(i, 1), px(i, 2)]);
+        let to8 = |f: &Frame| f.rgb.iter().map(|&p| crate::frame::rgb8(p)).collect::<Vec<_>>();
+        let patched = |i: usize| {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            (x < 7 && y < 5) || ((40..52).contains(&x) && (130..133).contains(&y))
+        };
+        for test in [
+            frame(w, h, |i| if i % 7 == 0 { [px(i, 4), px(i, 1), px(i, 2)] } else { reference.rgb[i] }),
+            frame(w, h, |i| if patched(i) { [px(i, 4), 0.5, px(i, 2)] } else { reference.rgb[i] }),
+            frame(w, h, |i| if patched(i) { [px(i, 4), 0.5, px(i, 2)] } else { [0.25, 0.5, 0.75] }),
+        ] {
+            let strips = flip_map_rgb8(&to8(&test), &to8(&reference), w, h);
+            let whole = flip_map(&test, &reference);
+            assert!(whole.values.iter().any(|&v| v > 0.0));
+            assert!(whole.values.iter().zip(&strips.values).all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+        let boxes = tile_boxes(&vec![true; (w.div_ceil(TILE) * h.div_ceil(TILE)) as usize], w.div_ceil(TILE), 4);
+        assert!(boxes.len() >= 2, "cut into strips: {boxes:?}");
     }
 
     fn frame(w: u32, h: u32, f: impl Fn(usize) -> [f32; 3]) -> Frame {

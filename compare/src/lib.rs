@@ -3,7 +3,8 @@
 //!
 //! [`frame`] reads frames, [`metrics`] and [`flip`] measure them, [`maps`] draws the error maps,
 //! [`masks`] turns mask frames into per-halo agreement and regions, and [`report`] runs both
-//! renderers over the bundled scenes and gates the result.
+//! renderers over the bundled scenes and gates the result; [`explain`] names the mistakes behind
+//! a wrong frame, scoring its hypotheses with [`score`].
 #![deny(missing_docs)]
 
 pub mod backends;
@@ -20,4 +21,5 @@ pub mod masks;
 pub mod metrics;
 pub mod mutants;
 pub mod report;
+pub mod score;
 pub mod view;

@@ -212,6 +212,12 @@ pub(crate) struct BandOut<'a> {
 }
 
 impl BandOut<'_> {
+    /// Pixels `range` (within the band) take the colours `rgba` as they are (the colour alone
+    /// is asked for: a hypothesis's block copied from its contract).
+    pub(crate) fn copy_color(&mut self, range: std::ops::Range<usize>, rgba: &[[u8; 4]]) {
+        self.color[range].copy_from_slice(rgba);
+    }
+
     /// Pixel `i` (within the band): resolved colour, and the centre sample's layers.
     #[inline(always)]
     pub(crate) fn write(&mut self, i: usize, hdr: [f64; 3], ldr: [u8; 3], c: &Sample) {

@@ -218,7 +218,7 @@ pub struct GeomInfo {
 
 /// What the filters of the frame's Embree scenes receive from each query: the packet being cast
 /// and where the filters leave what they find.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct FilterContext {
     /// The exact rays of the packet (the alpha tests need the f64 ray and its pixel).
     pub rays: PacketRays,
@@ -226,6 +226,22 @@ pub struct FilterContext {
     pub candidates: RefCell<Vec<Candidate>>,
     /// The texture work of the alpha tests so far.
     pub textures: Cell<TextureCounters>,
+    /// The alpha tests discard below this (`None`: they discard nothing). A property of the
+    /// query, not of the scene: one frame's Embree scenes serve the contract's threshold and
+    /// every mistake's (`crate::mistakes::alpha_threshold`).
+    pub alpha_threshold: Option<f64>,
+}
+
+impl Default for FilterContext {
+    /// No packet yet, the contract's threshold (`scene::shading::ALPHA_DISCARD_THRESHOLD`).
+    fn default() -> Self {
+        Self {
+            rays: PacketRays::default(),
+            candidates: RefCell::default(),
+            textures: Cell::default(),
+            alpha_threshold: Some(scene::shading::ALPHA_DISCARD_THRESHOLD as f64),
+        }
+    }
 }
 
 /// An Embree scene and what is in it.
@@ -288,6 +304,11 @@ pub struct FrameGeometry {
 }
 
 impl FrameGeometry {
+    /// The Embree scenes of passes 2–4 (halo objects, glass, halo meshes).
+    pub fn pass_scenes(&self) -> impl Iterator<Item = &TracedScene> {
+        self.halo_objects.iter().chain(&self.glass).chain(&self.inflated)
+    }
+
     /// The plan: every Embree scene built, in pass order.
     pub fn plan(&self) -> Vec<PlannedScene> {
         let mut v = vec![];
@@ -324,8 +345,6 @@ pub fn can_discard_below(texture: &Texture, scale: f64, threshold: f64) -> bool 
 
 struct Builder<'a> {
     scene: &'a Scene,
-    /// The alpha test's threshold (`None`: no discard, no filter).
-    alpha_threshold: Option<f64>,
     camera: &'a RayCamera,
     builder: embree::SceneBuilder<FilterContext>,
     pass: Pass,
@@ -335,10 +354,9 @@ struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    fn new(scene: &'a Scene, camera: &'a RayCamera, pass: Pass, name: String, alpha_threshold: Option<f64>) -> Result<Self, Error> {
+    fn new(scene: &'a Scene, camera: &'a RayCamera, pass: Pass, name: String) -> Result<Self, Error> {
         Ok(Self {
             scene,
-            alpha_threshold,
             camera,
             builder: embree::SceneBuilder::with_context(device()?)?,
             pass,
@@ -406,24 +424,24 @@ fn kept_triangles(g: &ObjectGeometry, two_sided: bool) -> Arc<Vec<u32>> {
     Arc::new((0..g.indices.len()).filter(|&t| two_sided || g.front_facing(t)).map(|t| t as u32).collect())
 }
 
-/// The alpha-discard filter of object `g` in builder `b`, if its material can discard.
+/// The alpha-discard filter of object `g` in builder `b`, if its material can discard at the
+/// highest threshold a query may ask for (the queries' [`FilterContext::alpha_threshold`]: the
+/// contract's or a mistake's).
 fn alpha_filter(b: &mut Builder, g: &Arc<ObjectGeometry>, kept: &Arc<Vec<u32>>, textures: &Arc<[Texture]>) -> Option<Filter> {
     let (scene, camera) = (b.scene, b.camera);
-    let threshold = b.alpha_threshold?;
     let (texture, scale) = alpha_source(scene, g.object)?;
-    if !can_discard_below(&textures[texture], scale, threshold) {
+    if !can_discard_below(&textures[texture], scale, crate::mistakes::HIGHEST_ALPHA_THRESHOLD) {
         return None;
     }
     b.planned.alpha_tested.push(scene.objects[g.object].name.clone());
-    let test = AlphaTest { camera: *camera, geometry: g.clone(), triangles: kept.clone(), textures: textures.clone(), texture, scale, threshold };
+    let test = AlphaTest { camera: *camera, geometry: g.clone(), triangles: kept.clone(), textures: textures.clone(), texture, scale };
     Some(Box::new(move |c: &embree::FilterHit, context: &FilterContext| test.accepts_candidate(c, context)))
 }
 
 /// Builds the geometry of one frame of `scene` (as it stands) seen by `camera`, with mistake
-/// `mistake` of the catalogue where it changes the geometry (`crate::mistakes`: the alpha test,
-/// the halo meshes, the glass's culling).
+/// `mistake` of the catalogue where it changes the geometry (`crate::mistakes`: the halo
+/// meshes, the glass's culling; the alpha test's threshold is the queries').
 pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera, mistake: Mutants) -> Result<FrameGeometry, Error> {
-    let alpha = crate::mistakes::alpha_threshold(mistake);
     let textures: Arc<[Texture]> = scene.textures.clone().into();
     let mut objects: Vec<Option<Arc<ObjectGeometry>>> = vec![None; scene.objects.len()];
     let used = effects.opaque.iter().chain(effects.halos.iter().map(|h| &h.object)).chain(&effects.glass).chain(&effects.light_markers);
@@ -435,7 +453,7 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera, mistake: Muta
     let opaque = if effects.opaque.is_empty() && effects.light_markers.is_empty() {
         None
     } else {
-        let mut b = Builder::new(scene, camera, Pass::Opaque, Pass::Opaque.name().into(), alpha)?;
+        let mut b = Builder::new(scene, camera, Pass::Opaque, Pass::Opaque.name().into())?;
         for &i in &effects.opaque {
             let g = geometry(i);
             let kept = kept_triangles(&g, false);
@@ -455,7 +473,7 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera, mistake: Muta
     for h in &effects.halos {
         let name = &scene.objects[h.object].name;
         let g = geometry(h.object);
-        let mut b = Builder::new(scene, camera, Pass::HaloObjects, format!("{} {name:?}", Pass::HaloObjects.draw_name()), alpha)?;
+        let mut b = Builder::new(scene, camera, Pass::HaloObjects, format!("{} {name:?}", Pass::HaloObjects.draw_name()))?;
         let kept = kept_triangles(&g, false);
         let f = alpha_filter(&mut b, &g, &kept, &textures);
         b.add(&g, kept, Pass::HaloObjects, f)?;
@@ -464,7 +482,7 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera, mistake: Muta
         let halo = scene.objects[h.object].halo.expect("a halo effect's object has a halo");
         let mesh = crate::mistakes::inflated(&scene.meshes[scene.objects[h.object].mesh].mesh, halo.thickness as f32, mistake);
         let gi = Arc::new(ObjectGeometry::new(scene, h.object, &mesh));
-        let mut b = Builder::new(scene, camera, Pass::Halos, format!("{} {name:?}", Pass::Halos.draw_name()), alpha)?;
+        let mut b = Builder::new(scene, camera, Pass::Halos, format!("{} {name:?}", Pass::Halos.draw_name()))?;
         b.add(&gi, kept_triangles(&gi, false), Pass::Halos, None)?;
         inflated.push(b.commit()?);
     }
@@ -472,7 +490,7 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera, mistake: Muta
     let glass = if effects.glass.is_empty() {
         None
     } else {
-        let mut b = Builder::new(scene, camera, Pass::Glass, Pass::Glass.name().into(), alpha)?;
+        let mut b = Builder::new(scene, camera, Pass::Glass, Pass::Glass.name().into())?;
         for &i in &effects.glass {
             let g = geometry(i);
             let record: Filter = Box::new(crate::glass::record_candidate);

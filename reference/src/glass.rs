@@ -48,7 +48,7 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &mut DepthStencil, st: &mut Band
         return;
     }
     scratch.context.candidates.borrow_mut().clear();
-    let _ = t.query(&mut scratch.rays, gs, pk, &valid, &tfar, 0, &scratch.context);
+    let _ = t.query(scratch, gs, pk, &valid, &tfar, 0);
     st.rays.glass += ng;
     scratch.candidates.clear();
     scratch.candidates.append(&mut scratch.context.candidates.borrow_mut());

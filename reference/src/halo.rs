@@ -47,7 +47,7 @@ pub(crate) fn objects<'a>(t: &Tracer<'a>, pk: &Packet, pass1: &[Option<Hit<'a>>;
         if !pk.meets(hs) {
             continue;
         }
-        let hits = t.query(&mut scratch.rays, hs, pk, &pk.valid, &tfar, 0, &scratch.context);
+        let hits = t.query(scratch, hs, pk, &pk.valid, &tfar, 0);
         st.rays.halo_objects += pk.n;
         for lane in 0..PACKET {
             if let Some((gi, tri, h)) = hits[lane] {
@@ -99,7 +99,7 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
         if nc == 0 {
             continue;
         }
-        let hits = t.query(&mut scratch.rays, inf, pk, &hv, &tfar, 0, &scratch.context);
+        let hits = t.query(scratch, inf, pk, &hv, &tfar, 0);
         st.rays.halos += nc;
         let color = Color::opaque(t.scene.objects[he.object].halo.map_or([0.0; 3], |h| h.color));
         for lane in 0..PACKET {

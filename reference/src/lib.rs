@@ -59,7 +59,7 @@ mod trace;
 
 pub use film::Frame;
 pub use primary::{trace_primary_only, PrimaryTiming};
-pub use render::{render, render_reusing};
+pub use render::{render, render_contract, render_reusing, Contract};
 pub use settings::{Control, Outputs, Settings, SettingsError};
 pub use stats::Stats;
 

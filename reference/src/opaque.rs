@@ -30,7 +30,7 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, st: &mut BandStats, scratch:
     let geometry = t.geometry;
     let Some(op) = &geometry.opaque else { return Pass1 { hits, markers } };
     let tfar = [t.far; PACKET];
-    let found = t.query(&mut scratch.rays, op, pk, &pk.valid, &tfar, 0, &scratch.context);
+    let found = t.query(scratch, op, pk, &pk.valid, &tfar, 0);
     st.rays.primary += pk.n;
     let mut recast = [0i32; PACKET];
     let mut nr = 0;
@@ -47,7 +47,7 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, st: &mut BandStats, scratch:
         }
     }
     if nr > 0 {
-        let behind = t.query(&mut scratch.rays, op, pk, &recast, &tfar, SKIP_MARKERS, &scratch.context);
+        let behind = t.query(scratch, op, pk, &recast, &tfar, SKIP_MARKERS);
         st.rays.marker_recast += nr;
         for lane in 0..PACKET {
             if recast[lane] != 0 {

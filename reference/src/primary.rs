@@ -40,11 +40,11 @@ pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryT
                 let mut hits = 0u64;
                 let mut n = 0;
                 let mut rh = RayHit16::new();
-                let mut context = FilterContext::default();
+                let mut context = FilterContext { alpha_threshold: tracer.alpha_threshold, ..Default::default() };
                 for bx in (0..w).step_by(4) {
                     let pk = tracer.packet(bx, band * 4, [0.5, 0.5]);
                     context.rays = pk.rays;
-                    let r = tracer.query(&mut rh, op, &pk, &pk.valid, &[tracer.far; PACKET], 0, &context);
+                    let r = tracer.cast(&mut rh, op, &pk, &pk.valid, &[tracer.far; PACKET], 0, &context);
                     hits += r.iter().filter(|h| h.is_some()).count() as u64;
                     n += pk.n;
                 }

@@ -24,13 +24,14 @@ use scene::{view, Effects, Scene, View};
 use crate::camera::{sample_offsets, RayCamera, MSAA4_POSITIONS};
 use crate::film::{quantize, BandOut, Buffers, Color, Frame, Sample};
 use crate::geometry::{self, FrameGeometry};
+use std::sync::Arc;
 use crate::progress::Progress;
 use crate::settings::{Outputs, Settings};
 use crate::shading::{LitShader, Shader};
 use crate::stats::{BandStats, Plan, Seconds, Stats, StatsSettings};
 use crate::surface::{ObjectMaterial, Surfaces};
-use crate::trace::{Scratch, Tracer};
-use crate::mistakes::{self, PassMistakes};
+use crate::trace::{Logging, QueryLog, Scratch, Tracer};
+use crate::mistakes::{self, Changes, PassMistakes};
 use crate::{glass, halo, markers, opaque, Error, Precision, PACKET};
 use scene::mutants::Mutants;
 
@@ -69,7 +70,7 @@ pub fn render_reusing(scene: &Scene, settings: &Settings, previous: Frame) -> Re
 /// The per-frame state every band reads.
 pub(crate) struct Prepared {
     effects: Effects,
-    pub(crate) geometry: FrameGeometry,
+    pub(crate) geometry: Arc<FrameGeometry>,
     materials: Vec<ObjectMaterial>,
     shader: Option<Shader>,
     /// The mistake's changes of pass logic (none for the contract).
@@ -84,7 +85,12 @@ pub(crate) struct Prepared {
 pub(crate) fn prepare(scene: &Scene, precision: Precision, mistake: Mutants) -> Result<Prepared, Error> {
     let effects = Effects::of(scene);
     let camera = RayCamera::new(&scene.camera, scene.size);
-    let geometry = geometry::build(scene, &effects, &camera, mistake)?;
+    let geometry = Arc::new(geometry::build(scene, &effects, &camera, mistake)?);
+    Ok(prepare_with(scene, precision, mistake, effects, geometry))
+}
+
+/// [`prepare`] on a geometry already built for `scene` (with `mistake`'s meshes).
+fn prepare_with(scene: &Scene, precision: Precision, mistake: Mutants, effects: Effects, geometry: Arc<FrameGeometry>) -> Prepared {
     let materials = scene.surfaces();
     let shader = match (&effects.lighting, &scene.lighting) {
         (Some(_), Some(lighting)) => {
@@ -100,7 +106,7 @@ pub(crate) fn prepare(scene: &Scene, precision: Precision, mistake: Mutants) -> 
         }
         _ => None,
     };
-    Ok(Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: mistakes::alpha_threshold(mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) })
+    Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: mistakes::alpha_threshold(mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) }
 }
 
 impl Prepared {
@@ -112,17 +118,27 @@ impl Prepared {
         let mut t = Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals, self.mistakes);
         t.keep_specular = outputs.specular && view == View::Color;
         t.shade_at_centre = msaa == 4;
+        t.alpha_threshold = self.alpha_threshold;
         t
     }
 }
 
 /// Traces one packet: the 4×4 block at `(bx, by)`, sub-pixel `offset`, into `out` (the lanes
 /// inside the frame; the others are left as they were): the contract's passes in order.
-fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
+///
+/// Returns what the packet's samples depended on ([`TOUCHED_LIT`], [`TOUCHED_MARKER`]).
+fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) -> u8 {
     let pk = t.packet(bx, by, offset);
     scratch.context.rays = pk.rays;
     let pass1 = opaque::pass(t, &pk, st, scratch);
     let mut ds = halo::objects(t, &pk, &pass1.hits, st, scratch);
+    let mut touched = 0;
+    if pass1.markers.iter().any(Option::is_some) {
+        touched |= TOUCHED_MARKER;
+    }
+    if ds.owner.iter().flatten().any(|h| matches!(t.surfaces.materials[h.g.object], ObjectMaterial::Lit { .. })) {
+        touched |= TOUCHED_LIT;
+    }
     // Shading of passes 1–3 (timed only where there is something to shade).
     let start = (ds.owner.iter().any(Option::is_some) || t.geometry.glass.is_some()).then(Instant::now);
     opaque::color(t, &pk, &ds, st, out, &mut scratch.shaded);
@@ -155,14 +171,37 @@ fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandSta
             };
         }
     }
+    touched
+}
+
+/// A block's samples shaded a lit surface ([`Changes::lit`]).
+const TOUCHED_LIT: u8 = 1;
+/// A block's samples met a light marker ([`Changes::markers`]).
+const TOUCHED_MARKER: u8 = 2;
+/// A query of a block's samples ran an alpha test ([`Changes::alpha`]).
+const TOUCHED_ALPHA: u8 = 4;
+
+/// What a hypothesis's frame takes from the contract's ([`Contract::render`]): per 4×4 block
+/// (row-major), whether it is traced again; the contract's colour for the others.
+struct Reuse<'c> {
+    traced: Vec<bool>,
+    color: &'c [[u8; 4]],
 }
 
 /// Traces band `band` (pixel rows `4·band ..`) into `out` (those rows).
 /// `centre`: which of `offsets` is the pixel centre, `None` when none is (then the centre is
 /// traced apart where an output needs it: `centre_outputs`).
-fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], centre: Option<usize>, centre_outputs: bool) -> BandStats {
+/// `reuse`: the blocks not traced again take the contract's colour. `logging`: the band's
+/// queries are logged (the contract: the log of the blocks a hypothesis may trace again is
+/// returned), or read from the contract's log. Returns the band's stats, per block what its
+/// samples depended on (`TOUCHED_*`), and the log.
+#[allow(clippy::too_many_arguments)]
+fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], centre: Option<usize>, centre_outputs: bool, reuse: Option<&Reuse>, logging: Logging) -> (BandStats, Vec<u8>, Option<QueryLog>) {
     let mut st = BandStats::default();
-    let mut scratch = Scratch::default();
+    let mut scratch = Scratch::new(logging);
+    scratch.context.alpha_threshold = t.alpha_threshold;
+    // Packet slots per block: each sample, and the centre traced apart.
+    let per_block = offsets.len() + 1;
     let cam = t.camera();
     let (w, h, by) = (cam.width, cam.height, band as u32 * 4);
     let inv = 1.0 / offsets.len() as f64;
@@ -172,18 +211,37 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
     let mut centre_samples = [Sample::default(); PACKET];
     // Sums of the samples' two colour tracks (supersampling only).
     let (mut hdr, mut ldr) = ([[0.0f64; 3]; PACKET], [[0.0f64; 3]; PACKET]);
+    let blocks_x = w.div_ceil(4) as usize;
+    let mut touched_blocks = vec![0u8; blocks_x];
     for bx in (0..w).step_by(4) {
         let cols = (w - bx).min(4) as usize;
+        if let Some(r) = reuse.filter(|r| !r.traced[band * blocks_x + bx as usize / 4]) {
+            for y in 0..rows {
+                let row = y * w as usize + bx as usize;
+                let from = (by as usize + y) * w as usize + bx as usize;
+                out.copy_color(row..row + cols, &r.color[from..from + cols]);
+            }
+            continue;
+        }
+        let alpha_tests = scratch.context.textures.get().alpha_tests;
+        let block = bx as usize / 4;
+        let mark = match &scratch.logging {
+            Logging::Record(log) => Some(log.mark()),
+            _ => None,
+        };
+        let touched = &mut touched_blocks[block];
         // MSAA's shading of this block's pixels, per primitive (`opaque::color`).
         scratch.shaded = [None; PACKET];
         if single {
             // One sample, the pixel centre: its colours are the pixel's as they are.
-            trace_packet(t, bx, by, offsets[0], &mut st, &mut scratch, &mut centre_samples);
+            scratch.begin_packet(block * per_block);
+            *touched |= trace_packet(t, bx, by, offsets[0], &mut st, &mut scratch, &mut centre_samples);
         } else {
             (hdr, ldr) = ([[0.0; 3]; PACKET], [[0.0; 3]; PACKET]);
             for (i, off) in offsets.iter().enumerate() {
                 let into = if centre == Some(i) { &mut centre_samples } else { &mut samples };
-                trace_packet(t, bx, by, *off, &mut st, &mut scratch, into);
+                scratch.begin_packet(block * per_block + i);
+                *touched |= trace_packet(t, bx, by, *off, &mut st, &mut scratch, into);
                 for lane in 0..PACKET {
                     let c = into[lane].color;
                     for k in 0..3 {
@@ -195,7 +253,18 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
             // The layers, the masks and the specular term are the centre's; the colour alone
             // needs no centre sample.
             if centre.is_none() && centre_outputs {
-                trace_packet(t, bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
+                scratch.begin_packet(block * per_block + offsets.len());
+                *touched |= trace_packet(t, bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
+            }
+        }
+        if scratch.context.textures.get().alpha_tests > alpha_tests {
+            *touched |= TOUCHED_ALPHA;
+        }
+        // The log keeps the blocks a hypothesis may trace again: those its recorded
+        // dependencies or a pass's scene rectangle can mark ([`Contract::traced`]).
+        if let (Some(mark), Logging::Record(log)) = (mark, &mut scratch.logging) {
+            if *touched == 0 && !t.geometry.pass_scenes().any(|s| s.rect.overlaps(bx, by, 4, 4)) {
+                log.drop_from(mark, block * per_block..(block + 1) * per_block);
             }
         }
         for r in 0..rows {
@@ -215,13 +284,34 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
     st.rays.texture_derivative += filters.derivative_rays;
     st.shading.texture_samples += filters.samples;
     st.shading.alpha_tests += filters.alpha_tests;
-    st
+    st.rays.replayed += scratch.replayed;
+    let log = match scratch.logging {
+        Logging::Record(log) => Some(log),
+        _ => None,
+    };
+    (st, touched_blocks, log)
+}
+
+/// What a render does with query logs ([`QueryLog`]), per band.
+#[derive(Clone, Copy)]
+enum Logs<'l> {
+    Off,
+    Record,
+    Replay { logs: &'l [QueryLog], alpha: bool },
 }
 
 fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -> Result<Frame, Error> {
     let build_start = Instant::now();
     let prepared = prepare(scene, settings.precision, settings.mistakes)?;
     let build = build_start.elapsed().as_secs_f64();
+    render_prepared(scene, settings, previous, &prepared, build, None, Logs::Off).map(|(frame, _, _)| frame)
+}
+
+/// The frame of `prepared` (built in `build` seconds), into `previous`'s buffers, and per 4×4
+/// block what its samples depended on (`TOUCHED_*`; 0 for blocks taken from `reuse`).
+/// With `Logs::Record`, also the bands' query logs.
+#[allow(clippy::type_complexity)]
+fn render_prepared(scene: &Scene, settings: &Settings, previous: Option<Frame>, prepared: &Prepared, build: f64, reuse: Option<&Reuse>, logs: Logs) -> Result<(Frame, Vec<u8>, Vec<QueryLog>), Error> {
 
     let [w, h] = scene.size;
     let n = settings.spp;
@@ -239,19 +329,33 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
     // need no clearing.
     let outputs = settings.outputs;
     let mut o = Buffers::new(n_px, outputs, previous);
-    let band_stats = o
+    let blocks_x = w.div_ceil(4) as usize;
+    let slots = blocks_x * (offsets.len() + 1);
+    let banded: Vec<(BandStats, Vec<u8>, Option<QueryLog>)> = o
         .bands(4 * w as usize)
         .into_par_iter()
         .enumerate()
         .map(|(band, mut out)| {
             if progress.cancelled() {
-                return BandStats::default();
+                return (BandStats::default(), vec![0; blocks_x], None);
             }
-            let st = trace_band(&tracer, band, &mut out, &offsets, centre, outputs.layers || outputs.masks || outputs.specular);
+            let logging = match logs {
+                Logs::Off => Logging::Off,
+                Logs::Record => Logging::Record(QueryLog::new(slots)),
+                Logs::Replay { logs, alpha } => Logging::Replay { log: &logs[band], alpha },
+            };
+            let r = trace_band(&tracer, band, &mut out, &offsets, centre, outputs.layers || outputs.masks || outputs.specular, reuse, logging);
             progress.band_done();
-            st
+            r
         })
-        .reduce(BandStats::default, |a, b| a + b);
+        .collect();
+    let mut touched = Vec::with_capacity(banded.len() * blocks_x);
+    let mut band_logs = vec![];
+    let band_stats = banded.into_iter().fold(BandStats::default(), |a, (b, t, log)| {
+        touched.extend(t);
+        band_logs.extend(log);
+        a + b
+    });
     if progress.cancelled() {
         progress.finish();
         return Err(Error::Cancelled);
@@ -285,7 +389,7 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         shading,
         seconds: Seconds { build, render, shading: band_stats.shading_time.as_secs_f64(), write: 0.0 },
     };
-    Ok(Frame {
+    let frame = Frame {
         color: scene::Image { width: w, height: h, rgba: o.color },
         hdr64: o.hdr64,
         depth: o.depth,
@@ -296,5 +400,134 @@ fn render_in_pool(scene: &Scene, settings: &Settings, previous: Option<Frame>) -
         specular: o.specular,
         outputs,
         stats,
-    })
+    };
+    Ok((frame, touched, band_logs))
+}
+
+/// The contract's frame of a scene, kept so that hypotheses — the contract with mistakes of the
+/// catalogue — are rendered from it ([`Contract::render`]): each traces again only the 4×4
+/// blocks whose contract depended on what its mistakes change ([`Changes`]), and takes the
+/// others' colour from the contract's. `compare explain` renders dozens of hypotheses of one
+/// frame this way.
+///
+/// What a block depended on is recorded as the contract is traced: whether one of its samples
+/// shaded a lit surface, met a light marker, or ran an alpha test; a pass's logic or meshes
+/// (halos, glass) change only the blocks their Embree scenes' screen rectangles meet.
+pub struct Contract {
+    settings: Settings,
+    effects: Effects,
+    geometry: Arc<FrameGeometry>,
+    alpha_threshold: Option<f64>,
+    /// Per 4×4 block (row-major), `TOUCHED_*`.
+    touched: Vec<u8>,
+    /// Per band, the queries of the blocks a hypothesis may trace again.
+    logs: Vec<QueryLog>,
+    /// The contract's colour.
+    color: Vec<[u8; 4]>,
+    size: [u32; 2],
+}
+
+/// Renders the contract's frame of `scene` with `settings` (no mistakes, the colour view), and
+/// keeps what its hypotheses reuse.
+pub fn render_contract(scene: &Scene, settings: &Settings) -> Result<(Frame, Contract), Error> {
+    settings.validate()?;
+    if settings.view != View::Color || settings.mistakes != Mutants::NONE {
+        return Err(Error::Settings(crate::SettingsError::NotTheContract { view: settings.view, mistakes: settings.mistakes.to_string() }));
+    }
+    in_pool(settings.threads, || {
+        let build_start = Instant::now();
+        let prepared = prepare(scene, settings.precision, Mutants::NONE)?;
+        let build = build_start.elapsed().as_secs_f64();
+        let (frame, touched, logs) = render_prepared(scene, settings, None, &prepared, build, None, Logs::Record)?;
+        let contract = Contract {
+            settings: settings.clone(),
+            effects: prepared.effects.clone(),
+            geometry: prepared.geometry.clone(),
+            alpha_threshold: prepared.alpha_threshold,
+            touched,
+            logs,
+            color: bytemuck::cast_slice(&frame.color.rgba).to_vec(),
+            size: scene.size,
+        };
+        Ok((frame, contract))
+    })?
+}
+
+impl Contract {
+    /// `scene` — the scene of the contract, as it was — rendered with `mistakes` instead of the
+    /// contract, the colour alone, into `previous`'s buffers: byte for byte the frame
+    /// [`render`] gives with the contract's settings, these mistakes and [`Outputs::COLOR`]
+    /// (tested for every entry of the catalogue on every bundled scene). Only the blocks whose
+    /// contract depended on what the mistakes change are traced again; the geometry is the
+    /// contract's unless a mistake changes a mesh.
+    pub fn render(&self, scene: &Scene, mistakes: Mutants, previous: Option<Frame>) -> Result<Frame, Error> {
+        assert_eq!(scene.size, self.size, "a contract's hypotheses are of its own scene");
+        let settings = Settings { mistakes, outputs: Outputs::COLOR, control: None, progress: false, ..self.settings.clone() };
+        in_pool(settings.threads, || {
+            let build_start = Instant::now();
+            let changes = Changes::of_set(mistakes);
+            let geometry = if changes.geometry() { Arc::new(geometry::build(scene, &self.effects, &self.geometry.camera, mistakes)?) } else { self.geometry.clone() };
+            let reuse = Reuse { traced: self.traced(&changes, &geometry), color: &self.color };
+            let prepared = prepare_with(scene, settings.precision, mistakes, self.effects.clone(), geometry);
+            let build = build_start.elapsed().as_secs_f64();
+            // The contract's queries are its geometry's: a mistake that builds its own casts afresh.
+            let logs = if changes.geometry() { Logs::Off } else { Logs::Replay { logs: &self.logs, alpha: prepared.alpha_threshold == self.alpha_threshold } };
+            render_prepared(scene, &settings, previous, &prepared, build, Some(&reuse), logs).map(|(frame, _, _)| frame)
+        })?
+    }
+
+    /// Per block, whether a hypothesis that changes `changes` (with `geometry`, its own or the
+    /// contract's) traces it again.
+    fn traced(&self, changes: &Changes, geometry: &FrameGeometry) -> Vec<bool> {
+        let mut bits = 0;
+        if changes.lit {
+            bits |= TOUCHED_LIT;
+        }
+        if changes.markers {
+            bits |= TOUCHED_MARKER;
+        }
+        if changes.alpha {
+            bits |= TOUCHED_ALPHA;
+        }
+        // The scenes whose rectangles bound what a pass's change can reach, in either geometry.
+        let mut rects = vec![];
+        for g in [&*self.geometry, geometry] {
+            if changes.halo_passes || changes.halo_meshes {
+                rects.extend(g.halo_objects.iter().chain(&g.inflated).map(|s| s.rect));
+            }
+            if changes.glass || changes.glass_mesh {
+                rects.extend(g.glass.iter().map(|s| s.rect));
+            }
+        }
+        let blocks_x = self.size[0].div_ceil(4);
+        self.touched
+            .iter()
+            .enumerate()
+            .map(|(b, &t)| {
+                let (bx, by) = (4 * (b as u32 % blocks_x), 4 * (b as u32 / blocks_x));
+                t & bits != 0 || rects.iter().any(|r| r.overlaps(bx, by, 4, 4))
+            })
+            .collect()
+    }
+
+    /// The memory the contract keeps besides its frame (the query logs, the blocks' record,
+    /// its colour), in bytes.
+    pub fn kept_bytes(&self) -> usize {
+        self.logs.iter().map(QueryLog::bytes).sum::<usize>() + self.touched.len() + 4 * self.color.len()
+    }
+
+    /// The share of the frame's blocks a hypothesis with `mistakes` traces again (the rest is
+    /// the contract's).
+    pub fn traced_share(&self, scene: &Scene, mistakes: Mutants) -> Result<f64, Error> {
+        let changes = Changes::of_set(mistakes);
+        let own;
+        let geometry = if changes.geometry() {
+            own = geometry::build(scene, &self.effects, &self.geometry.camera, mistakes)?;
+            &own
+        } else {
+            &*self.geometry
+        };
+        let traced = self.traced(&changes, geometry);
+        Ok(traced.iter().filter(|&&t| t).count() as f64 / traced.len().max(1) as f64)
+    }
 }

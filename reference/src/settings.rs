@@ -194,4 +194,13 @@ pub enum SettingsError {
     /// `threads` is `Some(0)`.
     #[error("threads must be at least 1")]
     NoThreads,
+    /// A contract kept for hypotheses ([`crate::Contract`]) rendered with a debug view or with
+    /// mistakes: hypotheses re-render the contract's colour.
+    #[error("a contract kept for hypotheses is the colour of the contract: got view {view} and mistakes {mistakes:?}")]
+    NotTheContract {
+        /// The view asked for.
+        view: View,
+        /// The mistakes asked for (their names).
+        mistakes: String,
+    },
 }

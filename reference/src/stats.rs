@@ -84,6 +84,9 @@ pub struct RayCounts {
     pub halos: u64,
     /// Neighbour-pixel rays intersected with a triangle's plane for texture derivatives.
     pub texture_derivative: u64,
+    /// Of the camera rays above, those read from the contract's log instead of cast (a
+    /// hypothesis rendered from a kept contract, `crate::Contract`).
+    pub replayed: u64,
 }
 
 impl std::ops::Add for RayCounts {
@@ -96,6 +99,7 @@ impl std::ops::Add for RayCounts {
             glass: self.glass + o.glass,
             halos: self.halos + o.halos,
             texture_derivative: self.texture_derivative + o.texture_derivative,
+            replayed: self.replayed + o.replayed,
         }
     }
 }

@@ -225,8 +225,6 @@ pub struct AlphaTest {
     pub texture: usize,
     /// Factor on the texture's alpha (the unlit colour's alpha; 1 for diffuse maps).
     pub scale: f64,
-    /// Alpha below this is discarded (the contract's 0.3, `ALPHA_DISCARD_THRESHOLD`).
-    pub threshold: f64,
 }
 
 impl AlphaTest {
@@ -243,9 +241,12 @@ impl AlphaTest {
         sample(tex, uv, lod(tex, ddx, ddy))[3] * self.scale
     }
 
-    /// Embree filter body: accept the candidate unless its alpha is below 0.3. The exact f64
-    /// ray of the candidate's lane comes from the query's context, which also counts the work.
+    /// Embree filter body: accept the candidate unless its alpha is below the query's threshold
+    /// ([`FilterContext::alpha_threshold`]: the contract's 0.3, `ALPHA_DISCARD_THRESHOLD`, or a
+    /// mistake's; none: accept every candidate, untested). The exact f64 ray of the candidate's
+    /// lane comes from the query's context, which also counts the work.
     pub fn accepts_candidate(&self, c: &FilterHit, context: &FilterContext) -> bool {
+        let Some(threshold) = context.alpha_threshold else { return true };
         let tri = self.triangles[c.prim_id as usize] as usize;
         let mut work = context.textures.get();
         // One alpha test: one lookup, with the quad's two derivative rays.
@@ -259,6 +260,6 @@ impl AlphaTest {
         let lane = (c.ray_id & LANE_MASK) as usize;
         // With MSAA the fragment's alpha is its pixel centre's: a discard drops every sample
         // its primitive covers.
-        self.alpha(&self.camera, tri, p.shade_dirs[lane], p.pixels[lane], p.centred) >= self.threshold
+        self.alpha(&self.camera, tri, p.shade_dirs[lane], p.pixels[lane], p.centred) >= threshold
     }
 }

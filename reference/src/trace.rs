@@ -16,6 +16,7 @@ use crate::camera::{PacketRays, RayCamera};
 use crate::embree::{self, RayHit16};
 use crate::film::Color;
 use crate::geometry::{FilterContext, FrameGeometry, GeomInfo, ObjectGeometry, TracedScene};
+use crate::textures::TextureCounters;
 use crate::glass::{Candidate, GlassHit};
 use crate::mistakes::PassMistakes;
 use crate::surface::Surfaces;
@@ -86,9 +87,87 @@ pub(crate) struct DepthStencil<'g> {
 /// same triangle takes this colour (exactly what shading it again would give).
 pub(crate) type Shaded = Option<(usize, usize, [f64; 3], f64)>;
 
+/// One query of a packet as the contract cast it ([`QueryLog`]): its inputs and what it found.
+#[derive(Clone, Copy, Debug)]
+struct LoggedQuery {
+    /// The Embree scene's address (a contract's geometry outlives its log, so no other scene
+    /// has it while the log is read).
+    scene: usize,
+    /// The lanes cast (bit per lane).
+    valid: u16,
+    flags: u32,
+    tfar: [f32; PACKET],
+    /// Its hits and glass candidates: ranges of [`QueryLog::hits`] and [`QueryLog::candidates`].
+    hits: (u32, u32),
+    candidates: (u32, u32),
+    /// The alpha tests' work during the query (none: its result does not depend on the
+    /// threshold).
+    work: TextureCounters,
+}
+
+/// The queries of one band of a contract's frame, per packet (block × sample): what a
+/// hypothesis's render of those blocks takes instead of casting the same rays again. A query is
+/// replayed only when the hypothesis asks exactly the same one (the same scene, lanes, `tfar`
+/// and flags: a mistake of pass logic that changes a depth bound casts afresh), and when it ran
+/// alpha tests, only if the hypothesis's threshold is the contract's.
+#[derive(Default)]
+pub(crate) struct QueryLog {
+    queries: Vec<LoggedQuery>,
+    hits: Vec<(u8, embree::Hit)>,
+    candidates: Vec<Candidate>,
+    /// Per packet slot, the range of `queries` (empty for the blocks not kept).
+    slots: Vec<(u32, u32)>,
+}
+
+impl QueryLog {
+    /// An empty log of `slots` packet slots.
+    pub(crate) fn new(slots: usize) -> Self {
+        QueryLog { slots: vec![(0, 0); slots], ..Default::default() }
+    }
+
+    /// Where the queries of the next block start (to [`QueryLog::drop_from`]).
+    pub(crate) fn mark(&self) -> (usize, usize, usize) {
+        (self.queries.len(), self.hits.len(), self.candidates.len())
+    }
+
+    /// Forgets the queries logged since `mark` (a block no hypothesis traces again).
+    pub(crate) fn drop_from(&mut self, mark: (usize, usize, usize), slots: std::ops::Range<usize>) {
+        self.queries.truncate(mark.0);
+        self.hits.truncate(mark.1);
+        self.candidates.truncate(mark.2);
+        for s in &mut self.slots[slots] {
+            *s = (0, 0);
+        }
+    }
+
+    /// Bytes held.
+    pub(crate) fn bytes(&self) -> usize {
+        self.queries.len() * std::mem::size_of::<LoggedQuery>() + self.hits.len() * std::mem::size_of::<(u8, embree::Hit)>() + self.candidates.len() * std::mem::size_of::<Candidate>() + self.slots.len() * 8
+    }
+}
+
+/// What a band's queries do with a [`QueryLog`]: write the contract's, or read it.
+#[derive(Default)]
+pub(crate) enum Logging<'l> {
+    /// Neither.
+    #[default]
+    Off,
+    /// The contract's render: every query is logged.
+    Record(QueryLog),
+    /// A hypothesis's render: queries equal to the contract's are read from its log (`alpha`:
+    /// whether the hypothesis's alpha threshold is the contract's).
+    Replay { log: &'l QueryLog, alpha: bool },
+}
+
 /// Per-band buffers reused from packet to packet.
 #[derive(Default)]
-pub(crate) struct Scratch {
+pub(crate) struct Scratch<'l> {
+    /// The band's query log, and the packet slot being traced with its queries so far.
+    pub(crate) logging: Logging<'l>,
+    slot: usize,
+    ordinal: u32,
+    /// Rays read from the log so far.
+    pub(crate) replayed: u64,
     /// Under MSAA, per lane of the 4×4 block being traced, the surface last shaded there
     /// (cleared when the band moves to the next block).
     pub(crate) shaded: [Shaded; PACKET],
@@ -98,6 +177,18 @@ pub(crate) struct Scratch {
     /// What the queries hand the filters: the packet in flight ([`FilterContext::rays`], set
     /// per packet), the glass candidates, the alpha tests' work.
     pub(crate) context: FilterContext,
+}
+
+impl<'l> Scratch<'l> {
+    /// Fresh buffers, the queries logged or read as `logging` says.
+    pub(crate) fn new(logging: Logging<'l>) -> Self {
+        Scratch { logging, ..Default::default() }
+    }
+
+    /// The next packet traced is packet slot `slot` of the band (its block × its sample).
+    pub(crate) fn begin_packet(&mut self, slot: usize) {
+        (self.slot, self.ordinal) = (slot, 0);
+    }
 }
 
 /// The per-frame state every pass reads.
@@ -120,6 +211,8 @@ pub(crate) struct Tracer<'a> {
     pub(crate) keep_specular: bool,
     /// The mistake's changes of pass logic (none for the contract).
     pub(crate) mistakes: PassMistakes,
+    /// The alpha tests' threshold of every query (`None`: no discard).
+    pub(crate) alpha_threshold: Option<f64>,
 }
 
 /// `v` as f32, rounded up (so a `tfar` from an f64 depth never cuts a hit the exact test keeps).
@@ -150,6 +243,7 @@ impl<'a> Tracer<'a> {
             shade_at_centre: false,
             keep_specular: false,
             mistakes,
+            alpha_threshold: Some(scene::shading::ALPHA_DISCARD_THRESHOLD as f64),
         }
     }
 
@@ -185,10 +279,64 @@ impl<'a> Tracer<'a> {
     }
 
     /// Nearest hits of the lanes `valid` of packet `pk` in `ts` over `[near, tfar]`, ray ids
-    /// `lane | flags`, the filters given `context` (which holds `pk`'s rays). `rh` is scratch
-    /// space (every valid lane is set here; Embree ignores the others).
+    /// `lane | flags`, the filters given `scratch.context` (which holds `pk`'s rays; the glass
+    /// filter leaves its candidates there) — cast, or read from the contract's log
+    /// ([`Logging`]), which gives the same hits, candidates and filter work.
+    pub(crate) fn query<'g>(&self, scratch: &mut Scratch, ts: &'g TracedScene, pk: &Packet, valid: &[i32; PACKET], tfar: &[f32; PACKET], flags: u32) -> Hits<'g> {
+        let ordinal = scratch.ordinal;
+        scratch.ordinal += 1;
+        let scene = ts as *const TracedScene as usize;
+        let lanes = (0..PACKET).filter(|&l| valid[l] != 0).fold(0u16, |m, l| m | 1 << l);
+        if let Logging::Replay { log, alpha } = &scratch.logging {
+            let (start, end) = log.slots[scratch.slot];
+            let same = |q: &LoggedQuery| q.scene == scene && q.valid == lanes && q.flags == flags && (0..PACKET).all(|l| valid[l] == 0 || q.tfar[l].to_bits() == tfar[l].to_bits()) && (*alpha || q.work.alpha_tests == 0);
+            if let Some(q) = (start + ordinal < end).then(|| &log.queries[(start + ordinal) as usize]).filter(|q| same(q)) {
+                let mut out: Hits<'g> = [None; PACKET];
+                for &(lane, h) in &log.hits[q.hits.0 as usize..q.hits.1 as usize] {
+                    let gi = ts.geom(h.geom_id);
+                    out[lane as usize] = Some((gi, gi.triangles[h.prim_id as usize] as usize, h));
+                }
+                scratch.context.candidates.borrow_mut().extend_from_slice(&log.candidates[q.candidates.0 as usize..q.candidates.1 as usize]);
+                let mut work = scratch.context.textures.get();
+                work.alpha_tests += q.work.alpha_tests;
+                work.samples += q.work.samples;
+                work.derivative_rays += q.work.derivative_rays;
+                scratch.context.textures.set(work);
+                scratch.replayed += lanes.count_ones() as u64;
+                return out;
+            }
+        }
+        let (before, candidates_before) = (scratch.context.textures.get(), scratch.context.candidates.borrow().len());
+        let out = self.cast(&mut scratch.rays, ts, pk, valid, tfar, flags, &scratch.context);
+        if let Logging::Record(log) = &mut scratch.logging {
+            let after = scratch.context.textures.get();
+            let hits_start = log.hits.len() as u32;
+            log.hits.extend((0..PACKET).filter_map(|l| out[l].map(|(_, _, h)| (l as u8, h))));
+            let c_start = log.candidates.len() as u32;
+            log.candidates.extend_from_slice(&scratch.context.candidates.borrow()[candidates_before..]);
+            let q = LoggedQuery {
+                scene,
+                valid: lanes,
+                flags,
+                tfar: *tfar,
+                hits: (hits_start, log.hits.len() as u32),
+                candidates: (c_start, log.candidates.len() as u32),
+                work: TextureCounters { alpha_tests: after.alpha_tests - before.alpha_tests, samples: after.samples - before.samples, derivative_rays: after.derivative_rays - before.derivative_rays },
+            };
+            let slot = &mut log.slots[scratch.slot];
+            if slot.1 == 0 {
+                *slot = (log.queries.len() as u32, log.queries.len() as u32);
+            }
+            log.queries.push(q);
+            slot.1 += 1;
+        }
+        out
+    }
+
+    /// [`Tracer::query`] cast in Embree: `rh` is scratch space (every valid lane is set here;
+    /// Embree ignores the others), `context` what the filters get.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn query<'g>(&self, rh: &mut RayHit16, ts: &'g TracedScene, pk: &Packet, valid: &[i32; PACKET], tfar: &[f32; PACKET], flags: u32, context: &FilterContext) -> Hits<'g> {
+    pub(crate) fn cast<'g>(&self, rh: &mut RayHit16, ts: &'g TracedScene, pk: &Packet, valid: &[i32; PACKET], tfar: &[f32; PACKET], flags: u32, context: &FilterContext) -> Hits<'g> {
         for lane in 0..PACKET {
             if valid[lane] != 0 {
                 rh.set(lane, self.eye, pk.dirs[lane], self.near, tfar[lane]);

@@ -5,6 +5,7 @@
 mod analytic;
 mod msaa;
 mod cli;
+mod contract;
 mod effects;
 mod finite;
 mod outputs;
