@@ -78,7 +78,22 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &mut DepthStencil, st: &mut Band
             }
             let gi = gs.geom(gh.geom);
             let h = Hit { g: &gi.geometry, tri: gh.tri as usize, t: gh.t, b: gh.b };
-            if let Some((rgb, a)) = t.surfaces.glass_color(&h.shaded(rays, lane).0, rays.pixels[lane], rays.centred, st) {
+            // Under MSAA every sample of the pixel that meets this triangle takes its colour at
+            // the pixel centre: shaded once.
+            let cached = rays.shade_at_centre.then(|| scratch.glass_shaded[lane].iter().find(|c| (c.0, c.1) == (gh.geom, gh.tri)).map(|c| c.2)).flatten();
+            let color = match cached {
+                Some(c) => c,
+                None => {
+                    let (at, dir) = h.shaded(rays, lane);
+                    let c = t.surfaces.glass_color(&at, rays.pixels[lane], rays.centred, st);
+                    // (Only a colour taken at the centre holds for the pixel's other samples.)
+                    if rays.shade_at_centre && dir == rays.shade_dirs[lane] {
+                        scratch.glass_shaded[lane].push((gh.geom, gh.tri, c));
+                    }
+                    c
+                }
+            };
+            if let Some((rgb, a)) = color {
                 s.color = if mistakes.glass_additive { s.color.blend_additive(rgb, a) } else { s.color.blend(rgb, a) };
                 s.glass_last = (gi.object + 1).min(255) as u8;
                 if mistakes.glass_writes_depth {

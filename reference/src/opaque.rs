@@ -79,7 +79,10 @@ pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
                         } else {
                             (t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st), 0.0)
                         };
-                        if reuse {
+                        // (Only a colour taken at the centre holds for the pixel's other samples:
+                        // where the centre's ray misses the triangle's plane, the sample's own
+                        // hit is shaded.)
+                        if reuse && dir == rays.shade_dirs[lane] {
                             shaded[lane] = Some((h.g.object, h.tri, rgb, specular));
                         }
                         (rgb, specular)

@@ -232,6 +232,7 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
         let touched = &mut touched_blocks[block];
         // MSAA's shading of this block's pixels, per primitive (`opaque::color`).
         scratch.shaded = [None; PACKET];
+        scratch.glass_shaded.iter_mut().for_each(Vec::clear);
         if single {
             // One sample, the pixel centre: its colours are the pixel's as they are.
             scratch.begin_packet(block * per_block);

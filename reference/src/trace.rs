@@ -171,6 +171,9 @@ pub(crate) struct Scratch<'l> {
     /// Under MSAA, per lane of the 4×4 block being traced, the surface last shaded there
     /// (cleared when the band moves to the next block).
     pub(crate) shaded: [Shaded; PACKET],
+    /// Likewise per lane, the glass surfaces shaded there (geometry, triangle, colour and alpha
+    /// or a discard), cleared with `shaded`.
+    pub(crate) glass_shaded: [Vec<(u32, u32, Option<([f64; 3], f64)>)>; PACKET],
     pub(crate) rays: RayHit16,
     pub(crate) candidates: Vec<Candidate>,
     pub(crate) per_lane: [Vec<GlassHit>; PACKET],
