@@ -195,7 +195,7 @@ pub const MSAA4_POSITIONS: [[f64; 2]; 4] = [[0.375, 0.125], [0.875, 0.375], [0.1
 
 /// The exact rays of a packet: Embree casts their f32 directions, and a filter gets only those
 /// and the lane (the ray id), so the queries carry these to the filters
-/// ([`crate::geometry::FilterContext`]).
+/// ([`crate::filters::FilterContext`]).
 #[derive(Clone, Copy, Debug)]
 pub struct PacketRays {
     /// Exact view-space direction per lane (what decides visibility: the sample's position).

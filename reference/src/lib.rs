@@ -8,27 +8,31 @@
 //! sampled as the GPU samples them, with the level of detail from the pixel quad's
 //! derivatives. Every frame records what it built and cast ([`Stats`]).
 //!
-//! The crate is organised by concept:
-//! - [`embree`]: the crate's own binding to Embree 4.4;
-//! - [`camera`]: primary rays and sub-pixel samples;
-//! - [`geometry`]: the f64 meshes and the Embree scenes each effect needs;
-//! - the passes, as the realtime renderer has them: `opaque` (pass 1, and the colour of
-//!   passes 1–2), [`halo`] (pass 2, the halo objects and their stencil bits; pass 4, their
-//!   rings), [`glass`] (pass 3, glass surfaces in draw order), `markers` (pass 5), each with its
-//!   pass function, over what they share (`trace`: the packet in flight, one Embree query,
-//!   exact hits);
-//! - `surface`: what a surface shows (materials, maps, unlit textures, glass colour, debug-view
-//!   values);
-//! - [`shading`]: the lighting equation at a hit (`scene::shading` in f64 or f32);
-//! - [`mistakes`]: the catalogue's mistakes as alternative evaluations of the shading and the
-//!   passes (`Settings::mistake`, what `compare explain` renders);
-//! - [`textures`]: GPU-style sampling and texture derivatives;
-//! - [`film`]: how samples are stored, resolved and written, and the frame's buffers;
-//! - [`settings`]: what a render is asked for (settings, outputs, control);
-//! - [`stats`]: the record of a frame;
-//! - [`mod@render`]: the orchestration: bands in parallel, each packet through the passes
-//!   ([`render()`]), with `progress` (the bar, the caller's control) and `primary` (the
-//!   benchmark's floor, [`trace_primary_only`]).
+//! The crate is organised in one-way layers, lowest first (no module imports a module above
+//! it, and no pass imports another: `tests/reference/layers.rs` reads the sources to check):
+//! 1. [`embree`] (the crate's own binding to Embree 4.4), [`settings`] (what a render is asked
+//!    for), [`Error`], [`counts`] (what the passes count), the samples the passes compose, and
+//!    [`camera`] (primary rays and sub-pixel samples);
+//! 2. [`textures`] (GPU-style sampling), [`mesh`] (each object's f64 mesh, exact hits, the
+//!    quad's uv derivatives), [`filters`] (what Embree's filters run: the alpha test, the
+//!    glass candidates, the markers' skip), the mistakes of the meshes and of pass logic
+//!    ([`mistakes::mesh`], [`mistakes::passes`]) and what each entry changes
+//!    ([`mistakes::changes`]);
+//! 3. [`geometry`]: the Embree scenes each effect needs;
+//! 4. `trace`: visibility — the packet in flight, one Embree query (cast, or read from a kept
+//!    contract's log), exact hits, what passes 1 and 2 leave for the others; and [`stats`], the
+//!    record of a frame;
+//! 5. shading: [`mistakes::lighting`] (the lighting equation's mistakes), [`shading`] (the
+//!    lighting equation at a hit, `scene::shading` in f64 or f32), `surface` (what a surface
+//!    shows: materials, maps, unlit textures, glass colour, debug-view values);
+//! 6. [`passes`]: each pass's visibility and what it composes — `opaque` (pass 1, and the colour
+//!    of passes 1–2), [`passes::halo`] (passes 2 and 4), [`passes::glass`] (pass 3), `markers`
+//!    (pass 5);
+//! 7. [`film`]: how samples are stored, resolved and written, and the frame's buffers;
+//! 8. [`mod@render`]: the orchestration — bands in parallel, each packet through the passes
+//!    ([`render()`]), a contract kept for its hypotheses ([`Contract`]), with `progress` (the
+//!    bar, the caller's control) — and `primary` (the benchmark's floor,
+//!    [`trace_primary_only`]).
 //!
 //! ```no_run
 //! let scene = scene::load(std::path::Path::new("assets/scenes/stencil.toml"))?;
@@ -39,17 +43,19 @@
 #![deny(missing_docs)]
 
 pub mod camera;
+pub mod counts;
 pub mod embree;
+mod error;
 pub mod film;
+pub mod filters;
 pub mod geometry;
-pub mod glass;
-pub mod halo;
-mod markers;
+pub mod mesh;
 pub mod mistakes;
-mod opaque;
+pub mod passes;
 mod primary;
 mod progress;
 pub mod render;
+mod sample;
 pub mod settings;
 pub mod shading;
 pub mod stats;
@@ -57,13 +63,13 @@ mod surface;
 pub mod textures;
 mod trace;
 
+pub use error::{Error, InternalError, WriteReason};
 pub use film::Frame;
 pub use primary::{trace_primary_only, PrimaryTiming};
 pub use render::{render, render_contract, render_reusing, Contract};
 pub use settings::{Control, Outputs, Settings, SettingsError};
 pub use stats::Stats;
 
-use std::path::PathBuf;
 
 /// Rays per packet: a 4×4 block of pixels, cast with `rtcIntersect16`.
 pub const PACKET: usize = 16;
@@ -94,66 +100,3 @@ impl Precision {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("expected f32 or f64, got {0:?}")]
 pub struct ParsePrecisionError(pub String);
-
-/// Why a frame could not be rendered or written.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    /// Embree refused something (device, scene, geometry).
-    #[error(transparent)]
-    Embree(#[from] embree::Error),
-    /// A setting is out of range.
-    #[error("invalid render settings: {0}")]
-    Settings(settings::SettingsError),
-    /// The worker pool could not start.
-    #[error("cannot start {threads} render threads: {reason}")]
-    Threads {
-        /// Threads asked for.
-        threads: usize,
-        /// Why not (rayon's error, told in this message).
-        reason: rayon::ThreadPoolBuildError,
-    },
-    /// An output could not be written.
-    #[error("cannot write {}: {reason}", path.display())]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// Why not.
-        reason: WriteReason,
-    },
-    /// The render was cancelled through its [`Control`].
-    #[error("the render was cancelled")]
-    Cancelled,
-    /// A broken invariant (a bug in the reference).
-    #[error("internal error: {0}")]
-    Internal(InternalError),
-}
-
-/// Why an output could not be written.
-#[derive(Debug, thiserror::Error)]
-pub enum WriteReason {
-    /// Encoding or the file itself (the project's one PNG/EXR writer, `scene::output`).
-    #[error(transparent)]
-    Output(#[from] scene::output::WriteError),
-    /// The frame was rendered without what this output needs.
-    #[error("the frame was rendered without {what} (Settings::outputs.{field} was false)")]
-    NotComputed {
-        /// What is missing ("its HDR track").
-        what: &'static str,
-        /// The [`Outputs`] field that was false.
-        field: &'static str,
-    },
-}
-
-/// A broken invariant: what the reference found that it never should.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[non_exhaustive]
-pub enum InternalError {
-    /// Embree numbered a scene's geometries otherwise than in the order they were added.
-    #[error("Embree gave geometry id {got}, expected {expected}")]
-    GeometryId {
-        /// The id Embree returned.
-        got: u32,
-        /// The number of geometries added before it.
-        expected: usize,
-    },
-}

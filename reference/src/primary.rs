@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use scene::{Scene, View};
 
 use crate::embree::RayHit16;
-use crate::geometry::FilterContext;
+use crate::filters::FilterContext;
 use crate::render::{in_pool, prepare};
 use crate::settings::{Outputs, Settings};
 use crate::{Error, PACKET};
@@ -31,7 +31,7 @@ pub fn trace_primary_only(scene: &Scene, settings: &Settings) -> Result<PrimaryT
     in_pool(settings.threads, || {
         let prepared = prepare(scene, settings.precision, settings.mistakes)?;
         let Some(op) = &prepared.geometry.opaque else { return Ok(PrimaryTiming { rays: 0, seconds: 0.0 }) };
-        let tracer = prepared.tracer(scene, View::Color, Outputs::COLOR, 1);
+        let (tracer, _) = prepared.tracer(scene, View::Color, Outputs::COLOR, 1);
         let [w, h] = scene.size;
         let start = Instant::now();
         let rays: u64 = (0..h.div_ceil(4))

@@ -21,18 +21,24 @@ use rayon::prelude::*;
 
 use scene::{view, Effects, Scene, View};
 
-use crate::camera::{sample_offsets, RayCamera, MSAA4_POSITIONS};
-use crate::film::{quantize, BandOut, Buffers, Color, Frame, Sample};
-use crate::geometry::{self, FrameGeometry};
 use std::sync::Arc;
+
+use crate::camera::{sample_offsets, RayCamera, MSAA4_POSITIONS};
+use crate::counts::BandStats;
+use crate::film::{BandOut, Buffers, Frame};
+use crate::geometry::{self, FrameGeometry};
+use crate::mistakes::changes::Changes;
+use crate::mistakes::mesh::alpha_threshold;
+use crate::mistakes::passes::PassMistakes;
+use crate::passes::{glass, halo, markers, opaque};
 use crate::progress::Progress;
+use crate::sample::{quantize, Color, Sample};
 use crate::settings::{Outputs, Settings};
 use crate::shading::{LitShader, Shader};
-use crate::stats::{BandStats, Plan, Seconds, Stats, StatsSettings};
+use crate::stats::{Plan, Seconds, Stats, StatsSettings};
 use crate::surface::{ObjectMaterial, Surfaces};
 use crate::trace::{Logging, QueryLog, Scratch, Tracer};
-use crate::mistakes::{self, Changes, PassMistakes};
-use crate::{glass, halo, markers, opaque, Error, Precision, PACKET};
+use crate::{Error, Precision, PACKET};
 use scene::mutants::Mutants;
 
 /// Runs `f` on a pool of `threads` workers (rayon's global pool for `None`).
@@ -106,20 +112,20 @@ fn prepare_with(scene: &Scene, precision: Precision, mistake: Mutants, effects: 
         }
         _ => None,
     };
-    Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: mistakes::alpha_threshold(mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) }
+    Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: alpha_threshold(mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) }
 }
 
 impl Prepared {
     /// The tracer of this frame of `scene`, for `view`, `outputs` and `msaa` (4: samples
     /// shaded at their pixel's centre).
-    pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs, msaa: u32) -> Tracer<'a> {
+    pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs, msaa: u32) -> (Tracer<'a>, Surfaces<'a>) {
         let mut surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view, self.alpha_threshold);
         surfaces.markers_lit = self.markers_lit;
-        let mut t = Tracer::new(scene, &self.effects, &self.geometry, surfaces, outputs.layers || view == View::Normals, self.mistakes);
+        let mut t = Tracer::new(scene, &self.effects, &self.geometry, outputs.layers || view == View::Normals, self.mistakes);
         t.keep_specular = outputs.specular && view == View::Color;
         t.shade_at_centre = msaa == 4;
         t.alpha_threshold = self.alpha_threshold;
-        t
+        (t, surfaces)
     }
 }
 
@@ -127,7 +133,7 @@ impl Prepared {
 /// inside the frame; the others are left as they were): the contract's passes in order.
 ///
 /// Returns what the packet's samples depended on ([`TOUCHED_LIT`], [`TOUCHED_MARKER`]).
-fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) -> u8 {
+fn trace_packet(t: &Tracer, surfaces: &Surfaces, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) -> u8 {
     let pk = t.packet(bx, by, offset);
     scratch.context.rays = pk.rays;
     let pass1 = opaque::pass(t, &pk, st, scratch);
@@ -136,28 +142,28 @@ fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandSta
     if pass1.markers.iter().any(Option::is_some) {
         touched |= TOUCHED_MARKER;
     }
-    if ds.owner.iter().flatten().any(|h| matches!(t.surfaces.materials[h.g.object], ObjectMaterial::Lit { .. })) {
+    if ds.owner.iter().flatten().any(|h| matches!(surfaces.materials[h.g.object], ObjectMaterial::Lit { .. })) {
         touched |= TOUCHED_LIT;
     }
     // Shading of passes 1–3 (timed only where there is something to shade).
     let start = (ds.owner.iter().any(Option::is_some) || t.geometry.glass.is_some()).then(Instant::now);
-    opaque::color(t, &pk, &ds, st, out, &mut scratch.shaded);
+    opaque::color(t, surfaces, &pk, &ds, st, out, &mut scratch.shaded);
     // (The `halos-before-glass` mistake draws pass 4 before pass 3, so the glass tints them.)
     if t.mistakes.halos_before_glass {
         halo::rings(t, &pk, &ds, st, scratch, out);
     }
-    glass::pass(t, &pk, &mut ds, st, scratch, out);
+    glass::pass(t, surfaces, &pk, &mut ds, st, scratch, out);
     if let Some(start) = start {
         st.shading_time += start.elapsed();
     }
     if !t.mistakes.halos_before_glass {
         halo::rings(t, &pk, &ds, st, scratch, out);
     }
-    markers::pass(t, &pk, &pass1.markers, &mut ds, st, out);
+    markers::pass(t, surfaces, &pk, &pass1.markers, &mut ds, st, out);
 
     // A debug view replaces the colour: the stencil bits after pass 2, or what it shows of the
     // depth owner.
-    let view = t.surfaces.view;
+    let view = surfaces.view;
     if view != View::Color {
         let rays = &pk.rays;
         for (lane, s) in out.iter_mut().enumerate() {
@@ -167,7 +173,7 @@ fn trace_packet(t: &Tracer, bx: u32, by: u32, offset: [f64; 2], st: &mut BandSta
             s.color = if view == View::Stencil {
                 Color::opaque(view::stencil_color(ds.stencil[lane]))
             } else {
-                t.surfaces.view_color(s, ds.owner[lane].as_ref(), rays.view_dirs[lane], rays.pixels[lane], rays.centred, st)
+                surfaces.view_color(s, ds.owner[lane].as_ref(), rays.view_dirs[lane], rays.pixels[lane], rays.centred, st)
             };
         }
     }
@@ -196,7 +202,7 @@ struct Reuse<'c> {
 /// returned), or read from the contract's log. Returns the band's stats, per block what its
 /// samples depended on (`TOUCHED_*`), and the log.
 #[allow(clippy::too_many_arguments)]
-fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], centre: Option<usize>, centre_outputs: bool, reuse: Option<&Reuse>, logging: Logging) -> (BandStats, Vec<u8>, Option<QueryLog>) {
+fn trace_band(t: &Tracer, surfaces: &Surfaces, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], centre: Option<usize>, centre_outputs: bool, reuse: Option<&Reuse>, logging: Logging) -> (BandStats, Vec<u8>, Option<QueryLog>) {
     let mut st = BandStats::default();
     let mut scratch = Scratch::new(logging);
     scratch.context.alpha_threshold = t.alpha_threshold;
@@ -236,13 +242,13 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
         if single {
             // One sample, the pixel centre: its colours are the pixel's as they are.
             scratch.begin_packet(block * per_block);
-            *touched |= trace_packet(t, bx, by, offsets[0], &mut st, &mut scratch, &mut centre_samples);
+            *touched |= trace_packet(t, surfaces, bx, by, offsets[0], &mut st, &mut scratch, &mut centre_samples);
         } else {
             (hdr, ldr) = ([[0.0; 3]; PACKET], [[0.0; 3]; PACKET]);
             for (i, off) in offsets.iter().enumerate() {
                 let into = if centre == Some(i) { &mut centre_samples } else { &mut samples };
                 scratch.begin_packet(block * per_block + i);
-                *touched |= trace_packet(t, bx, by, *off, &mut st, &mut scratch, into);
+                *touched |= trace_packet(t, surfaces, bx, by, *off, &mut st, &mut scratch, into);
                 for lane in 0..PACKET {
                     let c = into[lane].color;
                     for k in 0..3 {
@@ -255,7 +261,7 @@ fn trace_band(t: &Tracer, band: usize, out: &mut BandOut, offsets: &[[f64; 2]], 
             // needs no centre sample.
             if centre.is_none() && centre_outputs {
                 scratch.begin_packet(block * per_block + offsets.len());
-                *touched |= trace_packet(t, bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
+                *touched |= trace_packet(t, surfaces, bx, by, [0.5, 0.5], &mut st, &mut scratch, &mut centre_samples);
             }
         }
         if scratch.context.textures.get().alpha_tests > alpha_tests {
@@ -321,7 +327,7 @@ fn render_prepared(scene: &Scene, settings: &Settings, previous: Option<Frame>, 
     // The pixel-centre sample is one of the grid's for odd N; for even N and MSAA it is traced
     // apart (it gives the masks).
     let centre = (!msaa && n % 2 == 1).then_some(((n / 2) * n + n / 2) as usize);
-    let tracer = prepared.tracer(scene, settings.view, settings.outputs, settings.msaa);
+    let (tracer, surfaces) = prepared.tracer(scene, settings.view, settings.outputs, settings.msaa);
     let n_px = (w * h) as usize;
     let bands = h.div_ceil(4) as u64;
     let progress = Progress::start(settings, &scene.name, bands);
@@ -345,7 +351,7 @@ fn render_prepared(scene: &Scene, settings: &Settings, previous: Option<Frame>, 
                 Logs::Record => Logging::Record(QueryLog::new(slots)),
                 Logs::Replay { logs, alpha } => Logging::Replay { log: &logs[band], alpha },
             };
-            let r = trace_band(&tracer, band, &mut out, &offsets, centre, outputs.layers || outputs.masks || outputs.specular, reuse, logging);
+            let r = trace_band(&tracer, &surfaces, band, &mut out, &offsets, centre, outputs.layers || outputs.masks || outputs.specular, reuse, logging);
             progress.band_done();
             r
         })

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use scene::View;
 
-use crate::{Error, Precision};
+use crate::Precision;
 
 /// How to render.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,7 +88,7 @@ impl Default for Outputs {
 }
 
 /// Shared between a render and whoever waits for it: a cancel flag, checked before each band
-/// (a cancelled [`render`](crate::render()) returns [`Error::Cancelled`]), and the bands done
+/// (a cancelled [`render`](crate::render()) returns [`crate::Error::Cancelled`]), and the bands done
 /// so far.
 #[derive(Clone, Debug, Default)]
 pub struct Control {
@@ -150,27 +150,27 @@ impl Default for Settings {
 
 impl Settings {
     /// Refuses settings out of range (before anything is built).
-    pub(crate) fn validate(&self) -> Result<(), Error> {
+    pub(crate) fn validate(&self) -> Result<(), SettingsError> {
         if !(1..=16).contains(&self.spp) {
-            return Err(Error::Settings(SettingsError::Spp(self.spp)));
+            return Err(SettingsError::Spp(self.spp));
         }
         if self.msaa != 1 && self.msaa != 4 {
-            return Err(Error::Settings(SettingsError::Msaa(self.msaa)));
+            return Err(SettingsError::Msaa(self.msaa));
         }
         if self.msaa == 4 && self.spp != 1 {
-            return Err(Error::Settings(SettingsError::MsaaAndSpp(self.spp)));
+            return Err(SettingsError::MsaaAndSpp(self.spp));
         }
         if self.view != View::Color && (self.spp != 1 || self.msaa != 1) {
-            return Err(Error::Settings(SettingsError::SingleSampleView { view: self.view, spp: self.spp }));
+            return Err(SettingsError::SingleSampleView { view: self.view, spp: self.spp });
         }
         if self.threads == Some(0) {
-            return Err(Error::Settings(SettingsError::NoThreads));
+            return Err(SettingsError::NoThreads);
         }
         Ok(())
     }
 }
 
-/// Settings out of range ([`Error::Settings`]).
+/// Settings out of range ([`crate::Error::Settings`]).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SettingsError {

@@ -20,40 +20,11 @@ use scene::shading::{
 };
 use scene::{Lighting, Real, Scene, Shading, SpotModel, View, V3};
 
-use crate::geometry::{FrameGeometry, ObjectGeometry};
-use crate::mistakes;
+pub use crate::counts::ShadingCounts;
+use crate::geometry::FrameGeometry;
+use crate::mesh::ObjectGeometry;
+use crate::mistakes::lighting as mistakes;
 use scene::mutants::Mutants;
-
-/// Counts of lighting-equation evaluations.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub struct ShadingCounts {
-    /// `light_components` calls per hit (Phong).
-    pub lit_evaluations: u64,
-    /// `light_components` calls per vertex (Gouraud cache).
-    pub gouraud_vertices: u64,
-    /// `light_components` calls per face (Flat cache).
-    pub flat_faces: u64,
-    /// Spot factors evaluated (lights × evaluations, only with a spot model on).
-    pub spot_evaluations: u64,
-    /// Texture lookups (maps, unlit textures, glass, alpha tests).
-    pub texture_samples: u64,
-    /// Alpha tests run inside Embree filters.
-    pub alpha_tests: u64,
-}
-
-impl std::ops::Add for ShadingCounts {
-    type Output = Self;
-    fn add(self, o: Self) -> Self {
-        Self {
-            lit_evaluations: self.lit_evaluations + o.lit_evaluations,
-            gouraud_vertices: self.gouraud_vertices + o.gouraud_vertices,
-            flat_faces: self.flat_faces + o.flat_faces,
-            spot_evaluations: self.spot_evaluations + o.spot_evaluations,
-            texture_samples: self.texture_samples + o.texture_samples,
-            alpha_tests: self.alpha_tests + o.alpha_tests,
-        }
-    }
-}
 
 /// The map factors at a hit: the diffuse map's rgb and the specular map's red (1 without).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,12 +60,6 @@ pub struct LitShader<T: Real> {
     /// Per object, the vertex normals the mistake interpolates instead of the contract's
     /// `view_normals` (empty: the contract's).
     normals: Vec<Vec<DVec3>>,
-}
-
-/// `scene::shading::safe_normalize` of an f64 vector (the zero vector for a degenerate one).
-#[inline]
-pub(crate) fn safe_unit(v: DVec3) -> DVec3 {
-    DVec3::from(safe_normalize(V3::<f64>::from_f64(v.to_array())).to_f64())
 }
 
 #[inline]

@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use scene::{Effects, Shading, SpotModel};
 
+pub use crate::counts::{RayCounts, ShadingCounts};
 use crate::geometry::PlannedScene;
-use crate::shading::ShadingCounts;
 use crate::Precision;
 
 /// Everything recorded about one frame.
@@ -69,41 +69,6 @@ pub struct StatsSettings {
     pub outputs: crate::Outputs,
 }
 
-/// Rays (and ray-like plane intersections) cast, per effect.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct RayCounts {
-    /// Camera rays into the opaque scene (pass 1 and light markers).
-    pub primary: u64,
-    /// Re-cast camera rays that skip light markers, to find the pass-1 hit behind one.
-    pub marker_recast: u64,
-    /// Camera rays into halo objects' scenes (pass 2).
-    pub halo_objects: u64,
-    /// Camera rays into the glass scene (pass 3).
-    pub glass: u64,
-    /// Camera rays into inflated halo meshes (pass 4).
-    pub halos: u64,
-    /// Neighbour-pixel rays intersected with a triangle's plane for texture derivatives.
-    pub texture_derivative: u64,
-    /// Of the camera rays above, those read from the contract's log instead of cast (a
-    /// hypothesis rendered from a kept contract, `crate::Contract`).
-    pub replayed: u64,
-}
-
-impl std::ops::Add for RayCounts {
-    type Output = Self;
-    fn add(self, o: Self) -> Self {
-        Self {
-            primary: self.primary + o.primary,
-            marker_recast: self.marker_recast + o.marker_recast,
-            halo_objects: self.halo_objects + o.halo_objects,
-            glass: self.glass + o.glass,
-            halos: self.halos + o.halos,
-            texture_derivative: self.texture_derivative + o.texture_derivative,
-            replayed: self.replayed + o.replayed,
-        }
-    }
-}
-
 /// Seconds per stage.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Seconds {
@@ -117,17 +82,3 @@ pub struct Seconds {
     pub write: f64,
 }
 
-/// What one band of rows adds to the stats (summed over the bands when the frame is done).
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct BandStats {
-    pub(crate) rays: RayCounts,
-    pub(crate) shading: ShadingCounts,
-    pub(crate) shading_time: std::time::Duration,
-}
-
-impl std::ops::Add for BandStats {
-    type Output = Self;
-    fn add(self, o: Self) -> Self {
-        Self { rays: self.rays + o.rays, shading: self.shading + o.shading, shading_time: self.shading_time + o.shading_time }
-    }
-}

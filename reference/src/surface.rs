@@ -13,10 +13,11 @@ use glam::DVec3;
 use scene::{view, Scene, Texture, View};
 
 use crate::camera::RayCamera;
-use crate::film::{Color, Sample};
+use crate::counts::BandStats;
+use crate::mesh::{safe_unit, uv_derivatives};
+use crate::sample::{Color, Sample};
 use crate::shading::{Maps, Shader, SurfacePoint};
-use crate::stats::BandStats;
-use crate::textures::{lod, sample, uv_derivatives};
+use crate::textures::{lod, sample};
 use crate::trace::Hit;
 
 /// How an object is coloured: the scene's own rule (`scene::Scene::surface_of`), resolved once
@@ -107,7 +108,7 @@ impl<'a> Surfaces<'a> {
         } else {
             h.g.interpolated_normal(h.tri, h.b)
         };
-        crate::shading::safe_unit(n)
+        safe_unit(n)
     }
 
     /// What a surface view (`View::is_surface`) shows of sample `s`, whose depth owner is `h`.

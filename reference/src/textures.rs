@@ -26,27 +26,10 @@
 //! them to a few bits of sub-texel precision), the exact `log2` (no LOD approximation or
 //! quantization), fine rather than coarse derivatives, and no anisotropic filtering.
 
-use glam::DVec3;
-use std::sync::Arc;
-
 use scene::texture::{Filter, Mipmaps, Wrap};
 use scene::{Image, Texture};
 
-use crate::camera::RayCamera;
-use crate::embree::FilterHit;
-use crate::geometry::{FilterContext, ObjectGeometry, LANE_MASK};
-
-/// Texture work counted by the alpha tests in Embree's filters (kept in the query's
-/// [`FilterContext`], added to the band's stats).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct TextureCounters {
-    /// Neighbour-pixel rays intersected with a triangle's plane for derivatives.
-    pub derivative_rays: u64,
-    /// Alpha tests run by Embree filters.
-    pub alpha_tests: u64,
-    /// Filtered texture lookups (trilinear or bilinear).
-    pub samples: u64,
-}
+pub use crate::counts::TextureCounters;
 
 /// Texel `(x, y)` of `level` with repeat addressing, as `texel / 255`.
 #[inline]
@@ -192,74 +175,3 @@ pub fn sample(texture: &Texture, uv: [f64; 2], lod: f64) -> [f64; 4] {
     }
 }
 
-/// The uv of triangle `tri` of `g` where the view ray `dir` meets its plane.
-#[inline]
-fn plane_uv(g: &ObjectGeometry, tri: usize, dir: DVec3) -> [f64; 2] {
-    g.uv_planes[tri].at(dir)
-}
-
-/// `(ddx, ddy)` of triangle `tri`'s uv at pixel `pixel`, as the pixel's 2×2 quad computes them
-/// (fine derivatives; see the module docs). `own`: the uv at the pixel's centre when the caller
-/// has it already (a sample at the centre), else it is computed.
-pub fn uv_derivatives(camera: &RayCamera, g: &ObjectGeometry, tri: usize, pixel: [u32; 2], own: Option<[f64; 2]>) -> ([f64; 2], [f64; 2]) {
-    let (x, y) = (pixel[0] as i64, pixel[1] as i64);
-    let (x0, y0) = (x & !1, y & !1);
-    let at = |i: i64, j: i64| plane_uv(g, tri, camera.pixel_center_direction(i, j));
-    let own = own.unwrap_or_else(|| at(x, y));
-    let (left, right) = if x == x0 { (own, at(x0 + 1, y)) } else { (at(x0, y), own) };
-    let (top, bottom) = if y == y0 { (own, at(x, y0 + 1)) } else { (at(x, y0), own) };
-    ([right[0] - left[0], right[1] - left[1]], [bottom[0] - top[0], bottom[1] - top[1]])
-}
-
-/// The alpha test of one textured object, run by its Embree filter on every candidate hit.
-pub struct AlphaTest {
-    /// The frame's camera (for the neighbour pixels' rays).
-    pub camera: RayCamera,
-    /// The object's f64 mesh.
-    pub geometry: Arc<ObjectGeometry>,
-    /// Embree primitive id → triangle index.
-    pub triangles: Arc<Vec<u32>>,
-    /// The scene's textures.
-    pub textures: Arc<[Texture]>,
-    /// Which texture carries the alpha.
-    pub texture: usize,
-    /// Factor on the texture's alpha (the unlit colour's alpha; 1 for diffuse maps).
-    pub scale: f64,
-}
-
-impl AlphaTest {
-    /// The alpha at the point where view ray `dir` (of pixel `pixel`; `centred`: through its
-    /// centre) meets triangle `tri`.
-    pub fn alpha(&self, camera: &RayCamera, tri: usize, dir: DVec3, pixel: [u32; 2], centred: bool) -> f64 {
-        let g = &self.geometry;
-        let uv = plane_uv(g, tri, dir);
-        let tex = &self.textures[self.texture];
-        if !tex.sampler.uses_lod() {
-            return sample(tex, uv, 0.0)[3] * self.scale;
-        }
-        let (ddx, ddy) = uv_derivatives(camera, g, tri, pixel, centred.then_some(uv));
-        sample(tex, uv, lod(tex, ddx, ddy))[3] * self.scale
-    }
-
-    /// Embree filter body: accept the candidate unless its alpha is below the query's threshold
-    /// ([`FilterContext::alpha_threshold`]: the contract's 0.3, `ALPHA_DISCARD_THRESHOLD`, or a
-    /// mistake's; none: accept every candidate, untested). The exact f64 ray of the candidate's
-    /// lane comes from the query's context, which also counts the work.
-    pub fn accepts_candidate(&self, c: &FilterHit, context: &FilterContext) -> bool {
-        let Some(threshold) = context.alpha_threshold else { return true };
-        let tri = self.triangles[c.prim_id as usize] as usize;
-        let mut work = context.textures.get();
-        // One alpha test: one lookup, with the quad's two derivative rays.
-        work.alpha_tests += 1;
-        work.samples += 1;
-        if self.textures[self.texture].sampler.uses_lod() {
-            work.derivative_rays += 2;
-        }
-        context.textures.set(work);
-        let p = &context.rays;
-        let lane = (c.ray_id & LANE_MASK) as usize;
-        // With MSAA the fragment's alpha is its pixel centre's: a discard drops every sample
-        // its primitive covers.
-        self.alpha(&self.camera, tri, p.shade_dirs[lane], p.pixels[lane], p.centred) >= threshold
-    }
-}

@@ -1,4 +1,4 @@
-//! What every pass shares: the [`Tracer`] (the frame's geometry, surfaces and camera limits), the
+//! What every pass shares: the [`Tracer`] (the frame's geometry and camera limits), the
 //! [`Packet`] in flight (a 4×4 block of samples: its valid lanes, f32 directions for Embree and
 //! exact f64 rays), one query of an Embree scene for a packet ([`Tracer::query`]), each hit
 //! recomputed exactly ([`Hit`]), and what passes 1 and 2 leave for the others
@@ -13,13 +13,13 @@ use glam::DVec3;
 use scene::{Effects, Scene};
 
 use crate::camera::{PacketRays, RayCamera};
+use crate::counts::TextureCounters;
 use crate::embree::{self, RayHit16};
-use crate::film::Color;
-use crate::geometry::{FilterContext, FrameGeometry, GeomInfo, ObjectGeometry, TracedScene};
-use crate::textures::TextureCounters;
-use crate::glass::{Candidate, GlassHit};
-use crate::mistakes::PassMistakes;
-use crate::surface::Surfaces;
+use crate::filters::{Candidate, FilterContext};
+use crate::geometry::{FrameGeometry, GeomInfo, TracedScene};
+use crate::mesh::ObjectGeometry;
+use crate::mistakes::passes::PassMistakes;
+use crate::sample::Color;
 use crate::PACKET;
 
 /// A hit recomputed exactly: triangle `tri` of `g` at view depth `t`, barycentrics `b`.
@@ -199,7 +199,6 @@ pub(crate) struct Tracer<'a> {
     pub(crate) scene: &'a Scene,
     pub(crate) effects: &'a Effects,
     pub(crate) geometry: &'a FrameGeometry,
-    pub(crate) surfaces: Surfaces<'a>,
     eye: [f32; 3],
     near: f32,
     /// `far` as an f32 `tfar` (rounded up).
@@ -229,15 +228,14 @@ pub(crate) fn f32_up(v: f64) -> f32 {
 }
 
 impl<'a> Tracer<'a> {
-    /// The tracer of `scene`'s frame: its effects, geometry and surfaces.
-    pub(crate) fn new(scene: &'a Scene, effects: &'a Effects, geometry: &'a FrameGeometry, surfaces: Surfaces<'a>, keep_normal: bool, mistakes: PassMistakes) -> Self {
+    /// The tracer of `scene`'s frame: its effects and geometry.
+    pub(crate) fn new(scene: &'a Scene, effects: &'a Effects, geometry: &'a FrameGeometry, keep_normal: bool, mistakes: PassMistakes) -> Self {
         let cam = &geometry.camera;
         let c = scene.clear_color;
         Self {
             scene,
             effects,
             geometry,
-            surfaces,
             eye: cam.eye.as_vec3().to_array(),
             near: cam.near as f32,
             far: f32_up(cam.far),
@@ -372,5 +370,63 @@ impl<'a> Tracer<'a> {
                 Hit { g, tri, t: h.t as f64, b: [1.0 - u - v, u, v] }
             }
         }
+    }
+}
+
+/// One glass surface on a ray, recomputed exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlassHit {
+    /// Embree geometry id: draw order of the object.
+    pub geom: u32,
+    /// Triangle index within the object's mesh.
+    pub tri: u32,
+    /// Its three vertex indices (to recognise edge neighbours).
+    pub vertices: [u32; 3],
+    /// View depth.
+    pub t: f64,
+    /// Barycentrics.
+    pub b: [f64; 3],
+}
+
+/// Sorts one ray's glass hits into draw order and drops the second of two edge-adjacent
+/// triangles of one object hit at the same depth (see the module docs).
+pub fn into_draw_order(hits: &mut Vec<GlassHit>) {
+    hits.sort_by_key(|h| (h.geom, h.tri));
+    let mut kept: Vec<GlassHit> = Vec::with_capacity(hits.len());
+    for h in hits.drain(..) {
+        let duplicate = kept.iter().any(|k| {
+            k.geom == h.geom
+                && (k.t - h.t).abs() <= 1e-9 * h.t.abs().max(k.t.abs())
+                && k.vertices.iter().filter(|v| h.vertices.contains(v)).count() >= 2
+        });
+        if !duplicate {
+            kept.push(h);
+        }
+    }
+    *hits = kept;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hit(geom: u32, tri: u32, vertices: [u32; 3], t: f64) -> GlassHit {
+        GlassHit { geom, tri, vertices, t, b: [1.0 / 3.0; 3] }
+    }
+
+    #[test]
+    fn glass_draw_order_is_object_then_triangle_not_depth() {
+        let mut v = vec![hit(1, 0, [0, 1, 2], 1.0), hit(0, 5, [0, 1, 2], 9.0), hit(0, 2, [3, 4, 5], 3.0)];
+        into_draw_order(&mut v);
+        let order: Vec<_> = v.iter().map(|h| (h.geom, h.tri)).collect();
+        assert_eq!(order, vec![(0, 2), (0, 5), (1, 0)]);
+    }
+
+    #[test]
+    fn glass_shared_edge_hit_composites_once() {
+        let mut v = vec![hit(0, 1, [0, 2, 3], 4.0), hit(0, 0, [0, 1, 2], 4.0), hit(1, 0, [0, 2, 3], 4.0)];
+        into_draw_order(&mut v);
+        let order: Vec<_> = v.iter().map(|h| (h.geom, h.tri)).collect();
+        assert_eq!(order, vec![(0, 0), (1, 0)], "the second triangle of object 0 is the same surface point");
     }
 }

@@ -6,6 +6,7 @@ mod analytic;
 mod msaa;
 mod cli;
 mod contract;
+mod layers;
 mod effects;
 mod finite;
 mod outputs;

@@ -1,22 +1,8 @@
-//! The catalogue's mistakes (`scene::mutants`) as alternative evaluations of the reference's
-//! shading and pass logic: `Settings::mistakes` renders "the contract with mistake M", which
-//! `compare explain` compares with a wrong frame to name the mistake behind it.
-//!
-//! Each mistake is written here as the realtime renderer's injection makes it (the `MUTANT`
-//! branches of its WGSL, or its plan's changed state and draw order), in the reference's terms:
-//!
-//! - **the lighting equation** ([`light_components`], [`shading_lights`], [`combine`]): the
-//!   same sum as `scene::shading::light_components`, with the one term, factor or input the
-//!   mistake changes; without a mistake of the equation, `scene::shading`'s own functions run;
-//! - **the normals and faces** ([`vertex_normals`], [`flat_inputs`]): what Phong, Gouraud and
-//!   Flat are fed;
-//! - **the alpha test** ([`alpha_threshold`]) and **the halo meshes** ([`inflated`]);
-//! - **pass logic** (the passes read [`PassMistakes`]): depth tests, stencil bits, culling,
-//!   blending and draw order.
-//!
-//! Mistakes combine (a [`Mutants`] set: `compare explain` tries pairs). Every mistake of the
-//! catalogue is evaluated (none is left out): the catalogue holds no
-//! mistake that only a rasterizer can make, such as a depth-buffer format.
+//! The mistakes of the lighting equation and its inputs: the same sum as
+//! `scene::shading::light_components` with the one term, factor or input a mistake changes
+//! ([`light_components`], [`shading_lights`], [`combine`]), and what Phong, Gouraud and Flat are
+//! fed ([`vertex_normals`], [`flat_inputs`]). Without a mistake of the equation,
+//! `scene::shading`'s own functions run.
 
 use glam::{DMat4, DVec3};
 
@@ -25,9 +11,9 @@ use scene::shading::{
     blinn_specular, diffuse_factor, flat_face_inputs, phong_specular, reflect, safe_normalize, safe_pow, spot_direct3d_outer, spot_factor, spot_smoothstep,
     Components, ShadingLight, ShadingMaterial, ShadingSettings,
 };
-use scene::{Lighting, Mesh, Real, Shading, SpotModel, V3};
+use scene::{Lighting, Real, Shading, SpotModel, V3};
 
-use crate::shading::safe_unit;
+use crate::mesh::safe_unit;
 
 use scene::mutants::Mutant::*;
 
@@ -180,159 +166,6 @@ pub fn flat_inputs<T: Real>(v: [V3<T>; 3], n0: V3<T>, m: Mutants) -> (V3<T>, V3<
     (p, if m.has(FlatFirstVertexNormal) { safe_normalize(n0) } else { normal })
 }
 
-/// What of a frame an entry of the catalogue changes: the layer it plugs into. A hypothesis
-/// renders again only the pixels whose contract depended on it ([`crate::Contract`]), so every
-/// entry declares it here (the match is exhaustive: a new entry does not compile without).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Changes {
-    /// The shading of lit surfaces: the lighting equation, its inputs, the maps.
-    pub lit: bool,
-    /// The shading of the light markers.
-    pub markers: bool,
-    /// The alpha test's threshold (discards in passes 1 and 2, and the glass's).
-    pub alpha: bool,
-    /// The logic of passes 2 and 4 (depth tests, stencil bits, their order with pass 3).
-    pub halo_passes: bool,
-    /// The halo meshes (the inflated geometry of pass 4).
-    pub halo_meshes: bool,
-    /// The logic of pass 3 (blend, depth writes, order).
-    pub glass: bool,
-    /// The glass's geometry (its culled triangles).
-    pub glass_mesh: bool,
-}
-
-impl Changes {
-    /// What `m` changes.
-    pub fn of(m: scene::mutants::Mutant) -> Changes {
-        let none = Changes::default();
-        match m {
-            NormalizeBeforeRaster | NoNormalMatrix | SpotDirNotNegated | D3dGated | OpenglNoExponent | BlinnHalfUnnormalized | SpecularWithoutNdotl
-            | NoGlobalAmbient | AmbientNotSpotted | SpotFacingGate | Shininess90pct | NoEmission | WorldSpaceLights | SpecularMapIgnored
-            | DiffuseMapOnSpecular | DiffuseMapOnEmission | FlatFirstVertexNormal | FlatVertex0NotCentroid | GouraudOneColour => Changes { lit: true, ..none },
-            MarkersLit => Changes { markers: true, ..none },
-            // The glass's own discard reads the threshold too.
-            AlphaThreshold05 | NoAlphaDiscard => Changes { alpha: true, glass: true, ..none },
-            EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail => Changes { halo_passes: true, ..none },
-            HaloThickness012 | HaloNormalUnnormalized => Changes { halo_meshes: true, ..none },
-            GlassWritesDepth | GlassBlendAdditive | GlassBeforeOpaque => Changes { glass: true, ..none },
-            GlassCullsBack => Changes { glass_mesh: true, ..none },
-        }
-    }
-
-    /// What the set `m` changes: the union of its entries'.
-    pub fn of_set(m: Mutants) -> Changes {
-        scene::mutants::Mutant::ALL.iter().filter(|&&e| m.has(e)).map(|&e| Changes::of(e)).fold(Changes::default(), |a, b| Changes {
-            lit: a.lit | b.lit,
-            markers: a.markers | b.markers,
-            alpha: a.alpha | b.alpha,
-            halo_passes: a.halo_passes | b.halo_passes,
-            halo_meshes: a.halo_meshes | b.halo_meshes,
-            glass: a.glass | b.glass,
-            glass_mesh: a.glass_mesh | b.glass_mesh,
-        })
-    }
-
-    /// Whether the frame's Embree scenes must be built again (a mesh changes).
-    pub fn geometry(&self) -> bool {
-        self.halo_meshes || self.glass_mesh
-    }
-}
-
-/// The highest threshold [`alpha_threshold`] gives (the alpha-threshold mistake's): the frame's
-/// Embree scenes install an alpha test wherever a texture can discard below it, so that one
-/// geometry serves the contract and every mistake (the threshold is the query's).
-pub const HIGHEST_ALPHA_THRESHOLD: f64 = 0.5;
-
-/// The alpha below which a texel is discarded with mistake `m` (`None`: nothing is).
-pub fn alpha_threshold(m: Mutants) -> Option<f64> {
-    if m.has(NoAlphaDiscard) {
-        None
-    } else if m.has(AlphaThreshold05) {
-        Some(0.5)
-    } else {
-        Some(scene::shading::ALPHA_DISCARD_THRESHOLD as f64)
-    }
-}
-
-/// The halo mesh of `mesh` inflated by `thickness` with mistake `m`: along the normal as
-/// stored, or by 1.2 times the thickness (the contract: `Mesh::inflated`).
-pub fn inflated(mesh: &Mesh, thickness: f32, m: Mutants) -> Mesh {
-    let thickness = if m.has(HaloThickness012) { 1.2 * thickness } else { thickness };
-    if !m.has(HaloNormalUnnormalized) {
-        return mesh.inflated(thickness);
-    }
-    let mut out = mesh.clone();
-    for (p, n) in out.positions.iter_mut().zip(&mesh.normals) {
-        for k in 0..3 {
-            p[k] += n[k] * thickness;
-        }
-    }
-    out
-}
-
-/// The mistakes of pass logic, as the passes read them.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct PassMistakes {
-    /// Enemies' halos with depth test always (`enemy-depth-always`).
-    pub enemy_halo_always: bool,
-    /// The ally's halo with depth test less (`ally-depth-less`).
-    pub ally_halo_less: bool,
-    /// The ally's halo object keeps the stencil on depth failure (`ally-no-write-on-depth-fail`).
-    pub ally_keeps_on_depth_fail: bool,
-    /// Every halo object and halo on bit 0 (`one-stencil-bit`).
-    pub one_stencil_bit: bool,
-    /// Halos drawn before the glass (`halos-before-glass`).
-    pub halos_before_glass: bool,
-    /// Glass writes depth (`glass-writes-depth`).
-    pub glass_writes_depth: bool,
-    /// Glass back faces culled (`glass-culls-back`).
-    pub glass_culls_back: bool,
-    /// Glass blended additively (`glass-blend-additive`).
-    pub glass_additive: bool,
-    /// Glass drawn before the opaque objects (`glass-before-opaque`).
-    pub glass_first: bool,
-}
-
-impl PassMistakes {
-    /// The pass logic the mistakes `m` change.
-    pub fn of(m: Mutants) -> Self {
-        PassMistakes {
-            enemy_halo_always: m.has(EnemyDepthAlways),
-            ally_halo_less: m.has(AllyDepthLess),
-            ally_keeps_on_depth_fail: m.has(AllyNoWriteOnDepthFail),
-            one_stencil_bit: m.has(OneStencilBit),
-            halos_before_glass: m.has(HalosBeforeGlass),
-            glass_writes_depth: m.has(GlassWritesDepth),
-            glass_culls_back: m.has(GlassCullsBack),
-            glass_additive: m.has(GlassBlendAdditive),
-            glass_first: m.has(GlassBeforeOpaque),
-        }
-    }
-
-    /// The stencil bit a halo object or halo of bit `bit` uses.
-    pub fn bit(&self, bit: u32) -> u32 {
-        if self.one_stencil_bit {
-            0
-        } else {
-            bit
-        }
-    }
-
-    /// Whether a halo (`ally` or enemy) is depth-tested against the passes-1–2 depth.
-    pub fn halo_depth_tested(&self, ally: bool) -> bool {
-        if ally {
-            self.ally_halo_less
-        } else {
-            !self.enemy_halo_always
-        }
-    }
-
-    /// Whether a halo object sets its bit where it is hidden (replace on depth failure).
-    pub fn marks_hidden(&self, ally: bool) -> bool {
-        ally && !self.ally_keeps_on_depth_fail
-    }
-}
-
 #[cfg(test)]
 mod tests {
     //! Each alternative evaluation against values worked out here from what the mistake does
@@ -427,41 +260,6 @@ mod tests {
         assert!((combine(&c, d, sm, Shading::Phong, one(Mutant::GouraudOneColour)).x - 0.45).abs() < 1e-15, "Gouraud's alone");
     }
 
-    #[test]
-    fn alpha_and_halo_meshes() {
-        assert_eq!(alpha_threshold(Mutants::NONE), Some(0.3f32 as f64));
-        assert_eq!(alpha_threshold(one(Mutant::AlphaThreshold05)), Some(0.5));
-        assert_eq!(alpha_threshold(one(Mutant::NoAlphaDiscard)), None);
-        let (mut mesh, _) = Mesh::parse_obj(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n".as_slice()).unwrap();
-        // Normals as stored may be of any length (a mesh built in code, a loader that does not
-        // normalize).
-        for n in &mut mesh.normals {
-            *n = [0.0, 0.0, 2.0];
-        }
-        let z = |m: Mutants| inflated(&mesh, 0.1, m).positions[0][2];
-        assert!((z(Mutants::NONE) - 0.1).abs() < 1e-7, "along the unit normal");
-        assert!((z(one(Mutant::HaloThickness012)) - 0.12).abs() < 1e-7);
-        assert!((z(one(Mutant::HaloNormalUnnormalized)) - 0.2).abs() < 1e-7, "along the stored normal of length 2");
-    }
 
-    #[test]
-    fn pass_logic() {
-        let none = PassMistakes::of(Mutants::NONE);
-        assert_eq!(none, PassMistakes::default());
-        assert!(none.halo_depth_tested(false) && !none.halo_depth_tested(true) && none.marks_hidden(true) && !none.marks_hidden(false));
-        assert_eq!(none.bit(3), 3);
-        assert!(!PassMistakes::of(one(Mutant::EnemyDepthAlways)).halo_depth_tested(false));
-        assert!(PassMistakes::of(one(Mutant::AllyDepthLess)).halo_depth_tested(true));
-        assert!(!PassMistakes::of(one(Mutant::AllyNoWriteOnDepthFail)).marks_hidden(true));
-        assert_eq!(PassMistakes::of(one(Mutant::OneStencilBit)).bit(3), 0);
-        let both = PassMistakes::of(Mutants::of(&[Mutant::GlassWritesDepth, Mutant::GlassBlendAdditive]));
-        assert!(both.glass_writes_depth && both.glass_additive && !both.glass_first);
-    }
 
-    #[test]
-    fn no_alpha_threshold_is_above_the_highest() {
-        let thresholds: Vec<f64> = Mutant::ALL.iter().filter_map(|&m| alpha_threshold(Mutants::NONE.with(m))).collect();
-        assert!(thresholds.iter().all(|&t| t <= HIGHEST_ALPHA_THRESHOLD), "{thresholds:?}");
-        assert!(thresholds.contains(&HIGHEST_ALPHA_THRESHOLD), "the bound is one of the thresholds, not a guess above them");
-    }
 }

@@ -4,13 +4,14 @@
 
 use glam::DVec3;
 
-use crate::film::{Color, Sample};
-use crate::stats::BandStats;
+use crate::counts::BandStats;
+use crate::sample::{Color, Sample};
+use crate::surface::Surfaces;
 use crate::trace::{DepthStencil, Hit, Packet, Tracer};
 use crate::PACKET;
 
 /// Pass 5 for packet `pk` into `out`: the markers pass 1 found in front of everything.
-pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, markers: &[Option<Hit<'a>>; PACKET], ds: &mut DepthStencil<'a>, st: &mut BandStats, out: &mut [Sample; PACKET]) {
+pub(crate) fn pass<'a>(t: &Tracer<'a>, surfaces: &Surfaces, pk: &Packet, markers: &[Option<Hit<'a>>; PACKET], ds: &mut DepthStencil<'a>, st: &mut BandStats, out: &mut [Sample; PACKET]) {
     let rays = &pk.rays;
     for (lane, m) in markers.iter().enumerate() {
         let Some(m) = m else { continue };
@@ -18,9 +19,9 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, markers: &[Option<Hit<'a>>; 
             ds.owner[lane] = Some(*m);
             let s = &mut out[lane];
             let (at, dir) = m.shaded(rays, lane);
-            s.color = Color::opaque(t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st));
+            s.color = Color::opaque(surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st));
             s.depth = m.t;
-            s.normal = if t.keep_normal { t.surfaces.normal(m) } else { DVec3::ZERO };
+            s.normal = if t.keep_normal { surfaces.normal(m) } else { DVec3::ZERO };
             s.object = m.g.object as u32 + 1;
             // A marker owns the depth now: what the specular view shows of it (nothing).
             s.specular = 0;

@@ -18,9 +18,9 @@
 use scene::model::MAX_HALOS;
 use scene::HaloEffect;
 
-use crate::film::{Color, Sample};
-use crate::mistakes::PassMistakes;
-use crate::stats::BandStats;
+use crate::counts::BandStats;
+use crate::mistakes::passes::PassMistakes;
+use crate::sample::{Color, Sample};
 use crate::trace::{f32_up, DepthStencil, Hit, Packet, Scratch, Tracer};
 use crate::PACKET;
 

@@ -13,11 +13,10 @@
 //! one object hit at the same depth (relative difference ≤ 1e-9), only the first in triangle
 //! order is composited.
 
-use crate::embree::FilterHit;
-use crate::film::Sample;
-use crate::geometry::{FilterContext, LANE_MASK};
-use crate::stats::BandStats;
-use crate::trace::{f32_up, DepthStencil, Hit, Packet, Scratch, Tracer};
+use crate::counts::BandStats;
+use crate::sample::Sample;
+use crate::surface::Surfaces;
+use crate::trace::{f32_up, into_draw_order, DepthStencil, GlassHit, Hit, Packet, Scratch, Tracer};
 use crate::PACKET;
 
 /// Pass 3 for packet `pk` into `out`: every glass surface in front of the passes-1–2 depth,
@@ -28,7 +27,7 @@ use crate::PACKET;
 /// before the opaque objects shows only where no opaque or halo object is hit; glass that
 /// writes depth hides what its later draws and the later passes find behind it (the depth
 /// `ds` leaves for them); additive blending adds instead of mixing.
-pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &mut DepthStencil, st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
+pub(crate) fn pass(t: &Tracer, surfaces: &Surfaces, pk: &Packet, ds: &mut DepthStencil, st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) {
     let mistakes = t.mistakes;
     let Some(gs) = t.geometry.glass.as_ref().filter(|g| pk.meets(g)) else { return };
     let (near, far) = (t.camera().near, t.camera().far);
@@ -85,7 +84,7 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &mut DepthStencil, st: &mut Band
                 Some(c) => c,
                 None => {
                     let (at, dir) = h.shaded(rays, lane);
-                    let c = t.surfaces.glass_color(&at, rays.pixels[lane], rays.centred, st);
+                    let c = surfaces.glass_color(&at, rays.pixels[lane], rays.centred, st);
                     // (Only a colour taken at the centre holds for the pixel's other samples.)
                     if rays.shade_at_centre && dir == rays.shade_dirs[lane] {
                         scratch.glass_shaded[lane].push((gh.geom, gh.tri, c));
@@ -101,80 +100,5 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &mut DepthStencil, st: &mut Band
                 }
             }
         }
-    }
-}
-
-/// A glass candidate recorded by the filter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Candidate {
-    /// Packet lane.
-    pub lane: u32,
-    /// Embree geometry id (object file order within the glass scene).
-    pub geom: u32,
-    /// Embree primitive id.
-    pub prim: u32,
-}
-
-/// The glass scene's filter: records the candidate in the query's context and rejects it.
-pub fn record_candidate(c: &FilterHit, context: &FilterContext) -> bool {
-    context.candidates.borrow_mut().push(Candidate { lane: c.ray_id & LANE_MASK, geom: c.geom_id, prim: c.prim_id });
-    false
-}
-
-/// One glass surface on a ray, recomputed exactly.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GlassHit {
-    /// Embree geometry id: draw order of the object.
-    pub geom: u32,
-    /// Triangle index within the object's mesh.
-    pub tri: u32,
-    /// Its three vertex indices (to recognise edge neighbours).
-    pub vertices: [u32; 3],
-    /// View depth.
-    pub t: f64,
-    /// Barycentrics.
-    pub b: [f64; 3],
-}
-
-/// Sorts one ray's glass hits into draw order and drops the second of two edge-adjacent
-/// triangles of one object hit at the same depth (see the module docs).
-pub fn into_draw_order(hits: &mut Vec<GlassHit>) {
-    hits.sort_by_key(|h| (h.geom, h.tri));
-    let mut kept: Vec<GlassHit> = Vec::with_capacity(hits.len());
-    for h in hits.drain(..) {
-        let duplicate = kept.iter().any(|k| {
-            k.geom == h.geom
-                && (k.t - h.t).abs() <= 1e-9 * h.t.abs().max(k.t.abs())
-                && k.vertices.iter().filter(|v| h.vertices.contains(v)).count() >= 2
-        });
-        if !duplicate {
-            kept.push(h);
-        }
-    }
-    *hits = kept;
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn hit(geom: u32, tri: u32, vertices: [u32; 3], t: f64) -> GlassHit {
-        GlassHit { geom, tri, vertices, t, b: [1.0 / 3.0; 3] }
-    }
-
-    #[test]
-    fn glass_draw_order_is_object_then_triangle_not_depth() {
-        let mut v = vec![hit(1, 0, [0, 1, 2], 1.0), hit(0, 5, [0, 1, 2], 9.0), hit(0, 2, [3, 4, 5], 3.0)];
-        into_draw_order(&mut v);
-        let order: Vec<_> = v.iter().map(|h| (h.geom, h.tri)).collect();
-        assert_eq!(order, vec![(0, 2), (0, 5), (1, 0)]);
-    }
-
-    #[test]
-    fn glass_shared_edge_hit_composites_once() {
-        let mut v = vec![hit(0, 1, [0, 2, 3], 4.0), hit(0, 0, [0, 1, 2], 4.0), hit(1, 0, [0, 2, 3], 4.0)];
-        into_draw_order(&mut v);
-        let order: Vec<_> = v.iter().map(|h| (h.geom, h.tri)).collect();
-        assert_eq!(order, vec![(0, 0), (1, 0)], "the second triangle of object 0 is the same surface point");
     }
 }

@@ -8,9 +8,10 @@
 
 use glam::DVec3;
 
-use crate::film::{Color, Sample};
-use crate::geometry::SKIP_MARKERS;
-use crate::stats::BandStats;
+use crate::counts::BandStats;
+use crate::filters::SKIP_MARKERS;
+use crate::sample::{Color, Sample};
+use crate::surface::Surfaces;
 use crate::trace::{DepthStencil, Hit, Packet, Scratch, Shaded, Tracer};
 use crate::PACKET;
 
@@ -61,7 +62,7 @@ pub(crate) fn pass<'a>(t: &Tracer<'a>, pk: &Packet, st: &mut BandStats, scratch:
 /// The colour of passes 1–2 into `out`: each valid lane's depth owner shaded, or the clear
 /// colour where nothing was hit. Under MSAA a lane whose owner is the triangle `shaded` holds
 /// for it (shaded at the same pixel centre by an earlier sample) takes that colour.
-pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, out: &mut [Sample; PACKET], shaded: &mut [Shaded; PACKET]) {
+pub(crate) fn color(t: &Tracer, surfaces: &Surfaces, pk: &Packet, ds: &DepthStencil, st: &mut BandStats, out: &mut [Sample; PACKET], shaded: &mut [Shaded; PACKET]) {
     let rays = &pk.rays;
     let reuse = rays.shade_at_centre;
     for (lane, s) in out.iter_mut().enumerate() {
@@ -75,9 +76,9 @@ pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
                     _ => {
                         let (at, dir) = h.shaded(rays, lane);
                         let (rgb, specular) = if t.keep_specular {
-                            t.surfaces.shade_with_specular(&at, dir, rays.pixels[lane], rays.centred, st)
+                            surfaces.shade_with_specular(&at, dir, rays.pixels[lane], rays.centred, st)
                         } else {
-                            (t.surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st), 0.0)
+                            (surfaces.shade(&at, dir, rays.pixels[lane], rays.centred, st), 0.0)
                         };
                         // (Only a colour taken at the centre holds for the pixel's other samples:
                         // where the centre's ray misses the triangle's plane, the sample's own
@@ -91,12 +92,12 @@ pub(crate) fn color(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
                 Sample {
                     color: Color::opaque(rgb),
                     depth: h.t,
-                    normal: if t.keep_normal { t.surfaces.normal(h) } else { DVec3::ZERO },
+                    normal: if t.keep_normal { surfaces.normal(h) } else { DVec3::ZERO },
                     object: h.g.object as u32 + 1,
                     halo_last: 0,
                     glass_last: 0,
                     halos_drawn: 0,
-                    specular: crate::film::quantize(specular),
+                    specular: crate::sample::quantize(specular),
                 }
             }
             None => Sample { color: t.clear, depth: 0.0, normal: DVec3::ZERO, object: 0, halo_last: 0, glass_last: 0, halos_drawn: 0, specular: 0 },

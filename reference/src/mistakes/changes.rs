@@ -1,0 +1,62 @@
+//! What each entry of the catalogue changes of a frame ([`Changes`]): the layer it plugs into.
+
+use scene::mutants::Mutant::*;
+use scene::mutants::Mutants;
+
+/// What of a frame an entry of the catalogue changes: the layer it plugs into. A hypothesis
+/// renders again only the pixels whose contract depended on it ([`crate::Contract`]), so every
+/// entry declares it here (the match is exhaustive: a new entry does not compile without).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Changes {
+    /// The shading of lit surfaces: the lighting equation, its inputs, the maps.
+    pub lit: bool,
+    /// The shading of the light markers.
+    pub markers: bool,
+    /// The alpha test's threshold (discards in passes 1 and 2, and the glass's).
+    pub alpha: bool,
+    /// The logic of passes 2 and 4 (depth tests, stencil bits, their order with pass 3).
+    pub halo_passes: bool,
+    /// The halo meshes (the inflated geometry of pass 4).
+    pub halo_meshes: bool,
+    /// The logic of pass 3 (blend, depth writes, order).
+    pub glass: bool,
+    /// The glass's geometry (its culled triangles).
+    pub glass_mesh: bool,
+}
+
+impl Changes {
+    /// What `m` changes.
+    pub fn of(m: scene::mutants::Mutant) -> Changes {
+        let none = Changes::default();
+        match m {
+            NormalizeBeforeRaster | NoNormalMatrix | SpotDirNotNegated | D3dGated | OpenglNoExponent | BlinnHalfUnnormalized | SpecularWithoutNdotl
+            | NoGlobalAmbient | AmbientNotSpotted | SpotFacingGate | Shininess90pct | NoEmission | WorldSpaceLights | SpecularMapIgnored
+            | DiffuseMapOnSpecular | DiffuseMapOnEmission | FlatFirstVertexNormal | FlatVertex0NotCentroid | GouraudOneColour => Changes { lit: true, ..none },
+            MarkersLit => Changes { markers: true, ..none },
+            // The glass's own discard reads the threshold too.
+            AlphaThreshold05 | NoAlphaDiscard => Changes { alpha: true, glass: true, ..none },
+            EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail => Changes { halo_passes: true, ..none },
+            HaloThickness012 | HaloNormalUnnormalized => Changes { halo_meshes: true, ..none },
+            GlassWritesDepth | GlassBlendAdditive | GlassBeforeOpaque => Changes { glass: true, ..none },
+            GlassCullsBack => Changes { glass_mesh: true, ..none },
+        }
+    }
+
+    /// What the set `m` changes: the union of its entries'.
+    pub fn of_set(m: Mutants) -> Changes {
+        scene::mutants::Mutant::ALL.iter().filter(|&&e| m.has(e)).map(|&e| Changes::of(e)).fold(Changes::default(), |a, b| Changes {
+            lit: a.lit | b.lit,
+            markers: a.markers | b.markers,
+            alpha: a.alpha | b.alpha,
+            halo_passes: a.halo_passes | b.halo_passes,
+            halo_meshes: a.halo_meshes | b.halo_meshes,
+            glass: a.glass | b.glass,
+            glass_mesh: a.glass_mesh | b.glass_mesh,
+        })
+    }
+
+    /// Whether the frame's Embree scenes must be built again (a mesh changes).
+    pub fn geometry(&self) -> bool {
+        self.halo_meshes || self.glass_mesh
+    }
+}
