@@ -371,6 +371,24 @@ pub fn candidates(scene: &Scene) -> Vec<Mutant> {
     Mutant::ALL.iter().copied().filter(|m| m.applies_to(scene)).collect()
 }
 
+/// The regions a frame of `scene` is judged over, from its contract's reference render (its
+/// masks and its specular term), without the `ignored` pixels (empty: none); only the regions
+/// with pixels.
+pub fn contract_regions(scene: &Scene, contract: &reference::Frame, ignored: &[bool]) -> Vec<(&'static str, Vec<bool>)> {
+    let masks = Masks::from_image(&contract.masks);
+    let lit = crate::report::lit_objects(scene);
+    let mut named = regions(&masks, &masks, &lit).named;
+    if let Some(h) = crate::backends::highlights_of(scene, contract) {
+        crate::masks::push_highlights(&mut named, &h);
+    }
+    for (_, sel) in named.iter_mut() {
+        for (k, &ig) in sel.iter_mut().zip(ignored) {
+            *k &= !ig;
+        }
+    }
+    named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect()
+}
+
 /// Options of [`explain`].
 pub struct ExplainOptions<'a> {
     /// The frame (PNG or EXR) at the scene's size.
@@ -483,18 +501,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
 
     let t = Instant::now();
     let (contract, kept) = render_contract(scene, msaa)?;
-    let masks = Masks::from_image(&contract.masks);
-    let lit = crate::report::lit_objects(scene);
-    let mut named = regions(&masks, &masks, &lit).named;
-    if let Some(h) = crate::backends::highlights_of(scene, &contract) {
-        crate::masks::push_highlights(&mut named, &h);
-    }
-    for (_, sel) in named.iter_mut() {
-        for (k, &ig) in sel.iter_mut().zip(&ignored) {
-            *k &= !ig;
-        }
-    }
-    let regions: Vec<(&'static str, Vec<bool>)> = named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect();
+    let regions = contract_regions(scene, &contract, &ignored);
     let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone());
     let (scores, failures, contract_flip) = judge.score(&contract.color.rgba);
     judge.keep_as_base(&contract.color.rgba, contract_flip.clone());

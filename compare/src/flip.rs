@@ -49,8 +49,18 @@ pub struct FlipMap {
 /// FLIP's default observer: 0.7 m from a 0.7 m wide monitor of 3840 pixels (67 pixels per degree).
 pub const PIXELS_PER_DEGREE: f32 = nv_flip::DEFAULT_PIXELS_PER_DEGREE;
 
-/// The FLIP map of `test` against `reference` (both taken as 8-bit display values).
+/// The FLIP map of `test` against `reference` (both taken as 8-bit display values): nv-flip's
+/// map of the whole frame, computed only around the pixels where they differ and there in
+/// parallel ([`flip_map_rgb8`]), bit for bit nv-flip's single call over the whole frame
+/// (tested).
 pub fn flip_map(test: &Frame, reference: &Frame) -> FlipMap {
+    let to8 = |f: &Frame| -> Vec<[u8; 3]> { f.rgb.iter().map(|&p| crate::frame::rgb8(p)).collect() };
+    flip_map_rgb8(&to8(test), &to8(reference), test.width, test.height)
+}
+
+/// nv-flip's map of the whole frame in one call: what [`flip_map`] equals.
+#[cfg(test)]
+fn flip_map_whole(test: &Frame, reference: &Frame) -> FlipMap {
     let (w, h) = (test.width, test.height);
     let r = nv_flip::FlipImageRgb8::with_data(w, h, &reference.to_rgb8());
     let t = nv_flip::FlipImageRgb8::with_data(w, h, &test.to_rgb8());
@@ -287,14 +297,15 @@ mod tests {
         };
         for rects in [vec![], vec![(0, 0, 5, 4)], vec![(w - 3, 40, 3, 9), (70, 45, 1, 1)], vec![(60, h - 1, 30, 1), (10, 10, 40, 30)], vec![(0, 0, w, h)]] {
             let reference = patch(&base_ref, &rects);
-            let full = flip_map(&test, &reference);
+            let full = flip_map_whole(&test, &reference);
+            assert!(full.values.iter().zip(&flip_map(&test, &reference).values).all(|(a, b)| a.to_bits() == b.to_bits()));
             let inc = flip_map_changed(&test, &reference, &base, &test, &base_ref);
             let differ = full.values.iter().zip(&inc.values).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
             assert_eq!(differ, 0, "{rects:?}: {differ} pixels differ from the whole frame's FLIP");
         }
         // The test frame may change too (an ignored panel taken from each reference).
         let test2 = patch(&test, &[(20, 20, 8, 8)]);
-        let full = flip_map(&test2, &base_ref);
+        let full = flip_map_whole(&test2, &base_ref);
         let inc = flip_map_changed(&test2, &base_ref, &base, &test, &base_ref);
         assert!(full.values.iter().zip(&inc.values).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
@@ -319,7 +330,7 @@ mod tests {
             frame(w, h, |i| if patched(i) { [px(i, 4), 0.5, px(i, 2)] } else { [0.25, 0.5, 0.75] }),
         ] {
             let strips = flip_map_rgb8(&to8(&test), &to8(&reference), w, h);
-            let whole = flip_map(&test, &reference);
+            let whole = flip_map_whole(&test, &reference);
             assert!(whole.values.iter().any(|&v| v > 0.0));
             assert!(whole.values.iter().zip(&strips.values).all(|(a, b)| a.to_bits() == b.to_bits()));
         }

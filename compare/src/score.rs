@@ -286,7 +286,7 @@ mod tests {
                 shown.rgb[i] = reference_frame.rgb[i];
             }
             let whole = flip_map(&shown, &reference_frame);
-            assert!(whole.values.iter().zip(&full_flip.values).all(|(a, b)| a.to_bits() == b.to_bits()), "{rects:?}: the FLIP map is nv-flip's of the whole frame");
+            assert!(whole.values.iter().zip(&full_flip.values).all(|(a, b)| a.to_bits() == b.to_bits()), "{rects:?}: the FLIP map is the whole frame's");
             for (score, (_, sel)) in inc.iter().zip(&regions) {
                 let m = metrics::compute(&shown, &reference_frame, Some(sel), DEFAULT_TOLERANCE);
                 assert_eq!(score.pixels, m.pixels);
