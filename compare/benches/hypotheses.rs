@@ -4,8 +4,8 @@
 //! the region sums of every tile); "after" renders it from the contract (`Contract::render`:
 //! only the blocks its change reaches, queries read from the contract's log) and scores only
 //! the tiles it changed. A camera change cannot be served by the contract: its "after" is its
-//! "before". Then `compare explain` itself on frames with one and with two mistakes (the second
-//! tries pairs).
+//! "before". Then `compare explain` itself on frames drawn by the reference with one and with
+//! two mistakes (no single passes the second: explain tries the pairs).
 //!
 //! Frames: the bundled scenes at 800×800 with 4× MSAA, the lighting scene in Phong / Blinn /
 //! Direct3D (every lighting entry applies). Medians of `--runs N` (default 3).
@@ -15,6 +15,10 @@ use std::time::Instant;
 
 use compare::explain::{bounds_of, bundled_thresholds, candidates, contract_regions, explain_frame, ExplainOptions};
 use compare::frame::Frame;
+use compare::flip::flip_map_whole;
+use compare::gate::check;
+use compare::images::{Comparison, RegionMetrics};
+use compare::metrics;
 use compare::score::Judge;
 use reference::mistakes::changes::Changes;
 use reference::{render, render_contract, Outputs, Settings};
@@ -81,15 +85,26 @@ fn main() {
         let frame = Frame::from_image(&frame_image);
         let regions = contract_regions(s, &contract_frame, &[]);
         let bounds = bounds_of(s, &thresholds);
-        let whole = Judge::new(&frame, &[], &regions, bounds.clone());
-        let mut from = Judge::new(&frame, &[], &regions, bounds);
+        // Before: nv-flip over the whole frame, the region metrics over the whole frame.
+        let whole = |rgba: &[u8]| {
+            let reference = Frame::from_image(&scene::Image { width: s.size[0], height: s.size[1], rgba: rgba.to_vec() });
+            let flip = flip_map_whole(&frame, &reference);
+            let mut comparison = Comparison { size: s.size, regions: vec![], halos: vec![], object_mismatch_pixels: None, maps: vec![] };
+            for (name, sel) in &regions {
+                let metrics = metrics::compute(&frame, &reference, Some(sel), metrics::DEFAULT_TOLERANCE);
+                let mean = flip.mean(Some(sel));
+                comparison.regions.push(RegionMetrics { region: (*name).into(), metrics, flip: compare::flip::FlipStats { mean, ..Default::default() } });
+            }
+            check(&bounds, &comparison).len()
+        };
+        let mut from = Judge::new(&frame, &[], &regions, bounds.clone());
         let (_, _, flip) = from.score(&contract_frame.color.rgba);
         from.keep_as_base(&contract_frame.color.rgba, flip);
         for &m in &singles {
             let set = Mutants::NONE.with(m);
             let (full, _) = time(runs, || render(s, &Settings { mistakes: set, ..settings.clone() }).expect("full"));
             let (inc, hyp) = time(runs, || contract.render(s, set, None).expect("from the contract"));
-            let (score_whole, _) = time(runs, || whole.score(&hyp.color.rgba));
+            let (score_whole, _) = time(runs, || whole(&hyp.color.rgba));
             let (score_inc, _) = time(runs, || from.score(&hyp.color.rgba));
             let traced = contract.traced_share(s, set).expect("share");
             let k = kind(m);
@@ -102,7 +117,7 @@ fn main() {
             *scroll_level += 1;
         }
         let (full, moved_frame) = time(runs, || render(&moved, &settings).expect("moved"));
-        let (score_whole, _) = time(runs, || whole.score(&moved_frame.color.rgba));
+        let (score_whole, _) = time(runs, || whole(&moved_frame.color.rgba));
         println!("{name:<10} {:<28} {:<12} {:>8.1}ms {:>10} {:>8.1}ms {:>10}", "camera +1 wheel step", "camera", full * 1e3, "(= full)", score_whole * 1e3, "(= whole)");
         by_kind.entry("camera").or_default().push([full, full, score_whole, score_whole]);
     }
@@ -117,9 +132,9 @@ fn main() {
     // single passes: the closest with each other one, the pairs).
     println!("\ncompare explain, 800x800, reference-drawn frames with 4x MSAA:");
     for (name, s) in &scenes {
-        let singles = candidates(s);
-        let mistakes: Vec<Mutant> = singles.iter().copied().filter(|m| m.kind() == scene::mutants::Kind::Mistake).collect();
-        for drawn in [vec![mistakes[0]], vec![mistakes[0], mistakes[mistakes.len() / 2]]] {
+        let named = |n: &str| *Mutant::ALL.iter().find(|m| m.name() == n).expect("in the catalogue");
+        let (one, two) = if *name == "lighting" { ("d3d-gated", "no-global-ambient") } else { ("ally-depth-less", "glass-blend-additive") };
+        for drawn in [vec![named(one)], vec![named(one), named(two)]] {
             let image = render(s, &Settings { mistakes: Mutants::of(&drawn), ..settings.clone() }).expect("frame").color;
             let frame = Frame::from_image(&image);
             let label = Path::new("drawn");

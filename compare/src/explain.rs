@@ -420,12 +420,10 @@ fn render(contract: &reference::Contract, scene: &Scene, mistakes: Mutants, prev
     contract.render(scene, mistakes, previous).map_err(|source| ExplainError::Reference { hypothesis: mistakes.to_string(), source })
 }
 
-/// Renders each of `sets` from the contract (one after the other, each into the previous
-/// one's buffers: the reference parallelises within a frame), then scores the frame against
-/// them in parallel, each from the contract's comparison ([`Judge`]).
-#[allow(clippy::too_many_arguments)]
-fn evaluate(scene: &Scene, judge: &Judge, contract: &reference::Contract, sets: Vec<Vec<Mutant>>, progress: &mut dyn FnMut(usize, usize, &str), done: usize, total: usize) -> Result<Vec<Hypothesis>, ExplainError> {
-    use rayon::prelude::*;
+/// Renders each of `sets` from the contract, one after the other, each into the previous one's
+/// buffers (the reference parallelises within a frame): the colour and the seconds of each.
+#[allow(clippy::type_complexity)]
+fn render_all(scene: &Scene, contract: &reference::Contract, sets: Vec<Vec<Mutant>>, progress: &mut dyn FnMut(usize, usize, &str), done: usize, total: usize) -> Result<Vec<(Vec<Mutant>, Vec<u8>, f64)>, ExplainError> {
     let mut buffers: Option<reference::Frame> = None;
     let mut rendered = Vec::with_capacity(sets.len());
     for (i, set) in sets.into_iter().enumerate() {
@@ -437,14 +435,21 @@ fn evaluate(scene: &Scene, judge: &Judge, contract: &reference::Contract, sets: 
         buffers = Some(r);
     }
     progress(done + rendered.len(), total, "comparing");
-    Ok(rendered
+    Ok(rendered)
+}
+
+/// Scores the frame against each of `rendered` in parallel, each from the contract's
+/// comparison ([`Judge`]).
+fn score_all(judge: &Judge, rendered: Vec<(Vec<Mutant>, Vec<u8>, f64)>) -> Vec<Hypothesis> {
+    use rayon::prelude::*;
+    rendered
         .into_par_iter()
         .map(|(set, rgba, render_seconds)| {
             let t = Instant::now();
             let (scores, failures, _) = judge.score(&rgba);
             hypothesis(set, scores, failures, render_seconds + t.elapsed().as_secs_f64())
         })
-        .collect())
+        .collect()
 }
 
 /// Explains the frame in file `opts.frame`: every hypothesis, best first.
@@ -501,12 +506,22 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
 
     let t = Instant::now();
     let (contract, kept) = render_contract(scene, msaa)?;
-    let regions = contract_regions(scene, &contract, &ignored);
-    let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone());
-    let (scores, failures, contract_flip) = judge.score(&contract.color.rgba);
-    judge.keep_as_base(&contract.color.rgba, contract_flip.clone());
-    let mut hypotheses = vec![hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64())];
-    hypotheses.extend(evaluate(scene, &judge, &kept, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total)?);
+    // The contract's comparison (regions, FLIP, tile sums) on a thread of its own while the
+    // singles are rendered: the two overlap where either leaves a core idle.
+    let (judged, rendered) = std::thread::scope(|threads| {
+        let judging = threads.spawn(|| {
+            let regions = contract_regions(scene, &contract, &ignored);
+            let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone());
+            let (scores, failures, contract_flip) = judge.score(&contract.color.rgba);
+            judge.keep_as_base(&contract.color.rgba, contract_flip.clone());
+            (judge, hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64()), contract_flip)
+        });
+        let rendered = render_all(scene, &kept, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total);
+        (judging.join().expect("the contract's comparison does not panic"), rendered)
+    });
+    let (judge, contract_row, contract_flip) = judged;
+    let mut hypotheses = vec![contract_row];
+    hypotheses.extend(score_all(&judge, rendered?));
     rank(&mut hypotheses);
     // No single hypothesis passes: the closest one with each other one.
     let pairs_tried = !hypotheses[0].passes && !singles.is_empty();
@@ -522,7 +537,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
             })
             .collect();
         let n = pairs.len();
-        hypotheses.extend(evaluate(scene, &judge, &kept, pairs, opts.progress, total, total + n)?);
+        hypotheses.extend(score_all(&judge, render_all(scene, &kept, pairs, opts.progress, total, total + n)?));
         rank(&mut hypotheses);
     }
     let contract_fm = hypotheses.iter().find(|h| h.members().is_empty()).map_or(0.0, |h| h.flip_mean);

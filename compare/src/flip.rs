@@ -58,9 +58,9 @@ pub fn flip_map(test: &Frame, reference: &Frame) -> FlipMap {
     flip_map_rgb8(&to8(test), &to8(reference), test.width, test.height)
 }
 
-/// nv-flip's map of the whole frame in one call: what [`flip_map`] equals.
-#[cfg(test)]
-fn flip_map_whole(test: &Frame, reference: &Frame) -> FlipMap {
+/// nv-flip's map of the whole frame in one call: what [`flip_map`] equals, at the cost of
+/// every pixel (the cost the benches compare against).
+pub fn flip_map_whole(test: &Frame, reference: &Frame) -> FlipMap {
     let (w, h) = (test.width, test.height);
     let r = nv_flip::FlipImageRgb8::with_data(w, h, &reference.to_rgb8());
     let t = nv_flip::FlipImageRgb8::with_data(w, h, &test.to_rgb8());

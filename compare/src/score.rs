@@ -134,18 +134,22 @@ impl<'a> Judge<'a> {
     pub fn keep_as_base(&mut self, rgba: &[u8], flip: FlipMap) {
         let (reference, test) = self.pair(rgba);
         let sums = self.all_tiles(&reference, &flip);
-        self.base = Some(Base { reference, test, flip, sums });
+        self.base = Some(Base { reference, test: test.into_owned(), flip, sums });
     }
 
-    /// The reference's 8-bit RGB, and the frame's with its ignored pixels taken from it.
-    fn pair(&self, rgba: &[u8]) -> (Vec<[u8; 3]>, Vec<[u8; 3]>) {
+    /// The reference's 8-bit RGB, and the frame's with its ignored pixels taken from it (the
+    /// frame's own pixels where none is ignored).
+    fn pair(&self, rgba: &[u8]) -> (Vec<[u8; 3]>, std::borrow::Cow<'_, [[u8; 3]]>) {
         assert_eq!(rgba.len(), 4 * self.frame8.len(), "a reference of the frame's size");
         let reference: Vec<[u8; 3]> = rgba.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect();
+        if self.ignored.is_empty() {
+            return (reference, std::borrow::Cow::Borrowed(&self.frame8));
+        }
         let mut test = self.frame8.clone();
         for (i, _) in self.ignored.iter().enumerate().filter(|(_, &k)| k) {
             test[i] = reference[i];
         }
-        (reference, test)
+        (reference, std::borrow::Cow::Owned(test))
     }
 
     fn all_tiles(&self, reference: &[[u8; 3]], flip: &FlipMap) -> Vec<Vec<TileSums>> {
