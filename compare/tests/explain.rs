@@ -292,11 +292,13 @@ fn lit_light_markers_are_a_variant() {
 }
 
 #[test]
-fn flip_of_the_changed_pixels_is_the_whole_frames_for_every_hypothesis() {
-    // explain scores each hypothesis from the contract's FLIP map, again only where its frame
-    // differs (compare::flip::flip_map_changed): for every entry of the catalogue on the
-    // bundled scenes, bit for bit the whole frame's FLIP.
-    use compare::flip::{flip_map, flip_map_changed};
+fn scores_of_the_changed_pixels_are_the_whole_frames_for_every_hypothesis() {
+    // explain scores each hypothesis from the contract's comparison, again only where its frame
+    // differs (compare::score::Judge): for every entry of the catalogue on the bundled scenes,
+    // a realtime frame against each hypothesis's reference, bit for bit the same scores as the
+    // judge without a base, whose FLIP map is bit for bit nv-flip's whole-frame call.
+    use compare::flip::{flip_map_changed, flip_map_whole};
+    use compare::score::Judge;
     let small = |name: &str, shading: Option<Shading>| {
         let mut s = scene(name, shading);
         Overrides { size: Some([160, 160]), ..Default::default() }.apply(&mut s).unwrap();
@@ -304,16 +306,28 @@ fn flip_of_the_changed_pixels_is_the_whole_frames_for_every_hypothesis() {
     };
     for s in [small("lighting.toml", Some(Shading::Phong)), small("lighting.toml", Some(Shading::Flat)), small("stencil.toml", None)] {
         let frame = draw(&s, None, 1);
-        let render = |m: scene::mutants::Mutants| Frame::from_image(&reference::render(&s, &reference::Settings { outputs: reference::Outputs::COLOR, mistakes: m, ..Default::default() }).unwrap().color);
-        let contract = render(scene::mutants::Mutants::NONE);
-        let base = flip_map(&frame, &contract);
+        let settings = reference::Settings { outputs: reference::Outputs::COMPARE, ..Default::default() };
+        let (contract, kept) = reference::render_contract(&s, &settings).unwrap();
+        let regions = compare::explain::contract_regions(&s, &contract, &[]);
+        let bounds = compare::explain::bounds_of(&s, &compare::explain::bundled_thresholds());
+        let fresh = Judge::new(&frame, &[], &regions, bounds.clone());
+        let mut judge = Judge::new(&frame, &[], &regions, bounds);
+        let (_, _, base) = judge.score(&contract.color.rgba);
+        judge.keep_as_base(&contract.color.rgba, base.clone());
+        let contract_frame = Frame::from_image(&contract.color);
         let mut checked = 0;
         for m in compare::explain::candidates(&s) {
-            let h = render(m.into());
-            let full = flip_map(&frame, &h);
-            let inc = flip_map_changed(&frame, &h, &base, &frame, &contract);
-            let differ = full.values.iter().zip(&inc.values).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
-            assert_eq!(differ, 0, "{}: {m}: {differ} pixels differ", s.name);
+            let h = kept.render(&s, m.into(), None).unwrap();
+            let (inc, inc_failures, inc_map) = judge.score(&h.color.rgba);
+            let (whole, whole_failures, whole_map) = fresh.score(&h.color.rgba);
+            assert_eq!((&inc, &inc_failures), (&whole, &whole_failures), "{}: {m}", s.name);
+            let hf = Frame::from_image(&h.color);
+            let nv = flip_map_whole(&frame, &hf);
+            let changed = flip_map_changed(&frame, &hf, &base, &frame, &contract_frame);
+            for (what, map) in [("from the base", &inc_map), ("without a base", &whole_map), ("flip_map_changed", &changed)] {
+                let differ = nv.values.iter().zip(&map.values).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+                assert_eq!(differ, 0, "{}: {m}: {what}: {differ} pixels differ from nv-flip's whole frame", s.name);
+            }
             checked += 1;
         }
         assert!(checked > 5, "{}: {checked} entries", s.name);
