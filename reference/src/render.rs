@@ -432,6 +432,8 @@ pub struct Contract {
     /// The contract's colour.
     color: Vec<[u8; 4]>,
     size: [u32; 2],
+    /// The scene's object count (with the size, what tells another scene).
+    objects: usize,
 }
 
 /// Renders the contract's frame of `scene` with `settings` (no mistakes, the colour view), and
@@ -455,20 +457,24 @@ pub fn render_contract(scene: &Scene, settings: &Settings) -> Result<(Frame, Con
             logs,
             color: bytemuck::cast_slice(&frame.color.rgba).to_vec(),
             size: scene.size,
+            objects: scene.objects.len(),
         };
         Ok((frame, contract))
     })?
 }
 
 impl Contract {
-    /// `scene` — the scene of the contract, as it was — rendered with `mistakes` instead of the
+    /// `scene` — the scene of the contract, as it was (another size or object count is refused:
+    /// [`crate::SettingsError::NotTheContractScene`]) — rendered with `mistakes` instead of the
     /// contract, the colour alone, into `previous`'s buffers: byte for byte the frame
     /// [`render`] gives with the contract's settings, these mistakes and [`Outputs::COLOR`]
     /// (tested for every entry of the catalogue on every bundled scene). Only the blocks whose
     /// contract depended on what the mistakes change are traced again; the geometry is the
     /// contract's unless a mistake changes a mesh.
     pub fn render(&self, scene: &Scene, mistakes: Mutants, previous: Option<Frame>) -> Result<Frame, Error> {
-        assert_eq!(scene.size, self.size, "a contract's hypotheses are of its own scene");
+        if scene.size != self.size || scene.objects.len() != self.objects {
+            return Err(Error::Settings(crate::SettingsError::NotTheContractScene { size: scene.size, contract: self.size }));
+        }
         let settings = Settings { mistakes, outputs: Outputs::COLOR, control: None, progress: false, ..self.settings.clone() };
         in_pool(settings.threads, || {
             let build_start = Instant::now();

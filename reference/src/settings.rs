@@ -203,4 +203,12 @@ pub enum SettingsError {
         /// The mistakes asked for (their names).
         mistakes: String,
     },
+    /// A hypothesis asked of a kept contract for a scene other than its own.
+    #[error("a contract renders hypotheses of its own scene: got a {}x{} scene (or other objects), the contract's is {}x{}", size[0], size[1], contract[0], contract[1])]
+    NotTheContractScene {
+        /// The scene's size.
+        size: [u32; 2],
+        /// The contract's.
+        contract: [u32; 2],
+    },
 }

@@ -144,4 +144,10 @@ fn a_contract_is_the_colour_of_the_contract() {
     assert!(e.to_string().contains("one-stencil-bit"), "{e}");
     let view = Settings { view: scene::View::Depth, ..Default::default() };
     assert!(render_contract(&s, &view).is_err());
+    // A hypothesis of another scene is refused, not rendered from the wrong blocks.
+    let (_, contract) = render_contract(&s, &Settings::default()).expect("contract");
+    let other = at(&bundled("stencil"), 48, None);
+    let e = contract.render(&other, Mutants::NONE.with(Mutant::OneStencilBit), None).err().expect("refused");
+    assert!(e.to_string().contains("48x48"), "{e}");
+    assert!(contract.render(&s, Mutants::NONE.with(Mutant::OneStencilBit), None).is_ok());
 }
