@@ -133,6 +133,7 @@ impl Prepared {
 /// inside the frame; the others are left as they were): the contract's passes in order.
 ///
 /// Returns what the packet's samples depended on ([`TOUCHED_LIT`], [`TOUCHED_MARKER`]).
+#[allow(clippy::too_many_arguments)]
 fn trace_packet(t: &Tracer, surfaces: &Surfaces, bx: u32, by: u32, offset: [f64; 2], st: &mut BandStats, scratch: &mut Scratch, out: &mut [Sample; PACKET]) -> u8 {
     let pk = t.packet(bx, by, offset);
     scratch.context.rays = pk.rays;

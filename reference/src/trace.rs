@@ -159,6 +159,10 @@ pub(crate) enum Logging<'l> {
     Replay { log: &'l QueryLog, alpha: bool },
 }
 
+/// A glass surface shaded at its pixel centre under MSAA: geometry, triangle, and its colour and
+/// alpha (`None`: discarded).
+pub(crate) type GlassShaded = (u32, u32, Option<([f64; 3], f64)>);
+
 /// Per-band buffers reused from packet to packet.
 #[derive(Default)]
 pub(crate) struct Scratch<'l> {
@@ -173,7 +177,7 @@ pub(crate) struct Scratch<'l> {
     pub(crate) shaded: [Shaded; PACKET],
     /// Likewise per lane, the glass surfaces shaded there (geometry, triangle, colour and alpha
     /// or a discard), cleared with `shaded`.
-    pub(crate) glass_shaded: [Vec<(u32, u32, Option<([f64; 3], f64)>)>; PACKET],
+    pub(crate) glass_shaded: [Vec<GlassShaded>; PACKET],
     pub(crate) rays: RayHit16,
     pub(crate) candidates: Vec<Candidate>,
     pub(crate) per_lane: [Vec<GlassHit>; PACKET],

@@ -140,14 +140,14 @@ fn a_shading_hypothesis_casts_no_ray() {
 fn a_contract_is_the_colour_of_the_contract() {
     let s = at(&bundled("stencil"), 32, None);
     let with = Settings { mistakes: Mutants::NONE.with(Mutant::OneStencilBit), ..Default::default() };
-    let e = render_contract(&s, &with).err().expect("refused");
+    let Err(e) = render_contract(&s, &with) else { panic!("refused") };
     assert!(e.to_string().contains("one-stencil-bit"), "{e}");
     let view = Settings { view: scene::View::Depth, ..Default::default() };
     assert!(render_contract(&s, &view).is_err());
     // A hypothesis of another scene is refused, not rendered from the wrong blocks.
     let (_, contract) = render_contract(&s, &Settings::default()).expect("contract");
     let other = at(&bundled("stencil"), 48, None);
-    let e = contract.render(&other, Mutants::NONE.with(Mutant::OneStencilBit), None).err().expect("refused");
+    let Err(e) = contract.render(&other, Mutants::NONE.with(Mutant::OneStencilBit), None) else { panic!("refused") };
     assert!(e.to_string().contains("48x48"), "{e}");
     assert!(contract.render(&s, Mutants::NONE.with(Mutant::OneStencilBit), None).is_ok());
 }
