@@ -98,8 +98,7 @@ fn main() {
             check(&bounds, &comparison).len()
         };
         let mut from = Judge::new(&frame, &[], &regions, bounds.clone());
-        let (_, _, flip) = from.score(&contract_frame.color.rgba);
-        from.keep_as_base(&contract_frame.color.rgba, flip);
+        from.score_as_base(&contract_frame.color.rgba);
         for &m in &singles {
             let set = Mutants::NONE.with(m);
             let (full, _) = time(runs, || render(s, &Settings { mistakes: set, ..settings.clone() }).expect("full"));

@@ -512,8 +512,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         let judging = threads.spawn(|| {
             let regions = contract_regions(scene, &contract, &ignored);
             let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone());
-            let (scores, failures, contract_flip) = judge.score(&contract.color.rgba);
-            judge.keep_as_base(&contract.color.rgba, contract_flip.clone());
+            let (scores, failures, contract_flip) = judge.score_as_base(&contract.color.rgba);
             (judge, hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64()), contract_flip)
         });
         let rendered = render_all(scene, &kept, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total);

@@ -54,8 +54,7 @@ pub const PIXELS_PER_DEGREE: f32 = nv_flip::DEFAULT_PIXELS_PER_DEGREE;
 /// parallel ([`flip_map_rgb8`]), bit for bit nv-flip's single call over the whole frame
 /// (tested).
 pub fn flip_map(test: &Frame, reference: &Frame) -> FlipMap {
-    let to8 = |f: &Frame| -> Vec<[u8; 3]> { f.rgb.iter().map(|&p| crate::frame::rgb8(p)).collect() };
-    flip_map_rgb8(&to8(test), &to8(reference), test.width, test.height)
+    flip_map_rgb8(&test.rgb8_pixels(), &reference.rgb8_pixels(), test.width, test.height)
 }
 
 /// nv-flip's map of the whole frame in one call: what [`flip_map`] equals, at the cost of
@@ -200,7 +199,7 @@ pub fn recompute_tiles(map: &mut FlipMap, test: &[[u8; 3]], reference: &[[u8; 3]
     let (w, h) = (map.width, map.height);
     let tw = w.div_ceil(TILE);
     let max_rows = (h.div_ceil(TILE) / rayon::current_num_threads() as u32).max(4);
-    let crops: Vec<([u32; 4], Vec<f32>, u32)> = tile_boxes(dirty, tw, max_rows)
+    let crops: Vec<([u32; 4], [u32; 3], Vec<f32>)> = tile_boxes(dirty, tw, max_rows)
         .into_par_iter()
         .map(|[tx0, ty0, tx1, ty1]| {
             let (rx0, rx1, ry0, ry1) = (tx0 * TILE, (tx1 * TILE).min(w), ty0 * TILE, (ty1 * TILE).min(h));
@@ -211,11 +210,10 @@ pub fn recompute_tiles(map: &mut FlipMap, test: &[[u8; 3]], reference: &[[u8; 3]
             let r = nv_flip::FlipImageRgb8::with_data(cw, cy1 - cy0, &crop(reference));
             let t = nv_flip::FlipImageRgb8::with_data(cw, cy1 - cy0, &crop(test));
             let values = nv_flip::flip(r, t, PIXELS_PER_DEGREE).to_vec();
-            ([rx0, ry0, rx1, ry1], values, cw)
+            ([rx0, ry0, rx1, ry1], [cx0, cy0, cw], values)
         })
         .collect();
-    for ([rx0, ry0, rx1, ry1], values, cw) in crops {
-        let (cx0, cy0) = (rx0.saturating_sub(FLIP_REACH), ry0.saturating_sub(FLIP_REACH));
+    for ([rx0, ry0, rx1, ry1], [cx0, cy0, cw], values) in crops {
         for y in ry0..ry1 {
             let from = ((y - cy0) * cw + (rx0 - cx0)) as usize;
             let to = (y * w + rx0) as usize;
@@ -232,8 +230,7 @@ pub fn recompute_tiles(map: &mut FlipMap, test: &[[u8; 3]], reference: &[[u8; 3]
 pub fn flip_map_changed(test: &Frame, reference: &Frame, base: &FlipMap, base_test: &Frame, base_reference: &Frame) -> FlipMap {
     let (w, h) = (test.width, test.height);
     debug_assert!([reference.width, base_test.width, base_reference.width, base.width] == [w; 4]);
-    let to8 = |f: &Frame| -> Vec<[u8; 3]> { f.rgb.iter().map(|&p| crate::frame::rgb8(p)).collect() };
-    let (t8, r8, bt8, br8) = (to8(test), to8(reference), to8(base_test), to8(base_reference));
+    let (t8, r8, bt8, br8) = (test.rgb8_pixels(), reference.rgb8_pixels(), base_test.rgb8_pixels(), base_reference.rgb8_pixels());
     let dirty = dirty_tiles(w, h, |i| t8[i] != bt8[i] || r8[i] != br8[i]);
     let mut out = FlipMap { width: w, height: h, values: base.values.clone() };
     recompute_tiles(&mut out, &t8, &r8, &dirty);
@@ -319,7 +316,6 @@ mod tests {
         let (w, h) = (90u32, 9 * TILE + 7);
         let px = |i: usize, k: u32| ((i as u32).wrapping_mul(2246822519).wrapping_add(k * 7919) >> 9 & 255) as f32 / 255.0;
         let reference = frame(w, h, |i| [px(i, 0), px(i, 1), px(i, 2)]);
-        let to8 = |f: &Frame| f.rgb.iter().map(|&p| crate::frame::rgb8(p)).collect::<Vec<_>>();
         let patched = |i: usize| {
             let (x, y) = (i as u32 % w, i as u32 / w);
             (x < 7 && y < 5) || ((40..52).contains(&x) && (130..133).contains(&y))
@@ -329,7 +325,7 @@ mod tests {
             frame(w, h, |i| if patched(i) { [px(i, 4), 0.5, px(i, 2)] } else { reference.rgb[i] }),
             frame(w, h, |i| if patched(i) { [px(i, 4), 0.5, px(i, 2)] } else { [0.25, 0.5, 0.75] }),
         ] {
-            let strips = flip_map_rgb8(&to8(&test), &to8(&reference), w, h);
+            let strips = flip_map_rgb8(&test.rgb8_pixels(), &reference.rgb8_pixels(), w, h);
             let whole = flip_map_whole(&test, &reference);
             assert!(whole.values.iter().any(|&v| v > 0.0));
             assert!(whole.values.iter().zip(&strips.values).all(|(a, b)| a.to_bits() == b.to_bits()));

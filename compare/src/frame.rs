@@ -112,6 +112,11 @@ impl Frame {
     pub fn to_rgb8(&self) -> Vec<u8> {
         self.rgb.iter().flat_map(|&p| rgb8(p)).collect()
     }
+
+    /// [`Frame::to_rgb8`] a pixel at a time.
+    pub fn rgb8_pixels(&self) -> Vec<[u8; 3]> {
+        self.rgb.iter().map(|&p| rgb8(p)).collect()
+    }
 }
 
 /// A pixel as 8-bit RGB (clamped, rounded): what [`Frame::to_rgb8`] gives for it.

@@ -67,7 +67,7 @@ struct Base {
     sums: Vec<Vec<TileSums>>,
 }
 
-/// The frame, its regions and the gate's bounds, and once [`Judge::keep_as_base`] is called,
+/// The frame, its regions and the gate's bounds, and once [`Judge::score_as_base`] is called,
 /// the contract's comparison.
 pub struct Judge<'a> {
     frame: &'a Frame,
@@ -94,7 +94,7 @@ impl<'a> Judge<'a> {
         let member = (0..n).map(|i| regions.iter().enumerate().fold(0u8, |m, (r, (_, sel))| m | ((sel[i] as u8) << r))).collect();
         Judge {
             frame,
-            frame8: frame.rgb.iter().map(|&p| crate::frame::rgb8(p)).collect(),
+            frame8: frame.rgb8_pixels(),
             ignored,
             names: regions.iter().map(|(n, _)| *n).collect(),
             member,
@@ -107,34 +107,42 @@ impl<'a> Judge<'a> {
     /// gate's verdict, and the FLIP map — from the base's where one is kept.
     pub fn score(&self, rgba: &[u8]) -> Scores {
         let (reference, test) = self.pair(rgba);
-        let (w, h) = (self.frame.width, self.frame.height);
-        let (flip, sums) = match &self.base {
-            Some(b) => {
-                let dirty = dirty_tiles(w, h, |i| reference[i] != b.reference[i] || test[i] != b.test[i]);
-                let mut flip = FlipMap { width: w, height: h, values: b.flip.values.clone() };
-                recompute_tiles(&mut flip, &test, &reference, &dirty);
-                let mut sums = b.sums.clone();
-                for (t, _) in dirty.iter().enumerate().filter(|(_, &d)| d) {
-                    sums[t] = self.tile_sums(t, &reference, &flip);
-                }
-                (flip, sums)
-            }
-            None => {
-                let flip = flip_map_rgb8(&test, &reference, w, h);
-                let sums = self.all_tiles(&reference, &flip);
-                (flip, sums)
-            }
-        };
+        let (flip, sums) = self.compare(&reference, &test);
         let (scores, failures) = self.verdict(&sums);
         (scores, failures, flip)
     }
 
-    /// Keeps the comparison with the reference `rgba` (the contract's) as the base of the next
-    /// ones.
-    pub fn keep_as_base(&mut self, rgba: &[u8], flip: FlipMap) {
+    /// [`Judge::score`], and its comparison kept as the base of the next ones (the contract's).
+    pub fn score_as_base(&mut self, rgba: &[u8]) -> Scores {
         let (reference, test) = self.pair(rgba);
-        let sums = self.all_tiles(&reference, &flip);
-        self.base = Some(Base { reference, test: test.into_owned(), flip, sums });
+        let (flip, sums) = self.compare(&reference, &test);
+        let (scores, failures) = self.verdict(&sums);
+        let test = test.into_owned();
+        self.base = Some(Base { reference, test, flip: flip.clone(), sums });
+        (scores, failures, flip)
+    }
+
+    /// The FLIP map and the tile sums of `test` against `reference`, from the base's where one
+    /// is kept.
+    fn compare(&self, reference: &[[u8; 3]], test: &[[u8; 3]]) -> (FlipMap, Vec<Vec<TileSums>>) {
+        let (w, h) = (self.frame.width, self.frame.height);
+        match &self.base {
+            Some(b) => {
+                let dirty = dirty_tiles(w, h, |i| reference[i] != b.reference[i] || test[i] != b.test[i]);
+                let mut flip = b.flip.clone();
+                recompute_tiles(&mut flip, test, reference, &dirty);
+                let mut sums = b.sums.clone();
+                for (t, _) in dirty.iter().enumerate().filter(|(_, &d)| d) {
+                    sums[t] = self.tile_sums(t, reference, &flip);
+                }
+                (flip, sums)
+            }
+            None => {
+                let flip = flip_map_rgb8(test, reference, w, h);
+                let sums = self.all_tiles(reference, &flip);
+                (flip, sums)
+            }
+        }
     }
 
     /// The reference's 8-bit RGB, and the frame's with its ignored pixels taken from it (the
@@ -201,7 +209,7 @@ impl<'a> Judge<'a> {
             for tile in sums {
                 total += tile[r];
             }
-            let n = total.pixels.max(1) as f64;
+            let n = total.pixels as f64;
             let (over, mean_abs, flip_mean) = if total.pixels == 0 { (0.0, 0.0, 0.0) } else { (total.over as f64 / n, total.abs / (3.0 * n), total.flip / n) };
             scores.push(RegionScore { region: name, pixels: total.pixels, flip_mean, within_tolerance: 1.0 - over, mean_abs });
             let metrics = Metrics {
@@ -260,8 +268,8 @@ mod tests {
         let bounds = Bounds { flip_mean: Some(0.5), ..Default::default() };
         let mut judge = Judge::new(&frame, &ignored, &regions, bounds.clone());
         let fresh = Judge::new(&frame, &ignored, &regions, bounds);
-        let (_, _, base_flip) = judge.score(&contract);
-        judge.keep_as_base(&contract, base_flip);
+        let (contract_scores, _, _) = judge.score_as_base(&contract);
+        assert_eq!(contract_scores, fresh.score(&contract).0, "the base's own scores are the fresh judge's");
         let patch = |rects: &[(u32, u32, u32, u32)]| {
             let mut r = contract.clone();
             for &(x0, y0, rw, rh) in rects {

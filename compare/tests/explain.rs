@@ -312,8 +312,7 @@ fn scores_of_the_changed_pixels_are_the_whole_frames_for_every_hypothesis() {
         let bounds = compare::explain::bounds_of(&s, &compare::explain::bundled_thresholds());
         let fresh = Judge::new(&frame, &[], &regions, bounds.clone());
         let mut judge = Judge::new(&frame, &[], &regions, bounds);
-        let (_, _, base) = judge.score(&contract.color.rgba);
-        judge.keep_as_base(&contract.color.rgba, base.clone());
+        let (_, _, base) = judge.score_as_base(&contract.color.rgba);
         let contract_frame = Frame::from_image(&contract.color);
         let mut checked = 0;
         for m in compare::explain::candidates(&s) {

@@ -16,6 +16,21 @@ pub struct TextureCounters {
     pub samples: u64,
 }
 
+impl std::ops::Add for TextureCounters {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self { derivative_rays: self.derivative_rays + o.derivative_rays, alpha_tests: self.alpha_tests + o.alpha_tests, samples: self.samples + o.samples }
+    }
+}
+
+impl std::ops::Sub for TextureCounters {
+    type Output = Self;
+    /// The work between two readings of the same counters (`later - earlier`).
+    fn sub(self, o: Self) -> Self {
+        Self { derivative_rays: self.derivative_rays - o.derivative_rays, alpha_tests: self.alpha_tests - o.alpha_tests, samples: self.samples - o.samples }
+    }
+}
+
 /// Counts of lighting-equation evaluations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct ShadingCounts {

@@ -302,11 +302,7 @@ impl<'a> Tracer<'a> {
                     out[lane as usize] = Some((gi, gi.triangles[h.prim_id as usize] as usize, h));
                 }
                 scratch.context.candidates.borrow_mut().extend_from_slice(&log.candidates[q.candidates.0 as usize..q.candidates.1 as usize]);
-                let mut work = scratch.context.textures.get();
-                work.alpha_tests += q.work.alpha_tests;
-                work.samples += q.work.samples;
-                work.derivative_rays += q.work.derivative_rays;
-                scratch.context.textures.set(work);
+                scratch.context.textures.set(scratch.context.textures.get() + q.work);
                 scratch.replayed += lanes.count_ones() as u64;
                 return out;
             }
@@ -326,7 +322,7 @@ impl<'a> Tracer<'a> {
                 tfar: *tfar,
                 hits: (hits_start, log.hits.len() as u32),
                 candidates: (c_start, log.candidates.len() as u32),
-                work: TextureCounters { alpha_tests: after.alpha_tests - before.alpha_tests, samples: after.samples - before.samples, derivative_rays: after.derivative_rays - before.derivative_rays },
+                work: after - before,
             };
             let slot = &mut log.slots[scratch.slot];
             if slot.1 == 0 {
@@ -393,7 +389,7 @@ pub struct GlassHit {
 }
 
 /// Sorts one ray's glass hits into draw order and drops the second of two edge-adjacent
-/// triangles of one object hit at the same depth (see the module docs).
+/// triangles of one object hit at the same depth (the fill rule: see `passes::glass`).
 pub fn into_draw_order(hits: &mut Vec<GlassHit>) {
     hits.sort_by_key(|h| (h.geom, h.tri));
     let mut kept: Vec<GlassHit> = Vec::with_capacity(hits.len());
