@@ -480,7 +480,7 @@ impl Contract {
         in_pool(settings.threads, || {
             let build_start = Instant::now();
             let changes = Changes::of_set(mistakes);
-            let geometry = if changes.geometry() { Arc::new(geometry::build(scene, &self.effects, &self.geometry.camera, mistakes)?) } else { self.geometry.clone() };
+            let geometry = self.geometry_for(scene, mistakes, &changes)?;
             let reuse = Reuse { traced: self.traced(&changes, &geometry), color: &self.color };
             let prepared = prepare_with(scene, settings.precision, mistakes, self.effects.clone(), geometry);
             let build = build_start.elapsed().as_secs_f64();
@@ -488,6 +488,12 @@ impl Contract {
             let logs = if changes.geometry() { Logs::Off } else { Logs::Replay { logs: &self.logs, alpha: prepared.alpha_threshold == self.alpha_threshold } };
             render_prepared(scene, &settings, previous, &prepared, build, Some(&reuse), logs).map(|(frame, _, _)| frame)
         })?
+    }
+
+    /// The geometry of a hypothesis with `mistakes` (which change `changes`): the contract's,
+    /// or its own where a mistake changes a mesh.
+    fn geometry_for(&self, scene: &Scene, mistakes: Mutants, changes: &Changes) -> Result<Arc<FrameGeometry>, Error> {
+        Ok(if changes.geometry() { Arc::new(geometry::build(scene, &self.effects, &self.geometry.camera, mistakes)?) } else { self.geometry.clone() })
     }
 
     /// Per block, whether a hypothesis that changes `changes` (with `geometry`, its own or the
@@ -534,14 +540,7 @@ impl Contract {
     /// the contract's).
     pub fn traced_share(&self, scene: &Scene, mistakes: Mutants) -> Result<f64, Error> {
         let changes = Changes::of_set(mistakes);
-        let own;
-        let geometry = if changes.geometry() {
-            own = geometry::build(scene, &self.effects, &self.geometry.camera, mistakes)?;
-            &own
-        } else {
-            &*self.geometry
-        };
-        let traced = self.traced(&changes, geometry);
+        let traced = self.traced(&changes, &*self.geometry_for(scene, mistakes, &changes)?);
         Ok(traced.iter().filter(|&&t| t).count() as f64 / traced.len().max(1) as f64)
     }
 }
