@@ -25,7 +25,7 @@ fn main() {
     let msaa: u32 = value("--msaa").map_or(4, |m| m.parse().expect("--msaa 1|4"));
     let scenes = scene::bundled_scenes();
     let (lighting, stencil) = (scenes[0].clone(), scenes[1].clone());
-    let mode = |shading: Shading, blinn: bool, spot: SpotModel| Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), size: Some(size), camera: None };
+    let mode = |shading: Shading, blinn: bool, spot: SpotModel| Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), size: Some(size), camera: None, set: vec![] };
     let mut cases: Vec<(String, PathBuf, Overrides)> = vec![];
     for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
         for blinn in [false, true] {

@@ -37,6 +37,9 @@ use std::time::Instant;
 use scene::mutants::{Kind, Mutant, Mutants};
 use scene::{Effects, Scene};
 
+use scene::params::Param;
+
+pub use crate::fit::{Fit, FitValue, Searched};
 use crate::flip::FlipMap;
 pub use crate::score::RegionScore;
 use crate::score::Judge;
@@ -134,6 +137,9 @@ pub struct Hypothesis {
     pub gain: f64,
     /// Per region.
     pub regions: Vec<RegionScore>,
+    /// Numbers set to other values than the scene's (fitted: [`crate::fit`]); empty for a
+    /// hypothesis of the catalogue alone.
+    pub fits: Vec<FitValue>,
     /// Seconds to render and compare it.
     pub seconds: f64,
 }
@@ -141,7 +147,24 @@ pub struct Hypothesis {
 impl Hypothesis {
     /// Whether it holds variants and no mistake (a correct frame's other conventions).
     pub fn variants_only(&self) -> bool {
-        self.mistakes.is_empty() && !self.variants.is_empty()
+        self.mistakes.is_empty() && self.fits.is_empty() && !self.variants.is_empty()
+    }
+
+    /// How many things it says are off: its mistakes and its fitted numbers (a number off is
+    /// a mistake too).
+    pub fn faults(&self) -> usize {
+        self.mistakes.len() + self.fits.len()
+    }
+
+    /// Its mistakes, variants and fitted numbers, counted.
+    pub fn size(&self) -> usize {
+        self.mistakes.len() + self.variants.len() + self.fits.len()
+    }
+
+    /// The name of its entries of the catalogue alone (`contract` without any): the
+    /// hypothesis its fits were fitted on.
+    pub fn base_name(&self) -> String {
+        Mutants::of(&self.members()).to_string()
     }
 
     /// Its mistakes and variants, in catalogue order.
@@ -210,6 +233,13 @@ pub struct Explanation {
     pub hypotheses: Vec<Hypothesis>,
     /// The ranking folded: hypotheses that tie in one row.
     pub rows: Vec<Row>,
+    /// The numbers fitted beyond the noise floor (each on its base hypothesis: the contract, or
+    /// the closest entries of the catalogue), best first; the closest hypothesis's are
+    /// [`Explanation::closest_fits`].
+    pub fits: Vec<Fit>,
+    /// Every number the fits searched (after the screening), with what the search found,
+    /// those that reached the noise floor or not, the largest gain for its floor first.
+    pub fits_searched: Vec<Searched>,
     /// Seconds in all.
     pub seconds: f64,
 }
@@ -217,7 +247,18 @@ pub struct Explanation {
 impl Explanation {
     /// The contract's hypothesis.
     pub fn contract(&self) -> &Hypothesis {
-        self.hypotheses.iter().find(|h| h.mistakes.is_empty() && h.variants.is_empty()).expect("the contract is always tried")
+        self.hypotheses.iter().find(|h| h.size() == 0).expect("the contract is always tried")
+    }
+
+    /// The fits of hypothesis `h`, as reported.
+    pub fn fits_of(&self, h: &Hypothesis) -> Vec<&Fit> {
+        let base = h.base_name();
+        h.fits.iter().filter_map(|v| self.fits.iter().find(|f| f.base == base && f.parameter == v.parameter)).collect()
+    }
+
+    /// The closest hypothesis's fits.
+    pub fn closest_fits(&self) -> Vec<&Fit> {
+        self.fits_of(&self.hypotheses[0])
     }
 
     /// The hypothesis standing for `row` (its first).
@@ -245,9 +286,15 @@ impl Explanation {
         } else {
             format!(", with the variant{} {}", if best.variants.len() > 1 { "s" } else { "" }, names(&best.variants))
         };
+        let fits: Vec<String> = self.closest_fits().iter().map(|f| f.sentence()).collect();
+        let by = match (best.mistakes.is_empty(), fits.is_empty()) {
+            (false, true) => names(&best.mistakes),
+            (true, false) => fits.join("; "),
+            _ => format!("{} and {}", names(&best.mistakes), fits.join("; ")),
+        };
         match self.verdict {
             Verdict::Conforms => format!("conforms{with_variants}"),
-            Verdict::Explained => format!("explained by {}{with_variants}", names(&best.mistakes)),
+            Verdict::Explained => format!("explained by {by}{with_variants}"),
             Verdict::NotExplained => format!("not explained: no hypothesis passes the gate; closest {}", best.name),
         }
     }
@@ -268,8 +315,18 @@ impl Explanation {
         for e in &self.entries {
             s += &format!("  {}: {} — {}\n", e.name, if e.kind == Kind::Variant { format!("variant ({})", e.breaks) } else { e.breaks.to_owned() }, e.what);
         }
+        for f in self.closest_fits() {
+            s += &format!("  {}: {} (fitted on {}, {} renders{})\n", f.parameter, f.what, f.base, f.evaluations, if f.full_size { ", refined at full size" } else { " at half size" });
+        }
         if !self.tied.is_empty() {
             s += &format!("  the frame cannot tell it from: {}\n", self.tied.join(", "));
+        }
+        if self.closest_fits().is_empty() {
+            s += &match (self.fits.first(), self.fits_searched.is_empty()) {
+                (Some(f), _) => format!("  a fit beyond the noise floor, not the closest: {} (on {})\n", f.sentence(), f.base),
+                (None, false) => format!("  no number fits beyond the noise floor; the closest: {}\n", self.fits_searched[0].summary()),
+                (None, true) => String::new(),
+            };
         }
         s += &format!("{:<4} {:<44} {:>8} {:>9} {:>9} {:>5}  regions (FLIP)\n", "rank", "hypothesis", "FLIP", "interior", "gain", "gate");
         for (i, row) in self.rows.iter().enumerate() {
@@ -405,6 +462,8 @@ pub struct ExplainOptions<'a> {
     pub out: Option<&'a Path>,
     /// Progress: (hypotheses done, hypotheses planned, what now).
     pub progress: &'a mut dyn FnMut(usize, usize, &str),
+    /// Whether to fit the scene's numbers too ([`crate::fit`]; `--no-fits` leaves them out).
+    pub fits: bool,
 }
 
 /// Renders the contract's reference of `scene` (its colour, masks and specular term: the
@@ -539,12 +598,13 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         hypotheses.extend(score_all(&judge, render_all(scene, &kept, pairs, opts.progress, total, total + n)?));
         rank(&mut hypotheses);
     }
-    let contract_fm = hypotheses.iter().find(|h| h.members().is_empty()).map_or(0.0, |h| h.flip_mean);
+    let (fits, fits_searched) = if opts.fits { fit_numbers(frame, &ignored, scene, msaa, &kept, &judge, &mut hypotheses, opts.progress, total)? } else { (vec![], vec![]) };
+    let contract_fm = hypotheses.iter().find(|h| h.size() == 0).map_or(0.0, |h| h.flip_mean);
     for h in &mut hypotheses {
         h.gain = contract_fm - h.flip_mean;
     }
     let best = &hypotheses[0];
-    let verdict = match (best.passes, best.mistakes.is_empty()) {
+    let verdict = match (best.passes, best.faults() == 0) {
         (true, true) => Verdict::Conforms,
         (true, false) => Verdict::Explained,
         (false, _) => Verdict::NotExplained,
@@ -566,15 +626,125 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         pairs_tried,
         rows,
         hypotheses,
+        fits,
+        fits_searched,
         seconds: start.elapsed().as_secs_f64(),
     };
     if let Some(out) = opts.out {
         // The closest hypothesis rendered again (cheaper than keeping every frame).
-        let closest = render(&kept, scene, Mutants::of(&e.hypotheses[0].members()), None)?;
+        let closest = render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?;
         let (_, _, closest_flip) = judge.score(&closest.color.rgba);
         write_page(out, &e, frame, &contract.color, &contract_flip, &closest.color, &closest_flip)?;
     }
     Ok(e)
+}
+
+/// Renders hypothesis `h` at full size: from the kept contract, or afresh where a fitted
+/// number moves the frame (a light, the camera).
+fn render_hypothesis(kept: &reference::Contract, scene: &Scene, h: &Hypothesis, msaa: u32) -> Result<reference::Frame, ExplainError> {
+    let settings: Vec<(Param, f64)> = h.fits.iter().map(|f| (f.param, f.value)).collect();
+    render_with(kept, scene, Mutants::of(&h.members()), &settings, msaa)
+}
+
+/// Renders `scene` with `mistakes` and `settings` at full size (see [`render_hypothesis`]).
+fn render_with(kept: &reference::Contract, scene: &Scene, mistakes: Mutants, settings: &[(Param, f64)], msaa: u32) -> Result<reference::Frame, ExplainError> {
+    let err = |source| ExplainError::Reference { hypothesis: format!("{mistakes} with {}", settings.iter().map(|(p, v)| format!("{p}={v}")).collect::<Vec<_>>().join(", ")), source };
+    if settings.is_empty() {
+        return render(kept, scene, mistakes, None);
+    }
+    let mut changed = scene.clone();
+    scene::params::apply(settings, &mut changed).expect("a fitted value stays within its parameter's range");
+    match crate::fit::changes_of(settings) {
+        Some(also) => kept.render_changed(&changed, mistakes, also, None).map_err(err),
+        None => reference::render(&changed, &reference::Settings { outputs: reference::Outputs::COLOR, msaa, mistakes, ..Default::default() }).map_err(err),
+    }
+}
+
+/// Fits the scene's numbers ([`crate::fit`]) on the contract and on the closest hypothesis of
+/// the catalogue (when it holds entries): each fit beyond the noise floor is rendered at full
+/// size, scored like every hypothesis and added to `hypotheses` where its region's FLIP
+/// improves on its base's; `hypotheses` ranked again. The fits kept, best first, and what was
+/// searched.
+#[allow(clippy::too_many_arguments)]
+fn fit_numbers(
+    frame: &Frame,
+    ignored: &[bool],
+    scene: &Scene,
+    msaa: u32,
+    kept: &reference::Contract,
+    judge: &Judge,
+    hypotheses: &mut Vec<Hypothesis>,
+    progress: &mut dyn FnMut(usize, usize, &str),
+    total: usize,
+) -> Result<(Vec<Fit>, Vec<Searched>), ExplainError> {
+    let params = Param::of(scene);
+    if params.is_empty() {
+        return Ok((vec![], vec![]));
+    }
+    progress(total, total, "fits: the reduced contract");
+    let searcher = crate::fit::Searcher::new(frame, ignored, scene, msaa, kept).map_err(|source| ExplainError::Reference { hypothesis: "the reduced contract".into(), source })?;
+    // The contract first; then the closest hypothesis of the catalogue, unless a number on the
+    // contract already explains the frame (a mistake and a number together).
+    let closest = hypotheses[0].members();
+    let (mut fits, mut searched) = (vec![], vec![]);
+    for (k, base) in [vec![], closest].into_iter().enumerate() {
+        let explained = hypotheses[0].passes && hypotheses[0].faults() <= 1;
+        if k > 0 && (base.is_empty() || explained || hypotheses.iter().all(|h| h.members() != base)) {
+            continue;
+        }
+        let base_name = Mutants::of(&base).to_string();
+        let found = searcher
+            .fit(Mutants::of(&base), &params, &mut |what| progress(total, total, &format!("{what} on {base_name}")))
+            .map_err(|source| ExplainError::Reference { hypothesis: format!("fits on {base_name}"), source })?;
+        searched.extend(found.iter().map(|f| Searched::of(f, &base_name)));
+        let Some(base_h) = hypotheses.iter().find(|h| h.members() == base && h.fits.is_empty()).cloned() else { continue };
+        // The few that gain the most for their floor (a number far off, the camera's, makes many
+        // others gain a little too: each is a full-size render and score).
+        for f in found.into_iter().filter(crate::fit::Found::counts).take(crate::fit::CONFIRMED) {
+            let t = Instant::now();
+            let r = render_with(kept, scene, Mutants::of(&base), &[(f.param, f.best)], msaa)?;
+            let (scores, failures, _) = judge.score(&r.color.rgba);
+            let mut h = hypothesis(base.clone(), scores, failures, t.elapsed().as_secs_f64());
+            let region = f.param.region();
+            // The parameter's region, else the lit one (a frame without highlights), else all.
+            let region = [region, "lit", "all"].into_iter().find(|&n| base_h.regions.iter().any(|r| r.region == n)).unwrap_or("all");
+            let of = |h: &Hypothesis| h.regions.iter().find(|r| r.region == region).cloned();
+            let (Some(before), Some(after)) = (of(&base_h), of(&h)) else { continue };
+            // Kept only where the region improves at full size too.
+            if after.flip_mean >= before.flip_mean - TIE {
+                continue;
+            }
+            let digits = if f.param.whole() { 0 } else { crate::fit::digits_for(f.interval[1] - f.interval[0]) };
+            let value = format!("{:.digits$}", f.best);
+            h.name = if base.is_empty() { format!("{}={value}", f.param) } else { format!("{base_name} + {}={value}", f.param) };
+            h.fits = vec![FitValue { parameter: f.param.name(), value: f.best, param: f.param }];
+            fits.push(Fit {
+                parameter: f.param.name(),
+                what: f.param.what(),
+                unit: f.param.unit(),
+                base: base_name.clone(),
+                scene_value: f.scene_value,
+                fitted: f.best,
+                interval: f.interval,
+                digits,
+                region,
+                flip_before: before.flip_mean,
+                flip_after: after.flip_mean,
+                within_before: before.within_tolerance,
+                within_after: after.within_tolerance,
+                objective: [f.objective[0], f.objective[1], f.floor],
+                evaluations: f.evaluations,
+                full_size: f.full_size,
+            });
+            hypotheses.push(h);
+        }
+        rank(hypotheses);
+    }
+    fits.sort_by(|a, b| (b.flip_before - b.flip_after).total_cmp(&(a.flip_before - a.flip_after)));
+    let ratio = |s: &Searched| (s.objective[0] - s.objective[1]) / s.objective[2];
+    searched.sort_by(|a, b| ratio(b).total_cmp(&ratio(a)));
+    rank(hypotheses);
+    Ok((fits, searched))
 }
 
 fn hypothesis(set: Vec<Mutant>, regions: Vec<RegionScore>, failures: Vec<String>, seconds: f64) -> Hypothesis {
@@ -590,6 +760,7 @@ fn hypothesis(set: Vec<Mutant>, regions: Vec<RegionScore>, failures: Vec<String>
         mistakes,
         variants,
         regions,
+        fits: vec![],
         seconds,
     }
 }
@@ -601,14 +772,12 @@ fn hypothesis(set: Vec<Mutant>, regions: Vec<RegionScore>, failures: Vec<String>
 /// fewest entries (the contract before an entry that changes nothing in this frame).
 fn rank(h: &mut [Hypothesis]) {
     let mae = |h: &Hypothesis| h.regions.first().map_or(0.0, |r| r.mean_abs);
-    let group = |h: &Hypothesis| if h.passes { (0, h.mistakes.len()) } else { (1, 0) };
-    h.sort_by(|a, b| {
-        group(a).cmp(&group(b)).then(a.flip_mean.total_cmp(&b.flip_mean)).then(mae(a).total_cmp(&mae(b))).then(a.members().len().cmp(&b.members().len()))
-    });
+    let group = |h: &Hypothesis| if h.passes { (0, h.faults()) } else { (1, 0) };
+    h.sort_by(|a, b| group(a).cmp(&group(b)).then(a.flip_mean.total_cmp(&b.flip_mean)).then(mae(a).total_cmp(&mae(b))).then(a.size().cmp(&b.size())));
     // Within the best group, the fewest entries among those tied with its best.
     let g = group(&h[0]);
     let best = h[0].flip_mean;
-    if let Some(i) = (0..h.len()).take_while(|&i| group(&h[i]) == g && h[i].flip_mean - best <= TIE).min_by_key(|&i| (h[i].members().len(), i)) {
+    if let Some(i) = (0..h.len()).take_while(|&i| group(&h[i]) == g && h[i].flip_mean - best <= TIE).min_by_key(|&i| (h[i].size(), i)) {
         h[..=i].rotate_right(1);
     }
 }
@@ -632,6 +801,11 @@ fn entry_html(e: &Entry) -> String {
         Kind::Mistake => format!("<li><b>{}</b> — {}: {}</li>", esc(e.name), esc(e.breaks), esc(e.what)),
         Kind::Variant => format!("<li><b>{}</b> — a variant, not a mistake: {} <i>({})</i></li>", esc(e.name), esc(e.what), esc(e.breaks)),
     }
+}
+
+/// A fitted number, for the page: "spot.opening ≈ 19.0° (18.9–19.1) — the spot opening δ: …".
+fn fit_html(f: &Fit) -> String {
+    format!("<li><b>{} ≈ {}</b> — {}: {}</li>", esc(&f.parameter), esc(&f.value_text()), esc(f.what), esc(&f.sentence()))
 }
 
 /// Writes the page: the verdict in words, what each named entry breaks, the frame, the contract
@@ -692,7 +866,40 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
         );
     }
     let closest = &e.hypotheses[0];
-    let entries: String = e.entries.iter().map(entry_html).collect();
+    let mut entries: String = e.entries.iter().map(entry_html).collect();
+    entries += &e.closest_fits().iter().map(|f| fit_html(f)).collect::<String>();
+    let numbers = if e.fits_searched.is_empty() {
+        String::new()
+    } else if e.fits.is_empty() {
+        format!(
+            "<h2>Numbers</h2><p>No number of the scene fits beyond the noise floor: the frame's values are the scene's. Searched, the closest first:</p><ul>{}</ul>",
+            e.fits_searched.iter().map(|s| format!("<li>{}</li>", esc(&s.summary()))).collect::<String>()
+        )
+    } else {
+        let rows: String = e
+            .fits
+            .iter()
+            .map(|f| {
+                format!(
+                    "<tr><td><b>{}</b></td><td>{}</td><td>{}{}</td><td>{}</td><td>{}</td><td>{:.4} → {:.4}</td><td>{:.1} % → {:.1} %</td></tr>",
+                    esc(&f.parameter),
+                    esc(&f.value_text()),
+                    f.scene_value,
+                    esc(f.unit),
+                    esc(&f.base),
+                    esc(f.region),
+                    f.flip_before,
+                    f.flip_after,
+                    100.0 * f.within_before,
+                    100.0 * f.within_after
+                )
+            })
+            .collect();
+        format!(
+            "<h2>Numbers fitted</h2><p>Each number of the scene, set to another value, on the contract and on the closest hypothesis of the catalogue: searched on the frame at half size, kept beyond the noise floor; the interval holds every value within the floor of the best.</p>\
+<table><tr><th>parameter</th><th>fitted (interval)</th><th>the scene says</th><th>on</th><th>region</th><th>FLIP before → after</th><th>within one step</th></tr>{rows}</table>"
+        )
+    };
     let why = match e.verdict {
         Verdict::Conforms if closest.variants.is_empty() => "The gate passes the frame against the contract: it is correct.".to_owned(),
         Verdict::Conforms => "The gate passes the frame against the contract with these variants — choices the statement leaves open, which a correct build may make:".to_owned(),
@@ -719,7 +926,7 @@ td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left;vertical-ali
 <div></div><figure><img src=contract.png alt=contract><figcaption>the reference (contract)</figcaption></figure>\
 <figure><img src=flip-contract.png alt='FLIP contract'><figcaption>FLIP: frame vs the contract</figcaption></figure></div>\
 <h2>Hypotheses, best first</h2><table><tr><th>rank</th><th>hypothesis</th><th>gate</th><th>FLIP mean</th><th>interior within 1/255</th>\
-<th>gain over the contract</th><th>regions (FLIP mean)</th></tr>\n{rows}</table></body></html>\n",
+<th>gain over the contract</th><th>regions (FLIP mean)</th></tr>\n{rows}</table>{numbers}</body></html>\n",
         scene = esc(&e.scene),
         case = esc(&e.case),
         frame = esc(&e.frame.display().to_string()),
@@ -810,7 +1017,7 @@ pub fn confusion(
             let shows = drawn.is_none() || changed >= SHOWS;
             let name = drawn.map_or_else(|| "contract".to_owned(), |m| m.name().to_owned());
             let label = PathBuf::from(format!("{case} with {name}"));
-            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, thresholds: Some(&thresholds), msaa, ignore: &[], out: None, progress: &mut |_, _, _| {} })?;
+            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, thresholds: Some(&thresholds), msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false })?;
             let rank = e.hypotheses.iter().position(|h| h.name == name).map_or(usize::MAX, |i| i + 1);
             let row = ConfusionRow {
                 case: case.clone(),

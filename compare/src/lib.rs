@@ -11,6 +11,7 @@ pub mod backends;
 pub mod chart;
 pub mod cost;
 pub mod explain;
+pub mod fit;
 pub mod flip;
 pub mod images;
 pub mod frame;

@@ -117,8 +117,10 @@ enum Command {
     /// the thresholds file) passes the frame against it. Prints the verdict — conforms (with
     /// the variants it takes), explained by mistakes, or not explained — what each named
     /// entry breaks, and the hypotheses best first (ties folded; pairs when no single one
-    /// passes). Exit 0 when a hypothesis passes (conforms or explained), 1 when none does, 2 on
-    /// an error (an unreadable, blank or other-sized frame). See docs/your-build.md.
+    /// passes), and the numbers of the scene it fits beyond the noise floor (a spot opening
+    /// off by a degree: `spot.opening ≈ 19.0° (18.9–19.1; the scene says 20.0°)`). Exit 0 when
+    /// a hypothesis passes (conforms or explained), 1 when none does, 2 on an error (an
+    /// unreadable, blank or other-sized frame). See docs/your-build.md and docs/explain.md.
     Explain {
         /// The frame to explain (PNG, RGB or RGBA, or EXR).
         frame: PathBuf,
@@ -146,6 +148,9 @@ enum Command {
         /// reference, both FLIP maps, the ranking) and OUT/explain.json.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Do not fit the scene's numbers (the catalogue's hypotheses alone: faster).
+        #[arg(long)]
+        no_fits: bool,
     },
     /// Open the realtime viewer with a "reference" panel: the Embree reference of the current
     /// view rendered in the background, then realtime / reference / FLIP / error shown with R,
@@ -472,19 +477,19 @@ fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<Path
 
 /// `compare explain`: the table or JSON on stdout, progress on stderr.
 #[allow(clippy::too_many_arguments)]
-fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: scene::Overrides, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>) -> Result<ExitCode> {
+fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: scene::Overrides, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>, fits: bool) -> Result<ExitCode> {
     let mut scene = scene::load(scene_path)?;
     overrides.apply(&mut scene)?;
     let thresholds = gate.map(compare::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
     let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut progress = |done: usize, total: usize, what: &str| {
         if tty {
-            eprint!("\rexplain: {done}/{total} {what:<40}");
+            eprint!("\rexplain: {done}/{total} {what:<56}");
         }
     };
-    let e = compare::explain::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress })?;
+    let e = compare::explain::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress, fits })?;
     if tty {
-        eprint!("\r{:<60}\r", "");
+        eprint!("\r{:<76}\r", "");
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&e)?);
@@ -513,7 +518,7 @@ fn main() -> ExitCode {
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
         Command::Mutants { scenes, out, gate, quick, only } => mutants(scenes, out, gate, quick, only),
-        Command::Explain { frame, scene, mode, msaa, ignore, gate, json, out } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, out.as_deref()),
+        Command::Explain { frame, scene, mode, msaa, ignore, gate, json, out, no_fits } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, out.as_deref(), !no_fits),
     };
     match result {
         Ok(code) => code,

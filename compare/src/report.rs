@@ -85,7 +85,7 @@ impl Case {
 
     /// The overrides that select this case.
     pub fn overrides(&self, size: Option<[u32; 2]>) -> Overrides {
-        Overrides { shading: self.shading, blinn: self.blinn, spot: self.spot, size, camera: None }
+        Overrides { shading: self.shading, blinn: self.blinn, spot: self.spot, size, camera: None, set: vec![] }
     }
 }
 

@@ -257,7 +257,7 @@ impl ReferencePanel {
             std::thread::spawn(move || {
                 let frame = crate::frame::Frame::from_image(&d.realtime);
                 let label = PathBuf::from("the realtime frame");
-                crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {} })
+                crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true })
             }),
         ));
     }
@@ -270,7 +270,7 @@ impl ReferencePanel {
     fn explain_ui(&mut self, ui: &mut egui::Ui) {
         ui.separator();
         let can = self.current && self.explaining.is_none();
-        let hint = "Which mistake of the catalogue explains the realtime frame: the reference renders the contract and each mistake that applies, best match first (compare explain)";
+        let hint = "Which mistake of the catalogue, or which number of the scene off, explains the realtime frame: the reference renders the contract and each mistake that applies, and fits the numbers the scene calls for, best match first (compare explain)";
         ui.horizontal(|ui| {
             if ui.add_enabled(can, egui::Button::new("Explain")).on_hover_text(hint).clicked() {
                 self.explain_now = true;
@@ -284,6 +284,12 @@ impl ReferencePanel {
             ui.label(egui::RichText::new(e.sentence()).strong());
             for entry in &e.entries {
                 ui.label(format!("{}: {}", entry.name, entry.what)).on_hover_text(entry.breaks);
+            }
+            for f in e.closest_fits() {
+                ui.label(format!("{} ≈ {} (the scene says {}{})", f.parameter, f.value_text(), f.scene_value, f.unit)).on_hover_text(f.sentence());
+            }
+            if e.closest_fits().is_empty() && !e.fits_searched.is_empty() {
+                ui.label("no number fits beyond the noise floor").on_hover_text(e.fits_searched.iter().map(|s| s.summary()).collect::<Vec<_>>().join("\n"));
             }
             egui::Grid::new("explain").striped(true).show(ui, |ui| {
                 ui.label("hypothesis");

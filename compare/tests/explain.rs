@@ -28,6 +28,7 @@ fn scene(name: &str, shading: Option<Shading>) -> scene::Scene {
         spot: lit.then_some(SpotModel::Direct3D),
         size: Some(SIZE),
         camera: None,
+        set: vec![],
     }
     .apply(&mut s)
     .unwrap();
@@ -42,7 +43,7 @@ fn draw(scene: &scene::Scene, inject: Option<Mutant>, msaa: u32) -> Frame {
 
 fn explain_drawn(scene: &scene::Scene, frame: &Frame, msaa: u32) -> Explanation {
     let label = PathBuf::from("frame.png");
-    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa, ignore: &[], out: None, progress: &mut |_, _, _| {} }).unwrap()
+    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false }).unwrap()
 }
 
 fn explain(scene: &scene::Scene, inject: Option<Mutant>) -> Explanation {
@@ -243,7 +244,7 @@ fn two_mistakes_are_found_as_a_pair() {
     let settings = reference::Settings { outputs: reference::Outputs::COLOR, mistakes: both, ..Default::default() };
     let frame = Frame::from_image(&reference::render(&s, &settings).unwrap().color);
     let label = PathBuf::from("two.png");
-    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {} }).unwrap();
+    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false }).unwrap();
     assert!(e.pairs_tried, "no single mistake explains it");
     assert_eq!(e.closest, both.to_string());
     assert_eq!(e.verdict, Verdict::Explained);
@@ -331,4 +332,105 @@ fn scores_of_the_changed_pixels_are_the_whole_frames_for_every_hypothesis() {
         }
         assert!(checked > 5, "{}: {checked} entries", s.name);
     }
+}
+
+// ---- numbers fitted (`compare::fit`, `scene::params`) ------------------------------------------
+
+/// `scene` with `set` applied (`--set NAME=VALUE`).
+fn with(scene: &scene::Scene, set: &[(scene::Param, f64)]) -> scene::Scene {
+    let mut s = scene.clone();
+    scene::params::apply(set, &mut s).unwrap();
+    s
+}
+
+fn explain_fitted(scene: &scene::Scene, frame: &Frame) -> Explanation {
+    let label = PathBuf::from("frame.png");
+    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true }).unwrap()
+}
+
+#[test]
+fn a_number_off_is_fitted_and_its_interval_holds_it() {
+    use scene::Param;
+    let mut lighting = scene("lighting.toml", Some(Shading::Phong));
+    Overrides { spot: Some(SpotModel::OpenGl), blinn: Some(false), ..Default::default() }.apply(&mut lighting).unwrap();
+    let stencil = scene("stencil.toml", None);
+    for (s, p, v) in [(&lighting, Param::SpotOpening, 19.0), (&stencil, Param::HaloThickness, 0.13)] {
+        let e = explain_fitted(s, &draw(&with(s, &[(p, v)]), None, 4));
+        let fits = e.closest_fits();
+        assert_eq!(fits.len(), 1, "{p}={v}: {}", e.table());
+        let f = fits[0];
+        assert_eq!(f.parameter, p.name());
+        assert_eq!(f.base, "contract");
+        assert!(f.holds(v) && !f.holds(p.get(s).unwrap()), "{p}={v}: {} does not hold it, or holds the scene's value", f.value_text());
+        assert!(f.flip_after < f.flip_before, "{p}: the region's FLIP improves");
+        assert_eq!(e.verdict, Verdict::Explained, "{p}={v}: {}", e.table());
+        // No more digits than the interval allows, and the sentence says the scene's value.
+        assert_eq!(f.digits, compare::fit::digits_for(f.interval[1] - f.interval[0]));
+        assert!(e.sentence().starts_with(&format!("explained by {} ≈ ", p.name())) && e.sentence().contains("the scene says"), "{}", e.sentence());
+    }
+    // The clean frames fit nothing: every search's best stays within the floor of the scene's.
+    for s in [&lighting, &stencil] {
+        let e = explain_fitted(s, &draw(s, None, 4));
+        assert!(e.fits.is_empty(), "{}: a clean frame fits {:?}", s.name, e.fits.iter().map(|f| f.sentence()).collect::<Vec<_>>());
+        assert_eq!(e.verdict, Verdict::Conforms, "{}", e.table());
+        assert!(!e.fits_searched.is_empty() && e.fits_searched.iter().all(|f| !f.counts), "{}: searched, nothing beyond the floor", s.name);
+    }
+}
+
+#[test]
+fn both_renderers_draw_the_annex_constants_alike() {
+    // A scene with the Direct3D band's constants and the alpha threshold set: the realtime
+    // frame (pipeline constants) is the reference's of that scene (the gate passes it), and the
+    // contract's is not: the constants reach both renderers' frames, the same way.
+    use scene::Param;
+    let s = scene("lighting.toml", Some(Shading::Phong));
+    let set = with(&s, &[(Param::D3dExponentBase, 1.3), (Param::D3dExponentSlope, 0.8), (Param::AlphaThreshold, 0.45)]);
+    let frame = draw(&set, None, 1);
+    assert_eq!(explain_drawn(&set, &frame, 1).verdict, Verdict::Conforms, "the reference of the same numbers");
+    assert_ne!(explain_drawn(&s, &frame, 1).verdict, Verdict::Conforms, "the statement's numbers differ");
+    // Glass alpha above 1 clamps in both.
+    let st = scene("stencil.toml", None);
+    let set = with(&st, &[(Param::GlassAlpha, 2.0)]);
+    let frame = draw(&set, None, 1);
+    assert_eq!(explain_drawn(&set, &frame, 1).verdict, Verdict::Conforms, "glass alpha 2");
+    assert_ne!(explain_drawn(&st, &frame, 1).verdict, Verdict::Conforms);
+}
+
+#[test]
+fn end_to_end_a_fit_in_the_json_the_table_and_the_page() {
+    let d = temp("fit");
+    let frame = d.join("spot19.png");
+    let scene = scene::assets_dir().join("scenes/lighting.toml");
+    let args = ["--size", "400x400", "--spot", "opengl", "--msaa", "4"];
+    let status = Command::new(realtime_bin()).arg("render").arg(&scene).args(args).args(["--set", "spot.opening=19", "--out"]).arg(&frame).status().unwrap();
+    assert!(status.success(), "realtime render --set");
+    let out = d.join("page");
+    let (code, stdout, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene).args(args).args(["--json", "--out"]).arg(&out));
+    assert_eq!(code, 0, "explained: {stderr}");
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let f = &json["fits"][0];
+    for k in ["parameter", "scene_value", "fitted", "interval", "flip_before", "flip_after", "region"] {
+        assert!(!f[k].is_null(), "fits[0].{k}: {f}");
+    }
+    assert_eq!(f["parameter"], "spot.opening");
+    assert_eq!(f["region"], "lit");
+    assert_eq!(f["scene_value"], 20.0);
+    let [lo, hi] = [0, 1].map(|i| f["interval"][i].as_f64().unwrap());
+    assert!(lo <= 19.0 && 19.0 <= hi && hi < 20.0, "{f}");
+    assert_eq!(json["hypotheses"][0]["fits"][0]["parameter"], "spot.opening", "the closest hypothesis is the fit");
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(page.contains("spot.opening ≈ 19.") && page.contains("the scene says 20.0°") && page.contains("Numbers fitted"), "the page says the fit");
+    let (code, stdout, _) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene).args(args));
+    assert_eq!(code, 0);
+    assert!(stdout.starts_with("explained by spot.opening ≈ 19."), "{stdout}");
+    // Without fits the number is not found, and a bad --set is refused with the list.
+    let (code, stdout, _) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&frame).arg(&scene).args(args).arg("--no-fits"));
+    assert!(!stdout.contains("spot.opening"), "{stdout}");
+    assert_ne!(code, 2);
+    let (code, _, stderr) = run(Command::new(realtime_bin()).arg("render").arg(&scene).args(["--set", "spot.openning=19", "--out"]).arg(d.join("x.png")));
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("no parameter \"spot.openning\"") && stderr.contains("spot.opening"), "{stderr}");
+    let (code, _, stderr) = run(Command::new(realtime_bin()).arg("render").arg(&scene).args(["--set", "halo.thickness=0.2", "--out"]).arg(d.join("x.png")));
+    assert_ne!(code, 0);
+    assert!(stderr.contains("halo.thickness does not apply"), "{stderr}");
 }

@@ -252,14 +252,28 @@ pub fn lighting_constants(blinn: bool, spot: SpotModel) -> Vec<Constant> {
     vec![Constant { name: "USE_BLINN", value: blinn as u32 as f64 }, Constant { name: "SPOT_MODEL", value: spot }]
 }
 
-/// `constants` with `MUTANT` set for a mistake injected through it (else unchanged: without an
-/// injection no pipeline sets `MUTANT`, whose WGSL default 0 is the contract).
-pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>) -> Vec<Constant> {
+/// `constants` with `MUTANT` set for a mistake injected through it, and the annex's constants
+/// where `formula` (the bits of `scene::Formula`) is not the statement's (else unchanged:
+/// without an injection or a parameter set no pipeline sets them, and their WGSL defaults are
+/// the contract).
+pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>, formula: FormulaBits) -> Vec<Constant> {
     if let Some(code) = inject.and_then(Mutant::constant) {
         constants.push(Constant { name: "MUTANT", value: code as f64 });
     }
+    if formula != scene::Formula::STATEMENT.bits() {
+        let [base, slope, alpha] = formula.map(f64::from_bits);
+        constants.extend([
+            Constant { name: "D3D_EXPONENT_BASE", value: base },
+            Constant { name: "D3D_EXPONENT_SLOPE", value: slope },
+            Constant { name: "ALPHA_DISCARD_THRESHOLD", value: alpha },
+        ]);
+    }
     constants
 }
+
+/// The bits of a scene's `scene::Formula` (the annex's constants), which a pipeline is
+/// specialised with: part of its key.
+pub type FormulaBits = [u64; 3];
 
 /// Lower-case name of a spot model.
 pub fn spot_name(spot: SpotModel) -> &'static str {
@@ -298,6 +312,9 @@ pub struct PipelineKey {
     pub view: View,
     /// A mistake of the catalogue injected into this pipeline (`None`: the contract).
     pub inject: Option<Mutant>,
+    /// The annex's constants (`scene::Formula::bits`; the statement's but where a parameter
+    /// sets one).
+    pub formula: FormulaBits,
 }
 
 impl PipelineKey {
@@ -324,7 +341,7 @@ impl PipelineKey {
     /// The pipeline constants: the shader's for the view, and `MUTANT` where a mistake of the
     /// catalogue is injected through it.
     pub fn constants(&self) -> Vec<Constant> {
-        with_mutant(self.shader.constants(self.view), self.inject)
+        with_mutant(self.shader.constants(self.view), self.inject, self.formula)
     }
 
     /// Whether the draw writes the colour target: in a surface view glass and halos (which
@@ -432,7 +449,7 @@ pub struct ComputePlan {
     pub dispatches: Vec<FaceDispatch>,
     /// `(blinn, spot)` the pipeline is specialised for (not serialised).
     #[serde(skip)]
-    pub key: (bool, SpotModel, Option<Mutant>),
+    pub key: (bool, SpotModel, Option<Mutant>, FormulaBits),
 }
 
 /// The formats and size a frame is drawn into.
@@ -512,6 +529,7 @@ impl FramePlan {
                 samples: targets.samples,
                 view: targets.view,
                 inject: targets.inject,
+                formula: scene.formula.bits(),
             };
             let o = &scene.objects[i];
             if matches!(shader, ShaderKind::Lit { shading: Shading::Flat, .. }) && !flat_objects.contains(&i) {
@@ -594,7 +612,7 @@ impl FramePlan {
 
         let compute = effects.lighting.filter(|_| !flat_objects.is_empty()).map(|l| ComputePlan {
             label: format!("flat: per-face components ({}, spot {})", if l.blinn { "blinn" } else { "phong highlights" }, spot_name(l.spot)),
-            constants: with_mutant(lighting_constants(l.blinn, l.spot), targets.inject),
+            constants: with_mutant(lighting_constants(l.blinn, l.spot), targets.inject, scene.formula.bits()),
             dispatches: flat_objects
                 .iter()
                 .map(|&i| {
@@ -607,7 +625,7 @@ impl FramePlan {
                     }
                 })
                 .collect(),
-            key: (l.blinn, l.spot, targets.inject),
+            key: (l.blinn, l.spot, targets.inject, scene.formula.bits()),
         });
 
         let blending = passes.iter().flat_map(|p| &p.draws).any(|d| d.state.blend.is_some());

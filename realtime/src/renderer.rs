@@ -116,7 +116,7 @@ pub struct Renderer {
     samplers: Mutex<HashMap<scene::texture::Sampler, wgpu::Sampler>>,
     modules: Mutex<HashMap<ModuleKey, wgpu::ShaderModule>>,
     pipelines: Mutex<HashMap<PipelineKey, wgpu::RenderPipeline>>,
-    compute_pipelines: Mutex<HashMap<(bool, SpotModel, Option<crate::Mutant>), wgpu::ComputePipeline>>,
+    compute_pipelines: Mutex<HashMap<(bool, SpotModel, Option<crate::Mutant>, crate::plan::FormulaBits), wgpu::ComputePipeline>>,
     /// The stencil view's pass: its bind group layout and its pipeline per colour format.
     stencil_view_layout: wgpu::BindGroupLayout,
     stencil_view_pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
@@ -634,7 +634,7 @@ impl Renderer {
     }
 
     /// The Flat compute pipeline specialised for `(blinn, spot)`, compiled on first use.
-    pub(crate) fn compute_pipeline(&self, key: (bool, SpotModel, Option<crate::Mutant>)) -> Result<wgpu::ComputePipeline, Error> {
+    pub(crate) fn compute_pipeline(&self, key: (bool, SpotModel, Option<crate::Mutant>, crate::plan::FormulaBits)) -> Result<wgpu::ComputePipeline, Error> {
         if let Some(p) = self.compute_pipelines.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
             return Ok(p.clone());
         }
@@ -653,7 +653,7 @@ impl Renderer {
             bind_group_layouts: &groups,
             immediate_size: 0,
         });
-        let constants: Vec<(&str, f64)> = crate::plan::with_mutant(crate::plan::lighting_constants(key.0, key.1), key.2).iter().map(|c| (c.name, c.value)).collect();
+        let constants: Vec<(&str, f64)> = crate::plan::with_mutant(crate::plan::lighting_constants(key.0, key.1), key.2, key.3).iter().map(|c| (c.name, c.value)).collect();
         let pipeline = self.checked(
             || format!("creating the pipeline {label:?}"),
             || {

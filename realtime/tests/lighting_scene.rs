@@ -130,7 +130,7 @@ fn lighting_flat_is_constant_within_each_face_and_matches_the_cpu() {
     let (view_from_object, _) = s.view_from_object(model);
     let clip_from_object = s.camera.clip_from_view(s.aspect()) * view_from_object;
     let l = s.lighting.as_ref().unwrap();
-    let (mat, lights, settings) = (l.shading_material::<f64>(), l.shading_lights::<f64>(&s.camera.view_from_world()), l.shading_settings::<f64>());
+    let (mat, lights, settings) = (l.shading_material::<f64>(), l.shading_lights::<f64>(&s.camera.view_from_world()), l.shading_settings::<f64>(&s.formula));
 
     let (mut faces, mut pixels, mut phong_varies) = (0, 0, 0);
     for tri in &mesh.indices {

@@ -126,7 +126,7 @@ impl Call {
             Call::SpotDirect3D(g, d, c) => vec![sh::spot_factor_direct3d(g, d, c)],
             Call::Diffuse(n, l) => vec![sh::diffuse_factor(n, l)],
             Call::Components { p, n, mat, lights, global_ambient, exponent, cos_cutoff } => {
-                let s = ShadingSettings { global_ambient, blinn, spot, spot_exponent: exponent, cos_cutoff };
+                let s = ShadingSettings { global_ambient, blinn, spot, spot_exponent: exponent, cos_cutoff, d3d_exponent: scene::shading::D3D_STATEMENT };
                 let c = sh::light_components(p, n, &mat, &lights, &s);
                 [c.emission, c.ambient, c.diffuse, c.specular].into_iter().flat_map(arr).collect()
             }

@@ -112,7 +112,7 @@ fn prepare_with(scene: &Scene, precision: Precision, mistake: Mutants, effects: 
         }
         _ => None,
     };
-    Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: alpha_threshold(mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) }
+    Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: alpha_threshold(scene.formula.alpha_threshold, mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) }
 }
 
 impl Prepared {
@@ -473,13 +473,24 @@ impl Contract {
     /// contract depended on what the mistakes change are traced again; the geometry is the
     /// contract's unless a mistake changes a mesh.
     pub fn render(&self, scene: &Scene, mistakes: Mutants, previous: Option<Frame>) -> Result<Frame, Error> {
+        self.render_changed(scene, mistakes, Changes::default(), previous)
+    }
+
+    /// [`Contract::render`] of `scene` with some of its numbers changed from the contract's
+    /// scene (parameters, `scene::params`: the shading's values, the alpha threshold, the halo
+    /// thickness, the glass's alpha), which change `also` of the frame
+    /// ([`Changes::of_reach`]): byte for byte the frame [`render`] gives of that scene (tested
+    /// for every parameter that does not move the frame's geometry or camera). `also` must
+    /// cover what the scene's changed values change: the blocks it does not name are the
+    /// contract's.
+    pub fn render_changed(&self, scene: &Scene, mistakes: Mutants, also: Changes, previous: Option<Frame>) -> Result<Frame, Error> {
         if scene.size != self.size || scene.objects.len() != self.objects {
             return Err(Error::Settings(crate::SettingsError::NotTheContractScene { size: scene.size, contract: self.size }));
         }
         let settings = Settings { mistakes, outputs: Outputs::COLOR, control: None, progress: false, ..self.settings.clone() };
         in_pool(settings.threads, || {
             let build_start = Instant::now();
-            let changes = Changes::of_set(mistakes);
+            let changes = Changes::of_set(mistakes) | also;
             let geometry = self.geometry_for(scene, mistakes, &changes)?;
             let reuse = Reuse { traced: self.traced(&changes, &geometry), color: &self.color };
             let prepared = prepare_with(scene, settings.precision, mistakes, self.effects.clone(), geometry);

@@ -80,7 +80,7 @@ impl<T: Real> LitShader<T> {
             shading: lighting.shading,
             material: lighting.shading_material(),
             lights: mistakes::shading_lights(lighting, &scene.camera.view_from_world(), mistake),
-            settings: lighting.shading_settings(),
+            settings: lighting.shading_settings(&scene.formula),
             per_vertex: vec![vec![]; scene.objects.len()],
             per_face: vec![vec![]; scene.objects.len()],
             cache_counts: ShadingCounts::default(),

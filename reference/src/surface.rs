@@ -139,7 +139,9 @@ impl<'a> Surfaces<'a> {
             ObjectMaterial::Unlit { color, texture: Some(t) } => {
                 let s = self.sample_texture(t, &self.texture_coordinates(h, pixel, centred, self.textures[t].sampler.uses_lod(), st), st);
                 let a = s[3] * color[3];
-                self.alpha_threshold.is_none_or(|min| a >= min).then_some(([s[0] * color[0], s[1] * color[1], s[2] * color[2]], a))
+                // The discard tests the product; the blend takes it clamped to 1, as a unorm target
+                // clamps it (only a glass alpha factor above 1, a parameter's, reaches past 1).
+                self.alpha_threshold.is_none_or(|min| a >= min).then_some(([s[0] * color[0], s[1] * color[1], s[2] * color[2]], a.min(1.0)))
             }
             ObjectMaterial::Unlit { color, texture: None } => Some(([color[0], color[1], color[2]], color[3])),
             // Glass is unlit (the scene file refuses lit glass).

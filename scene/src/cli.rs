@@ -48,6 +48,11 @@ pub struct ModeOptions {
     /// A fixed camera: position and target.
     #[arg(long, value_parser = parse_camera, value_name = "PX,PY,PZ:TX,TY,TZ", allow_hyphen_values = true)]
     pub camera: Option<([f64; 3], [f64; 3])>,
+    /// Set a number of the scene or of the annex's formulas to another value (repeatable):
+    /// `spot.opening=19`, `material.shininess=80`, `d3d.exponent-base=1.1`, `camera.yaw=25`,
+    /// … (`scene::params`; docs/explain.md lists them).
+    #[arg(long = "set", value_parser = crate::params::Param::parse_setting, value_name = "NAME=VALUE")]
+    pub set: Vec<(crate::params::Param, f64)>,
 }
 
 impl ModeOptions {
@@ -59,6 +64,7 @@ impl ModeOptions {
             spot: self.spot,
             size: self.size,
             camera: self.camera,
+            set: self.set.clone(),
         }
     }
 }

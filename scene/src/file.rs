@@ -781,6 +781,7 @@ impl Resolver<'_> {
             meshes: self.meshes,
             textures: self.textures,
             player,
+            formula: crate::params::Formula::STATEMENT,
         };
         scene.sync_player();
         Ok(scene)

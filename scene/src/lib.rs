@@ -16,6 +16,7 @@ pub mod mesh;
 pub mod model;
 pub mod output;
 pub mod overrides;
+pub mod params;
 pub mod pass;
 pub mod primitives;
 pub mod procedural;
@@ -31,6 +32,7 @@ pub use lighting::{Light, LightingBlockRaw, Lighting, LitMaterial, Shading, LIGH
 pub use mesh::{Mesh, MeshError, MeshReport, NormalPolicy};
 pub use model::{Halo, Material, MaterialKind, MeshAsset, Object, ObjectMaterial, Role, Scene, Transform};
 pub use overrides::Overrides;
+pub use params::{Formula, Param};
 pub use pass::Pass;
 pub use real::{Real, V3};
 pub use shading::SpotModel;

@@ -263,14 +263,16 @@ impl Lighting {
             .collect()
     }
 
-    /// Switches and spot parameters, in the precision `T`.
-    pub fn shading_settings<T: Real>(&self) -> ShadingSettings<T> {
+    /// Switches and spot parameters, in the precision `T`, with the annex's constants `formula`
+    /// (`Scene::formula`).
+    pub fn shading_settings<T: Real>(&self, formula: &crate::params::Formula) -> ShadingSettings<T> {
         ShadingSettings {
             global_ambient: V3::from_f64(self.global_ambient),
             blinn: self.blinn,
             spot: self.spot,
             spot_exponent: T::from_f64(self.spot_exponent),
             cos_cutoff: spot_cos_cutoff(T::from_f64(self.spot_opening)),
+            d3d_exponent: [formula.d3d_exponent_base, formula.d3d_exponent_slope],
         }
     }
 }

@@ -35,6 +35,9 @@ pub struct Scene {
     /// The object that is the player's model: it stands at the orbit camera's target, turned
     /// with its yaw, and is hidden in first person.
     pub player: Option<usize>,
+    /// The constants of the annex's formulas (the statement's unless a parameter sets one:
+    /// `crate::params`).
+    pub formula: crate::params::Formula,
 }
 
 /// A mesh and what loading it found.

@@ -19,6 +19,9 @@ pub struct Overrides {
     pub size: Option<[u32; 2]>,
     /// A fixed camera `(position, target)`.
     pub camera: Option<([f64; 3], [f64; 3])>,
+    /// Numbers of the scene or of the annex's formulas set to other values (`--set NAME=VALUE`,
+    /// `crate::params`), applied after the rest, in order.
+    pub set: Vec<(crate::params::Param, f64)>,
 }
 
 /// Why an override does not apply.
@@ -27,6 +30,9 @@ pub enum OverrideError {
     /// Lighting options on a scene without a lighting block.
     #[error("scene {0:?} has no [lighting] block: --shading, --blinn and --spot do not apply")]
     NoLighting(String),
+    /// A `--set` that does not apply.
+    #[error("--set: {0}")]
+    Set(#[from] crate::params::ParamError),
 }
 
 impl Overrides {
@@ -57,6 +63,7 @@ impl Overrides {
             scene.camera.rig = CameraRig::Fixed { position, target };
             scene.sync_player();
         }
+        crate::params::apply(&self.set, scene)?;
         Ok(())
     }
 }

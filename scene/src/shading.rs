@@ -95,13 +95,24 @@ pub fn spot_factor_opengl<T: Real>(cos_gamma: T, cos_delta: T, exponent: T) -> T
 /// outer edge of a negative `cosδ`, through [`safe_pow`]'s odd extension, lies above the inner
 /// one), [`spot_smoothstep`]'s step makes it OpenGL's hard cone `cosγ > cosδ`.
 pub fn spot_factor_direct3d<T: Real>(cos_gamma: T, cos_delta: T, exponent: T) -> T {
-    let outer = spot_direct3d_outer(cos_delta, exponent);
+    spot_factor_direct3d_with(cos_gamma, cos_delta, exponent, D3D_STATEMENT)
+}
+
+/// [`spot_factor_direct3d`] with the outer cone's exponent `d3d[0] + d3d[1] · c` (the
+/// statement's: [`D3D_STATEMENT`]).
+pub fn spot_factor_direct3d_with<T: Real>(cos_gamma: T, cos_delta: T, exponent: T, d3d: [f64; 2]) -> T {
+    let outer = spot_direct3d_outer_with(cos_delta, exponent, d3d);
     spot_smoothstep(outer, cos_delta, cos_gamma)
 }
 
 /// `cos θouter = cosδ^(1.01 + c/2)`: the cosine of the Direct3D spot's outer cone.
 pub fn spot_direct3d_outer<T: Real>(cos_delta: T, exponent: T) -> T {
-    safe_pow(cos_delta, T::from_f64(1.01) + exponent * T::from_f64(0.5))
+    spot_direct3d_outer_with(cos_delta, exponent, D3D_STATEMENT)
+}
+
+/// [`spot_direct3d_outer`] with the exponent `d3d[0] + d3d[1] · c`.
+pub fn spot_direct3d_outer_with<T: Real>(cos_delta: T, exponent: T, d3d: [f64; 2]) -> T {
+    safe_pow(cos_delta, T::from_f64(d3d[0]) + exponent * T::from_f64(d3d[1]))
 }
 
 /// Which spot model is evaluated, if any.
@@ -161,7 +172,13 @@ pub struct ShadingSettings<T> {
     pub spot_exponent: T,
     /// `cosδ`, from [`spot_cos_cutoff`].
     pub cos_cutoff: T,
+    /// The Direct3D outer cone's exponent `base + slope · c`: the statement's `[1.01, ½]`
+    /// ([`D3D_STATEMENT`]) unless a parameter sets them (`crate::params::Formula`).
+    pub d3d_exponent: [f64; 2],
 }
+
+/// The statement's Direct3D outer-cone exponent `1.01 + c/2`, as `[base, slope]`.
+pub const D3D_STATEMENT: [f64; 2] = [1.01, 0.5];
 
 /// The four components of the lighting equation, before the maps are applied.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -197,7 +214,7 @@ pub fn spot_factor<T: Real>(l: V3<T>, light: &ShadingLight<T>, s: &ShadingSettin
         SpotModel::Off => T::ONE,
         SpotModel::OpenGl => spot_factor_opengl(l.dot(light.spot_axis), s.cos_cutoff, s.spot_exponent),
         SpotModel::Direct3D => {
-            spot_factor_direct3d(l.dot(light.spot_axis), s.cos_cutoff, s.spot_exponent)
+            spot_factor_direct3d_with(l.dot(light.spot_axis), s.cos_cutoff, s.spot_exponent, s.d3d_exponent)
         }
     }
 }

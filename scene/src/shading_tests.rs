@@ -141,7 +141,7 @@ fn mat() -> ShadingMaterial<f64> {
 }
 
 fn settings(spot: SpotModel) -> ShadingSettings<f64> {
-    ShadingSettings { global_ambient: V::splat(0.2), blinn: false, spot, spot_exponent: 1.0, cos_cutoff: spot_cos_cutoff(20.0) }
+    ShadingSettings { global_ambient: V::splat(0.2), blinn: false, spot, spot_exponent: 1.0, cos_cutoff: spot_cos_cutoff(20.0), d3d_exponent: D3D_STATEMENT }
 }
 
 #[test]
@@ -248,7 +248,7 @@ fn f32_and_f64_agree_on_ordinary_inputs() {
     for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
         for blinn in [false, true] {
             let s64 = ShadingSettings { blinn, ..settings(spot) };
-            let s32 = ShadingSettings { global_ambient: V3::splat(0.2f32), blinn, spot, spot_exponent: 1.0f32, cos_cutoff: spot_cos_cutoff(20.0f32) };
+            let s32 = ShadingSettings { global_ambient: V3::splat(0.2f32), blinn, spot, spot_exponent: 1.0f32, cos_cutoff: spot_cos_cutoff(20.0f32), d3d_exponent: D3D_STATEMENT };
             for light in &lights {
                 let l = safe_normalize(light.position - p);
                 assert!(spot_factor(l, light, &s64) > 0.9, "{spot:?}: the light is inside its cone");
@@ -335,7 +335,7 @@ proptest! {
     ) {
         let m = ShadingMaterial { emission: amb, ambient: dif, diffuse: spe, specular: amb, shininess };
         let light = ShadingLight { ambient: amb, diffuse: dif, specular: spe, position: lp, spot_axis: axis };
-        let s = ShadingSettings { global_ambient: amb, blinn, spot, spot_exponent: exponent, cos_cutoff: spot_cos_cutoff(opening) };
+        let s = ShadingSettings { global_ambient: amb, blinn, spot, spot_exponent: exponent, cos_cutoff: spot_cos_cutoff(opening), d3d_exponent: D3D_STATEMENT };
         let c = light_components(p, n, &m, &[light, light, light], &s);
         for (term, bound) in [(c.emission, 1.0), (c.ambient, 4.0), (c.diffuse, 3.0), (c.specular, 3.0)] {
             prop_assert!(term.is_finite());
@@ -349,7 +349,7 @@ proptest! {
         let to32 = |x: V| V3::<f32>::from_f64(x.to_f64());
         let m32 = ShadingMaterial { emission: to32(m.emission), ambient: to32(m.ambient), diffuse: to32(m.diffuse), specular: to32(m.specular), shininess: shininess as f32 };
         let l32 = ShadingLight { ambient: to32(amb), diffuse: to32(dif), specular: to32(spe), position: to32(lp), spot_axis: to32(axis) };
-        let s32 = ShadingSettings { global_ambient: to32(amb), blinn, spot, spot_exponent: exponent as f32, cos_cutoff: spot_cos_cutoff(opening as f32) };
+        let s32 = ShadingSettings { global_ambient: to32(amb), blinn, spot, spot_exponent: exponent as f32, cos_cutoff: spot_cos_cutoff(opening as f32), d3d_exponent: D3D_STATEMENT };
         let c32 = light_components(to32(p), to32(n), &m32, &[l32, l32, l32], &s32);
         prop_assert!(c32.ambient.is_finite() && c32.diffuse.is_finite() && c32.specular.is_finite());
     }

@@ -163,7 +163,7 @@ fn spot_scales_the_lights_ambient_diffuse_and_specular_terms() {
     for (model, gamma) in [(SpotModel::Direct3D, 22.0), (SpotModel::Direct3D, 10.0), (SpotModel::Direct3D, 30.0), (SpotModel::OpenGl, 10.0), (SpotModel::OpenGl, 25.0)] {
         let (delta, c) = (20.0, 1.0);
         let (p, n, light) = one_spot(gamma);
-        let s = ShadingSettings { global_ambient: global, blinn: false, spot: model, spot_exponent: c, cos_cutoff: cosd(delta) };
+        let s = ShadingSettings { global_ambient: global, blinn: false, spot: model, spot_exponent: c, cos_cutoff: cosd(delta), d3d_exponent: scene::shading::D3D_STATEMENT };
         let got = light_components(p, n, &mat, &[light], &s);
         let spot = match model {
             SpotModel::Direct3D => annex_direct3d(gamma, delta, c),

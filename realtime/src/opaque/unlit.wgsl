@@ -33,7 +33,9 @@ fn fs_unlit(in: UnlitVaryings) -> FragOut {
     let c = unlit_color(in.uv);
     let id = object.object_id + 1u;
     // R for opaque passes, B for glass: each pipeline's write mask keeps only its channel.
-    return frag_out(vec4<f32>(c.rgb, select(1.0, c.a, GLASS)), vec4<u32>(id, 0u, id, 255u));
+    // The blend takes alpha clamped to 1, in an HDR target too (only a glass alpha factor above
+    // 1, a parameter's, reaches past it).
+    return frag_out(vec4<f32>(c.rgb, select(1.0, min(c.a, 1.0), GLASS)), vec4<u32>(id, 0u, id, 255u));
 }
 
 // ---- debug views (scene::view): the same draw, with the view-space normal ------------------

@@ -55,6 +55,12 @@ override SPOT_MODEL: u32 = 0u;
 // the default, is the contract, and no pipeline sets it unless a mistake is injected. Each
 // branch on it below is one mistake.
 override MUTANT: u32 = 0u;
+
+// The annex's constants (scene::params::Formula): the statement's unless a parameter sets one
+// (`--set d3d.exponent-base=…`, `compare explain`'s fits); no pipeline sets them otherwise.
+override D3D_EXPONENT_BASE: f32 = 1.01;
+override D3D_EXPONENT_SLOPE: f32 = 0.5;
+override ALPHA_DISCARD_THRESHOLD: f32 = 0.3;
 const M_NORMALIZE_BEFORE_RASTER: u32 = 1u;
 const M_NO_NORMAL_MATRIX: u32 = 2u;
 const M_SPOT_DIR_NOT_NEGATED: u32 = 3u;
@@ -88,7 +94,6 @@ const M_HALO_NORMAL_UNNORMALIZED: u32 = 22u;
 // `dot(v, v)` below this is a zero vector (scene::shading::NORMALIZE_MIN_LENGTH_SQUARED).
 const NORMALIZE_MIN_LENGTH_SQUARED: f32 = 1e-30;
 const DEGREES_TO_RADIANS: f32 = 0.017453292519943295;
-const ALPHA_DISCARD_THRESHOLD: f32 = 0.3;
 
 // Whether a texel of alpha `a` is discarded (below ALPHA_DISCARD_THRESHOLD).
 fn alpha_discarded(a: f32) -> bool {
@@ -190,7 +195,7 @@ fn spot_factor_direct3d(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
 
 // cos θouter = cosδ^(1.01 + c/2), the Direct3D spot's outer cone.
 fn spot_direct3d_outer(cos_delta: f32, exponent: f32) -> f32 {
-    return safe_pow(cos_delta, 1.01 + exponent * 0.5);
+    return safe_pow(cos_delta, D3D_EXPONENT_BASE + exponent * D3D_EXPONENT_SLOPE);
 }
 
 // ---- the equation -------------------------------------------------------------------------

@@ -44,19 +44,52 @@ impl Changes {
 
     /// What the set `m` changes: the union of its entries'.
     pub fn of_set(m: Mutants) -> Changes {
-        scene::mutants::Mutant::ALL.iter().filter(|&&e| m.has(e)).map(|&e| Changes::of(e)).fold(Changes::default(), |a, b| Changes {
-            lit: a.lit | b.lit,
-            markers: a.markers | b.markers,
-            alpha: a.alpha | b.alpha,
-            halo_passes: a.halo_passes | b.halo_passes,
-            halo_meshes: a.halo_meshes | b.halo_meshes,
-            glass: a.glass | b.glass,
-            glass_mesh: a.glass_mesh | b.glass_mesh,
-        })
+        scene::mutants::Mutant::ALL.iter().filter(|&&e| m.has(e)).map(|&e| Changes::of(e)).fold(Changes::default(), |a, b| a | b)
+    }
+
+    /// What a parameter that reaches `r` changes (`scene::params::Param::reach`); `None` for
+    /// one that changes the whole frame (a light that moves its marker, the camera): a
+    /// hypothesis with it is rendered afresh.
+    pub fn of_reach(r: scene::params::Reach) -> Option<Changes> {
+        use scene::params::Reach;
+        let none = Changes::default();
+        match r {
+            // A light's colour is its marker's too.
+            Reach::Shading => Some(Changes { lit: true, markers: true, ..none }),
+            // As the alpha-threshold mistake: the glass's own discard reads it too.
+            Reach::AlphaTest => Some(Changes { alpha: true, glass: true, ..none }),
+            Reach::HaloMeshes => Some(Changes { halo_meshes: true, ..none }),
+            // The glass's discard and blend read its alpha as it is shaded (its Embree scene
+            // only records the candidates): pass 3's blocks again.
+            Reach::Glass => Some(Changes { glass: true, ..none }),
+            Reach::Frame => None,
+        }
+    }
+
+    /// Whether it changes nothing.
+    pub fn is_empty(&self) -> bool {
+        *self == Changes::default()
     }
 
     /// Whether the frame's Embree scenes must be built again (a mesh changes).
     pub fn geometry(&self) -> bool {
         self.halo_meshes || self.glass_mesh
+    }
+}
+
+impl std::ops::BitOr for Changes {
+    type Output = Changes;
+
+    /// The union: what either changes.
+    fn bitor(self, b: Changes) -> Changes {
+        Changes {
+            lit: self.lit | b.lit,
+            markers: self.markers | b.markers,
+            alpha: self.alpha | b.alpha,
+            halo_passes: self.halo_passes | b.halo_passes,
+            halo_meshes: self.halo_meshes | b.halo_meshes,
+            glass: self.glass | b.glass,
+            glass_mesh: self.glass_mesh | b.glass_mesh,
+        }
     }
 }

@@ -8,7 +8,7 @@ use glam::{DMat4, DVec3};
 
 use scene::mutants::Mutants;
 use scene::shading::{
-    blinn_specular, diffuse_factor, flat_face_inputs, phong_specular, reflect, safe_normalize, safe_pow, spot_direct3d_outer, spot_factor, spot_smoothstep,
+    blinn_specular, diffuse_factor, flat_face_inputs, phong_specular, reflect, safe_normalize, safe_pow, spot_direct3d_outer_with, spot_factor, spot_smoothstep,
     Components, ShadingLight, ShadingMaterial, ShadingSettings,
 };
 use scene::{Lighting, Real, Shading, SpotModel, V3};
@@ -47,7 +47,7 @@ fn spot<T: Real>(l: V3<T>, light: &ShadingLight<T>, s: &ShadingSettings<T>, m: M
             if cos_gamma <= s.cos_cutoff {
                 T::ZERO
             } else {
-                spot_smoothstep(spot_direct3d_outer(s.cos_cutoff, s.spot_exponent), s.cos_cutoff, cos_gamma)
+                spot_smoothstep(spot_direct3d_outer_with(s.cos_cutoff, s.spot_exponent, s.d3d_exponent), s.cos_cutoff, cos_gamma)
             }
         }
         _ => spot_factor(l, light, s),
@@ -188,7 +188,7 @@ mod tests {
     }
 
     fn settings(spot: SpotModel) -> ShadingSettings<f64> {
-        ShadingSettings { global_ambient: V::splat(0.2), blinn: false, spot, spot_exponent: 2.0, cos_cutoff: (20f64).to_radians().cos() }
+        ShadingSettings { global_ambient: V::splat(0.2), blinn: false, spot, spot_exponent: 2.0, cos_cutoff: (20f64).to_radians().cos(), d3d_exponent: scene::shading::D3D_STATEMENT }
     }
 
     #[test]

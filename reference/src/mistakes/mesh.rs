@@ -10,14 +10,16 @@ use scene::Mesh;
 /// geometry serves the contract and every mistake (the threshold is the query's).
 pub const HIGHEST_ALPHA_THRESHOLD: f64 = 0.5;
 
-/// The alpha below which a texel is discarded with mistake `m` (`None`: nothing is).
-pub fn alpha_threshold(m: Mutants) -> Option<f64> {
+/// The alpha below which a texel is discarded with mistake `m` (`None`: nothing is), in a
+/// scene whose formula says `threshold` (`scene::Formula::alpha_threshold`, the statement's
+/// 0.3 unless a parameter sets it; rounded to f32, as the GPU compares).
+pub fn alpha_threshold(threshold: f64, m: Mutants) -> Option<f64> {
     if m.has(NoAlphaDiscard) {
         None
     } else if m.has(AlphaThreshold05) {
         Some(0.5)
     } else {
-        Some(scene::shading::ALPHA_DISCARD_THRESHOLD as f64)
+        Some(threshold as f32 as f64)
     }
 }
 
@@ -42,15 +44,18 @@ mod tests {
     use super::*;
     use scene::mutants::Mutant;
 
+    /// The statement's threshold.
+    const T: f64 = scene::Formula::STATEMENT.alpha_threshold;
+
     fn one(m: Mutant) -> Mutants {
         Mutants::from(m)
     }
 
     #[test]
     fn alpha_and_halo_meshes() {
-        assert_eq!(alpha_threshold(Mutants::NONE), Some(0.3f32 as f64));
-        assert_eq!(alpha_threshold(one(Mutant::AlphaThreshold05)), Some(0.5));
-        assert_eq!(alpha_threshold(one(Mutant::NoAlphaDiscard)), None);
+        assert_eq!(alpha_threshold(T, Mutants::NONE), Some(0.3f32 as f64));
+        assert_eq!(alpha_threshold(T, one(Mutant::AlphaThreshold05)), Some(0.5));
+        assert_eq!(alpha_threshold(T, one(Mutant::NoAlphaDiscard)), None);
         let (mut mesh, _) = Mesh::parse_obj(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n".as_slice()).unwrap();
         // Normals as stored may be of any length (a mesh built in code, a loader that does not
         // normalize).
@@ -65,8 +70,10 @@ mod tests {
 
     #[test]
     fn no_alpha_threshold_is_above_the_highest() {
-        let thresholds: Vec<f64> = Mutant::ALL.iter().filter_map(|&m| alpha_threshold(Mutants::NONE.with(m))).collect();
+        let thresholds: Vec<f64> = Mutant::ALL.iter().filter_map(|&m| alpha_threshold(T, Mutants::NONE.with(m))).collect();
         assert!(thresholds.iter().all(|&t| t <= HIGHEST_ALPHA_THRESHOLD), "{thresholds:?}");
         assert!(thresholds.contains(&HIGHEST_ALPHA_THRESHOLD), "the bound is one of the thresholds, not a guess above them");
+        let (_, fitted) = scene::Param::AlphaThreshold.range(T);
+        assert!(fitted <= HIGHEST_ALPHA_THRESHOLD, "the fitted threshold stays within what the geometry's alpha tests serve");
     }
 }

@@ -11,7 +11,7 @@ use crate::util::bundled;
 
 fn at(scene: &Scene, size: u32, shading: Option<(Shading, bool, SpotModel)>) -> Scene {
     let mut s = scene.clone();
-    let o = Overrides { size: Some([size, size]), shading: shading.map(|m| m.0), blinn: shading.map(|m| m.1), spot: shading.map(|m| m.2), camera: None };
+    let o = Overrides { size: Some([size, size]), shading: shading.map(|m| m.0), blinn: shading.map(|m| m.1), spot: shading.map(|m| m.2), camera: None, set: vec![] };
     o.apply(&mut s).unwrap_or_else(|e| panic!("{e}"));
     s
 }
@@ -150,4 +150,54 @@ fn a_contract_is_the_colour_of_the_contract() {
     let Err(e) = contract.render(&other, Mutants::NONE.with(Mutant::OneStencilBit), None) else { panic!("refused") };
     assert!(e.to_string().contains("48x48"), "{e}");
     assert!(contract.render(&s, Mutants::NONE.with(Mutant::OneStencilBit), None).is_ok());
+}
+
+/// `scene` with `p` moved two of its steps up or down (`sign`; a parameter that takes whole
+/// values: one step), kept within its range.
+fn shifted(scene: &Scene, p: scene::Param, sign: f64) -> (Scene, f64) {
+    let v = p.get(scene).expect("applies");
+    let (lo, hi) = p.range(v);
+    let w = (v + sign * if p.whole() { 1.0 } else { 2.0 * p.step(v) }).clamp(lo, hi);
+    let mut s = scene.clone();
+    p.set(&mut s, w).unwrap_or_else(|e| panic!("{e}"));
+    (s, w)
+}
+
+#[test]
+fn every_parameter_from_the_contract_is_its_full_render() {
+    // A fitted number (`scene::params`) that changes the shading, the alpha test, the halo
+    // meshes or the glass is rendered from the contract (`Contract::render_changed`), declared
+    // by its reach: byte for byte the scene's full render with that value, alone and on top of
+    // a mistake of the catalogue.
+    use reference::mistakes::changes::Changes;
+    let lighting = bundled("lighting");
+    let cases = [
+        ("lighting d3d", at(&lighting, 128, Some((Shading::Phong, true, SpotModel::Direct3D))), 4),
+        ("lighting gouraud opengl", at(&lighting, 128, Some((Shading::Gouraud, false, SpotModel::OpenGl))), 4),
+        ("lighting flat", at(&lighting, 128, Some((Shading::Flat, false, SpotModel::Off))), 1),
+        ("stencil", at(&bundled("stencil"), 160, None), 4),
+        ("stencil", at(&bundled("stencil"), 160, None), 1),
+    ];
+    for (name, scene, msaa) in cases {
+        let settings = Settings { msaa, outputs: Outputs::COMPARE, ..Default::default() };
+        let (_, contract) = render_contract(&scene, &settings).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut tried = 0;
+        for p in scene::Param::of(&scene) {
+            let Some(also) = Changes::of_reach(p.reach()) else { continue };
+            // Down two steps too: a glass alpha below 0.955 discards the panes (its alpha test).
+            for (changed, w) in [shifted(&scene, p, 1.0), shifted(&scene, p, -1.0), shifted(&scene, p, -3.0)] {
+            let mistake = Mutant::ALL.iter().copied().find(|m| m.applies_to(&scene) && !m.is_variant()).map_or(Mutants::NONE, Mutants::from);
+            for m in [Mutants::NONE, mistake] {
+                let full = render(&changed, &Settings { mistakes: m, outputs: Outputs::COLOR, ..settings.clone() }).unwrap_or_else(|e| panic!("{name} {p}={w}: {e}"));
+                let mine = contract.render_changed(&changed, m, also, None).unwrap_or_else(|e| panic!("{name} {p}={w}: {e}"));
+                assert!(mine.color.rgba == full.color.rgba, "{name}, msaa {msaa}, {p}={w} with {m}: the frame from the contract differs from the full render");
+                if m == Mutants::NONE && contract.render(&scene, m, None).unwrap().color.rgba != full.color.rgba {
+                    // The value changes the frame (else this check proves little).
+                    tried += 1;
+                }
+            }
+            }
+        }
+        assert!(tried >= if name.starts_with("lighting") { 10 } else { 2 }, "{name}: {tried} parameters change the frame");
+    }
 }

@@ -1,0 +1,821 @@
+//! Numeric fits for `compare explain`: which number of the scene or of the annex's formulas,
+//! set to another value, explains a frame (`scene::params`).
+//!
+//! The catalogue names mistakes written as exact alternatives; many real mistakes are a number
+//! off (a spot opening off by a degree, a shininess slider's range, the Direct3D band's
+//! exponent misread, a halo or glass alpha slightly off, the camera one wheel step away). For
+//! each parameter the scene calls for ([`Param::of`]), on a hypothesis `base` (the contract, or
+//! the contract with mistakes of the catalogue):
+//!
+//! 1. **On a reduced frame** (the frame box-filtered by [`REDUCE`] per side, the reference
+//!    rendered at that size with the same sample pattern), the objective is the sum of squared
+//!    8-bit differences over the pixels not ignored. A parameter that changes only the shading,
+//!    the alpha test, the halo meshes or the glass is rendered from a reduced contract kept for
+//!    its hypotheses ([`reference::Contract::render_changed`]: only the blocks it reaches are
+//!    traced again, byte-identical to a full render), the others afresh.
+//! 2. **Cheap first**: each parameter is screened with two renders, one step either side of
+//!    the scene's value; a parabola through the three predicts the gain, and only the
+//!    [`SEARCHED`] most promising are searched: a bracket grown from the scene's value towards
+//!    the lower side, then a golden-section search within it.
+//! 3. **The noise floor** ([`noise_floor`]): a fit counts only when it lowers the objective
+//!    below the scene's value by more than the floor, and its **interval** is every value whose
+//!    objective is within the floor of the best (found by bisection on each side), so that a
+//!    fit says no more digits than its interval allows ([`Fit::digits`]).
+//!
+//! `compare explain` then renders each fit at full size, scores it like every hypothesis (the
+//! gate's bounds, FLIP per region) and keeps it only where its region's FLIP improves.
+
+use serde::Serialize;
+
+use scene::mutants::Mutants;
+use scene::params::{Param, Reach};
+use scene::Scene;
+
+use crate::frame::Frame;
+use reference::mistakes::changes::Changes;
+
+/// The reduced frame is the frame box-filtered by this factor per side (when the size divides).
+pub const REDUCE: u32 = 2;
+
+/// At most how many parameters are searched after the screening, per base hypothesis (those
+/// whose objective drops the most one probe away from the scene's value).
+pub const SEARCHED: usize = 8;
+
+/// The noise floor's share of the residual that remains, at the best value, on the pixels the
+/// parameter changes ([`noise_floor`]).
+pub const FLOOR_SHARE: f64 = 0.25;
+
+/// The noise floor per pixel the parameter changes, in squared 8-bit steps summed over the
+/// three channels ([`noise_floor`]).
+pub const FLOOR_PER_PIXEL: f64 = 0.5;
+
+/// The noise floor of a parameter whose best value changes `changed` pixels of the reduced
+/// frame (from the scene's value), where the frame still differs from the reference by
+/// `residual` (the objective over those pixels at the best): what an objective may gain and
+/// still be noise. A share of the residual — a number that only makes up for something else
+/// (another mistake, the renderers' own differences, the reduced frame's edges) leaves most of
+/// it, where the right number leaves rounding alone — and a part per changed pixel (the 8-bit
+/// rounding of both frames, the reduced frame's sampling).
+pub fn noise_floor(residual: f64, changed: usize) -> f64 {
+    FLOOR_SHARE * residual + FLOOR_PER_PIXEL * changed.max(1) as f64
+}
+
+/// The most one pixel adds to the objective: the squared difference of 16 steps on each
+/// channel. A pixel that flips between two colours far apart (an alpha-test discard, a hard
+/// cone's edge, a silhouette moving) counts as a difference, not as a hundred of them, so that
+/// the few pixels two renderers round differently at a hard edge do not outweigh the smooth
+/// change a number makes everywhere else.
+pub const PIXEL_CAP: f64 = 3.0 * 16.0 * 16.0;
+
+/// One pixel's share of the objective: its squared 8-bit differences summed over the channels,
+/// at most [`PIXEL_CAP`].
+fn pixel_cost(px: &[u8], fr: &[f32; 3]) -> f64 {
+    (0..3).map(|c| (px[c] as f64 - fr[c] as f64).powi(2)).sum::<f64>().min(PIXEL_CAP)
+}
+
+/// A value of a parameter set on a hypothesis.
+#[derive(Clone, Debug, Serialize)]
+pub struct FitValue {
+    /// The parameter's name (`spot.opening`).
+    pub parameter: String,
+    /// Its value.
+    pub value: f64,
+    /// The parameter.
+    #[serde(skip)]
+    pub param: Param,
+}
+
+/// One fitted number, as `compare explain` reports it.
+#[derive(Clone, Debug, Serialize)]
+pub struct Fit {
+    /// The parameter's name (`spot.opening`, `--set NAME=VALUE`).
+    pub parameter: String,
+    /// What it is.
+    pub what: &'static str,
+    /// Its unit (`°`, or empty).
+    pub unit: &'static str,
+    /// The hypothesis it was fitted on (`contract`, or its mistakes' names).
+    pub base: String,
+    /// The scene's value.
+    pub scene_value: f64,
+    /// The fitted value (the best of the reduced search).
+    pub fitted: f64,
+    /// The values within the noise floor of the best: `[low, high]`.
+    pub interval: [f64; 2],
+    /// The decimals its interval allows.
+    pub digits: usize,
+    /// The region it shows in (`lit`, `halos`, `glass`, or `all` for the camera).
+    pub region: &'static str,
+    /// The region's FLIP mean at full size against the base.
+    pub flip_before: f64,
+    /// … and against the base with the fitted value.
+    pub flip_after: f64,
+    /// The region's share of pixels within one 8-bit step, against the base.
+    pub within_before: f64,
+    /// … and with the fitted value.
+    pub within_after: f64,
+    /// The reduced objective at the scene's value, at the best, and the noise floor.
+    pub objective: [f64; 3],
+    /// Renders it took.
+    pub evaluations: usize,
+    /// Whether it was refined at full size (else: the reduced frame's search).
+    pub full_size: bool,
+}
+
+impl Fit {
+    /// The fitted value with its interval: `19.0° (18.9–19.1)`.
+    pub fn value_text(&self) -> String {
+        let p = |v: f64| format!("{v:.d$}", d = self.digits);
+        format!("{}{} ({}–{})", p(self.fitted), self.unit, p(self.interval[0]), p(self.interval[1]))
+    }
+
+    /// The fit in a sentence: `spot.opening ≈ 19.0° (18.9–19.1; the scene says 20.0°): lit
+    /// FLIP 0.0170 → 0.0004, 100.0 % of the lit region within one step`.
+    pub fn sentence(&self) -> String {
+        let p = |v: f64| format!("{v:.d$}", d = self.digits);
+        format!(
+            "{} ≈ {}{} ({}–{}; the scene says {}{}): {} FLIP {:.4} → {:.4}, {:.1} % of the {} region within one step",
+            self.parameter,
+            p(self.fitted),
+            self.unit,
+            p(self.interval[0]),
+            p(self.interval[1]),
+            scene_value_text(self.scene_value),
+            self.unit,
+            self.region,
+            self.flip_before,
+            self.flip_after,
+            100.0 * self.within_after,
+            self.region
+        )
+    }
+
+    /// Whether the interval holds `v`.
+    pub fn holds(&self, v: f64) -> bool {
+        self.interval[0] - 1e-9 <= v && v <= self.interval[1] + 1e-9
+    }
+}
+
+/// A scene's value as written in its file (no trailing zeros past what it says).
+fn scene_value_text(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.contains('.') {
+        s.to_owned()
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// The decimals an interval of width `width` allows: down to the half-width's first
+/// significant digit (±0.1: one decimal; ±0.09: two), as an uncertainty is written.
+pub fn digits_for(width: f64) -> usize {
+    if width <= 0.0 || !width.is_finite() {
+        return 4;
+    }
+    (-(width / 2.0).log10() - 1e-9).ceil().clamp(0.0, 4.0) as usize
+}
+
+/// What a reduced search found for one parameter.
+#[derive(Clone, Debug)]
+pub struct Found {
+    /// The parameter.
+    pub param: Param,
+    /// The scene's value.
+    pub scene_value: f64,
+    /// The best value.
+    pub best: f64,
+    /// The objective at the scene's value and at the best.
+    pub objective: [f64; 2],
+    /// The noise floor.
+    pub floor: f64,
+    /// The values within the floor of the best.
+    pub interval: [f64; 2],
+    /// Renders it took.
+    pub evaluations: usize,
+    /// Whether the value, floor and interval are the full-size search's (else the reduced
+    /// frame's).
+    pub full_size: bool,
+}
+
+impl Found {
+    /// Its gain over its floor (positive: beyond it).
+    pub fn margin(&self) -> f64 {
+        self.objective[0] - self.objective[1] - self.floor
+    }
+
+    /// Its gain as a multiple of its floor (above 1: beyond it): how the searched parameters
+    /// are ranked, since a floor grows with the pixels a parameter reaches.
+    pub fn ratio(&self) -> f64 {
+        (self.objective[0] - self.objective[1]) / self.floor
+    }
+
+    /// Whether it beats the scene's value by more than the noise floor (its interval then
+    /// leaves the scene's value out).
+    pub fn counts(&self) -> bool {
+        self.objective[0] - self.objective[1] > self.floor && !(self.interval[0] <= self.scene_value && self.scene_value <= self.interval[1])
+    }
+}
+
+/// A parameter searched, as `compare explain` reports it beside its fits (whether or not it
+/// reached the noise floor): what the search found.
+#[derive(Clone, Debug, Serialize)]
+pub struct Searched {
+    /// The parameter's name.
+    pub parameter: String,
+    /// The hypothesis it was searched on.
+    pub base: String,
+    /// The scene's value.
+    pub scene_value: f64,
+    /// The best value of the reduced search.
+    pub best: f64,
+    /// The values within the noise floor of the best.
+    pub interval: [f64; 2],
+    /// The reduced objective at the scene's value, at the best, and the noise floor.
+    pub objective: [f64; 3],
+    /// Whether it beats the scene's value by more than the noise floor.
+    pub counts: bool,
+    /// Whether it was refined at full size (else: the reduced frame's search).
+    pub full_size: bool,
+}
+
+impl Searched {
+    /// What `f`, searched on `base`, found.
+    pub fn of(f: &Found, base: &str) -> Searched {
+        Searched {
+            parameter: f.param.name(),
+            base: base.to_owned(),
+            scene_value: f.scene_value,
+            best: f.best,
+            interval: f.interval,
+            objective: [f.objective[0], f.objective[1], f.floor],
+            counts: f.counts(),
+            full_size: f.full_size,
+        }
+    }
+
+    /// "camera.fov: best 45.10 (44.20–46.00), a gain of 12 where the floor is 80".
+    pub fn summary(&self) -> String {
+        let d = digits_for(self.interval[1] - self.interval[0]);
+        format!(
+            "{} on {} ({}): best {:.d$} ({:.d$}–{:.d$}; the scene says {}), a gain of {:.0} where the floor is {:.0}",
+            self.parameter,
+            self.base,
+            if self.full_size { "full size" } else { "half size" },
+            self.best,
+            self.interval[0],
+            self.interval[1],
+            scene_value_text(self.scene_value),
+            self.objective[0] - self.objective[1],
+            self.objective[2]
+        )
+    }
+}
+
+/// Why a fit cannot be computed.
+pub type Error = reference::Error;
+
+/// One resolution the objective is computed at: the scene at that size, the frame there (8-bit
+/// units per pixel, box-filtered when reduced), the pixels compared, and the contract kept at
+/// that size with its sample pattern.
+struct Level<'a> {
+    scene: Scene,
+    frame: Vec<[f32; 3]>,
+    kept: Vec<bool>,
+    contract: Kept<'a>,
+    msaa: u32,
+    spp: u32,
+    buffers: std::cell::RefCell<Option<reference::Frame>>,
+}
+
+/// A contract the level owns (the reduced one) or borrows (explain's own, at full size).
+enum Kept<'a> {
+    Own(Box<reference::Contract>),
+    Borrowed(&'a reference::Contract),
+}
+
+impl Kept<'_> {
+    fn get(&self) -> &reference::Contract {
+        match self {
+            Kept::Own(c) => c,
+            Kept::Borrowed(c) => c,
+        }
+    }
+}
+
+impl Level<'_> {
+    /// The reference of `base` with `settings` set at this level: its objective (the sum of
+    /// squared 8-bit differences over the compared pixels); the render stays in `buffers`.
+    fn objective(&self, base: Mutants, settings: &[(Param, f64)]) -> Result<f64, Error> {
+        let mut scene = self.scene.clone();
+        scene::params::apply(settings, &mut scene).expect("a fitted value stays within its parameter's range");
+        let previous = self.buffers.borrow_mut().take();
+        let f = match changes_of(settings) {
+            Some(also) => self.contract.get().render_changed(&scene, base, also, previous)?,
+            None => {
+                let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa: self.msaa, spp: self.spp, mistakes: base, ..Default::default() };
+                match previous {
+                    Some(p) => reference::render_reusing(&scene, &settings, p)?,
+                    None => reference::render(&scene, &settings)?,
+                }
+            }
+        };
+        let sse = f
+            .color
+            .rgba
+            .chunks_exact(4)
+            .zip(&self.frame)
+            .zip(&self.kept)
+            .filter(|(_, &k)| k)
+            .map(|((px, fr), _)| pixel_cost(px, fr))
+            .sum();
+        *self.buffers.borrow_mut() = Some(f);
+        Ok(sse)
+    }
+
+    /// The colour of the last render.
+    fn last(&self) -> Vec<u8> {
+        self.buffers.borrow().as_ref().map(|f| f.color.rgba.clone()).expect("rendered")
+    }
+
+    /// The pixels where `a` and `b` (two renders of this level) differ, and the objective of
+    /// `b` over them.
+    fn changed_residual(&self, a: &[u8], b: &[u8]) -> (usize, f64) {
+        let mut n = 0;
+        let mut sse = 0.0;
+        for (((pa, pb), fr), &k) in a.chunks_exact(4).zip(b.chunks_exact(4)).zip(&self.frame).zip(&self.kept) {
+            if k && pa[..3] != pb[..3] {
+                n += 1;
+                sse += pixel_cost(pb, fr);
+            }
+        }
+        (n, sse)
+    }
+}
+
+/// The frame and the reference of one explanation at two levels: reduced (screening and
+/// search) and full size (the best few refined, from explain's own contract).
+pub struct Searcher<'a> {
+    reduced: Level<'a>,
+    full: Level<'a>,
+    evaluations: std::cell::Cell<usize>,
+}
+
+/// How many fits beyond their floor, per base hypothesis, are rendered and scored at full size
+/// as hypotheses (those that gain the most for their floor).
+pub const CONFIRMED: usize = 3;
+
+/// How many of the parameters searched on the reduced frame are refined at full size (the
+/// largest margins over their floors), besides those beyond their floor.
+pub const REFINED: usize = 3;
+
+impl<'a> Searcher<'a> {
+    /// The levels of `frame` (of `scene`, its `ignored` pixels left out: empty for none):
+    /// the reduced frame and a reduced contract, and the frame at full size with `contract`
+    /// (explain's, at sample pattern `msaa`).
+    pub fn new(frame: &Frame, ignored: &[bool], scene: &Scene, msaa: u32, contract: &'a reference::Contract) -> Result<Searcher<'a>, Error> {
+        let [w, h] = scene.size;
+        let r = if w % REDUCE == 0 && h % REDUCE == 0 { REDUCE } else { 1 };
+        let (rw, rh) = (w / r, h / r);
+        let mut reduced = scene.clone();
+        reduced.size = [rw, rh];
+        let mut sums = vec![[0.0f32; 3]; (rw * rh) as usize];
+        let mut kept = vec![true; (rw * rh) as usize];
+        let mut full = Vec::with_capacity((w * h) as usize);
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) as usize;
+                let k = ((y / r) * rw + x / r) as usize;
+                let p = crate::frame::rgb8(frame.rgb[i]);
+                full.push(p.map(|c| c as f32));
+                for c in 0..3 {
+                    sums[k][c] += p[c] as f32;
+                }
+                if ignored.get(i).copied().unwrap_or(false) {
+                    kept[k] = false;
+                }
+            }
+        }
+        let n = (r * r) as f32;
+        // r × r samples per reduced pixel, each at the centre of a full pixel: where the frame
+        // shades (a GPU shades each pixel at its centre, with or without MSAA), so that the
+        // reduced reference is the full one box-filtered (but at the edges, where the frame's
+        // MSAA coverage is not a centre's).
+        let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa: 1, spp: r, ..Default::default() };
+        let (_, reduced_contract) = reference::render_contract(&reduced, &settings)?;
+        Ok(Searcher {
+            reduced: Level {
+                scene: reduced,
+                frame: sums.into_iter().map(|s| s.map(|v| v / n)).collect(),
+                kept,
+                contract: Kept::Own(Box::new(reduced_contract)),
+                msaa: 1,
+                spp: r,
+                buffers: Default::default(),
+            },
+            full: Level {
+                scene: scene.clone(),
+                frame: full,
+                kept: (0..(w * h) as usize).map(|i| !ignored.get(i).copied().unwrap_or(false)).collect(),
+                contract: Kept::Borrowed(contract),
+                msaa,
+                spp: 1,
+                buffers: Default::default(),
+            },
+            evaluations: Default::default(),
+        })
+    }
+
+    /// Searches every parameter of `params` on `base` (the contract: none): each screened on
+    /// the reduced frame, those whose objective drops one probe away (at most [`SEARCHED`])
+    /// searched there, and those beyond their floor or with the largest margins ([`REFINED`])
+    /// refined at full size where the full-size contract serves them (the others keep the
+    /// reduced search's answer). Every parameter searched is returned, best margin first;
+    /// [`Found::counts`] tells those beyond the noise floor.
+    pub fn fit(&self, base: Mutants, params: &[Param], progress: &mut dyn FnMut(&str)) -> Result<Vec<Found>, Error> {
+        let level = &self.reduced;
+        let f0 = self.objective(level, base, &[])?;
+        let at_scene = level.last();
+        let mut screened = vec![];
+        for &p in params {
+            let Some(v0) = p.get(&level.scene) else { continue };
+            progress(&format!("screening {p}"));
+            let (lo, hi) = p.range(v0);
+            let d = probe(p, v0);
+            let side = |v: f64| -> Result<Option<f64>, Error> { if (lo..=hi).contains(&v) { self.objective(level, base, &[(p, v)]).map(Some) } else { Ok(None) } };
+            let (fm, fp) = (side(v0 - d)?, side(v0 + d)?);
+            let drop = f0 - fm.unwrap_or(f64::INFINITY).min(fp.unwrap_or(f64::INFINITY));
+            screened.push((p, v0, drop, fm, fp));
+        }
+        screened.sort_by(|a, b| b.2.total_cmp(&a.2));
+        if std::env::var_os("FITDEBUG").is_some() {
+            eprintln!("screening: {} evals", self.evaluations.get());
+        }
+        let mut found = vec![];
+        for &(p, v0, drop, fm, fp) in screened.iter().take(SEARCHED) {
+            if drop <= 0.0 {
+                continue;
+            }
+            progress(&format!("fitting {p}"));
+            let t = std::time::Instant::now();
+            let n = self.evaluations.get();
+            let (lo, hi) = p.range(v0);
+            let d = probe(p, v0);
+            found.push(self.search(level, base, p, v0, Start { v0, f0, fm, fp, step: d, lo, hi, whole: p.whole(), tol: d / 8.0 }, &at_scene)?);
+            if std::env::var_os("FITDEBUG").is_some() {
+                eprintln!("reduced search {p}: {} evals {:.2} s", self.evaluations.get() - n, t.elapsed().as_secs_f64());
+            }
+        }
+        found.sort_by(|a, b| b.ratio().total_cmp(&a.ratio()));
+        // The best few again at full size, with the frame's own sample pattern; the others the
+        // contract serves are not reported (their reduced answer has no interval).
+        let full_f0 = std::cell::OnceCell::new();
+        let mut full_at_scene = vec![];
+        let mut refined_n = 0;
+        found.retain(|f| !from_contract(f.param) || {
+            refined_n += 1;
+            refined_n <= REFINED
+        });
+        for f in found.iter_mut() {
+            if !from_contract(f.param) {
+                continue;
+            }
+            progress(&format!("refining {} at full size", f.param));
+            let t = std::time::Instant::now();
+            let n = self.evaluations.get();
+            let level = &self.full;
+            if full_f0.get().is_none() {
+                let _ = full_f0.set(self.objective(level, base, &[])?);
+                full_at_scene = level.last();
+            }
+            let f0 = *full_f0.get().expect("set");
+            let (p, v0) = (f.param, f.scene_value);
+            let (lo, hi) = p.range(v0);
+            // Around the reduced search's best: a probe either side of it.
+            let d = probe(p, v0);
+            let at = |v: f64| (lo..=hi).contains(&v).then_some(v);
+            let (m, c, q) = (at(f.best - d), f.best, at(f.best + d));
+            let fc = if c == v0 { f0 } else { self.objective(level, base, &[(p, c)])? };
+            let fm = m.map(|v| self.objective(level, base, &[(p, v)])).transpose()?;
+            let fq = q.map(|v| self.objective(level, base, &[(p, v)])).transpose()?;
+            let evaluations = f.evaluations;
+            let mut refined = self.search(level, base, p, v0, Start { v0: c, f0: fc, fm, fp: fq, step: d, lo, hi, whole: p.whole(), tol: d / 32.0 }, &full_at_scene)?;
+            refined.objective[0] = f0;
+            refined.evaluations += evaluations + 3;
+            refined.full_size = true;
+            if std::env::var_os("FITDEBUG").is_some() {
+                eprintln!("full search {}: {} evals {:.2} s", f.param, self.evaluations.get() - n, t.elapsed().as_secs_f64());
+            }
+            *f = refined;
+        }
+        found.sort_by(|a, b| b.ratio().total_cmp(&a.ratio()));
+        Ok(found)
+    }
+
+    /// The search of one parameter at `level` from `start`: its minimum, the noise floor there
+    /// (from the pixels it changes from `at_scene`, the render at the scene's value), and its
+    /// interval.
+    fn search(&self, level: &Level, base: Mutants, p: Param, v0: f64, start: Start, at_scene: &[u8]) -> Result<Found, Error> {
+        let before = self.evaluations.get();
+        let (lo, hi) = p.range(v0);
+        let mut f = |v: f64| self.objective(level, base, &[(p, v)]);
+        let (best, fbest) = minimize(&mut f, start)?;
+        // The full size pins the value down; the reduced frame only finds where it is.
+        let d = probe(p, v0);
+        let tol = if std::ptr::eq(level, &self.full) { d / 128.0 } else { d / 16.0 };
+        // The best again, for the pixels it changes and what remains on them.
+        self.objective(level, base, &[(p, best)])?;
+        let (changed, residual) = level.changed_residual(at_scene, &level.last());
+        let floor = noise_floor(residual, changed);
+        // A parameter the full size refines needs no interval on the reduced frame.
+        let reduced_only = std::ptr::eq(level, &self.reduced) && from_contract(p);
+        let interval = if reduced_only { [best; 2] } else { interval(&mut f, best, fbest + floor, tol, lo, hi, p.whole())? };
+        Ok(Found { param: p, scene_value: v0, best, objective: [start.f0, fbest], floor, interval, evaluations: 2 + self.evaluations.get() - before, full_size: false })
+    }
+
+    fn objective(&self, level: &Level, base: Mutants, settings: &[(Param, f64)]) -> Result<f64, Error> {
+        self.evaluations.set(self.evaluations.get() + 1);
+        level.objective(base, settings)
+    }
+
+    /// Renders so far, at both levels.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations.get()
+    }
+}
+
+/// The screening's probe either side of the scene's value `v0`: half a realistic small error
+/// (one whole step for whole values), so that the objective drops on the side of an error of
+/// that size or larger, and rises on both sides of a value that is right.
+pub fn probe(p: Param, v0: f64) -> f64 {
+    if p.whole() {
+        1.0
+    } else {
+        0.5 * p.step(v0)
+    }
+}
+
+/// The gain a parabola through the objective at one step below (`fm`), at (`f0`) and one step
+/// above (`fp`) the scene's value predicts (the drop to its vertex; the larger drop of a side
+/// where it is not convex; `None` sides are outside the range).
+pub fn predicted_gain(f0: f64, fm: Option<f64>, fp: Option<f64>) -> f64 {
+    match (fm, fp) {
+        (Some(m), Some(p)) => {
+            let a = (m + p - 2.0 * f0) / 2.0;
+            let b = (p - m) / 2.0;
+            if a > 0.0 {
+                (b * b / (4.0 * a)).min(f0)
+            } else {
+                f0 - m.min(p)
+            }
+        }
+        (Some(x), None) | (None, Some(x)) => f0 - x,
+        (None, None) => 0.0,
+    }
+}
+
+/// Where a 1-D search starts: the scene's value and the objective there and one step either
+/// side (`None`: outside the range), within `lo..=hi` (`whole`: whole values only).
+#[derive(Clone, Copy, Debug)]
+pub struct Start {
+    /// The scene's value.
+    pub v0: f64,
+    /// The objective there.
+    pub f0: f64,
+    /// … one step below.
+    pub fm: Option<f64>,
+    /// … one step above.
+    pub fp: Option<f64>,
+    /// The step.
+    pub step: f64,
+    /// Lowest value.
+    pub lo: f64,
+    /// Highest value.
+    pub hi: f64,
+    /// Whole values only.
+    pub whole: bool,
+    /// The golden-section search stops when its bracket is this narrow.
+    pub tol: f64,
+}
+
+const GOLDEN: f64 = 0.618_033_988_749_895;
+
+/// The minimum of `f` from `start`: a bracket grown towards the lower side (steps growing by
+/// the golden ratio, stopped at the range), then a golden-section search within it down to
+/// `start.tol` (whole values: every whole value of the bracket).
+pub fn minimize<E>(f: &mut dyn FnMut(f64) -> Result<f64, E>, start: Start) -> Result<(f64, f64), E> {
+    let Start { v0, f0, fm, fp, step, lo, hi, whole, tol } = start;
+    let (m, p) = (fm.unwrap_or(f64::INFINITY), fp.unwrap_or(f64::INFINITY));
+    // The bracket (a, b, c): f(b) at most f(a) and f(c).
+    let (mut a, mut b, mut fb) = (v0, v0, f0);
+    let c;
+    if m >= f0 && p >= f0 {
+        (a, c) = (v0 - step, v0 + step);
+    } else {
+        let d = if m < p { -1.0 } else { 1.0 };
+        b = v0 + d * step;
+        fb = m.min(p);
+        let mut width = step;
+        loop {
+            width *= 1.0 + 1.0 / GOLDEN;
+            let next = (b + d * width).clamp(lo, hi);
+            if whole && (next - b).abs() < 1.0 {
+                c = next;
+                break;
+            }
+            let fnext = f(if whole { next.round() } else { next })?;
+            if fnext > fb || next == lo || next == hi {
+                c = next;
+                if fnext <= fb {
+                    (a, b, fb) = (b, next, fnext);
+                }
+                break;
+            }
+            (a, b, fb) = (b, next, fnext);
+        }
+    }
+    let (mut x0, mut x3) = (a.min(c).max(lo), a.max(c).min(hi));
+    if whole {
+        let (mut best, mut fbest) = (b.round(), fb);
+        let mut v = x0.ceil();
+        while v <= x3 {
+            if v != best && v != v0 {
+                let fv = f(v)?;
+                if fv < fbest {
+                    (best, fbest) = (v, fv);
+                }
+            }
+            v += 1.0;
+        }
+        return Ok(if f0 <= fbest { (v0, f0) } else { (best, fbest) });
+    }
+    let mut x1 = x3 - GOLDEN * (x3 - x0);
+    let mut x2 = x0 + GOLDEN * (x3 - x0);
+    let (mut f1, mut f2) = (f(x1)?, f(x2)?);
+    while x3 - x0 > tol {
+        if f1 <= f2 {
+            (x3, x2, f2) = (x2, x1, f1);
+            x1 = x3 - GOLDEN * (x3 - x0);
+            f1 = f(x1)?;
+        } else {
+            (x0, x1, f1) = (x1, x2, f2);
+            x2 = x0 + GOLDEN * (x3 - x0);
+            f2 = f(x2)?;
+        }
+    }
+    // The best seen of the last points and the bracket's centre (never worse than the start).
+    let mut best = if f1 <= f2 { (x1, f1) } else { (x2, f2) };
+    for cand in [(b, fb), (v0, f0)] {
+        if cand.1 < best.1 {
+            best = cand;
+        }
+    }
+    Ok(best)
+}
+
+/// The values around `best` whose objective stays at most `threshold`: on each side, steps of
+/// `tol` doubling until the objective passes the threshold (or the range ends), then a
+/// bisection to `tol` or a 16th of the half-interval, whichever is wider (whole values: the
+/// last whole value within).
+pub fn interval<E>(f: &mut dyn FnMut(f64) -> Result<f64, E>, best: f64, threshold: f64, tol: f64, lo: f64, hi: f64, whole: bool) -> Result<[f64; 2], E> {
+    let mut edges = [best; 2];
+    for (k, d) in [-1.0f64, 1.0].into_iter().enumerate() {
+        let limit = if d < 0.0 { lo } else { hi };
+        let mut inside = best;
+        let mut step = if whole { 1.0 } else { tol };
+        edges[k] = loop {
+            let x = best + d * step;
+            if (x - limit) * d > 0.0 {
+                // Past the range: the edge is the range's, unless it is outside.
+                if whole || (limit - inside).abs() < 1e-12 {
+                    break inside;
+                }
+                break if f(limit)? <= threshold { limit } else { bisect(f, best, inside, limit, threshold, tol)? };
+            }
+            if f(x)? > threshold {
+                break if whole { inside } else { bisect(f, best, inside, x, threshold, tol)? };
+            }
+            inside = x;
+            step = if whole { step + 1.0 } else { step * 2.0 };
+        };
+    }
+    Ok(edges)
+}
+
+/// Between `inside` (objective at most `threshold`) and `outside` (above it), where the
+/// objective passes the threshold, to `tol` or a 16th of the way from `best`: the first value found outside (an interval a
+/// little wide rather than narrow).
+fn bisect<E>(f: &mut dyn FnMut(f64) -> Result<f64, E>, best: f64, mut inside: f64, mut outside: f64, threshold: f64, tol: f64) -> Result<f64, E> {
+    while (outside - inside).abs() > tol.max((outside - best).abs() / 16.0) {
+        let mid = 0.5 * (inside + outside);
+        if f(mid)? <= threshold {
+            inside = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    Ok(outside)
+}
+
+/// What a hypothesis with `settings` changes of its base's frame, when a kept contract serves
+/// it (`None`: one of them moves the whole frame).
+pub fn changes_of(settings: &[(Param, f64)]) -> Option<Changes> {
+    settings.iter().map(|(p, _)| Changes::of_reach(p.reach())).try_fold(Changes::default(), |a, c| c.map(|c| a | c))
+}
+
+/// Whether a parameter renders from a kept contract (its reach is not the whole frame).
+pub fn from_contract(p: Param) -> bool {
+    p.reach() != Reach::Frame
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(f: impl Fn(f64) -> f64, v0: f64, step: f64, lo: f64, hi: f64, whole: bool) -> (f64, f64, usize) {
+        let n = std::cell::Cell::new(0);
+        let mut g = |v: f64| -> Result<f64, ()> {
+            n.set(n.get() + 1);
+            Ok(f(v))
+        };
+        let s = Start { v0, f0: f(v0), fm: Some(f(v0 - step)), fp: Some(f(v0 + step)), step, lo, hi, whole, tol: step / 32.0 };
+        let (x, fx) = minimize(&mut g, s).unwrap();
+        (x, fx, n.get())
+    }
+
+    #[test]
+    fn minimize_finds_a_minimum_far_away_and_near() {
+        // A kink (|v − 13.3|, as a cone's edge moving) and a parabola, either side of the start.
+        for target in [13.3, 19.8, 20.4, 31.0] {
+            let (x, _, n) = run(|v| (v - target).abs() + 0.1, 20.0, 1.0, 0.5, 89.5, false);
+            assert!((x - target).abs() < 1.0 / 32.0, "{target}: {x}");
+            assert!(n < 40, "{target}: {n} evaluations");
+            let (x, _, _) = run(|v| (v - target).powi(2), 20.0, 1.0, 0.5, 89.5, false);
+            assert!((x - target).abs() < 1.0 / 32.0, "{target}: {x}");
+        }
+        // At the range's end, and whole values.
+        let (x, _, _) = run(|v| -v, 0.3, 0.02, 0.0, 0.5, false);
+        assert!((x - 0.5).abs() < 1e-9, "{x}");
+        let (x, _, _) = run(|v| (v - 10.0).abs(), 6.0, 1.0, 2.0, 12.0, true);
+        assert_eq!(x, 10.0);
+        // Nothing better than the start: the start.
+        let (x, fx, _) = run(|v| (v - 20.0).powi(2), 20.0, 1.0, 0.5, 89.5, false);
+        assert!((x - 20.0).abs() < 1.0 / 32.0 && fx < 1e-3, "{x}");
+    }
+
+    #[test]
+    fn the_interval_is_where_the_objective_stays_within_the_threshold() {
+        let mut f = |v: f64| -> Result<f64, ()> { Ok((v - 19.0).powi(2)) };
+        let [a, b] = interval(&mut f, 19.0, 0.01, 1.0 / 32.0, 0.5, 89.5, false).unwrap();
+        assert!((a - 18.9).abs() < 1.0 / 32.0 && (b - 19.1).abs() < 1.0 / 32.0, "{a} {b}");
+        assert!(a <= 18.9 + 1e-9 && b >= 19.1 - 1.0 / 32.0);
+        // Clipped by the range.
+        let [a, b] = interval(&mut f, 19.0, 4.0, 1.0 / 32.0, 18.5, 89.5, false).unwrap();
+        assert!(a == 18.5 && b >= 21.0 && b - 21.0 <= 2.0 / 16.0, "{a} {b}: a 16th of the half-interval, outside");
+        let mut g = |v: f64| -> Result<f64, ()> { Ok((v - 7.0).abs()) };
+        assert_eq!(interval(&mut g, 7.0, 1.5, 1.0, 2.0, 12.0, true).unwrap(), [6.0, 8.0]);
+    }
+
+    #[test]
+    fn digits_follow_the_interval() {
+        assert_eq!(digits_for(0.2), 1, "18.9–19.1: 19.0");
+        assert_eq!(digits_for(0.02), 2);
+        assert_eq!(digits_for(3.0), 0);
+        assert_eq!(digits_for(0.0), 4);
+        let mut fit = Fit {
+            parameter: "spot.opening".into(),
+            what: "",
+            unit: "°",
+            base: "contract".into(),
+            scene_value: 20.0,
+            fitted: 19.0123,
+            interval: [18.9, 19.1],
+            digits: digits_for(0.2),
+            region: "lit",
+            flip_before: 0.017,
+            flip_after: 0.0004,
+            within_before: 0.5,
+            within_after: 1.0,
+            objective: [0.0; 3],
+            evaluations: 0,
+            full_size: true,
+        };
+        assert_eq!(fit.value_text(), "19.0° (18.9–19.1)");
+        assert_eq!(fit.sentence(), "spot.opening ≈ 19.0° (18.9–19.1; the scene says 20.0°): lit FLIP 0.0170 → 0.0004, 100.0 % of the lit region within one step");
+        assert!(fit.holds(19.05) && !fit.holds(20.0));
+        fit.scene_value = 0.25;
+        assert!(fit.sentence().contains("the scene says 0.25°"));
+    }
+
+    #[test]
+    fn the_predicted_gain_is_the_parabolas_drop() {
+        // f = (v − 19.8)² sampled at 19, 20, 21: the drop to the vertex is f(20) = 0.04.
+        let f = |v: f64| (v - 19.8f64).powi(2);
+        assert!((predicted_gain(f(20.0), Some(f(19.0)), Some(f(21.0))) - 0.04).abs() < 1e-12);
+        // Convex through (−1, 2), (0, 1), (1, 0.5): a = 0.25, b = −0.75, drop b²/4a = 0.5625.
+        assert!((predicted_gain(1.0, Some(2.0), Some(0.5)) - 0.5625).abs() < 1e-12);
+        assert_eq!(predicted_gain(1.0, Some(0.9), Some(0.5)), 0.5, "not convex: the lower side's drop");
+        assert_eq!(predicted_gain(1.0, None, Some(0.25)), 0.75);
+        assert_eq!(predicted_gain(1.0, None, None), 0.0);
+    }
+}
