@@ -122,7 +122,9 @@ fn main() {
         times.push(secs);
         let fit = e.fits.iter().find(|f| f.parameter == inj.param && f.base == "contract").or_else(|| e.fits.iter().find(|f| f.parameter == inj.param));
         let holds = fit.is_some_and(|f| f.holds(inj.value));
-        let closest = e.closest_fits().iter().any(|f| f.parameter == inj.param && f.holds(inj.value));
+        // The closest hypothesis is that fit, or one the frame cannot tell from it (the same row).
+        let closest = e.closest_fits().iter().any(|f| f.parameter == inj.param && f.holds(inj.value))
+            || (holds && e.rows[0].hypotheses.iter().any(|h| h.starts_with(&format!("{}=", inj.param))));
         let visible = changed >= SHOWS;
         if visible {
             shows += 1;
@@ -182,7 +184,7 @@ fn main() {
     let mean = times.iter().sum::<f64>() / times.len() as f64;
     let max = times.iter().copied().fold(0.0, f64::max);
     println!(
-        "\nframes where the error shows: {shows} of {}; the fitted interval holds the injected value in {held} ({:.1} %), the closest hypothesis is that fit in {named} ({:.1} %)",
+        "\nframes where the error shows: {shows} of {}; the fitted interval holds the injected value in {held} ({:.1} %), the closest hypothesis is that fit (or tied with it) in {named} ({:.1} %)",
         injected.len(),
         100.0 * held as f64 / shows.max(1) as f64,
         100.0 * named as f64 / shows.max(1) as f64

@@ -805,7 +805,7 @@ fn entry_html(e: &Entry) -> String {
 
 /// A fitted number, for the page: "spot.opening ≈ 19.0° (18.9–19.1) — the spot opening δ: …".
 fn fit_html(f: &Fit) -> String {
-    format!("<li><b>{} ≈ {}</b> — {}: {}</li>", esc(&f.parameter), esc(&f.value_text()), esc(f.what), esc(&f.sentence()))
+    format!("<li><b>{} ≈ {}</b> — {}; the scene says {}: {}</li>", esc(&f.parameter), esc(&f.value_text()), esc(f.what), esc(&f.scene_text()), esc(&f.effect_text()))
 }
 
 /// Writes the page: the verdict in words, what each named entry breaks, the frame, the contract
@@ -881,11 +881,10 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
             .iter()
             .map(|f| {
                 format!(
-                    "<tr><td><b>{}</b></td><td>{}</td><td>{}{}</td><td>{}</td><td>{}</td><td>{:.4} → {:.4}</td><td>{:.1} % → {:.1} %</td></tr>",
+                    "<tr><td><b>{}</b></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.4} → {:.4}</td><td>{:.1} % → {:.1} %</td></tr>",
                     esc(&f.parameter),
                     esc(&f.value_text()),
-                    f.scene_value,
-                    esc(f.unit),
+                    esc(&f.scene_text()),
                     esc(&f.base),
                     esc(f.region),
                     f.flip_before,
@@ -896,7 +895,7 @@ fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &scene::Imag
             })
             .collect();
         format!(
-            "<h2>Numbers fitted</h2><p>Each number of the scene, set to another value, on the contract and on the closest hypothesis of the catalogue: searched on the frame at half size, kept beyond the noise floor; the interval holds every value within the floor of the best.</p>\
+            "<h2>Numbers fitted</h2><p>Each number of the scene, set to another value, on the contract and on the closest hypothesis of the catalogue: screened and searched on the frame at half size (a quarter for the numbers that move the whole frame), the best refined at full size, kept beyond the noise floor and where the region's FLIP improves; the interval holds every value within the floor of the best.</p>\
 <table><tr><th>parameter</th><th>fitted (interval)</th><th>the scene says</th><th>on</th><th>region</th><th>FLIP before → after</th><th>within one step</th></tr>{rows}</table>"
         )
     };

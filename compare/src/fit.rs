@@ -37,6 +37,10 @@ use reference::mistakes::changes::Changes;
 /// The reduced frame is the frame box-filtered by this factor per side (when the size divides).
 pub const REDUCE: u32 = 2;
 
+/// The coarse frame, where the numbers that move the whole frame (a light and its marker, the
+/// camera: each render a new frame) are searched, is the frame box-filtered by this factor.
+pub const COARSE: u32 = 4;
+
 /// At most how many parameters are searched after the screening, per base hypothesis (those
 /// whose objective drops the most one probe away from the scene's value).
 pub const SEARCHED: usize = 8;
@@ -57,8 +61,14 @@ pub const FLOOR_PER_PIXEL: f64 = 0.5;
 /// it, where the right number leaves rounding alone — and a part per changed pixel (the 8-bit
 /// rounding of both frames, the reduced frame's sampling).
 pub fn noise_floor(residual: f64, changed: usize) -> f64 {
-    FLOOR_SHARE * residual + FLOOR_PER_PIXEL * changed.max(1) as f64
+    FLOOR_SHARE * residual + FLOOR_PER_PIXEL * changed.max(1) as f64 + FLOOR_FLIPS * PIXEL_CAP
 }
+
+/// The noise floor counts this many pixels that flip at a hard edge ([`PIXEL_CAP`] each): the
+/// few samples two renderers place on either side of an edge they compute in different
+/// precisions (a rasterizer's fixed-point vertices, a ray's f64), whichever value the number
+/// takes.
+pub const FLOOR_FLIPS: f64 = 3.0;
 
 /// The most one pixel adds to the objective: the squared difference of 16 steps on each
 /// channel. A pixel that flips between two colours far apart (an alpha-test discard, a hard
@@ -125,29 +135,37 @@ pub struct Fit {
 impl Fit {
     /// The fitted value with its interval: `19.0° (18.9–19.1)`.
     pub fn value_text(&self) -> String {
-        let p = |v: f64| format!("{v:.d$}", d = self.digits);
-        format!("{}{} ({}–{})", p(self.fitted), self.unit, p(self.interval[0]), p(self.interval[1]))
+        format!("{}{} ({})", self.number(self.fitted), self.unit, self.interval_text())
+    }
+
+    /// `v` with the fit's decimals.
+    fn number(&self, v: f64) -> String {
+        format!("{v:.d$}", d = self.digits)
+    }
+
+    /// The interval, `18.9–19.1` (`-43.6 to -43.4` where a bound is negative).
+    pub fn interval_text(&self) -> String {
+        let [a, b] = self.interval;
+        let sep = if a < 0.0 || b < 0.0 { " to " } else { "–" };
+        format!("{}{sep}{}", self.number(a), self.number(b))
+    }
+
+    /// The scene's value as its file writes it, with the unit: `20.0°`.
+    pub fn scene_text(&self) -> String {
+        format!("{}{}", scene_value_text(self.scene_value), self.unit)
+    }
+
+    /// What the fit changes, in words: `lit FLIP 0.0474 → 0.0053, 100.0 % of the lit region
+    /// within one step`.
+    pub fn effect_text(&self) -> String {
+        let (flip, of) = if self.region == "all" { (String::new(), "the frame".to_owned()) } else { (format!("{} ", self.region), format!("the {} region", self.region)) };
+        format!("{flip}FLIP {:.4} → {:.4}, {:.1} % of {of} within one step", self.flip_before, self.flip_after, 100.0 * self.within_after)
     }
 
     /// The fit in a sentence: `spot.opening ≈ 19.0° (18.9–19.1; the scene says 20.0°): lit
     /// FLIP 0.0170 → 0.0004, 100.0 % of the lit region within one step`.
     pub fn sentence(&self) -> String {
-        let p = |v: f64| format!("{v:.d$}", d = self.digits);
-        format!(
-            "{} ≈ {}{} ({}–{}; the scene says {}{}): {} FLIP {:.4} → {:.4}, {:.1} % of the {} region within one step",
-            self.parameter,
-            p(self.fitted),
-            self.unit,
-            p(self.interval[0]),
-            p(self.interval[1]),
-            scene_value_text(self.scene_value),
-            self.unit,
-            self.region,
-            self.flip_before,
-            self.flip_after,
-            100.0 * self.within_after,
-            self.region
-        )
+        format!("{} ≈ {}{} ({}; the scene says {}): {}", self.parameter, self.number(self.fitted), self.unit, self.interval_text(), self.scene_text(), self.effect_text())
     }
 
     /// Whether the interval holds `v`.
@@ -282,9 +300,12 @@ struct Level<'a> {
     scene: Scene,
     frame: Vec<[f32; 3]>,
     kept: Vec<bool>,
-    contract: Kept<'a>,
+    /// The contract kept at this level (none: every render is a new frame).
+    contract: Option<Kept<'a>>,
     msaa: u32,
     spp: u32,
+    /// Full-size pixels per pixel of this level (objectives compare across levels per area).
+    area: f64,
     buffers: std::cell::RefCell<Option<reference::Frame>>,
 }
 
@@ -304,15 +325,54 @@ impl Kept<'_> {
 }
 
 impl Level<'_> {
+    /// `frame` box-filtered by `r` per side (a reduced pixel not compared when an `ignored`
+    /// pixel is under it), the scene at that size, and the reference's pattern there: `r × r`
+    /// samples per pixel, each at the centre of a full pixel — where the frame shades (a GPU
+    /// shades each pixel at its centre, with or without MSAA), so that the reduced reference
+    /// is the full one box-filtered (but at the edges, where the frame's MSAA coverage is not
+    /// a centre's); at the coarse level (`r` = [`COARSE`]) 2 × 2 samples, fewer than the full
+    /// pixels. With `kept`, the contract kept at that size.
+    fn reduced(frame: &Frame, ignored: &[bool], scene: &Scene, r: u32, kept: bool) -> Result<(Level<'static>, ()), Error> {
+        let [w, h] = scene.size;
+        let (rw, rh) = (w / r, h / r);
+        let mut reduced = scene.clone();
+        reduced.size = [rw, rh];
+        let mut sums = vec![[0.0f32; 3]; (rw * rh) as usize];
+        let mut compared = vec![true; (rw * rh) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) as usize;
+                let k = ((y / r) * rw + x / r) as usize;
+                let p = crate::frame::rgb8(frame.rgb[i]);
+                for c in 0..3 {
+                    sums[k][c] += p[c] as f32;
+                }
+                if ignored.get(i).copied().unwrap_or(false) {
+                    compared[k] = false;
+                }
+            }
+        }
+        let n = (r * r) as f32;
+        let spp = r.min(REDUCE);
+        let contract = if kept {
+            let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa: 1, spp, ..Default::default() };
+            Some(Kept::Own(Box::new(reference::render_contract(&reduced, &settings)?.1)))
+        } else {
+            None
+        };
+        let level = Level { scene: reduced, frame: sums.into_iter().map(|s| s.map(|v| v / n)).collect(), kept: compared, contract, msaa: 1, spp, area: (r * r) as f64, buffers: Default::default() };
+        Ok((level, ()))
+    }
+
     /// The reference of `base` with `settings` set at this level: its objective (the sum of
     /// squared 8-bit differences over the compared pixels); the render stays in `buffers`.
     fn objective(&self, base: Mutants, settings: &[(Param, f64)]) -> Result<f64, Error> {
         let mut scene = self.scene.clone();
         scene::params::apply(settings, &mut scene).expect("a fitted value stays within its parameter's range");
         let previous = self.buffers.borrow_mut().take();
-        let f = match changes_of(settings) {
-            Some(also) => self.contract.get().render_changed(&scene, base, also, previous)?,
-            None => {
+        let f = match (changes_of(settings), &self.contract) {
+            (Some(also), Some(kept)) => kept.get().render_changed(&scene, base, also, previous)?,
+            _ => {
                 let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa: self.msaa, spp: self.spp, mistakes: base, ..Default::default() };
                 match previous {
                     Some(p) => reference::render_reusing(&scene, &settings, p)?,
@@ -357,6 +417,7 @@ impl Level<'_> {
 /// search) and full size (the best few refined, from explain's own contract).
 pub struct Searcher<'a> {
     reduced: Level<'a>,
+    coarse: Option<Level<'a>>,
     full: Level<'a>,
     evaluations: std::cell::Cell<usize>,
 }
@@ -371,59 +432,35 @@ pub const REFINED: usize = 3;
 
 impl<'a> Searcher<'a> {
     /// The levels of `frame` (of `scene`, its `ignored` pixels left out: empty for none):
-    /// the reduced frame and a reduced contract, and the frame at full size with `contract`
-    /// (explain's, at sample pattern `msaa`).
+    /// the reduced frame and a reduced contract, the coarse frame (for the numbers that move
+    /// the whole frame), and the frame at full size with `contract` (explain's, at sample
+    /// pattern `msaa`).
     pub fn new(frame: &Frame, ignored: &[bool], scene: &Scene, msaa: u32, contract: &'a reference::Contract) -> Result<Searcher<'a>, Error> {
         let [w, h] = scene.size;
-        let r = if w % REDUCE == 0 && h % REDUCE == 0 { REDUCE } else { 1 };
-        let (rw, rh) = (w / r, h / r);
-        let mut reduced = scene.clone();
-        reduced.size = [rw, rh];
-        let mut sums = vec![[0.0f32; 3]; (rw * rh) as usize];
-        let mut kept = vec![true; (rw * rh) as usize];
-        let mut full = Vec::with_capacity((w * h) as usize);
-        for y in 0..h {
-            for x in 0..w {
-                let i = (y * w + x) as usize;
-                let k = ((y / r) * rw + x / r) as usize;
-                let p = crate::frame::rgb8(frame.rgb[i]);
-                full.push(p.map(|c| c as f32));
-                for c in 0..3 {
-                    sums[k][c] += p[c] as f32;
-                }
-                if ignored.get(i).copied().unwrap_or(false) {
-                    kept[k] = false;
-                }
-            }
+        let divides = |r: u32| w % r == 0 && h % r == 0;
+        let r = if divides(REDUCE) { REDUCE } else { 1 };
+        let (reduced, _) = Level::reduced(frame, ignored, scene, r, true)?;
+        let coarse = if divides(COARSE) { Some(Level::reduced(frame, ignored, scene, COARSE, false)?.0) } else { None };
+        let full = Level {
+            scene: scene.clone(),
+            frame: frame.rgb.iter().map(|&p| crate::frame::rgb8(p).map(|c| c as f32)).collect(),
+            kept: (0..(w * h) as usize).map(|i| !ignored.get(i).copied().unwrap_or(false)).collect(),
+            contract: Some(Kept::Borrowed(contract)),
+            msaa,
+            spp: 1,
+            area: 1.0,
+            buffers: Default::default(),
+        };
+        Ok(Searcher { reduced, coarse, full, evaluations: Default::default() })
+    }
+
+    /// The level a parameter is screened and searched at: the reduced one, or the coarse one
+    /// for a number that moves the whole frame (each of its renders is a new frame).
+    fn level_of(&self, p: Param) -> &Level<'a> {
+        match &self.coarse {
+            Some(c) if !from_contract(p) => c,
+            _ => &self.reduced,
         }
-        let n = (r * r) as f32;
-        // r × r samples per reduced pixel, each at the centre of a full pixel: where the frame
-        // shades (a GPU shades each pixel at its centre, with or without MSAA), so that the
-        // reduced reference is the full one box-filtered (but at the edges, where the frame's
-        // MSAA coverage is not a centre's).
-        let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa: 1, spp: r, ..Default::default() };
-        let (_, reduced_contract) = reference::render_contract(&reduced, &settings)?;
-        Ok(Searcher {
-            reduced: Level {
-                scene: reduced,
-                frame: sums.into_iter().map(|s| s.map(|v| v / n)).collect(),
-                kept,
-                contract: Kept::Own(Box::new(reduced_contract)),
-                msaa: 1,
-                spp: r,
-                buffers: Default::default(),
-            },
-            full: Level {
-                scene: scene.clone(),
-                frame: full,
-                kept: (0..(w * h) as usize).map(|i| !ignored.get(i).copied().unwrap_or(false)).collect(),
-                contract: Kept::Borrowed(contract),
-                msaa,
-                spp: 1,
-                buffers: Default::default(),
-            },
-            evaluations: Default::default(),
-        })
     }
 
     /// Searches every parameter of `params` on `base` (the contract: none): each screened on
@@ -433,38 +470,43 @@ impl<'a> Searcher<'a> {
     /// reduced search's answer). Every parameter searched is returned, best margin first;
     /// [`Found::counts`] tells those beyond the noise floor.
     pub fn fit(&self, base: Mutants, params: &[Param], progress: &mut dyn FnMut(&str)) -> Result<Vec<Found>, Error> {
-        let level = &self.reduced;
-        let f0 = self.objective(level, base, &[])?;
-        let at_scene = level.last();
+        // The objective at the scene's values, once per level.
+        let mut at_scene: Vec<(usize, f64, Vec<u8>)> = vec![];
+        let mut base_of = |level: &Level| -> Result<(f64, Vec<u8>), Error> {
+            let key = level as *const Level as usize;
+            if let Some((_, f0, rgba)) = at_scene.iter().find(|(l, _, _)| *l == key) {
+                return Ok((*f0, rgba.clone()));
+            }
+            let f0 = self.objective(level, base, &[])?;
+            at_scene.push((key, f0, level.last()));
+            Ok((f0, level.last()))
+        };
         let mut screened = vec![];
         for &p in params {
+            let level = self.level_of(p);
             let Some(v0) = p.get(&level.scene) else { continue };
             progress(&format!("screening {p}"));
+            let (f0, _) = base_of(level)?;
             let (lo, hi) = p.range(v0);
             let d = probe(p, v0);
             let side = |v: f64| -> Result<Option<f64>, Error> { if (lo..=hi).contains(&v) { self.objective(level, base, &[(p, v)]).map(Some) } else { Ok(None) } };
             let (fm, fp) = (side(v0 - d)?, side(v0 + d)?);
-            let drop = f0 - fm.unwrap_or(f64::INFINITY).min(fp.unwrap_or(f64::INFINITY));
-            screened.push((p, v0, drop, fm, fp));
+            // Per full-size pixel, so that the levels compare.
+            let drop = (f0 - fm.unwrap_or(f64::INFINITY).min(fp.unwrap_or(f64::INFINITY))) * level.area;
+            screened.push((p, v0, drop, f0, fm, fp));
         }
         screened.sort_by(|a, b| b.2.total_cmp(&a.2));
-        if std::env::var_os("FITDEBUG").is_some() {
-            eprintln!("screening: {} evals", self.evaluations.get());
-        }
         let mut found = vec![];
-        for &(p, v0, drop, fm, fp) in screened.iter().take(SEARCHED) {
+        for &(p, v0, drop, f0, fm, fp) in screened.iter().take(SEARCHED) {
             if drop <= 0.0 {
                 continue;
             }
             progress(&format!("fitting {p}"));
-            let t = std::time::Instant::now();
-            let n = self.evaluations.get();
+            let level = self.level_of(p);
+            let (_, at) = base_of(level)?;
             let (lo, hi) = p.range(v0);
             let d = probe(p, v0);
-            found.push(self.search(level, base, p, v0, Start { v0, f0, fm, fp, step: d, lo, hi, whole: p.whole(), tol: d / 8.0 }, &at_scene)?);
-            if std::env::var_os("FITDEBUG").is_some() {
-                eprintln!("reduced search {p}: {} evals {:.2} s", self.evaluations.get() - n, t.elapsed().as_secs_f64());
-            }
+            found.push(self.search(level, base, p, v0, Start { v0, f0, fm, fp, step: d, lo, hi, whole: p.whole(), tol: d / 8.0 }, &at)?);
         }
         found.sort_by(|a, b| b.ratio().total_cmp(&a.ratio()));
         // The best few again at full size, with the frame's own sample pattern; the others the
@@ -472,6 +514,9 @@ impl<'a> Searcher<'a> {
         let full_f0 = std::cell::OnceCell::new();
         let mut full_at_scene = vec![];
         let mut refined_n = 0;
+        // Refined: the largest gains (a floor grows with the pixels a number reaches, so the
+        // ratio would prefer numbers that change little).
+        found.sort_by(|a, b| (b.objective[0] - b.objective[1]).total_cmp(&(a.objective[0] - a.objective[1])));
         found.retain(|f| !from_contract(f.param) || {
             refined_n += 1;
             refined_n <= REFINED
@@ -481,8 +526,6 @@ impl<'a> Searcher<'a> {
                 continue;
             }
             progress(&format!("refining {} at full size", f.param));
-            let t = std::time::Instant::now();
-            let n = self.evaluations.get();
             let level = &self.full;
             if full_f0.get().is_none() {
                 let _ = full_f0.set(self.objective(level, base, &[])?);
@@ -503,9 +546,6 @@ impl<'a> Searcher<'a> {
             refined.objective[0] = f0;
             refined.evaluations += evaluations + 3;
             refined.full_size = true;
-            if std::env::var_os("FITDEBUG").is_some() {
-                eprintln!("full search {}: {} evals {:.2} s", f.param, self.evaluations.get() - n, t.elapsed().as_secs_f64());
-            }
             *f = refined;
         }
         found.sort_by(|a, b| b.ratio().total_cmp(&a.ratio()));
@@ -528,8 +568,11 @@ impl<'a> Searcher<'a> {
         let (changed, residual) = level.changed_residual(at_scene, &level.last());
         let floor = noise_floor(residual, changed);
         // A parameter the full size refines needs no interval on the reduced frame.
-        let reduced_only = std::ptr::eq(level, &self.reduced) && from_contract(p);
+        let reduced_only = !std::ptr::eq(level, &self.full) && from_contract(p);
         let interval = if reduced_only { [best; 2] } else { interval(&mut f, best, fbest + floor, tol, lo, hi, p.whole())? };
+        // What the frame cannot tell: a step of the GPU's own resolution either side.
+        let r = p.resolution();
+        let interval = [(interval[0] - r).max(lo), (interval[1] + r).min(hi)];
         Ok(Found { param: p, scene_value: v0, best, objective: [start.f0, fbest], floor, interval, evaluations: 2 + self.evaluations.get() - before, full_size: false })
     }
 

@@ -286,7 +286,7 @@ impl ReferencePanel {
                 ui.label(format!("{}: {}", entry.name, entry.what)).on_hover_text(entry.breaks);
             }
             for f in e.closest_fits() {
-                ui.label(format!("{} ≈ {} (the scene says {}{})", f.parameter, f.value_text(), f.scene_value, f.unit)).on_hover_text(f.sentence());
+                ui.label(format!("{} ≈ {} (the scene says {})", f.parameter, f.value_text(), f.scene_text())).on_hover_text(f.sentence());
             }
             if e.closest_fits().is_empty() && !e.fits_searched.is_empty() {
                 ui.label("no number fits beyond the noise floor").on_hover_text(e.fits_searched.iter().map(|s| s.summary()).collect::<Vec<_>>().join("\n"));

@@ -334,6 +334,18 @@ impl Param {
         }
     }
 
+    /// The step below which a frame drawn by a GPU cannot tell two values apart, whatever the
+    /// reference: the alpha threshold is compared with alpha filtered from an 8-bit texture,
+    /// which the GPU computes in 8-bit steps (lavapipe's filtering; most hardware's
+    /// sub-texel weights), so a frame places it to 1/255. 0 for the others (their frames tell
+    /// finer than the search's noise floor).
+    pub fn resolution(self) -> f64 {
+        match self {
+            Param::AlphaThreshold => 1.0 / 255.0,
+            _ => 0.0,
+        }
+    }
+
     /// Whether it takes whole values only (the wheel level).
     pub fn whole(self) -> bool {
         self == Param::CameraScroll
