@@ -22,15 +22,18 @@ use compare::explain::{explain_frame, ExplainOptions, Verdict, SHOWS};
 use compare::frame::Frame;
 use scene::{Overrides, Param, Shading, SpotModel};
 
+/// A lighting mode: shading, Blinn, spot model.
+type Mode = (Shading, bool, SpotModel);
+
 /// One injected error: the case (scene, mode) and the number set.
 struct Injected {
     scene: &'static str,
-    mode: Option<(Shading, bool, SpotModel)>,
+    mode: Option<Mode>,
     param: &'static str,
     value: f64,
 }
 
-const fn lit(mode: (Shading, bool, SpotModel), param: &'static str, value: f64) -> Injected {
+const fn lit(mode: Mode, param: &'static str, value: f64) -> Injected {
     Injected { scene: "lighting", mode: Some(mode), param, value }
 }
 
@@ -38,11 +41,11 @@ const fn stencil(param: &'static str, value: f64) -> Injected {
     Injected { scene: "stencil", mode: None, param, value }
 }
 
-const PHONG_OFF: (Shading, bool, SpotModel) = (Shading::Phong, false, SpotModel::Off);
-const PHONG_GL: (Shading, bool, SpotModel) = (Shading::Phong, false, SpotModel::OpenGl);
-const BLINN_D3D: (Shading, bool, SpotModel) = (Shading::Phong, true, SpotModel::Direct3D);
-const GOURAUD_GL: (Shading, bool, SpotModel) = (Shading::Gouraud, false, SpotModel::OpenGl);
-const FLAT_OFF: (Shading, bool, SpotModel) = (Shading::Flat, false, SpotModel::Off);
+const PHONG_OFF: Mode = (Shading::Phong, false, SpotModel::Off);
+const PHONG_GL: Mode = (Shading::Phong, false, SpotModel::OpenGl);
+const BLINN_D3D: Mode = (Shading::Phong, true, SpotModel::Direct3D);
+const GOURAUD_GL: Mode = (Shading::Gouraud, false, SpotModel::OpenGl);
+const FLAT_OFF: Mode = (Shading::Flat, false, SpotModel::Off);
 
 /// The injected errors: each parameter both ways where it can go both ways, a large and a
 /// small (hard) magnitude.
@@ -83,7 +86,7 @@ fn main() {
     let quick = args.iter().any(|a| a == "--quick");
     let size = value("--size").map(|s| scene::overrides::parse_size(&s).unwrap_or_else(|e| panic!("--size: {e}"))).unwrap_or([800, 800]);
     let renderer = realtime::Renderer::new_headless().expect("a GPU (or lavapipe)");
-    let load = |name: &str, mode: Option<(Shading, bool, SpotModel)>, set: Vec<(Param, f64)>| -> scene::Scene {
+    let load = |name: &str, mode: Option<Mode>, set: Vec<(Param, f64)>| -> scene::Scene {
         let mut s = scene::load(&scene::assets_dir().join("scenes").join(format!("{name}.toml"))).expect("bundled scene");
         let o = match mode {
             Some((shading, blinn, spot)) => Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), size: Some(size), camera: None, set },
@@ -117,7 +120,7 @@ fn main() {
             Some((sh, b, sp)) => format!("{}/{}", inj.scene, compare::report::mode_name(sh, b, sp)),
             None => inj.scene.to_owned(),
         };
-        let label = format!("{case} {}={} (scene {scene_value})", inj.param, inj.value);
+        let label = format!("{case} {}={} (scene {})", inj.param, inj.value, (scene_value * 1e4).round() / 1e4);
         let (e, secs) = explain(&frame, &clean, &label);
         times.push(secs);
         let fit = e.fits.iter().find(|f| f.parameter == inj.param && f.base == "contract").or_else(|| e.fits.iter().find(|f| f.parameter == inj.param));
@@ -150,7 +153,7 @@ fn main() {
     }
 
     println!("\nclean frames:");
-    let mut clean_cases: Vec<(&str, Option<(Shading, bool, SpotModel)>)> = vec![];
+    let mut clean_cases: Vec<(&str, Option<Mode>)> = vec![];
     for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
         for blinn in [false, true] {
             for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {

@@ -5,25 +5,29 @@
 //! off (a spot opening off by a degree, a shininess slider's range, the Direct3D band's
 //! exponent misread, a halo or glass alpha slightly off, the camera one wheel step away). For
 //! each parameter the scene calls for ([`Param::of`]), on a hypothesis `base` (the contract, or
-//! the contract with mistakes of the catalogue):
+//! the contract with mistakes of the catalogue), [`Searcher::fit`]:
 //!
-//! 1. **On a reduced frame** (the frame box-filtered by [`REDUCE`] per side, the reference
-//!    rendered at that size with the same sample pattern), the objective is the sum of squared
-//!    8-bit differences over the pixels not ignored. A parameter that changes only the shading,
-//!    the alpha test, the halo meshes or the glass is rendered from a reduced contract kept for
-//!    its hypotheses ([`reference::Contract::render_changed`]: only the blocks it reaches are
-//!    traced again, byte-identical to a full render), the others afresh.
-//! 2. **Cheap first**: each parameter is screened with two renders, one step either side of
-//!    the scene's value; a parabola through the three predicts the gain, and only the
-//!    [`SEARCHED`] most promising are searched: a bracket grown from the scene's value towards
-//!    the lower side, then a golden-section search within it.
-//! 3. **The noise floor** ([`noise_floor`]): a fit counts only when it lowers the objective
-//!    below the scene's value by more than the floor, and its **interval** is every value whose
-//!    objective is within the floor of the best (found by bisection on each side), so that a
-//!    fit says no more digits than its interval allows ([`Fit::digits`]).
+//! 1. **Cheap first, on a reduced frame**: the frame box-filtered by [`REDUCE`] per side, the
+//!    reference at that size with `REDUCE × REDUCE` samples per pixel, each at a full pixel's
+//!    centre (where a GPU shades), from a reduced contract kept for its hypotheses
+//!    ([`reference::Contract::render_changed`]: only the blocks the parameter reaches are
+//!    traced again, byte-identical to a full render). A number that moves the whole frame (a
+//!    light with its marker, the camera) is searched on the coarser frame ([`COARSE`]), each
+//!    render a new frame. The objective is the sum of squared 8-bit differences, each pixel's
+//!    capped at [`PIXEL_CAP`].
+//! 2. **Screened, then searched**: each parameter probed half a step either side of the scene's
+//!    value ([`probe`]); those whose objective drops, the [`SEARCHED`] largest drops, searched
+//!    ([`minimize`]: a bracket grown towards the lower side, then a golden-section search).
+//! 3. **Refined at full size**: the [`REFINED`] largest gains the contract serves searched
+//!    again on the frame itself with explain's contract and the frame's sample pattern.
+//! 4. **The noise floor** ([`noise_floor`]) and **the interval** ([`interval`]): a fit counts
+//!    when it beats the scene's value by more than its floor and its interval — the values
+//!    within the floor of the best, widened by what a GPU frame cannot tell
+//!    ([`Param::resolution`]) — leaves the scene's value out; it says no more digits than its
+//!    interval allows ([`digits_for`]).
 //!
-//! `compare explain` then renders each fit at full size, scores it like every hypothesis (the
-//! gate's bounds, FLIP per region) and keeps it only where its region's FLIP improves.
+//! `compare explain` then renders the fits that count at full size, scores them like every
+//! hypothesis (the gate's bounds, FLIP per region) and keeps those whose region's FLIP improves.
 
 use serde::Serialize;
 
@@ -464,11 +468,12 @@ impl<'a> Searcher<'a> {
     }
 
     /// Searches every parameter of `params` on `base` (the contract: none): each screened on
-    /// the reduced frame, those whose objective drops one probe away (at most [`SEARCHED`])
-    /// searched there, and those beyond their floor or with the largest margins ([`REFINED`])
-    /// refined at full size where the full-size contract serves them (the others keep the
-    /// reduced search's answer). Every parameter searched is returned, best margin first;
-    /// [`Found::counts`] tells those beyond the noise floor.
+    /// its level (the reduced frame, or the coarse one for a number that moves the frame),
+    /// those whose objective drops one probe away (at most [`SEARCHED`]) searched there, and
+    /// the [`REFINED`] largest gains the contract serves refined at full size (the others it
+    /// serves dropped: their reduced answer has no interval). Every parameter kept is
+    /// returned, the largest gain for its floor first; [`Found::counts`] tells those beyond
+    /// the noise floor.
     pub fn fit(&self, base: Mutants, params: &[Param], progress: &mut dyn FnMut(&str)) -> Result<Vec<Found>, Error> {
         // The objective at the scene's values, once per level.
         let mut at_scene: Vec<(usize, f64, Vec<u8>)> = vec![];
@@ -595,25 +600,6 @@ pub fn probe(p: Param, v0: f64) -> f64 {
         1.0
     } else {
         0.5 * p.step(v0)
-    }
-}
-
-/// The gain a parabola through the objective at one step below (`fm`), at (`f0`) and one step
-/// above (`fp`) the scene's value predicts (the drop to its vertex; the larger drop of a side
-/// where it is not convex; `None` sides are outside the range).
-pub fn predicted_gain(f0: f64, fm: Option<f64>, fp: Option<f64>) -> f64 {
-    match (fm, fp) {
-        (Some(m), Some(p)) => {
-            let a = (m + p - 2.0 * f0) / 2.0;
-            let b = (p - m) / 2.0;
-            if a > 0.0 {
-                (b * b / (4.0 * a)).min(f0)
-            } else {
-                f0 - m.min(p)
-            }
-        }
-        (Some(x), None) | (None, Some(x)) => f0 - x,
-        (None, None) => 0.0,
     }
 }
 
@@ -848,17 +834,5 @@ mod tests {
         assert!(fit.holds(19.05) && !fit.holds(20.0));
         fit.scene_value = 0.25;
         assert!(fit.sentence().contains("the scene says 0.25°"));
-    }
-
-    #[test]
-    fn the_predicted_gain_is_the_parabolas_drop() {
-        // f = (v − 19.8)² sampled at 19, 20, 21: the drop to the vertex is f(20) = 0.04.
-        let f = |v: f64| (v - 19.8f64).powi(2);
-        assert!((predicted_gain(f(20.0), Some(f(19.0)), Some(f(21.0))) - 0.04).abs() < 1e-12);
-        // Convex through (−1, 2), (0, 1), (1, 0.5): a = 0.25, b = −0.75, drop b²/4a = 0.5625.
-        assert!((predicted_gain(1.0, Some(2.0), Some(0.5)) - 0.5625).abs() < 1e-12);
-        assert_eq!(predicted_gain(1.0, Some(0.9), Some(0.5)), 0.5, "not convex: the lower side's drop");
-        assert_eq!(predicted_gain(1.0, None, Some(0.25)), 0.75);
-        assert_eq!(predicted_gain(1.0, None, None), 0.0);
     }
 }

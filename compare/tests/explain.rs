@@ -416,7 +416,7 @@ fn end_to_end_a_fit_in_the_json_the_table_and_the_page() {
     assert_eq!(f["region"], "lit");
     assert_eq!(f["scene_value"], 20.0);
     let [lo, hi] = [0, 1].map(|i| f["interval"][i].as_f64().unwrap());
-    assert!(lo <= 19.0 && 19.0 <= hi && hi < 20.0, "{f}");
+    assert!((lo..=hi).contains(&19.0) && hi < 20.0, "{f}");
     assert_eq!(json["hypotheses"][0]["fits"][0]["parameter"], "spot.opening", "the closest hypothesis is the fit");
     let page = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(page.contains("spot.opening ≈ 19.") && page.contains("the scene says 20.0°") && page.contains("Numbers fitted"), "the page says the fit");

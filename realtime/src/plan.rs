@@ -275,6 +275,10 @@ pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>, formula
 /// specialised with: part of its key.
 pub type FormulaBits = [u64; 3];
 
+/// What tells one Flat compute pipeline from another: Blinn, the spot model, an injected
+/// mistake, the annex's constants.
+pub type ComputeKey = (bool, SpotModel, Option<Mutant>, FormulaBits);
+
 /// Lower-case name of a spot model.
 pub fn spot_name(spot: SpotModel) -> &'static str {
     match spot {
@@ -449,7 +453,7 @@ pub struct ComputePlan {
     pub dispatches: Vec<FaceDispatch>,
     /// `(blinn, spot)` the pipeline is specialised for (not serialised).
     #[serde(skip)]
-    pub key: (bool, SpotModel, Option<Mutant>, FormulaBits),
+    pub key: ComputeKey,
 }
 
 /// The formats and size a frame is drawn into.

@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use scene::{Effects, Scene, Shading, SpotModel, View};
+use scene::{Effects, Scene, Shading, View};
 
 use crate::error::Error;
 use crate::plan::{Blend, Compare, Cull, FramePlan, MaskChannel, PipelineKey, PlanTargets, ShaderKind, StencilOp};
@@ -116,7 +116,7 @@ pub struct Renderer {
     samplers: Mutex<HashMap<scene::texture::Sampler, wgpu::Sampler>>,
     modules: Mutex<HashMap<ModuleKey, wgpu::ShaderModule>>,
     pipelines: Mutex<HashMap<PipelineKey, wgpu::RenderPipeline>>,
-    compute_pipelines: Mutex<HashMap<(bool, SpotModel, Option<crate::Mutant>, crate::plan::FormulaBits), wgpu::ComputePipeline>>,
+    compute_pipelines: Mutex<HashMap<crate::plan::ComputeKey, wgpu::ComputePipeline>>,
     /// The stencil view's pass: its bind group layout and its pipeline per colour format.
     stencil_view_layout: wgpu::BindGroupLayout,
     stencil_view_pipelines: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
@@ -634,7 +634,7 @@ impl Renderer {
     }
 
     /// The Flat compute pipeline specialised for `(blinn, spot)`, compiled on first use.
-    pub(crate) fn compute_pipeline(&self, key: (bool, SpotModel, Option<crate::Mutant>, crate::plan::FormulaBits)) -> Result<wgpu::ComputePipeline, Error> {
+    pub(crate) fn compute_pipeline(&self, key: crate::plan::ComputeKey) -> Result<wgpu::ComputePipeline, Error> {
         if let Some(p) = self.compute_pipelines.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
             return Ok(p.clone());
         }
