@@ -48,7 +48,8 @@ const GOURAUD_GL: Mode = (Shading::Gouraud, false, SpotModel::OpenGl);
 const FLAT_OFF: Mode = (Shading::Flat, false, SpotModel::Off);
 
 /// The injected errors: each parameter both ways where it can go both ways, a large and a
-/// small (hard) magnitude.
+/// small (hard) magnitude (30: the maps' by the alpha threshold and the stencil ground's
+/// level-of-detail bias).
 const INJECTED: &[Injected] = &[
     lit(PHONG_GL, "spot.opening", 19.0),
     lit(PHONG_GL, "spot.opening", 20.3),
@@ -70,6 +71,8 @@ const INJECTED: &[Injected] = &[
     lit(PHONG_OFF, "alpha-threshold", 0.4),
     lit(PHONG_OFF, "alpha-threshold", 0.25),
     lit(PHONG_OFF, "camera.yaw", 24.0),
+    stencil("lod-bias", 0.7),
+    stencil("lod-bias", -0.5),
     stencil("halo.thickness", 0.13),
     stencil("halo.thickness", 0.09),
     stencil("glass.alpha", 1.5),

@@ -49,6 +49,10 @@ pub const COARSE: u32 = 4;
 /// whose objective drops the most one probe away from the scene's value).
 pub const SEARCHED: usize = 8;
 
+/// Of those, at most how many numbers that move the whole frame (each render a new frame: the
+/// expensive searches), the largest drops.
+pub const FRAME_SEARCHED: usize = 4;
+
 /// The noise floor's share of the residual that remains, at the best value, on the pixels the
 /// parameter changes ([`noise_floor`]).
 pub const FLOOR_SHARE: f64 = 0.25;
@@ -310,6 +314,10 @@ struct Level<'a> {
     spp: u32,
     /// Full-size pixels per pixel of this level (objectives compare across levels per area).
     area: f64,
+    /// Added to the level of detail of every render at this level, `−log2` of its reduction: a
+    /// reduced pixel's uv derivatives span `r` full pixels, and its samples then read the mip
+    /// level the full frame's pixels read.
+    lod_offset: f64,
     buffers: std::cell::RefCell<Option<reference::Frame>>,
 }
 
@@ -358,13 +366,16 @@ impl Level<'_> {
         }
         let n = (r * r) as f32;
         let spp = r.min(REDUCE);
+        let lod_offset = -(r as f64).log2();
         let contract = if kept {
             let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa: 1, spp, ..Default::default() };
-            Some(Kept::Own(Box::new(reference::render_contract(&reduced, &settings)?.1)))
+            let mut shifted = reduced.clone();
+            shifted.formula.lod_bias += lod_offset;
+            Some(Kept::Own(Box::new(reference::render_contract(&shifted, &settings)?.1)))
         } else {
             None
         };
-        let level = Level { scene: reduced, frame: sums.into_iter().map(|s| s.map(|v| v / n)).collect(), kept: compared, contract, msaa: 1, spp, area: (r * r) as f64, buffers: Default::default() };
+        let level = Level { scene: reduced, frame: sums.into_iter().map(|s| s.map(|v| v / n)).collect(), kept: compared, contract, msaa: 1, spp, area: (r * r) as f64, lod_offset, buffers: Default::default() };
         Ok((level, ()))
     }
 
@@ -373,6 +384,7 @@ impl Level<'_> {
     fn objective(&self, base: Mutants, settings: &[(Param, f64)]) -> Result<f64, Error> {
         let mut scene = self.scene.clone();
         scene::params::apply(settings, &mut scene).expect("a fitted value stays within its parameter's range");
+        scene.formula.lod_bias += self.lod_offset;
         let previous = self.buffers.borrow_mut().take();
         let f = match (changes_of(settings), &self.contract) {
             (Some(also), Some(kept)) => kept.get().render_changed(&scene, base, also, previous)?,
@@ -453,6 +465,7 @@ impl<'a> Searcher<'a> {
             msaa,
             spp: 1,
             area: 1.0,
+            lod_offset: 0.0,
             buffers: Default::default(),
         };
         Ok(Searcher { reduced, coarse, full, evaluations: Default::default() })
@@ -462,7 +475,8 @@ impl<'a> Searcher<'a> {
     /// for a number that moves the whole frame (each of its renders is a new frame).
     fn level_of(&self, p: Param) -> &Level<'a> {
         match &self.coarse {
-            Some(c) if !from_contract(p) => c,
+            // A level-of-detail bias changes the high frequencies a 4× box filter averages out.
+            Some(c) if !from_contract(p) && p != Param::LodBias => c,
             _ => &self.reduced,
         }
     }
@@ -502,10 +516,12 @@ impl<'a> Searcher<'a> {
         }
         screened.sort_by(|a, b| b.2.total_cmp(&a.2));
         let mut found = vec![];
+        let mut frame_searched = 0;
         for &(p, v0, drop, f0, fm, fp) in screened.iter().take(SEARCHED) {
-            if drop <= 0.0 {
+            if drop <= 0.0 || (!from_contract(p) && frame_searched == FRAME_SEARCHED) {
                 continue;
             }
+            frame_searched += !from_contract(p) as usize;
             progress(&format!("fitting {p}"));
             let level = self.level_of(p);
             let (_, at) = base_of(level)?;

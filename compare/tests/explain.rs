@@ -394,6 +394,12 @@ fn both_renderers_draw_the_annex_constants_alike() {
     let frame = draw(&set, None, 1);
     assert_eq!(explain_drawn(&set, &frame, 1).verdict, Verdict::Conforms, "glass alpha 2");
     assert_ne!(explain_drawn(&st, &frame, 1).verdict, Verdict::Conforms);
+    // A level-of-detail bias (textureSampleBias; the reference's λ + bias) on the mipmapped
+    // ground.
+    let set = with(&st, &[(Param::LodBias, 1.0)]);
+    let frame = draw(&set, None, 1);
+    assert_eq!(explain_drawn(&set, &frame, 1).verdict, Verdict::Conforms, "lod bias 1");
+    assert_ne!(explain_drawn(&st, &frame, 1).verdict, Verdict::Conforms);
 }
 
 #[test]

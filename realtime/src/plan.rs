@@ -261,11 +261,12 @@ pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>, formula
         constants.push(Constant { name: "MUTANT", value: code as f64 });
     }
     if formula != scene::Formula::STATEMENT.bits() {
-        let [base, slope, alpha] = formula.map(f64::from_bits);
+        let [base, slope, alpha, bias] = formula.map(f64::from_bits);
         constants.extend([
             Constant { name: "D3D_EXPONENT_BASE", value: base },
             Constant { name: "D3D_EXPONENT_SLOPE", value: slope },
             Constant { name: "ALPHA_DISCARD_THRESHOLD", value: alpha },
+            Constant { name: "LOD_BIAS", value: bias },
         ]);
     }
     constants
@@ -273,7 +274,7 @@ pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>, formula
 
 /// The bits of a scene's `scene::Formula` (the annex's constants), which a pipeline is
 /// specialised with: part of its key.
-pub type FormulaBits = [u64; 3];
+pub type FormulaBits = [u64; 4];
 
 /// What tells one Flat compute pipeline from another: Blinn, the spot model, an injected
 /// mistake, the annex's constants.

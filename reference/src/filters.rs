@@ -14,7 +14,7 @@ use crate::camera::{PacketRays, RayCamera};
 use crate::counts::TextureCounters;
 use crate::embree::FilterHit;
 use crate::mesh::{plane_uv, uv_derivatives, ObjectGeometry};
-use crate::textures::{lod, sample};
+use crate::textures::{lod_biased, sample};
 
 /// Ray-id flag: the opaque scene's light markers reject this ray (used to find the pass-1 hit
 /// behind a marker).
@@ -88,6 +88,8 @@ pub struct AlphaTest {
     pub texture: usize,
     /// Factor on the texture's alpha (the unlit colour's alpha; 1 for diffuse maps).
     pub scale: f64,
+    /// Added to the level of detail (`scene::Formula::lod_bias`).
+    pub lod_bias: f64,
 }
 
 impl AlphaTest {
@@ -101,7 +103,7 @@ impl AlphaTest {
             return sample(tex, uv, 0.0)[3] * self.scale;
         }
         let (ddx, ddy) = uv_derivatives(camera, g, tri, pixel, centred.then_some(uv));
-        sample(tex, uv, lod(tex, ddx, ddy))[3] * self.scale
+        sample(tex, uv, lod_biased(tex, ddx, ddy, self.lod_bias))[3] * self.scale
     }
 
     /// Embree filter body: accept the candidate unless its alpha is below the query's threshold

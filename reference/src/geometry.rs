@@ -230,7 +230,7 @@ fn alpha_filter(b: &mut Builder, g: &Arc<ObjectGeometry>, kept: &Arc<Vec<u32>>, 
         return None;
     }
     b.planned.alpha_tested.push(scene.objects[g.object].name.clone());
-    let test = AlphaTest { camera: *camera, geometry: g.clone(), triangles: kept.clone(), textures: textures.clone(), texture, scale };
+    let test = AlphaTest { camera: *camera, geometry: g.clone(), triangles: kept.clone(), textures: textures.clone(), texture, scale, lod_bias: scene.formula.lod_bias };
     Some(Box::new(move |c: &embree::FilterHit, context: &FilterContext| test.accepts_candidate(c, context)))
 }
 

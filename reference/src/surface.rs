@@ -17,7 +17,7 @@ use crate::counts::BandStats;
 use crate::mesh::{safe_unit, uv_derivatives};
 use crate::sample::{Color, Sample};
 use crate::shading::{Maps, Shader, SurfacePoint};
-use crate::textures::{lod, sample};
+use crate::textures::{lod_biased, sample};
 use crate::trace::Hit;
 
 /// How an object is coloured: the scene's own rule (`scene::Scene::surface_of`), resolved once
@@ -39,6 +39,8 @@ pub(crate) struct Surfaces<'a> {
     pub(crate) depth_range: [f64; 2],
     /// Glass texels with alpha below this are discarded (`None`: none is).
     alpha_threshold: Option<f64>,
+    /// Added to every mipmapped texture's level of detail (`scene::Formula::lod_bias`).
+    lod_bias: f64,
     /// The `markers-lit` variant: light markers lit (the shader then caches them too).
     pub(crate) markers_lit: bool,
 }
@@ -56,7 +58,7 @@ impl<'a> Surfaces<'a> {
         alpha_threshold: Option<f64>,
     ) -> Self {
         let depth_range = if view == View::Depth { view::depth_range(scene) } else { [0.0, 1.0] };
-        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold, markers_lit: false }
+        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold, markers_lit: false, lod_bias: scene.formula.lod_bias }
     }
 
     /// The colour of the surface `h`, seen along `dir` from pixel `pixel` (`centred`: through
@@ -166,7 +168,7 @@ impl<'a> Surfaces<'a> {
             match last {
                 Some((u, l)) if textures[u].size() == tex.size() && textures[u].levels.len() == tex.levels.len() && textures[u].sampler.mipmaps == tex.sampler.mipmaps => l,
                 _ => {
-                    let l = lod(tex, ddx, ddy);
+                    let l = lod_biased(tex, ddx, ddy, self.lod_bias);
                     last = Some((t, l));
                     l
                 }
@@ -201,6 +203,6 @@ impl<'a> Surfaces<'a> {
     fn sample_texture(&self, t: usize, &(uv, ddx, ddy): &TextureCoordinates, st: &mut BandStats) -> [f64; 4] {
         let texture = &self.textures[t];
         st.shading.texture_samples += 1;
-        sample(texture, uv, lod(texture, ddx, ddy))
+        sample(texture, uv, lod_biased(texture, ddx, ddy, self.lod_bias))
     }
 }

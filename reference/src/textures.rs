@@ -132,6 +132,12 @@ pub fn bilinear(level: &Image, uv: [f64; 2]) -> [f64; 4] {
 /// The level of detail `λ` for uv derivatives `ddx`, `ddy` (see the module docs); 0 for a
 /// texture sampled without mipmaps.
 pub fn lod(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2]) -> f64 {
+    lod_biased(texture, ddx, ddy, 0.0)
+}
+
+/// [`lod`] with `bias` added before the clamp to the chain's levels, as a GPU adds a sampler's
+/// or `textureSampleBias`'s (`scene::Formula::lod_bias`, 0 unless a parameter sets it).
+pub fn lod_biased(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2], bias: f64) -> f64 {
     if !texture.sampler.uses_lod() {
         return 0.0;
     }
@@ -145,10 +151,10 @@ pub fn lod(texture: &Texture, ddx: [f64; 2], ddy: [f64; 2]) -> f64 {
         return max;
     }
     let rho2 = rx2.max(ry2);
-    if rho2 <= 1.0 {
+    if rho2 <= 1.0 && bias <= 0.0 {
         return 0.0;
     }
-    (0.5 * rho2.log2()).clamp(0.0, max)
+    (0.5 * rho2.log2() + bias).clamp(0.0, max)
 }
 
 /// `texture` sampled at `uv` and level of detail `lod` (from [`lod`]) with its sampler state:

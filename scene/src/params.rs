@@ -34,11 +34,14 @@ pub struct Formula {
     pub d3d_exponent_slope: f64,
     /// Texels with alpha below this are discarded (part 2: 0.3).
     pub alpha_threshold: f64,
+    /// Added to every mipmapped texture's level of detail (0: the GPU's own, as the statement's
+    /// samplers leave it).
+    pub lod_bias: f64,
 }
 
 impl Formula {
     /// The statement's constants.
-    pub const STATEMENT: Formula = Formula { d3d_exponent_base: 1.01, d3d_exponent_slope: 0.5, alpha_threshold: crate::shading::ALPHA_DISCARD_THRESHOLD as f64 };
+    pub const STATEMENT: Formula = Formula { d3d_exponent_base: 1.01, d3d_exponent_slope: 0.5, alpha_threshold: crate::shading::ALPHA_DISCARD_THRESHOLD as f64, lod_bias: 0.0 };
 
     /// Whether these are the statement's constants (the renderers then set no pipeline
     /// constant: the frame is the contract's).
@@ -47,8 +50,8 @@ impl Formula {
     }
 
     /// The bits of each constant, for keys that must tell two formulas apart (pipelines).
-    pub fn bits(&self) -> [u64; 3] {
-        [self.d3d_exponent_base.to_bits(), self.d3d_exponent_slope.to_bits(), self.alpha_threshold.to_bits()]
+    pub fn bits(&self) -> [u64; 4] {
+        [self.d3d_exponent_base.to_bits(), self.d3d_exponent_slope.to_bits(), self.alpha_threshold.to_bits(), self.lod_bias.to_bits()]
     }
 }
 
@@ -107,6 +110,8 @@ pub enum Param {
     D3dExponentSlope,
     /// The alpha-discard threshold (0.3).
     AlphaThreshold,
+    /// A bias added to the mipmapped textures' level of detail (0).
+    LodBias,
     /// Every halo's thickness (0.1).
     HaloThickness,
     /// The glass materials' alpha factor (1: the texture's alpha as it is).
@@ -197,7 +202,7 @@ impl Param {
         for l in 0..3 {
             v.extend((0..2).map(|a| LightOrientation(l, a)));
         }
-        v.extend([AlphaThreshold, HaloThickness, GlassAlpha, CameraYaw, CameraPitch, CameraScroll, CameraFov]);
+        v.extend([AlphaThreshold, LodBias, HaloThickness, GlassAlpha, CameraYaw, CameraPitch, CameraScroll, CameraFov]);
         v
     }
 
@@ -240,6 +245,7 @@ impl Param {
             D3dExponentBase => "d3d.exponent-base".into(),
             D3dExponentSlope => "d3d.exponent-slope".into(),
             AlphaThreshold => "alpha-threshold".into(),
+            LodBias => "lod-bias".into(),
             HaloThickness => "halo.thickness".into(),
             GlassAlpha => "glass.alpha".into(),
             CameraYaw => "camera.yaw".into(),
@@ -281,6 +287,7 @@ impl Param {
             D3dExponentBase => "the constant 1.01 of the Direct3D outer cone cosδ^(1.01 + c/2)",
             D3dExponentSlope => "the factor ½ of c in the Direct3D outer cone cosδ^(1.01 + c/2)",
             AlphaThreshold => "the alpha-discard threshold",
+            LodBias => "a bias on the mipmapped textures' level of detail (in levels)",
             HaloThickness => "the halos' inflation along the normal",
             GlassAlpha => "a factor on the glass's alpha (its texture's)",
             CameraYaw => "the camera's yaw",
@@ -305,7 +312,7 @@ impl Param {
         match self {
             GlobalAmbient | Material(_) | Shininess | LightColour(..) | LightPosition(..) | LightOrientation(..) | SpotOpening | SpotExponent | D3dExponentBase
             | D3dExponentSlope => Some(Effect::Lighting),
-            AlphaThreshold => Some(Effect::Maps),
+            AlphaThreshold | LodBias => Some(Effect::Maps),
             HaloThickness => Some(Effect::Halos),
             GlassAlpha => Some(Effect::Glass),
             CameraYaw | CameraPitch | CameraScroll | CameraFov => None,
@@ -318,6 +325,8 @@ impl Param {
         use Param::*;
         match self {
             Shininess | Material(Term::Specular) | LightColour(_, LightTerm::Specular) => "highlights",
+            // A mipmapped texture may be an unlit object's (the stencil scene's ground).
+            LodBias => "all",
             _ => self.effect().map_or("all", Effect::region),
         }
     }
@@ -330,7 +339,8 @@ impl Param {
             AlphaThreshold => Reach::AlphaTest,
             HaloThickness => Reach::HaloMeshes,
             GlassAlpha => Reach::Glass,
-            LightPosition(..) | CameraYaw | CameraPitch | CameraScroll | CameraFov => Reach::Frame,
+            // Every textured surface, lit or not: a new frame.
+            LightPosition(..) | LodBias | CameraYaw | CameraPitch | CameraScroll | CameraFov => Reach::Frame,
         }
     }
 
@@ -392,6 +402,16 @@ impl Param {
             SpotOpening | SpotExponent => no(spot.is_some_and(|s| s != SpotModel::Off), "no spotlights"),
             D3dExponentBase | D3dExponentSlope => no(spot == Some(SpotModel::Direct3D), "no Direct3D spotlights"),
             AlphaThreshold => no(Mutant::AlphaThreshold05.applies_to(scene), "no texture that can discard"),
+            LodBias => no(
+                scene.visible_objects().any(|(i, _)| {
+                    let t = match scene.material_of(i).kind {
+                        MaterialKind::Lit { diffuse_map, specular_map } => diffuse_map.into_iter().chain(specular_map).collect::<Vec<_>>(),
+                        MaterialKind::Unlit { texture, .. } => texture.into_iter().collect(),
+                    };
+                    t.into_iter().any(|t| scene.textures[t].sampler.uses_lod())
+                }),
+                "no mipmapped texture",
+            ),
             HaloThickness => no(!e.halos.is_empty(), "no halos"),
             GlassAlpha => no(!e.glass.is_empty(), "no glass"),
             CameraYaw | CameraPitch | CameraScroll => no(orbit, "the camera is fixed, not an orbit"),
@@ -434,6 +454,7 @@ impl Param {
             D3dExponentBase => scene.formula.d3d_exponent_base,
             D3dExponentSlope => scene.formula.d3d_exponent_slope,
             AlphaThreshold => scene.formula.alpha_threshold,
+            LodBias => scene.formula.lod_bias,
             HaloThickness => scene.objects.iter().find_map(|o| o.halo.map(|h| h.thickness))?,
             GlassAlpha => scene.objects.iter().filter(|o| o.role == Role::Glass).find_map(|o| match scene.materials[o.material].kind {
                 MaterialKind::Unlit { color, .. } => Some(color[3]),
@@ -466,6 +487,7 @@ impl Param {
             // The reference installs its alpha tests for thresholds up to 0.5
             // (`reference::mistakes::mesh::HIGHEST_ALPHA_THRESHOLD`).
             AlphaThreshold => (0.0, 0.5),
+            LodBias => (-2.0, 2.0),
             HaloThickness => (0.0, (4.0 * v).max(0.4)),
             GlassAlpha => (0.5, 3.0),
             CameraYaw => (v - 30.0, v + 30.0),
@@ -486,6 +508,7 @@ impl Param {
             SpotExponent => 0.25 * v.max(1.0),
             D3dExponentBase | D3dExponentSlope => 0.05,
             AlphaThreshold => 0.02,
+            LodBias => 0.25,
             GlassAlpha => 0.05,
             CameraScroll => 1.0,
         }
@@ -535,6 +558,7 @@ impl Param {
             D3dExponentBase => scene.formula.d3d_exponent_base = v,
             D3dExponentSlope => scene.formula.d3d_exponent_slope = v,
             AlphaThreshold => scene.formula.alpha_threshold = v,
+            LodBias => scene.formula.lod_bias = v,
             HaloThickness => scene.objects.iter_mut().filter_map(|o| o.halo.as_mut()).for_each(|h| h.thickness = v),
             GlassAlpha => {
                 let glass: Vec<usize> = scene.objects.iter().filter(|o| o.role == Role::Glass).map(|o| o.material).collect();
@@ -609,6 +633,7 @@ mod tests {
         assert!(!n.iter().any(|p| p.starts_with("spot.") || p.starts_with("d3d.") || p.contains("orientation")), "spotlights are off: {n:?}");
         assert!(!n.contains(&"material.emission".to_owned()), "a black emission has nothing to scale");
         assert!(!n.contains(&"halo.thickness".to_owned()) && !n.contains(&"glass.alpha".to_owned()));
+        assert!(!n.contains(&"lod-bias".to_owned()), "the lightmaps are not mipmapped: {n:?}");
         crate::Overrides { spot: Some(SpotModel::OpenGl), ..Default::default() }.apply(&mut s).unwrap();
         let n = names(&s);
         assert!(n.contains(&"spot.opening".to_owned()) && n.contains(&"light1.orientation.b".to_owned()) && !n.contains(&"d3d.exponent-base".to_owned()));
@@ -616,6 +641,7 @@ mod tests {
         assert!(names(&s).contains(&"d3d.exponent-slope".to_owned()));
         let n = names(&bundled("stencil.toml"));
         assert!(n.contains(&"halo.thickness".to_owned()) && n.contains(&"glass.alpha".to_owned()) && n.contains(&"camera.scroll".to_owned()));
+        assert!(n.contains(&"lod-bias".to_owned()), "the stencil scene's ground is mipmapped");
         assert!(!n.iter().any(|p| p.starts_with("material.") || p.starts_with("light")), "nothing is lit: {n:?}");
     }
 

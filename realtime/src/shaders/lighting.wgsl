@@ -61,6 +61,8 @@ override MUTANT: u32 = 0u;
 override D3D_EXPONENT_BASE: f32 = 1.01;
 override D3D_EXPONENT_SLOPE: f32 = 0.5;
 override ALPHA_DISCARD_THRESHOLD: f32 = 0.3;
+// Added to a mipmapped texture's level of detail (the texture snippets' textureSampleBias).
+override LOD_BIAS: f32 = 0.0;
 const M_NORMALIZE_BEFORE_RASTER: u32 = 1u;
 const M_NO_NORMAL_MATRIX: u32 = 2u;
 const M_SPOT_DIR_NOT_NEGATED: u32 = 3u;

@@ -61,13 +61,13 @@ pub fn maps_snippet(maps: Maps) -> String {
     }
     if maps.diffuse {
         s += &format!("@group(3) @binding({DIFFUSE_MAP_BINDING}) var diffuse_map: texture_2d<f32>;\n");
-        s += "fn sample_diffuse_map(uv: vec2<f32>) -> vec4<f32> { return textureSample(diffuse_map, map_sampler, uv); }\n";
+        s += "fn sample_diffuse_map(uv: vec2<f32>) -> vec4<f32> { if LOD_BIAS == 0.0 { return textureSample(diffuse_map, map_sampler, uv); } return textureSampleBias(diffuse_map, map_sampler, uv, LOD_BIAS); }\n";
     } else {
         s += "fn sample_diffuse_map(uv: vec2<f32>) -> vec4<f32> { return vec4<f32>(1.0); }\n";
     }
     if maps.specular {
         s += &format!("@group(3) @binding({SPECULAR_MAP_BINDING}) var specular_map: texture_2d<f32>;\n");
-        s += "fn sample_specular_map(uv: vec2<f32>) -> f32 { return textureSample(specular_map, map_sampler, uv).r; }\n";
+        s += "fn sample_specular_map(uv: vec2<f32>) -> f32 { if LOD_BIAS == 0.0 { return textureSample(specular_map, map_sampler, uv).r; } return textureSampleBias(specular_map, map_sampler, uv, LOD_BIAS).r; }\n";
     } else {
         s += "fn sample_specular_map(uv: vec2<f32>) -> f32 { return 1.0; }\n";
     }
@@ -95,7 +95,7 @@ pub fn unlit_texture_snippet(textured: bool) -> String {
     if textured {
         s += &format!("@group(3) @binding({SAMPLER_BINDING}) var map_sampler: sampler;\n");
         s += &format!("@group(3) @binding({DIFFUSE_MAP_BINDING}) var color_texture: texture_2d<f32>;\n");
-        s += "fn sample_color_texture(uv: vec2<f32>) -> vec4<f32> { return textureSample(color_texture, map_sampler, uv); }\n";
+        s += "fn sample_color_texture(uv: vec2<f32>) -> vec4<f32> { if LOD_BIAS == 0.0 { return textureSample(color_texture, map_sampler, uv); } return textureSampleBias(color_texture, map_sampler, uv, LOD_BIAS); }\n";
     } else {
         s += "fn sample_color_texture(uv: vec2<f32>) -> vec4<f32> { return vec4<f32>(1.0); }\n";
     }
