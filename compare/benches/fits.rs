@@ -178,12 +178,11 @@ fn main() {
         clean_conforms += (e.verdict == Verdict::Conforms) as usize;
         let closest = e.fits_searched.first().map_or_else(|| "nothing searched".to_owned(), |s| s.summary());
         // How close the noise came to the floor: the largest gain over floor of a search.
-        let ratio = |s: &&compare::explain::Searched| (s.objective[0] - s.objective[1]) / s.objective[2];
-        let worst = e.fits_searched.iter().max_by(|a, b| ratio(a).total_cmp(&ratio(b)));
-        worst_ratio = worst_ratio.max(worst.map_or(0.0, |s| ratio(&s)));
+        let worst = e.fits_searched.iter().max_by(|a, b| a.ratio().total_cmp(&b.ratio()));
+        worst_ratio = worst_ratio.max(worst.map_or(0.0, |s| s.ratio()));
         println!("{case:<32} {:<13} fits {:<2} {secs:>6.2} s  closest: {closest}", format!("{:?}", e.verdict), e.fits.len());
         if let Some(w) = worst {
-            println!("    the largest gain over its floor: {:.2} ({})", ratio(&w), w.summary());
+            println!("    the largest gain over its floor: {:.2} ({})", w.ratio(), w.summary());
         }
     }
     let n_clean = if quick { 3 } else { 19 };

@@ -316,7 +316,7 @@ impl Explanation {
             s += &format!("  {}: {} — {}\n", e.name, if e.kind == Kind::Variant { format!("variant ({})", e.breaks) } else { e.breaks.to_owned() }, e.what);
         }
         for f in self.closest_fits() {
-            s += &format!("  {}: {} (fitted on {}, {} renders{})\n", f.parameter, f.what, f.base, f.evaluations, if f.full_size { ", refined at full size" } else { " at half size" });
+            s += &format!("  {}: {} (fitted on {}, {} renders{})\n", f.parameter, f.what, f.base, f.evaluations, if f.full_size { ", refined at full size" } else { " on a reduced frame" });
         }
         if !self.tied.is_empty() {
             s += &format!("  the frame cannot tell it from: {}\n", self.tied.join(", "));
@@ -649,15 +649,9 @@ fn render_hypothesis(kept: &reference::Contract, scene: &Scene, h: &Hypothesis, 
 /// Renders `scene` with `mistakes` and `settings` at full size (see [`render_hypothesis`]).
 fn render_with(kept: &reference::Contract, scene: &Scene, mistakes: Mutants, settings: &[(Param, f64)], msaa: u32) -> Result<reference::Frame, ExplainError> {
     let err = |source| ExplainError::Reference { hypothesis: format!("{mistakes} with {}", settings.iter().map(|(p, v)| format!("{p}={v}")).collect::<Vec<_>>().join(", ")), source };
-    if settings.is_empty() {
-        return render(kept, scene, mistakes, None);
-    }
     let mut changed = scene.clone();
     scene::params::apply(settings, &mut changed).expect("a fitted value stays within its parameter's range");
-    match crate::fit::changes_of(settings) {
-        Some(also) => kept.render_changed(&changed, mistakes, also, None).map_err(err),
-        None => reference::render(&changed, &reference::Settings { outputs: reference::Outputs::COLOR, msaa, mistakes, ..Default::default() }).map_err(err),
-    }
+    crate::fit::render_set(Some(kept), &changed, mistakes, settings, [msaa, 1], None).map_err(err)
 }
 
 /// Fits the scene's numbers ([`crate::fit`]) on the contract and on the closest hypothesis of
@@ -741,8 +735,7 @@ fn fit_numbers(
         rank(hypotheses);
     }
     fits.sort_by(|a, b| (b.flip_before - b.flip_after).total_cmp(&(a.flip_before - a.flip_after)));
-    let ratio = |s: &Searched| (s.objective[0] - s.objective[1]) / s.objective[2];
-    searched.sort_by(|a, b| ratio(b).total_cmp(&ratio(a)));
+    searched.sort_by(|a, b| b.ratio().total_cmp(&a.ratio()));
     rank(hypotheses);
     Ok((fits, searched))
 }

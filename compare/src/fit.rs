@@ -225,11 +225,6 @@ pub struct Found {
 }
 
 impl Found {
-    /// Its gain over its floor (positive: beyond it).
-    pub fn margin(&self) -> f64 {
-        self.objective[0] - self.objective[1] - self.floor
-    }
-
     /// Its gain as a multiple of its floor (above 1: beyond it): how the searched parameters
     /// are ranked, since a floor grows with the pixels a parameter reaches.
     pub fn ratio(&self) -> f64 {
@@ -280,14 +275,20 @@ impl Searched {
         }
     }
 
-    /// "camera.fov: best 45.10 (44.20–46.00), a gain of 12 where the floor is 80".
+    /// Its gain as a multiple of its floor ([`Found::ratio`]).
+    pub fn ratio(&self) -> f64 {
+        (self.objective[0] - self.objective[1]) / self.objective[2]
+    }
+
+    /// "camera.fov on contract (reduced frame): best 45.10 (44.20–46.00; the scene says 70.0),
+    /// a gain of 12 where the floor is 80".
     pub fn summary(&self) -> String {
         let d = digits_for(self.interval[1] - self.interval[0]);
         format!(
             "{} on {} ({}): best {:.d$} ({:.d$}–{:.d$}; the scene says {}), a gain of {:.0} where the floor is {:.0}",
             self.parameter,
             self.base,
-            if self.full_size { "full size" } else { "half size" },
+            if self.full_size { "full size" } else { "reduced frame" },
             self.best,
             self.interval[0],
             self.interval[1],
@@ -344,7 +345,7 @@ impl Level<'_> {
     /// is the full one box-filtered (but at the edges, where the frame's MSAA coverage is not
     /// a centre's); at the coarse level (`r` = [`COARSE`]) 2 × 2 samples, fewer than the full
     /// pixels. With `kept`, the contract kept at that size.
-    fn reduced(frame: &Frame, ignored: &[bool], scene: &Scene, r: u32, kept: bool) -> Result<(Level<'static>, ()), Error> {
+    fn reduced(frame: &Frame, ignored: &[bool], scene: &Scene, r: u32, kept: bool) -> Result<Level<'static>, Error> {
         let [w, h] = scene.size;
         let (rw, rh) = (w / r, h / r);
         let mut reduced = scene.clone();
@@ -375,8 +376,7 @@ impl Level<'_> {
         } else {
             None
         };
-        let level = Level { scene: reduced, frame: sums.into_iter().map(|s| s.map(|v| v / n)).collect(), kept: compared, contract, msaa: 1, spp, area: (r * r) as f64, lod_offset, buffers: Default::default() };
-        Ok((level, ()))
+        Ok(Level { scene: reduced, frame: sums.into_iter().map(|s| s.map(|v| v / n)).collect(), kept: compared, contract, msaa: 1, spp, area: (r * r) as f64, lod_offset, buffers: Default::default() })
     }
 
     /// The reference of `base` with `settings` set at this level: its objective (the sum of
@@ -386,16 +386,7 @@ impl Level<'_> {
         scene::params::apply(settings, &mut scene).expect("a fitted value stays within its parameter's range");
         scene.formula.lod_bias += self.lod_offset;
         let previous = self.buffers.borrow_mut().take();
-        let f = match (changes_of(settings), &self.contract) {
-            (Some(also), Some(kept)) => kept.get().render_changed(&scene, base, also, previous)?,
-            _ => {
-                let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa: self.msaa, spp: self.spp, mistakes: base, ..Default::default() };
-                match previous {
-                    Some(p) => reference::render_reusing(&scene, &settings, p)?,
-                    None => reference::render(&scene, &settings)?,
-                }
-            }
-        };
+        let f = render_set(self.contract.as_ref().map(Kept::get), &scene, base, settings, [self.msaa, self.spp], previous)?;
         let sse = f
             .color
             .rgba
@@ -455,8 +446,8 @@ impl<'a> Searcher<'a> {
         let [w, h] = scene.size;
         let divides = |r: u32| w % r == 0 && h % r == 0;
         let r = if divides(REDUCE) { REDUCE } else { 1 };
-        let (reduced, _) = Level::reduced(frame, ignored, scene, r, true)?;
-        let coarse = if divides(COARSE) { Some(Level::reduced(frame, ignored, scene, COARSE, false)?.0) } else { None };
+        let reduced = Level::reduced(frame, ignored, scene, r, true)?;
+        let coarse = if divides(COARSE) { Some(Level::reduced(frame, ignored, scene, COARSE, false)?) } else { None };
         let full = Level {
             scene: scene.clone(),
             frame: frame.rgb.iter().map(|&p| crate::frame::rgb8(p).map(|c| c as f32)).collect(),
@@ -600,11 +591,6 @@ impl<'a> Searcher<'a> {
     fn objective(&self, level: &Level, base: Mutants, settings: &[(Param, f64)]) -> Result<f64, Error> {
         self.evaluations.set(self.evaluations.get() + 1);
         level.objective(base, settings)
-    }
-
-    /// Renders so far, at both levels.
-    pub fn evaluations(&self) -> usize {
-        self.evaluations.get()
     }
 }
 
@@ -760,6 +746,22 @@ fn bisect<E>(f: &mut dyn FnMut(f64) -> Result<f64, E>, best: f64, mut inside: f6
         }
     }
     Ok(outside)
+}
+
+/// `scene` — a contract's scene with `settings` applied — rendered with `mistakes`, the colour
+/// alone: from `contract` where it serves them ([`changes_of`]), else afresh with the sample
+/// pattern `[msaa, spp]`; into `previous`'s buffers.
+pub fn render_set(contract: Option<&reference::Contract>, scene: &Scene, mistakes: Mutants, settings: &[(Param, f64)], [msaa, spp]: [u32; 2], previous: Option<reference::Frame>) -> Result<reference::Frame, Error> {
+    match (changes_of(settings), contract) {
+        (Some(also), Some(kept)) => kept.render_changed(scene, mistakes, also, previous),
+        _ => {
+            let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa, spp, mistakes, ..Default::default() };
+            match previous {
+                Some(p) => reference::render_reusing(scene, &settings, p),
+                None => reference::render(scene, &settings),
+            }
+        }
+    }
 }
 
 /// What a hypothesis with `settings` changes of its base's frame, when a kept contract serves

@@ -43,12 +43,6 @@ impl Formula {
     /// The statement's constants.
     pub const STATEMENT: Formula = Formula { d3d_exponent_base: 1.01, d3d_exponent_slope: 0.5, alpha_threshold: crate::shading::ALPHA_DISCARD_THRESHOLD as f64, lod_bias: 0.0 };
 
-    /// Whether these are the statement's constants (the renderers then set no pipeline
-    /// constant: the frame is the contract's).
-    pub fn is_statement(&self) -> bool {
-        *self == Formula::STATEMENT
-    }
-
     /// The bits of each constant, for keys that must tell two formulas apart (pipelines).
     pub fn bits(&self) -> [u64; 4] {
         [self.d3d_exponent_base.to_bits(), self.d3d_exponent_slope.to_bits(), self.alpha_threshold.to_bits(), self.lod_bias.to_bits()]

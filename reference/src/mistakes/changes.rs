@@ -66,11 +66,6 @@ impl Changes {
         }
     }
 
-    /// Whether it changes nothing.
-    pub fn is_empty(&self) -> bool {
-        *self == Changes::default()
-    }
-
     /// Whether the frame's Embree scenes must be built again (a mesh changes).
     pub fn geometry(&self) -> bool {
         self.halo_meshes || self.glass_mesh
