@@ -99,7 +99,7 @@ fn main() {
         s
     };
     let draw = |s: &scene::Scene| -> Frame {
-        let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 4, view: scene::View::Color, inject: None };
+        let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 4, view: scene::View::Color, inject: realtime::Mutants::NONE };
         Frame::from_image(&renderer.capture(s, &o).expect("capture").color)
     };
     let explain = |frame: &Frame, s: &scene::Scene, label: &str| {

@@ -13,15 +13,15 @@ use crate::report::{CaseRenderer, RenderError, Rendered};
 /// The wgpu renderer, headless.
 pub struct Realtime {
     renderer: realtime::Renderer,
-    /// A mistake of the catalogue drawn into every frame (`compare mutants`); `None`: the
+    /// The mistakes of the catalogue drawn into every frame (`compare mutants`); none: the
     /// contract.
-    pub inject: Option<realtime::Mutant>,
+    pub inject: realtime::Mutants,
 }
 
 impl Realtime {
     /// Opens the GPU (lavapipe where there is no GPU).
     pub fn new() -> Result<Self, realtime::Error> {
-        Ok(Self { renderer: realtime::Renderer::new_headless()?, inject: None })
+        Ok(Self { renderer: realtime::Renderer::new_headless()?, inject: realtime::Mutants::NONE })
     }
 
     /// The adapter's name, for the report.

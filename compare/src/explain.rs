@@ -998,7 +998,7 @@ pub fn confusion(
         let mut scene = scene::load(path)?;
         overrides.apply(&mut scene)?;
         let draw = |inject: Option<Mutant>| -> Result<Frame, ConfusionError> {
-            let o = realtime::CaptureOptions { hdr: false, masks: false, msaa, view: scene::View::Color, inject };
+            let o = realtime::CaptureOptions { hdr: false, masks: false, msaa, view: scene::View::Color, inject: inject.map_or(Mutants::NONE, Mutants::from) };
             Ok(Frame::from_image(&renderer.capture(&scene, &o)?.color))
         };
         let clean = draw(None)?;

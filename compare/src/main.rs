@@ -513,7 +513,7 @@ fn main() -> ExitCode {
         Command::Report { scenes, out, gate, size, spp, no_hard, cases, shard } => report(scenes, out, gate, size, spp, no_hard, cases, shard),
         Command::Merge { dirs, out } => merge(dirs, out),
         Command::View { scene, script, screenshot, save_dir } => {
-            let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir, inject: None };
+            let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir, inject: realtime::Mutants::NONE };
             realtime::viewer::run_with(options, Box::new(compare::view::ReferencePanel::new())).map(|_| ExitCode::SUCCESS).map_err(anyhow::Error::new)
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),

@@ -228,7 +228,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
             let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None)?;
             Ok(check(&bounds, &c.comparison))
         };
-        realtime.inject = None;
+        realtime.inject = realtime::Mutants::NONE;
         let clean = realtime.render(s, View::Color).map_err(|source| MutantsError::Render { what: format!("{id}: realtime"), source })?;
         let failures = gate(&clean)?;
         clean_cases += 1;
@@ -242,7 +242,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
                 continue;
             }
             (opts.progress)(done, total, &format!("{id}: {m}"));
-            realtime.inject = Some(m);
+            realtime.inject = m.into();
             let test = realtime.render(s, View::Color).map_err(|source| MutantsError::Render { what: format!("{id} with {m}: realtime"), source })?;
             let failures = gate(&test)?;
             done += 1;
@@ -263,7 +263,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
             references.push((s.clone(), r));
         }
     }
-    realtime.inject = None;
+    realtime.inject = realtime::Mutants::NONE;
     (opts.progress)(total, total, "writing the page");
 
     let mut out = vec![];

@@ -12,7 +12,7 @@ use std::process::Command;
 
 use compare::explain::{explain_frame, ExplainOptions, Explanation, Verdict};
 use compare::frame::Frame;
-use scene::mutants::Mutant;
+use scene::mutants::{Mutant, Mutants};
 use scene::{Overrides, Shading, SpotModel};
 
 /// Frames at 400×400 keep the tests quick; every mistake below still shows at that size.
@@ -37,7 +37,7 @@ fn scene(name: &str, shading: Option<Shading>) -> scene::Scene {
 
 fn draw(scene: &scene::Scene, inject: Option<Mutant>, msaa: u32) -> Frame {
     let renderer = realtime::Renderer::new_headless().unwrap();
-    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa, view: scene::View::Color, inject };
+    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa, view: scene::View::Color, inject: inject.map_or(Mutants::NONE, Mutants::from) };
     Frame::from_image(&renderer.capture(scene, &o).unwrap().color)
 }
 
@@ -258,7 +258,7 @@ fn a_screenshot_with_a_panel_over_it() {
     let d = temp("panel");
     let s = scene("lighting.toml", Some(Shading::Phong));
     let renderer = realtime::Renderer::new_headless().unwrap();
-    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject: None };
+    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject: Mutants::NONE };
     let mut img = renderer.capture(&s, &o).unwrap().color;
     for y in 0..120 {
         for x in 0..160 {

@@ -1,5 +1,5 @@
 //! The mutation catalogue end to end: every mistake reaches the frame of a quick case it applies
-//! to, no plan without an injection sets the `MUTANT` constant (so a clean frame is the
+//! to, no plan without an injection sets the `MUTANT_*` constants (so a clean frame is the
 //! contract's), and `compare mutants` records, pages and exits as it says.
 
 use std::path::PathBuf;
@@ -42,7 +42,7 @@ fn every_mistake_changes_a_quick_frame_and_clean_frames_are_reproducible() {
     let scenes = quick_scenes();
     let mut clean = vec![];
     for (_, s) in &scenes {
-        r.inject = None;
+        r.inject = realtime::Mutants::NONE;
         let a = r.render(s, scene::View::Color).unwrap();
         let b = r.render(s, scene::View::Color).unwrap();
         assert!(a.color.rgba == b.color.rgba, "a clean frame is reproducible");
@@ -50,7 +50,7 @@ fn every_mistake_changes_a_quick_frame_and_clean_frames_are_reproducible() {
     }
     let mut silent = vec![];
     for &m in Mutant::ALL {
-        r.inject = Some(m);
+        r.inject = m.into();
         let mut applies = 0;
         let mut changed = false;
         for ((_, s), c) in scenes.iter().zip(&clean) {
@@ -72,12 +72,20 @@ fn every_mistake_changes_a_quick_frame_and_clean_frames_are_reproducible() {
 fn plans_without_an_injection_set_no_mutant_constant() {
     let r = realtime::Renderer::new_headless().unwrap();
     for (id, s) in quick_scenes() {
-        let plan = r.plan_with(&s, realtime::COLOR_FORMAT, true, 1, scene::View::Color, None);
+        let plan = r.plan_with(&s, realtime::COLOR_FORMAT, true, 1, scene::View::Color, realtime::Mutants::NONE);
         for d in plan.draws() {
-            assert!(d.constants.iter().all(|c| c.name != "MUTANT"), "{id}: {} sets MUTANT", d.label);
+            assert!(d.constants.iter().all(|c| !c.name.starts_with("MUTANT")), "{id}: {} sets a MUTANT word", d.label);
         }
-        let injected = r.plan_with(&s, realtime::COLOR_FORMAT, true, 1, scene::View::Color, Some(Mutant::NoEmission));
-        assert!(injected.draws().all(|d| d.constants.iter().any(|c| c.name == "MUTANT" && c.value == 11.0)), "{id}: every draw of an injected frame sets it");
+        // no-emission is bit 11 of the first word; ambient-not-spotted bit 9; n-negated (25)
+        // and o-not-normalized (30) of it too; spot-cutoff-in-radians bit 63 − 32 = 31 of the second.
+        let set = realtime::Mutants::of(&[Mutant::NoEmission, Mutant::AmbientNotSpotted, Mutant::SpotCutoffInRadians]);
+        let injected = r.plan_with(&s, realtime::COLOR_FORMAT, true, 1, scene::View::Color, set);
+        let word = |d: &realtime::plan::DrawPlan, name: &str| d.constants.iter().find(|c| c.name == name).map(|c| c.value);
+        for d in injected.draws() {
+            assert_eq!(word(d, "MUTANT_0"), Some(((1u64 << 11) | (1 << 9)) as f64), "{id}: {}", d.label);
+            assert_eq!(word(d, "MUTANT_1"), Some((1u64 << 31) as f64), "{id}: {}", d.label);
+            assert_eq!(word(d, "MUTANT_2"), Some(0.0), "{id}: {}", d.label);
+        }
     }
 }
 
@@ -106,4 +114,42 @@ fn mutants_cli_records_catches_and_exits() {
     assert_eq!(out.status.code(), Some(2));
     let out = bin().args(["mutants", "/nonexistent.toml", "--out", d.to_str().unwrap()]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// Each entry of the catalogue, alone, drawn by the realtime renderer (`--inject`) and by the
+/// reference (its alternative evaluation): the two frames conform, by the gate's bounds for the
+/// case, on the first quick case it applies to — so an entry means the same mistake in both
+/// renderers, and `compare explain` names what the realtime renderer drew. (The explain bench
+/// measures the same over all 18 lighting modes and with MSAA.)
+#[test]
+fn both_renderers_draw_every_entry_alike() {
+    use compare::report::compare_rendered;
+    let mut realtime = Realtime::new().unwrap();
+    let mut reference = compare::backends::Reference { settings: reference::Settings::default() };
+    let thresholds = compare::explain::bundled_thresholds();
+    let scenes = quick_scenes();
+    let mut differ = vec![];
+    let mut untried = vec![];
+    for &m in Mutant::ALL {
+        let Some((id, s)) = scenes.iter().find(|(_, s)| m.applies_to(s)) else {
+            untried.push(m.name());
+            continue;
+        };
+        realtime.inject = m.into();
+        reference.settings.mistakes = m.into();
+        let test = realtime.render(s, scene::View::Color).unwrap();
+        let r = reference.render(s, scene::View::Color).unwrap();
+        let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None).unwrap();
+        let scene_name = id.split('/').take(id.split('/').count() - 1).collect::<Vec<_>>().join("/");
+        // The colour's bounds: the masks' (halo IoU, object ids) encode what each renderer
+        // records of a halo's bit, which `one-stencil-bit` and the halo meshes change in
+        // each its own way, and explain never reads them (a screenshot has none).
+        let failures: Vec<_> =
+            compare::gate::check(&thresholds.bounds(&scene_name, id), &c.comparison).into_iter().filter(|f| !f.message.starts_with("halo_iou") && !f.message.starts_with("object")).collect();
+        if !failures.is_empty() {
+            differ.push(format!("{m} on {id}: {}", failures.iter().map(|f| f.message.as_str()).collect::<Vec<_>>().join("; ")));
+        }
+    }
+    assert!(untried.is_empty(), "entries no quick case calls for: {untried:?}");
+    assert!(differ.is_empty(), "entries the two renderers draw differently:\n{}", differ.join("\n"));
 }

@@ -34,15 +34,15 @@ pub struct CaptureOptions {
     /// What the frame shows (`scene::view`, default the colour); a debug view needs `msaa`
     /// 1. The HDR copy and the masks are of the same view.
     pub view: scene::View,
-    /// A mistake of the catalogue to draw into the frame ([`crate::mutants`]; default `None`,
-    /// the contract).
-    pub inject: Option<crate::Mutant>,
+    /// The mistakes (and variants) of the catalogue to draw into the frame ([`crate::mutants`];
+    /// default none, the contract).
+    pub inject: crate::Mutants,
 }
 
 impl Default for CaptureOptions {
     /// Colour only, no MSAA.
     fn default() -> Self {
-        Self { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject: None }
+        Self { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject: crate::Mutants::NONE }
     }
 }
 

@@ -40,7 +40,7 @@ pub mod viewer;
 
 pub use capture::{CaptureOptions, Frame, Timings};
 pub use error::Error;
-pub use mutants::{Inject, Mutant};
+pub use mutants::{Inject, Mutant, Mutants};
 pub use plan::{DrawRole, FramePlan, PipelineKey, ShaderKind};
 pub use prepared::Prepared;
 pub use renderer::{quiet_device_select, Renderer, TargetViews, COLOR_FORMAT, DEPTH_FORMAT, HDR_FORMAT, MASK_FORMAT, VERTEX_BYTES};

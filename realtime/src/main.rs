@@ -43,8 +43,9 @@ struct ViewArgs {
     save_dir: Option<PathBuf>,
     /// Draw every frame with a mistake (or variant) of the catalogue, as `render --inject`
     /// does: a window that stands in for another build of the assignment.
-    #[arg(long, value_parser = realtime::Mutant::parse, value_name = "NAME")]
-    inject: Option<realtime::Mutant>,
+    /// Repeat it (or give names joined by commas) for several at once.
+    #[arg(long, value_parser = realtime::Mutant::parse, value_name = "NAME", value_delimiter = ',')]
+    inject: Vec<realtime::Mutant>,
 }
 
 fn view(args: ViewArgs) -> Result<()> {
@@ -54,7 +55,7 @@ fn view(args: ViewArgs) -> Result<()> {
         screenshot: args.screenshot,
         report_frame_times: args.report_frame_times,
         save_dir: args.save_dir,
-        inject: args.inject,
+        inject: scene::mutants::Mutants::of(&args.inject),
     };
     let outcome = realtime::viewer::run(options)?;
     if let Some(report) = outcome.frame_times {
@@ -84,18 +85,19 @@ struct RenderArgs {
     /// Print a JSON record (plan, adapter, timings, outputs) on stdout.
     #[arg(long, visible_alias = "plan-json")]
     json: bool,
-    /// Draw the frame with one mistake of the catalogue injected (`--inject list` prints it;
-    /// docs/mutants.md describes each).
-    #[arg(long, value_name = "NAME|list")]
-    inject: Option<String>,
+    /// Draw the frame with a mistake (or variant) of the catalogue injected (`--inject list`
+    /// prints the catalogue; docs/mutants.md describes each). Repeat it, or join names with
+    /// commas, for several at once (a build with two to four mistakes).
+    #[arg(long, value_name = "NAME|list", value_delimiter = ',')]
+    inject: Vec<String>,
 }
 
 fn render(args: RenderArgs) -> Result<()> {
-    if args.inject.as_deref() == Some("list") {
+    if args.inject.iter().any(|n| n == "list") {
         print!("{}", realtime::Mutant::list());
         return Ok(());
     }
-    let inject = args.inject.as_deref().map(parse_mutant).transpose()?;
+    let inject = scene::mutants::Mutants::of(&args.inject.iter().map(|n| parse_mutant(n)).collect::<Result<Vec<_>>>()?);
     let Some(path) = &args.scene else { bail!("give a scene file to render (or --inject list for the catalogue)") };
     let mut scene = scene::load(path).map_err(anyhow::Error::new)?;
     args.options.overrides().apply(&mut scene)?;
@@ -126,7 +128,7 @@ fn parse_mutant(name: &str) -> Result<realtime::Mutant> {
     })
 }
 
-fn run(args: &RenderArgs, scene: &scene::Scene, inject: Option<realtime::Mutant>) -> Result<()> {
+fn run(args: &RenderArgs, scene: &scene::Scene, inject: scene::mutants::Mutants) -> Result<()> {
     let renderer = realtime::Renderer::new_headless()?;
     let info = renderer.adapter_info().clone();
     renderer.check_samples(args.msaa)?;

@@ -3,19 +3,23 @@
 //! `compare mutants`).
 //!
 //! Each mistake is one people make implementing this assignment or a renderer like it. It is
-//! injected through the pipeline only — a value of the `MUTANT` pipeline constant that one
-//! branch of the shared WGSL tests (`shaders/lighting.wgsl` declares it), or a change of the
-//! plan's pipeline state or draw order — never a second copy of a shader. Without an injection
-//! no pipeline sets `MUTANT` (its default, 0, is the contract) and the plan is the contract's,
-//! so every frame is the one the contract draws.
+//! injected through the pipeline only — a bit of the `MUTANT_0..MUTANT_3` pipeline constants
+//! that one branch of the shared WGSL tests (`mistake(M_*)`; `shaders/lighting.wgsl` declares
+//! them), or a change of the plan's pipeline state, draw order or bound pipeline — never a
+//! second copy of a shader. Several mistakes are injected at once as a set (`Mutants`). Without
+//! an injection no pipeline sets the constants (their default, 0, is the contract) and the
+//! plan is the contract's, so every frame is the one the contract draws.
 
-pub use scene::mutants::{Effect, Mutant};
+pub use scene::mutants::{Effect, Mutant, Mutants};
+use scene::Pass;
+
+use crate::plan::{Blend, Compare, Cull, DrawRole, StatePlan, StencilOp};
 
 /// How a mistake reaches the frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Injection {
-    /// A value of the `MUTANT` pipeline constant (the WGSL branch it selects).
+    /// A bit of the `MUTANT_*` pipeline constants (the WGSL branch it selects).
     Constant(u32),
     /// A change of pipeline state or draw order in the frame plan.
     State,
@@ -26,7 +30,7 @@ pub trait Inject {
     /// How it is injected.
     fn injection(self) -> Injection;
 
-    /// The `MUTANT` constant's value, for mistakes injected through it.
+    /// Its bit of the `MUTANT_*` constants, for mistakes injected through them.
     fn constant(self) -> Option<u32>;
 }
 
@@ -34,7 +38,8 @@ impl Inject for Mutant {
     fn injection(self) -> Injection {
         use Injection::{Constant, State};
         use Mutant::*;
-        // The constants' values are the WGSL's `M_*` constants in shaders/lighting.wgsl.
+        // The constants' values are the WGSL's `M_*` constants in shaders/lighting.wgsl: bit
+        // indices into MUTANT_0..MUTANT_3.
         match self {
             NormalizeBeforeRaster => Constant(1),
             NoNormalMatrix => Constant(2),
@@ -58,17 +63,57 @@ impl Inject for Mutant {
             FlatFirstVertexNormal => Constant(18),
             FlatVertex0NotCentroid => Constant(19),
             GouraudOneColour => Constant(20),
-            EnemyDepthAlways => State,
-            AllyDepthLess => State,
-            OneStencilBit => State,
             HaloThickness012 => Constant(21),
-            HalosBeforeGlass => State,
-            AllyNoWriteOnDepthFail => State,
             HaloNormalUnnormalized => Constant(22),
-            GlassWritesDepth => State,
-            GlassCullsBack => State,
-            GlassBlendAdditive => State,
-            GlassBeforeOpaque => State,
+            NNegated => Constant(25),
+            NObjectSpace => Constant(26),
+            LNegated => Constant(27),
+            LNotNormalized => Constant(28),
+            ONegated => Constant(29),
+            ONotNormalized => Constant(30),
+            OAlongZ => Constant(31),
+            SpotAxisWorldSpace => Constant(32),
+            LightPositionWorldSpace => Constant(33),
+            BlinnHalfLMinusO => Constant(34),
+            ReflectLNotNegated => Constant(35),
+            HaloScaledNotInflated => Constant(37),
+            NoLightAmbient => Constant(38),
+            NoDiffuse => Constant(39),
+            NoSpecular => Constant(40),
+            EmissionPerLight => Constant(41),
+            GlobalAmbientPerLight => Constant(42),
+            DiffuseTwice => Constant(43),
+            SpecularTwice => Constant(44),
+            SpecularTimesNdotl => Constant(45),
+            AmbientTimesNdotl => Constant(46),
+            AttenuationInverseSquare => Constant(47),
+            AttenuationLinear => Constant(48),
+            SpotAppliedTwice => Constant(49),
+            SpecularMaterialDiffuse => Constant(50),
+            LightSpecularIsDiffuse => Constant(51),
+            LightAmbientIsDiffuse => Constant(52),
+            DiffuseMapNotOnAmbient => Constant(53),
+            DiffuseMapOnAllTerms => Constant(54),
+            SpecularMapOnDiffuse => Constant(55),
+            SpecularMapInverted => Constant(56),
+            DiffuseMapBgr => Constant(57),
+            D3dLinearRamp => Constant(58),
+            D3dStepAtOuterCone => Constant(59),
+            D3dSmoothstepEdgesSwapped => Constant(60),
+            D3dExponentGrouped => Constant(61),
+            D3dExponentNoHalf => Constant(62),
+            SpotCutoffInRadians => Constant(63),
+            SpotOpeningHalved => Constant(64),
+            OpenglConeInverted => Constant(65),
+            FlatLastVertexNormal => Constant(66),
+            FlatAveragedNormal => Constant(67),
+            FlatNormalReversed => Constant(68),
+            FlatLastVertexPosition => Constant(69),
+            // The plan's state, draw order, or the pipeline it binds.
+            EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail | GlassWritesDepth | GlassCullsBack
+            | GlassBlendAdditive | GlassBeforeOpaque | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | HaloStencilInverted
+            | HaloStencilReference1 | HaloObjectsWriteMask0 | HaloObjectsPassKeep | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied
+            | GlassBlendFactorsSwapped | GlassBlendOff | GlassBeforeHaloObjects => State,
         }
     }
 
@@ -77,6 +122,56 @@ impl Inject for Mutant {
             Injection::Constant(c) => Some(c),
             Injection::State => None,
         }
+    }
+}
+
+/// Changes the fixed-function state `s` of a draw of role `role` as mistake `m` does (nothing
+/// for a mistake that is not one of this role's state).
+pub fn change_state(m: Mutant, role: DrawRole, s: &mut StatePlan) {
+    use Mutant::*;
+    let stencil = |s: &mut StatePlan, f: &dyn Fn(&mut crate::plan::StencilPlan)| {
+        if let Some(st) = s.stencil.as_mut() {
+            f(st)
+        }
+    };
+    match (m, role) {
+        (EnemyDepthAlways, DrawRole::Halo { ally: false, .. }) => s.depth_compare = Compare::Always,
+        (AllyDepthLess, DrawRole::Halo { ally: true, .. }) => s.depth_compare = Compare::Less,
+        (AllyNoWriteOnDepthFail, DrawRole::HaloObject { ally: true, .. }) => stencil(s, &|st| st.depth_fail_op = StencilOp::Keep),
+        (HaloObjectsWriteMask0, DrawRole::HaloObject { .. }) => stencil(s, &|st| st.write_mask = 0),
+        (HaloObjectsPassKeep, DrawRole::HaloObject { .. }) => stencil(s, &|st| st.pass_op = StencilOp::Keep),
+        (HaloStencilInverted, DrawRole::Halo { .. }) => stencil(s, &|st| st.compare = Compare::NotEqual),
+        (HaloStencilReference1, DrawRole::Halo { .. }) => stencil(s, &|st| st.reference = 1),
+        (GlassWritesDepth, DrawRole::Glass) => s.depth_write = true,
+        (GlassDepthAlways, DrawRole::Glass) => s.depth_compare = Compare::Always,
+        (GlassCullsBack, DrawRole::Glass) => s.cull = Cull::Back,
+        (GlassCullsFront, DrawRole::Glass) => s.cull = Cull::Front,
+        (GlassBlendAdditive, DrawRole::Glass) => s.blend = Some(Blend::Additive),
+        (GlassBlendPremultiplied, DrawRole::Glass) => s.blend = Some(Blend::Premultiplied),
+        (GlassBlendFactorsSwapped, DrawRole::Glass) => s.blend = Some(Blend::FactorsSwapped),
+        (GlassBlendOff, DrawRole::Glass) => s.blend = None,
+        _ => {}
+    }
+}
+
+/// Reorders the frame's steps as the mistakes of draw order in `m` do (the steps keep their
+/// numbers, in the wrong order): the glass after the halos, before the opaque objects, or
+/// between the plain objects and the halo objects.
+pub fn change_order<T>(m: Mutants, steps: &mut Vec<(Pass, T)>) {
+    let at = |steps: &Vec<(Pass, T)>, p: Pass| steps.iter().position(|(q, _)| *q == p);
+    let Some(g) = at(steps, Pass::Glass) else { return };
+    let target = if m.has(Mutant::HalosBeforeGlass) {
+        at(steps, Pass::Halos).map(|h| h + 1)
+    } else if m.has(Mutant::GlassBeforeOpaque) {
+        Some(0)
+    } else if m.has(Mutant::GlassBeforeHaloObjects) {
+        at(steps, Pass::HaloObjects)
+    } else {
+        None
+    };
+    if let Some(t) = target {
+        let glass = steps.remove(g);
+        steps.insert(if t > g { t - 1 } else { t }, glass);
     }
 }
 

@@ -7,7 +7,7 @@ use scene::{Effects, LightingEffect, MaterialKind, Pass, Scene, Shading, SpotMod
 use serde::Serialize;
 use std::fmt;
 
-use crate::mutants::{Inject, Mutant};
+use crate::mutants::{Inject, Mutant, Mutants};
 use crate::shaders::Maps;
 
 /// A depth or stencil comparison.
@@ -20,6 +20,8 @@ pub enum Compare {
     Always,
     /// Passes where equal (stencil: `(stencil & read_mask) == (reference & read_mask)`).
     Equal,
+    /// Passes where not equal: only with the `halo-stencil-inverted` mistake injected.
+    NotEqual,
 }
 
 /// A stencil operation.
@@ -40,6 +42,8 @@ pub enum Cull {
     Back,
     /// Both sides drawn.
     None,
+    /// Front faces culled: only with the `glass-culls-front` mistake injected.
+    Front,
 }
 
 /// Colour blending.
@@ -50,6 +54,10 @@ pub enum Blend {
     AlphaOver,
     /// `src·α + dst`: only with the `glass-blend-additive` mistake injected.
     Additive,
+    /// `src + dst·(1 − α)`: only with `glass-blend-premultiplied`.
+    Premultiplied,
+    /// `src·(1 − α) + dst·α`: only with `glass-blend-factors-swapped`.
+    FactorsSwapped,
 }
 
 /// Which channel of the mask target a draw writes (with A = 255).
@@ -256,9 +264,16 @@ pub fn lighting_constants(blinn: bool, spot: SpotModel) -> Vec<Constant> {
 /// where `formula` (the bits of `scene::Formula`) is not the statement's (else unchanged:
 /// without an injection or a parameter set no pipeline sets them, and their WGSL defaults are
 /// the contract).
-pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>, formula: FormulaBits) -> Vec<Constant> {
-    if let Some(code) = inject.and_then(Mutant::constant) {
-        constants.push(Constant { name: "MUTANT", value: code as f64 });
+pub fn with_mutant(mut constants: Vec<Constant>, inject: Mutants, formula: FormulaBits) -> Vec<Constant> {
+    // The WGSL's `M_*` constants are bit indices into MUTANT_0..MUTANT_3 (`mistake(M_*)`).
+    let mut words = [0u32; MUTANT_WORDS];
+    for code in inject.iter().filter_map(Mutant::constant) {
+        words[code as usize / 32] |= 1 << (code % 32);
+    }
+    if words != [0; MUTANT_WORDS] {
+        for (k, w) in words.iter().enumerate() {
+            constants.push(Constant { name: MUTANT_CONSTANTS[k], value: *w as f64 });
+        }
     }
     if formula != scene::Formula::STATEMENT.bits() {
         let [base, slope, alpha, bias] = formula.map(f64::from_bits);
@@ -272,13 +287,19 @@ pub fn with_mutant(mut constants: Vec<Constant>, inject: Option<Mutant>, formula
     constants
 }
 
+/// How many 32-bit words of injected mistakes the WGSL declares (`MUTANT_0` …).
+pub const MUTANT_WORDS: usize = 4;
+
+/// The names of the WGSL's words of injected mistakes.
+pub const MUTANT_CONSTANTS: [&str; MUTANT_WORDS] = ["MUTANT_0", "MUTANT_1", "MUTANT_2", "MUTANT_3"];
+
 /// The bits of a scene's `scene::Formula` (the annex's constants), which a pipeline is
 /// specialised with: part of its key.
 pub type FormulaBits = [u64; 4];
 
 /// What tells one Flat compute pipeline from another: Blinn, the spot model, an injected
 /// mistake, the annex's constants.
-pub type ComputeKey = (bool, SpotModel, Option<Mutant>, FormulaBits);
+pub type ComputeKey = (bool, SpotModel, Mutants, FormulaBits);
 
 /// Lower-case name of a spot model.
 pub fn spot_name(spot: SpotModel) -> &'static str {
@@ -315,8 +336,9 @@ pub struct PipelineKey {
     pub samples: u32,
     /// What the frame shows (`scene::view`).
     pub view: View,
-    /// A mistake of the catalogue injected into this pipeline (`None`: the contract).
-    pub inject: Option<Mutant>,
+    /// The mistakes (and variants) of the catalogue injected into this pipeline (none: the
+    /// contract).
+    pub inject: Mutants,
     /// The annex's constants (`scene::Formula::bits`; the statement's but where a parameter
     /// sets one).
     pub formula: FormulaBits,
@@ -327,18 +349,8 @@ impl PipelineKey {
     /// injected mistake of pipeline state.
     pub fn state(&self) -> StatePlan {
         let mut s = self.role.state();
-        match (self.inject, self.role) {
-            (Some(Mutant::EnemyDepthAlways), DrawRole::Halo { ally: false, .. }) => s.depth_compare = Compare::Always,
-            (Some(Mutant::AllyDepthLess), DrawRole::Halo { ally: true, .. }) => s.depth_compare = Compare::Less,
-            (Some(Mutant::AllyNoWriteOnDepthFail), DrawRole::HaloObject { ally: true, .. }) => {
-                if let Some(st) = s.stencil.as_mut() {
-                    st.depth_fail_op = StencilOp::Keep;
-                }
-            }
-            (Some(Mutant::GlassWritesDepth), DrawRole::Glass) => s.depth_write = true,
-            (Some(Mutant::GlassCullsBack), DrawRole::Glass) => s.cull = Cull::Back,
-            (Some(Mutant::GlassBlendAdditive), DrawRole::Glass) => s.blend = Some(Blend::Additive),
-            _ => {}
+        for m in self.inject.iter() {
+            crate::mutants::change_state(m, self.role, &mut s);
         }
         s
     }
@@ -367,8 +379,8 @@ impl PipelineKey {
         if self.samples > 1 {
             s += &format!(" msaa{}", self.samples);
         }
-        if let Some(m) = self.inject {
-            s += &format!(" inject {m}");
+        if !self.inject.is_empty() {
+            s += &format!(" inject {}", self.inject);
         }
         if self.view.is_surface() {
             s += &format!(" view {}", self.view);
@@ -473,8 +485,9 @@ pub struct PlanTargets {
     pub samples: u32,
     /// What the frame shows (`scene::view`; debug views are single-sample).
     pub view: View,
-    /// A mistake of the catalogue injected into the frame (`None`: the contract).
-    pub inject: Option<Mutant>,
+    /// The mistakes (and variants) of the catalogue injected into the frame (none: the
+    /// contract).
+    pub inject: Mutants,
 }
 
 /// The whole frame: one optional compute pass, then one render pass with one clear and the
@@ -562,11 +575,16 @@ impl FramePlan {
                 key,
             }
         };
+        // The lighting modes the injected mistakes draw (a mode's flag read the wrong way).
+        let drawn = |l: LightingEffect| {
+            let (shading, blinn, spot) = scene::mutants::modes(l.shading, l.blinn, l.spot, targets.inject);
+            LightingEffect { shading, blinn, spot }
+        };
         let material_shader = |i: usize, glass: bool| -> ShaderKind {
             match scene.material_of(i).kind {
                 MaterialKind::Lit { diffuse_map, specular_map } => {
                     // A visible lit object makes `effects.lighting` present.
-                    let l = effects.lighting.unwrap_or(LightingEffect { shading: Shading::Phong, blinn: false, spot: SpotModel::Off });
+                    let l = drawn(effects.lighting.unwrap_or(LightingEffect { shading: Shading::Phong, blinn: false, spot: SpotModel::Off }));
                     ShaderKind::Lit {
                         shading: l.shading,
                         blinn: l.blinn,
@@ -579,7 +597,7 @@ impl FramePlan {
         };
 
         // The `one-stencil-bit` mistake gives every halo object bit 0.
-        let bit = |b: u32| if targets.inject == Some(Mutant::OneStencilBit) { 0 } else { b };
+        let bit = |b: u32| if targets.inject.has(Mutant::OneStencilBit) { 0 } else { b };
         let opaque: Vec<_> = effects.opaque.iter().map(|&i| draw(i, DrawRole::Opaque, material_shader(i, false))).collect();
         let halo_objects: Vec<_> = effects
             .halos
@@ -594,28 +612,21 @@ impl FramePlan {
             .collect();
         // The `markers-lit` variant draws the markers through the lit shader (no maps), as the
         // original's skeleton does; the contract draws them unlit.
-        let marker_shader = match (targets.inject, effects.lighting) {
-            (Some(Mutant::MarkersLit), Some(l)) => ShaderKind::Lit { shading: l.shading, blinn: l.blinn, spot: l.spot, maps: Maps { diffuse: false, specular: false } },
+        let marker_shader = match (targets.inject.has(Mutant::MarkersLit), effects.lighting.map(drawn)) {
+            (true, Some(l)) => ShaderKind::Lit { shading: l.shading, blinn: l.blinn, spot: l.spot, maps: Maps { diffuse: false, specular: false } },
             _ => ShaderKind::Unlit { textured: false, glass: false },
         };
         let markers: Vec<_> = effects.light_markers.iter().map(|&i| draw(i, DrawRole::LightMarker, marker_shader)).collect();
         let mut steps = vec![(Pass::Opaque, opaque), (Pass::HaloObjects, halo_objects), (Pass::Glass, glass), (Pass::Halos, halos), (Pass::LightMarkers, markers)];
         // Mistakes of draw order: the steps keep their numbers, in the wrong order.
-        match targets.inject {
-            Some(Mutant::HalosBeforeGlass) => steps.swap(2, 3),
-            Some(Mutant::GlassBeforeOpaque) => {
-                let glass = steps.remove(2);
-                steps.insert(0, glass);
-            }
-            _ => {}
-        }
+        crate::mutants::change_order(targets.inject, &mut steps);
         for (pass, draws) in steps {
             if !draws.is_empty() {
                 passes.push(PassPlan { pass, draws });
             }
         }
 
-        let compute = effects.lighting.filter(|_| !flat_objects.is_empty()).map(|l| ComputePlan {
+        let compute = effects.lighting.map(drawn).filter(|_| !flat_objects.is_empty()).map(|l| ComputePlan {
             label: format!("flat: per-face components ({}, spot {})", if l.blinn { "blinn" } else { "phong highlights" }, spot_name(l.spot)),
             constants: with_mutant(lighting_constants(l.blinn, l.spot), targets.inject, scene.formula.bits()),
             dispatches: flat_objects
@@ -695,6 +706,7 @@ fn compare_name(c: Compare) -> &'static str {
         Compare::Less => "less",
         Compare::Always => "always",
         Compare::Equal => "equal",
+        Compare::NotEqual => "not-equal",
     }
 }
 
@@ -715,11 +727,14 @@ impl fmt::Display for StatePlan {
             match self.cull {
                 Cull::Back => "back",
                 Cull::None => "none",
+                Cull::Front => "front",
             }
         )?;
         match self.blend {
             Some(Blend::AlphaOver) => write!(f, ", blend src·α + dst·(1−α)")?,
             Some(Blend::Additive) => write!(f, ", blend src·α + dst")?,
+            Some(Blend::Premultiplied) => write!(f, ", blend src + dst·(1−α)")?,
+            Some(Blend::FactorsSwapped) => write!(f, ", blend src·(1−α) + dst·α")?,
             None => {}
         }
         match self.stencil {

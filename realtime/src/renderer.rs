@@ -342,12 +342,12 @@ impl Renderer {
     /// frame a capture at that count draws; see [`crate::CaptureOptions::msaa`]).
     pub fn plan_with_samples(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool, samples: u32) -> FramePlan {
         let depth_format = self.depth_format_for(&Effects::of(scene));
-        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples, view: View::Color, inject: None })
+        FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples, view: View::Color, inject: crate::Mutants::NONE })
     }
 
     /// The plan of debug view `view` of `scene` (single-sample; see `scene::view`).
     pub fn plan_with_view(&self, scene: &Scene, color_format: wgpu::TextureFormat, masks: bool, view: View) -> FramePlan {
-        self.plan_with(scene, color_format, masks, 1, view, None)
+        self.plan_with(scene, color_format, masks, 1, view, crate::Mutants::NONE)
     }
 
     /// The plan a capture with these options draws: `samples` per pixel, view `view`, and the
@@ -359,7 +359,7 @@ impl Renderer {
         masks: bool,
         samples: u32,
         view: View,
-        inject: Option<crate::Mutant>,
+        inject: crate::Mutants,
     ) -> FramePlan {
         let depth_format = self.depth_format_for(&Effects::of(scene));
         FramePlan::build(scene, &PlanTargets { size: scene.size, color_format, depth_format, masks, samples, view, inject })
@@ -550,14 +550,14 @@ impl Renderer {
         let constants: Vec<(&str, f64)> = key.constants().iter().map(|c| (c.name, c.value)).collect();
         let options = || wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
         let blend = state.blend.map(|b| {
-            let over = wgpu::BlendComponent {
-                src_factor: wgpu::BlendFactor::SrcAlpha,
-                dst_factor: match b {
-                    Blend::AlphaOver => wgpu::BlendFactor::OneMinusSrcAlpha,
-                    Blend::Additive => wgpu::BlendFactor::One,
-                },
-                operation: wgpu::BlendOperation::Add,
+            use wgpu::BlendFactor::{One, OneMinusSrcAlpha, SrcAlpha};
+            let (src_factor, dst_factor) = match b {
+                Blend::AlphaOver => (SrcAlpha, OneMinusSrcAlpha),
+                Blend::Additive => (SrcAlpha, One),
+                Blend::Premultiplied => (One, OneMinusSrcAlpha),
+                Blend::FactorsSwapped => (OneMinusSrcAlpha, SrcAlpha),
             };
+            let over = wgpu::BlendComponent { src_factor, dst_factor, operation: wgpu::BlendOperation::Add };
             wgpu::BlendState { color: over, alpha: over }
         });
         let write_mask = if key.writes_color() { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() };
@@ -609,6 +609,7 @@ impl Renderer {
                         cull_mode: match state.cull {
                             Cull::Back => Some(wgpu::Face::Back),
                             Cull::None => None,
+                            Cull::Front => Some(wgpu::Face::Front),
                         },
                         ..Default::default()
                     },
@@ -645,8 +646,8 @@ impl Renderer {
         let compute = self.material_layout(MaterialLayout::FlatCompute);
         let groups = [Some(&self.layouts.frame), Some(&self.layouts.object), Some(&self.layouts.lighting), Some(&compute)];
         let mut label = format!("flat: per-face components (blinn {}, spot {})", key.0, crate::plan::spot_name(key.1));
-        if let Some(m) = key.2 {
-            label += &format!(" inject {m}");
+        if !key.2.is_empty() {
+            label += &format!(" inject {}", key.2);
         }
         let layout = self.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(&label),
@@ -994,9 +995,10 @@ pub struct TargetViews<'a> {
     /// A `StencilOnly` view of `depth` (its texture with `TEXTURE_BINDING` usage), which the
     /// stencil view reads; needed only for that view of a frame with halos.
     pub stencil: Option<&'a wgpu::TextureView>,
-    /// A mistake of the catalogue drawn into the frame ([`crate::mutants`]); `None` (the
-    /// contract) everywhere but `compare mutants` and `--inject`.
-    pub inject: Option<crate::Mutant>,
+    /// The mistakes (and variants) of the catalogue drawn into the frame ([`crate::mutants`]);
+    /// none (the contract) everywhere but `compare mutants`, `compare explain`'s benches and
+    /// `--inject`.
+    pub inject: crate::Mutants,
 }
 
 /// Mesa's Vulkan device-selection layer (an implicit layer of every Vulkan application) asks
@@ -1038,6 +1040,7 @@ fn compare(c: Compare) -> wgpu::CompareFunction {
         Compare::Less => wgpu::CompareFunction::Less,
         Compare::Always => wgpu::CompareFunction::Always,
         Compare::Equal => wgpu::CompareFunction::Equal,
+        Compare::NotEqual => wgpu::CompareFunction::NotEqual,
     }
 }
 

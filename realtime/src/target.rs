@@ -353,7 +353,7 @@ impl Offscreen {
             resolve,
             view: scene::View::Color,
             stencil: self.stencil_view.as_ref(),
-            inject: None,
+            inject: crate::Mutants::NONE,
         }
     }
 

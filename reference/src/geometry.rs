@@ -290,8 +290,10 @@ pub fn build(scene: &Scene, effects: &Effects, camera: &RayCamera, mistake: Muta
         for &i in &effects.glass {
             let g = geometry(i);
             let record: Filter = Box::new(record_candidate);
-            let two_sided = !mistake.has(Mutant::GlassCullsBack);
-            b.add(&g, kept_triangles(&g, two_sided), Pass::Glass, Some(record))?;
+            // Culling back faces keeps the front-facing triangles, culling front faces the others.
+            let (front, back) = (!mistake.has(Mutant::GlassCullsFront), !mistake.has(Mutant::GlassCullsBack));
+            let kept = Arc::new((0..g.indices.len()).filter(|&t| if g.front_facing(t) { front } else { back }).map(|t| t as u32).collect());
+            b.add(&g, kept, Pass::Glass, Some(record))?;
         }
         Some(b.commit()?)
     };

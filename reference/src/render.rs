@@ -85,6 +85,8 @@ pub(crate) struct Prepared {
     alpha_threshold: Option<f64>,
     /// The `markers-lit` variant.
     markers_lit: bool,
+    /// The mistakes and variants rendered (none: the contract).
+    mistake: Mutants,
 }
 
 /// Builds what every band reads: the effects, the geometry, the materials, the shader.
@@ -112,7 +114,16 @@ fn prepare_with(scene: &Scene, precision: Precision, mistake: Mutants, effects: 
         }
         _ => None,
     };
-    Prepared { effects, geometry, materials, shader, mistakes: PassMistakes::of(mistake), alpha_threshold: alpha_threshold(scene.formula.alpha_threshold, mistake), markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit) }
+    Prepared {
+        effects,
+        geometry,
+        materials,
+        shader,
+        mistakes: PassMistakes::of(mistake),
+        alpha_threshold: alpha_threshold(scene.formula.alpha_threshold, mistake),
+        markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit),
+        mistake,
+    }
 }
 
 impl Prepared {
@@ -121,6 +132,7 @@ impl Prepared {
     pub(crate) fn tracer<'a>(&'a self, scene: &'a Scene, view: View, outputs: Outputs, msaa: u32) -> (Tracer<'a>, Surfaces<'a>) {
         let mut surfaces = Surfaces::new(scene, &self.materials, self.shader.as_ref(), &self.geometry.textures, &self.geometry.camera, view, self.alpha_threshold);
         surfaces.markers_lit = self.markers_lit;
+        surfaces.mistakes = self.mistake;
         let mut t = Tracer::new(scene, &self.effects, &self.geometry, outputs.layers || view == View::Normals, self.mistakes);
         t.keep_specular = outputs.specular && view == View::Color;
         t.shade_at_centre = msaa == 4;

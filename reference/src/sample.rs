@@ -42,6 +42,23 @@ impl Color {
         Self { hdr, ldr }
     }
 
+    /// `src` blended over this colour as `blend` says (the contract's [`Color::blend`], or a
+    /// mistake's factors; the 8-bit target clamps the sum).
+    pub fn blend_with(self, src: [f64; 3], alpha: f64, blend: scene::mutants::GlassBlend) -> Self {
+        use scene::mutants::GlassBlend::*;
+        let a = alpha.clamp(0.0, 1.0);
+        let (s, d) = match blend {
+            Over => return self.blend(src, alpha),
+            Additive => return self.blend_additive(src, alpha),
+            Premultiplied => ((1.0, 1.0), (1.0 - alpha, 1.0 - a)),
+            FactorsSwapped => ((1.0 - alpha, 1.0 - a), (alpha, a)),
+            Replace => ((1.0, 1.0), (0.0, 0.0)),
+        };
+        let hdr = [0, 1, 2].map(|k| src[k] * s.0 + self.hdr[k] * d.0);
+        let ldr = [0, 1, 2].map(|k| quantize((src[k].clamp(0.0, 1.0) * s.1 + self.ldr[k] as f64 / 255.0 * d.1).min(1.0)));
+        Self { hdr, ldr }
+    }
+
     /// `src·α + dst`: additive blending, a mistake of the catalogue (`glass-blend-additive`;
     /// the 8-bit target clamps the sum).
     pub fn blend_additive(self, src: [f64; 3], alpha: f64) -> Self {

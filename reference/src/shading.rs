@@ -76,11 +76,14 @@ impl<T: Real> LitShader<T> {
     /// The shader of `lighting` for the lit objects `lit` of `geometry`, with `mistake` of the
     /// catalogue instead of the contract where it changes the equation or its inputs.
     pub fn new(scene: &Scene, lighting: &Lighting, geometry: &FrameGeometry, lit: &[usize], mistake: Mutants) -> Self {
+        let (shading, blinn, spot) = mistakes::modes(lighting.shading, lighting.blinn, lighting.spot, mistake);
+        let mut settings = mistakes::settings(lighting.shading_settings(&scene.formula), lighting.spot_opening, mistake);
+        (settings.blinn, settings.spot) = (blinn, spot);
         let mut s = Self {
-            shading: lighting.shading,
+            shading,
             material: lighting.shading_material(),
             lights: mistakes::shading_lights(lighting, &scene.camera.view_from_world(), mistake),
-            settings: lighting.shading_settings(&scene.formula),
+            settings,
             per_vertex: vec![vec![]; scene.objects.len()],
             per_face: vec![vec![]; scene.objects.len()],
             cache_counts: ShadingCounts::default(),
@@ -113,8 +116,8 @@ impl<T: Real> LitShader<T> {
                 Shading::Flat => {
                     s.per_face[i] = (0..g.indices.len())
                         .map(|t| {
-                            let n0 = v3::<T>(g.view_normals[g.indices[t][0] as usize]);
-                            let (centroid, normal) = mistakes::flat_inputs(g.triangle(t).map(v3::<T>), n0, mistake);
+                            let n = g.indices[t].map(|i| v3::<T>(g.view_normals[i as usize]));
+                            let (centroid, normal) = mistakes::flat_inputs(g.triangle(t).map(v3::<T>), n, mistake);
                             mistakes::light_components(centroid, normal, &s.material, &s.lights, &s.settings, mistake)
                         })
                         .collect();

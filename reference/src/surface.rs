@@ -43,6 +43,9 @@ pub(crate) struct Surfaces<'a> {
     lod_bias: f64,
     /// The `markers-lit` variant: light markers lit (the shader then caches them too).
     pub(crate) markers_lit: bool,
+    /// The mistakes of the frame (the maps' channels as they are read:
+    /// `crate::mistakes::lighting::read_maps`).
+    pub(crate) mistakes: scene::mutants::Mutants,
 }
 
 impl<'a> Surfaces<'a> {
@@ -58,7 +61,7 @@ impl<'a> Surfaces<'a> {
         alpha_threshold: Option<f64>,
     ) -> Self {
         let depth_range = if view == View::Depth { view::depth_range(scene) } else { [0.0, 1.0] };
-        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold, markers_lit: false, lod_bias: scene.formula.lod_bias }
+        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold, markers_lit: false, lod_bias: scene.formula.lod_bias, mistakes: scene::mutants::Mutants::NONE }
     }
 
     /// The colour of the surface `h`, seen along `dir` from pixel `pixel` (`centred`: through
@@ -174,14 +177,15 @@ impl<'a> Surfaces<'a> {
                 }
             }
         };
-        if let Some(t) = diffuse_map {
-            let s = sample(&textures[t], uv, lod_of(t));
-            st.shading.texture_samples += 1;
+        let diffuse = diffuse_map.map(|t| sample(&textures[t], uv, lod_of(t)));
+        let specular = specular_map.map(|t| sample(&textures[t], uv, lod_of(t))[0]);
+        st.shading.texture_samples += diffuse.is_some() as u64 + specular.is_some() as u64;
+        let (diffuse, specular) = crate::mistakes::lighting::read_maps(diffuse, specular, self.mistakes);
+        if let Some(s) = diffuse {
             maps.diffuse = [s[0], s[1], s[2]];
         }
-        if let Some(t) = specular_map {
-            maps.specular = sample(&textures[t], uv, lod_of(t))[0];
-            st.shading.texture_samples += 1;
+        if let Some(s) = specular {
+            maps.specular = s;
         }
         maps
     }

@@ -47,6 +47,45 @@ impl Effect {
     }
 }
 
+/// The part of the statement's structure a mistake comes from: the catalogue is derived family
+/// by family (docs/mutants.md, "Families").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Family {
+    /// A vector of the equation (P, N, L, O, D, B, R, the halo's inflation) in the wrong
+    /// space, with the wrong sign, or not normalized.
+    Vectors,
+    /// A term of the sum (emission, global ambient, each light's ambient, diffuse, specular)
+    /// left out, counted twice, or scaled by a factor meant for another.
+    Terms,
+    /// A map on the wrong terms or read from the wrong channels; the alpha test.
+    Maps,
+    /// A formula of annex B replaced by a usual confusion (smoothstep, the exponents, degrees,
+    /// the models' flags).
+    Formulas,
+    /// What each shading model interpolates (per face, per vertex, which vertex).
+    Interpolation,
+    /// A pass's depth, stencil, blend, cull or order state.
+    Passes,
+}
+
+impl Family {
+    /// Every family, in the order docs/mutants.md lists them.
+    pub const ALL: [Family; 6] = [Family::Vectors, Family::Terms, Family::Maps, Family::Formulas, Family::Interpolation, Family::Passes];
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Vectors => "vectors",
+            Family::Terms => "terms",
+            Family::Maps => "maps",
+            Family::Formulas => "formulas",
+            Family::Interpolation => "interpolation",
+            Family::Passes => "passes",
+        }
+    }
+}
+
 /// Whether an entry of the catalogue is a mistake or a variant (an open choice of the statement).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -168,6 +207,129 @@ catalogue! {
         "the glass blended additively (src·α + dst) instead of over";
     GlassBeforeOpaque = "glass-before-opaque", Mistake, Glass, "E10, E11 (glass after every opaque object)",
         "the glass drawn before the opaque objects, which then overwrite it (it writes no depth)";
+    // ---- derived from the statement's structure (docs/mutants.md, "Families") ----
+    // Vectors of the equation: wrong sign, not normalized, wrong space.
+    NNegated = "n-negated", Mistake, Lighting, "E13, E18 (N the outward normal)",
+        "the normal N used with the wrong sign (−N): every surface lit from behind";
+    NObjectSpace = "n-object-space", Mistake, Lighting, "Part 2: the normal matrix (N in view space)",
+        "the normals used as stored, in object space, while P and L are in view space (no normal matrix at all)";
+    LNegated = "l-negated", Mistake, Lighting, "E13 (L from the point to the light)",
+        "L taken from the light to the point (P − light): lit where the light is not, the spot's cosine negated";
+    LNotNormalized = "l-not-normalized", Mistake, Lighting, "E13 (L a unit vector)",
+        "L = light − P used without normalizing it: N·L, the highlight and the spot's cos γ scaled by the distance";
+    ONegated = "o-negated", Mistake, Lighting, "E13 (O from the point to the eye)",
+        "O taken from the eye to the point (normalize(P)): highlights where the eye is not";
+    ONotNormalized = "o-not-normalized", Mistake, Lighting, "E13 (O a unit vector)",
+        "O = −P used without normalizing it: the highlight's cosine scaled by the distance to the eye";
+    OAlongZ = "o-along-z", Mistake, Lighting, "E13, E18 (O = normalize(−P) in view space)",
+        "O taken as the view axis (0, 0, 1) at every point, a viewer at infinity: the highlights slide";
+    SpotAxisWorldSpace = "spot-axis-world-space", Mistake, Lighting, "E18, annex B.2 (D in view space)",
+        "the spot axis D left in world space while the light positions are moved into view space";
+    LightPositionWorldSpace = "light-position-world-space", Mistake, Lighting, "E18 (the lights in view space)",
+        "the light positions left in world space while the spot axes are moved into view space";
+    BlinnHalfLMinusO = "blinn-half-l-minus-o", Mistake, Lighting, "E16, annex B.1 (B = normalize(L + O))",
+        "Blinn's half vector taken as normalize(L − O)";
+    ReflectLNotNegated = "reflect-l-not-negated", Mistake, Lighting, "E13, annex B.1 (R = reflect(−L, N))",
+        "Phong's reflection taken as reflect(L, N), without the minus: the highlight mirrored away";
+    HaloScaledNotInflated = "halo-scaled-not-inflated", Mistake, Halos, "E2 (each vertex moved along its normal)",
+        "the halo mesh made by scaling the object 1 + thickness times about its origin instead of moving each vertex along its normal";
+    // Terms: left out, counted twice, scaled by a factor meant for another.
+    NoLightAmbient = "no-light-ambient", Mistake, Lighting, "E20 (each light's ambient mat.ambient · light.ambient)",
+        "each light's ambient term left out of the sum";
+    NoDiffuse = "no-diffuse", Mistake, Lighting, "E13, E20 (the diffuse term)",
+        "the diffuse term left out of the sum";
+    NoSpecular = "no-specular", Mistake, Lighting, "E13, E20 (the specular term)",
+        "the specular term left out of the sum";
+    EmissionPerLight = "emission-per-light", Mistake, Lighting, "E20 (the emission counted once)",
+        "the emission added inside the loop over the lights: counted once per light";
+    GlobalAmbientPerLight = "global-ambient-per-light", Mistake, Lighting, "E20 (the global ambient counted once)",
+        "the global ambient mat.ambient · light_model_ambient added inside the loop over the lights: counted once per light";
+    DiffuseTwice = "diffuse-twice", Mistake, Lighting, "E20 (each term once)",
+        "the diffuse term added twice";
+    SpecularTwice = "specular-twice", Mistake, Lighting, "E20 (each term once)",
+        "the specular term added twice";
+    SpecularTimesNdotl = "specular-times-ndotl", Mistake, Lighting, "E13 (the highlight is not scaled by N·L)",
+        "the specular term scaled by N·L, the diffuse term's factor";
+    AmbientTimesNdotl = "ambient-times-ndotl", Mistake, Lighting, "E20 (a light's ambient term does not depend on N·L)",
+        "each light's ambient term scaled by N·L, the diffuse term's factor";
+    AttenuationInverseSquare = "attenuation-inverse-square", Mistake, Lighting, "E20 (no distance attenuation)",
+        "each light's terms divided by the squared distance to the light, an attenuation the statement does not ask for";
+    AttenuationLinear = "attenuation-linear", Mistake, Lighting, "E20 (no distance attenuation)",
+        "each light's terms divided by the distance to the light, an attenuation the statement does not ask for";
+    SpotAppliedTwice = "spot-applied-twice", Mistake, Lighting, "annex B.2 (the spot factor multiplies the light once)",
+        "the spot factor multiplied in twice (into the light and again into each term): f²";
+    SpecularMaterialDiffuse = "specular-material-diffuse", Mistake, Lighting, "E20 (mat.specular on the specular term)",
+        "the specular term computed with the material's diffuse colour instead of its specular colour";
+    LightSpecularIsDiffuse = "light-specular-is-diffuse", Mistake, Lighting, "E20 (light.specular on the specular term)",
+        "the specular term computed with the light's diffuse colour instead of its specular colour";
+    LightAmbientIsDiffuse = "light-ambient-is-diffuse", Mistake, Lighting, "E20 (light.ambient on the ambient term)",
+        "each light's ambient term computed with the light's diffuse colour instead of its ambient colour";
+    // Maps: on the wrong terms, from the wrong channels.
+    DiffuseMapNotOnAmbient = "diffuse-map-not-on-ambient", Mistake, Maps, "E21 (the diffuse map on ambient and diffuse)",
+        "the diffuse map multiplied into the diffuse term only, the ambient left unmapped";
+    DiffuseMapOnAllTerms = "diffuse-map-on-all-terms", Mistake, Maps, "E21, E22 (the diffuse map only on ambient and diffuse)",
+        "every term, emission and specular too, multiplied by the diffuse map";
+    SpecularMapOnDiffuse = "specular-map-on-diffuse", Mistake, Maps, "E21 (the specular map on the specular term only)",
+        "the specular map multiplied into the ambient and diffuse terms too";
+    SpecularMapInverted = "specular-map-inverted", Mistake, Maps, "E21 (the specular map as stored)",
+        "the specular map read inverted (1 − s), a gloss map taken for a roughness map";
+    DiffuseMapBgr = "diffuse-map-bgr", Mistake, Maps, "E21 (the diffuse map's channels)",
+        "the diffuse map's red and blue channels swapped (an image loaded as BGR uploaded as RGB)";
+    // Annex B's formulas replaced by their usual confusions.
+    D3dLinearRamp = "d3d-linear-ramp", Mistake, Lighting, "annex B.2 (Direct3D: smoothstep between the cones)",
+        "the Direct3D falloff a linear ramp between the cones instead of smoothstep";
+    D3dStepAtOuterCone = "d3d-step-at-outer-cone", Mistake, Lighting, "annex B.2 (Direct3D: smoothstep between the cones)",
+        "the Direct3D falloff a step at the outer cone: full light up to it, none beyond";
+    D3dSmoothstepEdgesSwapped = "d3d-smoothstep-edges-swapped", Mistake, Lighting, "annex B.2 (smoothstep(cos θouter, cos δ, cos γ))",
+        "smoothstep's edges given in the wrong order (cos δ first), evaluated as GLSL does: dark inside the cone, lit outside";
+    D3dExponentGrouped = "d3d-exponent-grouped", Mistake, Lighting, "annex B.2 (cos θouter = cos δ^(1.01 + c/2))",
+        "the outer cone's exponent grouped as (1.01 + c)/2";
+    D3dExponentNoHalf = "d3d-exponent-no-half", Mistake, Lighting, "annex B.2 (cos θouter = cos δ^(1.01 + c/2))",
+        "the outer cone's exponent 1.01 + c, the halving forgotten";
+    SpotCutoffInRadians = "spot-cutoff-in-radians", Mistake, Lighting, "annex B.2 (δ in degrees)",
+        "cos δ taken of the opening in degrees as if it were radians (cos 20 rad for 20°)";
+    SpotOpeningHalved = "spot-opening-halved", Mistake, Lighting, "annex B.2 (δ the angle between the axis and the cone's edge)",
+        "the opening read as the cone's full angle, so δ is halved";
+    OpenglConeInverted = "opengl-cone-inverted", Mistake, Lighting, "annex B.2 (OpenGL: 0 outside the cone)",
+        "the OpenGL cone test reversed: cos γ^c outside the cone, 0 inside";
+    SpotModelsSwapped = "spot-models-swapped", Mistake, Lighting, "E17 (the OpenGL and Direct3D spot models)",
+        "the OpenGL and Direct3D spot models swapped (the mode's flag read the wrong way)";
+    BlinnPhongSwapped = "blinn-phong-swapped", Mistake, Lighting, "E16 (Blinn's highlights when asked for)",
+        "Phong and Blinn highlights swapped (the toggle read the wrong way)";
+    // Interpolation of each shading model's inputs.
+    PhongPerVertex = "phong-per-vertex", Mistake, Interpolation, "E14, E19 (Phong: the equation per fragment)",
+        "Phong mode lit per vertex and the colour interpolated (Gouraud's pipeline bound)";
+    GouraudPerFragment = "gouraud-per-fragment", Mistake, Interpolation, "E14 (Gouraud: the equation per vertex)",
+        "Gouraud mode lit per fragment (Phong's pipeline bound)";
+    FlatLastVertexNormal = "flat-last-vertex-normal", Mistake, Interpolation, "E15 (face normal cross(v1 − v0, v2 − v0))",
+        "Flat shading with the last vertex's normal instead of the face normal";
+    FlatAveragedNormal = "flat-averaged-normal", Mistake, Interpolation, "E15 (face normal cross(v1 − v0, v2 − v0))",
+        "Flat shading with the average of the three vertex normals instead of the face normal";
+    FlatNormalReversed = "flat-normal-reversed", Mistake, Interpolation, "E15 (face normal cross(v1 − v0, v2 − v0))",
+        "the face normal's cross product taken in the wrong order (cross(v2 − v0, v1 − v0)): every face lit from behind";
+    FlatLastVertexPosition = "flat-last-vertex-position", Mistake, Interpolation, "E15 (lit at the face's centre)",
+        "Flat shading evaluated at the last vertex instead of the face's centroid";
+    // Each pass's depth, stencil, blend, cull and order states.
+    HaloStencilInverted = "halo-stencil-inverted", Mistake, Halos, "E4 (a halo drawn where its object's bit is clear)",
+        "the halos' stencil test inverted (not-equal): each halo drawn over its object instead of around it";
+    HaloStencilReference1 = "halo-stencil-reference-1", Mistake, Halos, "E4 (a halo compares its bit with 0)",
+        "the halos' stencil reference 1 instead of 0: the halo of bit 0 drawn only over its object";
+    HaloObjectsWriteMask0 = "halo-objects-write-mask-0", Mistake, Halos, "E3 (each halo object writes its bit)",
+        "the halo objects drawn with a stencil write mask of 0 (left from another pass): no bit set, each halo covers its object";
+    HaloObjectsPassKeep = "halo-objects-pass-keep", Mistake, Halos, "E3, E5 (replace where the object is drawn)",
+        "the halo objects' stencil pass operation keep instead of replace: only the ally's hidden parts are marked";
+    GlassDepthAlways = "glass-depth-always", Mistake, Glass, "E10 (glass depth-tested against what is drawn)",
+        "the glass drawn with depth test always: it covers the objects in front of it";
+    GlassCullsFront = "glass-culls-front", Mistake, Glass, "E12 (the wall visible from both sides)",
+        "the glass drawn with front faces culled: seen only from behind";
+    GlassBlendPremultiplied = "glass-blend-premultiplied", Mistake, Glass, "E10 (src·α + dst·(1 − α))",
+        "the glass blended as if premultiplied (src + dst·(1 − α)): its colour not scaled by α";
+    GlassBlendFactorsSwapped = "glass-blend-factors-swapped", Mistake, Glass, "E10 (src·α + dst·(1 − α))",
+        "the blend factors swapped (src·(1 − α) + dst·α)";
+    GlassBlendOff = "glass-blend-off", Mistake, Glass, "E10 (the glass blended)",
+        "blending left disabled for the glass: it replaces what is behind it";
+    GlassBeforeHaloObjects = "glass-before-halo-objects", Mistake, Glass, "E10, E11 (glass after every opaque object)",
+        "the glass drawn between the plain objects and the halo objects, which then overwrite it";
 }
 
 impl Mutant {
@@ -215,7 +377,101 @@ impl Mutant {
             HaloThickness012 | HaloNormalUnnormalized => !e.halos.is_empty(),
             HalosBeforeGlass => !e.halos.is_empty() && !e.glass.is_empty(),
             GlassWritesDepth | GlassCullsBack | GlassBlendAdditive | GlassBeforeOpaque => !e.glass.is_empty(),
+            NNegated | LNegated | LNotNormalized | ONegated | ONotNormalized | OAlongZ | LightPositionWorldSpace => lit.is_some(),
+            NObjectSpace => lit.is_some_and(|l| l.shading != Shading::Flat),
+            SpotAxisWorldSpace | SpotAppliedTwice | SpotCutoffInRadians | SpotOpeningHalved | SpotModelsSwapped => spot,
+            BlinnHalfLMinusO => lit.is_some_and(|l| l.blinn),
+            ReflectLNotNegated => lit.is_some_and(|l| !l.blinn),
+            HaloScaledNotInflated | HaloStencilInverted | HaloStencilReference1 | HaloObjectsWriteMask0 | HaloObjectsPassKeep => !e.halos.is_empty(),
+            NoLightAmbient | NoDiffuse | NoSpecular | DiffuseTwice | SpecularTwice | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare
+            | AttenuationLinear | BlinnPhongSwapped => lit.is_some(),
+            EmissionPerLight => lit.is_some() && emission,
+            GlobalAmbientPerLight => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.global_ambient.iter().any(|&c| c > 0.0)),
+            // Only where the colours it confuses differ.
+            SpecularMaterialDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.material.specular != l.material.diffuse),
+            LightSpecularIsDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.lights.iter().any(|k| k.specular != k.diffuse)),
+            LightAmbientIsDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.lights.iter().any(|k| k.ambient != k.diffuse)),
+            DiffuseMapNotOnAmbient | DiffuseMapBgr => lit.is_some() && e.diffuse_maps,
+            // In Gouraud it is `gouraud-one-colour`.
+            DiffuseMapOnAllTerms => lit.is_some_and(|l| l.shading != Shading::Gouraud) && e.diffuse_maps,
+            SpecularMapOnDiffuse | SpecularMapInverted => lit.is_some() && e.specular_maps,
+            D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped | D3dExponentNoHalf => {
+                lit.is_some_and(|l| l.spot == SpotModel::Direct3D)
+            }
+            OpenglConeInverted => lit.is_some_and(|l| l.spot == SpotModel::OpenGl),
+            PhongPerVertex => lit.is_some_and(|l| l.shading == Shading::Phong),
+            GouraudPerFragment => lit.is_some_and(|l| l.shading == Shading::Gouraud),
+            FlatLastVertexNormal | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => lit.is_some_and(|l| l.shading == Shading::Flat),
+            GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied | GlassBlendFactorsSwapped | GlassBlendOff => !e.glass.is_empty(),
+            GlassBeforeHaloObjects => !e.glass.is_empty() && !e.halos.is_empty(),
         }
+    }
+
+    /// The family of the statement's structure it comes from (docs/mutants.md, "Families").
+    pub fn family(self) -> Family {
+        use Mutant::*;
+        match self {
+            NormalizeBeforeRaster | NoNormalMatrix | SpotDirNotNegated | BlinnHalfUnnormalized | WorldSpaceLights | HaloNormalUnnormalized | NNegated
+            | NObjectSpace | LNegated | LNotNormalized | ONegated | ONotNormalized | OAlongZ | SpotAxisWorldSpace | LightPositionWorldSpace | BlinnHalfLMinusO
+            | ReflectLNotNegated | HaloScaledNotInflated => Family::Vectors,
+            SpecularWithoutNdotl | NoGlobalAmbient | AmbientNotSpotted | Shininess90pct | NoEmission | NoLightAmbient | NoDiffuse | NoSpecular
+            | EmissionPerLight | GlobalAmbientPerLight | DiffuseTwice | SpecularTwice | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare
+            | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse | LightSpecularIsDiffuse | LightAmbientIsDiffuse => Family::Terms,
+            SpecularMapIgnored | DiffuseMapOnSpecular | DiffuseMapOnEmission | AlphaThreshold05 | NoAlphaDiscard | DiffuseMapNotOnAmbient
+            | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted | DiffuseMapBgr => Family::Maps,
+            D3dGated | OpenglNoExponent | SpotFacingGate | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped
+            | D3dExponentNoHalf | SpotCutoffInRadians | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped => Family::Formulas,
+            FlatFirstVertexNormal | FlatVertex0NotCentroid | GouraudOneColour | PhongPerVertex | GouraudPerFragment | FlatLastVertexNormal
+            | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => Family::Interpolation,
+            MarkersLit | EnemyDepthAlways | AllyDepthLess | OneStencilBit | HaloThickness012 | HalosBeforeGlass | AllyNoWriteOnDepthFail
+            | GlassWritesDepth | GlassCullsBack | GlassBlendAdditive | GlassBeforeOpaque | HaloStencilInverted | HaloStencilReference1
+            | HaloObjectsWriteMask0 | HaloObjectsPassKeep | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied | GlassBlendFactorsSwapped
+            | GlassBlendOff | GlassBeforeHaloObjects => Family::Passes,
+        }
+    }
+
+    /// The one choice of a build it is an answer to, where several entries answer the same
+    /// choice (what the diffuse map multiplies, how the glass blends, the Direct3D falloff's
+    /// shape …): a build makes one answer, so two entries of one choice are never combined
+    /// (`None`: an entry that combines with any other).
+    pub fn choice(self) -> Option<&'static str> {
+        use Mutant::*;
+        Some(match self {
+            NormalizeBeforeRaster | NoNormalMatrix | NObjectSpace => "the normals' transform",
+            WorldSpaceLights | LightPositionWorldSpace | SpotAxisWorldSpace => "the lights' space",
+            LNegated | LNotNormalized => "L",
+            ONegated | ONotNormalized | OAlongZ => "O",
+            BlinnHalfUnnormalized | BlinnHalfLMinusO => "B",
+            HaloNormalUnnormalized | HaloScaledNotInflated => "the halo's inflation",
+            NoEmission | EmissionPerLight => "the emission",
+            NoGlobalAmbient | GlobalAmbientPerLight => "the global ambient",
+            NoLightAmbient | AmbientTimesNdotl | LightAmbientIsDiffuse => "the lights' ambient",
+            NoDiffuse | DiffuseTwice => "the diffuse term",
+            NoSpecular | SpecularTwice | SpecularTimesNdotl | SpecularWithoutNdotl | SpecularMaterialDiffuse | LightSpecularIsDiffuse => "the specular term",
+            AttenuationInverseSquare | AttenuationLinear => "attenuation",
+            DiffuseMapOnSpecular | DiffuseMapOnEmission | DiffuseMapNotOnAmbient | DiffuseMapOnAllTerms | GouraudOneColour => "the diffuse map's terms",
+            SpecularMapIgnored | SpecularMapOnDiffuse | SpecularMapInverted => "the specular map",
+            AlphaThreshold05 | NoAlphaDiscard => "the alpha test",
+            D3dGated | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped => "the Direct3D falloff",
+            D3dExponentGrouped | D3dExponentNoHalf => "the Direct3D exponent",
+            OpenglNoExponent | OpenglConeInverted => "the OpenGL cone",
+            SpotCutoffInRadians | SpotOpeningHalved => "the cutoff δ",
+            PhongPerVertex | GouraudPerFragment => "the shading model",
+            FlatFirstVertexNormal | FlatLastVertexNormal | FlatAveragedNormal | FlatNormalReversed => "the flat normal",
+            FlatVertex0NotCentroid | FlatLastVertexPosition => "the flat position",
+            HaloStencilInverted | HaloStencilReference1 => "the halos' stencil test",
+            HaloObjectsWriteMask0 | HaloObjectsPassKeep | AllyNoWriteOnDepthFail => "the halo objects' stencil writes",
+            GlassBlendAdditive | GlassBlendPremultiplied | GlassBlendFactorsSwapped | GlassBlendOff => "the glass blend",
+            HalosBeforeGlass | GlassBeforeOpaque | GlassBeforeHaloObjects => "the glass's place in the order",
+            GlassCullsBack | GlassCullsFront => "the glass's culling",
+            _ => return None,
+        })
+    }
+
+    /// Whether `self` and `other` can be in one build: not the same entry, nor two answers to
+    /// one choice ([`Mutant::choice`]).
+    pub fn combines_with(self, other: Mutant) -> bool {
+        self != other && (self.choice().is_none() || self.choice() != other.choice())
     }
 
     /// Whether it is a variant (an open choice, never a mistake).
@@ -257,7 +513,7 @@ impl Mutant {
 /// A set of the catalogue's mistakes (what a renderer is asked to make together; empty: the
 /// contract).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Mutants(u64);
+pub struct Mutants(u128);
 
 impl Mutants {
     /// No mistake: the contract.
@@ -270,12 +526,12 @@ impl Mutants {
 
     /// This set and `m`.
     pub const fn with(self, m: Mutant) -> Mutants {
-        Mutants(self.0 | 1 << m as u64)
+        Mutants(self.0 | 1 << m as u128)
     }
 
     /// Whether `m` is in the set.
     pub const fn has(self, m: Mutant) -> bool {
-        self.0 & (1 << m as u64) != 0
+        self.0 & (1 << m as u128) != 0
     }
 
     /// Whether the two sets share a mistake.
@@ -288,9 +544,31 @@ impl Mutants {
         self.0 == 0
     }
 
+    /// How many entries it holds.
+    pub fn len(self) -> usize {
+        self.0.count_ones() as usize
+    }
+
+    /// The set without `m`.
+    pub const fn without(self, m: Mutant) -> Mutants {
+        Mutants(self.0 & !(1 << m as u128))
+    }
+
+    /// The entries of both sets.
+    pub const fn union(self, other: Mutants) -> Mutants {
+        Mutants(self.0 | other.0)
+    }
+
     /// The mistakes of the set, in catalogue order.
     pub fn iter(self) -> impl Iterator<Item = Mutant> {
         Mutant::ALL.iter().copied().filter(move |&m| self.has(m))
+    }
+}
+
+impl Serialize for Mutants {
+    /// The names, in catalogue order.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.iter().map(|m| m.name()))
     }
 }
 
@@ -311,7 +589,59 @@ impl fmt::Display for Mutants {
     }
 }
 
-/// A name that is not in the catalogue (the name as given).
+/// The lighting modes a build with mistakes `m` draws where the scene asks for `shading`,
+/// `blinn` and `spot`: a mode's flag read the wrong way, the other pipeline bound
+/// (`phong-per-vertex`, `gouraud-per-fragment`, `blinn-phong-swapped`, `spot-models-swapped`).
+pub fn modes(shading: crate::Shading, blinn: bool, spot: crate::SpotModel, m: Mutants) -> (crate::Shading, bool, crate::SpotModel) {
+    use crate::{Shading, SpotModel};
+    let shading = match shading {
+        Shading::Phong if m.has(Mutant::PhongPerVertex) => Shading::Gouraud,
+        Shading::Gouraud if m.has(Mutant::GouraudPerFragment) => Shading::Phong,
+        s => s,
+    };
+    let spot = match spot {
+        SpotModel::OpenGl if m.has(Mutant::SpotModelsSwapped) => SpotModel::Direct3D,
+        SpotModel::Direct3D if m.has(Mutant::SpotModelsSwapped) => SpotModel::OpenGl,
+        s => s,
+    };
+    (shading, blinn != m.has(Mutant::BlinnPhongSwapped), spot)
+}
+
+/// How the glass is blended over what is behind it (`src` its colour, `α` its alpha).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GlassBlend {
+    /// `src·α + dst·(1 − α)`: the contract.
+    Over,
+    /// `src·α + dst` (`glass-blend-additive`).
+    Additive,
+    /// `src + dst·(1 − α)` (`glass-blend-premultiplied`).
+    Premultiplied,
+    /// `src·(1 − α) + dst·α` (`glass-blend-factors-swapped`).
+    FactorsSwapped,
+    /// `src`: blending off (`glass-blend-off`).
+    Replace,
+}
+
+impl Mutants {
+    /// The glass's blend with these mistakes (one answer to the choice: the first in
+    /// catalogue order).
+    pub fn glass_blend(self) -> GlassBlend {
+        if self.has(Mutant::GlassBlendAdditive) {
+            GlassBlend::Additive
+        } else if self.has(Mutant::GlassBlendPremultiplied) {
+            GlassBlend::Premultiplied
+        } else if self.has(Mutant::GlassBlendFactorsSwapped) {
+            GlassBlend::FactorsSwapped
+        } else if self.has(Mutant::GlassBlendOff) {
+            GlassBlend::Replace
+        } else {
+            GlassBlend::Over
+        }
+    }
+}
+
+/// A name that is not in the catalogue/// A name that is not in the catalogue (the name as given).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("no mistake {0:?} in the catalogue; one of: {names}", names = Mutant::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", "))]
 pub struct UnknownMutant(pub String);
@@ -366,7 +696,7 @@ mod tests {
 
     #[test]
     fn sets_hold_what_they_are_given() {
-        assert!(Mutant::ALL.len() <= 64, "a set is a 64-bit mask");
+        assert!(Mutant::ALL.len() <= 128, "a set is a 128-bit mask");
         let s = Mutants::of(&[Mutant::NoEmission, Mutant::GlassCullsBack]);
         assert!(s.has(Mutant::NoEmission) && s.has(Mutant::GlassCullsBack) && !s.has(Mutant::D3dGated));
         assert_eq!(s.iter().collect::<Vec<_>>(), [Mutant::NoEmission, Mutant::GlassCullsBack]);

@@ -6,12 +6,16 @@
 @vertex
 fn vs_halo(v: VertexInput) -> @builtin(position) vec4<f32> {
     var n = safe_normalize(v.normal);
-    if MUTANT == M_HALO_NORMAL_UNNORMALIZED {
+    if mistake(M_HALO_NORMAL_UNNORMALIZED) {
         n = v.normal;
     }
     var thickness = object.halo_thickness;
-    if MUTANT == M_HALO_THICKNESS_0_12 {
+    if mistake(M_HALO_THICKNESS_0_12) {
         thickness = 1.2 * object.halo_thickness;
+    }
+    // Scaled about the object's origin instead of moved along the normal (a mistake).
+    if mistake(M_HALO_SCALED_NOT_INFLATED) {
+        return object.clip_from_object * vec4<f32>(v.position * (1.0 + thickness), 1.0);
     }
     let p = v.position + n * thickness;
     return object.clip_from_object * vec4<f32>(p, 1.0);

@@ -76,7 +76,7 @@ fn fs_gouraud(in: GouraudVaryings) -> FragOut {
     let m = sample_maps(in.uv);
     let c = object_components(Components(in.emission, in.ambient, in.diffuse, in.specular));
     var rgb = combine_components(c, m.diffuse.rgb, m.specular);
-    if MUTANT == M_GOURAUD_ONE_COLOUR {
+    if mistake(M_GOURAUD_ONE_COLOUR) {
         rgb = (c.emission + c.ambient + c.diffuse + c.specular) * m.diffuse.rgb;
     }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));

@@ -51,10 +51,27 @@ override USE_BLINN: bool = false;
 // SPOT_OFF, SPOT_OPENGL or SPOT_DIRECT3D.
 override SPOT_MODEL: u32 = 0u;
 
-// A mistake of the catalogue (realtime::mutants), injected by name for `compare mutants`; 0,
-// the default, is the contract, and no pipeline sets it unless a mistake is injected. Each
-// branch on it below is one mistake.
-override MUTANT: u32 = 0u;
+// The mistakes of the catalogue (realtime::mutants) injected by name (`--inject`, `compare
+// mutants`, foreign frames): bit M_* of the 128-bit set MUTANT_0..MUTANT_3. 0, the default, is
+// the contract, and no pipeline sets them unless a mistake is injected. Each branch on
+// mistake(M_*) below is one mistake; several may be injected at once.
+override MUTANT_0: u32 = 0u;
+override MUTANT_1: u32 = 0u;
+override MUTANT_2: u32 = 0u;
+override MUTANT_3: u32 = 0u;
+
+// Whether mistake `m` (an M_* constant) is injected.
+fn mistake(m: u32) -> bool {
+    var w = MUTANT_0;
+    if m >= 96u {
+        w = MUTANT_3;
+    } else if m >= 64u {
+        w = MUTANT_2;
+    } else if m >= 32u {
+        w = MUTANT_1;
+    }
+    return (w & (1u << (m & 31u))) != 0u;
+}
 
 // The annex's constants (scene::params::Formula): the statement's unless a parameter sets one
 // (`--set d3d.exponent-base=…`, `compare explain`'s fits); no pipeline sets them otherwise.
@@ -90,6 +107,51 @@ const M_FLAT_VERTEX0_NOT_CENTROID: u32 = 19u;
 const M_GOURAUD_ONE_COLOUR: u32 = 20u;
 const M_HALO_THICKNESS_0_12: u32 = 21u;
 const M_HALO_NORMAL_UNNORMALIZED: u32 = 22u;
+// Derived from the statement's structure (scene::mutants, docs/mutants.md "Families").
+const M_N_NEGATED: u32 = 25u;
+const M_N_OBJECT_SPACE: u32 = 26u;
+const M_L_NEGATED: u32 = 27u;
+const M_L_NOT_NORMALIZED: u32 = 28u;
+const M_O_NEGATED: u32 = 29u;
+const M_O_NOT_NORMALIZED: u32 = 30u;
+const M_O_ALONG_Z: u32 = 31u;
+const M_SPOT_AXIS_WORLD_SPACE: u32 = 32u;
+const M_LIGHT_POSITION_WORLD_SPACE: u32 = 33u;
+const M_BLINN_HALF_L_MINUS_O: u32 = 34u;
+const M_REFLECT_L_NOT_NEGATED: u32 = 35u;
+const M_HALO_SCALED_NOT_INFLATED: u32 = 37u;
+const M_NO_LIGHT_AMBIENT: u32 = 38u;
+const M_NO_DIFFUSE: u32 = 39u;
+const M_NO_SPECULAR: u32 = 40u;
+const M_EMISSION_PER_LIGHT: u32 = 41u;
+const M_GLOBAL_AMBIENT_PER_LIGHT: u32 = 42u;
+const M_DIFFUSE_TWICE: u32 = 43u;
+const M_SPECULAR_TWICE: u32 = 44u;
+const M_SPECULAR_TIMES_NDOTL: u32 = 45u;
+const M_AMBIENT_TIMES_NDOTL: u32 = 46u;
+const M_ATTENUATION_INVERSE_SQUARE: u32 = 47u;
+const M_ATTENUATION_LINEAR: u32 = 48u;
+const M_SPOT_APPLIED_TWICE: u32 = 49u;
+const M_SPECULAR_MATERIAL_DIFFUSE: u32 = 50u;
+const M_LIGHT_SPECULAR_IS_DIFFUSE: u32 = 51u;
+const M_LIGHT_AMBIENT_IS_DIFFUSE: u32 = 52u;
+const M_DIFFUSE_MAP_NOT_ON_AMBIENT: u32 = 53u;
+const M_DIFFUSE_MAP_ON_ALL_TERMS: u32 = 54u;
+const M_SPECULAR_MAP_ON_DIFFUSE: u32 = 55u;
+const M_SPECULAR_MAP_INVERTED: u32 = 56u;
+const M_DIFFUSE_MAP_BGR: u32 = 57u;
+const M_D3D_LINEAR_RAMP: u32 = 58u;
+const M_D3D_STEP_AT_OUTER_CONE: u32 = 59u;
+const M_D3D_SMOOTHSTEP_EDGES_SWAPPED: u32 = 60u;
+const M_D3D_EXPONENT_GROUPED: u32 = 61u;
+const M_D3D_EXPONENT_NO_HALF: u32 = 62u;
+const M_SPOT_CUTOFF_IN_RADIANS: u32 = 63u;
+const M_SPOT_OPENING_HALVED: u32 = 64u;
+const M_OPENGL_CONE_INVERTED: u32 = 65u;
+const M_FLAT_LAST_VERTEX_NORMAL: u32 = 66u;
+const M_FLAT_AVERAGED_NORMAL: u32 = 67u;
+const M_FLAT_NORMAL_REVERSED: u32 = 68u;
+const M_FLAT_LAST_VERTEX_POSITION: u32 = 69u;
 
 // ---- defined values -----------------------------------------------------------------------
 
@@ -99,10 +161,10 @@ const DEGREES_TO_RADIANS: f32 = 0.017453292519943295;
 
 // Whether a texel of alpha `a` is discarded (below ALPHA_DISCARD_THRESHOLD).
 fn alpha_discarded(a: f32) -> bool {
-    if MUTANT == M_NO_ALPHA_DISCARD {
+    if mistake(M_NO_ALPHA_DISCARD) {
         return false;
     }
-    if MUTANT == M_ALPHA_THRESHOLD_0_5 {
+    if mistake(M_ALPHA_THRESHOLD_0_5) {
         return a < 0.5;
     }
     return a < ALPHA_DISCARD_THRESHOLD;
@@ -152,7 +214,7 @@ fn diffuse_factor(n: vec3<f32>, l: vec3<f32>) -> f32 {
 
 // `max(dot(reflect(−L, N), O), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
 fn phong_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f32 {
-    if dot(n, l) <= 0.0 && MUTANT != M_SPECULAR_WITHOUT_NDOTL {
+    if dot(n, l) <= 0.0 {
         return 0.0;
     }
     return safe_pow(max(dot(reflect(-l, n), o), 0.0), shininess);
@@ -160,11 +222,8 @@ fn phong_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f
 
 // `max(dot(normalize(L + O), N), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
 fn blinn_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f32 {
-    if dot(n, l) <= 0.0 && MUTANT != M_SPECULAR_WITHOUT_NDOTL {
+    if dot(n, l) <= 0.0 {
         return 0.0;
-    }
-    if MUTANT == M_BLINN_HALF_UNNORMALIZED {
-        return safe_pow(max(dot(l + o, n), 0.0), shininess);
     }
     return safe_pow(max(dot(safe_normalize(l + o), n), 0.0), shininess);
 }
@@ -176,10 +235,14 @@ fn spot_cos_cutoff(opening_degrees: f32) -> f32 {
 
 // 0 outside the cone (cosγ ≤ cosδ); inside `safe_pow(max(cosγ, 0), c)`.
 fn spot_factor_opengl(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
-    if cos_gamma <= cos_delta {
+    var inside = cos_gamma > cos_delta;
+    if mistake(M_OPENGL_CONE_INVERTED) {
+        inside = !inside;
+    }
+    if !inside {
         return 0.0;
     }
-    if MUTANT == M_OPENGL_NO_EXPONENT {
+    if mistake(M_OPENGL_NO_EXPONENT) {
         return 1.0;
     }
     return safe_pow(max(cos_gamma, 0.0), exponent);
@@ -189,15 +252,44 @@ fn spot_factor_opengl(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
 // inner cone): 1 inside δ, 0 past the outer cone, smooth between; where the edges meet or
 // reverse (openings of 0°, 90° and more) the step of spot_smoothstep, OpenGL's hard cone cosγ > cosδ.
 fn spot_factor_direct3d(cos_gamma: f32, cos_delta: f32, exponent: f32) -> f32 {
-    if MUTANT == M_D3D_GATED && cos_gamma <= cos_delta {
-        return 0.0;
+    let outer = spot_direct3d_outer(cos_delta, exponent);
+    if mistake(M_D3D_GATED) {
+        if cos_gamma <= cos_delta {
+            return 0.0;
+        }
+        return spot_smoothstep(outer, cos_delta, cos_gamma);
     }
-    return spot_smoothstep(spot_direct3d_outer(cos_delta, exponent), cos_delta, cos_gamma);
+    // The falloff's usual confusions: a linear ramp, a step at the outer cone, smoothstep's
+    // edges swapped (as GLSL evaluates smoothstep(e0 > e1)).
+    if mistake(M_D3D_LINEAR_RAMP) {
+        if outer >= cos_delta {
+            return select(0.0, 1.0, cos_gamma > cos_delta);
+        }
+        return clamp((cos_gamma - outer) / (cos_delta - outer), 0.0, 1.0);
+    }
+    if mistake(M_D3D_STEP_AT_OUTER_CONE) {
+        return select(0.0, 1.0, cos_gamma > outer);
+    }
+    if mistake(M_D3D_SMOOTHSTEP_EDGES_SWAPPED) {
+        if outer == cos_delta {
+            return select(1.0, 0.0, cos_gamma > cos_delta);
+        }
+        let t = clamp((cos_gamma - cos_delta) / (outer - cos_delta), 0.0, 1.0);
+        return t * t * (3.0 - 2.0 * t);
+    }
+    return spot_smoothstep(outer, cos_delta, cos_gamma);
 }
 
-// cos θouter = cosδ^(1.01 + c/2), the Direct3D spot's outer cone.
+// cos θouter = cosδ^(1.01 + c/2), the Direct3D spot's outer cone (the exponent grouped as
+// (1.01 + c)/2, or 1.01 + c, with those mistakes).
 fn spot_direct3d_outer(cos_delta: f32, exponent: f32) -> f32 {
-    return safe_pow(cos_delta, D3D_EXPONENT_BASE + exponent * D3D_EXPONENT_SLOPE);
+    var e = D3D_EXPONENT_BASE + exponent * D3D_EXPONENT_SLOPE;
+    if mistake(M_D3D_EXPONENT_GROUPED) {
+        e = (D3D_EXPONENT_BASE + exponent) * D3D_EXPONENT_SLOPE;
+    } else if mistake(M_D3D_EXPONENT_NO_HALF) {
+        e = D3D_EXPONENT_BASE + exponent;
+    }
+    return safe_pow(cos_delta, e);
 }
 
 // ---- the equation -------------------------------------------------------------------------
@@ -240,33 +332,107 @@ fn spot_factor(l: vec3<f32>, light: ShadingLight, s: ShadingSettings) -> f32 {
     return 1.0;
 }
 
+// The highlight of one light with the injected mistakes: phong_specular / blinn_specular where
+// none is injected.
+fn specular_term(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f32 {
+    if !mistake(M_SPECULAR_WITHOUT_NDOTL) && dot(n, l) <= 0.0 {
+        return 0.0;
+    }
+    var c: f32;
+    if USE_BLINN {
+        var h = l + o;
+        if mistake(M_BLINN_HALF_L_MINUS_O) {
+            h = l - o;
+        }
+        if !mistake(M_BLINN_HALF_UNNORMALIZED) {
+            h = safe_normalize(h);
+        }
+        c = dot(h, n);
+    } else {
+        var i = -l;
+        if mistake(M_REFLECT_L_NOT_NEGATED) {
+            i = l;
+        }
+        c = dot(reflect(i, n), o);
+    }
+    return safe_pow(max(c, 0.0), shininess);
+}
+
+fn twice(on: bool) -> f32 {
+    return select(1.0, 2.0, on);
+}
+
 // Light `light`'s terms added to `c` (one step of the sum over lights in light_components).
+// The order of the mistakes' changes is the reference's (reference::mistakes::lighting).
 fn accumulate_light(c: Components, p: vec3<f32>, n: vec3<f32>, o: vec3<f32>, mat: Material, light: ShadingLight, s: ShadingSettings) -> Components {
-    let l = safe_normalize(light.position - p);
+    let d = light.position - p;
+    var l = safe_normalize(d);
+    if mistake(M_L_NOT_NORMALIZED) {
+        l = d;
+    }
+    if mistake(M_L_NEGATED) {
+        l = -l;
+    }
     var spot = spot_factor(l, light, s);
-    if MUTANT == M_SPOT_FACING_GATE && SPOT_MODEL != SPOT_OFF && dot(light.spot_axis, n) < 0.0 {
+    if mistake(M_SPOT_FACING_GATE) && SPOT_MODEL != SPOT_OFF && dot(light.spot_axis, n) < 0.0 {
         spot = 0.0;
     }
+    if mistake(M_SPOT_APPLIED_TWICE) {
+        spot = spot * spot;
+    }
     var shininess = mat.shininess;
-    if MUTANT == M_SHININESS_90PCT {
+    if mistake(M_SHININESS_90PCT) {
         shininess = 0.9 * mat.shininess;
     }
-    var spec: f32;
-    if USE_BLINN {
-        spec = blinn_specular(n, l, o, shininess);
-    } else {
-        spec = phong_specular(n, l, o, shininess);
+    let spec = specular_term(n, l, o, shininess);
+    let ndotl = diffuse_factor(n, l);
+    var attenuation = 1.0;
+    if mistake(M_ATTENUATION_INVERSE_SQUARE) {
+        attenuation = 1.0 / dot(d, d);
+    } else if mistake(M_ATTENUATION_LINEAR) {
+        attenuation = 1.0 / sqrt(dot(d, d));
     }
     var ambient_spot = spot;
-    if MUTANT == M_AMBIENT_NOT_SPOTTED {
+    if mistake(M_AMBIENT_NOT_SPOTTED) {
         ambient_spot = 1.0;
     }
-    return Components(
-        c.emission,
-        c.ambient + (mat.ambient * light.ambient) * ambient_spot,
-        c.diffuse + (mat.diffuse * light.diffuse) * (spot * diffuse_factor(n, l)),
-        c.specular + (mat.specular * light.specular) * (spot * spec),
-    );
+    var ambient_factor = ambient_spot;
+    if mistake(M_AMBIENT_TIMES_NDOTL) {
+        ambient_factor = ambient_spot * ndotl;
+    }
+    var light_ambient = light.ambient;
+    if mistake(M_LIGHT_AMBIENT_IS_DIFFUSE) {
+        light_ambient = light.diffuse;
+    }
+    var specular_colour = mat.specular;
+    if mistake(M_SPECULAR_MATERIAL_DIFFUSE) {
+        specular_colour = mat.diffuse;
+    }
+    var light_specular = light.specular;
+    if mistake(M_LIGHT_SPECULAR_IS_DIFFUSE) {
+        light_specular = light.diffuse;
+    }
+    var specular_factor = spot * spec;
+    if mistake(M_SPECULAR_TIMES_NDOTL) {
+        specular_factor = spot * spec * ndotl;
+    }
+    var out = c;
+    if !mistake(M_NO_LIGHT_AMBIENT) {
+        out.ambient = out.ambient + (mat.ambient * light_ambient) * (ambient_factor * attenuation);
+    }
+    if !mistake(M_NO_DIFFUSE) {
+        out.diffuse = out.diffuse + (mat.diffuse * light.diffuse) * (spot * ndotl * twice(mistake(M_DIFFUSE_TWICE)) * attenuation);
+    }
+    if !mistake(M_NO_SPECULAR) {
+        out.specular = out.specular + (specular_colour * light_specular) * (specular_factor * twice(mistake(M_SPECULAR_TWICE)) * attenuation);
+    }
+    if mistake(M_EMISSION_PER_LIGHT) {
+        out.emission = out.emission + mat.emission;
+    }
+    if mistake(M_GLOBAL_AMBIENT_PER_LIGHT) {
+        out.ambient = out.ambient + mat.ambient * s.global_ambient;
+    }
+    return out;
 }
 
 // The four components at view-space point `p` with normal `n` (normalized here). The sum over
@@ -280,15 +446,27 @@ fn light_components(
     s: ShadingSettings,
 ) -> Components {
     var n = safe_normalize(n_in);
-    if MUTANT == M_NORMALIZE_BEFORE_RASTER {
+    if mistake(M_NORMALIZE_BEFORE_RASTER) {
         n = n_in;
     }
-    let o = safe_normalize(-p);
-    var c = Components(mat.emission, mat.ambient * s.global_ambient, vec3<f32>(0.0), vec3<f32>(0.0));
-    if MUTANT == M_NO_EMISSION {
+    if mistake(M_N_NEGATED) {
+        n = -n;
+    }
+    var o = safe_normalize(-p);
+    if mistake(M_O_ALONG_Z) {
+        o = vec3<f32>(0.0, 0.0, 1.0);
+    } else if mistake(M_O_NOT_NORMALIZED) {
+        o = -p;
+    }
+    if mistake(M_O_NEGATED) {
+        o = -o;
+    }
+    let global = mat.ambient * s.global_ambient;
+    var c = Components(mat.emission, global, vec3<f32>(0.0), vec3<f32>(0.0));
+    if mistake(M_NO_EMISSION) || mistake(M_EMISSION_PER_LIGHT) {
         c.emission = vec3<f32>(0.0);
     }
-    if MUTANT == M_NO_GLOBAL_AMBIENT {
+    if mistake(M_NO_GLOBAL_AMBIENT) || mistake(M_GLOBAL_AMBIENT_PER_LIGHT) {
         c.ambient = vec3<f32>(0.0);
     }
     c = accumulate_light(c, p, n, o, mat, lights[0], s);
@@ -318,16 +496,30 @@ fn flat_face_inputs(v0: vec3<f32>, v1: vec3<f32>, v2: vec3<f32>) -> FaceInputs {
     return FaceInputs(centroid, safe_normalize(cross(v1 - v0, v2 - v0)));
 }
 
-// `emission + (ambient + diffuse) · diffuse_map.rgb + specular · specular_map`.
+// `emission + (ambient + diffuse) · diffuse_map.rgb + specular · specular_map`, or what an
+// injected mistake of the maps' terms makes of it (reference::mistakes::lighting::combine).
 fn combine_components(c: Components, diffuse_map: vec3<f32>, specular_map: f32) -> vec3<f32> {
-    if MUTANT == M_SPECULAR_MAP_IGNORED {
-        return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular;
+    var sm = specular_map;
+    if mistake(M_SPECULAR_MAP_IGNORED) {
+        sm = 1.0;
     }
-    if MUTANT == M_DIFFUSE_MAP_ON_SPECULAR {
-        return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular * specular_map * diffuse_map;
+    if mistake(M_DIFFUSE_MAP_ON_ALL_TERMS) {
+        return (c.emission + c.ambient + c.diffuse + c.specular * sm) * diffuse_map;
     }
-    if MUTANT == M_DIFFUSE_MAP_ON_EMISSION {
-        return (c.emission + c.ambient + c.diffuse) * diffuse_map + c.specular * specular_map;
+    var specular = c.specular * sm;
+    if mistake(M_DIFFUSE_MAP_ON_SPECULAR) {
+        specular = c.specular * sm * diffuse_map;
     }
-    return c.emission + (c.ambient + c.diffuse) * diffuse_map + c.specular * specular_map;
+    var emission = c.emission;
+    if mistake(M_DIFFUSE_MAP_ON_EMISSION) {
+        emission = c.emission * diffuse_map;
+    }
+    var lit = (c.ambient + c.diffuse) * diffuse_map;
+    if mistake(M_DIFFUSE_MAP_NOT_ON_AMBIENT) {
+        lit = c.ambient + c.diffuse * diffuse_map;
+    }
+    if mistake(M_SPECULAR_MAP_ON_DIFFUSE) {
+        lit = lit * sm;
+    }
+    return emission + lit + specular;
 }

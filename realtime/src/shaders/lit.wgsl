@@ -9,28 +9,33 @@ fn view_light(l: Light) -> ShadingLight {
     var axis = vec3<f32>(0.0);
     if SPOT_MODEL != SPOT_OFF {
         let rot = mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz);
-        axis = safe_normalize(rot * (-l.spot_direction));
-        if MUTANT == M_SPOT_DIR_NOT_NEGATED {
-            axis = safe_normalize(rot * l.spot_direction);
+        var dir = -l.spot_direction;
+        if mistake(M_SPOT_DIR_NOT_NEGATED) {
+            dir = l.spot_direction;
         }
-        if MUTANT == M_WORLD_SPACE_LIGHTS {
-            axis = safe_normalize(-l.spot_direction);
+        axis = safe_normalize(rot * dir);
+        if mistake(M_WORLD_SPACE_LIGHTS) || mistake(M_SPOT_AXIS_WORLD_SPACE) {
+            axis = safe_normalize(dir);
         }
     }
-    if MUTANT == M_WORLD_SPACE_LIGHTS {
-        return ShadingLight(l.ambient, l.diffuse, l.specular, l.position, axis);
+    var position = (m * vec4<f32>(l.position, 1.0)).xyz;
+    if mistake(M_WORLD_SPACE_LIGHTS) || mistake(M_LIGHT_POSITION_WORLD_SPACE) {
+        position = l.position;
     }
-    return ShadingLight(l.ambient, l.diffuse, l.specular, (m * vec4<f32>(l.position, 1.0)).xyz, axis);
+    return ShadingLight(l.ambient, l.diffuse, l.specular, position, axis);
 }
 
 // An object normal in view space, `normal_matrix · n`, not normalized (E19: that is done after
 // rasterization).
 fn object_normal_view(n: vec3<f32>) -> vec3<f32> {
-    if MUTANT == M_NO_NORMAL_MATRIX {
+    if mistake(M_NO_NORMAL_MATRIX) {
         let m = object.view_from_object;
         return mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz) * n;
     }
-    if MUTANT == M_NORMALIZE_BEFORE_RASTER {
+    if mistake(M_N_OBJECT_SPACE) {
+        return n;
+    }
+    if mistake(M_NORMALIZE_BEFORE_RASTER) {
         return safe_normalize(object.normal_matrix * n);
     }
     return object.normal_matrix * n;
@@ -44,6 +49,12 @@ fn block_settings() -> ShadingSettings {
     var cos_cutoff = 1.0;
     if SPOT_MODEL != SPOT_OFF {
         cos_cutoff = spot_cos_cutoff(block.spot_opening_angle);
+        // The opening in degrees taken as radians, or read as the cone's full angle.
+        if mistake(M_SPOT_CUTOFF_IN_RADIANS) {
+            cos_cutoff = cos(block.spot_opening_angle);
+        } else if mistake(M_SPOT_OPENING_HALVED) {
+            cos_cutoff = spot_cos_cutoff(block.spot_opening_angle * 0.5);
+        }
     }
     return ShadingSettings(block.light_model_ambient, block.spot_exponent, cos_cutoff);
 }

@@ -6,7 +6,7 @@
 // the rest.
 fn object_components(c: Components) -> Components {
     var out = c;
-    if MUTANT == M_MARKERS_LIT && object.marker != 0u {
+    if mistake(M_MARKERS_LIT) && object.marker != 0u {
         out.emission = object.color.rgb;
     }
     return out;

@@ -56,6 +56,7 @@ pub const FACES_BINDING: u32 = 0;
 pub fn maps_snippet(maps: Maps) -> String {
     let mut s = String::from("// ---- maps (generated) ----\n");
     s += &format!("const DIFFUSE_MAP: bool = {};\n", maps.diffuse);
+    s += &format!("const SPECULAR_MAP: bool = {};\n", maps.specular);
     if maps.diffuse || maps.specular {
         s += &format!("@group(3) @binding({SAMPLER_BINDING}) var map_sampler: sampler;\n");
     }
@@ -79,8 +80,15 @@ pub fn maps_snippet(maps: Maps) -> String {
 /// fragment discarded where the diffuse map's alpha is below the threshold.
 const MAPS_SAMPLING: &str = "struct MapSamples { diffuse: vec4<f32>, specular: f32 }
 fn sample_maps(uv: vec2<f32>) -> MapSamples {
-    let d = sample_diffuse_map(uv);
-    let s = sample_specular_map(uv);
+    var d = sample_diffuse_map(uv);
+    var s = sample_specular_map(uv);
+    // The maps read wrongly (mistakes): red and blue swapped, the specular map inverted.
+    if DIFFUSE_MAP && mistake(M_DIFFUSE_MAP_BGR) {
+        d = d.bgra;
+    }
+    if SPECULAR_MAP && mistake(M_SPECULAR_MAP_INVERTED) {
+        s = 1.0 - s;
+    }
     if DIFFUSE_MAP && alpha_discarded(d.a) {
         discard;
     }

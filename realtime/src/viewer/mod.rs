@@ -43,7 +43,7 @@ pub struct Options {
     /// An entry of the catalogue of mistakes and variants drawn into every frame (as
     /// `realtime render --inject`): a stand-in for someone else's build, for trying
     /// `compare explain` on a real window's screenshot. `None`: the contract.
-    pub inject: Option<crate::Mutant>,
+    pub inject: crate::Mutants,
 }
 
 /// Why the viewer stopped with an error.

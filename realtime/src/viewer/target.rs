@@ -173,7 +173,7 @@ impl SceneTarget {
             resolve: None,
             view: scene::View::Color,
             stencil: self.stencil_view.as_ref(),
-            inject: None,
+            inject: crate::Mutants::NONE,
         }
     }
 }

@@ -31,14 +31,23 @@ impl Changes {
         match m {
             NormalizeBeforeRaster | NoNormalMatrix | SpotDirNotNegated | D3dGated | OpenglNoExponent | BlinnHalfUnnormalized | SpecularWithoutNdotl
             | NoGlobalAmbient | AmbientNotSpotted | SpotFacingGate | Shininess90pct | NoEmission | WorldSpaceLights | SpecularMapIgnored
-            | DiffuseMapOnSpecular | DiffuseMapOnEmission | FlatFirstVertexNormal | FlatVertex0NotCentroid | GouraudOneColour => Changes { lit: true, ..none },
+            | DiffuseMapOnSpecular | DiffuseMapOnEmission | FlatFirstVertexNormal | FlatVertex0NotCentroid | GouraudOneColour | NNegated | NObjectSpace | LNegated
+            | LNotNormalized | ONegated | ONotNormalized | OAlongZ | SpotAxisWorldSpace | LightPositionWorldSpace | BlinnHalfLMinusO | ReflectLNotNegated
+            | NoLightAmbient | NoDiffuse | NoSpecular | EmissionPerLight | GlobalAmbientPerLight | DiffuseTwice | SpecularTwice
+            | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse
+            | LightSpecularIsDiffuse | LightAmbientIsDiffuse | DiffuseMapNotOnAmbient | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted
+            | DiffuseMapBgr | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped | D3dExponentNoHalf | SpotCutoffInRadians
+            | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | FlatLastVertexNormal
+            | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => Changes { lit: true, ..none },
             MarkersLit => Changes { markers: true, ..none },
             // The glass's own discard reads the threshold too.
             AlphaThreshold05 | NoAlphaDiscard => Changes { alpha: true, glass: true, ..none },
-            EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail => Changes { halo_passes: true, ..none },
-            HaloThickness012 | HaloNormalUnnormalized => Changes { halo_meshes: true, ..none },
-            GlassWritesDepth | GlassBlendAdditive | GlassBeforeOpaque => Changes { glass: true, ..none },
-            GlassCullsBack => Changes { glass_mesh: true, ..none },
+            EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail | HaloStencilInverted | HaloStencilReference1
+            | HaloObjectsWriteMask0 | HaloObjectsPassKeep => Changes { halo_passes: true, ..none },
+            HaloThickness012 | HaloNormalUnnormalized | HaloScaledNotInflated => Changes { halo_meshes: true, ..none },
+            GlassWritesDepth | GlassBlendAdditive | GlassBeforeOpaque | GlassDepthAlways | GlassBlendPremultiplied | GlassBlendFactorsSwapped | GlassBlendOff
+            | GlassBeforeHaloObjects => Changes { glass: true, ..none },
+            GlassCullsBack | GlassCullsFront => Changes { glass_mesh: true, ..none },
         }
     }
 

@@ -8,8 +8,8 @@ use glam::{DMat4, DVec3};
 
 use scene::mutants::Mutants;
 use scene::shading::{
-    blinn_specular, diffuse_factor, flat_face_inputs, phong_specular, reflect, safe_normalize, safe_pow, spot_direct3d_outer_with, spot_factor, spot_smoothstep,
-    Components, ShadingLight, ShadingMaterial, ShadingSettings,
+    diffuse_factor, flat_face_inputs, reflect, safe_normalize, safe_pow, spot_cos_cutoff, spot_factor, spot_smoothstep, Components, ShadingLight, ShadingMaterial,
+    ShadingSettings,
 };
 use scene::{Lighting, Real, Shading, SpotModel, V3};
 
@@ -28,31 +28,120 @@ const IN_EQUATION: Mutants = Mutants::NONE
     .with(AmbientNotSpotted)
     .with(SpotFacingGate)
     .with(Shininess90pct)
-    .with(NoEmission);
+    .with(NoEmission)
+    .with(NNegated)
+    .with(LNegated)
+    .with(LNotNormalized)
+    .with(ONegated)
+    .with(ONotNormalized)
+    .with(OAlongZ)
+    .with(BlinnHalfLMinusO)
+    .with(ReflectLNotNegated)
+    .with(NoLightAmbient)
+    .with(NoDiffuse)
+    .with(NoSpecular)
+    .with(EmissionPerLight)
+    .with(GlobalAmbientPerLight)
+    .with(DiffuseTwice)
+    .with(SpecularTwice)
+    .with(SpecularTimesNdotl)
+    .with(AmbientTimesNdotl)
+    .with(AttenuationInverseSquare)
+    .with(AttenuationLinear)
+    .with(SpotAppliedTwice)
+    .with(SpecularMaterialDiffuse)
+    .with(LightSpecularIsDiffuse)
+    .with(LightAmbientIsDiffuse)
+    .with(D3dLinearRamp)
+    .with(D3dStepAtOuterCone)
+    .with(D3dSmoothstepEdgesSwapped)
+    .with(D3dExponentGrouped)
+    .with(D3dExponentNoHalf)
+    .with(OpenglConeInverted);
+
+/// The lighting modes a build with mistakes `m` draws when the scene asks for `shading`,
+/// `blinn` and `spot`: a mode's flag read the wrong way, the other pipeline bound.
+pub fn modes(shading: Shading, blinn: bool, spot: SpotModel, m: Mutants) -> (Shading, bool, SpotModel) {
+    scene::mutants::modes(shading, blinn, spot, m)
+}
+
+/// The settings with mistake `m` of the cutoff (cos δ of the opening in degrees taken as
+/// radians, or of half the opening), for a scene whose opening is `opening` degrees.
+pub fn settings<T: Real>(mut s: ShadingSettings<T>, opening: f64, m: Mutants) -> ShadingSettings<T> {
+    if m.has(SpotCutoffInRadians) {
+        s.cos_cutoff = T::from_f64(opening).cos();
+    } else if m.has(SpotOpeningHalved) {
+        s.cos_cutoff = spot_cos_cutoff(T::from_f64(opening * 0.5));
+    }
+    s
+}
+
+/// The Direct3D falloff between the outer cone `outer` and the cutoff `cos_delta` at `x` with
+/// mistake `m`: the annex's smoothstep, a linear ramp, a step at the outer cone, or smoothstep
+/// with its edges swapped as GLSL evaluates it.
+fn d3d_falloff<T: Real>(outer: T, cos_delta: T, x: T, m: Mutants) -> T {
+    if m.has(D3dLinearRamp) {
+        if outer >= cos_delta {
+            return if x > cos_delta { T::ONE } else { T::ZERO };
+        }
+        return ((x - outer) / (cos_delta - outer)).clamp(T::ZERO, T::ONE);
+    }
+    if m.has(D3dStepAtOuterCone) {
+        return if x > outer { T::ONE } else { T::ZERO };
+    }
+    if m.has(D3dSmoothstepEdgesSwapped) {
+        if outer == cos_delta {
+            return if x > cos_delta { T::ZERO } else { T::ONE };
+        }
+        let t = ((x - cos_delta) / (outer - cos_delta)).clamp(T::ZERO, T::ONE);
+        return t * t * (T::from_f64(3.0) - T::from_f64(2.0) * t);
+    }
+    spot_smoothstep(outer, cos_delta, x)
+}
+
+/// The Direct3D outer cone's exponent with mistake `m`: `base + slope·c`, `(base + c)·slope`
+/// (grouped), or `base + c` (the halving forgotten).
+fn d3d_exponent<T: Real>(c: T, d3d: [f64; 2], m: Mutants) -> T {
+    let (base, slope) = (T::from_f64(d3d[0]), T::from_f64(d3d[1]));
+    if m.has(D3dExponentGrouped) {
+        (base + c) * slope
+    } else if m.has(D3dExponentNoHalf) {
+        base + c
+    } else {
+        base + c * slope
+    }
+}
 
 /// The spot factor of one light with mistake `m` (`l` from the point to the light).
 fn spot<T: Real>(l: V3<T>, light: &ShadingLight<T>, s: &ShadingSettings<T>, m: Mutants) -> T {
     let cos_gamma = l.dot(light.spot_axis);
     match s.spot {
-        // The cone's edge kept, the exponent forgotten.
-        SpotModel::OpenGl if m.has(OpenglNoExponent) => {
-            if cos_gamma <= s.cos_cutoff {
+        SpotModel::OpenGl if m.intersects(Mutants::NONE.with(OpenglNoExponent).with(OpenglConeInverted)) => {
+            // The cone's test reversed, or its edge kept and the exponent forgotten.
+            let inside = (cos_gamma > s.cos_cutoff) != m.has(OpenglConeInverted);
+            if !inside {
                 T::ZERO
-            } else {
+            } else if m.has(OpenglNoExponent) {
                 T::ONE
+            } else {
+                safe_pow(cos_gamma.max(T::ZERO), s.spot_exponent)
             }
         }
-        // The smoothstep evaluated only inside the inner cone: a hard disc.
-        SpotModel::Direct3D if m.has(D3dGated) => {
-            if cos_gamma <= s.cos_cutoff {
-                T::ZERO
-            } else {
-                spot_smoothstep(spot_direct3d_outer_with(s.cos_cutoff, s.spot_exponent, s.d3d_exponent), s.cos_cutoff, cos_gamma)
+        SpotModel::Direct3D if m.intersects(D3D) => {
+            let outer = safe_pow(s.cos_cutoff, d3d_exponent(s.spot_exponent, s.d3d_exponent, m));
+            // The smoothstep evaluated only inside the inner cone: a hard disc.
+            if m.has(D3dGated) {
+                return if cos_gamma <= s.cos_cutoff { T::ZERO } else { spot_smoothstep(outer, s.cos_cutoff, cos_gamma) };
             }
+            d3d_falloff(outer, s.cos_cutoff, cos_gamma, m)
         }
         _ => spot_factor(l, light, s),
     }
 }
+
+/// The mistakes of the Direct3D spot factor.
+const D3D: Mutants =
+    Mutants::NONE.with(D3dGated).with(D3dLinearRamp).with(D3dStepAtOuterCone).with(D3dSmoothstepEdgesSwapped).with(D3dExponentGrouped).with(D3dExponentNoHalf);
 
 /// The spot factor with mistake or variant `m`, for a point with unit normal `n`: the course
 /// code's `dot(D, N) ≥ 0` gate (variant `spot-facing-gate`) zeroes it where the surface faces
@@ -61,109 +150,194 @@ fn gated_spot<T: Real>(l: V3<T>, n: V3<T>, light: &ShadingLight<T>, s: &ShadingS
     if m.has(SpotFacingGate) && s.spot != SpotModel::Off && light.spot_axis.dot(n) < T::ZERO {
         return T::ZERO;
     }
-    spot(l, light, s, m)
+    let f = spot(l, light, s, m);
+    if m.has(SpotAppliedTwice) {
+        f * f
+    } else {
+        f
+    }
 }
 
 /// The highlight of one light with mistake `m`.
 fn specular<T: Real>(n: V3<T>, l: V3<T>, o: V3<T>, shininess: T, blinn: bool, m: Mutants) -> T {
-    let (gated, unnormalized) = (!m.has(SpecularWithoutNdotl), m.has(BlinnHalfUnnormalized));
-    if gated && !unnormalized {
-        return if blinn { blinn_specular(n, l, o, shininess) } else { phong_specular(n, l, o, shininess) };
-    }
-    // The N·L gate left out, or Blinn's half vector not normalized.
-    if gated && n.dot(l) <= T::ZERO {
+    // The N·L gate left out.
+    if !m.has(SpecularWithoutNdotl) && n.dot(l) <= T::ZERO {
         return T::ZERO;
     }
-    let cos = match (blinn, unnormalized) {
-        (true, true) => (l + o).dot(n),
-        (true, false) => safe_normalize(l + o).dot(n),
-        (false, _) => reflect(-l, n).dot(o),
+    let cos = if blinn {
+        let h = if m.has(BlinnHalfLMinusO) { l - o } else { l + o };
+        (if m.has(BlinnHalfUnnormalized) { h } else { safe_normalize(h) }).dot(n)
+    } else {
+        let i = if m.has(ReflectLNotNegated) { l } else { -l };
+        reflect(i, n).dot(o)
     };
     safe_pow(cos.max(T::ZERO), shininess)
 }
 
-/// `scene::shading::light_components` with mistake `m` (the contract's own function where `m`
-/// does not change the sum).
+/// `scene::shading::light_components` with mistakes `m` (the contract's own function where `m`
+/// does not change the sum). The order of the changes is the realtime renderer's
+/// (`shaders/lighting.wgsl`), so that mistakes combine alike.
 pub fn light_components<T: Real>(p: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, lights: &[ShadingLight<T>], s: &ShadingSettings<T>, m: Mutants) -> Components<T> {
     if !m.intersects(IN_EQUATION) {
         return scene::shading::light_components(p, n, mat, lights, s);
     }
     // Interpolated normals used as they arrive, never renormalized.
-    let n = if m.has(NormalizeBeforeRaster) { n } else { safe_normalize(n) };
-    let o = safe_normalize(-p);
+    let mut n = if m.has(NormalizeBeforeRaster) { n } else { safe_normalize(n) };
+    if m.has(NNegated) {
+        n = -n;
+    }
+    let mut o = if m.has(OAlongZ) {
+        V3::new(T::ZERO, T::ZERO, T::ONE)
+    } else if m.has(ONotNormalized) {
+        -p
+    } else {
+        safe_normalize(-p)
+    };
+    if m.has(ONegated) {
+        o = -o;
+    }
     let shininess = if m.has(Shininess90pct) { T::from_f64(0.9) * mat.shininess } else { mat.shininess };
+    let global = mat.ambient.mul_elem(s.global_ambient);
     let mut c = Components {
-        emission: if m.has(NoEmission) { V3::ZERO } else { mat.emission },
-        ambient: if m.has(NoGlobalAmbient) { V3::ZERO } else { mat.ambient.mul_elem(s.global_ambient) },
+        emission: if m.has(NoEmission) || m.has(EmissionPerLight) { V3::ZERO } else { mat.emission },
+        ambient: if m.has(NoGlobalAmbient) || m.has(GlobalAmbientPerLight) { V3::ZERO } else { global },
         diffuse: V3::ZERO,
         specular: V3::ZERO,
     };
+    let twice = |on: bool| if on { T::from_f64(2.0) } else { T::ONE };
     for light in lights {
-        let l = safe_normalize(light.position - p);
+        let d = light.position - p;
+        let mut l = if m.has(LNotNormalized) { d } else { safe_normalize(d) };
+        if m.has(LNegated) {
+            l = -l;
+        }
         let f = gated_spot(l, n, light, s, m);
         let spec = specular(n, l, o, shininess, s.blinn, m);
+        let ndotl = diffuse_factor(n, l);
+        let attenuation = if m.has(AttenuationInverseSquare) {
+            T::ONE / d.dot(d)
+        } else if m.has(AttenuationLinear) {
+            T::ONE / d.dot(d).sqrt()
+        } else {
+            T::ONE
+        };
         let ambient_spot = if m.has(AmbientNotSpotted) { T::ONE } else { f };
-        c.ambient = c.ambient + mat.ambient.mul_elem(light.ambient).scale(ambient_spot);
-        c.diffuse = c.diffuse + mat.diffuse.mul_elem(light.diffuse).scale(f * diffuse_factor(n, l));
-        c.specular = c.specular + mat.specular.mul_elem(light.specular).scale(f * spec);
+        let ambient_factor = if m.has(AmbientTimesNdotl) { ambient_spot * ndotl } else { ambient_spot };
+        let light_ambient = if m.has(LightAmbientIsDiffuse) { light.diffuse } else { light.ambient };
+        let specular_colour = if m.has(SpecularMaterialDiffuse) { mat.diffuse } else { mat.specular };
+        let light_specular = if m.has(LightSpecularIsDiffuse) { light.diffuse } else { light.specular };
+        let specular_factor = if m.has(SpecularTimesNdotl) { f * spec * ndotl } else { f * spec };
+        if !m.has(NoLightAmbient) {
+            c.ambient = c.ambient + mat.ambient.mul_elem(light_ambient).scale(ambient_factor * attenuation);
+        }
+        if !m.has(NoDiffuse) {
+            c.diffuse = c.diffuse + mat.diffuse.mul_elem(light.diffuse).scale(f * ndotl * twice(m.has(DiffuseTwice)) * attenuation);
+        }
+        if !m.has(NoSpecular) {
+            c.specular = c.specular + specular_colour.mul_elem(light_specular).scale(specular_factor * twice(m.has(SpecularTwice)) * attenuation);
+        }
+        if m.has(EmissionPerLight) {
+            c.emission = c.emission + mat.emission;
+        }
+        if m.has(GlobalAmbientPerLight) {
+            c.ambient = c.ambient + global;
+        }
     }
     c
 }
 
-/// The lights in view space with mistake `m`: the spot axis without its minus, or positions
-/// and axes left in world space.
+/// The lights in view space with mistakes `m`: the spot axis without its minus, positions or
+/// axes (or both) left in world space.
 pub fn shading_lights<T: Real>(lighting: &Lighting, view_from_world: &DMat4, m: Mutants) -> Vec<ShadingLight<T>> {
     let mut lights = lighting.shading_lights::<T>(view_from_world);
     let spotted = lighting.spot != SpotModel::Off;
     for (light, l) in lights.iter_mut().zip(&lighting.lights) {
         let axis = |d: DVec3| V3::from_f64(safe_unit(d).to_array());
-        if m.has(SpotDirNotNegated) && spotted {
-            light.spot_axis = axis(view_from_world.transform_vector3(l.spot_direction()));
-        }
-        if m.has(WorldSpaceLights) {
-            light.position = V3::from_f64(l.position);
-            if spotted {
-                light.spot_axis = axis(if m.has(SpotDirNotNegated) { l.spot_direction() } else { -l.spot_direction() });
+        let world_axis = m.has(WorldSpaceLights) || m.has(SpotAxisWorldSpace);
+        if spotted {
+            let dir = if m.has(SpotDirNotNegated) { l.spot_direction() } else { -l.spot_direction() };
+            if world_axis {
+                light.spot_axis = axis(dir);
+            } else if m.has(SpotDirNotNegated) {
+                light.spot_axis = axis(view_from_world.transform_vector3(dir));
             }
+        }
+        if m.has(WorldSpaceLights) || m.has(LightPositionWorldSpace) {
+            light.position = V3::from_f64(l.position);
         }
     }
     lights
 }
 
-/// The final colour from the components and the maps, with mistake `m` of shading model
-/// `shading` (the contract's `emission + (ambient + diffuse)·D + specular·S` otherwise).
+/// The final colour from the components and the maps, with mistakes `m` of shading model
+/// `shading` (the contract's `emission + (ambient + diffuse)·D + specular·S` otherwise). The
+/// maps are as read ([`read_maps`]).
 pub fn combine<T: Real>(c: &Components<T>, d: V3<T>, s: T, shading: Shading, m: Mutants) -> V3<T> {
     // One summed colour per vertex: the fragment can only scale all of it by the map.
     if m.has(GouraudOneColour) && shading == Shading::Gouraud {
         return (c.emission + c.ambient + c.diffuse + c.specular).mul_elem(d);
     }
     let s = if m.has(SpecularMapIgnored) { T::ONE } else { s };
+    if m.has(DiffuseMapOnAllTerms) {
+        return (c.emission + c.ambient + c.diffuse + c.specular.scale(s)).mul_elem(d);
+    }
     let specular = if m.has(DiffuseMapOnSpecular) { c.specular.scale(s).mul_elem(d) } else { c.specular.scale(s) };
     let emission = if m.has(DiffuseMapOnEmission) { c.emission.mul_elem(d) } else { c.emission };
-    emission + (c.ambient + c.diffuse).mul_elem(d) + specular
+    let lit = if m.has(DiffuseMapNotOnAmbient) { c.ambient + c.diffuse.mul_elem(d) } else { (c.ambient + c.diffuse).mul_elem(d) };
+    let lit = if m.has(SpecularMapOnDiffuse) { lit.scale(s) } else { lit };
+    emission + lit + specular
+}
+
+/// The maps as a build with mistakes `m` reads them (`diffuse` and `specular` as sampled, each
+/// only where the material has that map): the diffuse map's red and blue swapped, the specular
+/// map inverted.
+pub fn read_maps(diffuse: Option<[f64; 4]>, specular: Option<f64>, m: Mutants) -> (Option<[f64; 4]>, Option<f64>) {
+    let diffuse = diffuse.map(|d| if m.has(DiffuseMapBgr) { [d[2], d[1], d[0], d[3]] } else { d });
+    let specular = specular.map(|s| if m.has(SpecularMapInverted) { 1.0 - s } else { s });
+    (diffuse, specular)
 }
 
 /// The view-space vertex normals the lit shader interpolates, when mistake `m` changes them
 /// (`None`: the contract's `normal_matrix · n`, unnormalized): the model-view 3×3 instead of
-/// the normal matrix, or the normal matrix's result normalized per vertex.
+/// the normal matrix, the object's normals as stored, or the normal matrix's result normalized
+/// per vertex.
 pub fn vertex_normals(m: Mutants, view_from_object: &DMat4, object_normals: &[[f32; 3]], contract: &[DVec3]) -> Option<Vec<DVec3>> {
-    let transformed: Vec<DVec3> = if m.has(NoNormalMatrix) {
-        object_normals.iter().map(|n| view_from_object.transform_vector3(DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64))).collect()
+    let object = |n: &[f32; 3]| DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+    if m.has(NoNormalMatrix) {
+        Some(object_normals.iter().map(|n| view_from_object.transform_vector3(object(n))).collect())
+    } else if m.has(NObjectSpace) {
+        Some(object_normals.iter().map(object).collect())
     } else if m.has(NormalizeBeforeRaster) {
-        contract.to_vec()
+        Some(contract.iter().copied().map(safe_unit).collect())
     } else {
-        return None;
-    };
-    Some(if m.has(NormalizeBeforeRaster) { transformed.into_iter().map(safe_unit).collect() } else { transformed })
+        None
+    }
 }
 
-/// Where Flat shading evaluates a face (its view-space corners `v`, the normal-matrix normal
-/// `n0` of its first vertex) with mistake `m`: the centroid and face normal, or the first
-/// vertex's position or normal instead.
-pub fn flat_inputs<T: Real>(v: [V3<T>; 3], n0: V3<T>, m: Mutants) -> (V3<T>, V3<T>) {
+/// Where Flat shading evaluates a face (its view-space corners `v`, the normal-matrix normals
+/// `n` of its vertices) with mistake `m`: the centroid and face normal, or a vertex's position
+/// or normal instead, the vertex normals' average, or the cross product reversed.
+pub fn flat_inputs<T: Real>(v: [V3<T>; 3], n: [V3<T>; 3], m: Mutants) -> (V3<T>, V3<T>) {
     let (centroid, normal) = flat_face_inputs(v);
-    let p = if m.has(FlatVertex0NotCentroid) { v[0] } else { centroid };
-    (p, if m.has(FlatFirstVertexNormal) { safe_normalize(n0) } else { normal })
+    let p = if m.has(FlatVertex0NotCentroid) {
+        v[0]
+    } else if m.has(FlatLastVertexPosition) {
+        v[2]
+    } else {
+        centroid
+    };
+    let normal = if m.has(FlatFirstVertexNormal) {
+        safe_normalize(n[0])
+    } else if m.has(FlatLastVertexNormal) {
+        safe_normalize(n[2])
+    } else if m.has(FlatAveragedNormal) {
+        safe_normalize((n[0] + n[1] + n[2]).scale(T::ONE / T::from_f64(3.0)))
+    } else if m.has(FlatNormalReversed) {
+        safe_normalize((v[2] - v[0]).cross(v[1] - v[0]))
+    } else {
+        normal
+    };
+    (p, normal)
 }
 
 #[cfg(test)]
@@ -262,4 +436,67 @@ mod tests {
 
 
 
+
+    #[test]
+    fn derived_terms_vectors_and_falloffs() {
+        // Head-on as in terms_left_out_or_changed: N·L = 1, R·O = 1, the light 2 units away.
+        let (p, n) = (V::new(0.0, 0.0, -2.0), V::new(0.0, 0.0, 1.0));
+        let lights = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
+        let s = settings(SpotModel::Off);
+        let c = |m| light_components(p, n, &material(), &lights, &s, one(m));
+        // ambient 0.2·0.2 (global) + 0.2·0.3 (the light's); diffuse 0.5·1·1; specular 0.4·1·1.
+        assert!((c(Mutant::NoLightAmbient).ambient.x - 0.04).abs() < 1e-15);
+        assert_eq!(c(Mutant::NoDiffuse).diffuse.x, 0.0);
+        assert_eq!(c(Mutant::NoSpecular).specular.x, 0.0);
+        assert!((c(Mutant::DiffuseTwice).diffuse.x - 1.0).abs() < 1e-15);
+        assert!((c(Mutant::LightAmbientIsDiffuse).ambient.x - (0.04 + 0.2)).abs() < 1e-15, "the light's diffuse 1.0 on the ambient");
+        assert!((c(Mutant::SpecularMaterialDiffuse).specular.x - 0.5).abs() < 1e-15, "mat.diffuse 0.5 on the specular");
+        // 1/d² = 1/4 and 1/d = 1/2 on each of the light's terms, not on the global ambient.
+        assert!((c(Mutant::AttenuationInverseSquare).diffuse.x - 0.125).abs() < 1e-15);
+        assert!((c(Mutant::AttenuationLinear).ambient.x - (0.04 + 0.03)).abs() < 1e-15);
+        // One light: the emission and the global ambient counted once per light are counted once.
+        assert!((c(Mutant::EmissionPerLight).emission.x - 0.1).abs() < 1e-15);
+        // −N: N·L = −1, nothing but ambient and emission.
+        let neg = c(Mutant::NNegated);
+        assert_eq!((neg.diffuse.x, neg.specular.x), (0.0, 0.0));
+        // L from the light to the point: the same, and unnormalized L = 2·L̂: N·L = 2.
+        assert_eq!(c(Mutant::LNegated).diffuse.x, 0.0);
+        assert!((c(Mutant::LNotNormalized).diffuse.x - 1.0).abs() < 1e-15);
+        // The Direct3D falloff at 21° with a 20° cutoff and c = 2 (outer cone cos20°^2.01): the
+        // linear ramp t, the step 1 (inside the outer cone), the swapped edges 1 − the annex's
+        // value (GLSL's smoothstep(cosδ, outer, x) ramps from cos δ up to the outer cone).
+        let (cos_d, x) = ((20f64).to_radians().cos(), (21f64).to_radians().cos());
+        let outer = cos_d.powf(2.01);
+        let t = (x - outer) / (cos_d - outer);
+        assert!((d3d_falloff(outer, cos_d, x, one(Mutant::D3dLinearRamp)) - t).abs() < 1e-15);
+        assert_eq!(d3d_falloff(outer, cos_d, x, one(Mutant::D3dStepAtOuterCone)), 1.0);
+        let annex = t * t * (3.0 - 2.0 * t);
+        assert!((d3d_falloff(outer, cos_d, x, one(Mutant::D3dSmoothstepEdgesSwapped)) - (1.0 - annex)).abs() < 1e-12);
+        assert_eq!(d3d_falloff(outer, cos_d, 1.0, one(Mutant::D3dSmoothstepEdgesSwapped)), 0.0, "dark on the axis");
+        assert_eq!(d3d_falloff(outer, cos_d, 0.0, one(Mutant::D3dSmoothstepEdgesSwapped)), 1.0, "lit outside the outer cone");
+        // The exponent's forms for c = 2: 1.01 + 1, (1.01 + 2)/2, 1.01 + 2.
+        assert!((d3d_exponent(2.0f64, scene::shading::D3D_STATEMENT, Mutants::NONE) - 2.01).abs() < 1e-15);
+        assert!((d3d_exponent(2.0f64, scene::shading::D3D_STATEMENT, one(Mutant::D3dExponentGrouped)) - 1.505).abs() < 1e-15);
+        assert!((d3d_exponent(2.0f64, scene::shading::D3D_STATEMENT, one(Mutant::D3dExponentNoHalf)) - 3.01).abs() < 1e-15);
+        // cos δ of 20 taken as radians, and of half the opening.
+        let st = settings(SpotModel::OpenGl);
+        assert!((super::settings(st, 20.0, one(Mutant::SpotCutoffInRadians)).cos_cutoff - (20f64).cos()).abs() < 1e-15);
+        assert!((super::settings(st, 20.0, one(Mutant::SpotOpeningHalved)).cos_cutoff - (10f64).to_radians().cos()).abs() < 1e-15);
+        // The maps: D = 0.5, S = 0.25 on emission 0.1, ambient 0.2, diffuse 0.3, specular 0.4.
+        let comp = Components { emission: V::splat(0.1), ambient: V::splat(0.2), diffuse: V::splat(0.3), specular: V::splat(0.4) };
+        let f = |m| combine(&comp, V::splat(0.5), 0.25, Shading::Phong, one(m)).x;
+        assert!((f(Mutant::DiffuseMapNotOnAmbient) - (0.1 + 0.2 + 0.15 + 0.1)).abs() < 1e-15);
+        assert!((f(Mutant::DiffuseMapOnAllTerms) - (0.1 + 0.2 + 0.3 + 0.1) * 0.5).abs() < 1e-15);
+        assert!((f(Mutant::SpecularMapOnDiffuse) - (0.1 + 0.25 * 0.25 + 0.1)).abs() < 1e-15);
+        assert_eq!(read_maps(Some([0.1, 0.2, 0.3, 1.0]), Some(0.25), one(Mutant::DiffuseMapBgr)), (Some([0.3, 0.2, 0.1, 1.0]), Some(0.25)));
+        assert_eq!(read_maps(None, Some(0.25), one(Mutant::SpecularMapInverted)), (None, Some(0.75)), "only a map that is there is read inverted");
+        // Flat: the last vertex's normal, the average, the reversed cross product.
+        let v = [V::new(0.0, 0.0, -2.0), V::new(1.0, 0.0, -2.0), V::new(0.0, 1.0, -2.0)];
+        let nv = [V::new(1.0, 0.0, 0.0), V::new(0.0, 1.0, 0.0), V::new(0.0, 0.0, 2.0)];
+        assert_eq!(flat_inputs(v, nv, one(Mutant::FlatLastVertexNormal)).1, V::new(0.0, 0.0, 1.0));
+        assert_eq!(flat_inputs(v, nv, one(Mutant::FlatNormalReversed)).1, V::new(0.0, 0.0, -1.0));
+        assert_eq!(flat_inputs(v, nv, one(Mutant::FlatLastVertexPosition)).0, v[2]);
+        let avg = flat_inputs(v, nv, one(Mutant::FlatAveragedNormal)).1;
+        assert!((avg - safe_normalize(V::new(1.0, 1.0, 2.0))).dot(V::splat(1.0)).abs() < 1e-12);
+    }
 }

@@ -27,10 +27,18 @@ pub fn alpha_threshold(threshold: f64, m: Mutants) -> Option<f64> {
 /// stored, or by 1.2 times the thickness (the contract: `Mesh::inflated`).
 pub fn inflated(mesh: &Mesh, thickness: f32, m: Mutants) -> Mesh {
     let thickness = if m.has(HaloThickness012) { 1.2 * thickness } else { thickness };
+    let mut out = mesh.clone();
+    if m.has(HaloScaledNotInflated) {
+        for p in out.positions.iter_mut() {
+            for c in p.iter_mut() {
+                *c *= 1.0 + thickness;
+            }
+        }
+        return out;
+    }
     if !m.has(HaloNormalUnnormalized) {
         return mesh.inflated(thickness);
     }
-    let mut out = mesh.clone();
     for (p, n) in out.positions.iter_mut().zip(&mesh.normals) {
         for k in 0..3 {
             p[k] += n[k] * thickness;

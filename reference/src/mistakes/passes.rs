@@ -5,7 +5,7 @@ use scene::mutants::Mutant::*;
 use scene::mutants::Mutants;
 
 /// The mistakes of pass logic, as the passes read them.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PassMistakes {
     /// Enemies' halos with depth test always (`enemy-depth-always`).
     pub enemy_halo_always: bool,
@@ -21,10 +21,29 @@ pub struct PassMistakes {
     pub glass_writes_depth: bool,
     /// Glass back faces culled (`glass-culls-back`).
     pub glass_culls_back: bool,
-    /// Glass blended additively (`glass-blend-additive`).
-    pub glass_additive: bool,
     /// Glass drawn before the opaque objects (`glass-before-opaque`).
     pub glass_first: bool,
+    /// Glass drawn between the plain objects and the halo objects (`glass-before-halo-objects`).
+    pub glass_before_halo_objects: bool,
+    /// Glass with depth test always (`glass-depth-always`).
+    pub glass_depth_always: bool,
+    /// How the glass blends (`scene::mutants::Mutants::glass_blend`).
+    pub glass_blend: scene::mutants::GlassBlend,
+    /// Halos drawn where their bit is set (`halo-stencil-inverted`).
+    pub halo_stencil_inverted: bool,
+    /// Halos compare with reference 1 (`halo-stencil-reference-1`).
+    pub halo_reference_one: bool,
+    /// Halo objects write no stencil (`halo-objects-write-mask-0`).
+    pub objects_write_nothing: bool,
+    /// Halo objects keep the stencil where they pass (`halo-objects-pass-keep`).
+    pub objects_pass_keep: bool,
+}
+
+impl Default for PassMistakes {
+    /// The contract's pass logic.
+    fn default() -> Self {
+        PassMistakes::of(Mutants::NONE)
+    }
 }
 
 impl PassMistakes {
@@ -38,8 +57,14 @@ impl PassMistakes {
             halos_before_glass: m.has(HalosBeforeGlass),
             glass_writes_depth: m.has(GlassWritesDepth),
             glass_culls_back: m.has(GlassCullsBack),
-            glass_additive: m.has(GlassBlendAdditive),
             glass_first: m.has(GlassBeforeOpaque),
+            glass_before_halo_objects: m.has(GlassBeforeHaloObjects),
+            glass_depth_always: m.has(GlassDepthAlways),
+            glass_blend: m.glass_blend(),
+            halo_stencil_inverted: m.has(HaloStencilInverted),
+            halo_reference_one: m.has(HaloStencilReference1),
+            objects_write_nothing: m.has(HaloObjectsWriteMask0),
+            objects_pass_keep: m.has(HaloObjectsPassKeep),
         }
     }
 
@@ -63,7 +88,20 @@ impl PassMistakes {
 
     /// Whether a halo object sets its bit where it is hidden (replace on depth failure).
     pub fn marks_hidden(&self, ally: bool) -> bool {
-        ally && !self.ally_keeps_on_depth_fail
+        ally && !self.ally_keeps_on_depth_fail && !self.objects_write_nothing
+    }
+
+    /// Whether a halo object sets its bit where it is drawn (replace where both tests pass).
+    pub fn marks_drawn(&self) -> bool {
+        !self.objects_pass_keep && !self.objects_write_nothing
+    }
+
+    /// Whether a halo of stencil bit `bit` passes its stencil test on the stencil `bits`: the
+    /// contract's `(bits & 1 << bit) == (0 & 1 << bit)`, the reference 1, or not-equal.
+    pub fn halo_stencil_passes(&self, bits: u8, bit: u32) -> bool {
+        let mask = 1u32 << bit;
+        let reference = if self.halo_reference_one { 1 } else { 0 };
+        ((bits as u32 & mask) == (reference & mask)) != self.halo_stencil_inverted
     }
 }
 
@@ -87,6 +125,6 @@ mod tests {
         assert!(!PassMistakes::of(one(Mutant::AllyNoWriteOnDepthFail)).marks_hidden(true));
         assert_eq!(PassMistakes::of(one(Mutant::OneStencilBit)).bit(3), 0);
         let both = PassMistakes::of(Mutants::of(&[Mutant::GlassWritesDepth, Mutant::GlassBlendAdditive]));
-        assert!(both.glass_writes_depth && both.glass_additive && !both.glass_first);
+        assert!(both.glass_writes_depth && both.glass_blend == scene::mutants::GlassBlend::Additive && !both.glass_first);
     }
 }

@@ -34,12 +34,16 @@ pub(crate) fn pass(t: &Tracer, surfaces: &Surfaces, pk: &Packet, ds: &mut DepthS
     let mut valid = [0i32; PACKET];
     let mut tfar = [0f32; PACKET];
     let mut ng = 0;
+    // Depth test always: every glass surface in the frustum, whatever is in front of it.
+    let depth_of = |lane: usize| if mistakes.glass_depth_always { f64::INFINITY } else { ds.depth[lane] };
     for lane in 0..PACKET {
-        // Drawn first, glass is overwritten wherever passes 1–2 draw anything.
-        let overwritten = mistakes.glass_first && ds.depth[lane].is_finite();
-        if pk.valid[lane] != 0 && ds.depth[lane] > near && !overwritten {
+        // Drawn first, glass is overwritten wherever passes 1–2 draw anything; drawn before the
+        // halo objects, wherever one of them is the nearest (they test against pass 1 alone).
+        let overwritten = (mistakes.glass_first && ds.depth[lane].is_finite())
+            || (mistakes.glass_before_halo_objects && ds.owner[lane].is_some_and(|h| t.effects.halos.iter().any(|e| e.object == h.g.object)));
+        if pk.valid[lane] != 0 && depth_of(lane) > near && !overwritten {
             valid[lane] = -1;
-            tfar[lane] = f32_up(ds.depth[lane].min(far));
+            tfar[lane] = f32_up(depth_of(lane).min(far));
             ng += 1;
         }
     }
@@ -60,7 +64,7 @@ pub(crate) fn pass(t: &Tracer, surfaces: &Surfaces, pk: &Packet, ds: &mut DepthS
         let gi = gs.geom(c.geom);
         let tri = gi.triangles[c.prim as usize] as usize;
         let Some((t, b)) = gi.geometry.intersect(tri, rays.view_dirs[lane]) else { continue };
-        if t >= near && t <= far && t < ds.depth[lane] {
+        if t >= near && t <= far && t < depth_of(lane) {
             scratch.per_lane[lane].push(GlassHit { geom: c.geom, tri: tri as u32, vertices: gi.geometry.indices[tri], t, b });
         }
     }
@@ -93,7 +97,7 @@ pub(crate) fn pass(t: &Tracer, surfaces: &Surfaces, pk: &Packet, ds: &mut DepthS
                 }
             };
             if let Some((rgb, a)) = color {
-                s.color = if mistakes.glass_additive { s.color.blend_additive(rgb, a) } else { s.color.blend(rgb, a) };
+                s.color = s.color.blend_with(rgb, a, mistakes.glass_blend);
                 s.glass_last = (gi.object + 1).min(255) as u8;
                 if mistakes.glass_writes_depth {
                     ds.depth[lane] = gh.t;

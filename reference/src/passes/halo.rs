@@ -84,7 +84,7 @@ pub(crate) fn rings(t: &Tracer, pk: &Packet, ds: &DepthStencil, st: &mut BandSta
         let mut tfar = [t.far; PACKET];
         let mut nc = 0;
         for lane in 0..PACKET {
-            if pk.valid[lane] == 0 || ds.stencil[lane] & (1 << bit) != 0 {
+            if pk.valid[lane] == 0 || !mistakes.halo_stencil_passes(ds.stencil[lane], bit) {
                 continue;
             }
             if mistakes.halo_depth_tested(he.ally) {
@@ -128,7 +128,7 @@ pub fn stencil_bits_with(halos: &[HaloEffect], t_pass1: f64, t_halo: &[f64], m: 
     let mut depth = t_pass1;
     for (h, &t) in halos.iter().zip(t_halo) {
         if t.is_finite() {
-            if m.marks_hidden(h.ally) || t < depth {
+            if if t < depth { m.marks_drawn() } else { m.marks_hidden(h.ally) } {
                 bits |= 1 << m.bit(h.bit);
             }
             depth = depth.min(t);
@@ -146,7 +146,7 @@ pub fn halo_drawn(halo: &HaloEffect, bits: u8, depth: f64, t_inflated: f64) -> b
 /// [`halo_drawn`] with the catalogue's mistakes of pass logic `m` (one bit for all, the depth
 /// test of the ally's or the enemies' halos changed).
 pub fn halo_drawn_with(halo: &HaloEffect, bits: u8, depth: f64, t_inflated: f64, m: &PassMistakes) -> bool {
-    bits & (1 << m.bit(halo.bit)) == 0 && t_inflated.is_finite() && (!m.halo_depth_tested(halo.ally) || t_inflated < depth)
+    m.halo_stencil_passes(bits, m.bit(halo.bit)) && t_inflated.is_finite() && (!m.halo_depth_tested(halo.ally) || t_inflated < depth)
 }
 
 #[cfg(test)]
