@@ -20,8 +20,10 @@
 //! - **explained**: a hypothesis with mistakes passes (the fewest mistakes that do), exit 0;
 //! - **not explained**: nothing passes (the closest by FLIP is shown), exit 1.
 //!
-//! The search: the contract and every single entry; when none passes, pairs of the closest
-//! single with every other one. Hypotheses whose frames agree (FLIP within [`TIE`] and the same
+//! The search: the contract and every single entry; when none passes, a beam search over
+//! combinations of up to [`MAX_ENTRIES`] entries ([`grow`]: the [`BEAM`] closest sets of each
+//! size grow by one entry, pruned by the regions each entry changes and by the choices a build
+//! makes once), until a set passes. Hypotheses whose frames agree (FLIP within [`TIE`] and the same
 //! verdict) are folded into one row: the frame cannot tell them apart.
 //!
 //! The regions are the contract's (its mask frame for both sides), so a frame from any program
@@ -142,6 +144,10 @@ pub struct Hypothesis {
     pub fits: Vec<FitValue>,
     /// Seconds to render and compare it.
     pub seconds: f64,
+    /// It passes, but it leaves out an entry the frame shows: the same set with one more entry
+    /// also passes and brings more pixels within one step, losing none ([`grow`]). It ranks
+    /// after the passing sets that are complete.
+    pub incomplete: bool,
 }
 
 impl Hypothesis {
@@ -227,7 +233,7 @@ pub struct Explanation {
     /// The others that explain the frame as well as the closest one (FLIP mean within
     /// [`TIE`], the same verdict): entries this frame cannot tell apart.
     pub tied: Vec<String>,
-    /// Whether pairs were tried (no single hypothesis passed).
+    /// Whether combinations were tried (no single hypothesis passed): the beam search.
     pub pairs_tried: bool,
     /// Every hypothesis tried, best first (the contract among them, as `contract`).
     pub hypotheses: Vec<Hypothesis>,
@@ -581,23 +587,12 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     let mut hypotheses = vec![contract_row];
     hypotheses.extend(score_all(&judge, rendered?));
     rank(&mut hypotheses);
-    // No single hypothesis passes: the closest one with each other one.
+    // No single hypothesis passes: a beam search over sets of entries ([`grow`]).
     let pairs_tried = !hypotheses[0].passes && !singles.is_empty();
     if pairs_tried {
-        let first = hypotheses.iter().find(|h| h.members().len() == 1).map(|h| h.members()[0]).expect("singles were tried");
-        let pairs: Vec<Vec<Mutant>> = singles
-            .iter()
-            .filter(|&&m| m != first)
-            .map(|&m| {
-                let mut pair = vec![first, m];
-                pair.sort_by_key(|&m| m as usize);
-                pair
-            })
-            .collect();
-        let n = pairs.len();
-        hypotheses.extend(score_all(&judge, render_all(scene, &kept, pairs, opts.progress, total, total + n)?));
-        rank(&mut hypotheses);
+        grow(scene, &kept, &judge, &mut hypotheses, opts.progress, total)?;
     }
+    complete(scene, &kept, &judge, &mut hypotheses, opts.progress, total)?;
     let (fits, fits_searched) = if opts.fits { fit_numbers(frame, &ignored, scene, msaa, &kept, &judge, &mut hypotheses, opts.progress, total)? } else { (vec![], vec![]) };
     let contract_fm = hypotheses.iter().find(|h| h.size() == 0).map_or(0.0, |h| h.flip_mean);
     for h in &mut hypotheses {
@@ -638,6 +633,182 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     }
     Ok(e)
 }
+
+/// The most entries (mistakes and variants) a hypothesis of the search holds: builds carry two
+/// to four mistakes, and a variant or two beside them.
+pub const MAX_ENTRIES: usize = 5;
+
+/// The beam's width: how many sets of each size the search grows by one entry.
+pub const BEAM: usize = 6;
+
+/// The regions a hypothesis fails in (from its failures, "… (lit)"); `None` where it fails on
+/// the whole frame or its interior, which any entry may mend.
+fn failing_regions(h: &Hypothesis) -> Option<Vec<&str>> {
+    let mut out = vec![];
+    for f in &h.failures {
+        let region = f.rsplit_once(" (").map_or("all", |(_, r)| r.trim_end_matches(')'));
+        if region == "all" || region == "interior" {
+            return None;
+        }
+        out.push(region);
+    }
+    Some(out)
+}
+
+/// The beam search over combinations of the catalogue's entries, when no single one explains
+/// the frame: the [`BEAM`] closest sets of each size grow by one more entry, up to
+/// [`MAX_ENTRIES`], until a set passes the gate. An entry joins a set only where it can help:
+/// alone, it brought some region closer to the frame than the contract did, and that region
+/// still fails with the set (pruned by the regions each changes); never two answers to one
+/// choice (`Mutant::combines_with`); a set is kept to grow only where it improves on the set it
+/// grew from. Every set tried is added to `hypotheses`, ranked again.
+fn grow(
+    scene: &Scene,
+    kept: &reference::Contract,
+    judge: &Judge,
+    hypotheses: &mut Vec<Hypothesis>,
+    progress: &mut dyn FnMut(usize, usize, &str),
+    total: usize,
+) -> Result<(), ExplainError> {
+    use std::collections::HashSet;
+    let helps = helping(hypotheses);
+    let mut beam: Vec<Hypothesis> = {
+        let mut singles: Vec<Hypothesis> = hypotheses.iter().filter(|h| h.size() == 1 && h.fits.is_empty() && helps.iter().any(|(m, _)| h.members() == [*m])).cloned().collect();
+        singles.sort_by(|a, b| a.flip_mean.total_cmp(&b.flip_mean));
+        singles.truncate(BEAM);
+        singles
+    };
+    let mut seen: HashSet<Mutants> = hypotheses.iter().map(|h| Mutants::of(&h.members())).collect();
+    let mut done = total;
+    for _size in 2..=MAX_ENTRIES {
+        let mut sets: Vec<(Vec<Mutant>, f64)> = vec![];
+        for parent in &beam {
+            let members = parent.members();
+            let failing = failing_regions(parent);
+            for (m, better) in &helps {
+                if !members.iter().all(|&p| p.combines_with(*m)) {
+                    continue;
+                }
+                if let Some(f) = &failing {
+                    if !better.iter().any(|r| f.contains(r)) {
+                        continue;
+                    }
+                }
+                let mut set = members.clone();
+                set.push(*m);
+                set.sort_by_key(|&m| m as usize);
+                if seen.insert(Mutants::of(&set)) {
+                    sets.push((set, parent.flip_mean));
+                }
+            }
+        }
+        if sets.is_empty() {
+            break;
+        }
+        let parents: Vec<f64> = sets.iter().map(|s| s.1).collect();
+        let n = sets.len();
+        let scored = score_all(judge, render_all(scene, kept, sets.into_iter().map(|s| s.0).collect(), progress, done, done + n)?);
+        done += n;
+        let passes = scored.iter().any(|h| h.passes);
+        let mut next: Vec<Hypothesis> = scored.iter().zip(&parents).filter(|(h, &p)| h.flip_mean < p - TIE).map(|(h, _)| h.clone()).collect();
+        hypotheses.extend(scored);
+        if passes {
+            break;
+        }
+        next.sort_by(|a, b| a.flip_mean.total_cmp(&b.flip_mean));
+        next.truncate(BEAM);
+        beam = next;
+        if beam.is_empty() {
+            break;
+        }
+    }
+    rank(hypotheses);
+    Ok(())
+}
+
+/// Each single entry that brings some region closer to the frame than the contract does, with
+/// those regions.
+fn helping(hypotheses: &[Hypothesis]) -> Vec<(Mutant, Vec<&'static str>)> {
+    let contract = hypotheses.iter().find(|h| h.size() == 0).expect("the contract was scored");
+    let region_flip = |h: &Hypothesis, r: &str| h.regions.iter().find(|x| x.region == r).map(|x| x.flip_mean);
+    hypotheses
+        .iter()
+        .filter(|h| h.size() == 1 && h.fits.is_empty())
+        .map(|h| {
+            let better = h.regions.iter().filter(|r| region_flip(contract, r.region).is_some_and(|c| r.flip_mean < c - TIE)).map(|r| r.region).collect();
+            (h.members()[0], better)
+        })
+        .filter(|(_, better): &(Mutant, Vec<&str>)| !better.is_empty())
+        .collect()
+}
+
+/// A set that passes may still leave out an entry the frame shows, where the gate's bounds are
+/// wide enough to pass without it: the best passing set grows by each entry that helps, and one
+/// that passes and brings at least [`MORE_WITHIN`] more pixels within one step (losing none in
+/// any region) supersedes it (marked [`Hypothesis::incomplete`]), until none does.
+fn complete(
+    scene: &Scene,
+    kept: &reference::Contract,
+    judge: &Judge,
+    hypotheses: &mut Vec<Hypothesis>,
+    progress: &mut dyn FnMut(usize, usize, &str),
+    total: usize,
+) -> Result<(), ExplainError> {
+    rank(hypotheses);
+    let helps = helping(hypotheses);
+    let mut done = total;
+    while hypotheses[0].passes && hypotheses[0].fits.is_empty() && hypotheses[0].size() < MAX_ENTRIES {
+        let best = hypotheses[0].clone();
+        let members = best.members();
+        let sets: Vec<Vec<Mutant>> = helps
+            .iter()
+            .filter(|(m, _)| members.iter().all(|&p| p.combines_with(*m)))
+            .map(|(m, _)| {
+                let mut set = members.clone();
+                set.push(*m);
+                set.sort_by_key(|&m| m as usize);
+                set
+            })
+            .collect();
+        let new: Vec<Vec<Mutant>> = sets.into_iter().filter(|set| !hypotheses.iter().any(|h| h.fits.is_empty() && h.members() == *set)).collect();
+        let n = new.len();
+        let scored = score_all(judge, render_all(scene, kept, new, progress, done, done + n)?);
+        done += n;
+        hypotheses.extend(scored);
+        let within = |h: &Hypothesis, r: &str| h.regions.iter().find(|x| x.region == r).map_or(0.0, |x| x.within_tolerance * x.pixels as f64);
+        let gained = |h: &Hypothesis| {
+            let loses = best.regions.iter().any(|r| within(h, r.region) < within(&best, r.region) - MORE_WITHIN_LOSS);
+            if loses || !h.passes || h.incomplete { 0.0 } else { within(h, "all") - within(&best, "all") }
+        };
+        let better = hypotheses
+            .iter()
+            .filter(|h| h.fits.is_empty() && h.size() == members.len() + 1 && members.iter().all(|m| h.members().contains(m)))
+            .map(|h| (gained(h), Mutants::of(&h.members())))
+            .filter(|(g, _)| *g >= MORE_WITHIN)
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, m)| m);
+        let Some(better) = better else { break };
+        let best_set = Mutants::of(&members);
+        for h in hypotheses.iter_mut() {
+            if Mutants::of(&h.members()) == best_set && h.fits.is_empty() {
+                h.incomplete = true;
+            }
+        }
+        rank(hypotheses);
+        if Mutants::of(&hypotheses[0].members()) != better {
+            break;
+        }
+    }
+    Ok(())
+}
+
+/// The pixels a set with one more entry must bring within one step (on the whole frame) to
+/// supersede a passing set: the frame shows that entry ([`grow`]).
+pub const MORE_WITHIN: f64 = 8.0;
+
+/// The pixels a region may lose within one step when a set grows and still count as losing
+/// none (the rounding of two renders' edges).
+const MORE_WITHIN_LOSS: f64 = 2.0;
 
 /// Renders hypothesis `h` at full size: from the kept contract, or afresh where a fitted
 /// number moves the frame (a light, the camera).
@@ -755,6 +926,7 @@ fn hypothesis(set: Vec<Mutant>, regions: Vec<RegionScore>, failures: Vec<String>
         regions,
         fits: vec![],
         seconds,
+        incomplete: false,
     }
 }
 
@@ -765,7 +937,7 @@ fn hypothesis(set: Vec<Mutant>, regions: Vec<RegionScore>, failures: Vec<String>
 /// fewest entries (the contract before an entry that changes nothing in this frame).
 fn rank(h: &mut [Hypothesis]) {
     let mae = |h: &Hypothesis| h.regions.first().map_or(0.0, |r| r.mean_abs);
-    let group = |h: &Hypothesis| if h.passes { (0, h.faults()) } else { (1, 0) };
+    let group = |h: &Hypothesis| if h.passes && !h.incomplete { (0, h.faults()) } else if h.passes { (1, 0) } else { (2, 0) };
     h.sort_by(|a, b| group(a).cmp(&group(b)).then(a.flip_mean.total_cmp(&b.flip_mean)).then(mae(a).total_cmp(&mae(b))).then(a.size().cmp(&b.size())));
     // Within the best group, the fewest entries among those tied with its best.
     let g = group(&h[0]);
