@@ -67,7 +67,10 @@ fn assert_explained_by(scene: &scene::Scene, m: Mutant) {
     let (contract, best) = (region(e.contract()), region(&e.hypotheses[0]));
     assert!(contract > 2.0 * best, "{m}: in {}, the contract (FLIP {contract}) against the closest ({best})", m.effect().region());
     assert!(e.hypotheses[0].gain > 0.0);
-    assert!(!e.pairs_tried && e.hypotheses.len() > 5 && e.hypotheses.iter().all(|h| h.members().len() <= 1), "singles only when one explains the frame");
+    // Singles only when one explains the frame, and the check that it is complete: pairs of it
+    // with each entry that helped, none of which brings more pixels within one step.
+    assert!(!e.pairs_tried && e.hypotheses.len() > 5, "singles only when one explains the frame");
+    assert!(e.hypotheses.iter().all(|h| h.members().len() <= 1 || (h.members().len() == 2 && h.members().contains(&m))), "{m}: only pairs with it: {names:?}");
 }
 
 #[test]
@@ -146,13 +149,14 @@ fn a_4x_msaa_frame_is_compared_edge_for_edge() {
 
 #[test]
 fn explained_means_the_gate_passes() {
-    // Highlights in the lights' diffuse colour instead of their specular one: no entry of the
-    // catalogue, and a frame every hypothesis's reference fails in the highlights region. The
-    // frame is not explained, whatever hypothesis comes closest by FLIP.
+    // Highlights in the lights' ambient colour instead of their specular one: no entry of the
+    // catalogue (which holds the diffuse colour's confusion, `light-specular-is-diffuse`), and a
+    // frame every hypothesis's reference fails in the highlights region. The frame is not
+    // explained, whatever hypothesis comes closest by FLIP.
     let s = scene("lighting.toml", Some(Shading::Phong));
     let mut wrong = s.clone();
     for l in &mut wrong.lighting.as_mut().unwrap().lights {
-        l.specular = l.diffuse;
+        l.specular = l.ambient;
     }
     let e = explain_drawn(&s, &draw(&wrong, None, 1), 1);
     assert_eq!(e.verdict, Verdict::NotExplained, "{}", e.table());
