@@ -39,13 +39,16 @@ fn singles() -> Vec<Mutants> {
     Mutant::ALL.iter().map(|&m| Mutants::NONE.with(m)).collect()
 }
 
-/// Every pair of the entries that can change `scene`.
+/// Every pair of the entries that can change `scene` and can be in one build (not two answers
+/// to one choice: `Mutant::combines_with`).
 fn pairs(scene: &Scene) -> Vec<Mutants> {
     let e: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|m| m.applies_to(scene)).collect();
     let mut v = vec![];
     for (i, &a) in e.iter().enumerate() {
         for &b in &e[i + 1..] {
-            v.push(Mutants::NONE.with(a).with(b));
+            if a.combines_with(b) {
+                v.push(Mutants::NONE.with(a).with(b));
+            }
         }
     }
     v
