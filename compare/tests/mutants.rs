@@ -116,6 +116,27 @@ fn mutants_cli_records_catches_and_exits() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// Where the realtime renderer's frame of `s` (case `id`) with `set` injected and the
+/// reference's with the same entries differ by the gate's colour bounds for the case: the
+/// failures (empty: they conform). The masks' bounds (halo IoU, object ids) are left out: they
+/// encode what each renderer records of a halo's bit, which `one-stencil-bit` and the halo
+/// meshes change in each its own way, and explain never reads them (a screenshot has none).
+fn conformance(realtime: &mut Realtime, reference: &mut compare::backends::Reference, id: &str, s: &scene::Scene, set: realtime::Mutants) -> Vec<String> {
+    use compare::report::compare_rendered;
+    let thresholds = compare::explain::bundled_thresholds();
+    realtime.inject = set;
+    reference.settings.mistakes = set;
+    let test = realtime.render(s, scene::View::Color).unwrap();
+    let r = reference.render(s, scene::View::Color).unwrap();
+    let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None).unwrap();
+    let scene_name = id.rsplit_once('/').map_or(id, |(scene, _)| scene);
+    compare::gate::check(&thresholds.bounds(scene_name, id), &c.comparison)
+        .into_iter()
+        .filter(|f| !f.message.starts_with("halo_iou") && !f.message.starts_with("object"))
+        .map(|f| f.message)
+        .collect()
+}
+
 /// Each entry of the catalogue, alone, drawn by the realtime renderer (`--inject`) and by the
 /// reference (its alternative evaluation): the two frames conform, by the gate's bounds for the
 /// case, on the first quick case it applies to — so an entry means the same mistake in both
@@ -123,10 +144,8 @@ fn mutants_cli_records_catches_and_exits() {
 /// measures the same over all 18 lighting modes and with MSAA.)
 #[test]
 fn both_renderers_draw_every_entry_alike() {
-    use compare::report::compare_rendered;
     let mut realtime = Realtime::new().unwrap();
     let mut reference = compare::backends::Reference { settings: reference::Settings::default() };
-    let thresholds = compare::explain::bundled_thresholds();
     let scenes = quick_scenes();
     let mut differ = vec![];
     let mut untried = vec![];
@@ -135,21 +154,71 @@ fn both_renderers_draw_every_entry_alike() {
             untried.push(m.name());
             continue;
         };
-        realtime.inject = m.into();
-        reference.settings.mistakes = m.into();
-        let test = realtime.render(s, scene::View::Color).unwrap();
-        let r = reference.render(s, scene::View::Color).unwrap();
-        let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None).unwrap();
-        let scene_name = id.split('/').take(id.split('/').count() - 1).collect::<Vec<_>>().join("/");
-        // The colour's bounds: the masks' (halo IoU, object ids) encode what each renderer
-        // records of a halo's bit, which `one-stencil-bit` and the halo meshes change in
-        // each its own way, and explain never reads them (a screenshot has none).
-        let failures: Vec<_> =
-            compare::gate::check(&thresholds.bounds(&scene_name, id), &c.comparison).into_iter().filter(|f| !f.message.starts_with("halo_iou") && !f.message.starts_with("object")).collect();
+        let failures = conformance(&mut realtime, &mut reference, id, s, m.into());
         if !failures.is_empty() {
-            differ.push(format!("{m} on {id}: {}", failures.iter().map(|f| f.message.as_str()).collect::<Vec<_>>().join("; ")));
+            differ.push(format!("{m} on {id}: {}", failures.join("; ")));
         }
     }
     assert!(untried.is_empty(), "entries no quick case calls for: {untried:?}");
     assert!(differ.is_empty(), "entries the two renderers draw differently:\n{}", differ.join("\n"));
+}
+
+/// Where the two renderers' frames of a set differ by rounding alone, at the gate's bound: the
+/// mistake's arithmetic amplifies the GPU's f32 against the reference's f64 (a quick case, the
+/// entries that do it together, why). Measured 2026-12-21; not a difference of meaning.
+const ROUNDING: &[(&str, &[&str], &str)] = &[
+    // (L + O)·N up to 2, raised to the shininess: highlights FLIP 0.0154 against its bound 0.015.
+    ("hard/emission-maps/flat-blinn-opengl", &["blinn-half-unnormalized"], "an unnormalized half vector raised to the shininess"),
+    // Ambient × 10 (the lights' diffuse colours) times the specular map: flat faces at the
+    // 8-bit boundary, 0.3 % of the interior two steps off.
+    ("hard/emission-maps/flat-blinn-opengl", &["light-ambient-is-diffuse", "specular-map-on-diffuse"], "bright flat faces at a rounding boundary"),
+    // src·(1 − α) + dst·α: one step over the wall seen from behind (glass FLIP 0.019 / 0.015).
+    ("hard/glass-behind/default", &["glass-blend-factors-swapped"], "the blend's rounding over the glass"),
+];
+
+/// Combinations, as builds carry them: on each quick case, sets of three entries that apply
+/// and can be in one build (`Mutant::combines_with`), drawn alike by both renderers (the order
+/// in which each applies its changes is the same), but for [`ROUNDING`].
+/// `VERITY_SETS="case:a+b+c;…"` checks the sets given instead.
+#[test]
+fn both_renderers_draw_combinations_alike() {
+    let mut realtime = Realtime::new().unwrap();
+    let mut reference = compare::backends::Reference { settings: reference::Settings::default() };
+    let scenes = quick_scenes();
+    let mut plans: Vec<(usize, Vec<Mutant>)> = vec![];
+    if let Ok(given) = std::env::var("VERITY_SETS") {
+        for item in given.split(';').filter(|i| !i.is_empty()) {
+            let (case, set) = item.split_once(':').expect("case:a+b");
+            let k = scenes.iter().position(|(id, _)| id == case).unwrap_or_else(|| panic!("{case} is not a quick case"));
+            plans.push((k, set.split('+').map(|n| Mutant::by_name(n).unwrap_or_else(|| panic!("{n}"))).collect()));
+        }
+    } else {
+        // Each entry once in some set of three per case (a deterministic walk of the catalogue).
+        for (k, (_, s)) in scenes.iter().enumerate() {
+            let e: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|m| m.applies_to(s)).collect();
+            let mut left = e.clone();
+            while let Some(a) = left.pop() {
+                let mut set = vec![a];
+                for &b in left.iter().rev().chain(e.iter()) {
+                    if set.len() < 3 && set.iter().all(|&x| x.combines_with(b)) {
+                        set.push(b);
+                    }
+                }
+                left.retain(|m| !set.contains(m));
+                plans.push((k, set));
+            }
+        }
+    }
+    let mut differ = vec![];
+    for (k, set) in &plans {
+        let (id, s) = &scenes[*k];
+        if ROUNDING.iter().any(|(case, entries, _)| case == id && entries.iter().all(|e| set.iter().any(|m| m.name() == *e))) {
+            continue;
+        }
+        let failures = conformance(&mut realtime, &mut reference, id, s, realtime::Mutants::of(set));
+        if !failures.is_empty() {
+            differ.push(format!("{} on {id}: {}", realtime::Mutants::of(set), failures.join("; ")));
+        }
+    }
+    assert!(differ.is_empty(), "{} of {} combinations the two renderers draw differently:\n{}", differ.len(), plans.len(), differ.join("\n"));
 }

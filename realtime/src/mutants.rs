@@ -112,7 +112,7 @@ impl Inject for Mutant {
             // The plan's state, draw order, or the pipeline it binds.
             EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail | GlassWritesDepth | GlassCullsBack
             | GlassBlendAdditive | GlassBeforeOpaque | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | HaloStencilInverted
-            | HaloStencilReference1 | HaloObjectsWriteMask0 | HaloObjectsPassKeep | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied
+            | HaloStencilReference1 | HaloObjectsWriteMask0 | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied
             | GlassBlendFactorsSwapped | GlassBlendOff | GlassBeforeHaloObjects => State,
         }
     }
@@ -139,7 +139,6 @@ pub fn change_state(m: Mutant, role: DrawRole, s: &mut StatePlan) {
         (AllyDepthLess, DrawRole::Halo { ally: true, .. }) => s.depth_compare = Compare::Less,
         (AllyNoWriteOnDepthFail, DrawRole::HaloObject { ally: true, .. }) => stencil(s, &|st| st.depth_fail_op = StencilOp::Keep),
         (HaloObjectsWriteMask0, DrawRole::HaloObject { .. }) => stencil(s, &|st| st.write_mask = 0),
-        (HaloObjectsPassKeep, DrawRole::HaloObject { .. }) => stencil(s, &|st| st.pass_op = StencilOp::Keep),
         (HaloStencilInverted, DrawRole::Halo { .. }) => stencil(s, &|st| st.compare = Compare::NotEqual),
         (HaloStencilReference1, DrawRole::Halo { .. }) => stencil(s, &|st| st.reference = 1),
         (GlassWritesDepth, DrawRole::Glass) => s.depth_write = true,

@@ -316,8 +316,6 @@ catalogue! {
         "the halos' stencil reference 1 instead of 0: the halo of bit 0 drawn only over its object";
     HaloObjectsWriteMask0 = "halo-objects-write-mask-0", Mistake, Halos, "E3 (each halo object writes its bit)",
         "the halo objects drawn with a stencil write mask of 0 (left from another pass): no bit set, each halo covers its object";
-    HaloObjectsPassKeep = "halo-objects-pass-keep", Mistake, Halos, "E3, E5 (replace where the object is drawn)",
-        "the halo objects' stencil pass operation keep instead of replace: only the ally's hidden parts are marked";
     GlassDepthAlways = "glass-depth-always", Mistake, Glass, "E10 (glass depth-tested against what is drawn)",
         "the glass drawn with depth test always: it covers the objects in front of it";
     GlassCullsFront = "glass-culls-front", Mistake, Glass, "E12 (the wall visible from both sides)",
@@ -382,7 +380,7 @@ impl Mutant {
             SpotAxisWorldSpace | SpotAppliedTwice | SpotCutoffInRadians | SpotOpeningHalved | SpotModelsSwapped => spot,
             BlinnHalfLMinusO => lit.is_some_and(|l| l.blinn),
             ReflectLNotNegated => lit.is_some_and(|l| !l.blinn),
-            HaloScaledNotInflated | HaloStencilInverted | HaloStencilReference1 | HaloObjectsWriteMask0 | HaloObjectsPassKeep => !e.halos.is_empty(),
+            HaloScaledNotInflated | HaloStencilInverted | HaloStencilReference1 | HaloObjectsWriteMask0 => !e.halos.is_empty(),
             NoLightAmbient | NoDiffuse | NoSpecular | DiffuseTwice | SpecularTwice | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare
             | AttenuationLinear | BlinnPhongSwapped => lit.is_some(),
             EmissionPerLight => lit.is_some() && emission,
@@ -425,7 +423,7 @@ impl Mutant {
             | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => Family::Interpolation,
             MarkersLit | EnemyDepthAlways | AllyDepthLess | OneStencilBit | HaloThickness012 | HalosBeforeGlass | AllyNoWriteOnDepthFail
             | GlassWritesDepth | GlassCullsBack | GlassBlendAdditive | GlassBeforeOpaque | HaloStencilInverted | HaloStencilReference1
-            | HaloObjectsWriteMask0 | HaloObjectsPassKeep | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied | GlassBlendFactorsSwapped
+            | HaloObjectsWriteMask0 | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied | GlassBlendFactorsSwapped
             | GlassBlendOff | GlassBeforeHaloObjects => Family::Passes,
         }
     }
@@ -460,7 +458,7 @@ impl Mutant {
             FlatFirstVertexNormal | FlatLastVertexNormal | FlatAveragedNormal | FlatNormalReversed => "the flat normal",
             FlatVertex0NotCentroid | FlatLastVertexPosition => "the flat position",
             HaloStencilInverted | HaloStencilReference1 => "the halos' stencil test",
-            HaloObjectsWriteMask0 | HaloObjectsPassKeep | AllyNoWriteOnDepthFail => "the halo objects' stencil writes",
+            HaloObjectsWriteMask0 | AllyNoWriteOnDepthFail => "the halo objects' stencil writes",
             GlassBlendAdditive | GlassBlendPremultiplied | GlassBlendFactorsSwapped | GlassBlendOff => "the glass blend",
             HalosBeforeGlass | GlassBeforeOpaque | GlassBeforeHaloObjects => "the glass's place in the order",
             GlassCullsBack | GlassCullsFront => "the glass's culling",

@@ -43,7 +43,7 @@ impl Changes {
             // The glass's own discard reads the threshold too.
             AlphaThreshold05 | NoAlphaDiscard => Changes { alpha: true, glass: true, ..none },
             EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail | HaloStencilInverted | HaloStencilReference1
-            | HaloObjectsWriteMask0 | HaloObjectsPassKeep => Changes { halo_passes: true, ..none },
+            | HaloObjectsWriteMask0 => Changes { halo_passes: true, ..none },
             HaloThickness012 | HaloNormalUnnormalized | HaloScaledNotInflated => Changes { halo_meshes: true, ..none },
             GlassWritesDepth | GlassBlendAdditive | GlassBeforeOpaque | GlassDepthAlways | GlassBlendPremultiplied | GlassBlendFactorsSwapped | GlassBlendOff
             | GlassBeforeHaloObjects => Changes { glass: true, ..none },

@@ -35,8 +35,6 @@ pub struct PassMistakes {
     pub halo_reference_one: bool,
     /// Halo objects write no stencil (`halo-objects-write-mask-0`).
     pub objects_write_nothing: bool,
-    /// Halo objects keep the stencil where they pass (`halo-objects-pass-keep`).
-    pub objects_pass_keep: bool,
 }
 
 impl Default for PassMistakes {
@@ -64,7 +62,6 @@ impl PassMistakes {
             halo_stencil_inverted: m.has(HaloStencilInverted),
             halo_reference_one: m.has(HaloStencilReference1),
             objects_write_nothing: m.has(HaloObjectsWriteMask0),
-            objects_pass_keep: m.has(HaloObjectsPassKeep),
         }
     }
 
@@ -93,7 +90,7 @@ impl PassMistakes {
 
     /// Whether a halo object sets its bit where it is drawn (replace where both tests pass).
     pub fn marks_drawn(&self) -> bool {
-        !self.objects_pass_keep && !self.objects_write_nothing
+        !self.objects_write_nothing
     }
 
     /// Whether a halo of stencil bit `bit` passes its stencil test on the stencil `bits`: the
