@@ -578,21 +578,24 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
             let regions = contract_regions(scene, &contract, &ignored);
             let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone());
             let (scores, failures, contract_flip) = judge.score_as_base(&contract.color.rgba);
-            (judge, hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64()), contract_flip)
+            (judge, hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64()), contract_flip, regions)
         });
         let rendered = render_all(scene, &kept, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total);
         (judging.join().expect("the contract's comparison does not panic"), rendered)
     });
-    let (judge, contract_row, contract_flip) = judged;
+    let (judge, contract_row, contract_flip, regions) = judged;
+    let rendered = rendered?;
+    // What each entry changes of the contract's frame, by region (the search's pruning).
+    let reach = reach_of(&rendered, &contract.color.rgba, &regions);
     let mut hypotheses = vec![contract_row];
-    hypotheses.extend(score_all(&judge, rendered?));
+    hypotheses.extend(score_all(&judge, rendered));
     rank(&mut hypotheses);
     // No single hypothesis passes: a beam search over sets of entries ([`grow`]).
     let pairs_tried = !hypotheses[0].passes && !singles.is_empty();
     if pairs_tried {
-        grow(scene, &kept, &judge, &mut hypotheses, opts.progress, total)?;
+        grow(scene, &kept, &judge, &reach, &mut hypotheses, opts.progress, total)?;
     }
-    complete(scene, &kept, &judge, &mut hypotheses, opts.progress, total)?;
+    complete(scene, &kept, &judge, &reach, &mut hypotheses, opts.progress, total)?;
     let (fits, fits_searched) = if opts.fits { fit_numbers(frame, &ignored, scene, msaa, &kept, &judge, &mut hypotheses, opts.progress, total)? } else { (vec![], vec![]) };
     let contract_fm = hypotheses.iter().find(|h| h.size() == 0).map_or(0.0, |h| h.flip_mean);
     for h in &mut hypotheses {
@@ -639,7 +642,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
 pub const MAX_ENTRIES: usize = 5;
 
 /// The beam's width: how many sets of each size the search grows by one entry.
-pub const BEAM: usize = 6;
+pub const BEAM: usize = 5;
 
 /// The regions a hypothesis fails in (from its failures, "… (lit)"); `None` where it fails on
 /// the whole frame or its interior, which any entry may mend.
@@ -658,26 +661,24 @@ fn failing_regions(h: &Hypothesis) -> Option<Vec<&str>> {
 /// The beam search over combinations of the catalogue's entries, when no single one explains
 /// the frame: the [`BEAM`] closest sets of each size grow by one more entry, up to
 /// [`MAX_ENTRIES`], until a set passes the gate. An entry joins a set only where it can help:
-/// alone, it brought some region closer to the frame than the contract did, and that region
-/// still fails with the set (pruned by the regions each changes); never two answers to one
+/// alone, it changed some region of the frame, and that region still fails with the set
+/// (pruned by the regions each changes); never two answers to one
 /// choice (`Mutant::combines_with`); a set is kept to grow only where it improves on the set it
 /// grew from. Every set tried is added to `hypotheses`, ranked again.
 fn grow(
     scene: &Scene,
     kept: &reference::Contract,
     judge: &Judge,
+    reach: &[(Mutant, Vec<&'static str>)],
     hypotheses: &mut Vec<Hypothesis>,
     progress: &mut dyn FnMut(usize, usize, &str),
     total: usize,
 ) -> Result<(), ExplainError> {
     use std::collections::HashSet;
-    let helps = helping(hypotheses);
-    let mut beam: Vec<Hypothesis> = {
-        let mut singles: Vec<Hypothesis> = hypotheses.iter().filter(|h| h.size() == 1 && h.fits.is_empty() && helps.iter().any(|(m, _)| h.members() == [*m])).cloned().collect();
-        singles.sort_by(|a, b| a.flip_mean.total_cmp(&b.flip_mean));
-        singles.truncate(BEAM);
-        singles
-    };
+    // What each entry changes, alone (an entry that helps together with others may not alone:
+    // a dimmer cone on a frame that is brighter everywhere).
+    let helps = reach;
+    let mut beam: Vec<Hypothesis> = distinct(hypotheses.iter().filter(|h| h.size() == 1 && h.fits.is_empty() && helps.iter().any(|(m, _)| h.members() == [*m])).cloned().collect());
     let mut seen: HashSet<Mutants> = hypotheses.iter().map(|h| Mutants::of(&h.members())).collect();
     let mut done = total;
     for _size in 2..=MAX_ENTRIES {
@@ -685,7 +686,7 @@ fn grow(
         for parent in &beam {
             let members = parent.members();
             let failing = failing_regions(parent);
-            for (m, better) in &helps {
+            for (m, better) in helps {
                 if !members.iter().all(|&p| p.combines_with(*m)) {
                     continue;
                 }
@@ -710,14 +711,12 @@ fn grow(
         let scored = score_all(judge, render_all(scene, kept, sets.into_iter().map(|s| s.0).collect(), progress, done, done + n)?);
         done += n;
         let passes = scored.iter().any(|h| h.passes);
-        let mut next: Vec<Hypothesis> = scored.iter().zip(&parents).filter(|(h, &p)| h.flip_mean < p - TIE).map(|(h, _)| h.clone()).collect();
+        let next: Vec<Hypothesis> = scored.iter().zip(&parents).filter(|(h, &p)| h.flip_mean < p - TIE).map(|(h, _)| h.clone()).collect();
         hypotheses.extend(scored);
         if passes {
             break;
         }
-        next.sort_by(|a, b| a.flip_mean.total_cmp(&b.flip_mean));
-        next.truncate(BEAM);
-        beam = next;
+        beam = distinct(next);
         if beam.is_empty() {
             break;
         }
@@ -726,19 +725,38 @@ fn grow(
     Ok(())
 }
 
-/// Each single entry that brings some region closer to the frame than the contract does, with
-/// those regions.
-fn helping(hypotheses: &[Hypothesis]) -> Vec<(Mutant, Vec<&'static str>)> {
-    let contract = hypotheses.iter().find(|h| h.size() == 0).expect("the contract was scored");
-    let region_flip = |h: &Hypothesis, r: &str| h.regions.iter().find(|x| x.region == r).map(|x| x.flip_mean);
-    hypotheses
-        .iter()
-        .filter(|h| h.size() == 1 && h.fits.is_empty())
-        .map(|h| {
-            let better = h.regions.iter().filter(|r| region_flip(contract, r.region).is_some_and(|c| r.flip_mean < c - TIE)).map(|r| r.region).collect();
-            (h.members()[0], better)
+/// The [`BEAM`] closest of `sets`, one of each frame: of sets whose FLIP means are within
+/// [`TIE`] (an entry that changes nothing the frame shows, added to one set or another), only
+/// the one with the fewest entries, so that the beam holds different frames.
+fn distinct(mut sets: Vec<Hypothesis>) -> Vec<Hypothesis> {
+    sets.sort_by(|a, b| a.flip_mean.total_cmp(&b.flip_mean).then(a.size().cmp(&b.size())));
+    let mut out: Vec<Hypothesis> = vec![];
+    for h in sets {
+        match out.iter().position(|k| (k.flip_mean - h.flip_mean).abs() <= TIE) {
+            Some(i) if h.size() < out[i].size() => out[i] = h,
+            Some(_) => {}
+            None if out.len() < BEAM => out.push(h),
+            None => {}
+        }
+    }
+    out
+}
+
+/// What each single entry of `rendered` changes of the contract's frame `contract` (RGBA):
+/// the regions where some pixel of its frame differs (the entries that change nothing are left
+/// out).
+#[allow(clippy::type_complexity)]
+fn reach_of(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], regions: &[(&'static str, Vec<bool>)]) -> Vec<(Mutant, Vec<&'static str>)> {
+    use rayon::prelude::*;
+    rendered
+        .par_iter()
+        .filter(|(set, _, _)| set.len() == 1)
+        .map(|(set, rgba, _)| {
+            let changed: Vec<bool> = rgba.chunks_exact(4).zip(contract.chunks_exact(4)).map(|(a, b)| a[..3] != b[..3]).collect();
+            let reached = regions.iter().filter(|(_, sel)| sel.iter().zip(&changed).any(|(&s, &c)| s && c)).map(|(name, _)| *name).collect();
+            (set[0], reached)
         })
-        .filter(|(_, better): &(Mutant, Vec<&str>)| !better.is_empty())
+        .filter(|(_, r): &(Mutant, Vec<&str>)| !r.is_empty())
         .collect()
 }
 
@@ -750,12 +768,12 @@ fn complete(
     scene: &Scene,
     kept: &reference::Contract,
     judge: &Judge,
+    helps: &[(Mutant, Vec<&'static str>)],
     hypotheses: &mut Vec<Hypothesis>,
     progress: &mut dyn FnMut(usize, usize, &str),
     total: usize,
 ) -> Result<(), ExplainError> {
     rank(hypotheses);
-    let helps = helping(hypotheses);
     let mut done = total;
     while hypotheses[0].passes && hypotheses[0].fits.is_empty() && hypotheses[0].size() < MAX_ENTRIES {
         let best = hypotheses[0].clone();

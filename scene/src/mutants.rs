@@ -375,7 +375,11 @@ impl Mutant {
             HaloThickness012 | HaloNormalUnnormalized => !e.halos.is_empty(),
             HalosBeforeGlass => !e.halos.is_empty() && !e.glass.is_empty(),
             GlassWritesDepth | GlassCullsBack | GlassBlendAdditive | GlassBeforeOpaque => !e.glass.is_empty(),
-            NNegated | LNegated | LNotNormalized | ONegated | ONotNormalized | OAlongZ | LightPositionWorldSpace => lit.is_some(),
+            NNegated | LNegated | LNotNormalized | ONegated | OAlongZ | LightPositionWorldSpace => lit.is_some(),
+            // With Phong's highlights R·(−P) reaches |P| and, raised to the shininess, overflows
+            // f32 (a GPU's inf and NaN, not a number the reference can follow): with Blinn's
+            // only, where the half vector normalizes it away.
+            ONotNormalized => lit.is_some_and(|l| l.blinn),
             NObjectSpace => lit.is_some_and(|l| l.shading != Shading::Flat),
             SpotAxisWorldSpace | SpotAppliedTwice | SpotCutoffInRadians | SpotOpeningHalved | SpotModelsSwapped => spot,
             BlinnHalfLMinusO => lit.is_some_and(|l| l.blinn),
@@ -469,6 +473,11 @@ impl Mutant {
     /// Whether `self` and `other` can be in one build: not the same entry, nor two answers to
     /// one choice ([`Mutant::choice`]).
     pub fn combines_with(self, other: Mutant) -> bool {
+        use Mutant::*;
+        // `o-not-normalized` needs Blinn's half vector ([`Mutant::applies_to`]).
+        if matches!((self, other), (ONotNormalized, BlinnPhongSwapped) | (BlinnPhongSwapped, ONotNormalized)) {
+            return false;
+        }
         self != other && (self.choice().is_none() || self.choice() != other.choice())
     }
 
