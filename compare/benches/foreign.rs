@@ -11,7 +11,8 @@
 //! counted (a frame cannot tell them). A frame is **right** when the closest hypothesis (or one
 //! the frame cannot tell from it, in its row) holds exactly its visible entries — the mistakes
 //! as mistakes, the variants as variants — with the verdict "explained" (or "conforms" for
-//! variants alone). Also counted: frames "explained" while a visible mistake is left out (the
+//! variants alone), or a set the reference draws byte for byte alike (the frame cannot tell
+//! them apart: "same"). Also counted: frames "explained" while a visible mistake is left out (the
 //! goal is none), and the time per frame.
 //!
 //! Cases: the lighting scene in all 18 modes and the stencil scene. Options: `--quick` (two
@@ -81,6 +82,7 @@ fn main() {
     struct Row {
         mistakes: usize,
         right: bool,
+        equivalent: bool,
         missed_but_explained: bool,
         variants_only: bool,
         variants_right: bool,
@@ -147,13 +149,22 @@ fn main() {
             let in_row = e.rows[0].hypotheses.iter().any(|h| *h == expected.to_string());
             let visible_mistakes: Vec<Mutant> = visible.iter().copied().filter(|m| !m.is_variant()).collect();
             let verdict_ok = if visible_mistakes.is_empty() { e.verdict == Verdict::Conforms } else { e.verdict == Verdict::Explained };
-            let right = verdict_ok && (named == expected || in_row);
-            let missed = e.verdict != Verdict::NotExplained && visible_mistakes.iter().any(|m| !named.has(*m)) && !in_row;
+            // A set the frame cannot tell from the drawn one: the reference draws both alike,
+            // byte for byte (o-negated and reflect-l-not-negated both negate R·O; the diffuse
+            // map on every term or on the specular alone, without emission).
+            let equivalent = verdict_ok && named != expected && !in_row && best.fits.is_empty() && {
+                let settings = reference::Settings { msaa: 4, outputs: reference::Outputs::COLOR, ..Default::default() };
+                let of = |m: Mutants| reference::render(s, &reference::Settings { mistakes: m, ..settings.clone() }).expect("the reference").color.rgba;
+                of(expected) == of(named)
+            };
+            let right = verdict_ok && (named == expected || in_row || equivalent);
+            let missed = e.verdict != Verdict::NotExplained && visible_mistakes.iter().any(|m| !named.has(*m)) && !in_row && !equivalent;
             let variants_only = visible_mistakes.is_empty();
             let variants_right = visible.iter().filter(|m| m.is_variant()).all(|v| best.variants.contains(v) || in_row);
             let label = if visible.len() == set.len() { expected.to_string() } else { format!("{expected} (drawn {drawn})") };
-            println!("{case:<30} {label:<78} {:<13} {:<5} {seconds:>7.2}  {}", format!("{:?}", e.verdict), if right { "yes" } else { "NO" }, e.closest);
-            rows.push(Row { mistakes: visible_mistakes.len(), right, missed_but_explained: missed, variants_only, variants_right, seconds });
+            let mark = if equivalent { "same" } else if right { "yes" } else { "NO" };
+            println!("{case:<30} {label:<78} {:<13} {mark:<5} {seconds:>7.2}  {}", format!("{:?}", e.verdict), e.closest);
+            rows.push(Row { mistakes: visible_mistakes.len(), right, equivalent, missed_but_explained: missed, variants_only, variants_right, seconds });
         }
     }
     let share = |rs: &[&Row]| {
@@ -162,7 +173,11 @@ fn main() {
     };
     let with: Vec<&Row> = rows.iter().filter(|r| !r.variants_only).collect();
     let correct: Vec<&Row> = rows.iter().filter(|r| r.variants_only).collect();
-    println!("\nframes with mistakes, every visible entry named and nothing else: {}", share(&with));
+    println!(
+        "\nframes with mistakes, every visible entry named and nothing else: {} ({} of them by a set the reference draws byte for byte alike: 'same')",
+        share(&with),
+        with.iter().filter(|r| r.equivalent).count()
+    );
     for k in 1..=4 {
         let of_k: Vec<&Row> = with.iter().copied().filter(|r| r.mistakes == k).collect();
         if !of_k.is_empty() {

@@ -191,6 +191,8 @@ pub struct Row {
     pub flip_mean: f64,
     /// Whether the gate passes them.
     pub passes: bool,
+    /// Whether they pass but leave out an entry the frame shows ([`Hypothesis::incomplete`]).
+    pub incomplete: bool,
 }
 
 /// What the frame is, in the gate's words.
@@ -970,9 +972,11 @@ fn rank(h: &mut [Hypothesis]) {
 fn fold(h: &[Hypothesis]) -> Vec<Row> {
     let mut rows: Vec<Row> = vec![];
     for x in h {
-        match rows.iter_mut().find(|r| r.passes == x.passes && (x.flip_mean - r.flip_mean).abs() <= TIE) {
+        // An incomplete set is told apart from the larger one that supersedes it (by the pixels
+        // it brings within one step), however close their FLIP means.
+        match rows.iter_mut().find(|r| r.passes == x.passes && r.incomplete == x.incomplete && (x.flip_mean - r.flip_mean).abs() <= TIE) {
             Some(r) => r.hypotheses.push(x.name.clone()),
-            None => rows.push(Row { hypotheses: vec![x.name.clone()], flip_mean: x.flip_mean, passes: x.passes }),
+            None => rows.push(Row { hypotheses: vec![x.name.clone()], flip_mean: x.flip_mean, passes: x.passes, incomplete: x.incomplete }),
         }
     }
     rows

@@ -474,8 +474,14 @@ impl Mutant {
     /// one choice ([`Mutant::choice`]).
     pub fn combines_with(self, other: Mutant) -> bool {
         use Mutant::*;
-        // `o-not-normalized` needs Blinn's half vector ([`Mutant::applies_to`]).
-        if matches!((self, other), (ONotNormalized, BlinnPhongSwapped) | (BlinnPhongSwapped, ONotNormalized)) {
+        // `o-not-normalized` needs Blinn's half vector ([`Mutant::applies_to`]); glass that
+        // writes depth and is drawn out of its place, or with depth test always, hides what is
+        // drawn after it in a way the reference does not follow (its glass pass reads the
+        // opaque depth, not the glass's own).
+        let excluded = |a: Mutant, b: Mutant| {
+            matches!((a, b), (ONotNormalized, BlinnPhongSwapped) | (GlassWritesDepth, GlassBeforeOpaque | GlassBeforeHaloObjects | GlassDepthAlways))
+        };
+        if excluded(self, other) || excluded(other, self) {
             return false;
         }
         self != other && (self.choice().is_none() || self.choice() != other.choice())
