@@ -12,10 +12,8 @@
 //! shows at that size and the run takes minutes, not an hour; 800x800 is the scenes' own),
 //! `--msaa 1|4` (default 4).
 
-use std::path::PathBuf;
 
 use compare::explain::confusion;
-use scene::{Overrides, Shading, SpotModel};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -23,21 +21,7 @@ fn main() {
     let quick = args.iter().any(|a| a == "--quick");
     let size = value("--size").map(|s| scene::overrides::parse_size(&s).unwrap_or_else(|e| panic!("--size: {e}"))).unwrap_or([400, 400]);
     let msaa: u32 = value("--msaa").map_or(4, |m| m.parse().expect("--msaa 1|4"));
-    let scenes = scene::bundled_scenes();
-    let (lighting, stencil) = (scenes[0].clone(), scenes[1].clone());
-    let mode = |shading: Shading, blinn: bool, spot: SpotModel| Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), size: Some(size), camera: None, set: vec![] };
-    let mut cases: Vec<(String, PathBuf, Overrides)> = vec![];
-    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
-        for blinn in [false, true] {
-            for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
-                if quick && !matches!((shading, blinn, spot), (Shading::Phong, true, SpotModel::Direct3D) | (Shading::Gouraud, false, SpotModel::OpenGl)) {
-                    continue;
-                }
-                cases.push((format!("lighting/{}", compare::report::mode_name(shading, blinn, spot)), lighting.clone(), mode(shading, blinn, spot)));
-            }
-        }
-    }
-    cases.push(("stencil/default".into(), stencil, Overrides { size: Some(size), ..Default::default() }));
+    let cases = compare::explain::bench_cases(quick, size);
     println!("{} cases at {}x{}, realtime and reference with {}", cases.len(), size[0], size[1], if msaa == 4 { "4x MSAA" } else { "no MSAA" });
     println!("{:<32} {:<28} {:>9} {:<13} {:<40} {:>5} {:>7}", "case", "drawn", "changed", "verdict", "closest", "right", "seconds");
     let rows = confusion(&cases, &[], msaa, &mut |r| {

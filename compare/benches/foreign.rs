@@ -25,7 +25,6 @@ use std::time::Instant;
 use compare::explain::{explain_frame, ExplainOptions, Verdict};
 use compare::frame::Frame;
 use scene::mutants::{Mutant, Mutants};
-use scene::{Overrides, Shading, SpotModel};
 
 /// The share of pixels changed by more than one 8-bit step on some channel.
 fn changed_share(a: &scene::Image, b: &scene::Image) -> f64 {
@@ -56,25 +55,14 @@ fn main() {
     let size = value("--size").map(|s| scene::overrides::parse_size(&s).unwrap_or_else(|e| panic!("--size: {e}"))).unwrap_or([400, 400]);
     let per_case: usize = value("--per-case").map_or(3, |n| n.parse().expect("--per-case N"));
     let mut rng = Rng(value("--seed").map_or(0x5eed_1234_abcd, |n| n.parse().expect("--seed S")));
-    let scenes = scene::bundled_scenes();
-    let mode = |shading: Shading, blinn: bool, spot: SpotModel| Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), size: Some(size), camera: None, set: vec![] };
-    let mut cases: Vec<(String, scene::Scene)> = vec![];
-    let load = |p: &Path, o: &Overrides| {
-        let mut s = scene::load(p).expect("a bundled scene loads");
-        o.apply(&mut s).expect("the case's overrides apply");
-        s
-    };
-    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
-        for blinn in [false, true] {
-            for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
-                if quick && !matches!((shading, blinn, spot), (Shading::Phong, true, SpotModel::Direct3D) | (Shading::Gouraud, false, SpotModel::OpenGl)) {
-                    continue;
-                }
-                cases.push((format!("lighting/{}", compare::report::mode_name(shading, blinn, spot)), load(&scenes[0], &mode(shading, blinn, spot))));
-            }
-        }
-    }
-    cases.push(("stencil/default".into(), load(&scenes[1], &Overrides { size: Some(size), ..Default::default() })));
+    let cases: Vec<(String, scene::Scene)> = compare::explain::bench_cases(quick, size)
+        .into_iter()
+        .map(|(name, path, overrides)| {
+            let mut s = scene::load(&path).expect("a bundled scene loads");
+            overrides.apply(&mut s).expect("the case's overrides apply");
+            (name, s)
+        })
+        .collect();
     let renderer = realtime::Renderer::new_headless().expect("a GPU (lavapipe)");
     let draw = |s: &scene::Scene, m: Mutants| renderer.capture(s, &realtime::CaptureOptions { msaa: 4, inject: m, ..Default::default() }).expect("the realtime frame").color;
     println!("{} cases at {}x{}, realtime 4x MSAA with several entries injected, explained with the reference's 4x pattern (no fits)", cases.len(), size[0], size[1]);

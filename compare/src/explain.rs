@@ -454,6 +454,30 @@ pub fn contract_regions(scene: &Scene, contract: &reference::Frame, ignored: &[b
     named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect()
 }
 
+/// The cases explain's benches draw (`benches/explain.rs`, `benches/foreign.rs`): the lighting
+/// scene in all 18 modes (Flat, Gouraud, Phong × Phong or Blinn highlights × no spot, OpenGL,
+/// Direct3D, in that order), then the stencil scene; `quick`: the lighting scene's
+/// Phong/Blinn/Direct3D and Gouraud/Phong/OpenGL modes only. Each at `size`: its name
+/// (`lighting/MODE`, `stencil/default`), its file and its overrides.
+pub fn bench_cases(quick: bool, size: [u32; 2]) -> Vec<(String, PathBuf, scene::Overrides)> {
+    use scene::{Overrides, Shading, SpotModel};
+    let scenes = scene::bundled_scenes();
+    let mode = |shading: Shading, blinn: bool, spot: SpotModel| Overrides { shading: Some(shading), blinn: Some(blinn), spot: Some(spot), size: Some(size), camera: None, set: vec![] };
+    let mut cases = vec![];
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        for blinn in [false, true] {
+            for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
+                if quick && !matches!((shading, blinn, spot), (Shading::Phong, true, SpotModel::Direct3D) | (Shading::Gouraud, false, SpotModel::OpenGl)) {
+                    continue;
+                }
+                cases.push((format!("lighting/{}", crate::report::mode_name(shading, blinn, spot)), scenes[0].clone(), mode(shading, blinn, spot)));
+            }
+        }
+    }
+    cases.push(("stencil/default".into(), scenes[1].clone(), Overrides { size: Some(size), ..Default::default() }));
+    cases
+}
+
 /// Options of [`explain`].
 pub struct ExplainOptions<'a> {
     /// The frame (PNG or EXR) at the scene's size.
@@ -660,6 +684,18 @@ fn failing_regions(h: &Hypothesis) -> Option<Vec<&str>> {
     Some(out)
 }
 
+/// `members` (in catalogue order) with `m` added, in catalogue order; `None` where `m` cannot be
+/// in one build with them (`Mutant::combines_with`, also `m` itself among them).
+fn with_entry(members: &[Mutant], m: Mutant) -> Option<Vec<Mutant>> {
+    if !members.iter().all(|&p| p.combines_with(m)) {
+        return None;
+    }
+    let mut set = members.to_vec();
+    set.push(m);
+    set.sort_by_key(|&m| m as usize);
+    Some(set)
+}
+
 /// The beam search over combinations of the catalogue's entries, when no single one explains
 /// the frame: the [`BEAM`] closest sets of each size grow by one more entry, up to
 /// [`MAX_ENTRIES`], until a set passes the gate. An entry joins a set only where it can help:
@@ -677,29 +713,21 @@ fn grow(
     total: usize,
 ) -> Result<(), ExplainError> {
     use std::collections::HashSet;
-    // What each entry changes, alone (an entry that helps together with others may not alone:
-    // a dimmer cone on a frame that is brighter everywhere).
-    let helps = reach;
-    let mut beam: Vec<Hypothesis> = distinct(hypotheses.iter().filter(|h| h.size() == 1 && h.fits.is_empty() && helps.iter().any(|(m, _)| h.members() == [*m])).cloned().collect());
+    // `reach`: what each entry changes, alone (an entry that helps together with others may
+    // not alone: a dimmer cone on a frame that is brighter everywhere).
+    let mut beam: Vec<Hypothesis> = distinct(hypotheses.iter().filter(|h| h.size() == 1 && h.fits.is_empty() && reach.iter().any(|(m, _)| h.members() == [*m])).cloned().collect());
     let mut seen: HashSet<Mutants> = hypotheses.iter().map(|h| Mutants::of(&h.members())).collect();
     let mut done = total;
-    for _size in 2..=MAX_ENTRIES {
+    for _ in 2..=MAX_ENTRIES {
         let mut sets: Vec<(Vec<Mutant>, f64)> = vec![];
         for parent in &beam {
             let members = parent.members();
             let failing = failing_regions(parent);
-            for (m, better) in helps {
-                if !members.iter().all(|&p| p.combines_with(*m)) {
+            for (m, reached) in reach {
+                if failing.as_ref().is_some_and(|f| !reached.iter().any(|r| f.contains(r))) {
                     continue;
                 }
-                if let Some(f) = &failing {
-                    if !better.iter().any(|r| f.contains(r)) {
-                        continue;
-                    }
-                }
-                let mut set = members.clone();
-                set.push(*m);
-                set.sort_by_key(|&m| m as usize);
+                let Some(set) = with_entry(&members, *m) else { continue };
                 if seen.insert(Mutants::of(&set)) {
                     sets.push((set, parent.flip_mean));
                 }
@@ -763,14 +791,15 @@ fn reach_of(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], regions: 
 }
 
 /// A set that passes may still leave out an entry the frame shows, where the gate's bounds are
-/// wide enough to pass without it: the best passing set grows by each entry that helps, and one
+/// wide enough to pass without it: the best passing set grows by each entry that changes the
+/// frame (`reach`), and one
 /// that passes and brings at least [`MORE_WITHIN`] more pixels within one step (losing none in
 /// any region) supersedes it (marked [`Hypothesis::incomplete`]), until none does.
 fn complete(
     scene: &Scene,
     kept: &reference::Contract,
     judge: &Judge,
-    helps: &[(Mutant, Vec<&'static str>)],
+    reach: &[(Mutant, Vec<&'static str>)],
     hypotheses: &mut Vec<Hypothesis>,
     progress: &mut dyn FnMut(usize, usize, &str),
     total: usize,
@@ -780,17 +809,12 @@ fn complete(
     while hypotheses[0].passes && hypotheses[0].fits.is_empty() && hypotheses[0].size() < MAX_ENTRIES {
         let best = hypotheses[0].clone();
         let members = best.members();
-        let sets: Vec<Vec<Mutant>> = helps
+        // The sets one entry larger not scored yet.
+        let new: Vec<Vec<Mutant>> = reach
             .iter()
-            .filter(|(m, _)| members.iter().all(|&p| p.combines_with(*m)))
-            .map(|(m, _)| {
-                let mut set = members.clone();
-                set.push(*m);
-                set.sort_by_key(|&m| m as usize);
-                set
-            })
+            .filter_map(|(m, _)| with_entry(&members, *m))
+            .filter(|set| !hypotheses.iter().any(|h| h.fits.is_empty() && h.members() == *set))
             .collect();
-        let new: Vec<Vec<Mutant>> = sets.into_iter().filter(|set| !hypotheses.iter().any(|h| h.fits.is_empty() && h.members() == *set)).collect();
         let n = new.len();
         let scored = score_all(judge, render_all(scene, kept, new, progress, done, done + n)?);
         done += n;
@@ -823,7 +847,7 @@ fn complete(
 }
 
 /// The pixels a set with one more entry must bring within one step (on the whole frame) to
-/// supersede a passing set: the frame shows that entry ([`grow`]).
+/// supersede a passing set: the frame shows that entry ([`complete`]).
 pub const MORE_WITHIN: f64 = 8.0;
 
 /// The pixels a region may lose within one step when a set grows and still count as losing

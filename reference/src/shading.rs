@@ -76,7 +76,7 @@ impl<T: Real> LitShader<T> {
     /// The shader of `lighting` for the lit objects `lit` of `geometry`, with `mistake` of the
     /// catalogue instead of the contract where it changes the equation or its inputs.
     pub fn new(scene: &Scene, lighting: &Lighting, geometry: &FrameGeometry, lit: &[usize], mistake: Mutants) -> Self {
-        let (shading, blinn, spot) = mistakes::modes(lighting.shading, lighting.blinn, lighting.spot, mistake);
+        let (shading, blinn, spot) = scene::mutants::modes(lighting.shading, lighting.blinn, lighting.spot, mistake);
         let mut settings = mistakes::settings(lighting.shading_settings(&scene.formula), lighting.spot_opening, mistake);
         (settings.blinn, settings.spot) = (blinn, spot);
         let mut s = Self {

@@ -59,12 +59,6 @@ const IN_EQUATION: Mutants = Mutants::NONE
     .with(D3dExponentNoHalf)
     .with(OpenglConeInverted);
 
-/// The lighting modes a build with mistakes `m` draws when the scene asks for `shading`,
-/// `blinn` and `spot`: a mode's flag read the wrong way, the other pipeline bound.
-pub fn modes(shading: Shading, blinn: bool, spot: SpotModel, m: Mutants) -> (Shading, bool, SpotModel) {
-    scene::mutants::modes(shading, blinn, spot, m)
-}
-
 /// The settings with mistake `m` of the cutoff (cos δ of the opening in degrees taken as
 /// radians, or of half the opening), for a scene whose opening is `opening` degrees.
 pub fn settings<T: Real>(mut s: ShadingSettings<T>, opening: f64, m: Mutants) -> ShadingSettings<T> {
