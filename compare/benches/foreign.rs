@@ -22,7 +22,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use compare::explain::{explain_frame, ExplainOptions, Verdict};
+// An entry shows when it changes at least `SHOWS` of the pixels (explain's rule).
+use compare::explain::{explain_frame, ExplainOptions, Verdict, SHOWS};
 use compare::frame::Frame;
 use scene::mutants::{Mutant, Mutants};
 
@@ -33,8 +34,6 @@ fn changed_share(a: &scene::Image, b: &scene::Image) -> f64 {
     changed as f64 / n as f64
 }
 
-/// An entry shows when it changes at least this share of the pixels.
-const SHOWS: f64 = 1e-4;
 
 /// A small deterministic generator (xorshift), so that a run draws the same frames.
 struct Rng(u64);

@@ -23,8 +23,10 @@
 //! The search: the contract and every single entry; when none passes, a beam search over
 //! combinations of up to [`MAX_ENTRIES`] entries ([`grow`]: the [`BEAM`] closest sets of each
 //! size grow by one entry, pruned by the regions each entry changes and by the choices a build
-//! makes once), until a set passes. Hypotheses whose frames agree (FLIP within [`TIE`] and the same
-//! verdict) are folded into one row: the frame cannot tell them apart.
+//! makes once; the closest set also by two entries at once where they work together,
+//! [`crate::predict`]), until a set passes; then the best passing set is checked for a mistake
+//! the frame shows that it leaves out ([`complete`]). Hypotheses whose frames agree (FLIP within
+//! [`TIE`] and the same verdict) are folded into one row: the frame cannot tell them apart.
 //!
 //! The regions are the contract's (its mask frame for both sides), so a frame from any program
 //! can be explained. Pixels under `--ignore` rectangles (a UI panel over the frame) are taken
@@ -50,6 +52,7 @@ use crate::gate::{Bounds, Thresholds};
 use crate::html::esc;
 use crate::masks::{regions, Masks};
 use crate::metrics::{self, DEFAULT_TOLERANCE};
+use crate::predict::{Predictor, PREDICTED};
 
 /// Hypotheses whose FLIP means differ by at most this much (and that the gate judges alike)
 /// are tied: the frame cannot tell them apart (e.g. a spot axis reversed, or lights left in
@@ -613,13 +616,19 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     let rendered = rendered?;
     // What each entry changes of the contract's frame, by region (the search's pruning).
     let reach = reach_of(&rendered, &contract.color.rgba, &regions);
+    // The singles at a sample of the pixels, to predict pairs that compensate ([`Predictor`]).
+    let frame8 = frame.rgb8_pixels();
+    let predictor = {
+        let singles: Vec<(Mutant, &[u8])> = rendered.iter().filter(|(set, _, _)| reach.iter().any(|(m, _)| set[..] == [*m])).map(|(set, rgba, _)| (set[0], &rgba[..])).collect();
+        Predictor::new(&frame8, &contract.color.rgba, &ignored, &singles)
+    };
     let mut hypotheses = vec![contract_row];
     hypotheses.extend(score_all(&judge, rendered));
     rank(&mut hypotheses);
     // No single hypothesis passes: a beam search over sets of entries ([`grow`]).
     let pairs_tried = !hypotheses[0].passes && !singles.is_empty();
     if pairs_tried {
-        grow(scene, &kept, &judge, &reach, &mut hypotheses, opts.progress, total)?;
+        grow(scene, &kept, &judge, &reach, (&predictor, &contract.color.rgba, &frame8, &ignored), &mut hypotheses, opts.progress, total)?;
     }
     complete(scene, &kept, &judge, &reach, &mut hypotheses, opts.progress, total)?;
     let (fits, fits_searched) = if opts.fits { fit_numbers(frame, &ignored, scene, msaa, &kept, &judge, &mut hypotheses, opts.progress, total)? } else { (vec![], vec![]) };
@@ -702,12 +711,19 @@ fn with_entry(members: &[Mutant], m: Mutant) -> Option<Vec<Mutant>> {
 /// alone, it changed some region of the frame, and that region still fails with the set
 /// (pruned by the regions each changes); never two answers to one
 /// choice (`Mutant::combines_with`); a set is kept to grow only where it improves on the set it
-/// grew from. Every set tried is added to `hypotheses`, ranked again.
+/// grew from. Entries that work together (mistakes that compensate, each alone further from the
+/// frame) join two at once: the contract (whose frame is `contract`) and then the closest set
+/// of each step also grow by the pairs predicted to explain what they leave out of the frame
+/// (`frame8`, without the `ignored` pixels), from the changes the `singles` make to the
+/// contract's frame and the set's children (rendered in the step before) to the set's
+/// ([`Predictor::pairs`]). Every set tried is added to `hypotheses`, ranked again.
+#[allow(clippy::too_many_arguments)]
 fn grow(
     scene: &Scene,
     kept: &reference::Contract,
     judge: &Judge,
     reach: &[(Mutant, Vec<&'static str>)],
+    (singles, contract, frame8, ignored): (&Predictor, &[u8], &[[u8; 3]], &[bool]),
     hypotheses: &mut Vec<Hypothesis>,
     progress: &mut dyn FnMut(usize, usize, &str),
     total: usize,
@@ -718,9 +734,30 @@ fn grow(
     let mut beam: Vec<Hypothesis> = distinct(hypotheses.iter().filter(|h| h.size() == 1 && h.fits.is_empty() && reach.iter().any(|(m, _)| h.members() == [*m])).cloned().collect());
     let mut seen: HashSet<Mutants> = hypotheses.iter().map(|h| Mutants::of(&h.members())).collect();
     let mut done = total;
-    for _ in 2..=MAX_ENTRIES {
+    // Two entries at once: on the contract first, then on the closest set of each step, as the
+    // singles change the contract's frame and as its children (rendered in that step) change
+    // its own.
+    let contract_flip = hypotheses.iter().find(|h| h.size() == 0).map_or(f64::INFINITY, |h| h.flip_mean);
+    /// A set that grows by pairs: its entries, FLIP mean, frame (RGBA) and its children's changes.
+    struct PairBase {
+        members: Vec<Mutant>,
+        flip: f64,
+        frame: Vec<u8>,
+        children: Option<Predictor>,
+    }
+    let mut base = Some(PairBase { members: vec![], flip: contract_flip, frame: contract.to_vec(), children: None });
+    // Each step's sets are larger than the sets they grew from: at most MAX_ENTRIES − 1 steps.
+    loop {
         let mut sets: Vec<(Vec<Mutant>, f64)> = vec![];
-        for parent in &beam {
+        if let Some(PairBase { members, flip, frame, children }) = base.take().filter(|b| b.members.len() + 2 <= MAX_ENTRIES) {
+            for pair in [Some(singles), children.as_ref()].into_iter().flatten().flat_map(|p| p.pairs(&frame, &members, PREDICTED)) {
+                let Some(set) = with_entry(&members, pair[0]).and_then(|s| with_entry(&s, pair[1])) else { continue };
+                if seen.insert(Mutants::of(&set)) {
+                    sets.push((set, flip));
+                }
+            }
+        }
+        for parent in beam.iter().filter(|p| p.size() < MAX_ENTRIES) {
             let members = parent.members();
             let failing = failing_regions(parent);
             for (m, reached) in reach {
@@ -738,8 +775,21 @@ fn grow(
         }
         let parents: Vec<f64> = sets.iter().map(|s| s.1).collect();
         let n = sets.len();
-        let scored = score_all(judge, render_all(scene, kept, sets.into_iter().map(|s| s.0).collect(), progress, done, done + n)?);
+        let rendered = render_all(scene, kept, sets.into_iter().map(|s| s.0).collect(), progress, done, done + n)?;
         done += n;
+        // The closest parent, its frame and its children's, for the next step's pairs.
+        if let Some(best) = beam.first().filter(|b| b.size() + 2 <= MAX_ENTRIES) {
+            let members = best.members();
+            let children: Vec<(Mutant, &[u8])> = rendered
+                .iter()
+                .filter(|(set, _, _)| set.len() == members.len() + 1 && members.iter().all(|m| set.contains(m)))
+                .map(|(set, rgba, _)| (*set.iter().find(|m| !members.contains(m)).expect("a child holds one more entry"), &rgba[..]))
+                .collect();
+            let frame = render(kept, scene, Mutants::of(&members), None)?.color.rgba;
+            let predictor = Predictor::new(frame8, &frame, ignored, &children);
+            base = Some(PairBase { members, flip: best.flip_mean, frame, children: Some(predictor) });
+        }
+        let scored = score_all(judge, rendered);
         let passes = scored.iter().any(|h| h.passes);
         let next: Vec<Hypothesis> = scored.iter().zip(&parents).filter(|(h, &p)| h.flip_mean < p - TIE).map(|(h, _)| h.clone()).collect();
         hypotheses.extend(scored);
@@ -792,9 +842,11 @@ fn reach_of(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], regions: 
 
 /// A set that passes may still leave out an entry the frame shows, where the gate's bounds are
 /// wide enough to pass without it: the best passing set grows by each entry that changes the
-/// frame (`reach`), and one
-/// that passes and brings at least [`MORE_WITHIN`] more pixels within one step (losing none in
-/// any region) supersedes it (marked [`Hypothesis::incomplete`]), until none does.
+/// frame (`reach`), and a passing set that brings at least [`more_within`] more pixels within
+/// one step (losing none in any region) supersedes it (marked [`Hypothesis::incomplete`]),
+/// until none does. The sets that may supersede it: those one entry larger, and any scored set
+/// with more mistakes (the search may have passed the frame with a variant in place of a
+/// mistake the frame shows, and ranks the fewest mistakes first).
 fn complete(
     scene: &Scene,
     kept: &reference::Contract,
@@ -806,13 +858,19 @@ fn complete(
 ) -> Result<(), ExplainError> {
     rank(hypotheses);
     let mut done = total;
-    while hypotheses[0].passes && hypotheses[0].fits.is_empty() && hypotheses[0].size() < MAX_ENTRIES {
+    while hypotheses[0].passes && hypotheses[0].fits.is_empty() && (hypotheses[0].size() < MAX_ENTRIES || !hypotheses[0].variants.is_empty()) {
         let best = hypotheses[0].clone();
         let members = best.members();
-        // The sets one entry larger not scored yet.
-        let new: Vec<Vec<Mutant>> = reach
+        // The sets one entry larger not scored yet; at the search's largest, the sets with a
+        // mistake in place of one of its variants.
+        let bases: Vec<Vec<Mutant>> = if members.len() < MAX_ENTRIES {
+            vec![members.clone()]
+        } else {
+            best.variants.iter().map(|v| members.iter().copied().filter(|m| m != v).collect()).collect()
+        };
+        let new: Vec<Vec<Mutant>> = bases
             .iter()
-            .filter_map(|(m, _)| with_entry(&members, *m))
+            .flat_map(|base| reach.iter().filter(|(m, _)| members.len() < MAX_ENTRIES || !m.is_variant()).filter_map(|(m, _)| with_entry(base, *m)))
             .filter(|set| !hypotheses.iter().any(|h| h.fits.is_empty() && h.members() == *set))
             .collect();
         let n = new.len();
@@ -820,35 +878,40 @@ fn complete(
         done += n;
         hypotheses.extend(scored);
         let within = |h: &Hypothesis, r: &str| h.regions.iter().find(|x| x.region == r).map_or(0.0, |x| x.within_tolerance * x.pixels as f64);
-        let gained = |h: &Hypothesis| {
-            let loses = best.regions.iter().any(|r| within(h, r.region) < within(&best, r.region) - MORE_WITHIN_LOSS);
-            if loses || !h.passes || h.incomplete { 0.0 } else { within(h, "all") - within(&best, "all") }
+        // What `h` brings within one step beyond `base` (0 where it loses some region or is no
+        // complete passing set).
+        let gained = |h: &Hypothesis, base: &Hypothesis| {
+            let loses = base.regions.iter().any(|r| within(h, r.region) < within(base, r.region) - MORE_WITHIN_LOSS);
+            if loses || !h.passes || h.incomplete { 0.0 } else { within(h, "all") - within(base, "all") }
         };
+        let more = more_within(best.regions.first().map_or(0, |r| r.pixels));
+        let larger = |h: &Hypothesis| h.size() == members.len() + 1 && members.iter().all(|m| h.members().contains(m));
         let better = hypotheses
             .iter()
-            .filter(|h| h.fits.is_empty() && h.size() == members.len() + 1 && members.iter().all(|m| h.members().contains(m)))
-            .map(|h| (gained(h), Mutants::of(&h.members())))
-            .filter(|(g, _)| *g >= MORE_WITHIN)
+            .filter(|h| h.fits.is_empty() && (larger(h) || h.mistakes.len() > best.mistakes.len()))
+            .map(|h| (gained(h, &best), h))
+            .filter(|(g, _)| *g >= more)
             .max_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, m)| m);
+            .map(|(_, h)| h.clone());
         let Some(better) = better else { break };
-        let best_set = Mutants::of(&members);
+        // Every complete passing set it supersedes (the best, and those tied with it).
+        let set = Mutants::of(&better.members());
         for h in hypotheses.iter_mut() {
-            if Mutants::of(&h.members()) == best_set && h.fits.is_empty() {
+            if h.passes && !h.incomplete && h.fits.is_empty() && Mutants::of(&h.members()) != set && gained(&better, h) >= more {
                 h.incomplete = true;
             }
         }
         rank(hypotheses);
-        if Mutants::of(&hypotheses[0].members()) != better {
-            break;
-        }
     }
     Ok(())
 }
 
-/// The pixels a set with one more entry must bring within one step (on the whole frame) to
-/// supersede a passing set: the frame shows that entry ([`complete`]).
-pub const MORE_WITHIN: f64 = 8.0;
+/// The pixels a set must bring within one step (on the whole frame, of its `pixels`) to
+/// supersede a passing set ([`complete`]): the frame shows what it adds ([`SHOWS`]; at least
+/// twice the rounding a region may lose).
+pub fn more_within(pixels: u64) -> f64 {
+    (SHOWS * pixels as f64).max(2.0 * MORE_WITHIN_LOSS)
+}
 
 /// The pixels a region may lose within one step when a set grows and still count as losing
 /// none (the rounding of two renders' edges).
@@ -1183,7 +1246,9 @@ pub struct ConfusionRow {
     pub seconds: f64,
 }
 
-/// The share of a frame's pixels a mistake must change to show in it (64 pixels of 800×800).
+/// An entry *shows* in a frame when it moves at least this share of the frame's pixels by more
+/// than one 8-bit step (64 pixels of 800×800): the one rule of what a frame holds, for explain's
+/// completeness check ([`more_within`]) and for the measures of what a frame shows.
 pub const SHOWS: f64 = 1e-4;
 
 /// Whether the explanation `e` of a frame drawn with `drawn` (`None`: clean) that changes

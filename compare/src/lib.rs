@@ -21,6 +21,7 @@ pub mod maps;
 pub mod masks;
 pub mod metrics;
 pub mod mutants;
+pub mod predict;
 pub mod report;
 pub mod score;
 pub mod view;

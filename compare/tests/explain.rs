@@ -241,8 +241,8 @@ fn end_to_end_on_a_frame_written_by_a_mutant() {
 
 #[test]
 fn two_mistakes_are_found_as_a_pair() {
-    // A frame with two mistakes (drawn by the reference: the realtime renderer injects one at a
-    // time): no single mistake reaches the floor, so pairs are tried, and the pair wins.
+    // A frame with two mistakes (drawn by the reference): no single mistake reaches the floor,
+    // so pairs are tried, and the pair wins.
     let s = scene("lighting.toml", Some(Shading::Phong));
     let both = scene::mutants::Mutants::of(&[Mutant::NoGlobalAmbient, Mutant::D3dGated]);
     let settings = reference::Settings { outputs: reference::Outputs::COLOR, mistakes: both, ..Default::default() };
@@ -252,6 +252,27 @@ fn two_mistakes_are_found_as_a_pair() {
     assert!(e.pairs_tried, "no single mistake explains it");
     assert_eq!(e.closest, both.to_string());
     assert_eq!(e.verdict, Verdict::Explained);
+}
+
+#[test]
+fn mistakes_that_compensate_are_found_together() {
+    // The diffuse term counted twice, then divided by the distance to the light (about 2): each
+    // alone is further from the frame than the contract (and than the map's channels swapped,
+    // the third mistake), so the beam alone never grows into the pair; the pair predicted from
+    // the changes each makes finds it (a foreign frame: the realtime renderer, 4× MSAA).
+    let mut s = scene("lighting.toml", Some(Shading::Gouraud));
+    Overrides { blinn: Some(false), ..Default::default() }.apply(&mut s).unwrap();
+    let drawn = [Mutant::DiffuseTwice, Mutant::AttenuationLinear, Mutant::DiffuseMapBgr];
+    let renderer = realtime::Renderer::new_headless().unwrap();
+    let o = realtime::CaptureOptions { msaa: 4, inject: Mutants::of(&drawn), ..Default::default() };
+    let frame = Frame::from_image(&renderer.capture(&s, &o).unwrap().color);
+    let e = explain_drawn(&s, &frame, 4);
+    let flip = |name: &str| e.hypotheses.iter().find(|h| h.name == name).map(|h| h.flip_mean).unwrap();
+    for m in &drawn[..2] {
+        assert!(flip(m.name()) > flip("contract") && flip(m.name()) > flip(Mutant::DiffuseMapBgr.name()), "{m} alone moves the frame away: {}", e.table());
+    }
+    assert_eq!(e.verdict, Verdict::Explained, "{}", e.table());
+    assert_eq!(e.closest, Mutants::of(&drawn).to_string(), "{}", e.table());
 }
 
 #[test]
