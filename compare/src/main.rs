@@ -504,6 +504,7 @@ fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: sce
 }
 
 fn main() -> ExitCode {
+    scene::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     // No "XDG_RUNTIME_DIR is invalid" from Mesa's device-select layer on headless runs (a
     // window's subcommand has a display, and then this does nothing).

@@ -1,5 +1,6 @@
 //! The `compare` binary's exit codes: 0 within thresholds, 1 over them, 2 on an error, for both
-//! `images` and `report`; and the report of one small scene, its JSON and its page.
+//! `images` and `report`; the report of one small scene, its JSON and its page; and a pipe
+//! closed early.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -97,3 +98,24 @@ fn report_exit_codes_and_outputs() {
     assert_eq!(rc, 2, "{log}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn a_pipe_closed_early_ends_the_process_quietly() {
+    // `compare images … | head -1`: the reader goes away before the table is printed; the
+    // process ends (SIGPIPE's default action) instead of panicking on the write's error.
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let d = temp("pipe");
+    let (a, b) = (d.join("a.png"), d.join("b.png"));
+    png(&a, 16, 8, |x, y| [x as u8 * 10, y as u8 * 20, 7]);
+    png(&b, 16, 8, |x, _| [x as u8 * 12, 0, 7]);
+    let mut child = bin().args(["images"]).arg(&a).arg(&b).arg("--out").arg(d.join("out")).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(out.status.signal() == Some(SIGPIPE) || out.status.code().is_some_and(|c| c == 0 || c == 1), "{:?}: {stderr}", out.status);
+}
+
+/// SIGPIPE's number (Linux, macOS).
+const SIGPIPE: i32 = 13;

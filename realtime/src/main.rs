@@ -191,6 +191,7 @@ fn run(args: &RenderArgs, scene: &scene::Scene, inject: scene::mutants::Mutants)
 }
 
 fn main() -> ExitCode {
+    scene::cli::exit_quietly_on_closed_pipe();
     // No "XDG_RUNTIME_DIR is invalid" from Mesa's device-select layer on headless runs.
     realtime::quiet_device_select();
     let cli = Cli::parse();

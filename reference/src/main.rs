@@ -142,6 +142,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
 }
 
 fn main() -> ExitCode {
+    scene::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Render(args) => render(args),

@@ -7,6 +7,18 @@ use std::path::{Path, PathBuf};
 use crate::overrides::{parse_camera, parse_shading, parse_size, parse_spot, Overrides};
 use crate::{Shading, SpotModel, View};
 
+/// Lets the process end quietly, as command-line tools do, when what it prints goes to a pipe
+/// closed early (`compare explain … | head`): SIGPIPE's default action, which Rust's runtime
+/// replaces by ignoring the signal (so that `println!` then panics on the write's error). Call
+/// it first in `main`.
+pub fn exit_quietly_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: sets one signal's disposition to its default, before any other thread runs.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 /// The options both render commands take besides the scene and `--out`.
 #[derive(Clone, Debug, clap::Args)]
 pub struct RenderOptions {
