@@ -12,7 +12,6 @@
 //! shows at that size and the run takes minutes, not an hour; 800x800 is the scenes' own),
 //! `--msaa 1|4` (default 4).
 
-
 use compare::explain::confusion;
 
 fn main() {

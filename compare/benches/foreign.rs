@@ -34,7 +34,6 @@ fn changed_share(a: &scene::Image, b: &scene::Image) -> f64 {
     changed as f64 / n as f64
 }
 
-
 /// A small deterministic generator (xorshift), so that a run draws the same frames.
 struct Rng(u64);
 

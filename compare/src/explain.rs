@@ -534,14 +534,14 @@ fn render_all(scene: &Scene, contract: &reference::Contract, sets: Vec<Vec<Mutan
 
 /// Scores the frame against each of `rendered` in parallel, each from the contract's
 /// comparison ([`Judge`]).
-fn score_all(judge: &Judge, rendered: Vec<(Vec<Mutant>, Vec<u8>, f64)>) -> Vec<Hypothesis> {
+fn score_all(judge: &Judge, rendered: &[(Vec<Mutant>, Vec<u8>, f64)]) -> Vec<Hypothesis> {
     use rayon::prelude::*;
     rendered
-        .into_par_iter()
+        .par_iter()
         .map(|(set, rgba, render_seconds)| {
             let t = Instant::now();
-            let (scores, failures, _) = judge.score(&rgba);
-            hypothesis(set, scores, failures, render_seconds + t.elapsed().as_secs_f64())
+            let (scores, failures, _) = judge.score(rgba);
+            hypothesis(set.clone(), scores, failures, render_seconds + t.elapsed().as_secs_f64())
         })
         .collect()
 }
@@ -616,18 +616,17 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     let rendered = rendered?;
     // What each entry changes of the contract's frame, by region (the search's pruning).
     let reach = reach_of(&rendered, &contract.color.rgba, &regions);
-    // The singles at a sample of the pixels, to predict pairs that compensate ([`Predictor`]).
-    let frame8 = frame.rgb8_pixels();
-    let predictor = {
-        let singles: Vec<(Mutant, &[u8])> = rendered.iter().filter(|(set, _, _)| reach.iter().any(|(m, _)| set[..] == [*m])).map(|(set, rgba, _)| (set[0], &rgba[..])).collect();
-        Predictor::new(&frame8, &contract.color.rgba, &ignored, &singles)
-    };
     let mut hypotheses = vec![contract_row];
-    hypotheses.extend(score_all(&judge, rendered));
+    hypotheses.extend(score_all(&judge, &rendered));
     rank(&mut hypotheses);
-    // No single hypothesis passes: a beam search over sets of entries ([`grow`]).
+    // No single hypothesis passes: a beam search over sets of entries ([`grow`]), with pairs
+    // predicted from the singles' changes at a sample of the pixels ([`Predictor`]).
     let pairs_tried = !hypotheses[0].passes && !singles.is_empty();
     if pairs_tried {
+        let frame8 = frame.rgb8_pixels();
+        let singles: Vec<(Mutant, &[u8])> = rendered.iter().filter(|(set, _, _)| reach.iter().any(|(m, _)| set[..] == [*m])).map(|(set, rgba, _)| (set[0], &rgba[..])).collect();
+        let predictor = Predictor::new(&frame8, &contract.color.rgba, &ignored, &singles);
+        drop(rendered);
         grow(scene, &kept, &judge, &reach, (&predictor, &contract.color.rgba, &frame8, &ignored), &mut hypotheses, opts.progress, total)?;
     }
     complete(scene, &kept, &judge, &reach, &mut hypotheses, opts.progress, total)?;
@@ -777,6 +776,7 @@ fn grow(
         let n = sets.len();
         let rendered = render_all(scene, kept, sets.into_iter().map(|s| s.0).collect(), progress, done, done + n)?;
         done += n;
+        let scored = score_all(judge, &rendered);
         // The closest parent, its frame and its children's, for the next step's pairs.
         if let Some(best) = beam.first().filter(|b| b.size() + 2 <= MAX_ENTRIES) {
             let members = best.members();
@@ -789,7 +789,6 @@ fn grow(
             let predictor = Predictor::new(frame8, &frame, ignored, &children);
             base = Some(PairBase { members, flip: best.flip_mean, frame, children: Some(predictor) });
         }
-        let scored = score_all(judge, rendered);
         let passes = scored.iter().any(|h| h.passes);
         let next: Vec<Hypothesis> = scored.iter().zip(&parents).filter(|(h, &p)| h.flip_mean < p - TIE).map(|(h, _)| h.clone()).collect();
         hypotheses.extend(scored);
@@ -874,7 +873,7 @@ fn complete(
             .filter(|set| !hypotheses.iter().any(|h| h.fits.is_empty() && h.members() == *set))
             .collect();
         let n = new.len();
-        let scored = score_all(judge, render_all(scene, kept, new, progress, done, done + n)?);
+        let scored = score_all(judge, &render_all(scene, kept, new, progress, done, done + n)?);
         done += n;
         hypotheses.extend(scored);
         let within = |h: &Hypothesis, r: &str| h.regions.iter().find(|x| x.region == r).map_or(0.0, |x| x.within_tolerance * x.pixels as f64);

@@ -117,8 +117,8 @@ enum Command {
     /// the thresholds file) passes the frame against it. Prints the verdict — conforms (with
     /// the variants it takes), explained by mistakes, or not explained — what each named
     /// entry breaks, and the hypotheses best first (ties folded; combinations of up to five
-    /// entries, a beam search, when no single one passes), and the numbers of the scene it fits beyond the noise floor (a spot opening
-    /// off by a degree: `spot.opening ≈ 19.0° (18.9–19.1; the scene says 20.0°)`). Exit 0 when
+    /// entries, a beam search, when no single one passes), and the numbers of the scene it fits
+    /// beyond the noise floor (a spot opening off by a degree: `spot.opening ≈ 19.0° (18.9–19.1; the scene says 20.0°)`). Exit 0 when
     /// a hypothesis passes (conforms or explained), 1 when none does, 2 on an error (an
     /// unreadable, blank or other-sized frame). See docs/your-build.md and docs/explain.md.
     Explain {

@@ -1,23 +1,24 @@
-//! Pairs of entries predicted from their singles, for `compare explain`'s search: mistakes that
+//! Pairs of entries predicted to work together, for `compare explain`'s search: mistakes that
 //! compensate (a diffuse term counted twice, then divided by a distance of about 2) leave each
 //! single further from the frame than the contract, so a beam that grows the closest sets never
-//! reaches the pair. Before rendering any pair, each is predicted from the two singles' frames
-//! and the contract's, pixel by pixel, as their effects add (`a + b − c`: a term changed beside
-//! another) or multiply (`a · b / c`: a factor on a term another changes), the closer of the two
-//! kept; the pairs predicted closest to the frame are rendered with the search's first step.
+//! reaches the pair. Before rendering any pair, what a set leaves out of the frame (the frame
+//! minus the set's frame) is fitted by least squares as the sum of two entries' changes (each
+//! scaled within [`SCALES`]): as the singles change the contract's frame, or as a set's
+//! children (the set with one more entry) change the set's; the pairs that explain it together
+//! well beyond what each explains alone ([`TOGETHER`]) are rendered with the search's next step.
 //!
-//! The colour targets hold the lighting's values as computed (no sRGB encoding), so the 8-bit
-//! values are the values the terms add up to. The prediction is scored on a sample of the
-//! pixels where something happens (the frame differs from the contract, or some single changes
-//! it): at most [`SAMPLE`] of them, evenly spaced.
+//! The colour targets hold the lighting's values as computed (no sRGB encoding), so changes of
+//! the terms add in the 8-bit values. The fit runs on a sample of the pixels where something
+//! happens (the frame differs from the set's, or some entry changes it): at most [`SAMPLE`] of
+//! them, evenly spaced.
 
 use rayon::prelude::*;
 use scene::mutants::Mutant;
 
-/// The most pixels a prediction is scored on.
+/// The most pixels a prediction is fitted on.
 pub const SAMPLE: usize = 16_384;
 
-/// The pairs rendered on the prediction's word beside the beam's.
+/// The most pairs predicted for a set at each step (rendered beside the beam's sets).
 pub const PREDICTED: usize = 5;
 
 /// The frame and what each entry changes of the frame it was added to (the contract's, for the
@@ -129,7 +130,7 @@ impl Predictor {
 mod tests {
     use super::*;
 
-    /// Frames of `w` pixels from per-pixel grey levels.
+    /// An RGBA frame from per-pixel grey levels.
     fn grey(levels: &[u8]) -> Vec<u8> {
         levels.iter().flat_map(|&v| [v, v, v, 255]).collect()
     }
