@@ -285,10 +285,15 @@ fn family<'a>(module: &'a str, layers: &Layers) -> &'a str {
     module
 }
 
+/// The re-exports of the root and of each namespace: for each, the names its `pub use` lines
+/// bring in and the module each comes from.
+pub type Reexports = BTreeMap<String, BTreeMap<String, String>>;
+
 /// The module a path names, from module `from`: the longest module prefix (after resolving
 /// `super::` against `from`: a module's parent, whether its file is `a/b.rs` or `a/b/mod.rs`),
-/// else the root's re-export of its first segment, else the root.
-pub fn target(path: &str, from: &str, modules: &BTreeMap<String, PathBuf>, reexports: &BTreeMap<String, String>) -> String {
+/// or, where that prefix is the root or a namespace that re-exports the next segment, the
+/// module the name comes from; else the root.
+pub fn target(path: &str, from: &str, modules: &BTreeMap<String, PathBuf>, reexports: &Reexports) -> String {
     let mut segments: Vec<String> = path
         .split("::")
         .map(|s| s.split_whitespace().next().unwrap_or("").to_string())
@@ -306,22 +311,25 @@ pub fn target(path: &str, from: &str, modules: &BTreeMap<String, PathBuf>, reexp
             return "root".into();
         }
     }
-    for n in (1..=segments.len()).rev() {
-        let prefix = segments[..n].join("::");
-        if modules.contains_key(&prefix) {
-            return prefix;
+    for n in (0..=segments.len()).rev() {
+        let prefix = if n == 0 { "root".to_string() } else { segments[..n].join("::") };
+        if n > 0 && !modules.contains_key(&prefix) {
+            continue;
         }
-    }
-    // `crate::X` where X is the root's re-export, or a parent namespace's item.
-    if let Some(m) = reexports.get(&segments[0]) {
-        return m.clone();
+        // A namespace's (or the root's) re-export of the next segment.
+        if let Some(m) = segments.get(n).and_then(|next| reexports.get(&prefix)?.get(next)) {
+            return m.clone();
+        }
+        return prefix;
     }
     "root".into()
 }
 
-/// The root's re-exports: for each name `pub use module::…::{A, B}` brings to the root, the
-/// module it comes from.
-pub fn reexports(root: &str) -> BTreeMap<String, String> {
+/// The re-exports of one module's text: for each name `pub use module::…::{A, B}` (or
+/// `pub use self::module::…`) brings in, the module it comes from, as a path below `at` (the
+/// re-exporting module's own path, `root` for the crate's root).
+pub fn reexports(text: &str, at: &str) -> BTreeMap<String, String> {
+    let root = text;
     let code = code(root);
     let mut out = BTreeMap::new();
     for stmt in code.split(';') {
@@ -338,7 +346,8 @@ pub fn reexports(root: &str) -> BTreeMap<String, String> {
             }
             // `a::B` inside the group: the name is its last segment; `X as Y` brings Y.
             let name = n.rsplit(" as ").next().unwrap_or(n).rsplit("::").next().unwrap_or(n).trim();
-            out.insert(name.to_string(), module.to_string());
+            let module = if at == "root" { module.to_string() } else { format!("{at}::{module}") };
+            out.insert(name.to_string(), module);
         }
     }
     out
@@ -349,8 +358,11 @@ pub fn check(manifest_dir: &str, layers: &Layers) -> Findings {
     let src = Path::new(manifest_dir).join("src");
     let modules = modules(&src);
     let files: BTreeMap<String, PathBuf> = modules.iter().map(|m| (m.name.clone(), m.file.clone())).collect();
-    let root = modules.iter().find(|m| m.name == "root").map(|m| m.text.clone()).unwrap_or_default();
-    let reexports = reexports(&root);
+    let reexports: Reexports = modules
+        .iter()
+        .filter(|m| m.name == "root" || layers.namespaces.contains(&m.name.as_str()))
+        .map(|m| (m.name.clone(), reexports(&m.text, &m.name)))
+        .collect();
     let rank = |m: &str| layers.layers.iter().position(|l| l.contains(&family(m, layers)));
     let mut findings = Findings::default();
     for m in &modules {
@@ -483,6 +495,19 @@ mod tests {
         // `Renamed` is low's own: no finding for it; `top` is unplaced.
         assert!(f.upward.is_empty(), "{f}");
         assert_eq!(f.unplaced, vec!["top".to_string()]);
+    }
+
+    #[test]
+    fn layers_namespace_reexport_resolves_to_its_module() {
+        let mut files = good();
+        files[2] = ("mid/mod.rs", "pub mod a;\npub mod b;\n\npub use self::a::{Alpha, Beta as B2};\n");
+        files[3] = ("mid/a.rs", "use crate::Low;\npub struct Alpha;\npub struct Beta;\n");
+        files[1] = ("low.rs", "pub struct Low;\npub struct Other;\nfn f(_: crate::mid::B2) {}\n");
+        let dir = fake_crate(&files);
+        let f = check(dir.to_str().unwrap(), &FAKE);
+        assert_eq!(f.upward.len(), 1, "{f}");
+        assert_eq!((f.upward[0].from.as_str(), f.upward[0].to.as_str(), f.upward[0].line), ("low", "mid::a", 3), "{f}");
+        assert!(f.impure_namespaces.is_empty(), "a namespace may re-export its own modules' items: {f}");
     }
 
     #[test]
