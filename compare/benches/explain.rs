@@ -12,7 +12,7 @@
 //! shows at that size and the run takes minutes, not an hour; 800x800 is the scenes' own),
 //! `--msaa 1|4` (default 4).
 
-use compare::explain::confusion;
+use compare::explain::bench::confusion;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -20,7 +20,7 @@ fn main() {
     let quick = args.iter().any(|a| a == "--quick");
     let size = value("--size").map(|s| scene::overrides::parse_size(&s).unwrap_or_else(|e| panic!("--size: {e}"))).unwrap_or([400, 400]);
     let msaa: u32 = value("--msaa").map_or(4, |m| m.parse().expect("--msaa 1|4"));
-    let cases = compare::explain::bench_cases(quick, size);
+    let cases = compare::explain::bench::bench_cases(quick, size);
     println!("{} cases at {}x{}, realtime and reference with {}", cases.len(), size[0], size[1], if msaa == 4 { "4x MSAA" } else { "no MSAA" });
     println!("{:<32} {:<28} {:>9} {:<13} {:<40} {:>5} {:>7}", "case", "drawn", "changed", "verdict", "closest", "right", "seconds");
     let rows = confusion(&cases, &[], msaa, &mut |r| {
@@ -38,7 +38,7 @@ fn main() {
     })
     .unwrap_or_else(|e| panic!("confusion run: {e}"));
 
-    let share = |rows: &[&compare::explain::ConfusionRow]| {
+    let share = |rows: &[&compare::explain::bench::ConfusionRow]| {
         let right = rows.iter().filter(|r| r.right).count();
         format!("{right} of {} ({:.1} %)", rows.len(), 100.0 * right as f64 / rows.len().max(1) as f64)
     };
@@ -50,7 +50,7 @@ fn main() {
     println!("\nclean frames that conform, no variant named: {}", share(&clean));
     println!("variant frames that conform (with the variant named where it shows): {}; of those where it shows: {}", share(&variants), share(&shown_variants));
     println!("frames with one mistake that shows, explained by it: {} ({hidden} frames where the mistake does not show)", share(&mistakes));
-    let wrong: Vec<&compare::explain::ConfusionRow> = mistakes.iter().chain(&variants).chain(&clean).copied().filter(|r| !r.right).collect();
+    let wrong: Vec<&compare::explain::bench::ConfusionRow> = mistakes.iter().chain(&variants).chain(&clean).copied().filter(|r| !r.right).collect();
     if !wrong.is_empty() {
         println!("\nframes where explain did not say what was drawn:\n| case | drawn | verdict | closest | tied |\n|---|---|---|---|---|");
         for r in wrong {

@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use compare::explain::{explain_frame, ExplainOptions, Verdict, SHOWS};
-use compare::frame::Frame;
+use compare::measure::frame::Frame;
 use scene::{Overrides, Param, Shading, SpotModel};
 
 /// A lighting mode: shading, Blinn, spot model.
@@ -118,7 +118,7 @@ fn main() {
         let clean = load(inj.scene, inj.mode, vec![]);
         let scene_value = param.get(&clean).unwrap_or_else(|| panic!("{} applies to {}", inj.param, inj.scene));
         let frame = draw(&load(inj.scene, inj.mode, vec![(param, inj.value)]));
-        let changed = compare::metrics::compute(&frame, &draw(&clean), None, compare::metrics::DEFAULT_TOLERANCE).over_tolerance;
+        let changed = compare::measure::metrics::compute(&frame, &draw(&clean), None, compare::measure::metrics::DEFAULT_TOLERANCE).over_tolerance;
         let case = match inj.mode {
             Some((sh, b, sp)) => format!("{}/{}", inj.scene, compare::report::mode_name(sh, b, sp)),
             None => inj.scene.to_owned(),

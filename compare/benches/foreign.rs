@@ -24,7 +24,7 @@ use std::time::Instant;
 
 // An entry shows when it changes at least `SHOWS` of the pixels (explain's rule).
 use compare::explain::{explain_frame, ExplainOptions, Verdict, SHOWS};
-use compare::frame::Frame;
+use compare::measure::frame::Frame;
 use scene::mutants::{Mutant, Mutants};
 
 /// The share of pixels changed by more than one 8-bit step on some channel.
@@ -53,7 +53,7 @@ fn main() {
     let size = value("--size").map(|s| scene::overrides::parse_size(&s).unwrap_or_else(|e| panic!("--size: {e}"))).unwrap_or([400, 400]);
     let per_case: usize = value("--per-case").map_or(3, |n| n.parse().expect("--per-case N"));
     let mut rng = Rng(value("--seed").map_or(0x5eed_1234_abcd, |n| n.parse().expect("--seed S")));
-    let cases: Vec<(String, scene::Scene)> = compare::explain::bench_cases(quick, size)
+    let cases: Vec<(String, scene::Scene)> = compare::explain::bench::bench_cases(quick, size)
         .into_iter()
         .map(|(name, path, overrides)| {
             let mut s = scene::load(&path).expect("a bundled scene loads");

@@ -13,13 +13,13 @@
 use std::path::Path;
 use std::time::Instant;
 
-use compare::explain::{bounds_of, bundled_thresholds, candidates, contract_regions, explain_frame, ExplainOptions};
-use compare::frame::Frame;
-use compare::flip::flip_map_whole;
-use compare::gate::check;
-use compare::images::{Comparison, RegionMetrics};
-use compare::metrics;
-use compare::score::Judge;
+use compare::explain::run::{bounds_of, bundled_thresholds, candidates, contract_regions, explain_frame, ExplainOptions};
+use compare::measure::frame::Frame;
+use compare::measure::flip::flip_map_whole;
+use compare::report::gate::check;
+use compare::measure::images::{Comparison, RegionMetrics};
+use compare::measure::metrics;
+use compare::explain::score::Judge;
 use reference::mistakes::changes::Changes;
 use reference::{render, render_contract, Outputs, Settings};
 use scene::mutants::{Effect, Mutant, Mutants};
@@ -93,7 +93,7 @@ fn main() {
             for (name, sel) in &regions {
                 let metrics = metrics::compute(&frame, &reference, Some(sel), metrics::DEFAULT_TOLERANCE);
                 let mean = flip.mean(Some(sel));
-                comparison.regions.push(RegionMetrics { region: (*name).into(), metrics, flip: compare::flip::FlipStats { mean, ..Default::default() } });
+                comparison.regions.push(RegionMetrics { region: (*name).into(), metrics, flip: compare::measure::flip::FlipStats { mean, ..Default::default() } });
             }
             check(&bounds, &comparison).len()
         };

@@ -2,9 +2,9 @@
 //! Prints the figures; targets: metrics ≥ 100 Mpixel/s on one core, FLIP within 1.2× of
 //! nv-flip itself.
 
-use compare::flip::flip_map;
-use compare::frame::{Format, Frame};
-use compare::metrics;
+use compare::measure::flip::flip_map;
+use compare::measure::frame::{Format, Frame};
+use compare::measure::metrics;
 use std::time::Instant;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -64,7 +64,7 @@ fn main() {
         ours.push(s.elapsed().as_secs_f64());
     }
     let (direct, ours) = (median(direct), median(ours));
-    println!("FLIP {w}x{h}: nv-flip directly {:.1} ms, compare::flip {:.1} ms (with the 8-bit conversion and the copy out), ratio {:.3} (target ≤ 1.2)", direct * 1e3, ours * 1e3, ours / direct);
+    println!("FLIP {w}x{h}: nv-flip directly {:.1} ms, compare::measure::flip {:.1} ms (with the 8-bit conversion and the copy out), ratio {:.3} (target ≤ 1.2)", direct * 1e3, ours * 1e3, ours / direct);
     let map = flip_map(&a, &b);
     let (stats, _, _) = time(5, || {
         std::hint::black_box(map.stats(None));

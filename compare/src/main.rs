@@ -6,10 +6,10 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use compare::frame::Frame;
-use compare::images::{compare, table, Inputs};
-use compare::masks::Masks;
-use compare::metrics::DEFAULT_TOLERANCE;
+use compare::measure::frame::Frame;
+use compare::measure::images::{compare, table, Inputs};
+use compare::measure::masks::Masks;
+use compare::measure::metrics::DEFAULT_TOLERANCE;
 
 #[derive(Parser)]
 #[command(name = "compare", version, about = "Verity's judge: metrics, error maps, the report, the CI gate and the cost of accuracy")]
@@ -20,6 +20,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Compare two frames: metrics and error maps.
+    ///
     /// Compare a test frame A with a reference frame B (PNG or EXR, same size and format).
     /// Exit 0 when every pixel is within the tolerance, 1 otherwise, 2 on an error.
     Images {
@@ -46,6 +48,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Render the scenes with both renderers, compare and gate: the report.
+    ///
     /// Render every bundled scene (or those given) in every mode with both renderers, compare,
     /// and write OUT/index.html and OUT/report.json. With --gate: exit 0 when every case holds,
     /// 1 when any fails, 2 on errors.
@@ -76,6 +80,8 @@ enum Command {
         #[arg(long, value_name = "K/N")]
         shard: Option<compare::report::Shard>,
     },
+    /// Combine the shards of a report into one.
+    ///
     /// Combine the output folders of `compare report --shard K/N` (every K of one N) into one
     /// report: OUT/index.html, the case pages and OUT/report.json, as the unsharded run writes
     /// them, and its gate verdict: exit 0 when every case holds, 1 when any fails (gated runs),
@@ -88,6 +94,8 @@ enum Command {
         #[arg(long, default_value = "report")]
         out: PathBuf,
     },
+    /// Test the gate: which of the catalogue's mistakes it catches.
+    ///
     /// Does the gate catch real bugs? Inject each mistake of the realtime renderer's catalogue
     /// (`realtime render --inject list`) into the gated report's cases, render them against the
     /// clean reference, and record what the gate caught; write OUT/index.html and
@@ -110,6 +118,8 @@ enum Command {
         #[arg(long, value_delimiter = ',', value_name = "NAMES")]
         only: Vec<String>,
     },
+    /// Explain a frame: the contract, or which mistakes and numbers draw it.
+    ///
     /// What explains FRAME, a frame of SCENE (drawn by the realtime renderer or any other
     /// program — a screenshot of one's own build — at the scene's size and camera)? The
     /// reference renders the contract and each mistake and variant of the catalogue that can
@@ -144,6 +154,9 @@ enum Command {
         /// Print JSON instead of the table.
         #[arg(long)]
         json: bool,
+        /// Print every ranked row of the table (default: the first ten, and how many more).
+        #[arg(long)]
+        all: bool,
         /// Also write OUT/index.html (the verdict, the frame, the closest hypothesis's
         /// reference, both FLIP maps, the ranking) and OUT/explain.json.
         #[arg(long, value_name = "DIR")]
@@ -152,6 +165,8 @@ enum Command {
         #[arg(long)]
         no_fits: bool,
     },
+    /// Open the viewer with the reference beside it.
+    ///
     /// Open the realtime viewer with a "reference" panel: the Embree reference of the current
     /// view rendered in the background, then realtime / reference / FLIP / error shown with R,
     /// the metrics and the pixel under the mouse (see docs/debug-views.md).
@@ -168,6 +183,8 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         save_dir: Option<PathBuf>,
     },
+    /// Measure what accuracy costs in time.
+    ///
     /// The cost of accuracy: render each scene (default: the bundled ones) under a grid of
     /// settings with both renderers, time them and measure their error against the best
     /// reference; write OUT/index.md, OUT/cost.json and a chart per scene. Exit 0, or 2 when
@@ -226,7 +243,7 @@ fn verdict(json: &serde_json::Value, out: &std::path::Path) -> ExitCode {
     let (pass, fail, error) = compare::report::counts_of(json);
     let empty = vec![];
     for c in json["cases"].as_array().unwrap_or(&empty) {
-        let id = compare::html::case_id(c);
+        let id = compare::report::page::case_id(c);
         for f in c["failures"].as_array().unwrap_or(&empty) {
             eprintln!("FAIL {id}: {}", f["message"].as_str().unwrap_or(""));
         }
@@ -256,9 +273,9 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> Result<ExitCode> {
 
 #[allow(clippy::too_many_arguments)]
 fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool, cases: compare::report::CaseSet, shard: Option<compare::report::Shard>) -> Result<ExitCode> {
-    use compare::backends::{Realtime, Reference};
+    use compare::report::backends::{Realtime, Reference};
     use compare::report::{run_shard, ReportOptions};
-    let thresholds = gate.as_deref().map(compare::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
+    let thresholds = gate.as_deref().map(compare::report::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
     let scenes = if scenes.is_empty() { default_scenes(no_hard)? } else { scenes };
     let mut realtime = Realtime::new().map_err(anyhow::Error::msg)?;
     eprintln!("compare: realtime on {}, reference on Embree 4 ({} scene files)", realtime.adapter(), scenes.len());
@@ -314,10 +331,10 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
 }
 
 fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, quick: bool, only: Vec<String>) -> Result<ExitCode> {
-    use compare::backends::{Realtime, Reference};
+    use compare::report::backends::{Realtime, Reference};
     use compare::mutants::{run, MutantsOptions};
     let gate = gate.unwrap_or_else(|| scene::assets_dir().join("../compare/thresholds.toml"));
-    let thresholds = compare::gate::Thresholds::load(&gate).map_err(anyhow::Error::msg)?;
+    let thresholds = compare::report::gate::Thresholds::load(&gate).map_err(anyhow::Error::msg)?;
     let only = only
         .iter()
         .map(|n| realtime::Mutant::by_name(n).ok_or_else(|| anyhow::anyhow!("--only: no mistake {n:?} (see realtime render --inject list)")))
@@ -387,13 +404,14 @@ fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, quick: boo
 }
 
 fn cost(scenes: Vec<PathBuf>, out: PathBuf, quick: bool, runs: Option<u64>) -> Result<ExitCode> {
-    use compare::cost::{machine, study_scene, write, Grid};
+    use compare::report::cost::{machine, study_scene, write};
+    use compare::report::study::Grid;
     let mut grid = if quick { Grid::quick() } else { Grid::full() };
     if let Some(n) = runs {
         grid.runs = n as usize;
     }
     let scenes = if scenes.is_empty() { scene::bundled_scenes() } else { scenes };
-    let mut backend = compare::backends::CostRenderers::new().map_err(anyhow::Error::msg)?;
+    let mut backend = compare::report::backends::CostRenderers::new().map_err(anyhow::Error::msg)?;
     let machine = machine(&backend.adapter());
     eprintln!(
         "compare cost: {} grid ({}x{}, {} runs per setting), {} scene files, on {machine}",
@@ -477,24 +495,24 @@ fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<Path
 
 /// `compare explain`: the table or JSON on stdout, progress on stderr.
 #[allow(clippy::too_many_arguments)]
-fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: scene::Overrides, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>, fits: bool) -> Result<ExitCode> {
+fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: scene::Overrides, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, all: bool, out: Option<&std::path::Path>, fits: bool) -> Result<ExitCode> {
     let mut scene = scene::load(scene_path)?;
     overrides.apply(&mut scene)?;
-    let thresholds = gate.map(compare::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
+    let thresholds = gate.map(compare::report::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
     let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let mut progress = |done: usize, total: usize, what: &str| {
         if tty {
             eprint!("\rexplain: {done}/{total} {what:<56}");
         }
     };
-    let e = compare::explain::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress, fits })?;
+    let e = compare::explain::run::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress, fits })?;
     if tty {
         eprint!("\r{:<76}\r", "");
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&e)?);
     } else {
-        print!("{}", e.table());
+        print!("{}", e.table_first(if all { usize::MAX } else { compare::explain::TABLE_ROWS }));
         eprintln!("explain: {} hypotheses in {:.2} s", e.hypotheses.len(), e.seconds);
     }
     if let Some(out) = out {
@@ -519,7 +537,7 @@ fn main() -> ExitCode {
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
         Command::Mutants { scenes, out, gate, quick, only } => mutants(scenes, out, gate, quick, only),
-        Command::Explain { frame, scene, mode, msaa, ignore, gate, json, out, no_fits } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, out.as_deref(), !no_fits),
+        Command::Explain { frame, scene, mode, msaa, ignore, gate, json, all, out, no_fits } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, all, out.as_deref(), !no_fits),
     };
     match result {
         Ok(code) => code,

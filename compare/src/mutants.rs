@@ -19,10 +19,11 @@ use std::time::Instant;
 use realtime::Mutant;
 use scene::{Scene, View};
 
-use crate::backends::{Realtime, Reference};
-use crate::html::esc;
-use crate::gate::{check, Failure, Thresholds};
-use crate::report::{cases_of, compare_rendered, save_png, Case, CaseRenderer, Rendered};
+use crate::report::backends::{Realtime, Reference};
+use crate::report::page::esc;
+use crate::report::gate::{check, Failure, Thresholds};
+use crate::report::compared::save_png;
+use crate::report::{cases_of, compare_rendered, Case, CaseRenderer, Rendered};
 
 /// The cases of the quick run (`--quick`): a subset of the gated report's cases that still
 /// shows every mistake of the catalogue (chosen from the full run, see docs/mutants.md).

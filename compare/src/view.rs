@@ -17,10 +17,11 @@ use realtime::viewer::Extension;
 use scene::{Image, Scene, View};
 
 use crate::explain::{ExplainError, Explanation};
-use crate::images::Comparison;
-use crate::maps;
-use crate::masks::Masks;
-use crate::report::{compare_rendered, save_png};
+use crate::measure::images::Comparison;
+use crate::measure::maps;
+use crate::measure::masks::Masks;
+use crate::report::compare_rendered;
+use crate::report::compared::save_png;
 
 /// What the viewer shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -177,7 +178,7 @@ fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_mask
     let settings = reference::Settings { view, control: Some(control), threads: Some(threads), outputs, ..Default::default() };
     let frame = reference::render(&scene, &settings)?;
     let reference_seconds = t.elapsed().as_secs_f64();
-    let highlights = crate::backends::highlights_of(&scene, &frame);
+    let highlights = crate::report::backends::highlights_of(&scene, &frame);
     let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), highlights.as_deref(), None)?;
     let (w, h) = (c.test.width, c.test.height);
     Ok(Done {
@@ -255,7 +256,7 @@ impl ReferencePanel {
         self.explaining = Some((
             key,
             std::thread::spawn(move || {
-                let frame = crate::frame::Frame::from_image(&d.realtime);
+                let frame = crate::measure::frame::Frame::from_image(&d.realtime);
                 let label = PathBuf::from("the realtime frame");
                 crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true })
             }),

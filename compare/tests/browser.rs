@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use compare::gate::Thresholds;
+use compare::report::gate::Thresholds;
 use compare::report::{run, CaseRenderer, CaseSet, RenderError, ReportOptions, Rendered, Status};
 use serde_json::{json, Value};
 
@@ -348,7 +348,7 @@ fn report_pages_work_in_a_real_browser() {
     // Worst first: the first row is a case with the largest use of a bound in report.json.
     let usage = |c: &Value| c["margins"].as_array().unwrap().iter().map(|m| m["usage"].as_f64().unwrap()).fold(0.0, f64::max);
     let worst = cases.iter().map(usage).fold(0.0, f64::max);
-    let first = cases.iter().find(|c| compare::html::case_id(c) == rows[0].as_str().unwrap()).unwrap();
+    let first = cases.iter().find(|c| compare::report::page::case_id(c) == rows[0].as_str().unwrap()).unwrap();
     assert_eq!(usage(first), worst, "the first row is the worst case");
     assert_eq!(first["status"], "fail");
     assert_not_blank(&d.screenshot(), "the overview");
@@ -374,7 +374,7 @@ fn report_pages_work_in_a_real_browser() {
     assert!(f.windows(2).all(|w| w[0] <= w[1]), "ascending FLIP: {f:?}");
 
     // A failing case's page, through the overview's link.
-    let id = compare::html::case_id(first);
+    let id = compare::report::page::case_id(first);
     d.click(&format!("#cases a[href=\"{id}/index.html\"]"));
     d.wait("return document.getElementById('viewport') !== null && document.getElementById('viewport').dataset.ready === '1'");
     let case_dir = out.0.join(&id);
@@ -400,7 +400,7 @@ fn report_pages_work_in_a_real_browser() {
     let rtm = png(&case_dir.join("realtime-masks.png"));
     let rfm = png(&case_dir.join("reference-masks.png"));
     let flip_png = png(&case_dir.join("flip.png"));
-    let magma = compare::html::magma();
+    let magma = compare::report::page::magma();
     let screen_of = |d: &Driver, x: u32, y: u32| -> (f64, f64) {
         let v = d.js("const r = document.getElementById('viewport').getBoundingClientRect(); const s = verity.state; return [r.left, r.top, s.zoom, s.ox, s.oy]");
         let v: Vec<f64> = v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();

@@ -6,8 +6,9 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use compare::backends::CostRenderers;
-use compare::cost::{study_scene, write, Grid, Precision, SceneStudy, Setting};
+use compare::report::backends::CostRenderers;
+use compare::report::cost::{study_scene, write};
+use compare::report::study::{Grid, Precision, SceneStudy, Setting};
 use scene::Shading;
 
 /// How much the reference's FLIP mean against the best one may rise from one sample count to
@@ -95,7 +96,7 @@ fn cost_study_on_a_tiny_grid_with_the_real_renderers() {
     }
 
     let dir = temp("study");
-    let machine = compare::cost::machine(&backend.adapter());
+    let machine = compare::report::cost::machine(&backend.adapter());
     let index = write(&dir, &mut studies, &machine).unwrap();
     let md = std::fs::read_to_string(&index).unwrap();
     assert!(md.contains(&machine) && md.contains("## lighting") && md.contains("## stencil"), "{md}");

@@ -10,8 +10,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use compare::explain::{explain_frame, ExplainOptions, Explanation, Verdict};
-use compare::frame::Frame;
+use compare::explain::{explain_frame, ExplainOptions, Explanation, Verdict, TABLE_ROWS};
+use compare::measure::frame::Frame;
 use scene::mutants::{Mutant, Mutants};
 use scene::{Overrides, Shading, SpotModel};
 
@@ -162,6 +162,16 @@ fn explained_means_the_gate_passes() {
     assert_eq!(e.verdict, Verdict::NotExplained, "{}", e.table());
     assert!(!e.explained && e.hypotheses.iter().all(|h| !h.passes));
     assert!(e.contract().failures.iter().any(|f| f.contains("highlights")), "the highlights region fails: {:?}", e.contract().failures);
+
+    // The table a terminal shows: the first rows, and how many more (`--all`: every row).
+    assert!(e.rows.len() > TABLE_ROWS, "a frame nothing explains ranks many rows: {}", e.rows.len());
+    let short = e.table_first(TABLE_ROWS);
+    let ranked = |t: &str| t.lines().filter(|l| l.starts_with(|c: char| c.is_ascii_digit())).count();
+    assert_eq!(ranked(&short), TABLE_ROWS, "{short}");
+    assert!(short.ends_with(&format!("… {} more rows (--all shows every row)\n", e.rows.len() - TABLE_ROWS)), "{short}");
+    let all = e.table();
+    assert_eq!(ranked(&all), e.rows.len());
+    assert!(!all.contains("more row"), "{all}");
 }
 
 fn run(c: &mut Command) -> (i32, String, String) {
@@ -237,6 +247,15 @@ fn end_to_end_on_a_frame_written_by_a_mutant() {
     let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&junk).arg(&scene));
     assert_eq!(code, 2);
     assert!(stderr.contains("junk.png"), "{stderr}");
+    // A frame cut short: its cause said once, not once per layer of the error.
+    let cut = d.join("cut.png");
+    let bytes = std::fs::read(&frame).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let (code, _, stderr) = run(Command::new(env!("CARGO_BIN_EXE_compare")).arg("explain").arg(&cut).arg(&scene).args(["--size", "400x400"]));
+    assert_eq!(code, 2);
+    let cause = stderr.trim().rsplit(": ").next().unwrap();
+    assert!(!cause.is_empty() && stderr.matches(cause).count() == 1, "the cause {cause:?} once: {stderr}");
+    assert_eq!(stderr.matches("cut.png").count(), 1, "{stderr}");
 }
 
 #[test]
@@ -320,11 +339,11 @@ fn lit_light_markers_are_a_variant() {
 #[test]
 fn scores_of_the_changed_pixels_are_the_whole_frames_for_every_hypothesis() {
     // explain scores each hypothesis from the contract's comparison, again only where its frame
-    // differs (compare::score::Judge): for every entry of the catalogue on the bundled scenes,
+    // differs (compare::explain::score::Judge): for every entry of the catalogue on the bundled scenes,
     // a realtime frame against each hypothesis's reference, bit for bit the same scores as the
     // judge without a base, whose FLIP map is bit for bit nv-flip's whole-frame call.
-    use compare::flip::{flip_map_changed, flip_map_whole};
-    use compare::score::Judge;
+    use compare::measure::flip::{flip_map_changed, flip_map_whole};
+    use compare::explain::score::Judge;
     let small = |name: &str, shading: Option<Shading>| {
         let mut s = scene(name, shading);
         Overrides { size: Some([160, 160]), ..Default::default() }.apply(&mut s).unwrap();
@@ -334,14 +353,14 @@ fn scores_of_the_changed_pixels_are_the_whole_frames_for_every_hypothesis() {
         let frame = draw(&s, None, 1);
         let settings = reference::Settings { outputs: reference::Outputs::COMPARE, ..Default::default() };
         let (contract, kept) = reference::render_contract(&s, &settings).unwrap();
-        let regions = compare::explain::contract_regions(&s, &contract, &[]);
-        let bounds = compare::explain::bounds_of(&s, &compare::explain::bundled_thresholds());
+        let regions = compare::explain::run::contract_regions(&s, &contract, &[]);
+        let bounds = compare::explain::run::bounds_of(&s, &compare::explain::bundled_thresholds());
         let fresh = Judge::new(&frame, &[], &regions, bounds.clone());
         let mut judge = Judge::new(&frame, &[], &regions, bounds);
         let (_, _, base) = judge.score_as_base(&contract.color.rgba);
         let contract_frame = Frame::from_image(&contract.color);
         let mut checked = 0;
-        for m in compare::explain::candidates(&s) {
+        for m in compare::explain::run::candidates(&s) {
             let h = kept.render(&s, m.into(), None).unwrap();
             let (inc, inc_failures, inc_map) = judge.score(&h.color.rgba);
             let (whole, whole_failures, whole_map) = fresh.score(&h.color.rgba);
@@ -359,7 +378,7 @@ fn scores_of_the_changed_pixels_are_the_whole_frames_for_every_hypothesis() {
     }
 }
 
-// ---- numbers fitted (`compare::fit`, `scene::params`) ------------------------------------------
+// ---- numbers fitted (`compare::explain::fit`, `scene::params`) ------------------------------------------
 
 /// `scene` with `set` applied (`--set NAME=VALUE`).
 fn with(scene: &scene::Scene, set: &[(scene::Param, f64)]) -> scene::Scene {
@@ -390,7 +409,7 @@ fn a_number_off_is_fitted_and_its_interval_holds_it() {
         assert!(f.flip_after < f.flip_before, "{p}: the region's FLIP improves");
         assert_eq!(e.verdict, Verdict::Explained, "{p}={v}: {}", e.table());
         // No more digits than the interval allows, and the sentence says the scene's value.
-        assert_eq!(f.digits, compare::fit::digits_for(f.interval[1] - f.interval[0]));
+        assert_eq!(f.digits, compare::explain::fit::digits_for(f.interval[1] - f.interval[0]));
         assert!(e.sentence().starts_with(&format!("explained by {} ≈ ", p.name())) && e.sentence().contains("the scene says"), "{}", e.sentence());
     }
     // The clean frames fit nothing: every search's best stays within the floor of the scene's.

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use compare::backends::Realtime;
+use compare::report::backends::Realtime;
 use compare::mutants::QUICK_CASES;
 use compare::report::{cases_of, CaseRenderer};
 use realtime::Mutant;
@@ -121,7 +121,7 @@ fn mutants_cli_records_catches_and_exits() {
 /// failures (empty: they conform). The masks' bounds (halo IoU, object ids) are left out: they
 /// encode what each renderer records of a halo's bit, which `one-stencil-bit` and the halo
 /// meshes change in each its own way, and explain never reads them (a screenshot has none).
-fn conformance(realtime: &mut Realtime, reference: &mut compare::backends::Reference, id: &str, s: &scene::Scene, set: realtime::Mutants) -> Vec<String> {
+fn conformance(realtime: &mut Realtime, reference: &mut compare::report::backends::Reference, id: &str, s: &scene::Scene, set: realtime::Mutants) -> Vec<String> {
     use compare::report::compare_rendered;
     let thresholds = compare::explain::bundled_thresholds();
     realtime.inject = set;
@@ -130,7 +130,7 @@ fn conformance(realtime: &mut Realtime, reference: &mut compare::backends::Refer
     let r = reference.render(s, scene::View::Color).unwrap();
     let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None).unwrap();
     let scene_name = id.rsplit_once('/').map_or(id, |(scene, _)| scene);
-    compare::gate::check(&thresholds.bounds(scene_name, id), &c.comparison)
+    compare::report::gate::check(&thresholds.bounds(scene_name, id), &c.comparison)
         .into_iter()
         .filter(|f| !f.message.starts_with("halo_iou") && !f.message.starts_with("object"))
         .map(|f| f.message)
@@ -145,7 +145,7 @@ fn conformance(realtime: &mut Realtime, reference: &mut compare::backends::Refer
 #[test]
 fn both_renderers_draw_every_entry_alike() {
     let mut realtime = Realtime::new().unwrap();
-    let mut reference = compare::backends::Reference { settings: reference::Settings::default() };
+    let mut reference = compare::report::backends::Reference { settings: reference::Settings::default() };
     let scenes = quick_scenes();
     let mut differ = vec![];
     let mut untried = vec![];
@@ -183,7 +183,7 @@ const ROUNDING: &[(&str, &[&str], &str)] = &[
 #[test]
 fn both_renderers_draw_combinations_alike() {
     let mut realtime = Realtime::new().unwrap();
-    let mut reference = compare::backends::Reference { settings: reference::Settings::default() };
+    let mut reference = compare::report::backends::Reference { settings: reference::Settings::default() };
     let scenes = quick_scenes();
     let mut plans: Vec<(usize, Vec<Mutant>)> = vec![];
     if let Ok(given) = std::env::var("VERITY_SETS") {

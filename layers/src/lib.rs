@@ -143,7 +143,31 @@ pub fn modules(src: &Path) -> Vec<Module> {
             out.push(Module { name, file: p, text });
         }
     }
+    // A test module in a file of its own (`#[cfg(test)] #[path = "x_tests.rs"] mod tests;`) is
+    // no module of the library: it is cut like an inline test module.
+    let tests = test_files(&out);
+    out.retain(|m| !tests.contains(&m.file));
     out.sort_by(|a, b| a.name.cmp(&b.name));
+    out
+}
+
+/// The files that modules declare as `#[cfg(test)]` modules through a `#[path]` attribute
+/// (relative to the declaring file's folder, as for a module declared outside an inline module).
+fn test_files(modules: &[Module]) -> Vec<PathBuf> {
+    let mut out = vec![];
+    for m in modules {
+        let lines: Vec<&str> = m.text.lines().map(str::trim).collect();
+        for (i, line) in lines.iter().enumerate() {
+            let Some(rest) = line.strip_prefix("#[path") else { continue };
+            let test = lines[i.saturating_sub(2)..=i].iter().any(|l| l.starts_with("#[cfg(test)]"));
+            let Some(file) = rest.split('"').nth(1) else { continue };
+            if test {
+                if let Some(dir) = m.file.parent() {
+                    out.push(dir.join(file));
+                }
+            }
+        }
+    }
     out
 }
 
@@ -519,6 +543,17 @@ mod tests {
         let f = check(dir.to_str().unwrap(), &FAKE);
         assert_eq!(f.stale, vec!["high".to_string()]);
         assert_eq!(f.impure_namespaces, vec!["mid".to_string()]);
+    }
+
+    #[test]
+    fn layers_test_module_in_its_own_file_is_no_module() {
+        let mut files = good();
+        files[1] = ("low.rs", "pub struct Low;\npub struct Other;\n#[cfg(test)]\n#[path = \"low_tests.rs\"]\nmod tests;\n");
+        files.push(("low_tests.rs", "use super::*;\nuse crate::high;\n"));
+        let dir = fake_crate(&files);
+        let f = check(dir.to_str().unwrap(), &FAKE);
+        assert!(f.is_empty(), "{f}");
+        assert!(modules(&dir.join("src")).iter().all(|m| m.name != "low_tests"));
     }
 
     #[test]

@@ -15,7 +15,8 @@ use serde::Serialize;
 use crate::error::Error;
 use crate::plan::FramePlan;
 use crate::prepared::Prepared;
-use crate::renderer::{Renderer, TargetViews, COLOR_FORMAT, HDR_FORMAT};
+use crate::formats::{COLOR_FORMAT, HDR_FORMAT};
+use crate::renderer::{Renderer, TargetViews};
 use crate::target::Offscreen;
 
 /// What to read back besides the colour frame, and how many samples per pixel to draw.

@@ -13,6 +13,15 @@
 //! math shared by every lit shader is `shaders/lighting.wgsl`, the WGSL twin of
 //! `scene::shading` ([`shaders`]).
 //!
+//! The modules, lowest layer first (each imports only lower ones; `tests/layers.rs` checks it):
+//! the vocabulary ([`error`], the targets' formats (`formats.rs`), [`shaders`], [`uniforms`],
+//! [`output`], and [`state`]: what a draw is for and the fixed-function state the contract
+//! gives it); the passes, which build their step's state from it, and [`mutants`], which
+//! changes it as a mistake does; [`plan`], which composes the passes' states into each draw's
+//! pipeline; the GPU the renderer and a [`Prepared`] scene share (`device.rs`: device, layouts,
+//! samplers); [`prepared`] and the pipeline caches (`pipelines.rs`); the [`Renderer`]
+//! (`renderer.rs`); [`target`] and [`capture`]; the [`viewer`] on top.
+//!
 //! ```no_run
 //! let scene = scene::load(std::path::Path::new("assets/scenes/stencil.toml"))?;
 //! let renderer = realtime::Renderer::new_headless()?;
@@ -23,17 +32,21 @@
 #![deny(missing_docs)]
 
 pub mod capture;
+mod device;
 pub mod error;
 pub mod flat;
+mod formats;
 pub mod glass;
 pub mod halo;
 pub mod mutants;
 pub mod opaque;
 pub mod output;
+mod pipelines;
 pub mod plan;
 pub mod prepared;
 mod renderer;
 pub mod shaders;
+pub mod state;
 pub mod target;
 pub mod uniforms;
 pub mod viewer;
@@ -43,5 +56,7 @@ pub use error::Error;
 pub use mutants::{Inject, Mutant, Mutants};
 pub use plan::{DrawRole, FramePlan, PipelineKey, ShaderKind};
 pub use prepared::Prepared;
-pub use renderer::{quiet_device_select, Renderer, TargetViews, COLOR_FORMAT, DEPTH_FORMAT, HDR_FORMAT, MASK_FORMAT, VERTEX_BYTES};
+pub use device::quiet_device_select;
+pub use formats::{COLOR_FORMAT, DEPTH_FORMAT, HDR_FORMAT, MASK_FORMAT, VERTEX_BYTES};
+pub use renderer::{Renderer, TargetViews};
 pub use target::{Offscreen, Readback};

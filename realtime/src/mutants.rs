@@ -13,7 +13,7 @@
 pub use scene::mutants::{Effect, Mutant, Mutants};
 use scene::Pass;
 
-use crate::plan::{Blend, Compare, Cull, DrawRole, StatePlan, StencilOp};
+use crate::state::{Blend, Compare, Cull, DrawRole, StatePlan, StencilOp, StencilPlan};
 
 /// How a mistake reaches the frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
@@ -129,7 +129,7 @@ impl Inject for Mutant {
 /// for a mistake that is not one of this role's state).
 pub fn change_state(m: Mutant, role: DrawRole, s: &mut StatePlan) {
     use Mutant::*;
-    let stencil = |s: &mut StatePlan, f: &dyn Fn(&mut crate::plan::StencilPlan)| {
+    let stencil = |s: &mut StatePlan, f: &dyn Fn(&mut StencilPlan)| {
         if let Some(st) = s.stencil.as_mut() {
             f(st)
         }

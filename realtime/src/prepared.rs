@@ -6,7 +6,8 @@ use scene::{Effects, MaterialKind, Scene};
 use wgpu::util::DeviceExt;
 
 use crate::error::Error;
-use crate::renderer::{MaterialLayout, Renderer, VERTEX_BYTES};
+use crate::device::{Gpu, MaterialLayout};
+use crate::formats::VERTEX_BYTES;
 use crate::shaders::{Maps, DIFFUSE_MAP_BINDING, FACES_BINDING, SAMPLER_BINDING, SPECULAR_MAP_BINDING};
 use crate::uniforms::{FrameUniform, ObjectUniform};
 
@@ -206,7 +207,7 @@ fn counts(scene: &Scene) -> [usize; 4] {
 /// Refuses, before anything is uploaded, a texture or object count past the device's limits
 /// (`docs/limits.md`): a texture side past `max_texture_dimension_2d`, the object uniforms (256
 /// bytes each) past `max_buffer_size`. Meshes have no such limit: they are split into parts.
-fn check_sizes(r: &Renderer, scene: &Scene) -> Result<(), Error> {
+fn check_sizes(r: &Gpu, scene: &Scene) -> Result<(), Error> {
     let limits = r.device().limits();
     let max_buffer = limits.max_buffer_size;
     let max_side = limits.max_texture_dimension_2d;
@@ -237,7 +238,7 @@ fn check_sizes(r: &Renderer, scene: &Scene) -> Result<(), Error> {
 impl Prepared {
     /// `part_vertices`: at most this many vertices per mesh part (for tests; `None`: as many as
     /// the device allows, see [`part_caps`]).
-    pub(crate) fn new(r: &Renderer, scene: &Scene, part_vertices: Option<usize>) -> Result<Prepared, Error> {
+    pub(crate) fn new(r: &Gpu, scene: &Scene, part_vertices: Option<usize>) -> Result<Prepared, Error> {
         let device = r.device();
         check_sizes(r, scene)?;
 
@@ -410,7 +411,7 @@ impl Prepared {
     }
 
     /// Writes this frame's uniforms: camera, every object's matrices, the lighting block.
-    pub(crate) fn write_uniforms(&self, r: &Renderer, scene: &Scene, effects: &Effects, view: scene::View) {
+    pub(crate) fn write_uniforms(&self, r: &Gpu, scene: &Scene, effects: &Effects, view: scene::View) {
         let frame = FrameUniform::of(scene, view);
         r.queue().write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame));
         let clip_from_view = scene.camera.clip_from_view(scene.aspect());
@@ -473,7 +474,7 @@ impl Prepared {
 
     /// Object `object`'s Flat resources, built on first use: its faces buffers, one per range
     /// of [`Prepared::flat_chunk_faces`] faces, and their bind groups.
-    pub(crate) fn flat(&self, r: &Renderer, scene: &Scene, object: usize) -> Result<&FlatResources, Error> {
+    pub(crate) fn flat(&self, r: &Gpu, scene: &Scene, object: usize) -> Result<&FlatResources, Error> {
         let res = &self.objects[object];
         if let Some(f) = res.flat.get() {
             return Ok(f);
@@ -486,7 +487,7 @@ impl Prepared {
         Ok(res.flat.get().expect("set above"))
     }
 
-    fn build_flat(&self, r: &Renderer, scene: &Scene, object: usize, lit: LitMaps) -> Result<FlatResources, Error> {
+    fn build_flat(&self, r: &Gpu, scene: &Scene, object: usize, lit: LitMaps) -> Result<FlatResources, Error> {
         let device = r.device();
         let o = &scene.objects[object];
         let mesh = self.mesh_of(object);

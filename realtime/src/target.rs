@@ -11,7 +11,8 @@
 //! none; [`crate::Renderer::capture`] draws the masks in a second, single-sample frame.
 
 use crate::error::Error;
-use crate::renderer::{Renderer, TargetViews, MASK_FORMAT};
+use crate::formats::MASK_FORMAT;
+use crate::renderer::{Renderer, TargetViews};
 
 /// Whether the depth aspect of `format` can be copied to a buffer (WebGPU allows it for 32-bit
 /// float depth, not for `Depth24Plus*`), single-sample only.

@@ -7,6 +7,7 @@ mod util;
 mod cli;
 mod finite;
 mod frame_plan;
+mod layers;
 mod layouts;
 mod lighting_scene;
 mod limits;

@@ -335,55 +335,8 @@ struct MaterialFile {
     sampler: Option<Sampler>,
 }
 
-/// An object's `mesh = { kind = … }` as the file gives it: an OBJ file or a generated
-/// primitive with its parameters. Kept in each [`MeshAsset`] (`source`) so that a scene can be
-/// written back ([`to_toml`]).
-#[derive(Deserialize, serde::Serialize, Debug, Clone, PartialEq)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum MeshSpec {
-    /// An OBJ file (relative to the scene file; absolute once loaded).
-    Obj {
-        /// Path of the OBJ file.
-        path: String,
-        /// What loading does with the file's normals.
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        normals: Option<crate::mesh::NormalPolicy>,
-    },
-    /// [`primitives::uv_sphere`].
-    Sphere {
-        /// Segments around the axis.
-        segments: u32,
-        /// Rings from pole to pole.
-        rings: u32,
-    },
-    /// [`primitives::cube`].
-    Cube {},
-    /// [`primitives::plane`].
-    Plane {
-        /// Edge length.
-        size: f32,
-        /// Subdivisions per edge (default 1).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        divisions: Option<u32>,
-        /// Texture repeats across the plane (default 1).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        uv_repeat: Option<f32>,
-    },
-    /// [`primitives::ground`].
-    Ground {},
-    /// [`primitives::rock`].
-    Rock {
-        /// Noise seed.
-        seed: u32,
-        /// Roughness (default 0.25).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        roughness: Option<f32>,
-    },
-    /// [`primitives::glass_wall`].
-    GlassWall {},
-    /// [`primitives::skybox`].
-    Skybox {},
-}
+// How the file defines a mesh, also at its old path here (`scene::file::MeshSpec`).
+pub use crate::model::MeshSpec;
 
 mod write;
 pub use write::{to_toml, WriteError};
@@ -781,7 +734,7 @@ impl Resolver<'_> {
             meshes: self.meshes,
             textures: self.textures,
             player,
-            formula: crate::params::Formula::STATEMENT,
+            formula: crate::formula::Formula::STATEMENT,
         };
         scene.sync_player();
         Ok(scene)

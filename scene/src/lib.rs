@@ -4,12 +4,27 @@
 //! meshes and textures, validated once here so that neither renderer has to guess. From a scene
 //! come its [`Effects`] (what a frame must simulate, and nothing more), its [`LightingBlockRaw`]
 //! (the std140 uniform block) and, in [`shading`], the lighting equation both renderers follow.
+//!
+//! The modules, lowest layer first (each imports only lower ones; `tests/layers.rs` checks it):
+//!
+//! - [`real`], [`camera`], [`texture`], [`pass`]: numbers (f32/f64), cameras, textures and
+//!   samplers, the steps of the frame contract;
+//! - [`shading`] (the lighting equation), [`output`] (PNG and EXR), [`procedural`] textures;
+//! - [`mesh`] (OBJ loading, validation) and [`formula`] (the annex's constants);
+//! - [`primitives`] (generated meshes) and [`lighting`] (the lighting block);
+//! - [`model`]: the resolved [`Scene`], with its meshes' definitions ([`model::MeshSpec`]);
+//! - [`effects`]: what a frame of a scene must simulate;
+//! - [`view`] (the debug views) and [`mutants`] (the catalogue of mistakes);
+//! - [`params`]: the numbers a mistake can shift; [`overrides`]: the command line's edits;
+//! - [`file`]: the scene file, read ([`load`], [`parse`]) and written ([`file::to_toml`]);
+//!   [`cli`]: the renderers' shared options.
 #![deny(missing_docs)]
 
 pub mod camera;
 pub mod cli;
 pub mod effects;
 pub mod file;
+pub mod formula;
 pub mod lighting;
 pub mod mutants;
 pub mod mesh;
@@ -32,7 +47,8 @@ pub use lighting::{Light, LightingBlockRaw, Lighting, LitMaterial, Shading, LIGH
 pub use mesh::{Mesh, MeshError, MeshReport, NormalPolicy};
 pub use model::{Halo, Material, MaterialKind, MeshAsset, Object, ObjectMaterial, Role, Scene, Transform};
 pub use overrides::Overrides;
-pub use params::{Formula, Param};
+pub use formula::Formula;
+pub use params::Param;
 pub use pass::Pass;
 pub use real::{Real, V3};
 pub use shading::SpotModel;

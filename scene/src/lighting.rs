@@ -265,7 +265,7 @@ impl Lighting {
 
     /// Switches and spot parameters, in the precision `T`, with the annex's constants `formula`
     /// (`Scene::formula`).
-    pub fn shading_settings<T: Real>(&self, formula: &crate::params::Formula) -> ShadingSettings<T> {
+    pub fn shading_settings<T: Real>(&self, formula: &crate::formula::Formula) -> ShadingSettings<T> {
         ShadingSettings {
             global_ambient: V3::from_f64(self.global_ambient),
             blinn: self.blinn,

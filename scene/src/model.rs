@@ -37,7 +37,7 @@ pub struct Scene {
     pub player: Option<usize>,
     /// The constants of the annex's formulas (the statement's unless a parameter sets one:
     /// `crate::params`).
-    pub formula: crate::params::Formula,
+    pub formula: crate::formula::Formula,
 }
 
 /// A mesh and what loading it found.
@@ -51,8 +51,59 @@ pub struct MeshAsset {
     pub report: MeshReport,
     /// How the scene file defined it (OBJ paths made absolute), so that the scene can be
     /// written back ([`crate::file::to_toml`]); `None` for a mesh built in code.
-    pub source: Option<crate::file::MeshSpec>,
+    pub source: Option<MeshSpec>,
 }
+
+/// An object's `mesh = { kind = … }` as the file gives it: an OBJ file or a generated
+/// primitive with its parameters. Kept in each [`MeshAsset`] (`source`) so that a scene can be
+/// written back ([`crate::file::to_toml`]).
+#[derive(serde::Deserialize, serde::Serialize, Debug, Clone, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum MeshSpec {
+    /// An OBJ file (relative to the scene file; absolute once loaded).
+    Obj {
+        /// Path of the OBJ file.
+        path: String,
+        /// What loading does with the file's normals.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        normals: Option<crate::mesh::NormalPolicy>,
+    },
+    /// [`crate::primitives::uv_sphere`].
+    Sphere {
+        /// Segments around the axis.
+        segments: u32,
+        /// Rings from pole to pole.
+        rings: u32,
+    },
+    /// [`crate::primitives::cube`].
+    Cube {},
+    /// [`crate::primitives::plane`].
+    Plane {
+        /// Edge length.
+        size: f32,
+        /// Subdivisions per edge (default 1).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        divisions: Option<u32>,
+        /// Texture repeats across the plane (default 1).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        uv_repeat: Option<f32>,
+    },
+    /// [`crate::primitives::ground`].
+    Ground {},
+    /// [`crate::primitives::rock`].
+    Rock {
+        /// Noise seed.
+        seed: u32,
+        /// Roughness (default 0.25).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        roughness: Option<f32>,
+    },
+    /// [`crate::primitives::glass_wall`].
+    GlassWall {},
+    /// [`crate::primitives::skybox`].
+    Skybox {},
+}
+
 
 /// How an object is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]

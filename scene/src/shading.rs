@@ -173,7 +173,7 @@ pub struct ShadingSettings<T> {
     /// `cosδ`, from [`spot_cos_cutoff`].
     pub cos_cutoff: T,
     /// The Direct3D outer cone's exponent `base + slope · c`: the statement's `[1.01, ½]`
-    /// ([`D3D_STATEMENT`]) unless a parameter sets them (`crate::params::Formula`).
+    /// ([`D3D_STATEMENT`]) unless a parameter sets them (`crate::formula::Formula`).
     pub d3d_exponent: [f64; 2],
 }
 

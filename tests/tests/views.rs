@@ -3,8 +3,8 @@
 
 use std::path::PathBuf;
 
-use compare::backends::{Realtime, Reference};
-use compare::gate::Thresholds;
+use compare::report::backends::{Realtime, Reference};
+use compare::report::gate::Thresholds;
 use compare::report::{run, CaseSet, ReportOptions, Status};
 use scene::{Effects, View};
 
@@ -105,7 +105,7 @@ fn stencil_view_shows_each_halo_bit_over_its_silhouette_and_nowhere_else() {
 /// their views through other entry points and the Flat compute pass, checked here.
 #[test]
 fn gouraud_and_flat_views_agree_with_the_reference() {
-    use compare::frame::Frame;
+    use compare::measure::frame::Frame;
     let thresholds = Thresholds::load(&scene::assets_dir().join("../compare/thresholds.toml")).unwrap();
     let bound = thresholds.bounds("lighting", "lighting/view").flip_mean.expect("a FLIP bound");
     let renderer = realtime::Renderer::new_headless().unwrap();
@@ -122,7 +122,7 @@ fn gouraud_and_flat_views_agree_with_the_reference() {
             let rt = renderer.capture(&s, &realtime::CaptureOptions { view, ..Default::default() }).unwrap();
             let rf = reference::render(&s, &reference::Settings { view, ..Default::default() }).unwrap();
             let (a, b) = (Frame::from_image(&rt.color), Frame::from_image(&rf.color));
-            let flip = compare::flip::flip_map(&a, &b).stats(None).mean;
+            let flip = compare::measure::flip::flip_map(&a, &b).stats(None).mean;
             assert!(flip <= bound, "{} {view}: FLIP mean {flip} over {bound}", shading.name());
             // The view shows something: not the all-black frame of a view that writes nothing.
             assert!(rt.color.rgba.chunks_exact(4).any(|p| p[..3] != [0, 0, 0]), "{} {view} is black", shading.name());

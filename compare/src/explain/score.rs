@@ -12,11 +12,11 @@
 //! equal to `metrics::compute` and `FlipMap::mean` up to the order of the additions (their
 //! counts exactly).
 
-use crate::flip::{dirty_tiles, flip_map_rgb8, recompute_tiles, FlipMap, FlipStats, TILE};
-use crate::frame::Frame;
-use crate::gate::{check, Bounds};
-use crate::images::{Comparison, RegionMetrics};
-use crate::metrics::{Metrics, DEFAULT_TOLERANCE, TOLERANCE_SLACK};
+use crate::measure::flip::{dirty_tiles, flip_map_rgb8, recompute_tiles, FlipMap, FlipStats, TILE};
+use crate::measure::frame::Frame;
+use crate::report::gate::{check, Bounds};
+use crate::measure::images::{Comparison, RegionMetrics};
+use crate::measure::metrics::{Metrics, DEFAULT_TOLERANCE, TOLERANCE_SLACK};
 
 /// One region's scores against one reference.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -231,9 +231,9 @@ impl<'a> Judge<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::flip::flip_map;
-    use crate::frame::Format;
-    use crate::metrics;
+    use crate::measure::flip::flip_map;
+    use crate::measure::frame::Format;
+    use crate::measure::metrics;
 
     fn rgba(w: u32, h: u32, f: impl Fn(usize) -> [u8; 3]) -> Vec<u8> {
         (0..(w * h) as usize).flat_map(|i| {

@@ -1,7 +1,7 @@
 //! FLIP (NVIDIA's perceptual error, through `nv-flip`, the metric wgpu's own test suite uses):
 //! the error map and its pooled statistics.
 
-use crate::frame::Frame;
+use crate::measure::frame::Frame;
 use serde::Serialize;
 
 /// Pooled FLIP statistics of a region, computed exactly from its per-pixel FLIP values.
@@ -268,7 +268,7 @@ fn percentiles<const N: usize>(values: &mut [f32], qs: [f64; N]) -> [f32; N] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::Format;
+    use crate::measure::frame::Format;
 
     /// A busy frame (every pixel its own colour), and `base` changed in small patches: at a
     /// corner, on an edge, in the middle, and one pixel; the incremental map equals the whole

@@ -4,11 +4,11 @@
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
-use crate::flip::{flip_map, FlipMap, FlipStats};
-use crate::frame::Frame;
-use crate::maps;
-use crate::masks::{halo_agreement, regions, HaloAgreement, Masks};
-use crate::metrics::{self, Metrics};
+use crate::measure::flip::{flip_map, FlipMap, FlipStats};
+use crate::measure::frame::Frame;
+use crate::measure::maps;
+use crate::measure::masks::{halo_agreement, regions, HaloAgreement, Masks};
+use crate::measure::metrics::{self, Metrics};
 
 /// Metrics of one region.
 #[derive(Clone, Debug, Serialize)]
@@ -51,7 +51,7 @@ pub struct Inputs<'a> {
     pub reference: &'a Frame,
     /// Both mask frames, with the number of halos and the lit objects.
     pub masks: Option<(&'a Masks, &'a Masks, u32, &'a [usize])>,
-    /// The `highlights` region ([`crate::masks::highlights`], from the reference), with masks:
+    /// The `highlights` region ([`crate::measure::masks::highlights`], from the reference), with masks:
     /// a region of its own where the scene is lit.
     pub highlights: Option<&'a [bool]>,
     /// Tolerance for "over tolerance".
@@ -108,7 +108,7 @@ pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), Co
             }
             let mut named = regions(mt, mr, lit).named;
             if let Some(h) = inputs.highlights {
-                crate::masks::push_highlights(&mut named, h);
+                crate::measure::masks::push_highlights(&mut named, h);
             }
             for (name, sel) in named {
                 out.regions.push(RegionMetrics {

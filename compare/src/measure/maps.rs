@@ -1,7 +1,7 @@
 //! Error maps written beside the metrics: FLIP in magma (PNG), absolute error as a heat map
 //! (PNG) and signed error `test − reference` per channel (EXR, readable by tev).
 
-use crate::frame::Frame;
+use crate::measure::frame::Frame;
 use std::path::Path;
 
 /// The absolute error that maps to the top of the heat map: 16 8-bit steps.
@@ -53,7 +53,7 @@ pub fn write_signed_exr(path: &Path, test: &Frame, reference: &Frame) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::Format;
+    use crate::measure::frame::Format;
 
     #[test]
     fn heat_zero_is_black_and_any_error_is_not() {

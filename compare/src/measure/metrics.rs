@@ -2,7 +2,7 @@
 //! with its pixel, mean absolute error, RMSE, PSNR and the share of pixels over a tolerance,
 //! over the whole frame or a region.
 
-use crate::frame::Frame;
+use crate::measure::frame::Frame;
 use serde::Serialize;
 
 /// One channel's statistics.
@@ -98,7 +98,7 @@ pub fn compute(test: &Frame, reference: &Frame, region: Option<&[bool]>, toleran
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::frame::Format;
+    use crate::measure::frame::Format;
 
     fn frame(w: u32, h: u32, f: impl Fn(usize) -> [f32; 3]) -> Frame {
         Frame { width: w, height: h, rgb: (0..(w * h) as usize).map(f).collect(), format: Format::Png }

@@ -7,8 +7,8 @@ use std::time::Instant;
 
 use scene::Scene;
 
-use crate::cost::{CostBackend, CostError, Precision};
-use crate::report::{CaseRenderer, RenderError, Rendered};
+use crate::report::study::{CostBackend, CostError, Precision};
+use crate::report::cases::{CaseRenderer, RenderError, Rendered};
 
 /// The wgpu renderer, headless.
 pub struct Realtime {
@@ -74,14 +74,14 @@ impl CaseRenderer for Reference {
 
 /// The `highlights` region of reference frame `f` of `scene` (rendered with
 /// [`reference::Outputs::specular`]): its specular term thresholded
-/// ([`crate::masks::highlights`]). `None` for a scene without lighting or a frame without the
+/// ([`crate::measure::masks::highlights`]). `None` for a scene without lighting or a frame without the
 /// specular term (a debug view).
 pub fn highlights_of(scene: &Scene, f: &reference::Frame) -> Option<Vec<bool>> {
     let n = f.color.rgba.len() / 4;
-    (scene::Effects::of(scene).lighting.is_some() && f.specular.len() == n).then(|| crate::masks::highlights(&f.specular))
+    (scene::Effects::of(scene).lighting.is_some() && f.specular.len() == n).then(|| crate::measure::masks::highlights(&f.specular))
 }
 
-/// Both real renderers for the cost study ([`crate::cost::study_scene`]).
+/// Both real renderers for the cost study ([`crate::report::cost::study_scene`]).
 ///
 /// Realtime: the scene is prepared once per setting, one frame is drawn and thrown away (it
 /// compiles the pipelines of that shading model and sample count), then each run is one

@@ -20,7 +20,7 @@ use std::path::Path;
 
 use scene::Shading;
 
-use crate::cost::{Precision, Row, Setting};
+use crate::report::study::{Precision, Row, Setting};
 
 fn ensure_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();

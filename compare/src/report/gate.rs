@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use crate::images::Comparison;
+use crate::measure::images::Comparison;
 
 /// Bounds a case must meet. Unset bounds are not checked.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
@@ -204,10 +204,10 @@ pub fn check(b: &Bounds, c: &Comparison) -> Vec<Failure> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::flip::FlipStats;
-    use crate::images::RegionMetrics;
-    use crate::masks::HaloAgreement;
-    use crate::metrics::Metrics;
+    use crate::measure::flip::FlipStats;
+    use crate::measure::images::RegionMetrics;
+    use crate::measure::masks::HaloAgreement;
+    use crate::measure::metrics::Metrics;
 
     fn comparison(flip: f64, interior_over: f64, iou: f64) -> Comparison {
         let region = |name: &str, over: f64| RegionMetrics {

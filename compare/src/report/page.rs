@@ -16,9 +16,9 @@
 use serde_json::Value;
 use std::collections::BTreeMap;
 
-const STYLE: &str = include_str!("report_page/style.css");
-const CASE_JS: &str = include_str!("report_page/case.js");
-const OVERVIEW_JS: &str = include_str!("report_page/overview.js");
+const STYLE: &str = include_str!("assets/style.css");
+const CASE_JS: &str = include_str!("assets/case.js");
+const OVERVIEW_JS: &str = include_str!("assets/overview.js");
 
 /// HTML-escapes text.
 pub fn esc(s: &str) -> String {

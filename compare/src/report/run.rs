@@ -2,160 +2,18 @@
 //! rendered by both renderers at the same size and camera, compared, gated, and written as
 //! offline HTML pages (the overview `index.html`, a page per case with its image comparer,
 //! images beside them) and `report.json`. A run may take one shard of the cases
-//! (`--shard K/N`: every N-th); [`merge`] combines shards into the report of the whole run.
+//! (`--shard K/N`: every N-th); [`crate::report::merge`] combines shards into the report of the whole run.
 
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use scene::{Effects, MaterialKind, Overrides, Scene, Shading, SpotModel, View};
+use scene::{Scene, SpotModel, View};
 
-use crate::frame::Frame;
-use crate::gate::{check, Bounds, Failure, Thresholds};
-use crate::flip::FlipMap;
-use crate::images::{compare_keeping_flip, Comparison, Inputs};
-use crate::masks::Masks;
-use crate::metrics::DEFAULT_TOLERANCE;
-
-/// What a renderer gives the report for one case.
-pub struct Rendered {
-    /// Colour frame, RGBA8.
-    pub color: scene::Image,
-    /// Mask frame in the shared layout.
-    pub masks: scene::Image,
-    /// The plan the renderer ran, as JSON.
-    pub plan: serde_json::Value,
-    /// Seconds spent rendering (not counting set-up shared across cases).
-    pub seconds: f64,
-    /// The `highlights` region (the reference's, of a lit colour frame; see
-    /// [`crate::masks::highlights`]): `None` from the test side and where nothing is lit.
-    pub highlights: Option<Vec<bool>>,
-}
-
-/// Why a [`CaseRenderer`] draws no frame.
-#[derive(Debug, thiserror::Error)]
-pub enum RenderError {
-    /// The realtime renderer failed.
-    #[error(transparent)]
-    Realtime(#[from] realtime::Error),
-    /// The reference failed.
-    #[error(transparent)]
-    Reference(#[from] reference::Error),
-    /// The realtime capture came back without its mask target.
-    #[error("the realtime renderer returned no masks")]
-    NoMasks,
-    /// The plan does not serialise.
-    #[error(transparent)]
-    Plan(#[from] serde_json::Error),
-    /// Another renderer's own reason (a test double's).
-    #[error("{0}")]
-    Other(String),
-}
-
-/// A renderer the report can drive.
-pub trait CaseRenderer {
-    /// Short name ("realtime", "reference").
-    fn name(&self) -> &'static str;
-    /// Renders `view` of `scene` as it stands (overrides applied).
-    fn render(&mut self, scene: &Scene, view: View) -> Result<Rendered, RenderError>;
-}
-
-/// One case: a scene and the overrides that select its mode.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Case {
-    /// Scene name.
-    pub scene: String,
-    /// Case name within the scene (`phong-blinn-opengl`, or `default`).
-    pub name: String,
-    /// Shading override.
-    pub shading: Option<Shading>,
-    /// Blinn override.
-    pub blinn: Option<bool>,
-    /// Spot override.
-    pub spot: Option<SpotModel>,
-    /// What both renderers show (`color`, or a debug view).
-    pub view: View,
-}
-
-impl Case {
-    /// `scene/name`.
-    pub fn id(&self) -> String {
-        format!("{}/{}", self.scene, self.name)
-    }
-
-    /// The overrides that select this case.
-    pub fn overrides(&self, size: Option<[u32; 2]>) -> Overrides {
-        Overrides { shading: self.shading, blinn: self.blinn, spot: self.spot, size, camera: None, set: vec![] }
-    }
-}
-
-/// The name of a lit mode, as the cases are named: `phong-blinn-direct3d`, `flat-phong-nospot`.
-pub fn mode_name(shading: Shading, blinn: bool, spot: SpotModel) -> String {
-    let spot = match spot {
-        SpotModel::Off => "nospot",
-        SpotModel::OpenGl => "opengl",
-        SpotModel::Direct3D => "direct3d",
-    };
-    format!("{}-{}-{spot}", shading.name(), if blinn { "blinn" } else { "phong" })
-}
-
-/// The cases of a scene: with lit objects, every shading model × both highlight models × the
-/// three spot settings (off, OpenGL, Direct3D); otherwise the scene as it is.
-pub fn cases_of(scene: &Scene) -> Vec<Case> {
-    let effects = Effects::of(scene);
-    if effects.lighting.is_none() {
-        return vec![Case { scene: scene.name.clone(), name: "default".into(), shading: None, blinn: None, spot: None, view: View::Color }];
-    }
-    let mut out = vec![];
-    for shading in Shading::ALL {
-        for blinn in [false, true] {
-            for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
-                out.push(Case {
-                    scene: scene.name.clone(),
-                    name: mode_name(shading, blinn, spot),
-                    shading: Some(shading),
-                    blinn: Some(blinn),
-                    spot: Some(spot),
-                    view: View::Color,
-                });
-            }
-        }
-    }
-    out
-}
-
-/// The debug-view cases of a scene: every view but the colour in the scene's own mode (named
-/// `view-NAME`); a lit scene's spot views also with each spot model on
-/// (`view-spot1-opengl`, …), since with spotlights off they are all white.
-pub fn view_cases_of(scene: &Scene) -> Vec<Case> {
-    let lit = Effects::of(scene).lighting.is_some();
-    let mut out = vec![];
-    for view in View::ALL.into_iter().filter(|v| *v != View::Color) {
-        if !lit && view.is_lighting() {
-            continue;
-        }
-        out.push(Case { scene: scene.name.clone(), name: format!("view-{view}"), shading: None, blinn: None, spot: None, view });
-        if matches!(view, View::Spot(_)) {
-            for (spot, name) in [(SpotModel::OpenGl, "opengl"), (SpotModel::Direct3D, "direct3d")] {
-                out.push(Case { scene: scene.name.clone(), name: format!("view-{view}-{name}"), shading: None, blinn: None, spot: Some(spot), view });
-            }
-        }
-    }
-    out
-}
-
-/// Which cases a report runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum CaseSet {
-    /// Every mode of every scene, and the debug views of the bundled scenes.
-    #[default]
-    All,
-    /// Every mode, no debug views.
-    Modes,
-    /// Only the debug views (of every scene given).
-    Views,
-}
+use crate::measure::images::Comparison;
+use crate::report::cases::{cases_of, view_cases_of, Case, CaseRenderer, CaseSet, RenderError, Rendered, Shard};
+use crate::report::compared::{compare_rendered, masks_view, ComparedError};
+use crate::report::gate::{check, Bounds, Failure, Thresholds};
 
 /// Pass, fail or error.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -238,7 +96,7 @@ fn margin(metric: &str, region: &str, value: f64, bound: f64, worse_when_higher:
     Margin { metric: metric.into(), region: region.into(), value, bound, usage }
 }
 
-/// Every bound of `b` with the value `c` measured for it, as [`crate::gate::check`] tests them
+/// Every bound of `b` with the value `c` measured for it, as [`crate::report::gate::check`] tests them
 /// (a margin's usage is above 1 exactly when `check` names that metric).
 pub fn margins(b: &Bounds, c: &Comparison) -> Vec<Margin> {
     let mut out = vec![];
@@ -298,55 +156,6 @@ fn modes_of(case: &Case) -> Vec<String> {
     m
 }
 
-/// One shard of a run: the `index`-th (from 1) of `count`, the cases whose position `i` (from 0)
-/// in the whole run has `i % count == index - 1`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub struct Shard {
-    /// Which shard, 1..=count.
-    pub index: usize,
-    /// How many shards.
-    pub count: usize,
-}
-
-/// Why a `--shard K/N` does not parse.
-#[derive(Clone, Debug, thiserror::Error, PartialEq)]
-pub enum ShardError {
-    /// No `/`.
-    #[error("expected K/N (e.g. 2/3), got {0:?}")]
-    Shape(String),
-    /// K or N is not a number.
-    #[error("{0:?} is not a number")]
-    NotANumber(String),
-    /// Not 1 ≤ K ≤ N.
-    #[error("shard {index}/{count}: need 1 ≤ K ≤ N")]
-    Range {
-        /// K.
-        index: usize,
-        /// N.
-        count: usize,
-    },
-}
-
-impl std::str::FromStr for Shard {
-    type Err = ShardError;
-    fn from_str(s: &str) -> Result<Self, ShardError> {
-        let (k, n) = s.split_once('/').ok_or_else(|| ShardError::Shape(s.to_string()))?;
-        let number = |t: &str| t.trim().parse::<usize>().map_err(|_| ShardError::NotANumber(t.to_string()));
-        let (index, count) = (number(k)?, number(n)?);
-        if count == 0 || index == 0 || index > count {
-            return Err(ShardError::Range { index, count });
-        }
-        Ok(Shard { index, count })
-    }
-}
-
-impl Shard {
-    /// Whether the case at position `i` of the whole run is this shard's.
-    pub fn takes(&self, i: usize) -> bool {
-        i % self.count == self.index - 1
-    }
-}
-
 /// The whole report.
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
@@ -390,97 +199,6 @@ pub struct ReportOptions<'a> {
     pub progress: &'a mut dyn FnMut(usize, usize, &str),
     /// Which cases.
     pub cases: CaseSet,
-}
-
-/// A test frame and a reference frame of one scene compared as a report case compares them.
-pub struct Compared {
-    /// The metrics.
-    pub comparison: Comparison,
-    /// The FLIP map behind them.
-    pub flip: FlipMap,
-    /// The test colour frame.
-    pub test: Frame,
-    /// The reference colour frame.
-    pub reference: Frame,
-    /// The reference's masks.
-    pub reference_masks: Masks,
-}
-
-/// Why [`compare_rendered`] has no comparison.
-#[derive(Debug, thiserror::Error)]
-pub enum ComparedError {
-    /// The two frames cannot be compared (size, format).
-    #[error(transparent)]
-    Frames(#[from] crate::frame::FrameError),
-    /// The comparison or its maps failed.
-    #[error(transparent)]
-    Compare(#[from] crate::images::CompareError),
-}
-
-/// A PNG that cannot be written: `{path}: {why}`.
-#[derive(Debug, thiserror::Error)]
-#[error("{}: {source}", .path.display())]
-pub struct PngWriteError {
-    /// The file.
-    pub path: PathBuf,
-    /// Why.
-    pub source: scene::output::WriteError,
-}
-
-/// One renderer's frame of a case: its name (for errors), colour and mask frames.
-pub type Side<'a> = (&'a str, &'a scene::Image, &'a scene::Image);
-
-/// Compares the test and reference colour frames of `scene` with their mask frames: per
-/// region (`highlights` too, where the reference gives it), per halo, with the scene's lit
-/// objects; error maps written into `maps_dir` if given. Frames of different sizes are an
-/// error naming both sides.
-pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, highlights: Option<&[bool]>, maps_dir: Option<&Path>) -> Result<Compared, ComparedError> {
-    let (ft, fr) = (Frame::from_image(test.1), Frame::from_image(reference.1));
-    ft.check_comparable(test.0, &fr, reference.0)?;
-    let (mt, mr) = (Masks::from_image(test.2), Masks::from_image(reference.2));
-    let lit = lit_objects(scene);
-    let halos = Effects::of(scene).halos.len() as u32;
-    let (comparison, flip) =
-        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), highlights: highlights.filter(|h| h.len() == mt.object.len()), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
-    Ok(Compared { comparison, flip, test: ft, reference: fr, reference_masks: mr })
-}
-
-pub(crate) fn lit_objects(scene: &Scene) -> Vec<usize> {
-    scene.objects.iter().enumerate().filter(|(_, o)| matches!(scene.materials[o.material].kind, MaterialKind::Lit { .. })).map(|(i, _)| i).collect()
-}
-
-/// Writes `img` as PNG: RGB8 (`rgb_only`) or RGBA8.
-pub(crate) fn save_png(path: &Path, img: &scene::Image, rgb_only: bool) -> Result<(), PngWriteError> {
-    let r = if rgb_only { scene::output::write_color_png(path, img) } else { scene::output::write_rgba_png(path, img) };
-    r.map_err(|source| PngWriteError { path: path.to_path_buf(), source })
-}
-
-/// A false-colour picture of a mask frame for the page (the raw masks store small ids that
-/// look black): each object id its own colour, halos drawn over it in white-rimmed yellow
-/// shades, glass as a blue tint.
-pub fn masks_view(masks: &scene::Image) -> scene::Image {
-    let palette = |id: u8| -> [u8; 3] {
-        if id == 0 {
-            return [0, 0, 0];
-        }
-        let h = (id as u32).wrapping_mul(2_654_435_761);
-        [64 + (h >> 24) as u8 / 2, 64 + (h >> 16) as u8 / 2, 64 + (h >> 8) as u8 / 2]
-    };
-    let mut out = masks.clone();
-    for px in out.rgba.chunks_exact_mut(4) {
-        let (object, halo, glass) = (px[0], px[1], px[2]);
-        let mut c = palette(object);
-        if glass != 0 {
-            c = [c[0] / 2, c[1] / 2, c[2] / 2 + 100];
-        }
-        if halo != 0 {
-            let k = halo as u32 - 1;
-            c = [255, 255 - (k * 30).min(200) as u8, (k * 30).min(255) as u8];
-        }
-        px[..3].copy_from_slice(&c);
-        px[3] = 255;
-    }
-    out
 }
 
 /// A case whose frames are drawn, waiting for its comparison, files and page.
@@ -549,7 +267,7 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, RunError> {
     let dir = out.join(&rel);
     let mut stage: Vec<(&str, f64)> = vec![];
     let mut files = vec![];
-    let mut outcome = || -> Result<(Comparison, crate::html::CasePixels), CaseError> {
+    let mut outcome = || -> Result<(Comparison, crate::report::page::CasePixels), CaseError> {
         std::fs::create_dir_all(&dir).map_err(file_error(&dir))?;
         let t = Instant::now();
         let sides = [0, 1].map(|k| (frames[k].0, &frames[k].1.color, &frames[k].1.masks));
@@ -575,13 +293,13 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, RunError> {
             masks.push(m);
         }
         write("flip.png".into(), &png(&compared.flip.magma_rgb8(), w, h, image::ExtendedColorType::Rgb8)?)?;
-        write("abs.png".into(), &png(&crate::maps::abs_heat_rgb8(&compared.test, &compared.reference), w, h, image::ExtendedColorType::Rgb8)?)?;
-        crate::maps::write_signed_exr(&dir.join("signed.exr"), &compared.test, &compared.reference)?;
+        write("abs.png".into(), &png(&crate::measure::maps::abs_heat_rgb8(&compared.test, &compared.reference), w, h, image::ExtendedColorType::Rgb8)?)?;
+        crate::measure::maps::write_signed_exr(&dir.join("signed.exr"), &compared.test, &compared.reference)?;
         files.push(format!("{rel}/signed.exr"));
         let flip: Vec<u8> = compared.flip.values.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
         let [realtime_masks, reference_masks]: [Vec<u8>; 2] = masks.try_into().expect("two sides");
         let [realtime, reference]: [Vec<u8>; 2] = colours.try_into().expect("two sides");
-        let pixels = crate::html::CasePixels { width: w, height: h, realtime, reference, flip: png(&flip, w, h, image::ExtendedColorType::L8)?, realtime_masks, reference_masks };
+        let pixels = crate::report::page::CasePixels { width: w, height: h, realtime, reference, flip: png(&flip, w, h, image::ExtendedColorType::L8)?, realtime_masks, reference_masks };
         stage.push(("encode", t.elapsed().as_secs_f64()));
         let mut c = compared.comparison;
         // The maps as the report's other files: relative to the report folder.
@@ -632,14 +350,14 @@ fn png(bytes: &[u8], width: u32, height: u32, kind: image::ExtendedColorType) ->
 /// the case: `compare merge` copies that text, since parsing a number and printing it again
 /// may change its last digit (serde_json's default parser is not exact), and a merged report
 /// must be the unsharded one.
-fn write_case_page(out: &Path, result: &CaseResult, pixels: Option<&crate::html::CasePixels>) -> Result<(), RunError> {
+fn write_case_page(out: &Path, result: &CaseResult, pixels: Option<&crate::report::page::CasePixels>) -> Result<(), RunError> {
     let json = serde_json::to_value(result)?;
-    let dir = out.join(crate::html::case_dir(&json));
+    let dir = out.join(crate::report::page::case_dir(&json));
     std::fs::create_dir_all(&dir).map_err(file_error(&dir))?;
     let p = dir.join("case.json");
     std::fs::write(&p, case_text(result)?).map_err(file_error(&p))?;
     let p = dir.join("index.html");
-    Ok(std::fs::write(&p, crate::html::case_page(&json, pixels)).map_err(file_error(&p))?)
+    Ok(std::fs::write(&p, crate::report::page::case_page(&json, pixels)).map_err(file_error(&p))?)
 }
 
 /// The JSON text of one case, as `report.json` and `case.json` hold it.
@@ -658,7 +376,7 @@ pub struct FileError {
 }
 
 /// The [`FileError`] of `path`, for `map_err`.
-fn file_error(path: &Path) -> impl FnOnce(std::io::Error) -> FileError + '_ {
+pub(crate) fn file_error(path: &Path) -> impl FnOnce(std::io::Error) -> FileError + '_ {
     move |source| FileError { path: path.to_path_buf(), source }
 }
 
@@ -706,7 +424,7 @@ pub enum CaseError {
     Encode(#[from] image::ImageError),
     /// The signed-difference map cannot be written.
     #[error(transparent)]
-    Map(#[from] crate::maps::MapWriteError),
+    Map(#[from] crate::measure::maps::MapWriteError),
 }
 
 /// Why a report run stops (a case that fails is recorded in the report instead).
@@ -723,35 +441,9 @@ pub enum RunError {
     Overview(#[from] OverviewError),
 }
 
-/// Why shards do not merge ([`merge`]).
-#[derive(Debug, thiserror::Error)]
-pub enum MergeError {
-    /// No folders.
-    #[error("merge: no shard folders given")]
-    NoShards,
-    /// A file or folder cannot be read or made.
-    #[error(transparent)]
-    File(#[from] FileError),
-    /// A shard's `report.json` does not parse.
-    #[error("{}: {source}", .path.display())]
-    Parse {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        source: serde_json::Error,
-    },
-    /// The shards do not fit together (another run's shard, one missing or given twice, a
-    /// case missing): the message says which.
-    #[error("{0}")]
-    Mismatch(String),
-    /// The merged overview cannot be written.
-    #[error(transparent)]
-    Overview(#[from] OverviewError),
-}
-
 /// Writes `report.json` (the fields of `header` but `cases`, then the cases' texts in order, one
 /// per line) and the overview `index.html` drawn from it into `out`.
-fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String]) -> Result<(), OverviewError> {
+pub(crate) fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String]) -> Result<(), OverviewError> {
     let mut head = header.clone();
     let fields = head.as_object_mut().ok_or(OverviewError::NotAnObject)?;
     fields.remove("cases");
@@ -768,7 +460,7 @@ fn write_overview(out: &Path, header: &serde_json::Value, case_texts: &[String])
     text += "\n";
     let json: serde_json::Value = serde_json::from_str(&text).map_err(OverviewError::Reparse)?;
     std::fs::write(out.join("report.json"), text).map_err(|source| OverviewError::Write { name: "report.json", source })?;
-    std::fs::write(out.join("index.html"), crate::html::overview(&json)).map_err(|source| OverviewError::Write { name: "index.html", source })
+    std::fs::write(out.join("index.html"), crate::report::page::overview(&json)).map_err(|source| OverviewError::Write { name: "index.html", source })
 }
 
 /// Runs the report: every case of every scene; a scene or case that fails is recorded and the
@@ -862,111 +554,11 @@ pub fn run_shard(opts: &mut ReportOptions, shard: Option<Shard>, test: &mut dyn 
     Ok(report)
 }
 
-/// Pass, fail and error counts of a report's JSON (scene errors count as errors).
-pub fn counts_of(json: &serde_json::Value) -> (usize, usize, usize) {
-    let cases = json["cases"].as_array().map_or(&[][..], |v| &v[..]);
-    let n = |s: &str| cases.iter().filter(|c| c["status"] == s).count();
-    (n("pass"), n("fail"), n("error") + json["scene_errors"].as_array().map_or(0, |v| v.len()))
-}
-
-/// Combines the outputs of the shards of one run (`report --shard K/N` for every K, in any
-/// order) into `out`: the case folders copied, `report.json` with every case in the order of an
-/// unsharded run and the overview written. The cases' JSON is the unsharded run's (the shards
-/// computed each case alone); `seconds` is the slowest shard's and `shards` says how many there
-/// were. Refuses shards of different runs (shard counts, case totals, sizes or gating), a shard
-/// given twice, a shard missing and a case missing or given twice.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<serde_json::Value, MergeError> {
-    use serde_json::Value;
-    if dirs.is_empty() {
-        return Err(MergeError::NoShards);
-    }
-    let mut shards: Vec<Value> = vec![];
-    for d in dirs {
-        let p = d.join("report.json");
-        let text = std::fs::read_to_string(&p).map_err(file_error(&p))?;
-        shards.push(serde_json::from_str(&text).map_err(|source| MergeError::Parse { path: p.clone(), source })?);
-    }
-    let first = &shards[0];
-    let count = first["shard"]["count"].as_u64().ok_or_else(|| MergeError::Mismatch(format!("{}: not a shard (run with --shard K/N)", dirs[0].display())))? as usize;
-    let total = first["total_cases"].as_u64().unwrap_or(0) as usize;
-    let mut seen = vec![false; count];
-    for (d, s) in dirs.iter().zip(&shards) {
-        let what = d.display();
-        if s["shard"]["count"].as_u64() != Some(count as u64) {
-            return Err(MergeError::Mismatch(format!("{what}: shard of {} shards, the first folder's of {count}", s["shard"]["count"])));
-        }
-        for key in ["total_cases", "size", "gated", "scene_errors"] {
-            if s[key] != first[key] {
-                return Err(MergeError::Mismatch(format!("{what}: {key} {} differs from the first shard's {} (shards of different runs?)", s[key], first[key])));
-            }
-        }
-        let k = s["shard"]["index"].as_u64().unwrap_or(0) as usize;
-        if k == 0 || k > count || std::mem::replace(&mut seen[k - 1], true) {
-            return Err(MergeError::Mismatch(format!("{what}: shard {k}/{count} given twice or out of range")));
-        }
-    }
-    if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(MergeError::Mismatch(format!("shard {}/{count} missing", k + 1)));
-    }
-    std::fs::create_dir_all(out).map_err(file_error(out))?;
-    // Each case with its text, as its shard wrote it.
-    let mut cases: Vec<(Value, String)> = vec![];
-    for (d, s) in dirs.iter().zip(&shards) {
-        for c in s["cases"].as_array().map_or(&[][..], |v| &v[..]) {
-            let rel = crate::html::case_dir(c);
-            let p = d.join(&rel).join("case.json");
-            let text = std::fs::read_to_string(&p).map_err(file_error(&p))?;
-            copy_dir(&d.join(&rel), &out.join(&rel))?;
-            cases.push((c.clone(), text.trim_end().to_string()));
-        }
-    }
-    cases.sort_by_key(|c| c.0["index"].as_u64().unwrap_or(u64::MAX));
-    let (cases, texts): (Vec<Value>, Vec<String>) = cases.into_iter().unzip();
-    for (i, c) in cases.iter().enumerate() {
-        if c["index"].as_u64() != Some(i as u64) {
-            return Err(MergeError::Mismatch(format!("case {i} of {total} missing or given twice (found {} at its place)", crate::html::case_id(c))));
-        }
-    }
-    if cases.len() != total {
-        return Err(MergeError::Mismatch(format!("{} cases in the shards, the run has {total}", cases.len())));
-    }
-    let seconds = shards.iter().filter_map(|s| s["seconds"].as_f64()).fold(0.0, f64::max);
-    let cost = out.join("cost/index.md");
-    let mut merged = first.clone();
-    merged["cases"] = Value::Array(vec![]);
-    merged["seconds"] = seconds.into();
-    merged["shard"] = Value::Null;
-    merged["shards"] = count.into();
-    merged["cost_study"] = if cost.exists() { "cost/index.md".into() } else { Value::Null };
-    write_overview(out, &merged, &texts)?;
-    merged["cases"] = Value::Array(cases);
-    Ok(merged)
-}
-
-/// Copies the files of `from` (one level: a case folder) into `to`; nothing when they are the
-/// same folder.
-fn copy_dir(from: &Path, to: &Path) -> Result<(), FileError> {
-    if !from.exists() {
-        return Ok(());
-    }
-    if let (Ok(a), Ok(b)) = (from.canonicalize(), to.canonicalize()) {
-        if a == b {
-            return Ok(());
-        }
-    }
-    std::fs::create_dir_all(to).map_err(file_error(to))?;
-    for e in std::fs::read_dir(from).map_err(file_error(from))? {
-        let e = e.map_err(file_error(from))?;
-        if e.file_type().is_ok_and(|t| t.is_file()) {
-            std::fs::copy(e.path(), to.join(e.file_name())).map_err(file_error(&e.path()))?;
-        }
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use scene::Shading;
+    use crate::report::merge::{counts_of, merge};
 
     /// Draws every pixel in one colour, with a one-object mask; `fail_on` makes a case error.
     struct Solid {
@@ -1000,17 +592,6 @@ mod tests {
         let d = std::env::temp_dir().join(format!("verity-report-{tag}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
         d
-    }
-
-    #[test]
-    fn cases_cover_modes_the_scene_uses() {
-        let dir = scene::assets_dir().join("scenes");
-        let lighting = scene::load(&dir.join("lighting.toml")).unwrap();
-        let ids: Vec<_> = cases_of(&lighting).iter().map(Case::id).collect();
-        assert_eq!(ids.len(), 18);
-        assert!(ids.contains(&"lighting/gouraud-blinn-direct3d".to_string()));
-        let stencil = scene::load(&dir.join("stencil.toml")).unwrap();
-        assert_eq!(cases_of(&stencil).iter().map(Case::id).collect::<Vec<_>>(), ["stencil/default"]);
     }
 
     #[test]
@@ -1136,21 +717,11 @@ mod tests {
     }
 
     #[test]
-    fn shard_parses_k_of_n() {
-        assert_eq!("2/3".parse::<Shard>().unwrap(), Shard { index: 2, count: 3 });
-        for bad in ["0/3", "4/3", "1/0", "3", "a/b"] {
-            assert!(bad.parse::<Shard>().is_err(), "{bad}");
-        }
-        let s = Shard { index: 2, count: 3 };
-        assert_eq!((0..7).filter(|i| s.takes(*i)).collect::<Vec<_>>(), [1, 4]);
-    }
-
-    #[test]
     fn a_margin_is_over_one_exactly_where_the_gate_fails() {
-        use crate::flip::FlipStats;
-        use crate::images::RegionMetrics;
-        use crate::masks::HaloAgreement;
-        use crate::metrics::Metrics;
+        use crate::measure::flip::FlipStats;
+        use crate::measure::images::RegionMetrics;
+        use crate::measure::masks::HaloAgreement;
+        use crate::measure::metrics::Metrics;
         let t: Thresholds = toml::from_str(
             "[default]\nflip_mean = 0.005\ninterior_within_tolerance = 0.999\nhalo_iou = 0.999\ndiffering = 0.0\nobject_mismatch = 0.01\n[default.regions.lit]\nflip_mean = 0.015\n",
         )
@@ -1195,19 +766,6 @@ mod tests {
         assert_eq!(c.failures[0].metric, "flip_mean");
         assert!(c.failures[0].message.contains("above its bound 0.005"), "{}", c.failures[0].message);
         std::fs::remove_dir_all(&out).ok();
-    }
-
-    #[test]
-    fn view_cases_cover_every_view_and_spot_models() {
-        let dir = scene::assets_dir().join("scenes");
-        let lighting = scene::load(&dir.join("lighting.toml")).unwrap();
-        let ids: Vec<_> = view_cases_of(&lighting).iter().map(Case::id).collect();
-        // 11 views, and the 3 spot views again with OpenGL and Direct3D spots.
-        assert_eq!(ids.len(), 11 + 6, "{ids:?}");
-        assert!(ids.contains(&"lighting/view-spot2-direct3d".to_string()) && ids.contains(&"lighting/view-stencil".to_string()));
-        let stencil = scene::load(&dir.join("stencil.toml")).unwrap();
-        let names: Vec<_> = view_cases_of(&stencil).into_iter().map(|c| c.name).collect();
-        assert_eq!(names, ["view-stencil", "view-depth", "view-normals", "view-ids"], "no lighting views without lit objects");
     }
 
     #[test]

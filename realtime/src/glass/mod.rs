@@ -4,7 +4,7 @@
 //! known artefact), no culling, no stencil; the unlit shader with `GLASS = true` discards below
 //! alpha 0.3 and writes the texture's alpha. In the mask target glass writes only B.
 
-use crate::plan::{Blend, Compare, Cull, MaskChannel, StatePlan};
+use crate::state::{Blend, Compare, Cull, MaskChannel, StatePlan};
 
 /// The glass state.
 pub fn state() -> StatePlan {

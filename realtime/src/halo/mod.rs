@@ -10,7 +10,7 @@
 //! mask = its bit, compare equal to reference 0, write mask 0), depth write off, depth test
 //! less for an enemy and always for an ally, back faces culled.
 
-use crate::plan::{Compare, Cull, MaskChannel, StatePlan, StencilOp, StencilPlan};
+use crate::state::{Compare, Cull, MaskChannel, StatePlan, StencilOp, StencilPlan};
 use crate::shaders;
 
 /// The halo shader.

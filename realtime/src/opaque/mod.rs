@@ -3,7 +3,7 @@
 //! no blending. Its shaders — lit Phong/Gouraud (`lit.wgsl`) and unlit (`unlit.wgsl`) — also
 //! draw the halo objects of step 2 and, with `GLASS = true`, the glass of step 3.
 
-use crate::plan::{Compare, Cull, MaskChannel, StatePlan};
+use crate::state::{Compare, Cull, MaskChannel, StatePlan};
 use crate::shaders::{self, Maps};
 
 /// Lit objects, Phong and Gouraud entry points.

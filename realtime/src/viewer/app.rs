@@ -1,7 +1,8 @@
 //! The event loop: winit's `ApplicationHandler`, the input handlers shared by real and scripted
-//! input, and the frame (scene render, blit, panel, present, saves and screenshots).
+//! input, and the frame (scene render, blit, panel, present; the files it then writes are
+//! `shots`'s).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
@@ -10,17 +11,18 @@ use winit::event::{DeviceEvent, DeviceId, ElementState, MouseScrollDelta, Window
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{CursorGrabMode, Window, WindowId};
 
-use super::blit::{Blit, Mode};
+use super::blit::Blit;
 use super::controls::{self, Held, Key};
 use super::extension::Extension;
-use super::gpu::{Acquired, Gpu, Skip};
-use super::panel_layer::{self, PanelLayer};
+use super::gpu::{Acquired, FrameCapture, Gpu, Skip};
+use super::options::{Options, Outcome, ViewerError};
+use super::panel_layer::{self, compose, PanelLayer};
 use super::panels::FramePanel;
-use super::scenes::{ModelMeshes, SceneSlot};
+use super::scenes::{load_scenes, ModelMeshes, SceneSlot};
+use super::shots::{save_frame, write_png, Shots};
 use super::script::{Command, Script, Step};
 use super::target::{ColorTexture, Pending, SceneTarget};
 use super::timing::{FrameTimes, Stages};
-use super::{Options, Outcome, ViewerError};
 
 /// The window's size in logical pixels, as the original's.
 const WINDOW_SIZE: f64 = 800.0;
@@ -88,29 +90,6 @@ struct App {
     cursor: Option<[f64; 2]>,
     /// The view and scene the panel's legend was made for.
     legend_for: Option<(scene::View, usize)>,
-}
-
-/// Loads the scenes of the T cycle: the bundled ones, then the named one (unless it is one of
-/// them). Returns them with the index to start on.
-fn load_scenes(named: Option<&Path>) -> Result<(Vec<SceneSlot>, usize), ViewerError> {
-    let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
-    let bundled = scene::bundled_scenes();
-    let named_index = named.and_then(|n| bundled.iter().position(|p| canonical(p) == canonical(n)));
-    // The named scene loads first, so that its errors are the ones reported.
-    let extra = match (named, named_index) {
-        (Some(n), None) => Some(SceneSlot::load(n)?),
-        _ => None,
-    };
-    let mut slots = bundled.iter().map(|p| SceneSlot::load(p)).collect::<Result<Vec<_>, _>>()?;
-    let start = match (extra, named_index) {
-        (Some(slot), _) => {
-            slots.push(slot);
-            slots.len() - 1
-        }
-        (None, Some(i)) => i,
-        (None, None) => 0,
-    };
-    Ok((slots, start))
 }
 
 pub(super) fn run(options: Options, extension: Option<Box<dyn Extension>>) -> Result<Outcome, ViewerError> {
@@ -678,16 +657,6 @@ struct PanelOutput {
     to_free: Vec<egui::TextureId>,
 }
 
-/// The readbacks a frame recorded, written once it is presented.
-struct Shots {
-    /// "Save frame": the PNG's path, the frame's readback, the scene that renders it.
-    saved: Option<(PathBuf, Pending, scene::Scene)>,
-    /// `screenshot-frame`: the frame as shown, without the panel.
-    frameshot: Option<(PathBuf, Pending)>,
-    /// `--screenshot` / `screenshot`: the window's contents, panel included.
-    screenshot: Option<(PathBuf, Pending)>,
-}
-
 /// The panel's input of this frame: what `egui_winit::State::take_egui_input` gives, but with
 /// the size the surface was acquired at instead of asking the window (which fails once another
 /// client has destroyed it).
@@ -704,72 +673,6 @@ fn egui_input(ws: &mut WindowState, size: [u32; 2]) -> egui::RawInput {
 
 fn ms(a: Instant, b: Instant) -> f64 {
     b.duration_since(a).as_secs_f64() * 1e3
-}
-
-/// A graphics-debugger capture of one frame (F12), stopped when dropped: also when the frame
-/// fails before its submission.
-struct FrameCapture<'d> {
-    device: &'d wgpu::Device,
-}
-
-impl<'d> FrameCapture<'d> {
-    fn start(device: &'d wgpu::Device) -> Self {
-        // SAFETY: wgpu requires that nothing else starts or stops a capture meanwhile and that
-        // the frame's work is submitted before the capture stops: only this thread starts
-        // captures, one per frame, and the frame stops it after its submission (or on drop if
-        // the frame fails). Without a graphics debugger attached the call does nothing.
-        unsafe { device.start_graphics_debugger_capture() };
-        FrameCapture { device }
-    }
-}
-
-impl Drop for FrameCapture<'_> {
-    fn drop(&mut self) {
-        // SAFETY: the capture was started by `start` on this thread and not stopped since.
-        unsafe { self.device.stop_graphics_debugger_capture() };
-    }
-}
-
-/// The frame's blit and the panel layer over it (if given), in one render pass into `view`.
-fn compose(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, format: wgpu::TextureFormat, blit: &Blit, frame: &wgpu::BindGroup, panel: Option<&PanelLayer>) {
-    // The blit covers every pixel: nothing to load.
-    let mut pass = crate::renderer::black_pass(encoder, view, "viewer: blit + panel");
-    blit.draw(&mut pass, format, Mode::Copy, frame);
-    if let Some(panel) = panel {
-        panel.draw(&mut pass, blit);
-    }
-}
-
-/// Why a saved frame, frame shot or screenshot is not written.
-#[derive(Debug, thiserror::Error)]
-enum SaveError {
-    #[error("cannot make {}: {source}", .dir.display())]
-    MakeDir { dir: PathBuf, source: std::io::Error },
-    #[error("cannot write {}: {source}", .path.display())]
-    Png { path: PathBuf, source: crate::output::WriteError },
-    #[error("cannot write the scene of {}: {source}", .png.display())]
-    SceneText { png: PathBuf, source: scene::file::WriteError },
-    #[error("cannot write {}: {source}", .path.display())]
-    SceneFile { path: PathBuf, source: std::io::Error },
-    #[error(transparent)]
-    Readback(#[from] super::target::ReadbackError),
-}
-
-fn write_png(path: &Path, image: &scene::Image) -> Result<(), SaveError> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|source| SaveError::MakeDir { dir: dir.to_path_buf(), source })?;
-    }
-    crate::output::write_color_png(path, image).map_err(|source| SaveError::Png { path: path.to_path_buf(), source })
-}
-
-/// Writes the frame as `png` and the scene that renders it as the `.toml` beside it.
-fn save_frame(png: &Path, pending: Pending, scene: &scene::Scene, device: &wgpu::Device) -> Result<PathBuf, SaveError> {
-    let image = pending.finish(device)?;
-    let toml_path = png.with_extension("toml");
-    let text = scene::file::to_toml(scene).map_err(|source| SaveError::SceneText { png: png.to_path_buf(), source })?;
-    write_png(png, &image)?;
-    std::fs::write(&toml_path, text).map_err(|source| SaveError::SceneFile { path: toml_path.clone(), source })?;
-    Ok(toml_path)
 }
 
 impl ApplicationHandler for App {

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use winit::window::Window;
 
-use super::ViewerError;
+use super::options::ViewerError;
 use crate::Renderer;
 
 /// What acquiring the next surface texture gave.
@@ -204,5 +204,29 @@ impl Gpu {
     /// The present mode in use.
     pub fn present_mode(&self) -> wgpu::PresentMode {
         self.config.present_mode
+    }
+}
+
+/// A graphics-debugger capture of one frame (F12), stopped when dropped: also when the frame
+/// fails before its submission.
+pub(super) struct FrameCapture<'d> {
+    device: &'d wgpu::Device,
+}
+
+impl<'d> FrameCapture<'d> {
+    pub(super) fn start(device: &'d wgpu::Device) -> Self {
+        // SAFETY: wgpu requires that nothing else starts or stops a capture meanwhile and that
+        // the frame's work is submitted before the capture stops: only this thread starts
+        // captures, one per frame, and the frame stops it after its submission (or on drop if
+        // the frame fails). Without a graphics debugger attached the call does nothing.
+        unsafe { device.start_graphics_debugger_capture() };
+        FrameCapture { device }
+    }
+}
+
+impl Drop for FrameCapture<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the capture was started by `start` on this thread and not stopped since.
+        unsafe { self.device.stop_graphics_debugger_capture() };
     }
 }

@@ -119,3 +119,13 @@ impl PanelLayer {
         }
     }
 }
+
+/// The frame's blit and the panel layer over it (if given), in one render pass into `view`.
+pub(super) fn compose(encoder: &mut wgpu::CommandEncoder, view: &wgpu::TextureView, format: wgpu::TextureFormat, blit: &Blit, frame: &wgpu::BindGroup, panel: Option<&PanelLayer>) {
+    // The blit covers every pixel: nothing to load.
+    let mut pass = crate::device::black_pass(encoder, view, "viewer: blit + panel");
+    blit.draw(&mut pass, format, Mode::Copy, frame);
+    if let Some(panel) = panel {
+        panel.draw(&mut pass, blit);
+    }
+}

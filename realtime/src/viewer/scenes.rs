@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use scene::file::MeshSpec;
 use scene::{MaterialKind, Mesh, MeshAsset, Role, Scene};
 
+use super::options::ViewerError;
 use super::panels::{LightPanel, LightingPanel, Model, SetError, StencilPanel};
 use crate::Prepared;
 
@@ -261,6 +262,29 @@ impl SceneSlot {
         }
         Ok(self.apply_panels(&before, meshes)?)
     }
+}
+
+/// Loads the scenes of the T cycle: the bundled ones, then the named one (unless it is one of
+/// them). Returns them with the index to start on.
+pub(super) fn load_scenes(named: Option<&Path>) -> Result<(Vec<SceneSlot>, usize), ViewerError> {
+    let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let bundled = scene::bundled_scenes();
+    let named_index = named.and_then(|n| bundled.iter().position(|p| canonical(p) == canonical(n)));
+    // The named scene loads first, so that its errors are the ones reported.
+    let extra = match (named, named_index) {
+        (Some(n), None) => Some(SceneSlot::load(n)?),
+        _ => None,
+    };
+    let mut slots = bundled.iter().map(|p| SceneSlot::load(p)).collect::<Result<Vec<_>, _>>()?;
+    let start = match (extra, named_index) {
+        (Some(slot), _) => {
+            slots.push(slot);
+            slots.len() - 1
+        }
+        (None, Some(i)) => i,
+        (None, None) => 0,
+    };
+    Ok((slots, start))
 }
 
 #[cfg(test)]

@@ -12,10 +12,8 @@ use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
 use crate::camera::CameraRig;
-use crate::model::{MaterialKind, Role, Scene};
+use crate::model::{MaterialKind, MeshSpec, Role, Scene};
 use crate::shading::SpotModel;
-
-use super::MeshSpec;
 
 /// Why a scene cannot be written as a scene file.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -70,13 +70,13 @@ impl FramePanel {
     }
 
     /// A script's `set frame.FIELD VALUE`: `view` (a view name).
-    pub fn set(&mut self, field: &str, value: &str) -> Result<(), super::SetError> {
+    pub fn set(&mut self, field: &str, value: &str) -> Result<(), super::fields::SetError> {
         match field {
             "view" => {
                 self.view = scene::View::parse(value)?;
                 Ok(())
             }
-            _ => Err(super::SetError::NoPanelField { panel: "frame", field: field.to_string(), fields: "view" }),
+            _ => Err(super::fields::SetError::NoPanelField { panel: "frame", field: field.to_string(), fields: "view" }),
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use scene::Light;
 
-use super::{color_ui, parse_color, parse_numbers, vec3_ui, SetError, ANY};
+use super::fields::{color_ui, parse_color, parse_numbers, vec3_ui, SetError, ANY};
 
 /// One light's values.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -3,7 +3,7 @@
 
 use scene::{Lighting, Shading, SpotModel};
 
-use super::{color_ui, parse_bool, parse_color, parse_number, SetError};
+use super::fields::{color_ui, parse_bool, parse_color, parse_number, SetError};
 
 /// The lit model's mesh.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

@@ -3,7 +3,7 @@
 
 use scene::{Role, Scene};
 
-use super::{color_ui, parse_bool, parse_color, parse_number, SetError};
+use super::fields::{color_ui, parse_bool, parse_color, parse_number, SetError};
 
 /// Halo and glass controls.
 #[derive(Clone, Debug, Default, PartialEq)]

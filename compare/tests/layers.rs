@@ -1,0 +1,46 @@
+//! `compare`'s modules form one-way layers: three subsystems, each above the one it reads —
+//! measuring frames, then the report and gate, then explaining — and the mutation run and the
+//! viewer on top. Read from the sources by the workspace's `layers` check; a new module must be
+//! placed in [`LAYERS`], and an import that goes up a layer fails with its file and line.
+
+use layers::Layers;
+
+/// Lowest first. Modules on one line share a layer and must not import each other.
+const LAYERS: Layers = Layers {
+    layers: &[
+        &["root"],
+        // measure: frames and what is measured of them.
+        &["measure::frame"],
+        &["measure::metrics", "measure::maps", "measure::flip"],
+        &["measure::masks"],
+        &["measure::images"],
+        // report: both renderers over the bundled scenes, gated; the cost study.
+        &["report::gate", "report::page"],
+        &["report::cases"],
+        &["report::compared"],
+        &["report::run"],
+        &["report::merge"],
+        &["report::study"],
+        &["report::chart"],
+        &["report::cost"],
+        &["report::backends"],
+        // explain: the mistakes behind a wrong frame.
+        &["explain::score", "explain::minimize", "explain::predict"],
+        &["explain::fit"],
+        &["explain::verdict"],
+        &["explain::render"],
+        &["explain::search", "explain::page"],
+        &["explain::run"],
+        &["explain::bench"],
+        // Above the subsystems.
+        &["mutants"],
+        &["view"],
+    ],
+    namespaces: &["measure", "report", "explain"],
+    families: &[],
+};
+
+#[test]
+fn the_compare_modules_import_only_lower_layers() {
+    layers::assert_one_way(env!("CARGO_MANIFEST_DIR"), &LAYERS);
+}
