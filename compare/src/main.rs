@@ -480,6 +480,7 @@ fn images(a: PathBuf, b: PathBuf, masks: Option<PathBuf>, masks_ref: Option<Path
         reference: &fb,
         masks: loaded.as_ref().map(|(a, b, n)| (a, b, *n, &[][..])),
         highlights: None,
+        sky: false,
         tolerance,
         maps_dir: Some(&out),
     })

@@ -39,6 +39,8 @@ pub const QUICK_CASES: &[&str] = &[
     "hard/zero-normals/phong-blinn-direct3d",
     "hard/grazing/phong-phong-nospot",
     "hard/singular-scale/phong-blinn-nospot",
+    // The glass against the sky: the one view where the sky drawn after the glass shows.
+    "hard/sky-behind-glass/default",
 ];
 
 /// Options of a mutants run.
@@ -136,7 +138,7 @@ fn severity(f: &Failure) -> f64 {
 /// Regions from the narrowest (an effect's own pixels) to the widest.
 fn specificity(region: &str) -> u32 {
     match region {
-        "halos" | "glass" | "lit" => 0,
+        "halos" | "glass" | "lit" | "sky" => 0,
         "interior" => 1,
         _ => 2,
     }

@@ -47,6 +47,8 @@ pub(crate) struct Layouts {
     pub frame: wgpu::BindGroupLayout,
     pub object: wgpu::BindGroupLayout,
     pub lighting: wgpu::BindGroupLayout,
+    /// The sky pass's one group: its matrix, sampler and cube map (`crate::sky`).
+    pub sky: wgpu::BindGroupLayout,
     materials: Mutex<HashMap<MaterialLayout, wgpu::BindGroupLayout>>,
 }
 
@@ -88,6 +90,33 @@ impl Gpu {
             lighting: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("group 2: lighting block"),
                 entries: &[uniform(0, false, scene::LIGHTING_BLOCK_SIZE as u64)],
+            }),
+            sky: device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("sky: matrix, sampler, cube map"),
+                entries: &[
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 0,
+                        visibility: wgpu::ShaderStages::VERTEX,
+                        ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: wgpu::BufferSize::new(64) },
+                        count: None,
+                    },
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 1,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    },
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 2,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: wgpu::TextureViewDimension::Cube,
+                            multisampled: false,
+                        },
+                        count: None,
+                    },
+                ],
             }),
             materials: Mutex::new(HashMap::new()),
         };

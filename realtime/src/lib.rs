@@ -46,6 +46,7 @@ pub mod plan;
 pub mod prepared;
 mod renderer;
 pub mod shaders;
+pub mod sky;
 pub mod state;
 pub mod target;
 pub mod uniforms;

@@ -114,6 +114,8 @@ impl Inject for Mutant {
             | GlassBlendAdditive | GlassBeforeOpaque | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | HaloStencilInverted
             | HaloStencilReference1 | HaloObjectsWriteMask0 | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied
             | GlassBlendFactorsSwapped | GlassBlendOff | GlassBeforeHaloObjects => State,
+            // The sky's pass alone: its matrix, depth test, position and lookup (`crate::sky`).
+            SkyKeepsTranslation | SkyDepthLess | SkyAfterGlass | SkyFacesSwapped | SkyFlipped => State,
         }
     }
 

@@ -14,6 +14,7 @@ use crate::error::Error;
 use crate::formats::{MASK_FORMAT, VERTEX_BYTES};
 use crate::plan::{ComputeKey, PipelineKey, ShaderKind};
 use crate::shaders::Maps;
+use crate::sky::gpu::SkyKey;
 use crate::state::{Blend, Compare, Cull, MaskChannel, StencilOp};
 use crate::{flat, halo, opaque};
 
@@ -56,6 +57,8 @@ pub(crate) struct Pipelines {
     /// The stencil view's pass: its bind group layout and its pipeline per colour format.
     stencil_view_layout: wgpu::BindGroupLayout,
     stencil_view: Mutex<HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>>,
+    /// The sky's pipeline per targets and state (`crate::sky`).
+    sky: Mutex<HashMap<SkyKey, wgpu::RenderPipeline>>,
 }
 
 impl Pipelines {
@@ -80,6 +83,7 @@ impl Pipelines {
             compute: Mutex::new(HashMap::new()),
             stencil_view_layout,
             stencil_view: Mutex::new(HashMap::new()),
+            sky: Mutex::new(HashMap::new()),
         }
     }
 
@@ -223,6 +227,16 @@ impl Pipelines {
                 })
             },
         )
+    }
+
+    /// The sky pipeline for `key`, labelled `label` (compiled on first use).
+    pub(crate) fn sky(&self, gpu: &Gpu, key: SkyKey, label: &str) -> Result<wgpu::RenderPipeline, Error> {
+        if let Some(p) = self.sky.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+            return Ok(p.clone());
+        }
+        let pipeline = crate::sky::gpu::pipeline(gpu, key, label)?;
+        self.sky.lock().unwrap_or_else(|e| e.into_inner()).insert(key, pipeline.clone());
+        Ok(pipeline)
     }
 
     /// The Flat compute pipeline specialised for `(blinn, spot)`, compiled on first use.

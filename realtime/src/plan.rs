@@ -383,6 +383,9 @@ pub struct FramePlan {
     pub render_passes: u32,
     /// The steps, in order.
     pub passes: Vec<PassPlan>,
+    /// The sky's draw and where it goes among the steps (`crate::sky`), when the scene has a
+    /// sky and the frame shows colour.
+    pub sky: Option<crate::sky::SkyPlan>,
     /// Settings of the scene that change nothing in this frame, each with why (e.g. the
     /// Direct3D box checked with spotlights off).
     pub notes: Vec<String>,
@@ -501,6 +504,8 @@ impl FramePlan {
             key: (l.blinn, l.spot, targets.inject, scene.formula.bits()),
         });
 
+        let order: Vec<Pass> = passes.iter().map(|p| p.pass).collect();
+        let sky = crate::sky::plan(scene, targets.inject, targets.view, &order);
         let blending = passes.iter().flat_map(|p| &p.draws).any(|d| d.state.blend.is_some());
         let samples_textures = passes.iter().flat_map(|p| &p.draws).any(|d| !d.textures.is_empty());
         FramePlan {
@@ -519,6 +524,7 @@ impl FramePlan {
             view: targets.view,
             render_passes: if targets.view == View::Stencil { 2 } else { 1 },
             passes,
+            sky,
             notes: notes(scene),
         }
     }
@@ -601,7 +607,17 @@ impl fmt::Display for FramePlan {
         }
         let [r, g, b, a] = if self.view.is_surface() { [0.0, 0.0, 0.0, 1.0] } else { self.clear_color };
         writeln!(f, "render pass 1: clear colour ({r}, {g}, {b}, {a}), depth 1{}", if self.stencil { ", stencil 0" } else { "" })?;
-        for p in &self.passes {
+        let sky = |f: &mut fmt::Formatter<'_>, i: usize| -> fmt::Result {
+            match &self.sky {
+                Some(s) if s.before == i => {
+                    writeln!(f, "  sky (after {}): the cube map centred on the eye at the far plane, 36 vertices", s.after.name())?;
+                    writeln!(f, "        pipeline  {}", s.pipeline)
+                }
+                _ => Ok(()),
+            }
+        };
+        for (i, p) in self.passes.iter().enumerate() {
+            sky(f, i)?;
             writeln!(f, "  {}. {}", p.pass.step(), p.pass.name())?;
             for d in &p.draws {
                 writeln!(f, "     {:<44} {} tris", d.label, d.triangles)?;
@@ -613,6 +629,7 @@ impl fmt::Display for FramePlan {
                 writeln!(f, "        state     {}", d.state)?;
             }
         }
+        sky(f, self.passes.len())?;
         if self.view == View::Stencil {
             writeln!(
                 f,

@@ -192,6 +192,8 @@ pub struct Prepared {
     objects: Vec<ObjectResources>,
     /// Faces per Flat range (see [`flat_chunk_faces`]).
     flat_chunk_faces: u32,
+    /// The sky's cube map (`crate::sky`), when the scene has one.
+    pub(crate) sky: Option<crate::sky::gpu::Resources>,
 }
 
 impl std::fmt::Debug for Prepared {
@@ -391,6 +393,7 @@ impl Prepared {
             lighting,
             objects,
             flat_chunk_faces: flat_chunk_faces(&device.limits()),
+            sky: crate::sky::gpu::Resources::new(r, scene),
         })
     }
 

@@ -336,6 +336,23 @@ impl Renderer {
         let pipelines: Vec<wgpu::RenderPipeline> = plan.draws().map(|d| self.pipeline(&d.key)).collect::<Result<_, _>>()?;
         let compute = plan.compute.as_ref().map(|c| self.pipelines.compute(&self.gpu, c.key)).transpose()?;
         prepared.write_uniforms(&self.gpu, scene, &effects, target.view);
+        let sky = match (&plan.sky, &prepared.sky) {
+            (Some(s), Some(res)) => {
+                let key = crate::sky::gpu::SkyKey {
+                    color_format: target.color_format,
+                    depth_format: target.depth_format,
+                    masks: target.masks.is_some(),
+                    samples: target.samples,
+                    depth: s.depth,
+                    faces_swapped: s.faces_swapped,
+                    flipped: s.flipped,
+                };
+                res.write(&self.gpu, scene, s);
+                Some((s.before, res, self.pipelines.sky(&self.gpu, key, &s.pipeline)?))
+            }
+            (Some(_), None) => return Err(Error::Mismatch(format!("scene {:?} has a sky it did not have when it was prepared: prepare it again", scene.name))),
+            _ => None,
+        };
 
         // Flat's faces buffers exist only once a frame shades an object Flat: built here, before
         // anything is recorded, for every object this frame shades Flat.
@@ -410,8 +427,18 @@ impl Renderer {
         pass.set_bind_group(group::FRAME, &prepared.frame_group, &[]);
         // Debug groups name each step and draw as the frame contract does, so that a graphics
         // debugger's capture (F12 in the viewer, under RenderDoc) reads like the contract.
-        let mut draws = plan.passes.iter().flat_map(|p| p.draws.iter().enumerate().map(move |(k, d)| (p, k, d))).zip(&pipelines).peekable();
-        while let Some(((step, k, draw), pipeline)) = draws.next() {
+        let mut draws = plan.passes.iter().enumerate().flat_map(|(i, p)| p.draws.iter().enumerate().map(move |(k, d)| (i, p, k, d))).zip(&pipelines).peekable();
+        // The sky goes before the first draw of step `before` or later (after every draw when
+        // there is none); it binds a group 0 of its own, so the frame's is bound again after it.
+        let mut sky = sky;
+        let mut draw_sky = |pass: &mut wgpu::RenderPass<'_>, i: usize| {
+            if let Some((_, res, sky_pipeline)) = sky.take_if(|(before, _, _)| *before <= i) {
+                res.draw(pass, &sky_pipeline);
+                pass.set_bind_group(group::FRAME, &prepared.frame_group, &[]);
+            }
+        };
+        while let Some(((i, step, k, draw), pipeline)) = draws.next() {
+            draw_sky(&mut pass, i);
             if k == 0 {
                 pass.push_debug_group(&format!("step {}: {}", step.pass.step(), step.pass.name()));
             }
@@ -454,10 +481,11 @@ impl Renderer {
                 }
             }
             pass.pop_debug_group();
-            if draws.peek().is_none_or(|((_, next, _), _)| *next == 0) {
+            if draws.peek().is_none_or(|((_, _, next, _), _)| *next == 0) {
                 pass.pop_debug_group();
             }
         }
+        draw_sky(&mut pass, usize::MAX);
         drop(pass);
         if let Some(pipeline) = stencil_pipeline {
             let mut pass = black_pass(encoder, target.color, "view stencil: the stencil bits after the frame");

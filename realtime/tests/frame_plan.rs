@@ -21,7 +21,10 @@ fn frame_plan_of_the_stencil_scene() {
     assert_eq!(plan.depth_format, format!("{:?}", renderer().stencil_format()));
     let steps: Vec<_> = plan.passes.iter().map(|p| (p.pass.step(), p.pass.name())).collect();
     assert_eq!(steps, [(1, "opaque"), (2, "halo objects"), (3, "glass"), (4, "halos")]);
-    assert_eq!(names(&plan, Pass::Opaque), ["ground", "rock", "player", "sky"]);
+    assert_eq!(names(&plan, Pass::Opaque), ["ground", "rock", "player"]);
+    // The sky after the halo objects, before the glass (the original's order in this scene).
+    let sky = plan.sky.as_ref().expect("the stencil scene draws the sky");
+    assert_eq!((sky.after, sky.before), (Pass::HaloObjects, 2), "{plan}");
     assert_eq!(names(&plan, Pass::HaloObjects), ["ally", "enemy in view", "enemy partly hidden"]);
     assert_eq!(names(&plan, Pass::Glass), ["glass wall"]);
     assert_eq!(names(&plan, Pass::Halos), ["ally", "enemy in view", "enemy partly hidden"]);

@@ -16,9 +16,10 @@ const LAYERS: Layers = Layers {
         &["error", "formats", "output", "shaders", "uniforms"],
         &["state"],
         &["opaque", "flat", "mutants"],
-        &["halo", "glass"], // a halo object is drawn as an opaque one, with the stencil on
+        &["halo", "glass", "sky::plan"], // a halo object is drawn as an opaque one, with the stencil on
         &["plan"],
         &["device"],
+        &["sky::gpu"],
         &["prepared", "pipelines"],
         &["renderer"],
         &["target"],
@@ -31,7 +32,7 @@ const LAYERS: Layers = Layers {
         &["viewer::app"],
         &["viewer"],
     ],
-    namespaces: &[],
+    namespaces: &["sky"],
     families: &[],
 };
 

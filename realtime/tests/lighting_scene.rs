@@ -269,8 +269,12 @@ fn lighting_alpha_discard_makes_holes_through_the_model() {
     let disc = model_pixels(&s, &solid);
     let through: Vec<_> = disc.iter().filter(|&&(x, y)| holes.mask(x, y).unwrap()[0] == 0).collect();
     assert!(through.len() * 20 > disc.len(), "hole pixels: {} of {} (want > 5%)", through.len(), disc.len());
+    // What is behind the model: the frame without it (the sky, drawn last, where nothing is).
+    let mut empty_scene = s.clone();
+    empty_scene.objects[object(&s, "model")].visible = false;
+    let behind = capture("lighting-no-model", &empty_scene, false);
     for &&(x, y) in &through {
-        assert_eq!(holes.pixel(x, y), [255, 255, 255, 255], "hole at ({x}, {y}) shows the white background");
+        assert_eq!(holes.pixel(x, y), behind.pixel(x, y), "hole at ({x}, {y}) shows what is behind the model");
     }
     // Without the diffuse map nothing is discarded: the model covers its whole disc.
     assert!(model_pixels(&s, &holes).len() + through.len() == disc.len(), "holes and model pixels make up the disc");

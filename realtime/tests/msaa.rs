@@ -10,7 +10,8 @@ use crate::util::{bundled, id, object, out_dir, renderer};
 
 const SIZE: [u32; 2] = [256, 256];
 
-/// The lighting scene at `size`, Phong, without maps (no alpha holes: every edge is geometry).
+/// The lighting scene at `size`, Phong, without maps (no alpha holes: every edge is geometry)
+/// and without its sky.
 fn sphere_scene(size: [u32; 2]) -> Scene {
     let mut s = bundled("lighting");
     scene::Overrides { shading: Some(Shading::Phong), blinn: Some(false), spot: Some(SpotModel::Off), size: Some(size), ..Default::default() }
@@ -18,6 +19,10 @@ fn sphere_scene(size: [u32; 2]) -> Scene {
         .unwrap();
     let m = s.objects[object(&s, "model")].material;
     s.materials[m].kind = MaterialKind::Lit { diffuse_map: None, specular_map: None };
+    // On the white clear colour, without the sky: a pixel's colour then says how much of it the
+    // sphere covers, and a resolved highlight sample (above 1 before the 8-bit clamp) keeps an
+    // edge pixel's HDR average above 1 too.
+    s.sky = None;
     s
 }
 

@@ -13,5 +13,6 @@ mod lighting_scene;
 mod limits;
 mod msaa;
 mod shading_functions;
+mod sky;
 mod stencil_scene;
 mod viewer;

@@ -58,6 +58,7 @@ pub mod render;
 mod sample;
 pub mod settings;
 pub mod shading;
+pub mod sky;
 pub mod stats;
 mod surface;
 pub mod textures;

@@ -30,7 +30,7 @@ use crate::geometry::{self, FrameGeometry};
 use crate::mistakes::changes::Changes;
 use crate::mistakes::mesh::alpha_threshold;
 use crate::mistakes::passes::PassMistakes;
-use crate::passes::{glass, halo, markers, opaque};
+use crate::passes::{glass, halo, markers, opaque, sky};
 use crate::progress::Progress;
 use crate::sample::{quantize, Color, Sample};
 use crate::settings::{Outputs, Settings};
@@ -87,6 +87,8 @@ pub(crate) struct Prepared {
     markers_lit: bool,
     /// The mistakes and variants rendered (none: the contract).
     mistake: Mutants,
+    /// The sky as this frame looks it up (`crate::sky`).
+    sky: Option<crate::sky::SkyLookup>,
 }
 
 /// Builds what every band reads: the effects, the geometry, the materials, the shader.
@@ -123,6 +125,7 @@ fn prepare_with(scene: &Scene, precision: Precision, mistake: Mutants, effects: 
         alpha_threshold: alpha_threshold(scene.formula.alpha_threshold, mistake),
         markers_lit: mistake.has(scene::mutants::Mutant::MarkersLit),
         mistake,
+        sky: crate::sky::SkyLookup::new(scene, mistake),
     }
 }
 
@@ -137,6 +140,7 @@ impl Prepared {
         t.keep_specular = outputs.specular && view == View::Color;
         t.shade_at_centre = msaa == 4;
         t.alpha_threshold = self.alpha_threshold;
+        t.sky = self.sky.as_ref();
         (t, surfaces)
     }
 }
@@ -161,18 +165,41 @@ fn trace_packet(t: &Tracer, surfaces: &Surfaces, bx: u32, by: u32, offset: [f64;
     // Shading of passes 1–3 (timed only where there is something to shade).
     let start = (ds.owner.iter().any(Option::is_some) || t.geometry.glass.is_some()).then(Instant::now);
     opaque::color(t, surfaces, &pk, &ds, st, out, &mut scratch.shaded);
+    // The sky, where the order puts it: after the last of the steps drawn before it (in the
+    // order of this sequence, which draws a glass moved before the opaque objects or the halo
+    // objects after them, overwritten where they are: `glass::pass`).
+    use scene::Pass::{Glass, HaloObjects, Halos, LightMarkers, Opaque};
+    let mut done = vec![Opaque, HaloObjects];
+    let mut sky_done = false;
+    let mut sky = |ds: &crate::trace::DepthStencil, out: &mut [Sample; PACKET], done: &[scene::Pass]| {
+        if t.sky.is_some_and(|s| !sky_done && scene::Pass::ALL.iter().all(|&p| !s.after(p) || done.contains(&p))) {
+            sky_done = true;
+            if sky::pass(t, &pk, ds, out) {
+                touched |= TOUCHED_SKY;
+            }
+        }
+    };
+    sky(&ds, out, &done);
     // (The `halos-before-glass` mistake draws pass 4 before pass 3, so the glass tints them.)
     if t.mistakes.halos_before_glass {
         halo::rings(t, &pk, &ds, st, scratch, out);
+        done.push(Halos);
+        sky(&ds, out, &done);
     }
     glass::pass(t, surfaces, &pk, &mut ds, st, scratch, out);
     if let Some(start) = start {
         st.shading_time += start.elapsed();
     }
+    done.push(Glass);
+    sky(&ds, out, &done);
     if !t.mistakes.halos_before_glass {
         halo::rings(t, &pk, &ds, st, scratch, out);
+        done.push(Halos);
+        sky(&ds, out, &done);
     }
     markers::pass(t, surfaces, &pk, &pass1.markers, &mut ds, st, out);
+    done.push(LightMarkers);
+    sky(&ds, out, &done);
 
     // A debug view replaces the colour: the stencil bits after pass 2, or what it shows of the
     // depth owner.
@@ -199,6 +226,8 @@ const TOUCHED_LIT: u8 = 1;
 const TOUCHED_MARKER: u8 = 2;
 /// A query of a block's samples ran an alpha test ([`Changes::alpha`]).
 const TOUCHED_ALPHA: u8 = 4;
+/// A block's samples had the clear depth where the sky is drawn ([`Changes::sky`]).
+const TOUCHED_SKY: u8 = 8;
 
 /// What a hypothesis's frame takes from the contract's ([`Contract::render`]): per 4×4 block
 /// (row-major), whether it is traced again; the contract's colour for the others.
@@ -531,6 +560,9 @@ impl Contract {
         }
         if changes.alpha {
             bits |= TOUCHED_ALPHA;
+        }
+        if changes.sky {
+            bits |= TOUCHED_SKY;
         }
         // The scenes whose rectangles bound what a pass's change can reach, in either geometry.
         let mut rects = vec![];

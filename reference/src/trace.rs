@@ -219,6 +219,8 @@ pub(crate) struct Tracer<'a> {
     pub(crate) mistakes: PassMistakes,
     /// The alpha tests' threshold of every query (`None`: no discard).
     pub(crate) alpha_threshold: Option<f64>,
+    /// The sky, when the scene has one (`crate::sky`).
+    pub(crate) sky: Option<&'a crate::sky::SkyLookup>,
 }
 
 /// `v` as f32, rounded up (so a `tfar` from an f64 depth never cuts a hit the exact test keeps).
@@ -249,6 +251,7 @@ impl<'a> Tracer<'a> {
             keep_specular: false,
             mistakes,
             alpha_threshold: Some(scene::shading::ALPHA_DISCARD_THRESHOLD as f64),
+            sky: None,
         }
     }
 

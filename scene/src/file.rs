@@ -263,6 +263,8 @@ struct SceneFile {
     #[serde(default)]
     materials: BTreeMap<String, Spanned<MaterialFile>>,
     objects: Spanned<Vec<Spanned<ObjectFile>>>,
+    /// The cube-map sky (`crate::sky`).
+    sky: Option<Spanned<crate::sky::SkyFile>>,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq)]
@@ -719,6 +721,25 @@ impl Resolver<'_> {
             },
         };
 
+        // Sky.
+        let sky = match &f.sky {
+            None => None,
+            Some(s) => {
+                let dir = &self.dir;
+                let load = |p: &str| {
+                    let full = dir.join(p);
+                    crate::texture::Image::load_png(&full).map(|img| (full.clone(), img)).map_err(|e| format!("{}: {e}", full.display()))
+                };
+                match s.get_ref().resolve(load) {
+                    Ok(sky) => Some(sky),
+                    Err((span, field, message)) => {
+                        let kind = if message.contains("cannot load image") { ErrorKind::Asset } else { ErrorKind::Invalid };
+                        return Err(src.error(kind, Some(span.unwrap_or(s.span())), Some(field), message));
+                    }
+                }
+            }
+        };
+
         let name = f.name.clone().unwrap_or_else(|| {
             src.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
         });
@@ -735,6 +756,7 @@ impl Resolver<'_> {
             textures: self.textures,
             player,
             formula: crate::formula::Formula::STATEMENT,
+            sky,
         };
         scene.sync_player();
         Ok(scene)

@@ -9,8 +9,9 @@
 //!
 //! - [`real`], [`camera`], [`texture`], [`pass`]: numbers (f32/f64), cameras, textures and
 //!   samplers, the steps of the frame contract;
-//! - [`shading`] (the lighting equation), [`output`] (PNG and EXR), [`procedural`] textures;
-//! - [`mesh`] (OBJ loading, validation) and [`formula`] (the annex's constants);
+//! - [`shading`] (the lighting equation), [`output`] (PNG and EXR), [`sky`] (the cube-map sky);
+//! - [`mesh`] (OBJ loading, validation), [`formula`] (the annex's constants) and
+//!   [`procedural`] textures (the sky's faces among them);
 //! - [`primitives`] (generated meshes) and [`lighting`] (the lighting block);
 //! - [`model`]: the resolved [`Scene`], with its meshes' definitions ([`model::MeshSpec`]);
 //! - [`effects`]: what a frame of a scene must simulate;
@@ -37,6 +38,7 @@ pub mod primitives;
 pub mod procedural;
 pub mod real;
 pub mod shading;
+pub mod sky;
 pub mod texture;
 pub mod view;
 
@@ -52,6 +54,7 @@ pub use params::Param;
 pub use pass::Pass;
 pub use real::{Real, V3};
 pub use shading::SpotModel;
+pub use sky::Sky;
 pub use texture::{Image, Texture};
 pub use view::View;
 

@@ -38,6 +38,8 @@ pub struct Scene {
     /// The constants of the annex's formulas (the statement's unless a parameter sets one:
     /// `crate::params`).
     pub formula: crate::formula::Formula,
+    /// The cube-map sky, if the scene has one (`crate::sky`).
+    pub sky: Option<crate::sky::Sky>,
 }
 
 /// A mesh and what loading it found.

@@ -33,6 +33,8 @@ pub enum Effect {
     Halos,
     /// Glass blending (glass pixels).
     Glass,
+    /// The cube-map sky (the background: interior pixels).
+    Sky,
 }
 
 impl Effect {
@@ -43,6 +45,8 @@ impl Effect {
             Effect::Lighting | Effect::Maps | Effect::Interpolation => "lit",
             Effect::Halos => crate::Pass::Halos.name(),
             Effect::Glass => crate::Pass::Glass.name(),
+            // Where only the sky shows (compare's `sky` region).
+            Effect::Sky => "sky",
         }
     }
 }
@@ -328,6 +332,17 @@ catalogue! {
         "blending left disabled for the glass: it replaces what is behind it";
     GlassBeforeHaloObjects = "glass-before-halo-objects", Mistake, Glass, "E10, E11 (glass after every opaque object)",
         "the glass drawn between the plain objects and the halo objects, which then overwrite it";
+    // The cube-map sky (original.md, "The sky").
+    SkyKeepsTranslation = "sky-keeps-translation", Mistake, Sky, "the skybox centred on the eye (mvp = projection · mat4(mat3(view)))",
+        "the sky drawn with the whole view matrix, its translation kept: a unit cube at the world's origin instead of one centred on the eye";
+    SkyDepthLess = "sky-depth-less", Mistake, Sky, "the skybox at the far plane drawn with glDepthFunc(GL_LEQUAL)",
+        "the sky drawn with depth test LESS: at the far plane (z = w) it never passes against the cleared depth 1, so it never shows";
+    SkyAfterGlass = "sky-after-glass", Mistake, Sky, "the stencil scene's skybox drawn before the glass",
+        "the sky drawn after the glass, which writes no depth: it replaces the glass wherever only the sky is behind it";
+    SkyFacesSwapped = "sky-faces-swapped", Mistake, Sky, "the cube map's faces in OpenGL's order (+X, −X, +Y, −Y, +Z, −Z)",
+        "the cube map's front and back images (+Z and −Z) uploaded in each other's place";
+    SkyFlipped = "sky-flipped", Mistake, Sky, "the cube map's images uploaded as loaded (t = 0 the first row)",
+        "the sky's images flipped vertically on load (stb_image's flip on), so each face's t runs the wrong way";
 }
 
 impl Mutant {
@@ -406,6 +421,10 @@ impl Mutant {
             FlatLastVertexNormal | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => lit.is_some_and(|l| l.shading == Shading::Flat),
             GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied | GlassBlendFactorsSwapped | GlassBlendOff => !e.glass.is_empty(),
             GlassBeforeHaloObjects => !e.glass.is_empty() && !e.halos.is_empty(),
+            // The sky's translation shows only with the eye away from the origin.
+            SkyKeepsTranslation => scene.sky.is_some() && scene.camera.eye().length() > 1e-9,
+            SkyDepthLess | SkyFacesSwapped | SkyFlipped => scene.sky.is_some(),
+            SkyAfterGlass => scene.sky.as_ref().is_some_and(|s| s.after < crate::Pass::Glass) && !e.glass.is_empty(),
         }
     }
 
@@ -428,7 +447,8 @@ impl Mutant {
             MarkersLit | EnemyDepthAlways | AllyDepthLess | OneStencilBit | HaloThickness012 | HalosBeforeGlass | AllyNoWriteOnDepthFail
             | GlassWritesDepth | GlassCullsBack | GlassBlendAdditive | GlassBeforeOpaque | HaloStencilInverted | HaloStencilReference1
             | HaloObjectsWriteMask0 | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied | GlassBlendFactorsSwapped
-            | GlassBlendOff | GlassBeforeHaloObjects => Family::Passes,
+            | GlassBlendOff | GlassBeforeHaloObjects | SkyKeepsTranslation | SkyDepthLess | SkyAfterGlass => Family::Passes,
+            SkyFacesSwapped | SkyFlipped => Family::Maps,
         }
     }
 

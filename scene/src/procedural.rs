@@ -117,6 +117,47 @@ pub fn sky() -> Image {
     })
 }
 
+/// The files of the cube-map sky's faces, in OpenGL's order (+X, −X, +Y, −Y, +Z, −Z: the
+/// original's Right, Left, Top, Bottom, Front, Back).
+pub const SKY_FACES: [&str; 6] = ["sky_right.png", "sky_left.png", "sky_top.png", "sky_bottom.png", "sky_front.png", "sky_back.png"];
+
+/// Edge length of each sky face.
+pub const SKY_FACE_SIZE: u32 = 256;
+
+/// The sky's colour in direction `d` (any length): a smooth function of the direction alone, so
+/// that the faces join without a seam — a zenith blue fading to a pale horizon, a warm glow
+/// around a low sun towards −X−Z, a dusky ground haze below the horizon, and a tint that
+/// changes with the azimuth (reddish towards +X, bluish towards +Z), so that every face looks
+/// different from the others.
+pub fn sky_color(d: glam::DVec3) -> [u8; 4] {
+    let d = d.normalize();
+    let smooth = |e0: f64, e1: f64, x: f64| {
+        let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    };
+    let mix = |a: [f64; 3], b: [f64; 3], t: f64| [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t];
+    let up = mix([205.0, 222.0, 238.0], [48.0, 98.0, 200.0], smooth(0.0, 1.0, d.y).sqrt());
+    let down = mix([178.0, 170.0, 152.0], [82.0, 74.0, 66.0], smooth(0.0, 1.0, -d.y));
+    let mut c = mix(down, up, smooth(-0.08, 0.08, d.y));
+    let sun = glam::DVec3::new(-0.62, 0.28, -0.73).normalize();
+    let glow = d.dot(sun).max(0.0).powi(8);
+    c = mix(c, [255.0, 214.0, 150.0], 0.7 * glow);
+    let tint = [26.0 * d.x, 6.0 * d.y, 26.0 * d.z];
+    let px = |v: f64| v.round().clamp(0.0, 255.0) as u8;
+    [px(c[0] + tint[0]), px(c[1] + tint[1]), px(c[2] + tint[2]), 255]
+}
+
+/// Face `face` of the cube-map sky (OpenGL's order): each texel the sky's colour in the
+/// direction of its centre (`crate::sky::direction`, OpenGL's table inverted; row 0 is
+/// `t = 0`).
+pub fn sky_face(face: usize) -> Image {
+    let n = SKY_FACE_SIZE;
+    image(n, n, |x, y| {
+        let (s, t) = ((x as f64 + 0.5) / n as f64, (y as f64 + 0.5) / n as f64);
+        sky_color(crate::sky::direction(face, s, t))
+    })
+}
+
 /// Alpha around the 0.3 discard threshold: columns cycle through alpha 75, 76, 77, 78
 /// (76/255 ≈ 0.298 is discarded, 77/255 ≈ 0.302 kept), so bilinear filtering crosses 0.3.
 pub fn alpha_ramp() -> Image {
@@ -134,6 +175,12 @@ pub fn all() -> Vec<(&'static str, Image)> {
         ("glass.png", glass()),
         ("sky.png", sky()),
         ("alpha_ramp.png", alpha_ramp()),
+        (SKY_FACES[0], sky_face(0)),
+        (SKY_FACES[1], sky_face(1)),
+        (SKY_FACES[2], sky_face(2)),
+        (SKY_FACES[3], sky_face(3)),
+        (SKY_FACES[4], sky_face(4)),
+        (SKY_FACES[5], sky_face(5)),
     ]
 }
 
@@ -182,6 +229,43 @@ mod tests {
             let committed = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}; run make-textures"));
             assert!(committed == encode_png(name, &img), "{name} differs from the generator: run `cargo run -p scene --bin make-textures`");
         }
+    }
+
+    #[test]
+    fn sky_faces_join_without_a_seam() {
+        // Table 8.19 by hand: +X's s = 1 column is rz = −1, which is −Z's s = 0 column
+        // (−Z: sc = −rx, so rx = +1), row for row (both tc = −ry). +Y's t = 1 row (rz = +1)
+        // is +Z's t = 0 row (tc = −ry = −1), column for column (both sc = +rx).
+        let n = SKY_FACE_SIZE - 1;
+        let (px, nz, py, pz) = (sky_face(0), sky_face(5), sky_face(2), sky_face(4));
+        let close = |a: [u8; 4], b: [u8; 4]| a.iter().zip(b).all(|(x, y)| x.abs_diff(y) <= 3);
+        for i in 0..=n {
+            assert!(close(px.texel(n, i), nz.texel(0, i)), "+X/−Z row {i}: {:?} {:?}", px.texel(n, i), nz.texel(0, i));
+            assert!(close(py.texel(i, n), pz.texel(i, 0)), "+Y/+Z column {i}: {:?} {:?}", py.texel(i, n), pz.texel(i, 0));
+        }
+    }
+
+    #[test]
+    fn sky_faces_are_told_apart() {
+        let mean = |f: usize| {
+            let img = sky_face(f);
+            let mut m = [0u64; 3];
+            for p in img.rgba.chunks_exact(4) {
+                for c in 0..3 {
+                    m[c] += p[c] as u64;
+                }
+            }
+            m.map(|v| v / (img.width * img.height) as u64)
+        };
+        let means: Vec<_> = (0..6).map(mean).collect();
+        for a in 0..6 {
+            for b in a + 1..6 {
+                let d: u64 = (0..3).map(|c| means[a][c].abs_diff(means[b][c])).sum();
+                assert!(d >= 12, "faces {a} and {b} look alike: {:?} {:?}", means[a], means[b]);
+            }
+        }
+        // The top is bluer than the bottom.
+        assert!(means[2][2] > means[3][2] + 60, "{:?} {:?}", means[2], means[3]);
     }
 
     #[test]

@@ -59,7 +59,7 @@ fn empty_key_in_tables_and_inline_tables() {
     let t = edit("stencil.toml", "player = \"player\"\n", "player = \"player\"\n'' = 2\n");
     assert_unknown(&t, line_is(&t, "'' = 2"), "camera.\"\"");
     let t = edit("stencil.toml", "ally = true }", "ally = true, \"\" = 0 }");
-    assert_unknown(&t, line_of(&t, "\"\" = 0"), "objects[4].halo.\"\"");
+    assert_unknown(&t, line_of(&t, "\"\" = 0"), "objects[3].halo.\"\"");
     let t = edit("stencil.toml", "[materials.rock]\n", "[materials.rock]\n\"\" = \"\"\n");
     assert_unknown(&t, line_is(&t, "\"\" = \"\""), "materials.rock.\"\"");
 }
@@ -85,9 +85,9 @@ fn quoted_and_unicode_keys() {
 #[test]
 fn a_key_repeated_elsewhere_points_at_the_right_one() {
     // `kind` is a mesh field on every object's `mesh = { kind = … }` line, and an unknown field
-    // of the object itself: the error is the object's own `kind`, in the fourth object.
-    let t = edit("stencil.toml", "name = \"sky\"\n", "name = \"sky\"\nkind = \"cube\"\n");
-    assert_unknown(&t, line_is(&t, "kind = \"cube\""), "objects[3].kind");
+    // of the object itself: the error is the object's own `kind`, in the third object.
+    let t = edit("stencil.toml", "name = \"player\"\n", "name = \"player\"\nkind = \"cube\"\n");
+    assert_unknown(&t, line_is(&t, "kind = \"cube\""), "objects[2].kind");
     // The same unknown key name inside a string value earlier in the table is not the key.
     let t = edit("stencil.toml", "name = \"rock\"\nmesh", "name = \"rock, tint = 1\"\ntint = 2\nmesh");
     assert_unknown(&t, line_is(&t, "tint = 2"), "objects[1].tint");
@@ -110,7 +110,7 @@ fn unknown_key_in_a_primitive_without_parameters_is_refused() {
     // accepted silently (serde ignores the fields of a unit variant of a tagged enum).
     for (from, to) in [
         ("mesh = { kind = \"ground\" }", "mesh = { kind = \"ground\", bogus = 1 }"),
-        ("mesh = { kind = \"skybox\" }", "mesh = { kind = \"skybox\", size = 2 }"),
+        ("mesh = { kind = \"ground\" }", "mesh = { kind = \"skybox\", size = 2 }"),
         ("mesh = { kind = \"glass_wall\" }", "mesh = { kind = \"glass_wall\", panes = 3 }"),
     ] {
         let text = edit("stencil.toml", from, to);

@@ -15,8 +15,8 @@ const LAYERS: Layers = Layers {
     layers: &[
         &["root"], // lib.rs's own items: assets_dir, bundled_scenes
         &["real", "camera", "texture", "pass"],
-        &["shading", "output", "procedural"],
-        &["mesh", "formula"],
+        &["shading", "output", "sky"],
+        &["mesh", "formula", "procedural"],
         &["primitives", "lighting"],
         &["model"], // the scene holds its lighting block, meshes, textures and formula
         &["effects"],

@@ -191,7 +191,7 @@ fn error_more_than_eight_halos() {
     }
     let err = parse(&t).unwrap_err();
     assert!(err.to_string().contains("at most 8"), "{err}");
-    assert_eq!(err.field.as_deref(), Some("objects[13].halo"));
+    assert_eq!(err.field.as_deref(), Some("objects[12].halo"));
     assert_eq!(err.line, Some(t.lines().enumerate().filter(|(_, l)| l.contains("halo =")).nth(8).unwrap().0 + 1));
 }
 
@@ -339,9 +339,11 @@ fn samplers_are_the_originals_in_the_bundled_scenes_and_read_and_write() {
         }
     };
     assert_eq!(of("ground"), Sampler { filter: Filter::Linear, mipmaps: Mipmaps::Linear, wrap: Wrap::Repeat });
-    for m in ["rock", "monkey", "glass", "sky"] {
+    for m in ["rock", "monkey", "glass"] {
         assert_eq!(of(m), Sampler::ORIGINAL, "{m}");
     }
+    // And the sky's cube map (its own sampler: `sky_bundled_scenes_draw_the_originals_cube_map`).
+    assert_eq!(stencil.sky.as_ref().map(|s| s.sampler()), Some(Sampler::ORIGINAL));
     // One image sampled two ways is two textures (an OpenGL texture object holds its state).
     let text = std::fs::read_to_string(scenes_dir().join("stencil.toml")).unwrap();
     let two = text.replacen("texture = \"../textures/rock.png\"\nsampler = { filter = \"linear\", mipmaps = \"none\", wrap = \"clamp_to_edge\" }", "texture = \"../textures/rock.png\"\nsampler = { filter = \"nearest\" }", 1);
@@ -359,4 +361,39 @@ fn samplers_are_the_originals_in_the_bundled_scenes_and_read_and_write() {
         let err = parse(&t).expect_err(bad).to_string();
         assert!(err.contains("materials") || err.contains("sampler"), "{bad}: {err}");
     }
+}
+
+#[test]
+fn sky_bundled_scenes_draw_the_originals_cube_map() {
+    for (name, after) in [("lighting", scene::Pass::LightMarkers), ("stencil", scene::Pass::HaloObjects)] {
+        let s = scene::load(&scenes_dir().join(format!("{name}.toml"))).unwrap();
+        let sky = s.sky.as_ref().unwrap_or_else(|| panic!("{name} has a sky"));
+        assert_eq!(sky.after, after, "{name}");
+        assert_eq!(sky.size(), 256);
+        assert_eq!(sky.sampler(), scene::texture::Sampler::ORIGINAL, "GL_LINEAR, no mipmaps, clamp to edge");
+        // OpenGL's order: the files named Right, Left, Top, Bottom, Front, Back.
+        let files: Vec<String> = sky.sources.iter().map(|p| p.as_ref().unwrap().file_name().unwrap().to_string_lossy().into_owned()).collect();
+        assert_eq!(files, ["sky_right.png", "sky_left.png", "sky_top.png", "sky_bottom.png", "sky_front.png", "sky_back.png"]);
+    }
+}
+
+#[test]
+fn sky_errors_name_the_field() {
+    let faces = r#"faces = ["../textures/sky_right.png", "../textures/sky_left.png", "../textures/sky_top.png", "../textures/sky_bottom.png", "../textures/sky_front.png", "../textures/sky_back.png"]"#;
+    let five = edit(faces, r#"faces = ["../textures/sky_right.png", "../textures/sky_left.png", "../textures/sky_top.png", "../textures/sky_bottom.png", "../textures/sky_front.png"]"#);
+    assert_error(&five, line_of(&five, "sky_front.png"), "sky.faces", "a sky has 6 faces");
+    let not_square = edit("\"../textures/sky_top.png\"", "\"../textures/glass.png\"");
+    assert_error(&not_square, line_of(&not_square, "glass.png\", \"../textures/sky_bottom"), "sky.faces[2]", "512x128: cube faces are square");
+    let sizes = edit("\"../textures/sky_back.png\"", "\"../textures/alpha_ramp.png\"");
+    assert_error(&sizes, line_of(&sizes, "alpha_ramp.png"), "sky.faces[5]", "the faces have one size");
+    let missing = edit("\"../textures/sky_left.png\"", "\"../textures/no-such-face.png\"");
+    assert_error(&missing, line_of(&missing, "no-such-face.png"), "sky.faces[1]", "no-such-face.png");
+    let t = lighting_text();
+    let sky_at = t.find("[sky]").expect("a [sky] table");
+    let sampler = t[sky_at..].find("sampler = ").unwrap() + sky_at;
+    let mip = format!("{}sampler = {{ filter = \"linear\", mipmaps = \"linear\", wrap = \"clamp_to_edge\" }}{}", &t[..sampler], &t[t[sampler..].find('\n').unwrap() + sampler..]);
+    assert_error(&mip, line_of(&mip, "mipmaps = \"linear\", wrap = \"clamp_to_edge\""), "sky.sampler", "without mipmaps");
+    let unknown = edit("[sky]\n", "[sky]\nseamless = true\n");
+    let err = parse(&unknown).expect_err("an unknown field");
+    assert!(err.to_string().contains("seamless"), "{err}");
 }

@@ -38,6 +38,13 @@ fn assert_same_scene(a: &Scene, b: &Scene) {
     assert_eq!(a.clear_color, b.clear_color);
     assert_eq!(a.camera, b.camera);
     assert_eq!(a.lighting, b.lighting);
+    // The sky: its faces (pixels and the files they came from), sampler and place in the order.
+    assert_eq!(a.sky.is_some(), b.sky.is_some(), "a sky on both sides or neither");
+    if let (Some(sa), Some(sb)) = (&a.sky, &b.sky) {
+        assert_eq!((&sa.faces, sa.filter, sa.after), (&sb.faces, sb.filter, sb.after), "the sky");
+        let files = |s: &scene::Sky| s.sources.iter().map(|p| p.as_deref().map(canonical_path)).collect::<Vec<_>>();
+        assert_eq!(files(sa), files(sb), "the sky's files");
+    }
     if matches!(a.camera.rig, CameraRig::Orbit { .. }) {
         // (A fixed camera has no player: the file cannot name one then.)
         assert_eq!(a.player.map(|p| &a.objects[p].name), b.player.map(|p| &b.objects[p].name));

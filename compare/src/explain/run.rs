@@ -58,6 +58,9 @@ pub fn contract_regions(scene: &Scene, contract: &reference::Frame, ignored: &[b
     if let Some(h) = crate::report::backends::highlights_of(scene, contract) {
         crate::measure::masks::push_highlights(&mut named, &h);
     }
+    if scene.sky.is_some() {
+        crate::measure::masks::push_sky(&mut named, &masks, &masks);
+    }
     for (_, sel) in named.iter_mut() {
         for (k, &ig) in sel.iter_mut().zip(ignored) {
             *k &= !ig;

@@ -54,6 +54,9 @@ pub struct Inputs<'a> {
     /// The `highlights` region ([`crate::measure::masks::highlights`], from the reference), with masks:
     /// a region of its own where the scene is lit.
     pub highlights: Option<&'a [bool]>,
+    /// With masks: the frame's scene has a sky, so the `sky` region is measured
+    /// ([`crate::measure::masks::push_sky`]).
+    pub sky: bool,
     /// Tolerance for "over tolerance".
     pub tolerance: f64,
     /// Where to write `flip.png`, `abs.png`, `signed.exr` (none: no maps).
@@ -109,6 +112,9 @@ pub fn compare_keeping_flip(inputs: &Inputs) -> Result<(Comparison, FlipMap), Co
             let mut named = regions(mt, mr, lit).named;
             if let Some(h) = inputs.highlights {
                 crate::measure::masks::push_highlights(&mut named, h);
+            }
+            if inputs.sky {
+                crate::measure::masks::push_sky(&mut named, mt, mr);
             }
             for (name, sel) in named {
                 out.regions.push(RegionMetrics {

@@ -164,6 +164,16 @@ pub fn push_highlights(named: &mut Vec<(&'static str, Vec<bool>)>, highlights: &
     named.push(("highlights", sel));
 }
 
+/// Adds the `sky` region to `named` (the regions of [`regions`], for a frame of a scene with a
+/// sky): the pixels no object, halo or glass covers in either frame, off the edges — where the
+/// sky shows and nothing else, so that a mistake of the sky is caught where it is.
+pub fn push_sky(named: &mut Vec<(&'static str, Vec<bool>)>, test: &Masks, reference: &Masks) {
+    let edges = named.iter().find(|(n, _)| *n == "edges").map(|(_, e)| e.clone());
+    let empty = |m: &Masks, i: usize| m.object[i] == 0 && m.halo[i] == 0 && m.glass[i] == 0;
+    let sel = (0..test.object.len()).map(|i| empty(test, i) && empty(reference, i) && !edges.as_ref().is_some_and(|e| e[i])).collect();
+    named.push(("sky", sel));
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -214,5 +224,27 @@ mod tests {
         assert!(lit[5] && !lit[0], "object 0 (id 1) is lit");
         let interior = get("interior");
         assert!(interior[0] && !interior[2] && interior[5]);
+    }
+
+    #[test]
+    fn regions_sky_is_where_nothing_is_drawn_off_the_edges() {
+        // An object on columns 3..6 of the test frame only; a glass pixel at (0, 0) of the
+        // reference's: the sky is columns 0..2 (off the edge at column 2), less that pixel.
+        let mut a = masks(6, 6, |_, _| 0);
+        for y in 0..6 {
+            for x in 3..6 {
+                a.object[y * 6 + x] = 1;
+            }
+        }
+        let mut b = masks(6, 6, |_, _| 0);
+        b.glass[0] = 1;
+        let mut named = regions(&a, &b, &[0]).named;
+        push_sky(&mut named, &a, &b);
+        let sky = &named.iter().find(|(n, _)| *n == "sky").unwrap().1;
+        for y in 0..6 {
+            let row: Vec<bool> = (0..6).map(|x| sky[y * 6 + x]).collect();
+            let want = if y == 0 { vec![false, true, false, false, false, false] } else { vec![true, true, false, false, false, false] };
+            assert_eq!(row, want, "row {y}");
+        }
     }
 }

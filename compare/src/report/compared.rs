@@ -50,7 +50,7 @@ pub struct PngWriteError {
 pub type Side<'a> = (&'a str, &'a scene::Image, &'a scene::Image);
 
 /// Compares the test and reference colour frames of `scene` with their mask frames: per
-/// region (`highlights` too, where the reference gives it), per halo, with the scene's lit
+/// region (`highlights` too, where the reference gives it; `sky` where the scene has one), per halo, with the scene's lit
 /// objects; error maps written into `maps_dir` if given. Frames of different sizes are an
 /// error naming both sides.
 pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, highlights: Option<&[bool]>, maps_dir: Option<&Path>) -> Result<Compared, ComparedError> {
@@ -60,7 +60,7 @@ pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, highlights: 
     let lit = lit_objects(scene);
     let halos = Effects::of(scene).halos.len() as u32;
     let (comparison, flip) =
-        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), highlights: highlights.filter(|h| h.len() == mt.object.len()), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
+        compare_keeping_flip(&Inputs { test: &ft, reference: &fr, masks: Some((&mt, &mr, halos, &lit)), highlights: highlights.filter(|h| h.len() == mt.object.len()), sky: scene.sky.is_some(), tolerance: DEFAULT_TOLERANCE, maps_dir })?;
     Ok(Compared { comparison, flip, test: ft, reference: fr, reference_masks: mr })
 }
 

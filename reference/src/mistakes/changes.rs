@@ -22,6 +22,8 @@ pub struct Changes {
     pub glass: bool,
     /// The glass's geometry (its culled triangles).
     pub glass_mesh: bool,
+    /// The sky: its matrix, depth test, place in the order, faces.
+    pub sky: bool,
 }
 
 impl Changes {
@@ -48,6 +50,7 @@ impl Changes {
             GlassWritesDepth | GlassBlendAdditive | GlassBeforeOpaque | GlassDepthAlways | GlassBlendPremultiplied | GlassBlendFactorsSwapped | GlassBlendOff
             | GlassBeforeHaloObjects => Changes { glass: true, ..none },
             GlassCullsBack | GlassCullsFront => Changes { glass_mesh: true, ..none },
+            SkyKeepsTranslation | SkyDepthLess | SkyAfterGlass | SkyFacesSwapped | SkyFlipped => Changes { sky: true, ..none },
         }
     }
 
@@ -94,6 +97,7 @@ impl std::ops::BitOr for Changes {
             halo_meshes: self.halo_meshes | b.halo_meshes,
             glass: self.glass | b.glass,
             glass_mesh: self.glass_mesh | b.glass_mesh,
+            sky: self.sky | b.sky,
         }
     }
 }

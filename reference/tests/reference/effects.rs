@@ -74,7 +74,7 @@ fn effects_stencil_builds_halo_glass_and_inflated_scenes_and_no_lighting_work() 
     let effects = scene::Effects::of(&scene);
     let names = |v: &[usize]| v.iter().map(|&i| scene.objects[i].name.clone()).collect::<Vec<_>>();
     assert_eq!(opaque.objects, names(&effects.opaque), "pass-1 objects in file order");
-    assert_eq!(names(&effects.opaque).len(), 4, "sky, ground, rock, player");
+    assert_eq!(names(&effects.opaque).len(), 3, "ground, rock, player (the sky is a pass of its own)");
     assert!(opaque.alpha_tested.is_empty(), "no stencil texture has alpha below 0.3: {:?}", opaque.alpha_tested);
     let glass = st.plan.scenes_for(Pass::Glass).next().unwrap();
     assert_eq!((glass.triangles, glass.culled_back_faces), (2, 0), "glass is two-sided");

@@ -10,6 +10,7 @@ mod layers;
 mod effects;
 mod finite;
 mod outputs;
+mod sky;
 mod stencil;
 mod textures;
 mod util;

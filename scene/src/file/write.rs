@@ -217,6 +217,23 @@ pub fn to_toml(scene: &Scene) -> Result<String, WriteError> {
     }
     root.insert("objects".into(), Value::Array(objects));
 
+    // The sky.
+    if let Some(sky) = &scene.sky {
+        let mut faces = vec![];
+        for (k, src) in sky.sources.iter().enumerate() {
+            let src = src.as_ref().ok_or_else(|| WriteError::TextureWithoutSource(format!("sky face {}", crate::sky::FACE_NAMES[k])))?;
+            faces.push(Value::String(absolute(src)?));
+        }
+        root.insert(
+            "sky".into(),
+            Value::Table(table([
+                ("faces", Value::Array(faces)),
+                ("sampler", Value::try_from(sky.sampler()).expect("a sampler serialises")),
+                ("after", Value::try_from(sky.after).expect("a pass serialises")),
+            ])),
+        );
+    }
+
     let body = toml::to_string(&root).map_err(|e| WriteError::Toml(e.to_string()))?;
     let from = if scene.source.as_os_str().is_empty() { String::new() } else { format!(" from {}", scene.source.display()) };
     Ok(format!("# Scene {:?}{from}, written back with every value explicit (paths absolute).\n{body}", scene.name))
