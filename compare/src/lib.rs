@@ -7,8 +7,9 @@
 //!   maps, [`measure::masks`] turns mask frames into per-halo agreement and regions, and
 //!   [`measure::images`] compares two frames region by region;
 //! - [`report`]: both renderers over the bundled scenes, gated — [`report::gate`] the bounds,
-//!   [`report::cases`] the cases, [`report::compared`] one case's comparison, [`report::run`]
-//!   the run (and its shards), [`report::merge`] the shards' merge, [`report::page`] the HTML,
+//!   [`report::cases`] the cases, [`report::compared`] one case's comparison,
+//!   [`report::run`](mod@report::run) the run (and its shards), [`report::merge`](mod@report::merge)
+//!   the shards' merge, [`report::page`] the HTML,
 //!   [`report::backends`] the renderers it drives; [`report::study`], [`report::cost`] and
 //!   [`report::chart`] the study of what accuracy costs;
 //! - [`explain`]: the mistakes behind a wrong frame — [`explain::verdict`] the answer and its

@@ -2,7 +2,7 @@
 //! frame the viewer shows (same scene state, size and debug view) with the Embree reference on a
 //! background thread, with progress; a change of camera or parameter cancels the render and
 //! starts the next one once the scene holds still for a frame. When it is done the panel
-//! compares the two frames as `compare images` does (the same [`compare()`] call, metrics
+//! compares the two frames as `compare images` does (the same [`compare()`](crate::measure::images::compare) call, metrics
 //! table, FLIP and error maps) and can show, instead of the realtime frame, the reference, the
 //! FLIP map or the error heat map (key R cycles them); the pixel under the mouse reads out both
 //! colours, the error and the reference's object, halo and glass ids there.

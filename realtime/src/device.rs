@@ -300,7 +300,7 @@ impl Gpu {
 /// once per instance. With no display to choose a GPU for, the layer has nothing to do: a
 /// headless renderer disables it (its own switch, `NODEVICE_SELECT=1`) unless a display or a
 /// device choice is set — once per process, before the first instance. Binaries call it first
-/// thing in `main`, before any thread starts; [`Renderer::new_headless`] calls it too.
+/// thing in `main`, before any thread starts; [`Renderer::new_headless`](crate::Renderer::new_headless) calls it too.
 pub fn quiet_device_select() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {

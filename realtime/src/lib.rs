@@ -9,7 +9,8 @@
 //!
 //! The passes live in modules named after the step of the contract they implement, each with
 //! its WGSL beside it: [`opaque`] (steps 1 and 5), [`halo`] (steps 2 and 4), [`glass`] (step 3)
-//! and [`flat`] (the compute pass that replaces the original's geometry shader). The shading
+//! and [`flat`] (the compute pass that replaces the original's geometry shader), and [`sky`]
+//! (the original's cube-map skybox, drawn where the scene's pass order puts it). The shading
 //! math shared by every lit shader is `shaders/lighting.wgsl`, the WGSL twin of
 //! `scene::shading` ([`shaders`]).
 //!
@@ -17,9 +18,10 @@
 //! the vocabulary ([`error`], the targets' formats (`formats.rs`), [`shaders`], [`uniforms`],
 //! [`output`], and [`state`]: what a draw is for and the fixed-function state the contract
 //! gives it); the passes, which build their step's state from it, and [`mutants`], which
-//! changes it as a mistake does; [`plan`], which composes the passes' states into each draw's
-//! pipeline; the GPU the renderer and a [`Prepared`] scene share (`device.rs`: device, layouts,
-//! samplers); [`prepared`] and the pipeline caches (`pipelines.rs`); the [`Renderer`]
+//! changes it as a mistake does, and the sky's draw ([`sky::plan`](mod@sky::plan)); [`plan`], which composes
+//! the passes' states into each draw's pipeline; the GPU the renderer and a [`Prepared`] scene
+//! share (`device.rs`: device, layouts, samplers); what the GPU holds of the sky
+//! ([`sky::gpu`]); [`prepared`] and the pipeline caches (`pipelines.rs`); the [`Renderer`]
 //! (`renderer.rs`); [`target`] and [`capture`]; the [`viewer`] on top.
 //!
 //! ```no_run

@@ -17,7 +17,7 @@
 //! - [`effects`]: what a frame of a scene must simulate;
 //! - [`view`] (the debug views) and [`mutants`] (the catalogue of mistakes);
 //! - [`params`]: the numbers a mistake can shift; [`overrides`]: the command line's edits;
-//! - [`file`]: the scene file, read ([`load`], [`parse`]) and written ([`file::to_toml`]);
+//! - [`file`](mod@file): the scene file, read ([`load`], [`parse`]) and written ([`file::to_toml`]);
 //!   [`cli`]: the renderers' shared options.
 #![deny(missing_docs)]
 

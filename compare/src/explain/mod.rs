@@ -37,7 +37,7 @@
 //!
 //! The modules, lowest first: [`score`] (the judge), [`fit`] and [`minimize`] (numbers fitted),
 //! [`predict`] (pairs predicted), [`verdict`] (the answer and its types), [`search`] (the beam
-//! search), [`page`] (the page), [`run`] (the run), [`bench`] (what the benches share).
+//! search), [`page`] (the page), [`run`] (the run), [`bench`](mod@bench) (what the benches share).
 
 pub mod score;
 pub mod minimize;

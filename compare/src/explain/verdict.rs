@@ -103,7 +103,7 @@ pub struct Hypothesis {
     /// Seconds to render and compare it.
     pub seconds: f64,
     /// It passes, but it leaves out an entry the frame shows: the same set with one more entry
-    /// also passes and brings more pixels within one step, losing none ([`grow`]). It ranks
+    /// also passes and brings more pixels within one step, losing none (`search::grow`). It ranks
     /// after the passing sets that are complete.
     pub incomplete: bool,
 }
@@ -445,5 +445,5 @@ pub(crate) fn fold(h: &[Hypothesis]) -> Vec<Row> {
 
 /// An entry *shows* in a frame when it moves at least this share of the frame's pixels by more
 /// than one 8-bit step (64 pixels of 800×800): the one rule of what a frame holds, for explain's
-/// completeness check ([`more_within`]) and for the measures of what a frame shows.
+/// completeness check ([`more_within`](super::search::more_within)) and for the measures of what a frame shows.
 pub const SHOWS: f64 = 1e-4;

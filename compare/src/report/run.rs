@@ -2,7 +2,7 @@
 //! rendered by both renderers at the same size and camera, compared, gated, and written as
 //! offline HTML pages (the overview `index.html`, a page per case with its image comparer,
 //! images beside them) and `report.json`. A run may take one shard of the cases
-//! (`--shard K/N`: every N-th); [`crate::report::merge`] combines shards into the report of the whole run.
+//! (`--shard K/N`: every N-th); [`crate::report::merge()`] combines shards into the report of the whole run.
 
 use serde::Serialize;
 use std::path::{Path, PathBuf};

@@ -17,7 +17,7 @@
 //! matrix (the whole view), `sky-depth-less` the depth test, `sky-after-glass` its position,
 //! `sky-faces-swapped` and `sky-flipped` the lookup (pipeline constants of `draw.wgsl`).
 
-//! [`plan`] is the sky's draw in a frame plan (below the plan, beside the passes), [`gpu`] what
+//! [`plan`](mod@plan) is the sky's draw in a frame plan (below the plan, beside the passes), [`gpu`] what
 //! the GPU holds of it (above the device, below the prepared scene and the pipelines).
 
 pub mod gpu;
