@@ -193,8 +193,6 @@ impl Gpu {
             .clone()
     }
 
-    /// A renderer on the first suitable adapter, without a window: Vulkan, Metal or DX12
-
     /// Runs `f` inside a validation error scope and turns a captured error into [`Error::Gpu`].
     pub(crate) fn checked<T>(&self, what: impl FnOnce() -> String, f: impl FnOnce() -> T) -> Result<T, Error> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -228,8 +226,7 @@ impl Gpu {
         Error::Limit { adapter: self.adapter_info.name.clone(), what, needed, limit, value }
     }
 
-    /// `Ok` if a frame of `size` fits this device's targets: at least one pixel, each side at
-
+    /// The bind group layout of group 3 for `key` (made on first use).
     pub(crate) fn material_layout(&self, key: MaterialLayout) -> wgpu::BindGroupLayout {
         let mut cache = self.layouts.materials.lock().unwrap_or_else(|e| e.into_inner());
         cache
