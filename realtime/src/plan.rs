@@ -564,7 +564,6 @@ fn textures_of(scene: &Scene, i: usize, shader: ShaderKind) -> Vec<String> {
     }
 }
 
-
 impl fmt::Display for FramePlan {
     /// A human-readable table.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

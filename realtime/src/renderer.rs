@@ -554,4 +554,3 @@ pub struct TargetViews<'a> {
     /// `--inject`.
     pub inject: crate::Mutants,
 }
-

@@ -296,4 +296,3 @@ fn lighting_markers_show_their_lights_colours() {
         }
     }
 }
-

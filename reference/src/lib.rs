@@ -71,7 +71,6 @@ pub use render::{render, render_contract, render_reusing, Contract};
 pub use settings::{Control, Outputs, Settings, SettingsError};
 pub use stats::Stats;
 
-
 /// Rays per packet: a 4×4 block of pixels, cast with `rtcIntersect16`.
 pub const PACKET: usize = 16;
 

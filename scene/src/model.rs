@@ -106,7 +106,6 @@ pub enum MeshSpec {
     Skybox {},
 }
 
-
 /// How an object is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -129,7 +129,6 @@ pub enum ConfusionError {
     Explain(#[from] ExplainError),
 }
 
-
 /// The cases explain's benches draw (`benches/explain.rs`, `benches/foreign.rs`): the lighting
 /// scene in all 18 modes (Flat, Gouraud, Phong × Phong or Blinn highlights × no spot, OpenGL,
 /// Direct3D, in that order), then the stencil scene; `quick`: the lighting scene's

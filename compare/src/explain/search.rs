@@ -2,7 +2,6 @@
 //! by the regions each entry changes and by the choices a build makes once, with predicted
 //! pairs where entries work together), and the completeness check of a passing set.
 
-
 use scene::mutants::{Mutant, Mutants};
 use scene::Scene;
 

@@ -17,7 +17,6 @@ use crate::report::gate::Bounds;
 /// mistakes that change nothing in this frame, tied with the contract).
 pub const TIE: f64 = 1e-5;
 
-
 /// A rectangle of the frame to leave out (`--ignore X,Y,W,H`: a UI panel over the frame).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Rect {
@@ -390,7 +389,6 @@ impl From<FrameError> for ExplainError {
     }
 }
 
-
 pub(crate) fn hypothesis(set: Vec<Mutant>, regions: Vec<RegionScore>, failures: Vec<String>, seconds: f64) -> Hypothesis {
     let of = |name: &str| regions.iter().find(|r| r.region == name);
     let (variants, mistakes) = set.iter().partition(|m| m.is_variant());
@@ -441,7 +439,6 @@ pub(crate) fn fold(h: &[Hypothesis]) -> Vec<Row> {
     }
     rows
 }
-
 
 /// An entry *shows* in a frame when it moves at least this share of the frame's pixels by more
 /// than one 8-bit step (64 pixels of 800×800): the one rule of what a frame holds, for explain's

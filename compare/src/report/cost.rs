@@ -4,7 +4,6 @@
 //! (markdown and JSON), a chart (error against time, log scales, Pareto front marked) as PNG and
 //! SVG, and a short reading of the result.
 
-
 use std::path::{Path, PathBuf};
 
 use scene::{MaterialKind, Role, Scene, Shading};

@@ -5,7 +5,6 @@
 
 use serde::{Deserialize, Serialize};
 
-
 use scene::{Scene, Shading};
 
 /// Reference precision.

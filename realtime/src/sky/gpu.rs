@@ -149,4 +149,3 @@ pub(crate) fn pipeline(r: &Gpu, key: SkyKey, label: &str) -> Result<wgpu::Render
         },
     )
 }
-
