@@ -11,7 +11,6 @@
 //! plan is the contract's, so every frame is the one the contract draws.
 
 pub use scene::mutants::{Effect, Mutant, Mutants};
-use scene::Pass;
 
 use crate::state::{Blend, Compare, Cull, DrawRole, StatePlan, StencilOp, StencilPlan};
 
@@ -152,27 +151,6 @@ pub fn change_state(m: Mutant, role: DrawRole, s: &mut StatePlan) {
         (GlassBlendFactorsSwapped, DrawRole::Glass) => s.blend = Some(Blend::FactorsSwapped),
         (GlassBlendOff, DrawRole::Glass) => s.blend = None,
         _ => {}
-    }
-}
-
-/// Reorders the frame's steps as the mistakes of draw order in `m` do (the steps keep their
-/// numbers, in the wrong order): the glass after the halos, before the opaque objects, or
-/// between the plain objects and the halo objects.
-pub fn change_order<T>(m: Mutants, steps: &mut Vec<(Pass, T)>) {
-    let at = |steps: &Vec<(Pass, T)>, p: Pass| steps.iter().position(|(q, _)| *q == p);
-    let Some(g) = at(steps, Pass::Glass) else { return };
-    let target = if m.has(Mutant::HalosBeforeGlass) {
-        at(steps, Pass::Halos).map(|h| h + 1)
-    } else if m.has(Mutant::GlassBeforeOpaque) {
-        Some(0)
-    } else if m.has(Mutant::GlassBeforeHaloObjects) {
-        at(steps, Pass::HaloObjects)
-    } else {
-        None
-    };
-    if let Some(t) = target {
-        let glass = steps.remove(g);
-        steps.insert(if t > g { t - 1 } else { t }, glass);
     }
 }
 

@@ -479,7 +479,7 @@ impl FramePlan {
         let markers: Vec<_> = effects.light_markers.iter().map(|&i| draw(i, DrawRole::LightMarker, marker_shader)).collect();
         let mut steps = vec![(Pass::Opaque, opaque), (Pass::HaloObjects, halo_objects), (Pass::Glass, glass), (Pass::Halos, halos), (Pass::LightMarkers, markers)];
         // Mistakes of draw order: the steps keep their numbers, in the wrong order.
-        crate::mutants::change_order(targets.inject, &mut steps);
+        targets.inject.change_order(&mut steps);
         for (pass, draws) in steps {
             if !draws.is_empty() {
                 passes.push(PassPlan { pass, draws });

@@ -168,38 +168,39 @@ fn trace_packet(t: &Tracer, surfaces: &Surfaces, bx: u32, by: u32, offset: [f64;
     // The sky, where the order puts it: after the last of the steps drawn before it (in the
     // order of this sequence, which draws a glass moved before the opaque objects or the halo
     // objects after them, overwritten where they are: `glass::pass`).
+    use crate::sky::step_bit;
     use scene::Pass::{Glass, HaloObjects, Halos, LightMarkers, Opaque};
-    let mut done = vec![Opaque, HaloObjects];
+    let mut done = step_bit(Opaque) | step_bit(HaloObjects);
     let mut sky_done = false;
-    let mut sky = |ds: &crate::trace::DepthStencil, out: &mut [Sample; PACKET], done: &[scene::Pass]| {
-        if t.sky.is_some_and(|s| !sky_done && scene::Pass::ALL.iter().all(|&p| !s.after(p) || done.contains(&p))) {
+    let mut sky = |ds: &crate::trace::DepthStencil, out: &mut [Sample; PACKET], done: u8| {
+        if t.sky.is_some_and(|s| !sky_done && s.ready(done)) {
             sky_done = true;
             if sky::pass(t, &pk, ds, out) {
                 touched |= TOUCHED_SKY;
             }
         }
     };
-    sky(&ds, out, &done);
+    sky(&ds, out, done);
     // (The `halos-before-glass` mistake draws pass 4 before pass 3, so the glass tints them.)
     if t.mistakes.halos_before_glass {
         halo::rings(t, &pk, &ds, st, scratch, out);
-        done.push(Halos);
-        sky(&ds, out, &done);
+        done |= step_bit(Halos);
+        sky(&ds, out, done);
     }
     glass::pass(t, surfaces, &pk, &mut ds, st, scratch, out);
     if let Some(start) = start {
         st.shading_time += start.elapsed();
     }
-    done.push(Glass);
-    sky(&ds, out, &done);
+    done |= step_bit(Glass);
+    sky(&ds, out, done);
     if !t.mistakes.halos_before_glass {
         halo::rings(t, &pk, &ds, st, scratch, out);
-        done.push(Halos);
-        sky(&ds, out, &done);
+        done |= step_bit(Halos);
+        sky(&ds, out, done);
     }
     markers::pass(t, surfaces, &pk, &pass1.markers, &mut ds, st, out);
-    done.push(LightMarkers);
-    sky(&ds, out, &done);
+    done |= step_bit(LightMarkers);
+    sky(&ds, out, done);
 
     // A debug view replaces the colour: the stencil bits after pass 2, or what it shows of the
     // depth owner.

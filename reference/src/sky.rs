@@ -6,7 +6,7 @@
 //! sky", measures the difference.)
 //!
 //! Also here, what the pass order and the catalogue's mistakes make of the sky: where in the
-//! order it is drawn ([`SkyLookup::drawn_after`]), its depth test, its matrix (the view's
+//! order it is drawn ([`SkyLookup::ready`]), its depth test, its matrix (the view's
 //! translation kept: a unit cube at the world's origin, [`exit_point`]) and its faces' order
 //! and orientation.
 
@@ -80,9 +80,14 @@ pub struct SkyLookup {
     flipped: bool,
     /// `sky-depth-less`: the sky never passes its depth test.
     pub never_drawn: bool,
-    /// The steps drawn before the sky (by the contract's numbering), in a frame of these
-    /// mistakes.
-    drawn_after: Vec<Pass>,
+    /// The steps drawn before the sky, in a frame of these mistakes, as a set of
+    /// [`step_bit`]s.
+    drawn_after: u8,
+}
+
+/// Step `pass` in a set of steps (bit `step − 1`).
+pub fn step_bit(pass: Pass) -> u8 {
+    1 << (pass.step() - 1)
 }
 
 impl SkyLookup {
@@ -92,9 +97,12 @@ impl SkyLookup {
         let order = if mistakes.has(Mutant::SkyFacesSwapped) { scene::sky::SWAPPED_Z } else { [0, 1, 2, 3, 4, 5] };
         let faces = order.iter().map(|&k| Texture::new(scene::sky::FACE_NAMES[k], sky.faces[k].clone()).with_sampler(sky.sampler())).collect();
         let view = scene.camera.view_from_world();
-        let after = if mistakes.has(Mutant::SkyAfterGlass) { Pass::Glass } else { sky.after };
-        let steps = executed_order(mistakes);
-        let at = steps.iter().rposition(|&p| p <= after).map_or(0, |i| i + 1);
+        // The steps in the order a frame with these mistakes draws them (the realtime renderer
+        // orders its plan the same way), and the sky after the step it follows.
+        let mut steps: Vec<(Pass, ())> = Pass::ALL.iter().map(|&p| (p, ())).collect();
+        mistakes.change_order(&mut steps);
+        let steps: Vec<Pass> = steps.into_iter().map(|(p, _)| p).collect();
+        let at = scene::sky::position(mistakes.sky_after(sky.after), &steps);
         Some(SkyLookup {
             faces,
             world_from_view: DMat3::from_mat4(view).transpose(),
@@ -102,46 +110,37 @@ impl SkyLookup {
             keeps_translation: mistakes.has(Mutant::SkyKeepsTranslation),
             flipped: mistakes.has(Mutant::SkyFlipped),
             never_drawn: mistakes.has(Mutant::SkyDepthLess),
-            drawn_after: steps[..at].to_vec(),
+            drawn_after: steps[..at].iter().map(|&p| step_bit(p)).fold(0, |a, b| a | b),
         })
     }
 
-    /// Whether step `pass` is drawn before the sky.
-    pub fn after(&self, pass: Pass) -> bool {
-        self.drawn_after.contains(&pass)
+    /// Whether the sky is drawn once the steps `done` (a set of [`step_bit`]s) are: every step
+    /// drawn before it is among them.
+    pub fn ready(&self, done: u8) -> bool {
+        done & self.drawn_after == self.drawn_after
+    }
+
+    /// The face and `(s, t)` the view-space ray direction `view_dir` looks up, or `None` where a
+    /// sky with the view's translation kept is not drawn.
+    fn looked_up(&self, view_dir: DVec3) -> Option<(usize, f64, f64)> {
+        let d = self.world_from_view * view_dir;
+        let d = if self.keeps_translation { exit_point(self.eye, d)? } else { d };
+        select(d)
+    }
+
+    /// Whether the sky covers a sample whose view-space ray direction is `view_dir`.
+    pub fn covers(&self, view_dir: DVec3) -> bool {
+        self.looked_up(view_dir).is_some()
     }
 
     /// The sky's colour (`texel.rgb`) for the view-space ray direction `view_dir`, or `None`
     /// where a sky with the view's translation kept is not drawn.
     pub fn color(&self, view_dir: DVec3) -> Option<[f64; 3]> {
-        let d = self.world_from_view * view_dir;
-        let d = if self.keeps_translation { exit_point(self.eye, d)? } else { d };
-        let (face, s, t) = select(d)?;
+        let (face, s, t) = self.looked_up(view_dir)?;
         let t = if self.flipped { 1.0 - t } else { t };
         let c = crate::textures::sample(&self.faces[face], [s, t], 0.0);
         Some([c[0], c[1], c[2]])
     }
-}
-
-/// The steps of the contract in the order a frame with `mistakes` draws them (the mistakes of
-/// order move the glass; `realtime::mutants::change_order` does the same to its plan).
-fn executed_order(mistakes: Mutants) -> Vec<Pass> {
-    let mut steps = Pass::ALL.to_vec();
-    let glass = steps.iter().position(|&p| p == Pass::Glass).expect("glass is a step");
-    let to = if mistakes.has(Mutant::HalosBeforeGlass) {
-        Some(4)
-    } else if mistakes.has(Mutant::GlassBeforeOpaque) {
-        Some(0)
-    } else if mistakes.has(Mutant::GlassBeforeHaloObjects) {
-        Some(1)
-    } else {
-        None
-    };
-    if let Some(to) = to {
-        let g = steps.remove(glass);
-        steps.insert(if to > glass { to - 1 } else { to }, g);
-    }
-    steps
 }
 
 #[cfg(test)]
@@ -157,14 +156,5 @@ mod tests {
         // Missing it, or with the cube behind.
         assert_eq!(exit_point(DVec3::new(0.0, 3.0, 5.0), -DVec3::Z), None);
         assert_eq!(exit_point(DVec3::new(0.0, 0.0, 5.0), DVec3::Z), None);
-    }
-
-    #[test]
-    fn executed_order_moves_the_glass_as_the_mistakes_do() {
-        use Pass::*;
-        assert_eq!(executed_order(Mutants::NONE), [Opaque, HaloObjects, Glass, Halos, LightMarkers]);
-        assert_eq!(executed_order(Mutant::HalosBeforeGlass.into()), [Opaque, HaloObjects, Halos, Glass, LightMarkers]);
-        assert_eq!(executed_order(Mutant::GlassBeforeOpaque.into()), [Glass, Opaque, HaloObjects, Halos, LightMarkers]);
-        assert_eq!(executed_order(Mutant::GlassBeforeHaloObjects.into()), [Opaque, Glass, HaloObjects, Halos, LightMarkers]);
     }
 }

@@ -672,9 +672,42 @@ impl Mutants {
             GlassBlend::Over
         }
     }
+
+    /// Reorders a frame's steps as the mistakes of draw order in `self` do (the steps keep
+    /// their numbers, in the wrong order): the glass after the halos, before the opaque objects,
+    /// or between the plain objects and the halo objects. Both renderers draw their steps in
+    /// this order.
+    pub fn change_order<T>(self, steps: &mut Vec<(crate::Pass, T)>) {
+        use crate::Pass;
+        let at = |steps: &Vec<(Pass, T)>, p: Pass| steps.iter().position(|(q, _)| *q == p);
+        let Some(g) = at(steps, Pass::Glass) else { return };
+        let target = if self.has(Mutant::HalosBeforeGlass) {
+            at(steps, Pass::Halos).map(|h| h + 1)
+        } else if self.has(Mutant::GlassBeforeOpaque) {
+            Some(0)
+        } else if self.has(Mutant::GlassBeforeHaloObjects) {
+            at(steps, Pass::HaloObjects)
+        } else {
+            None
+        };
+        if let Some(t) = target {
+            let glass = steps.remove(g);
+            steps.insert(if t > g { t - 1 } else { t }, glass);
+        }
+    }
+
+    /// The step the sky follows in a frame with these mistakes: the scene's `after`, or the
+    /// glass with `sky-after-glass`.
+    pub fn sky_after(self, scene_after: crate::Pass) -> crate::Pass {
+        if self.has(Mutant::SkyAfterGlass) {
+            crate::Pass::Glass
+        } else {
+            scene_after
+        }
+    }
 }
 
-/// A name that is not in the catalogue/// A name that is not in the catalogue (the name as given).
+/// A name that is not in the catalogue (the name as given).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("no mistake {0:?} in the catalogue; one of: {names}", names = Mutant::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", "))]
 pub struct UnknownMutant(pub String);
@@ -694,6 +727,24 @@ impl Serialize for Mutant {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn change_order_moves_the_glass_as_the_mistakes_do() {
+        use crate::Pass::*;
+        let order = |m: Mutants| {
+            let mut steps: Vec<_> = crate::Pass::ALL.iter().map(|&p| (p, ())).collect();
+            m.change_order(&mut steps);
+            steps.into_iter().map(|(p, _)| p).collect::<Vec<_>>()
+        };
+        assert_eq!(order(Mutants::NONE), [Opaque, HaloObjects, Glass, Halos, LightMarkers]);
+        assert_eq!(order(Mutant::HalosBeforeGlass.into()), [Opaque, HaloObjects, Halos, Glass, LightMarkers]);
+        assert_eq!(order(Mutant::GlassBeforeOpaque.into()), [Glass, Opaque, HaloObjects, Halos, LightMarkers]);
+        assert_eq!(order(Mutant::GlassBeforeHaloObjects.into()), [Opaque, Glass, HaloObjects, Halos, LightMarkers]);
+        // A frame without glass keeps its order.
+        let mut no_glass = vec![(Opaque, ()), (Halos, ())];
+        Mutants::from(Mutant::GlassBeforeOpaque).change_order(&mut no_glass);
+        assert_eq!(no_glass, [(Opaque, ()), (Halos, ())]);
+    }
 
     #[test]
     fn catalogue_names_are_unique_and_found() {

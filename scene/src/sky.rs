@@ -128,6 +128,14 @@ pub fn direction(face: usize, s: f64, t: f64) -> DVec3 {
     }
 }
 
+/// Where the sky goes among a frame's steps `order` (as they are drawn, mistakes of order
+/// included), after the step `after`: right after the last step that comes no later than
+/// `after` in the contract's numbering (so a step without draws changes nothing), first when
+/// there is none. Both renderers place it so.
+pub fn position(after: Pass, order: &[Pass]) -> usize {
+    order.iter().rposition(|&p| p <= after).map_or(0, |i| i + 1)
+}
+
 /// The order the faces are read in, for a mistake that uploads them in another order: the
 /// image at position `k` of the scene's list is uploaded as face `swapped_z[k]` (+Z and −Z
 /// exchanged: the "front" and "back" images confused).
@@ -136,6 +144,21 @@ pub const SWAPPED_Z: [usize; 6] = [0, 1, 2, 3, 5, 4];
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn position_follows_the_named_step_in_the_order_drawn() {
+        use Pass::*;
+        // The stencil scene: after the halo objects, before the glass.
+        assert_eq!(position(HaloObjects, &[Opaque, HaloObjects, Glass, Halos]), 2);
+        // No halo objects drawn: still before the glass.
+        assert_eq!(position(HaloObjects, &[Opaque, Glass]), 1);
+        // Glass moved before the opaque objects: the sky comes after the halo objects, so after
+        // that glass too.
+        assert_eq!(position(HaloObjects, &[Glass, Opaque, HaloObjects, Halos]), 3);
+        // The lighting scene: last.
+        assert_eq!(position(LightMarkers, &[Opaque, LightMarkers]), 2);
+        assert_eq!(position(Glass, &[Opaque, HaloObjects, Glass, Halos]), 3);
+    }
 
     #[test]
     fn direction_of_each_face_centre_is_its_axis() {

@@ -168,9 +168,9 @@ pub fn push_highlights(named: &mut Vec<(&'static str, Vec<bool>)>, highlights: &
 /// sky): the pixels no object, halo or glass covers in either frame, off the edges — where the
 /// sky shows and nothing else, so that a mistake of the sky is caught where it is.
 pub fn push_sky(named: &mut Vec<(&'static str, Vec<bool>)>, test: &Masks, reference: &Masks) {
-    let edges = named.iter().find(|(n, _)| *n == "edges").map(|(_, e)| e.clone());
+    let edges = named.iter().find(|(n, _)| *n == "edges").map(|(_, e)| e);
     let empty = |m: &Masks, i: usize| m.object[i] == 0 && m.halo[i] == 0 && m.glass[i] == 0;
-    let sel = (0..test.object.len()).map(|i| empty(test, i) && empty(reference, i) && !edges.as_ref().is_some_and(|e| e[i])).collect();
+    let sel = (0..test.object.len()).map(|i| empty(test, i) && empty(reference, i) && !edges.is_some_and(|e| e[i])).collect();
     named.push(("sky", sel));
 }
 

@@ -24,4 +24,4 @@ pub mod gpu;
 pub mod plan;
 
 pub use self::gpu::SOURCE;
-pub use self::plan::{after, plan, position, SkyDepth, SkyPlan};
+pub use self::plan::{plan, SkyDepth, SkyPlan};

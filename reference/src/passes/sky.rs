@@ -23,7 +23,7 @@ pub(crate) fn pass(t: &Tracer, pk: &Packet, ds: &DepthStencil, out: &mut [Sample
         }
         // Covered where the sample's own ray meets the sky; shaded where the pixel is (the
         // centre's ray, under MSAA).
-        if sky.color(rays.view_dirs[lane]).is_none() {
+        if !sky.covers(rays.view_dirs[lane]) {
             continue;
         }
         let Some(rgb) = sky.color(rays.shade_dirs[lane]).or_else(|| sky.color(rays.view_dirs[lane])) else { continue };
