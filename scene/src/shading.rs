@@ -57,19 +57,23 @@ pub fn diffuse_factor<T: Real>(n: V3<T>, l: V3<T>) -> T {
 }
 
 /// Phong highlight `max(dot(reflect(−L, N), O), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
+///
+/// The cosine is also held at 1 from above: the dot product of two unit vectors rounds a few ulps
+/// past 1 when they are nearly parallel, and a shininess of up to 1000 would carry that above 1.
 pub fn phong_specular<T: Real>(n: V3<T>, l: V3<T>, o: V3<T>, shininess: T) -> T {
     if n.dot(l) <= T::ZERO {
         return T::ZERO;
     }
-    safe_pow(reflect(-l, n).dot(o).max(T::ZERO), shininess)
+    safe_pow(reflect(-l, n).dot(o).clamp(T::ZERO, T::ONE), shininess)
 }
 
-/// Blinn highlight `max(dot(normalize(L + O), N), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
+/// Blinn highlight `max(dot(normalize(L + O), N), 0)^shininess`, 0 where `dot(N, L) ≤ 0`; the
+/// cosine held at 1 from above as in [`phong_specular`].
 pub fn blinn_specular<T: Real>(n: V3<T>, l: V3<T>, o: V3<T>, shininess: T) -> T {
     if n.dot(l) <= T::ZERO {
         return T::ZERO;
     }
-    safe_pow(safe_normalize(l + o).dot(n).max(T::ZERO), shininess)
+    safe_pow(safe_normalize(l + o).dot(n).clamp(T::ZERO, T::ONE), shininess)
 }
 
 /// `cos(opening)` of a spot opening given in degrees.

@@ -88,6 +88,28 @@ fn specular_shininess_zero_is_one_in_front() {
 }
 
 #[test]
+fn specular_of_nearly_parallel_unit_vectors_stays_at_most_one() {
+    // Two inputs that CI's property run found: unit vectors whose cosine rounds a few ulps past 1,
+    // which a shininess of 388 or 1000 carried to 1.0000000000009 and 1.0000000000002.
+    let cases = [
+        (v(-1.0, 0.0, 2.75e-7), v(-5.17e-7, 0.0, -1.0), v(0.0, 0.0, 1.0), 388.48),
+        (v(0.0, 1.0, 1e-300), v(-0.9999999999995577, 9.999999999995577e-301, -9.407098587992689e-7), v(0.999999999999551, 0.0, 9.475902136313722e-7), 1000.0),
+    ];
+    for (n, l, o, s) in cases {
+        let (n, l, o) = (safe_normalize(n), safe_normalize(l), safe_normalize(o));
+        for x in [phong_specular(n, l, o, s), blinn_specular(n, l, o, s)] {
+            assert!((0.0..=1.0).contains(&x), "{x} for n {n:?}, l {l:?}, o {o:?}, s {s}");
+        }
+    }
+    // The mirror direction still peaks at 1 (up to the rounding of √2), the clamp taking nothing
+    // from a true highlight.
+    let n = v(0.0, 0.0, 1.0);
+    let l = safe_normalize(v(1.0, 0.0, 1.0));
+    let peak = phong_specular(n, l, safe_normalize(v(-1.0, 0.0, 1.0)), 1000.0);
+    assert!((1.0 - 1e-9..=1.0).contains(&peak), "{peak}");
+}
+
+#[test]
 fn spot_factors_at_their_edges() {
     let cd = spot_cos_cutoff(20.0f64);
     assert_eq!(spot_factor_opengl(cd, cd, 1.0), 0.0, "exactly on the cone's edge is outside");

@@ -212,12 +212,13 @@ fn diffuse_factor(n: vec3<f32>, l: vec3<f32>) -> f32 {
     return max(dot(n, l), 0.0);
 }
 
-// `max(dot(reflect(−L, N), O), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
+// `max(dot(reflect(−L, N), O), 0)^shininess`, 0 where `dot(N, L) ≤ 0`; the cosine held at 1
+// from above (a rounding past 1 raised to a large shininess), as scene::shading does.
 fn phong_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f32 {
     if dot(n, l) <= 0.0 {
         return 0.0;
     }
-    return safe_pow(max(dot(reflect(-l, n), o), 0.0), shininess);
+    return safe_pow(clamp(dot(reflect(-l, n), o), 0.0, 1.0), shininess);
 }
 
 // `max(dot(normalize(L + O), N), 0)^shininess`, 0 where `dot(N, L) ≤ 0`.
@@ -225,7 +226,7 @@ fn blinn_specular(n: vec3<f32>, l: vec3<f32>, o: vec3<f32>, shininess: f32) -> f
     if dot(n, l) <= 0.0 {
         return 0.0;
     }
-    return safe_pow(max(dot(safe_normalize(l + o), n), 0.0), shininess);
+    return safe_pow(clamp(dot(safe_normalize(l + o), n), 0.0, 1.0), shininess);
 }
 
 // `cos(opening)` of an opening in degrees.
