@@ -19,11 +19,16 @@
 //!   [`explain::predict`]; [`explain::page`] writes its page, [`explain::bench`] what the
 //!   benches share.
 //!
+//! Above explain, [`grade`]: one build judged requirement by requirement across its frames —
+//! [`grade::build`] its folder, [`grade::evidence`] the frames' evidence added up, [`grade::page`]
+//! its page, [`grade::run`](mod@grade::run) the run.
+//!
 //! Above them: [`mutants`] (does the gate catch the catalogue's mistakes?) and [`view`] (the
 //! viewer with a reference panel).
 #![deny(missing_docs)]
 
 pub mod explain;
+pub mod grade;
 pub mod measure;
 pub mod mutants;
 pub mod report;

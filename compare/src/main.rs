@@ -79,6 +79,11 @@ enum Command {
         /// combines the shards' folders into the whole report.
         #[arg(long, value_name = "K/N")]
         shard: Option<compare::report::Shard>,
+        /// Compare against the contract's own level of detail and mip chain alone: no envelope
+        /// of what a driver may choose in mipmapped lookups (docs/frame-contract.md, "The
+        /// driver's freedom"), as the gate compared before it had one.
+        #[arg(long)]
+        exact_lod: bool,
     },
     /// Combine the shards of a report into one.
     ///
@@ -117,6 +122,11 @@ enum Command {
         /// Only these mistakes (comma-separated names).
         #[arg(long, value_delimiter = ',', value_name = "NAMES")]
         only: Vec<String>,
+        /// Compare against the contract's own level of detail and mip chain alone: no envelope
+        /// of what a driver may choose in mipmapped lookups (docs/frame-contract.md, "The
+        /// driver's freedom"), as the gate compared before it had one.
+        #[arg(long)]
+        exact_lod: bool,
     },
     /// Explain a frame: the contract, or which mistakes and numbers draw it.
     ///
@@ -164,6 +174,45 @@ enum Command {
         /// Do not fit the scene's numbers (the catalogue's hypotheses alone: faster).
         #[arg(long)]
         no_fits: bool,
+    },
+    /// Grade a build: every requirement judged across all of its frames.
+    ///
+    /// DIR holds one build's frames, each named by its mode
+    /// (`<flat|gouraud|phong>-<phong|blinn>-<off|opengl|direct3d>.png`, `stencil.png`; any subset).
+    /// Each frame is explained against its scene, then the evidence adds up: a mistake every frame
+    /// that shows it names is the build's (confined to one shading model where the others show
+    /// it and are explained without it), and each requirement of the statement's grid (E1–E22,
+    /// annex B.1 and B.2) is met, not met (named or not), not shown by these frames, or not
+    /// checkable from frames. Prints the grid; exit 0 when no requirement is found not met, 1
+    /// otherwise, 2 on an error (a misnamed file, a frame of the wrong size, a blank frame, a
+    /// mode given twice: named before anything is rendered).
+    Grade {
+        /// The build's folder of frames.
+        dir: PathBuf,
+        /// The lighting scene its lighting frames show (default: the bundled one).
+        #[arg(long, value_name = "SCENE.toml")]
+        lighting: Option<PathBuf>,
+        /// The stencil scene its stencil frame shows (default: the bundled one).
+        #[arg(long, value_name = "SCENE.toml")]
+        stencil: Option<PathBuf>,
+        /// The frames were drawn with 4× MSAA (the assignment's program): 4. 1: no MSAA.
+        #[arg(long, default_value_t = 1, value_parser = parse_msaa, value_name = "1|4")]
+        msaa: u32,
+        /// A rectangle of every frame to leave out (the panel), in pixels from the top-left
+        /// corner (repeatable).
+        #[arg(long, value_parser = compare::explain::Rect::parse, value_name = "X,Y,W,H")]
+        ignore: Vec<compare::explain::Rect>,
+        /// The gate whose bounds decide what explains a frame (default: the bundled
+        /// compare/thresholds.toml).
+        #[arg(long, value_name = "THRESHOLDS.toml")]
+        gate: Option<PathBuf>,
+        /// Print the grade as JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Also write OUT/index.html (the grid with its evidence, then each frame's explain
+        /// page) and OUT/grade.json.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// Open the viewer with the reference beside it.
     ///
@@ -272,14 +321,14 @@ fn merge(dirs: Vec<PathBuf>, out: PathBuf) -> Result<ExitCode> {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool, cases: compare::report::CaseSet, shard: Option<compare::report::Shard>) -> Result<ExitCode> {
+fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Option<[u32; 2]>, spp: u32, no_hard: bool, cases: compare::report::CaseSet, shard: Option<compare::report::Shard>, exact_lod: bool) -> Result<ExitCode> {
     use compare::report::backends::{Realtime, Reference};
     use compare::report::{run_shard, ReportOptions};
     let thresholds = gate.as_deref().map(compare::report::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
     let scenes = if scenes.is_empty() { default_scenes(no_hard)? } else { scenes };
     let mut realtime = Realtime::new().map_err(anyhow::Error::msg)?;
     eprintln!("compare: realtime on {}, reference on Embree 4 ({} scene files)", realtime.adapter(), scenes.len());
-    let mut reference = Reference { settings: reference::Settings { spp, ..Default::default() } };
+    let mut reference = Reference { settings: reference::Settings { spp, ..Default::default() }, exact_lod };
     if let Some(s) = shard {
         eprintln!("compare: shard {}/{}: every {}-th case from the {}-th", s.index, s.count, s.count, s.index);
     }
@@ -330,7 +379,7 @@ fn report(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, size: Optio
     Ok(verdict(&json, &out))
 }
 
-fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, quick: bool, only: Vec<String>) -> Result<ExitCode> {
+fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, quick: bool, only: Vec<String>, exact_lod: bool) -> Result<ExitCode> {
     use compare::report::backends::{Realtime, Reference};
     use compare::mutants::{run, MutantsOptions};
     let gate = gate.unwrap_or_else(|| scene::assets_dir().join("../compare/thresholds.toml"));
@@ -348,7 +397,7 @@ fn mutants(scenes: Vec<PathBuf>, out: PathBuf, gate: Option<PathBuf>, quick: boo
         scenes.len(),
         realtime.adapter()
     );
-    let mut reference = Reference { settings: reference::Settings::default() };
+    let mut reference = Reference { settings: reference::Settings::default(), exact_lod };
     let bar = indicatif::ProgressBar::new(0);
     let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     if !terminal {
@@ -522,6 +571,36 @@ fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: sce
     Ok(if e.explained { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
+#[allow(clippy::too_many_arguments)]
+fn grade(dir: &std::path::Path, lighting: Option<PathBuf>, stencil: Option<PathBuf>, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>) -> Result<ExitCode> {
+    let scenes = scene::assets_dir().join("scenes");
+    let lighting = lighting.unwrap_or_else(|| scenes.join("lighting.toml"));
+    let stencil = stencil.unwrap_or_else(|| scenes.join("stencil.toml"));
+    let thresholds = gate.map(compare::report::gate::Thresholds::load).transpose().map_err(anyhow::Error::msg)?;
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let mut progress = |done: usize, total: usize, what: &str| {
+        if tty {
+            eprint!("\rgrade: {done}/{total} frames, {what:<40}");
+        } else if done < total {
+            eprintln!("grade: frame {}/{total}: {what}", done + 1);
+        }
+    };
+    let r = compare::grade::grade(&mut compare::grade::GradeOptions { dir, lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out, progress: &mut progress })?;
+    if tty {
+        eprint!("\r{:<76}\r", "");
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        print!("{}", r.table());
+        eprintln!("grade: {} frames in {:.1} s", r.frames.len(), r.seconds);
+    }
+    if let Some(out) = out {
+        eprintln!("grade: wrote {}", out.join("index.html").display());
+    }
+    Ok(if r.grade.passes() { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
 fn main() -> ExitCode {
     scene::cli::exit_quietly_on_closed_pipe();
     let cli = Cli::parse();
@@ -530,14 +609,15 @@ fn main() -> ExitCode {
     realtime::quiet_device_select();
     let result = match cli.command {
         Command::Images { a, b, masks, masks_ref, halos, tolerance, out, json } => images(a, b, masks, masks_ref, halos, tolerance, out, json),
-        Command::Report { scenes, out, gate, size, spp, no_hard, cases, shard } => report(scenes, out, gate, size, spp, no_hard, cases, shard),
+        Command::Report { scenes, out, gate, size, spp, no_hard, cases, shard, exact_lod } => report(scenes, out, gate, size, spp, no_hard, cases, shard, exact_lod),
         Command::Merge { dirs, out } => merge(dirs, out),
         Command::View { scene, script, screenshot, save_dir } => {
             let options = realtime::viewer::Options { scene, script, screenshot, report_frame_times: false, save_dir, inject: realtime::Mutants::NONE };
             realtime::viewer::run_with(options, Box::new(compare::view::ReferencePanel::new())).map(|_| ExitCode::SUCCESS).map_err(anyhow::Error::new)
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
-        Command::Mutants { scenes, out, gate, quick, only } => mutants(scenes, out, gate, quick, only),
+        Command::Mutants { scenes, out, gate, quick, only, exact_lod } => mutants(scenes, out, gate, quick, only, exact_lod),
+        Command::Grade { dir, lighting, stencil, msaa, ignore, gate, json, out } => grade(&dir, lighting, stencil, msaa, &ignore, gate.as_deref(), json, out.as_deref()),
         Command::Explain { frame, scene, mode, msaa, ignore, gate, json, all, out, no_fits } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, all, out.as_deref(), !no_fits),
     };
     match result {

@@ -228,7 +228,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         (opts.progress)(done, total, &format!("{id}: reference"));
         let r = reference.render(s, View::Color).map_err(|source| MutantsError::Render { what: format!("{id}: reference"), source })?;
         let gate = |test: &Rendered| -> Result<Vec<Failure>, MutantsError> {
-            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None)?;
+            let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), r.envelope.as_ref(), None)?;
             Ok(check(&bounds, &c.comparison))
         };
         realtime.inject = realtime::Mutants::NONE;
@@ -308,7 +308,7 @@ pub fn run(opts: &mut MutantsOptions, realtime: &mut Realtime, reference: &mut R
         let (_, r) = &references[w.reference_index];
         save_png(&dir.join("realtime.png"), &w.test.color, true)?;
         save_png(&dir.join("reference.png"), &r.color, true)?;
-        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), Some(&dir))?;
+        compare_rendered(&w.scene, ("realtime", &w.test.color, &w.test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), r.envelope.as_ref(), Some(&dir))?;
     }
     let tried: Vec<&MutantResult> = out.iter().filter(|m| m.cases_run > 0).collect();
     let caught: Vec<&&MutantResult> = tried.iter().filter(|m| m.caught).collect();

@@ -177,9 +177,10 @@ fn run_job(key: String, scene: Scene, view: View, realtime: Image, realtime_mask
     let outputs = if view == View::Color { reference::Outputs::COMPARE } else { reference::Outputs::COLOR_AND_MASKS };
     let settings = reference::Settings { view, control: Some(control), threads: Some(threads), outputs, ..Default::default() };
     let frame = reference::render(&scene, &settings)?;
+    let envelope = reference::render_envelope(&scene, &settings)?;
     let reference_seconds = t.elapsed().as_secs_f64();
     let highlights = crate::report::backends::highlights_of(&scene, &frame);
-    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), highlights.as_deref(), None)?;
+    let c = compare_rendered(&scene, ("realtime", &realtime, &realtime_masks), ("reference", &frame.color, &frame.masks), highlights.as_deref(), envelope.as_ref(), None)?;
     let (w, h) = (c.test.width, c.test.height);
     Ok(Done {
         key,

@@ -40,7 +40,7 @@ impl CaseRenderer for Pattern {
                 masks.rgba[i..i + 3].copy_from_slice(&[1 + (x / 16) as u8, if y % 10 == 3 { 2 } else { 0 }, if x > 40 { 1 } else { 0 }]);
             }
         }
-        Ok(Rendered { color, masks, plan: json!({ "renderer": self.name }), seconds: 0.0, highlights: None })
+        Ok(Rendered { color, masks, plan: json!({ "renderer": self.name }), seconds: 0.0, highlights: None, envelope: None })
     }
 }
 

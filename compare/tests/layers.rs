@@ -1,5 +1,5 @@
-//! `compare`'s modules form one-way layers: three subsystems, each above the one it reads —
-//! measuring frames, then the report and gate, then explaining — and the mutation run and the
+//! `compare`'s modules form one-way layers: four subsystems, each above the one it reads —
+//! measuring frames, then the report and gate, then explaining, then grading — and the mutation run and the
 //! viewer on top. Read from the sources by the workspace's `layers` check; a new module must be
 //! placed in [`LAYERS`], and an import that goes up a layer fails with its file and line.
 
@@ -11,7 +11,7 @@ const LAYERS: Layers = Layers {
         &["root"],
         // measure: frames and what is measured of them.
         &["measure::frame"],
-        &["measure::metrics", "measure::maps", "measure::flip"],
+        &["measure::metrics", "measure::maps", "measure::flip", "measure::envelope"],
         &["measure::masks"],
         &["measure::images"],
         // report: both renderers over the bundled scenes, gated; the cost study.
@@ -32,11 +32,16 @@ const LAYERS: Layers = Layers {
         &["explain::search", "explain::page"],
         &["explain::run"],
         &["explain::bench"],
+        // grade: one build, requirement by requirement.
+        &["grade::build"],
+        &["grade::evidence"],
+        &["grade::page"],
+        &["grade::run"],
         // Above the subsystems.
         &["mutants"],
         &["view"],
     ],
-    namespaces: &["measure", "report", "explain"],
+    namespaces: &["measure", "report", "explain", "grade"],
     families: &[],
 };
 

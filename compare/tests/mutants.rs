@@ -128,7 +128,7 @@ fn conformance(realtime: &mut Realtime, reference: &mut compare::report::backend
     reference.settings.mistakes = set;
     let test = realtime.render(s, scene::View::Color).unwrap();
     let r = reference.render(s, scene::View::Color).unwrap();
-    let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), None).unwrap();
+    let c = compare_rendered(s, ("realtime", &test.color, &test.masks), ("reference", &r.color, &r.masks), r.highlights.as_deref(), r.envelope.as_ref(), None).unwrap();
     let scene_name = id.rsplit_once('/').map_or(id, |(scene, _)| scene);
     compare::report::gate::check(&thresholds.bounds(scene_name, id), &c.comparison)
         .into_iter()
@@ -145,7 +145,7 @@ fn conformance(realtime: &mut Realtime, reference: &mut compare::report::backend
 #[test]
 fn both_renderers_draw_every_entry_alike() {
     let mut realtime = Realtime::new().unwrap();
-    let mut reference = compare::report::backends::Reference { settings: reference::Settings::default() };
+    let mut reference = compare::report::backends::Reference { settings: reference::Settings::default(), exact_lod: false };
     let scenes = quick_scenes();
     let mut differ = vec![];
     let mut untried = vec![];
@@ -183,7 +183,7 @@ const ROUNDING: &[(&str, &[&str], &str)] = &[
 #[test]
 fn both_renderers_draw_combinations_alike() {
     let mut realtime = Realtime::new().unwrap();
-    let mut reference = compare::report::backends::Reference { settings: reference::Settings::default() };
+    let mut reference = compare::report::backends::Reference { settings: reference::Settings::default(), exact_lod: false };
     let scenes = quick_scenes();
     let mut plans: Vec<(usize, Vec<Mutant>)> = vec![];
     if let Ok(given) = std::env::var("VERITY_SETS") {

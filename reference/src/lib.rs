@@ -67,7 +67,7 @@ mod trace;
 pub use error::{Error, InternalError, WriteReason};
 pub use film::Frame;
 pub use primary::{trace_primary_only, PrimaryTiming};
-pub use render::{render, render_contract, render_reusing, Contract};
+pub use render::{render, render_contract, render_envelope, render_reusing, samples_mipmaps, Contract, Envelope};
 pub use settings::{Control, Outputs, Settings, SettingsError};
 pub use stats::Stats;
 

@@ -6,6 +6,7 @@
 //!     [--spot off|opengl|direct3d]
 //!     [--spp N | --msaa 4] [--precision f32|f64] [--size WxH] [--camera PX,PY,PZ:TX,TY,TZ]
 //!     [--view NAME] [--stats STATS.json] [--threads N] [--inject NAME]
+//!     [--bound contract|low|high]
 //! ```
 //!
 //! Option names are the realtime renderer's where they overlap (both flatten
@@ -72,6 +73,11 @@ struct RenderArgs {
     /// make several.
     #[arg(long, value_parser = scene::mutants::Mutant::parse, value_name = "NAME")]
     inject: Vec<scene::mutants::Mutant>,
+    /// Draw every mipmapped lookup at one end of what a conformant driver may return (its level
+    /// of detail, sub-texel precision and mip chain rounding; docs/frame-contract.md, "The
+    /// driver's freedom"): `low` or `high` per colour channel, or the contract's own choice.
+    #[arg(long, value_parser = reference::textures::Bound::parse, default_value = "contract", value_name = "contract|low|high")]
+    bound: reference::textures::Bound,
 }
 
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
@@ -100,6 +106,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         control: None,
         outputs,
         mistakes: scene::mutants::Mutants::of(&args.inject),
+        texture_bound: args.bound,
     };
     let mut frame = reference::render(&scene, &settings)?;
 

@@ -175,6 +175,23 @@ pub fn uv_derivatives(camera: &RayCamera, g: &ObjectGeometry, tri: usize, pixel:
     ([right[0] - left[0], right[1] - left[1]], [bottom[0] - top[0], bottom[1] - top[1]])
 }
 
+/// The uv differences of triangle `tri` over pixel `pixel`'s whole 2×2 quad: `ddx` of both of
+/// its rows and `ddy` of both of its columns, the pixel's own (its fine derivatives, as
+/// [`uv_derivatives`] gives them) first, the other row's or column's second (the coarse
+/// derivatives of a pixel off the quad's origin). What [`crate::textures::lod_range`] bounds the
+/// implementation's choice over.
+pub fn uv_quad_derivatives(camera: &RayCamera, g: &ObjectGeometry, tri: usize, pixel: [u32; 2]) -> ([[f64; 2]; 2], [[f64; 2]; 2]) {
+    let (x, y) = (pixel[0] as i64, pixel[1] as i64);
+    let (x0, y0) = (x & !1, y & !1);
+    let at = |i: i64, j: i64| plane_uv(g, tri, camera.pixel_center_direction(i, j));
+    let q = [[at(x0, y0), at(x0 + 1, y0)], [at(x0, y0 + 1), at(x0 + 1, y0 + 1)]];
+    let d = |a: [f64; 2], b: [f64; 2]| [b[0] - a[0], b[1] - a[1]];
+    let (row, col) = ((y - y0) as usize, (x - x0) as usize);
+    let ddx = [d(q[row][0], q[row][1]), d(q[1 - row][0], q[1 - row][1])];
+    let ddy = [d(q[0][col], q[1][col]), d(q[0][1 - col], q[1][1 - col])];
+    (ddx, ddy)
+}
+
 /// `scene::shading::safe_normalize` of an f64 vector (the zero vector for a degenerate one).
 #[inline]
 pub(crate) fn safe_unit(v: DVec3) -> DVec3 {

@@ -73,6 +73,48 @@ pub fn render_reusing(scene: &Scene, settings: &Settings, previous: Frame) -> Re
     in_pool(settings.threads, || render_in_pool(scene, settings, Some(previous)))?
 }
 
+/// The two ends of a frame's colours under the driver's freedom in mipmapped lookups: per pixel
+/// and channel, the lowest and the highest 8-bit colour a conformant implementation may draw
+/// there (`crate::textures::Bound`), the contract's own frame between them.
+#[derive(Clone, Debug)]
+pub struct Envelope {
+    /// The frame with every mipmapped lookup at its lowest.
+    pub low: scene::Image,
+    /// The frame with every mipmapped lookup at its highest.
+    pub high: scene::Image,
+}
+
+/// Whether `scene` samples a mipmapped texture on an object it draws: the one case where
+/// [`render_envelope`] has anything to bound.
+pub fn samples_mipmaps(scene: &Scene) -> bool {
+    let textures = scene.surfaces();
+    let uses = |t: Option<usize>| t.is_some_and(|t| scene.textures.get(t).is_some_and(|t| t.sampler.uses_lod()));
+    scene.objects.iter().zip(&textures).any(|(o, m)| {
+        o.visible
+            && match *m {
+                ObjectMaterial::Lit { diffuse_map, specular_map } => uses(diffuse_map) || uses(specular_map),
+                ObjectMaterial::Unlit { texture, .. } => uses(texture),
+                ObjectMaterial::Marker { .. } => false,
+            }
+    })
+}
+
+/// The envelope of the colour frame `settings` renders of `scene`: the frame rendered twice
+/// more, its mipmapped lookups at their lowest and at their highest (colour only); `None`
+/// where the scene samples no mipmapped texture (the contract's frame is then the only one a
+/// conformant implementation draws, up to the gate's tolerances). The ends are bounds per
+/// sample, so their resolve (MSAA, supersampling) bounds the pixel's.
+pub fn render_envelope(scene: &Scene, settings: &Settings) -> Result<Option<Envelope>, Error> {
+    if settings.view != View::Color || !samples_mipmaps(scene) {
+        return Ok(None);
+    }
+    let at = |bound| -> Result<scene::Image, Error> {
+        let s = Settings { outputs: Outputs::COLOR, texture_bound: bound, progress: false, ..settings.clone() };
+        Ok(render(scene, &s)?.color)
+    };
+    Ok(Some(Envelope { low: at(crate::textures::Bound::Low)?, high: at(crate::textures::Bound::High)? }))
+}
+
 /// The per-frame state every band reads.
 pub(crate) struct Prepared {
     effects: Effects,
@@ -370,7 +412,12 @@ fn render_prepared(scene: &Scene, settings: &Settings, previous: Option<Frame>, 
     // The pixel-centre sample is one of the grid's for odd N; for even N and MSAA it is traced
     // apart (it gives the masks).
     let centre = (!msaa && n % 2 == 1).then_some(((n / 2) * n + n / 2) as usize);
-    let (tracer, surfaces) = prepared.tracer(scene, settings.view, settings.outputs, settings.msaa);
+    let bounded = crate::surface::bound_textures(&prepared.geometry.textures, settings.texture_bound);
+    let (tracer, mut surfaces) = prepared.tracer(scene, settings.view, settings.outputs, settings.msaa);
+    if let Some(textures) = &bounded {
+        surfaces.textures = textures;
+        surfaces.bound = settings.texture_bound;
+    }
     let n_px = (w * h) as usize;
     let bands = h.div_ceil(4) as u64;
     let progress = Progress::start(settings, &scene.name, bands);

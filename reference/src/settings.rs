@@ -36,6 +36,9 @@ pub struct Settings {
     /// none, the contract): what `compare explain` renders to name the mistake behind a wrong
     /// frame.
     pub mistakes: scene::mutants::Mutants,
+    /// Which end of the driver's freedom mipmapped lookups take (default the contract's own
+    /// choice): what [`crate::render_envelope`] renders the bounds of a frame with.
+    pub texture_bound: Bound,
 }
 
 /// Which of a frame's outputs to compute besides [`Frame::color`] (always computed). A buffer
@@ -142,9 +145,36 @@ impl Control {
     }
 }
 
+/// Which end of the driver's freedom a mipmapped lookup takes (`crate::textures::sample_bound`): the contract's
+/// own choice, or the lowest or highest value, per colour channel, that a conformant
+/// implementation may return there. Lookups without mipmaps are exact in every case: their only
+/// freedom, the sub-texel precision of the weights, was measured to stay within the gate's step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub enum Bound {
+    /// The contract's lookup (`crate::textures::sample` at `crate::textures::lod`).
+    #[default]
+    Contract,
+    /// The lowest value per colour channel.
+    Low,
+    /// The highest value per colour channel.
+    High,
+}
+
+impl Bound {
+    /// `contract`, `low` or `high` (the reference's `--bound`).
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "contract" => Ok(Bound::Contract),
+            "low" => Ok(Bound::Low),
+            "high" => Ok(Bound::High),
+            _ => Err(format!("unknown bound {s:?}: contract, low or high")),
+        }
+    }
+}
+
 impl Default for Settings {
     fn default() -> Self {
-        Self { spp: 1, msaa: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL, mistakes: scene::mutants::Mutants::NONE }
+        Self { spp: 1, msaa: 1, precision: Precision::F64, threads: None, progress: false, view: View::Color, control: None, outputs: Outputs::ALL, mistakes: scene::mutants::Mutants::NONE, texture_bound: Bound::Contract }
     }
 }
 

@@ -14,18 +14,24 @@ use scene::{view, Scene, Texture, View};
 
 use crate::camera::RayCamera;
 use crate::counts::BandStats;
-use crate::mesh::{safe_unit, uv_derivatives};
+use crate::mesh::{safe_unit, uv_derivatives, uv_quad_derivatives};
 use crate::sample::{Color, Sample};
 use crate::shading::{Maps, Shader, SurfacePoint};
-use crate::textures::{lod_biased, sample};
+use crate::textures::{bound_chain, lod_biased, lod_range, sample, sample_bound, Bound};
 use crate::trace::Hit;
 
 /// How an object is coloured: the scene's own rule (`scene::Scene::surface_of`), resolved once
 /// per frame; the realtime renderer's uniforms take the same.
 pub use scene::ObjectMaterial;
 
-/// Uv at a hit and its quad derivatives `(uv, ddx, ddy)`.
-type TextureCoordinates = ([f64; 2], [f64; 2], [f64; 2]);
+/// Uv at a hit and its quad's derivatives: `ddx` of the pixel's row and of the quad's other row,
+/// `ddy` of its column and of the other column (the second of each the first again, not
+/// computed, unless the frame takes a [`Bound`]).
+struct TextureCoordinates {
+    uv: [f64; 2],
+    ddx: [[f64; 2]; 2],
+    ddy: [[f64; 2]; 2],
+}
 
 /// What the frame's surfaces need to be shaded: their materials, the lit shader (when the scene
 /// is lit), the textures, the camera (for the quads' derivatives) and the frame's view.
@@ -46,6 +52,15 @@ pub(crate) struct Surfaces<'a> {
     /// The mistakes of the frame (the maps' channels as they are read:
     /// `crate::mistakes::lighting::read_maps`).
     pub(crate) mistakes: scene::mutants::Mutants,
+    /// Which end of the driver's freedom mipmapped lookups take (`textures` is then the chains
+    /// of [`bound_chain`]: see [`bound_textures`]).
+    pub(crate) bound: Bound,
+}
+
+/// `textures` as a frame taking `bound` samples them: their chains rebuilt at that end of the
+/// rounding where they are mipmapped ([`bound_chain`]); `None` for the contract.
+pub(crate) fn bound_textures(textures: &[Texture], bound: Bound) -> Option<Vec<Texture>> {
+    (bound != Bound::Contract).then(|| textures.iter().map(|t| if t.sampler.uses_lod() { bound_chain(t, bound) } else { t.clone() }).collect())
 }
 
 impl<'a> Surfaces<'a> {
@@ -61,7 +76,7 @@ impl<'a> Surfaces<'a> {
         alpha_threshold: Option<f64>,
     ) -> Self {
         let depth_range = if view == View::Depth { view::depth_range(scene) } else { [0.0, 1.0] };
-        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold, markers_lit: false, lod_bias: scene.formula.lod_bias, mistakes: scene::mutants::Mutants::NONE }
+        Self { materials, shader, textures, camera, view, depth_range, alpha_threshold, markers_lit: false, lod_bias: scene.formula.lod_bias, mistakes: scene::mutants::Mutants::NONE, bound: Bound::Contract }
     }
 
     /// The colour of the surface `h`, seen along `dir` from pixel `pixel` (`centred`: through
@@ -162,7 +177,7 @@ impl<'a> Surfaces<'a> {
         }
         let textures = self.textures;
         let uses_lod = diffuse_map.into_iter().chain(specular_map).any(|t| textures[t].sampler.uses_lod());
-        let (uv, ddx, ddy) = self.texture_coordinates(h, pixel, centred, uses_lod, st);
+        let tc = self.texture_coordinates(h, pixel, centred, uses_lod, st);
         // The level of detail depends only on the texture's size and mip count: two maps of
         // the same size (the usual pair) share one.
         let mut last: Option<(usize, f64)> = None;
@@ -171,14 +186,16 @@ impl<'a> Surfaces<'a> {
             match last {
                 Some((u, l)) if textures[u].size() == tex.size() && textures[u].levels.len() == tex.levels.len() && textures[u].sampler.mipmaps == tex.sampler.mipmaps => l,
                 _ => {
-                    let l = lod_biased(tex, ddx, ddy, self.lod_bias);
+                    let l = lod_biased(tex, tc.ddx[0], tc.ddy[0], self.lod_bias);
                     last = Some((t, l));
                     l
                 }
             }
         };
-        let diffuse = diffuse_map.map(|t| sample(&textures[t], uv, lod_of(t)));
-        let specular = specular_map.map(|t| sample(&textures[t], uv, lod_of(t))[0]);
+        // Both maps take the same end: every map multiplies a term of the equation that is not
+        // negative, so the lowest (highest) colour is the one of the lowest (highest) maps.
+        let diffuse = diffuse_map.map(|t| self.lookup(t, &tc, lod_of(t)));
+        let specular = specular_map.map(|t| self.lookup(t, &tc, lod_of(t))[0]);
         st.shading.texture_samples += diffuse.is_some() as u64 + specular.is_some() as u64;
         let (diffuse, specular) = crate::mistakes::lighting::read_maps(diffuse, specular, self.mistakes);
         if let Some(s) = diffuse {
@@ -196,17 +213,33 @@ impl<'a> Surfaces<'a> {
     fn texture_coordinates(&self, h: &Hit, pixel: [u32; 2], centred: bool, uses_lod: bool, st: &mut BandStats) -> TextureCoordinates {
         let uv = h.g.uv(h.tri, h.b);
         if !uses_lod {
-            return (uv, [0.0; 2], [0.0; 2]);
+            return TextureCoordinates { uv, ddx: [[0.0; 2]; 2], ddy: [[0.0; 2]; 2] };
+        }
+        if self.bound != Bound::Contract {
+            // The whole quad: the pixel's row and column and the other ones.
+            let (ddx, ddy) = uv_quad_derivatives(self.camera, h.g, h.tri, pixel);
+            st.rays.texture_derivative += 4;
+            return TextureCoordinates { uv, ddx, ddy };
         }
         let (ddx, ddy) = uv_derivatives(self.camera, h.g, h.tri, pixel, centred.then_some(uv));
         st.rays.texture_derivative += 2;
-        (uv, ddx, ddy)
+        TextureCoordinates { uv, ddx: [ddx; 2], ddy: [ddy; 2] }
     }
 
-    /// Texture `t` sampled at `(uv, ddx, ddy)` from [`Surfaces::texture_coordinates`].
-    fn sample_texture(&self, t: usize, &(uv, ddx, ddy): &TextureCoordinates, st: &mut BandStats) -> [f64; 4] {
+    /// Texture `t` at `tc` with the contract's level of detail `lod`, or, for a mipmapped
+    /// texture in a frame taking a [`Bound`], that end of what the driver may return.
+    fn lookup(&self, t: usize, tc: &TextureCoordinates, lod: f64) -> [f64; 4] {
+        let texture = &self.textures[t];
+        if self.bound == Bound::Contract || !texture.sampler.uses_lod() {
+            return sample(texture, tc.uv, lod);
+        }
+        sample_bound(texture, tc.uv, lod_range(texture, tc.ddx, tc.ddy, self.lod_bias), lod, self.bound)
+    }
+
+    /// Texture `t` sampled at `tc` from [`Surfaces::texture_coordinates`].
+    fn sample_texture(&self, t: usize, tc: &TextureCoordinates, st: &mut BandStats) -> [f64; 4] {
         let texture = &self.textures[t];
         st.shading.texture_samples += 1;
-        sample(texture, uv, lod_biased(texture, ddx, ddy, self.lod_bias))
+        self.lookup(t, tc, lod_biased(texture, tc.ddx[0], tc.ddy[0], self.lod_bias))
     }
 }

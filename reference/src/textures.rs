@@ -181,3 +181,175 @@ pub fn sample(texture: &Texture, uv: [f64; 2], lod: f64) -> [f64; 4] {
     }
 }
 
+
+pub use crate::settings::Bound;
+
+/// How far the level of detail may stray from the range of `ρ`'s allowed approximations, either
+/// way: the implementation's `log2` and the fixed-point fraction between two levels (Vulkan's
+/// `mipmapPrecisionBits` is at least 4; half a step of 4 bits is 1/32, doubled for the `log2`).
+pub const LOD_PRECISION: f64 = 1.0 / 16.0;
+
+/// How far a texture coordinate may stray, in texels of the level, either way: filter weights of
+/// 4 bits of sub-texel precision (Vulkan's `subTexelPrecisionBits` minimum), rounded: half a
+/// step of 1/16.
+pub const SUBTEXEL_PRECISION: f64 = 1.0 / 32.0;
+
+/// The range `[λ_lo, λ_hi]` of levels of detail an implementation may take for a pixel whose
+/// quad has the uv differences `ddx` (of its two rows) and `ddy` (of its two columns): OpenGL
+/// lets `ρ` be any continuous, monotone `f` with `max(m_u, m_v) ≤ f ≤ m_u + m_v`
+/// (`m_u = max(|∂u/∂x|, |∂u/∂y|)`, `m_v` alike, in texels), from fine or coarse derivatives
+/// (either row, either column), and `λ` carries [`LOD_PRECISION`]; then `bias`, and the clamp to
+/// the chain. A non-finite derivative takes the coarsest level, as [`lod`] does.
+pub fn lod_range(texture: &Texture, ddx: [[f64; 2]; 2], ddy: [[f64; 2]; 2], bias: f64) -> [f64; 2] {
+    let (w, h) = texture.size();
+    let (w, h) = (w as f64, h as f64);
+    let max = (texture.levels.len() - 1) as f64;
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for dx in ddx {
+        for dy in ddy {
+            let mu = (dx[0] * w).abs().max((dy[0] * w).abs());
+            let mv = (dx[1] * h).abs().max((dy[1] * h).abs());
+            if !(mu.is_finite() && mv.is_finite()) {
+                return [max, max];
+            }
+            lo = lo.min(mu.max(mv));
+            hi = hi.max(mu + mv);
+        }
+    }
+    let log = |r: f64| if r > 0.0 { r.log2() } else { f64::NEG_INFINITY };
+    let clamp = |l: f64| l.clamp(0.0, max);
+    [clamp(log(lo) - LOD_PRECISION + bias), clamp(log(hi) + LOD_PRECISION + bias)]
+}
+
+/// Per channel, the lowest and highest value one level filtered at `uv` may take with
+/// [`SUBTEXEL_PRECISION`], in texel units: the filter evaluated at each coordinate within the
+/// precision's box that can hold an extreme (its corners and, for a linear filter, the texel
+/// centres inside it, where the piecewise-bilinear filter has its kinks).
+fn level_range(level: &Image, uv: [f64; 2], filter: Filter, wrap: Wrap) -> ([f64; 4], [f64; 4]) {
+    let axis = |u: f64, n: u32| -> Vec<f64> {
+        let n = n as f64;
+        let (a, b) = (u - SUBTEXEL_PRECISION / n, u + SUBTEXEL_PRECISION / n);
+        let mut at = vec![a, b];
+        if filter == Filter::Linear && u.is_finite() {
+            // Texel centres (k + ½) / n strictly inside (a, b).
+            let k = floor(b * n - 0.5);
+            let centre = (k + 0.5) / n;
+            if centre > a && centre < b {
+                at.push(centre);
+            }
+        }
+        at
+    };
+    let (us, vs) = (axis(uv[0], level.width), axis(uv[1], level.height));
+    let (mut lo, mut hi) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
+    for &u in &us {
+        for &v in &vs {
+            let c = filter_texels(level, [u, v], filter, wrap);
+            for k in 0..4 {
+                lo[k] = lo[k].min(c[k]);
+                hi[k] = hi[k].max(c[k]);
+            }
+        }
+    }
+    (lo, hi)
+}
+
+/// `texture` (mipmapped) sampled at `uv` taking the `bound` end of what an implementation may
+/// return for levels of detail in `lods` (from [`lod_range`]): per colour channel the lowest
+/// ([`Bound::Low`]) or highest ([`Bound::High`]) value over the levels of detail, the sub-texel
+/// precision and (where the caller passes the chain of [`bound_chain`]) the chain's rounding.
+/// Trilinear filtering is linear in the fraction between two levels, so its extremes over the
+/// range lie at the range's ends and at the whole levels inside it. Alpha is the contract's
+/// (at `contract_lod`, exact weights): it decides coverage, not an interval of colour.
+/// [`Bound::Contract`] is [`sample`] at `contract_lod`.
+pub fn sample_bound(texture: &Texture, uv: [f64; 2], lods: [f64; 2], contract_lod: f64, bound: Bound) -> [f64; 4] {
+    let contract = sample(texture, uv, contract_lod);
+    let pick: fn(f64, f64) -> f64 = match bound {
+        Bound::Contract => return contract,
+        Bound::Low => f64::min,
+        Bound::High => f64::max,
+    };
+    let sampler = texture.sampler;
+    let last = texture.levels.len() - 1;
+    let mut levels: Vec<(usize, [f64; 4])> = vec![];
+    let mut level = |d: usize| -> [f64; 4] {
+        if let Some(&(_, v)) = levels.iter().find(|(k, _)| *k == d) {
+            return v;
+        }
+        let (lo, hi) = level_range(&texture.levels[d], uv, sampler.filter, sampler.wrap);
+        let v = if bound == Bound::Low { lo } else { hi };
+        levels.push((d, v));
+        v
+    };
+    let mut out = [f64::NAN; 3];
+    let mut take = |v: [f64; 4]| {
+        for k in 0..3 {
+            out[k] = if out[k].is_nan() { v[k] } else { pick(out[k], v[k]) };
+        }
+    };
+    let [lo, hi] = lods;
+    match sampler.mipmaps {
+        Mipmaps::None => take(level(0)),
+        Mipmaps::Nearest => {
+            let nearest = |l: f64| (((l + 0.5).ceil() - 1.0).max(0.0) as usize).min(last);
+            for d in nearest(lo)..=nearest(hi) {
+                take(level(d));
+            }
+        }
+        Mipmaps::Linear => {
+            let mut knots = vec![lo, hi];
+            let mut k = floor(lo) + 1.0;
+            while k < hi {
+                knots.push(k);
+                k += 1.0;
+            }
+            for l in knots {
+                let d = floor(l);
+                let f = l - d;
+                let d = d as usize;
+                let a = level(d);
+                if f == 0.0 || d >= last {
+                    take(a);
+                } else {
+                    take(lerp4(a, level(d + 1), f));
+                }
+            }
+        }
+    }
+    [out[0] / 255.0, out[1] / 255.0, out[2] / 255.0, contract[3]]
+}
+
+/// `texture` with its generated levels (1 and up) rebuilt at the `bound` end of the chain's
+/// rounding: each texel of level `k` the 2×2 box mean of level `k − 1` (the same footprint as
+/// `scene::Image::downsample`), rounded down ([`Bound::Low`]) or up ([`Bound::High`]) instead of
+/// to the nearest, from the previous bound level; alpha kept from the contract's chain. The
+/// contract's chain (rounded to the nearest at every level) lies between the two, level by
+/// level. `glGenerateMipmap` names no filter: the bound holds for a box filter that rounds
+/// either way, the filter the specification recommends and Mesa uses; a driver with another
+/// filter shape is outside it and shows as a difference.
+pub fn bound_chain(texture: &Texture, bound: Bound) -> Texture {
+    let up = match bound {
+        Bound::Contract => return texture.clone(),
+        Bound::Low => 0,
+        Bound::High => 3,
+    };
+    let mut levels = vec![texture.levels[0].clone()];
+    for k in 1..texture.levels.len() {
+        let prev = &levels[k - 1];
+        let mut next = texture.levels[k].clone();
+        let (w, h) = (next.width, next.height);
+        for y in 0..h {
+            for x in 0..w {
+                let xs = [(2 * x).min(prev.width - 1), (2 * x + 1).min(prev.width - 1)];
+                let ys = [(2 * y).min(prev.height - 1), (2 * y + 1).min(prev.height - 1)];
+                let i = ((y * w + x) * 4) as usize;
+                for c in 0..3 {
+                    let sum: u32 = ys.iter().flat_map(|&yy| xs.iter().map(move |&xx| (xx, yy))).map(|(xx, yy)| prev.texel(xx, yy)[c] as u32).sum();
+                    next.rgba[i + c] = ((sum + up) / 4) as u8;
+                }
+            }
+        }
+        levels.push(next);
+    }
+    Texture { levels, ..texture.clone() }
+}

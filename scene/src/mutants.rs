@@ -90,6 +90,73 @@ impl Family {
     }
 }
 
+/// The part of a build an entry of the catalogue lives in: which shader (or which passes) a
+/// student would have to fix. The lighting equation is written once per shading model in the
+/// course's skeleton (Phong's fragment shader, Gouraud's vertex shader, Flat's geometry
+/// shader), so an [`Stage::Equation`] entry may sit in one copy or in all three: `compare grade`
+/// tells which from the frames of each model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// The lighting equation and its maps, in whichever shading model's shader computes it.
+    Equation,
+    /// What only Phong's shaders do (the normal renormalized per fragment, lighting per
+    /// fragment).
+    Phong,
+    /// What only Gouraud's shaders do (the components sent per vertex).
+    Gouraud,
+    /// What only Flat's geometry shader does (the face's normal and point).
+    Flat,
+    /// The stencil scene's passes: halos, stencil, glass.
+    Passes,
+    /// The skybox's shader, texture and state.
+    Sky,
+}
+
+impl Stage {
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Equation => "the lighting equation (every shading model's shader)",
+            Stage::Phong => "Phong's shaders",
+            Stage::Gouraud => "Gouraud's shaders",
+            Stage::Flat => "Flat's geometry shader",
+            Stage::Passes => "the stencil scene's passes",
+            Stage::Sky => "the skybox",
+        }
+    }
+}
+
+/// The requirements of the statement's grid (section 3.1, E1–E22, with their points) and the
+/// two formulas of its annex (B.1 the highlights, B.2 the spotlights, which carry no points of
+/// their own: E16 and E17 grade them).
+pub const REQUIREMENTS: [(&str, Option<u32>); 24] = [
+    ("E1", Some(1)),
+    ("E2", Some(1)),
+    ("E3", Some(1)),
+    ("E4", Some(1)),
+    ("E5", Some(1)),
+    ("E6", Some(1)),
+    ("E7", Some(2)),
+    ("E8", Some(1)),
+    ("E9", Some(2)),
+    ("E10", Some(2)),
+    ("E11", Some(1)),
+    ("E12", Some(1)),
+    ("E13", Some(5)),
+    ("E14", Some(5)),
+    ("E15", Some(5)),
+    ("E16", Some(2)),
+    ("E17", Some(5)),
+    ("E18", Some(1)),
+    ("E19", Some(1)),
+    ("E20", Some(2)),
+    ("E21", Some(3)),
+    ("E22", Some(1)),
+    ("B.1", None),
+    ("B.2", None),
+];
+
 /// Whether an entry of the catalogue is a mistake or a variant (an open choice of the statement).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -428,6 +495,54 @@ impl Mutant {
         }
     }
 
+    /// The requirements of [`REQUIREMENTS`] it breaks, read from [`Mutant::breaks`]: each `E<n>`
+    /// it names, and `B.1` / `B.2` where it names annex B's formulas (a variant breaks none; an
+    /// entry of the skybox or of Part 2's instructions, which the grid does not list, none).
+    pub fn requirements(self) -> Vec<&'static str> {
+        if self.kind() == Kind::Variant {
+            return vec![];
+        }
+        let b = self.breaks();
+        let mut out = vec![];
+        let bytes = b.as_bytes();
+        let mut i = 0;
+        while i < bytes.len() {
+            if bytes[i] == b'E' && (i == 0 || !bytes[i - 1].is_ascii_alphanumeric()) {
+                let digits: String = b[i + 1..].chars().take_while(|c| c.is_ascii_digit()).collect();
+                if let Some(&(name, _)) = REQUIREMENTS.iter().find(|(n, _)| n[1..] == digits) {
+                    if !out.contains(&name) {
+                        out.push(name);
+                    }
+                }
+            }
+            i += 1;
+        }
+        for (needle, name) in [("annex B.1", "B.1"), ("annex B.2", "B.2")] {
+            if b.contains(needle) {
+                out.push(name);
+            }
+        }
+        out
+    }
+
+    /// The part of a build it lives in ([`Stage`]).
+    pub fn stage(self) -> Stage {
+        use Mutant::*;
+        match self.effect() {
+            Effect::Halos | Effect::Glass => return Stage::Passes,
+            Effect::Sky => return Stage::Sky,
+            Effect::Lighting | Effect::Maps | Effect::Interpolation => {}
+        }
+        match self {
+            NormalizeBeforeRaster | PhongPerVertex => Stage::Phong,
+            GouraudOneColour | GouraudPerFragment => Stage::Gouraud,
+            FlatFirstVertexNormal | FlatVertex0NotCentroid | FlatLastVertexNormal | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => Stage::Flat,
+            // The light markers are drawn by the skeleton's passes, not the model's shader.
+            MarkersLit => Stage::Passes,
+            _ => Stage::Equation,
+        }
+    }
+
     /// The family of the statement's structure it comes from (docs/mutants.md, "Families").
     pub fn family(self) -> Family {
         use Mutant::*;
@@ -727,6 +842,49 @@ impl Serialize for Mutant {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn requirements_are_read_from_what_each_entry_breaks() {
+        use Mutant::*;
+        assert_eq!(GouraudOneColour.requirements(), ["E14", "E21"]);
+        assert_eq!(D3dGated.requirements(), ["E17", "B.2"]);
+        assert_eq!(BlinnHalfUnnormalized.requirements(), ["E16", "B.1"]);
+        assert_eq!(GlassBeforeHaloObjects.requirements(), ["E10", "E11"]);
+        assert_eq!(NormalizeBeforeRaster.requirements(), ["E19"]);
+        // "E1" is not read out of "E10".
+        assert_eq!(GlassBlendOff.requirements(), ["E10"]);
+        // A variant breaks nothing; Part 2's instructions and the skybox are not in the grid.
+        assert!(AmbientNotSpotted.requirements().is_empty());
+        assert!(NoAlphaDiscard.requirements().is_empty());
+        assert!(SkyFlipped.requirements().is_empty());
+        // Every mistake whose words name a requirement of the grid or annex B is read as one.
+        for &m in Mutant::ALL.iter().filter(|m| m.kind() == Kind::Mistake) {
+            let names = m.breaks().contains('E') && m.breaks().split(|c: char| !c.is_ascii_alphanumeric()).any(|w| w.len() > 1 && w.starts_with('E') && w[1..].chars().all(|c| c.is_ascii_digit()));
+            assert_eq!(!m.requirements().is_empty(), names || m.breaks().contains("annex B"), "{m:?}: {}", m.breaks());
+        }
+    }
+
+    #[test]
+    fn each_entry_lives_in_the_stage_of_its_effect_and_model() {
+        use Mutant::*;
+        assert_eq!(FlatFirstVertexNormal.stage(), Stage::Flat);
+        assert_eq!(GouraudOneColour.stage(), Stage::Gouraud);
+        assert_eq!(NormalizeBeforeRaster.stage(), Stage::Phong);
+        assert_eq!(SpecularTwice.stage(), Stage::Equation);
+        assert_eq!(OneStencilBit.stage(), Stage::Passes);
+        assert_eq!(SkyFlipped.stage(), Stage::Sky);
+        // An entry of one model's own stage applies only to frames of that model.
+        let lighting = crate::file::load(&crate::assets_dir().join("scenes/lighting.toml")).expect("lighting scene");
+        for (shading, stage) in [(crate::Shading::Phong, Stage::Phong), (crate::Shading::Gouraud, Stage::Gouraud), (crate::Shading::Flat, Stage::Flat)] {
+            for &m in Mutant::ALL.iter().filter(|m| matches!(m.stage(), Stage::Phong | Stage::Gouraud | Stage::Flat)) {
+                let mut s = lighting.clone();
+                s.lighting.as_mut().expect("lit").shading = shading;
+                if m.applies_to(&s) {
+                    assert_eq!(m.stage(), stage, "{m:?} applies to a {shading:?} frame");
+                }
+            }
+        }
+    }
 
     #[test]
     fn change_order_moves_the_glass_as_the_mistakes_do() {

@@ -28,7 +28,7 @@ fn every_debug_view_of_the_bundled_scenes_agrees_within_the_gate() {
         cases: CaseSet::Views,
     };
     let mut realtime = Realtime::new().unwrap();
-    let mut reference = Reference { settings: reference::Settings::default() };
+    let mut reference = Reference { settings: reference::Settings::default(), exact_lod: false };
     let report = run(&mut opts, &mut realtime, &mut reference).unwrap();
     // Every view but the colour appears for the lit scene, the geometric ones for the unlit one.
     let views: std::collections::HashSet<View> = report.cases.iter().filter(|c| c.case.scene == "lighting").map(|c| c.case.view).collect();

@@ -127,6 +127,7 @@ pub(crate) fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &
     } else {
         format!(", {} ignored rectangle{} (taken from each reference)", e.ignored.len(), if e.ignored.len() > 1 { "s" } else { "" })
     };
+    let envelope = if e.envelope { ", mipmapped textures within the driver's envelope (its level of detail and mip chain)" } else { "" };
     let page = format!(
         "<!doctype html><html><head><meta charset=utf-8><title>explain: {scene}</title><style>\
 body{{font:14px system-ui,sans-serif;margin:1.5em;background:#fafafa;max-width:1200px}}\
@@ -134,7 +135,7 @@ body{{font:14px system-ui,sans-serif;margin:1.5em;background:#fafafa;max-width:1
 td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left;vertical-align:top}}tr.best{{background:#e6f4e6}}details{{display:inline}}summary{{color:#555;cursor:pointer}}\
 .verdict{{font-size:1.3em}}</style></head><body>\
 <h1>What explains {frame}?</h1><p class=verdict><b>{sentence}</b></p><p>{why}</p><ul>{entries}</ul>{tied}\
-<p>Judged by the gate's bounds for <code>{case}</code>; scene <code>{scene}</code>, {w}×{h}, the reference {pattern}{ignored}; {n} hypotheses in {secs:.1} s.</p>\
+<p>Judged by the gate's bounds for <code>{case}</code>; scene <code>{scene}</code>, {w}×{h}, the reference {pattern}{envelope}{ignored}; {n} hypotheses in {secs:.1} s.</p>\
 <div class=grid><figure><img src=frame.png alt=frame><figcaption>the frame{outlined}</figcaption></figure>\
 <figure><img src=closest.png alt=closest><figcaption>the reference with {closest}</figcaption></figure>\
 <figure><img src=flip-closest.png alt='FLIP closest'><figcaption>FLIP: frame vs {closest}</figcaption></figure>\

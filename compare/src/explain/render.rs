@@ -18,6 +18,15 @@ pub(crate) fn render_contract(scene: &Scene, msaa: u32) -> Result<(reference::Fr
     reference::render_contract(scene, &settings).map_err(|source| ExplainError::Reference { hypothesis: "contract".into(), source })
 }
 
+/// The envelope of the contract's frame `contract` of `scene` under the driver's freedom in
+/// mipmapped lookups, as offsets per RGBA byte (`crate::measure::envelope::offsets`; empty where
+/// the scene samples no mipmapped texture): measured once, carried to every hypothesis.
+pub(crate) fn contract_envelope(scene: &Scene, contract: &reference::Frame, msaa: u32) -> Result<Vec<[i16; 2]>, ExplainError> {
+    let settings = reference::Settings { outputs: reference::Outputs::COLOR, msaa, ..Default::default() };
+    let e = reference::render_envelope(scene, &settings).map_err(|source| ExplainError::Reference { hypothesis: "contract's envelope".into(), source })?;
+    Ok(e.map_or_else(Vec::new, |e| crate::measure::envelope::offsets(&contract.color, &e.low, &e.high)))
+}
+
 /// Renders the reference of `scene` with `mistakes` from `contract` (the blocks they change
 /// traced again), into `previous`'s buffers.
 pub(crate) fn render(contract: &reference::Contract, scene: &Scene, mistakes: Mutants, previous: Option<reference::Frame>) -> Result<reference::Frame, ExplainError> {

@@ -17,9 +17,9 @@ use crate::measure::frame::Frame;
 use crate::measure::masks::{regions, Masks};
 use crate::report::gate::{Bounds, Thresholds};
 use crate::explain::page::write_page;
-use crate::explain::render::{render_all, render_contract, render_hypothesis, render_with, score_all};
+use crate::explain::render::{contract_envelope, render_all, render_contract, render_hypothesis, render_with, score_all};
 use crate::explain::search::{complete, grow, reach_of};
-use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, TIE, Verdict};
+use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, Shown, TIE, Verdict};
 
 /// The gate's thresholds as bundled (the default bounds).
 const THRESHOLDS: &str = include_str!("../../thresholds.toml");
@@ -68,6 +68,21 @@ pub fn contract_regions(scene: &Scene, contract: &reference::Frame, ignored: &[b
     }
     named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect()
 }
+/// Per single entry rendered, the share of the pixels not `ignored` it moves from `contract` by
+/// more than one step on some channel ([`Explanation::shows`]).
+fn shown(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], ignored: &[bool]) -> Vec<Shown> {
+    let kept = |i: usize| !ignored.get(i).copied().unwrap_or(false);
+    let n = (0..contract.len() / 4).filter(|&i| kept(i)).count().max(1);
+    rendered
+        .iter()
+        .filter(|(set, _, _)| set.len() == 1)
+        .map(|(set, rgba, _)| {
+            let moved = rgba.chunks_exact(4).zip(contract.chunks_exact(4)).enumerate().filter(|&(i, (a, b))| kept(i) && (0..3).any(|c| a[c].abs_diff(b[c]) > 1)).count();
+            Shown { entry: set[0].name(), changed: moved as f64 / n as f64 }
+        })
+        .collect()
+}
+
 /// Options of [`explain`].
 pub struct ExplainOptions<'a> {
     /// The frame (PNG or EXR) at the scene's size.
@@ -112,19 +127,34 @@ fn ignored_pixels(rects: &[Rect], size: [u32; 2]) -> Result<Vec<bool>, ExplainEr
     Ok(mask)
 }
 
+/// Refuses a frame `explain` cannot judge, before anything is rendered: one of another size than
+/// `scene`'s, `ignore` rectangles outside it or over all of it, a blank frame (every pixel left
+/// in one colour). `path` names the frame in the error. The pixels ignored (empty: none).
+pub fn check_frame(frame: &Frame, path: &Path, scene: &Scene, ignore: &[Rect]) -> Result<Vec<bool>, ExplainError> {
+    if [frame.width, frame.height] != scene.size {
+        return Err(ExplainError::Size { path: path.to_path_buf(), frame: [frame.width, frame.height], scene: scene.size });
+    }
+    let ignored = ignored_pixels(ignore, scene.size)?;
+    let mut seen = frame.rgb.iter().enumerate().filter(|(i, _)| !ignored.get(*i).copied().unwrap_or(false)).map(|(_, &p)| crate::measure::frame::rgb8(p));
+    let first = seen.next().expect("some pixel is not ignored");
+    if seen.all(|p| p == first) {
+        return Err(ExplainError::Blank { path: path.to_path_buf(), rgb: first });
+    }
+    Ok(ignored)
+}
+
+/// The frame in file `path`, read and checked for `scene` as [`check_frame`] checks it.
+pub fn check_frame_file(path: &Path, scene: &Scene, ignore: &[Rect]) -> Result<Frame, ExplainError> {
+    let frame = Frame::load(path)?;
+    check_frame(&frame, path, scene, ignore)?;
+    Ok(frame)
+}
+
 /// Explains `frame` (already read; `opts.frame` only names it): every hypothesis, best first.
 pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explanation, ExplainError> {
     let start = Instant::now();
     let scene = opts.scene;
-    if [frame.width, frame.height] != scene.size {
-        return Err(ExplainError::Size { path: opts.frame.to_path_buf(), frame: [frame.width, frame.height], scene: scene.size });
-    }
-    let ignored = ignored_pixels(opts.ignore, scene.size)?;
-    let mut seen = frame.rgb.iter().enumerate().filter(|(i, _)| !ignored.get(*i).copied().unwrap_or(false)).map(|(_, &p)| crate::measure::frame::rgb8(p));
-    let first = seen.next().expect("some pixel is not ignored");
-    if seen.all(|p| p == first) {
-        return Err(ExplainError::Blank { path: opts.frame.to_path_buf(), rgb: first });
-    }
+    let ignored = check_frame(frame, opts.frame, scene, opts.ignore)?;
     let bundled;
     let thresholds = match opts.thresholds {
         Some(t) => t,
@@ -144,19 +174,21 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     // The contract's comparison (regions, FLIP, tile sums) on a thread of its own while the
     // singles are rendered: the two overlap where either leaves a core idle.
     let (judged, rendered) = std::thread::scope(|threads| {
-        let judging = threads.spawn(|| {
+        let judging = threads.spawn(|| -> Result<_, ExplainError> {
+            let envelope = contract_envelope(scene, &contract, msaa)?;
             let regions = contract_regions(scene, &contract, &ignored);
-            let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone());
+            let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone()).with_envelope(envelope);
             let (scores, failures, contract_flip) = judge.score_as_base(&contract.color.rgba);
-            (judge, hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64()), contract_flip, regions)
+            Ok((judge, hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64()), contract_flip, regions))
         });
         let rendered = render_all(scene, &kept, singles.iter().map(|&m| vec![m]).collect(), opts.progress, 1, total);
         (judging.join().expect("the contract's comparison does not panic"), rendered)
     });
-    let (judge, contract_row, contract_flip, regions) = judged;
+    let (judge, contract_row, contract_flip, regions) = judged?;
     let rendered = rendered?;
     // What each entry changes of the contract's frame, by region (the search's pruning).
     let reach = reach_of(&rendered, &contract.color.rgba, &regions);
+    let shows = shown(&rendered, &contract.color.rgba, &ignored);
     let mut hypotheses = vec![contract_row];
     hypotheses.extend(score_all(&judge, &rendered));
     rank(&mut hypotheses);
@@ -197,6 +229,8 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         entries: best.members().into_iter().map(Entry::of).collect(),
         tied: rows[0].hypotheses[1..].to_vec(),
         pairs_tried,
+        shows,
+        envelope: judge.has_envelope(),
         rows,
         hypotheses,
         fits,

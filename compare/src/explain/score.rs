@@ -80,6 +80,10 @@ pub struct Judge<'a> {
     member: Vec<u8>,
     bounds: Bounds,
     base: Option<Base>,
+    /// The driver's freedom in mipmapped lookups, measured on the contract's frame as offsets
+    /// per RGBA byte (`crate::measure::envelope::offsets`), carried to every reference scored:
+    /// empty where the scene samples no mipmapped texture.
+    envelope: Vec<[i16; 2]>,
 }
 
 /// A reference's scores: per region, the gate's failures (words), the FLIP map.
@@ -100,7 +104,22 @@ impl<'a> Judge<'a> {
             member,
             bounds,
             base: None,
+            envelope: vec![],
         }
+    }
+
+    /// Whether references are compared within an envelope ([`Judge::with_envelope`]).
+    pub fn has_envelope(&self) -> bool {
+        !self.envelope.is_empty()
+    }
+
+    /// The judge, every reference it scores compared through its colour nearest to the frame's
+    /// within `offsets` (the contract's envelope, `crate::measure::envelope::offsets`; empty:
+    /// none).
+    pub fn with_envelope(mut self, offsets: Vec<[i16; 2]>) -> Self {
+        assert!(offsets.is_empty() || offsets.len() == 4 * self.frame8.len(), "an envelope of the frame's size");
+        self.envelope = offsets;
+        self
     }
 
     /// The frame against the reference `rgba` (8-bit RGBA, the frame's size): per region, the
@@ -149,7 +168,16 @@ impl<'a> Judge<'a> {
     /// frame's own pixels where none is ignored).
     fn pair(&self, rgba: &[u8]) -> (Vec<[u8; 3]>, std::borrow::Cow<'_, [[u8; 3]]>) {
         assert_eq!(rgba.len(), 4 * self.frame8.len(), "a reference of the frame's size");
-        let reference: Vec<[u8; 3]> = rgba.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect();
+        let mut reference: Vec<[u8; 3]> = rgba.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect();
+        if !self.envelope.is_empty() {
+            for (i, r) in reference.iter_mut().enumerate() {
+                for c in 0..3 {
+                    let [lo, hi] = self.envelope[4 * i + c];
+                    let v = r[c] as i16;
+                    r[c] = self.frame8[i][c].clamp((v + lo).clamp(0, 255) as u8, (v + hi).clamp(0, 255) as u8);
+                }
+            }
+        }
         if self.ignored.is_empty() {
             return (reference, std::borrow::Cow::Borrowed(&self.frame8));
         }
@@ -245,6 +273,34 @@ mod tests {
 
     fn busy(i: usize, k: u32) -> u8 {
         ((i as u32).wrapping_mul(2654435761).wrapping_add(k * 40503) >> 7 & 255) as u8
+    }
+
+    /// A frame whose pixels differ from a reference only inside the envelope the judge carries
+    /// scores as that reference exactly; outside it, as the nearest edge; and the envelope moves
+    /// with each reference scored (offsets, not colours).
+    #[test]
+    fn the_envelope_counts_a_pixel_inside_it_as_agreeing() {
+        let (w, h) = (64u32, 48u32);
+        let n = (w * h) as usize;
+        let contract = rgba(w, h, |i| [busy(i, 0) / 2 + 60, busy(i, 1) / 2 + 60, busy(i, 2) / 2 + 60]);
+        // The frame: each channel 3 steps above the contract's; the envelope allows 4 up, 0 down.
+        let frame_rgba: Vec<u8> = contract.iter().enumerate().map(|(i, &c)| if i % 4 == 3 { c } else { c + 3 }).collect();
+        let frame = Frame::from_image(&scene::Image { width: w, height: h, rgba: frame_rgba.clone() });
+        let regions = vec![("all", vec![true; n])];
+        let bounds = Bounds { flip_mean: Some(0.001), interior_within_tolerance: None, ..Default::default() };
+        let offsets: Vec<[i16; 2]> = (0..4 * n).map(|i| if i % 4 == 3 { [0, 0] } else { [0, 4] }).collect();
+        let plain = Judge::new(&frame, &[], &regions, bounds.clone());
+        let (scores, failures, _) = plain.score(&contract);
+        assert!(!failures.is_empty(), "3 steps everywhere fail a FLIP bound of 0.001 without an envelope: {scores:?}");
+        let judge = Judge::new(&frame, &[], &regions, bounds.clone()).with_envelope(offsets.clone());
+        let (scores, failures, flip) = judge.score(&contract);
+        assert!(failures.is_empty() && flip.values.iter().all(|&v| v == 0.0), "inside the envelope: {scores:?}");
+        // A reference 5 steps below the frame: the envelope (up to 4 above it) reaches 1 short.
+        let lower: Vec<u8> = frame_rgba.iter().enumerate().map(|(i, &c)| if i % 4 == 3 { c } else { c - 5 }).collect();
+        let (_, _, flip) = judge.score(&lower);
+        let one_short: Vec<u8> = frame_rgba.iter().enumerate().map(|(i, &c)| if i % 4 == 3 { c } else { c - 1 }).collect();
+        let (_, _, want) = plain.score(&one_short);
+        assert_eq!(flip.values, want.values, "measured from the envelope's nearest edge");
     }
 
     /// A frame judged against references that change the contract's in patches (and one that

@@ -74,6 +74,16 @@ impl Entry {
     }
 }
 
+/// What one entry of the catalogue, alone, changes of the contract's frame
+/// ([`Explanation::shows`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct Shown {
+    /// The entry's name.
+    pub entry: &'static str,
+    /// The share of the pixels compared that it moves by more than one step.
+    pub changed: f64,
+}
+
 /// One hypothesis: the contract, or the contract with one or two entries of the catalogue.
 #[derive(Clone, Debug, Serialize)]
 pub struct Hypothesis {
@@ -194,6 +204,14 @@ pub struct Explanation {
     pub tied: Vec<String>,
     /// Whether combinations were tried (no single hypothesis passed): the beam search.
     pub pairs_tried: bool,
+    /// What each entry of the catalogue tried alone changes of the contract's frame: its share
+    /// of the pixels left in (not ignored) that differ by more than one step on some channel, for
+    /// every entry that applies to the scene — whether this frame could show it ([`SHOWS`]).
+    pub shows: Vec<Shown>,
+    /// Whether the scene samples a mipmapped texture, so that every reference was compared
+    /// through its colour nearest to the frame's within the driver's envelope
+    /// (docs/frame-contract.md, "The driver's freedom").
+    pub envelope: bool,
     /// Every hypothesis tried, best first (the contract among them, as `contract`).
     pub hypotheses: Vec<Hypothesis>,
     /// The ranking folded: hypotheses that tie in one row.

@@ -7,3 +7,4 @@ pub mod flip;
 pub mod maps;
 pub mod masks;
 pub mod images;
+pub mod envelope;

@@ -41,7 +41,7 @@ impl CaseRenderer for Realtime {
         let seconds = t.elapsed().as_secs_f64();
         let masks = f.masks.ok_or(RenderError::NoMasks)?;
         let plan = serde_json::to_value(&f.plan)?;
-        Ok(Rendered { color: f.color, masks, plan, seconds, highlights: None })
+        Ok(Rendered { color: f.color, masks, plan, seconds, highlights: None, envelope: None })
     }
 }
 
@@ -50,6 +50,9 @@ pub struct Reference {
     /// Settings of every render (its `view` and `outputs` are the case's: the view asked
     /// for, and the colour and mask target, all a case compares).
     pub settings: reference::Settings,
+    /// Compare against the contract's own level of detail and mip chain alone, without the
+    /// envelope of what a driver may choose (`reference::render_envelope`; `--exact-lod`).
+    pub exact_lod: bool,
 }
 
 impl CaseRenderer for Reference {
@@ -64,11 +67,13 @@ impl CaseRenderer for Reference {
         // The report reads the colour, the mask target and (for the highlights region of a lit
         // colour frame) the specular term.
         let outputs = if view == scene::View::Color { reference::Outputs::COMPARE } else { reference::Outputs::COLOR_AND_MASKS };
-        let f = reference::render(scene, &reference::Settings { view, spp, outputs, ..self.settings.clone() })?;
+        let settings = reference::Settings { view, spp, outputs, ..self.settings.clone() };
+        let f = reference::render(scene, &settings)?;
+        let envelope = if self.exact_lod { None } else { reference::render_envelope(scene, &settings)? };
         let highlights = highlights_of(scene, &f);
         let seconds = t.elapsed().as_secs_f64();
         let plan = serde_json::to_value(&f.stats)?;
-        Ok(Rendered { color: f.color, masks: f.masks, plan, seconds, highlights })
+        Ok(Rendered { color: f.color, masks: f.masks, plan, seconds, highlights, envelope })
     }
 }
 

@@ -19,6 +19,10 @@ pub struct Rendered {
     /// The `highlights` region (the reference's, of a lit colour frame; see
     /// [`crate::measure::masks::highlights`]): `None` from the test side and where nothing is lit.
     pub highlights: Option<Vec<bool>>,
+    /// The reference colour frame's envelope under the driver's freedom in mipmapped lookups
+    /// (`reference::render_envelope`): `None` from the test side and where the scene samples
+    /// no mipmapped texture.
+    pub envelope: Option<reference::Envelope>,
 }
 
 /// Why a [`CaseRenderer`] draws no frame.

@@ -52,9 +52,12 @@ pub type Side<'a> = (&'a str, &'a scene::Image, &'a scene::Image);
 /// Compares the test and reference colour frames of `scene` with their mask frames: per
 /// region (`highlights` too, where the reference gives it; `sky` where the scene has one), per halo, with the scene's lit
 /// objects; error maps written into `maps_dir` if given. Frames of different sizes are an
-/// error naming both sides.
-pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, highlights: Option<&[bool]>, maps_dir: Option<&Path>) -> Result<Compared, ComparedError> {
-    let (ft, fr) = (Frame::from_image(test.1), Frame::from_image(reference.1));
+/// error naming both sides. A reference with an `envelope` (the driver's freedom in mipmapped
+/// lookups, `reference::render_envelope`) is compared through its colour nearest to the test's
+/// ([`crate::measure::envelope::nearest`]): `Compared::reference` is then that colour.
+pub fn compare_rendered(scene: &Scene, test: Side, reference: Side, highlights: Option<&[bool]>, envelope: Option<&reference::Envelope>, maps_dir: Option<&Path>) -> Result<Compared, ComparedError> {
+    let near = envelope.filter(|e| (e.low.width, e.low.height) == (test.1.width, test.1.height) && (test.1.width, test.1.height) == (reference.1.width, reference.1.height)).map(|e| crate::measure::envelope::nearest(test.1, reference.1, &e.low, &e.high));
+    let (ft, fr) = (Frame::from_image(test.1), Frame::from_image(near.as_ref().unwrap_or(reference.1)));
     ft.check_comparable(test.0, &fr, reference.0)?;
     let (mt, mr) = (Masks::from_image(test.2), Masks::from_image(reference.2));
     let lit = lit_objects(scene);

@@ -271,7 +271,7 @@ fn finish_case(d: Drawn, out: &Path) -> Result<CaseResult, RunError> {
         std::fs::create_dir_all(&dir).map_err(file_error(&dir))?;
         let t = Instant::now();
         let sides = [0, 1].map(|k| (frames[k].0, &frames[k].1.color, &frames[k].1.masks));
-        let compared = compare_rendered(&s, sides[0], sides[1], frames[1].1.highlights.as_deref(), None)?;
+        let compared = compare_rendered(&s, sides[0], sides[1], frames[1].1.highlights.as_deref(), frames[1].1.envelope.as_ref(), None)?;
         stage.push(("compare", t.elapsed().as_secs_f64()));
         let t = Instant::now();
         let (w, h) = (compared.flip.width, compared.flip.height);
@@ -584,6 +584,7 @@ mod tests {
                 plan: serde_json::json!({ "renderer": self.name }),
                 seconds: 0.0,
                 highlights: None,
+                envelope: None,
             })
         }
     }

@@ -8,6 +8,7 @@ mod cli;
 mod contract;
 mod layers;
 mod effects;
+mod envelope;
 mod finite;
 mod outputs;
 mod sky;

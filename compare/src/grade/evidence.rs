@@ -1,0 +1,449 @@
+//! The evidence of a build's frames added up, requirement by requirement.
+//!
+//! Per entry of the catalogue (a mistake), across the frames:
+//! - *named* in a frame: the frame's explanation holds it;
+//! - *shown* by a frame: the entry alone moves at least [`SHOWS`] of its pixels (the frame could
+//!   show it);
+//! - *contradicted* by a frame: the frame shows it, does not name it, and is explained without it
+//!   (it conforms, or other mistakes pass it).
+//!
+//! An entry named and never contradicted is the build's. One named in some frames and
+//! contradicted by others is the build's **confined** to the shading models that name it where
+//! it lives in the lighting equation (`scene::mutants::Stage::Equation`: each model's shader has
+//! its own copy of it) and no frame of those models contradicts it; otherwise it is
+//! **rejected** — no one choice of the build explains both — and the frames that named it are
+//! left unexplained.
+//!
+//! A requirement is then, in this order:
+//! - *not checkable from frames*: E1 (matrices computed once) and the code's quality;
+//! - *not met — named*: a mistake of the build breaks it (the mistakes, each with its frames);
+//! - *not met — not named*: a frame that could show a mistake of it is not explained, and fails
+//!   in a region where such a mistake would show, or named an entry of it the other frames
+//!   reject (which frames, which regions);
+//! - *met*: some frame could show a mistake of it, and every such frame is explained without one;
+//! - *not shown by these frames*: no frame given could show any mistake of it (which mode would).
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use scene::mutants::{Kind, Mutant, Stage, REQUIREMENTS};
+use scene::Shading;
+
+use crate::explain::{Explanation, Verdict, SHOWS};
+
+/// What one frame of the build says, as the grade reads it.
+#[derive(Clone, Debug)]
+pub struct FrameEvidence {
+    /// The frame's mode (its file stem).
+    pub name: String,
+    /// Its shading model (none: the stencil scene).
+    pub shading: Option<Shading>,
+    /// Its verdict.
+    pub verdict: Verdict,
+    /// The mistakes its explanation holds (none unless explained).
+    pub named: Vec<Mutant>,
+    /// Each entry it could show: the share of its pixels that entry moves.
+    pub shows: Vec<(Mutant, f64)>,
+    /// The regions where the contract fails it (`lit`, `halos`, `glass`, `sky`, …).
+    pub failing: Vec<String>,
+}
+
+impl FrameEvidence {
+    /// The evidence of frame `name` (of shading model `shading`) in explanation `e`.
+    pub fn of(name: &str, shading: Option<Shading>, e: &Explanation) -> Self {
+        let named = if e.verdict == Verdict::NotExplained { vec![] } else { e.entries.iter().filter(|x| x.kind == Kind::Mistake).filter_map(|x| Mutant::by_name(x.name)).collect() };
+        let shows = e.shows.iter().filter_map(|s| Mutant::by_name(s.entry).map(|m| (m, s.changed))).collect();
+        let failing = e.contract().failures.iter().filter_map(|f| f.rsplit_once('(').map(|(_, r)| r.trim_end_matches(')').to_owned())).collect();
+        FrameEvidence { name: name.to_owned(), shading, verdict: e.verdict, named, shows, failing }
+    }
+
+    fn could_show(&self, m: Mutant) -> bool {
+        self.shows.iter().any(|&(x, c)| x == m && c >= SHOWS)
+    }
+
+    fn names(&self, m: Mutant) -> bool {
+        self.named.contains(&m)
+    }
+}
+
+/// A requirement's verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Every frame that could show a mistake of it is explained without one.
+    Met,
+    /// A mistake of the build breaks it.
+    NotMetNamed,
+    /// Frames that could show it fail where it governs, and nothing of the catalogue passes them.
+    NotMetUnnamed,
+    /// No frame given could show a mistake of it.
+    NotShown,
+    /// A matter of code, not of pixels.
+    NotCheckable,
+}
+
+impl Status {
+    /// In words, for the table and the page.
+    pub fn words(self) -> &'static str {
+        match self {
+            Status::Met => "met",
+            Status::NotMetNamed => "not met — named",
+            Status::NotMetUnnamed => "not met — not named",
+            Status::NotShown => "not shown by these frames",
+            Status::NotCheckable => "not checkable from frames",
+        }
+    }
+}
+
+/// A mistake of the build, with the frames behind it.
+#[derive(Clone, Debug, Serialize)]
+pub struct Held {
+    /// Its name.
+    pub mistake: &'static str,
+    /// What it is.
+    pub what: &'static str,
+    /// Where it lives in a build.
+    pub stage: Stage,
+    /// The frames that name it.
+    pub frames: Vec<String>,
+    /// The shading models it is confined to, where frames of other models show it and are
+    /// explained without it (empty: every frame that shows it names it).
+    pub confined_to: Vec<Shading>,
+}
+
+/// An entry some frames named and the others rule out.
+#[derive(Clone, Debug, Serialize)]
+pub struct Rejected {
+    /// Its name.
+    pub mistake: &'static str,
+    /// The frames that named it.
+    pub named_by: Vec<String>,
+    /// The frames that show it and are explained without it.
+    pub contradicted_by: Vec<String>,
+}
+
+/// One requirement's grade.
+#[derive(Clone, Debug, Serialize)]
+pub struct RequirementGrade {
+    /// `E17`, `B.2`, `code`.
+    pub requirement: &'static str,
+    /// Its points in the statement's grid (none: annex B's formulas, graded by E16 and E17).
+    pub points: Option<u32>,
+    /// The verdict.
+    pub verdict: Status,
+    /// The build's mistakes that break it.
+    pub mistakes: Vec<Held>,
+    /// The frames behind the verdict: those that name its mistakes, those that fail unexplained
+    /// where it governs, or those that show it explained.
+    pub frames: Vec<String>,
+    /// Where frames fail unexplained (for `not_met_unnamed`).
+    pub regions: Vec<String>,
+    /// The verdict in a sentence.
+    pub why: String,
+}
+
+/// The grade of one build.
+#[derive(Clone, Debug, Serialize)]
+pub struct Grade {
+    /// Every requirement of the grid, then annex B, then the code's quality.
+    pub requirements: Vec<RequirementGrade>,
+    /// The mistakes the build holds.
+    pub held: Vec<Held>,
+    /// Entries some frames named and others rule out.
+    pub rejected: Vec<Rejected>,
+}
+
+impl Grade {
+    /// Whether no requirement is found not met.
+    pub fn passes(&self) -> bool {
+        !self.requirements.iter().any(|r| matches!(r.verdict, Status::NotMetNamed | Status::NotMetUnnamed))
+    }
+}
+
+fn shading_name(s: Shading) -> &'static str {
+    match s {
+        Shading::Phong => "Phong",
+        Shading::Gouraud => "Gouraud",
+        Shading::Flat => "Flat",
+    }
+}
+
+/// What every entry named by some frame comes to across the build: held (perhaps confined), or
+/// rejected.
+fn weigh(frames: &[FrameEvidence]) -> (Vec<Held>, Vec<Rejected>) {
+    let (mut held, mut rejected) = (vec![], vec![]);
+    for &m in Mutant::ALL.iter().filter(|m| m.kind() == Kind::Mistake) {
+        let named: Vec<&FrameEvidence> = frames.iter().filter(|f| f.names(m)).collect();
+        if named.is_empty() {
+            continue;
+        }
+        let contra: Vec<&FrameEvidence> = frames.iter().filter(|f| !f.names(m) && f.could_show(m) && f.verdict != Verdict::NotExplained).collect();
+        let names = |v: &[&FrameEvidence]| v.iter().map(|f| f.name.clone()).collect::<Vec<_>>();
+        if contra.is_empty() {
+            held.push(Held { mistake: m.name(), what: m.models(), stage: m.stage(), frames: names(&named), confined_to: vec![] });
+            continue;
+        }
+        let mut models: Vec<Shading> = named.iter().filter_map(|f| f.shading).collect();
+        models.dedup();
+        let confinable = m.stage() == Stage::Equation && named.iter().all(|f| f.shading.is_some()) && contra.iter().all(|f| f.shading.is_some_and(|s| !models.contains(&s)));
+        if confinable {
+            models.sort_by_key(|s| shading_name(*s));
+            models.dedup();
+            held.push(Held { mistake: m.name(), what: m.models(), stage: m.stage(), frames: names(&named), confined_to: models });
+        } else {
+            rejected.push(Rejected { mistake: m.name(), named_by: names(&named), contradicted_by: names(&contra) });
+        }
+    }
+    (held, rejected)
+}
+
+/// The grade of a build from its frames' evidence. `would_show(mistake)`: the frames (file
+/// names) not given in which that mistake applies, to say which frame would show what these do
+/// not.
+pub fn grade(frames: &[FrameEvidence], would_show: &dyn Fn(Mutant) -> Vec<String>) -> Grade {
+    let (held, rejected) = weigh(frames);
+    let mut requirements = vec![];
+    for &(req, points) in REQUIREMENTS.iter() {
+        requirements.push(judge(req, points, frames, &held, &rejected, would_show));
+    }
+    requirements.push(RequirementGrade {
+        requirement: "code",
+        points: Some(5),
+        verdict: Status::NotCheckable,
+        mistakes: vec![],
+        frames: vec![],
+        regions: vec![],
+        why: "the code's quality (section 3.2) is read in the code, not in frames".into(),
+    });
+    Grade { requirements, held, rejected }
+}
+
+/// The frames (at most three) in which some of `mistakes` apply, from `would_show`.
+fn frames_for(mistakes: &[Mutant], would_show: &dyn Fn(Mutant) -> Vec<String>) -> Vec<String> {
+    let mut out: Vec<String> = vec![];
+    for &m in mistakes {
+        for f in would_show(m) {
+            if !out.contains(&f) && out.len() < 3 {
+                out.push(f);
+            }
+        }
+    }
+    out
+}
+
+fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held: &[Held], rejected: &[Rejected], would_show: &dyn Fn(Mutant) -> Vec<String>) -> RequirementGrade {
+    let mut g = RequirementGrade { requirement: req, points, verdict: Status::NotShown, mistakes: vec![], frames: vec![], regions: vec![], why: String::new() };
+    if req == "E1" {
+        g.verdict = Status::NotCheckable;
+        g.why = "the mvp matrices computed once per monkey: the same pixels either way".into();
+        return g;
+    }
+    let of_it: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|m| m.requirements().contains(&req)).collect();
+    if of_it.is_empty() {
+        g.why = "the catalogue holds no mistake of it yet, so no frame can be said to show one".into();
+        return g;
+    }
+    let mine: Vec<Held> = held.iter().filter(|h| Mutant::by_name(h.mistake).is_some_and(|m| of_it.contains(&m))).cloned().collect();
+    if !mine.is_empty() {
+        g.verdict = Status::NotMetNamed;
+        g.frames = mine.iter().flat_map(|h| h.frames.clone()).collect();
+        g.frames.dedup();
+        g.why = mine
+            .iter()
+            .map(|h| {
+                let confined = if h.confined_to.is_empty() { String::new() } else { format!(" (in {} only)", h.confined_to.iter().map(|s| shading_name(*s)).collect::<Vec<_>>().join(" and ")) };
+                format!("{}{confined}: {}, in {}", h.mistake, h.what, h.frames.join(", "))
+            })
+            .collect::<Vec<_>>()
+            .join("; ");
+        g.mistakes = mine;
+        return g;
+    }
+    let regions_of_it: Vec<&str> = of_it.iter().map(|m| m.effect().region()).collect();
+    let could: Vec<&FrameEvidence> = frames.iter().filter(|f| of_it.iter().any(|&m| f.could_show(m))).collect();
+    let doubtful: Vec<String> = rejected.iter().filter(|r| Mutant::by_name(r.mistake).is_some_and(|m| of_it.contains(&m))).flat_map(|r| r.named_by.clone()).collect();
+    let unexplained: Vec<&&FrameEvidence> = could.iter().filter(|f| f.verdict == Verdict::NotExplained && f.failing.iter().any(|r| regions_of_it.contains(&r.as_str()))).collect();
+    if !unexplained.is_empty() || !doubtful.is_empty() {
+        g.verdict = Status::NotMetUnnamed;
+        g.frames = unexplained.iter().map(|f| f.name.clone()).chain(doubtful.iter().cloned()).collect();
+        g.frames.dedup();
+        let mut regions: Vec<String> = unexplained.iter().flat_map(|f| f.failing.iter().filter(|r| regions_of_it.contains(&r.as_str())).cloned()).collect();
+        regions.sort();
+        regions.dedup();
+        g.regions = regions;
+        g.why = if unexplained.is_empty() {
+            format!("{} named a mistake of it that other frames rule out", doubtful.join(", "))
+        } else {
+            format!("{} fail{} in {} and no set of the catalogue passes {}", g.frames.join(", "), if g.frames.len() == 1 { "s" } else { "" }, g.regions.join(", "), if g.frames.len() == 1 { "it" } else { "them" })
+        };
+        return g;
+    }
+    let explained: Vec<String> = could.iter().filter(|f| f.verdict != Verdict::NotExplained).map(|f| f.name.clone()).collect();
+    let unshown: Vec<Mutant> = of_it.iter().copied().filter(|&m| !frames.iter().any(|f| f.could_show(m))).collect();
+    if !explained.is_empty() {
+        g.verdict = Status::Met;
+        let shown = of_it.len() - unshown.len();
+        let these = if explained.len() == 1 { format!("{} could show", explained[0]) } else { format!("{} frames could show", explained.len()) };
+        g.why = format!("{these} {shown} of its {} mistakes in the catalogue, and each is explained without one", of_it.len());
+        if !unshown.is_empty() {
+            let more = frames_for(&unshown, would_show);
+            if more.is_empty() {
+                g.why += &format!("; the other {} show in no frame of these scenes (another camera or layout would show them)", unshown.len());
+            } else {
+                g.why += &format!("; the other {} would need {}", unshown.len(), more.join(", "));
+            }
+        }
+        g.frames = explained;
+        return g;
+    }
+    let modes = frames_for(&of_it, would_show);
+    g.why = if modes.is_empty() { "no frame given could show a mistake of it".into() } else { format!("no frame given could show a mistake of it; a frame that would: {}", modes.join(", ")) };
+    g
+}
+
+/// One frame's line of the grade.
+#[derive(Clone, Debug, Serialize)]
+pub struct FrameGrade {
+    /// The file.
+    pub file: PathBuf,
+    /// Its mode (the file stem: `phong-blinn-direct3d`, `stencil`).
+    pub mode: String,
+    /// Explain's verdict, in words.
+    pub verdict: String,
+    /// The mistakes it names.
+    pub named: Vec<String>,
+    /// The closest hypothesis.
+    pub closest: String,
+    /// Seconds spent explaining it.
+    pub seconds: f64,
+}
+
+/// The grade of one build.
+#[derive(Clone, Debug, Serialize)]
+pub struct GradeReport {
+    /// The build's folder.
+    pub build: PathBuf,
+    /// Its frames, in the grid's order.
+    pub frames: Vec<FrameGrade>,
+    /// Requirement by requirement.
+    #[serde(flatten)]
+    pub grade: Grade,
+    /// Seconds, all of it.
+    pub seconds: f64,
+}
+
+impl GradeReport {
+    /// The grid as a table: requirement, points, verdict, why.
+    pub fn table(&self) -> String {
+        let mut t = format!("{:<6} {:>6}  {:<26} why\n", "req", "points", "verdict");
+        for q in &self.grade.requirements {
+            t += &format!("{:<6} {:>6}  {:<26} {}\n", q.requirement, q.points.map_or("—".into(), |p| p.to_string()), q.verdict.words(), q.why);
+        }
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use Mutant::*;
+
+    fn frame(name: &str, shading: Option<Shading>, verdict: Verdict, named: &[Mutant], shows: &[Mutant], failing: &[&str]) -> FrameEvidence {
+        FrameEvidence { name: name.into(), shading, verdict, named: named.to_vec(), shows: shows.iter().map(|&m| (m, 0.01)).collect(), failing: failing.iter().map(|s| s.to_string()).collect() }
+    }
+
+    fn by(g: &Grade, req: &str) -> RequirementGrade {
+        g.requirements.iter().find(|r| r.requirement == req).cloned().unwrap()
+    }
+
+    const NOWHERE: &dyn Fn(Mutant) -> Vec<String> = &|_| vec![];
+
+    #[test]
+    fn a_mistake_every_frame_that_shows_it_names_is_the_builds_and_breaks_its_requirements() {
+        let frames = [
+            frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice, NoDiffuse], &["lit"]),
+            frame("gouraud-phong-off", Some(Shading::Gouraud), Verdict::Explained, &[SpecularTwice], &[SpecularTwice, NoDiffuse], &["lit"]),
+        ];
+        let g = grade(&frames, NOWHERE);
+        assert_eq!(g.held.len(), 1);
+        assert!(g.held[0].confined_to.is_empty());
+        let e20 = by(&g, "E20");
+        assert_eq!(e20.verdict, Status::NotMetNamed);
+        assert_eq!(e20.frames, ["phong-phong-off", "gouraud-phong-off"]);
+        assert!(!g.passes());
+        // E13: no-diffuse shows in both and neither names it; no mistake of E13 is held.
+        assert_eq!(by(&g, "E13").verdict, Status::Met);
+    }
+
+    #[test]
+    fn an_equation_mistake_contradicted_by_another_model_is_confined_and_one_of_a_shared_stage_is_rejected() {
+        let frames = [
+            frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice], &["lit"]),
+            frame("phong-blinn-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice], &["lit"]),
+            frame("gouraud-phong-off", Some(Shading::Gouraud), Verdict::Conforms, &[], &[SpecularTwice], &[]),
+        ];
+        let g = grade(&frames, NOWHERE);
+        assert_eq!(g.held.len(), 1);
+        assert_eq!(g.held[0].confined_to, [Shading::Phong]);
+        assert!(by(&g, "E20").why.contains("in Phong only"), "{}", by(&g, "E20").why);
+        // The same, contradicted by a frame of the model that names it: no one choice explains both.
+        let frames = [
+            frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice], &["lit"]),
+            frame("phong-blinn-off", Some(Shading::Phong), Verdict::Conforms, &[], &[SpecularTwice], &[]),
+        ];
+        let g = grade(&frames, NOWHERE);
+        assert!(g.held.is_empty());
+        assert_eq!(g.rejected.len(), 1);
+        assert_eq!(g.rejected[0].contradicted_by, ["phong-blinn-off"]);
+        let e20 = by(&g, "E20");
+        assert_eq!(e20.verdict, Status::NotMetUnnamed);
+        assert_eq!(e20.frames, ["phong-phong-off"]);
+        // A mistake of the passes cannot be confined to a shading model.
+        let frames = [
+            frame("stencil", None, Verdict::Explained, &[GlassBlendAdditive], &[GlassBlendAdditive], &["glass"]),
+            frame("stencil-2", None, Verdict::Conforms, &[], &[GlassBlendAdditive], &[]),
+        ];
+        assert_eq!(grade(&frames, NOWHERE).rejected.len(), 1);
+    }
+
+    #[test]
+    fn never_met_where_no_frame_could_show_it_and_unexplained_frames_are_located_by_region() {
+        // One Phong frame, not explained, failing in the lit region.
+        let frames = [frame("phong-phong-off", Some(Shading::Phong), Verdict::NotExplained, &[], &[NoDiffuse, NormalizeBeforeRaster], &["lit", "interior"])];
+        let hint = |m: Mutant| if m.stage() == Stage::Flat { vec!["flat-phong-off.png".to_owned()] } else { vec![] };
+        let g = grade(&frames, &hint);
+        let e13 = by(&g, "E13");
+        assert_eq!(e13.verdict, Status::NotMetUnnamed);
+        assert_eq!(e13.regions, ["lit"]);
+        // Flat's requirement: no Phong frame could show a Flat mistake.
+        let e15 = by(&g, "E15");
+        assert_eq!(e15.verdict, Status::NotShown);
+        assert!(e15.why.contains("flat-phong-off.png"), "{}", e15.why);
+        // The stencil scene's requirements: no frame given.
+        assert_eq!(by(&g, "E7").verdict, Status::NotShown);
+        // E1 and the code are never judged from frames; E8 has no mistake in the catalogue.
+        assert_eq!(by(&g, "E1").verdict, Status::NotCheckable);
+        assert_eq!(by(&g, "code").verdict, Status::NotCheckable);
+        assert_eq!(by(&g, "E8").verdict, Status::NotShown);
+        assert!(!g.requirements.iter().any(|r| r.verdict == Status::Met), "nothing is met on an unexplained frame alone");
+    }
+
+    #[test]
+    fn a_correct_build_meets_what_its_frames_show_and_nothing_else() {
+        let frames = [
+            frame("phong-phong-direct3d", Some(Shading::Phong), Verdict::Conforms, &[], &[D3dGated, NoDiffuse], &[]),
+            frame("stencil", None, Verdict::Conforms, &[], &[AllyDepthLess], &[]),
+        ];
+        let g = grade(&frames, NOWHERE);
+        assert!(g.passes() && g.held.is_empty());
+        for (req, want) in [("E17", Status::Met), ("B.2", Status::Met), ("E13", Status::Met), ("E7", Status::Met), ("E15", Status::NotShown), ("E12", Status::NotShown)] {
+            assert_eq!(by(&g, req).verdict, want, "{req}");
+        }
+        // Met as far as the frames show it: the spot's other mistakes are said to need other frames.
+        let hint = |m: Mutant| if m == OpenglNoExponent { vec!["phong-phong-opengl.png".to_owned()] } else { vec![] };
+        let e17 = by(&grade(&frames, &hint), "E17");
+        assert!(e17.why.starts_with("phong-phong-direct3d could show 1 of its") && e17.why.contains("would need phong-phong-opengl.png"), "{}", e17.why);
+        assert_eq!(g.requirements.len(), REQUIREMENTS.len() + 1);
+    }
+}

@@ -1,0 +1,118 @@
+//! `compare grade` on a build's folder, end to end: frames drawn by the realtime renderer with
+//! mistakes of the catalogue (one in the lighting equation of two shading models, none in the
+//! third; one of the glass), graded as a whole through the binary — the grid, the confinement of
+//! the equation's mistake to the models that show it, the JSON, the page — and the folder's
+//! errors (a misnamed file, a frame of the wrong size), each named, with nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use scene::mutants::{Mutant, Mutants};
+use scene::{Overrides, Shading, SpotModel};
+
+const SIZE: [u32; 2] = [200, 200];
+
+fn temp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("verity-grade-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The bundled scene `name` at [`SIZE`], written as a scene file into `dir`.
+fn scene_file(dir: &Path, name: &str) -> PathBuf {
+    let mut s = scene::load(&scene::assets_dir().join("scenes").join(name)).unwrap();
+    s.size = SIZE;
+    let p = dir.join(name);
+    std::fs::write(&p, scene::file::to_toml(&s).unwrap()).unwrap();
+    p
+}
+
+fn draw(renderer: &realtime::Renderer, scene_path: &Path, overrides: Overrides, inject: &[Mutant], out: &Path) {
+    let mut s = scene::load(scene_path).unwrap();
+    overrides.apply(&mut s).unwrap();
+    let o = realtime::CaptureOptions { hdr: false, masks: false, msaa: 1, view: scene::View::Color, inject: Mutants::of(inject) };
+    scene::output::write_color_png(out, &renderer.capture(&s, &o).unwrap().color).unwrap();
+}
+
+fn lighting(shading: Shading) -> Overrides {
+    Overrides { shading: Some(shading), blinn: Some(false), spot: Some(SpotModel::Off), ..Default::default() }
+}
+
+fn run(args: &[&std::ffi::OsStr]) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_compare")).arg("grade").args(args).output().unwrap();
+    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+#[test]
+fn a_build_is_graded_requirement_by_requirement_across_its_frames() {
+    let d = temp("build");
+    let (lit, stencil) = (scene_file(&d, "lighting.toml"), scene_file(&d, "stencil.toml"));
+    let build = d.join("build");
+    std::fs::create_dir_all(&build).unwrap();
+    let r = realtime::Renderer::new_headless().unwrap();
+    // The specular term added twice in the Phong and Gouraud shaders, not in Flat's; the glass
+    // blended additively.
+    draw(&r, &lit, lighting(Shading::Phong), &[Mutant::SpecularTwice], &build.join("phong-phong-off.png"));
+    draw(&r, &lit, lighting(Shading::Gouraud), &[Mutant::SpecularTwice], &build.join("gouraud-phong-off.png"));
+    draw(&r, &lit, lighting(Shading::Flat), &[], &build.join("flat-phong-off.png"));
+    draw(&r, &stencil, Overrides::default(), &[Mutant::GlassBlendAdditive], &build.join("stencil.png"));
+    let out = d.join("grade");
+    let (rc, stdout, stderr) = run(&[build.as_os_str(), "--lighting".as_ref(), lit.as_os_str(), "--stencil".as_ref(), stencil.as_os_str(), "--json".as_ref(), "--out".as_ref(), out.as_os_str()]);
+    assert_eq!(rc, 1, "requirements are not met: {stderr}");
+    let g: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let req = |name: &str| g["requirements"].as_array().unwrap().iter().find(|r| r["requirement"] == name).unwrap().clone();
+    let e20 = req("E20");
+    assert_eq!(e20["verdict"], "not_met_named", "{e20}");
+    assert_eq!(e20["points"], 2);
+    let held = &e20["mistakes"][0];
+    assert_eq!(held["mistake"], "specular-twice");
+    assert_eq!(held["frames"], serde_json::json!(["phong-phong-off", "gouraud-phong-off"]));
+    // The Flat frame shows it and is explained without it: the mistake is in the other two
+    // shaders' copies of the equation.
+    assert_eq!(held["confined_to"], serde_json::json!(["gouraud", "phong"]), "{held}");
+    assert_eq!(req("E10")["verdict"], "not_met_named");
+    assert_eq!(req("E10")["mistakes"][0]["mistake"], "glass-blend-additive");
+    // Flat's own requirement is met: its one frame conforms.
+    assert_eq!(req("E15")["verdict"], "met", "{}", req("E15"));
+    assert_eq!(req("E1")["verdict"], "not_checkable");
+    assert_eq!(req("code")["verdict"], "not_checkable");
+    // Direct3D spots: no frame has one.
+    let e17 = req("E17");
+    assert_eq!(e17["verdict"], "not_shown", "{e17}");
+    assert!(e17["why"].as_str().unwrap().contains("direct3d.png") || e17["why"].as_str().unwrap().contains("opengl.png"), "{e17}");
+    assert_eq!(g["frames"].as_array().unwrap().len(), 4);
+    // The page: the grid, each frame's explain page, and the JSON.
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("not met — named") && html.contains("specular-twice"), "the grid names the mistake");
+    for part in html.split("src='").skip(1) {
+        let target = part.split('\'').next().unwrap();
+        assert!(out.join(target).exists(), "{target}");
+    }
+    assert!(out.join("frames/stencil/index.html").exists() && out.join("grade.json").exists());
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn a_folder_that_is_not_a_build_is_refused_by_file_before_anything_is_written() {
+    let d = temp("errors");
+    let lit = scene_file(&d, "lighting.toml");
+    let build = d.join("build");
+    std::fs::create_dir_all(&build).unwrap();
+    let r = realtime::Renderer::new_headless().unwrap();
+    draw(&r, &lit, lighting(Shading::Phong), &[], &build.join("phong-phong-off.png"));
+    std::fs::write(build.join("phong-phong-of.png"), b"").unwrap();
+    let out = d.join("grade");
+    let (rc, _, stderr) = run(&[build.as_os_str(), "--lighting".as_ref(), lit.as_os_str(), "--out".as_ref(), out.as_os_str()]);
+    assert_eq!(rc, 2, "{stderr}");
+    assert!(stderr.contains("phong-phong-of.png") && stderr.contains("not a frame of a mode"), "{stderr}");
+    assert!(!out.exists(), "nothing written");
+    // A frame of another size than its scene: named, nothing written.
+    std::fs::remove_file(build.join("phong-phong-of.png")).unwrap();
+    let bundled = scene::assets_dir().join("scenes/lighting.toml");
+    let (rc, _, stderr) = run(&[build.as_os_str(), "--lighting".as_ref(), bundled.as_os_str(), "--out".as_ref(), out.as_os_str()]);
+    assert_eq!(rc, 2, "{stderr}");
+    assert!(stderr.contains("phong-phong-off.png is 200x200, the scene renders 800x800"), "{stderr}");
+    assert!(!out.exists(), "nothing written");
+    std::fs::remove_dir_all(&d).ok();
+}
