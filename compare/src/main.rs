@@ -187,8 +187,10 @@ enum Command {
     /// otherwise, 2 on an error (a misnamed file, a frame of the wrong size, a blank frame, a
     /// mode given twice: named before anything is rendered).
     Grade {
-        /// The build's folder of frames.
-        dir: PathBuf,
+        /// The build's folder of frames; several: a class of builds, each graded, with one
+        /// table of every build's grid.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
         /// The lighting scene its lighting frames show (default: the bundled one).
         #[arg(long, value_name = "SCENE.toml")]
         lighting: Option<PathBuf>,
@@ -210,9 +212,28 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// Also write OUT/index.html (the grid with its evidence, then each frame's explain
-        /// page) and OUT/grade.json.
+        /// page) and OUT/grade.json; for several builds, each build's under OUT/<build>/ and
+        /// the class table in OUT/index.html and OUT/class.json.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Grade only shard K of N of the builds given: every N-th build, from the K-th;
+        /// `compare grade-merge` combines the shards' folders.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<compare::report::Shard>,
+    },
+    /// Combine the shards of a class's grades into one.
+    ///
+    /// Combine the output folders of `compare grade DIRS --shard K/N --out` (every K of one N)
+    /// into one: each build's page and the class table of every build's grid. Exit 0 when
+    /// every build passes, 1 when any does not, 2 on errors or shards that do not make one
+    /// class.
+    GradeMerge {
+        /// The shards' output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "grades")]
+        out: PathBuf,
     },
     /// Open the viewer with the reference beside it.
     ///
@@ -572,7 +593,7 @@ fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: sce
 }
 
 #[allow(clippy::too_many_arguments)]
-fn grade(dir: &std::path::Path, lighting: Option<PathBuf>, stencil: Option<PathBuf>, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>) -> Result<ExitCode> {
+fn grade(dirs: &[PathBuf], lighting: Option<PathBuf>, stencil: Option<PathBuf>, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>, shard: Option<compare::report::Shard>) -> Result<ExitCode> {
     let scenes = scene::assets_dir().join("scenes");
     let lighting = lighting.unwrap_or_else(|| scenes.join("lighting.toml"));
     let stencil = stencil.unwrap_or_else(|| scenes.join("stencil.toml"));
@@ -585,20 +606,45 @@ fn grade(dir: &std::path::Path, lighting: Option<PathBuf>, stencil: Option<PathB
             eprintln!("grade: frame {}/{total}: {what}", done + 1);
         }
     };
-    let r = compare::grade::grade(&mut compare::grade::GradeOptions { dir, lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out, progress: &mut progress })?;
-    if tty {
-        eprint!("\r{:<76}\r", "");
+    let clear = || {
+        if tty {
+            eprint!("\r{:<76}\r", "");
+        }
+    };
+    if dirs.len() == 1 && shard.is_none() {
+        let r = compare::grade::grade(&mut compare::grade::GradeOptions { dir: &dirs[0], lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out, progress: &mut progress })?;
+        clear();
+        if json {
+            println!("{}", serde_json::to_string_pretty(&r)?);
+        } else {
+            print!("{}", r.table());
+            eprintln!("grade: {} frames in {:.1} s", r.frames.len(), r.seconds);
+        }
+        if let Some(out) = out {
+            eprintln!("grade: wrote {}", out.join("index.html").display());
+        }
+        return Ok(if r.grade.passes() { ExitCode::SUCCESS } else { ExitCode::from(1) });
     }
+    let opts = compare::grade::GradeOptions { dir: &dirs[0], lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out: None, progress: &mut |_, _, _| {} };
+    let mut each = |done: usize, total: usize, what: &str| eprintln!("grade: build {}/{total}: {what}", done + 1);
+    let (class, reports) = compare::grade::class::grade_class(dirs, shard, &opts, out, &mut each)?;
+    clear();
     if json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "class": class, "builds": reports }))?);
     } else {
-        print!("{}", r.table());
-        eprintln!("grade: {} frames in {:.1} s", r.frames.len(), r.seconds);
+        print!("{}", compare::grade::class::table(&class));
     }
     if let Some(out) = out {
         eprintln!("grade: wrote {}", out.join("index.html").display());
     }
-    Ok(if r.grade.passes() { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if class.rows.iter().all(|r| r.passes) { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+fn grade_merge(dirs: &[PathBuf], out: &std::path::Path) -> Result<ExitCode> {
+    let class = compare::grade::class::merge(dirs, out)?;
+    print!("{}", compare::grade::class::table(&class));
+    eprintln!("grade-merge: {} shards, {} builds -> {}", dirs.len(), class.rows.len(), out.join("index.html").display());
+    Ok(if class.rows.iter().all(|r| r.passes) { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 fn main() -> ExitCode {
@@ -617,7 +663,8 @@ fn main() -> ExitCode {
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
         Command::Mutants { scenes, out, gate, quick, only, exact_lod } => mutants(scenes, out, gate, quick, only, exact_lod),
-        Command::Grade { dir, lighting, stencil, msaa, ignore, gate, json, out } => grade(&dir, lighting, stencil, msaa, &ignore, gate.as_deref(), json, out.as_deref()),
+        Command::Grade { dirs, lighting, stencil, msaa, ignore, gate, json, out, shard } => grade(&dirs, lighting, stencil, msaa, &ignore, gate.as_deref(), json, out.as_deref(), shard),
+        Command::GradeMerge { dirs, out } => grade_merge(&dirs, &out),
         Command::Explain { frame, scene, mode, msaa, ignore, gate, json, all, out, no_fits } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, all, out.as_deref(), !no_fits),
     };
     match result {

@@ -116,3 +116,48 @@ fn a_folder_that_is_not_a_build_is_refused_by_file_before_anything_is_written() 
     assert!(!out.exists(), "nothing written");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn a_class_graded_in_shards_merges_into_one_table_in_the_class_order() {
+    let d = temp("class");
+    let lit = scene_file(&d, "lighting.toml");
+    let r = realtime::Renderer::new_headless().unwrap();
+    // Three builds of one frame each: clean, the specular term twice, no diffuse term.
+    let builds: Vec<PathBuf> = [("ana", None), ("bo", Some(Mutant::SpecularTwice)), ("cy", Some(Mutant::NoDiffuse))]
+        .iter()
+        .map(|(name, m)| {
+            let b = d.join(name);
+            std::fs::create_dir_all(&b).unwrap();
+            draw(&r, &lit, lighting(Shading::Phong), &m.iter().copied().collect::<Vec<_>>(), &b.join("phong-phong-off.png"));
+            b
+        })
+        .collect();
+    let mut args: Vec<&std::ffi::OsStr> = builds.iter().map(|b| b.as_os_str()).collect();
+    args.extend(["--lighting".as_ref(), lit.as_os_str()]);
+    let (s1, s2) = (d.join("s1"), d.join("s2"));
+    fn with<'a>(args: &[&'a std::ffi::OsStr], extra: &[&'a std::ffi::OsStr]) -> Vec<&'a std::ffi::OsStr> {
+        args.iter().chain(extra).copied().collect()
+    }
+    let (rc1, _, e1) = run(&with(&args, &["--shard".as_ref(), "1/2".as_ref(), "--out".as_ref(), s1.as_os_str()]));
+    let (rc2, _, e2) = run(&with(&args, &["--shard".as_ref(), "2/2".as_ref(), "--out".as_ref(), s2.as_os_str()]));
+    assert_eq!((rc1, rc2), (1, 1), "shard 1 holds ana and cy (cy fails), shard 2 bo (fails): {e1} {e2}");
+    let merged = d.join("all");
+    let o = Command::new(env!("CARGO_BIN_EXE_compare")).arg("grade-merge").arg(&s2).arg(&s1).arg("--out").arg(&merged).output().unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{stdout} {}", String::from_utf8_lossy(&o.stderr));
+    let class: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(merged.join("class.json")).unwrap()).unwrap();
+    let rows = class["rows"].as_array().unwrap();
+    let names: Vec<&str> = rows.iter().map(|r| r["build"].as_str().unwrap()).collect();
+    assert_eq!(names, ["ana", "bo", "cy"], "the class's order, whichever shard came first");
+    assert_eq!(rows[0]["mistakes"], serde_json::json!([]));
+    assert_eq!(rows[1]["mistakes"], serde_json::json!(["specular-twice"]));
+    assert_eq!(rows[2]["mistakes"], serde_json::json!(["no-diffuse"]));
+    assert!(merged.join("bo/index.html").exists() && merged.join("cy/frames/phong-phong-off/index.html").exists());
+    assert!(stdout.contains("ana") && stdout.contains("specular-twice"), "{stdout}");
+    // A shard missing: refused, nothing written.
+    let o = Command::new(env!("CARGO_BIN_EXE_compare")).arg("grade-merge").arg(&s1).arg("--out").arg(d.join("half")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("shard 2/2 is missing"));
+    assert!(!d.join("half").exists());
+    std::fs::remove_dir_all(&d).ok();
+}

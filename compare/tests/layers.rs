@@ -37,6 +37,7 @@ const LAYERS: Layers = Layers {
         &["grade::evidence"],
         &["grade::page"],
         &["grade::run"],
+        &["grade::class"],
         // Above the subsystems.
         &["mutants"],
         &["view"],

@@ -10,12 +10,15 @@
 //! — not named*, *not shown by these frames* or *not checkable from frames*. [`run`] runs it and
 //! writes the page ([`page`]).
 //!
-//! The modules, lowest first: [`build`], [`evidence`], [`page`], [`run`](mod@run).
+//! Several builds, a shard of them, the shards merged: [`class`].
+//!
+//! The modules, lowest first: [`build`], [`evidence`], [`page`], [`run`](mod@run), [`class`].
 
 pub mod build;
 pub mod evidence;
 pub mod page;
 pub mod run;
+pub mod class;
 
 pub use self::evidence::{FrameGrade, Grade, GradeReport, RequirementGrade, Status};
 pub use self::run::{grade, GradeError, GradeOptions};
