@@ -25,6 +25,7 @@ use std::time::Instant;
 // An entry shows when it changes at least `SHOWS` of the pixels (explain's rule).
 use compare::explain::{explain_frame, ExplainOptions, Verdict, SHOWS};
 use compare::measure::frame::Frame;
+use compare::explain::bench::Rng;
 use scene::mutants::{Mutant, Mutants};
 
 /// The share of pixels changed by more than one 8-bit step on some channel.
@@ -32,18 +33,6 @@ fn changed_share(a: &scene::Image, b: &scene::Image) -> f64 {
     let n = a.rgba.len() / 4;
     let changed = (0..n).filter(|&i| (0..3).any(|c| (a.rgba[4 * i + c] as i32 - b.rgba[4 * i + c] as i32).abs() > 1)).count();
     changed as f64 / n as f64
-}
-
-/// A small deterministic generator (xorshift), so that a run draws the same frames.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self, n: usize) -> usize {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 % n as u64) as usize
-    }
 }
 
 fn main() {
@@ -127,7 +116,7 @@ fn main() {
             let expected = Mutants::of(&visible);
             let f = Frame::from_image(&frame);
             let t = Instant::now();
-            let e = explain_frame(&f, &mut ExplainOptions { frame: Path::new("foreign.png"), scene: s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false })
+            let e = explain_frame(&f, &mut ExplainOptions { frame: Path::new("foreign.png"), scene: s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None })
                 .unwrap_or_else(|err| panic!("{case}: explain: {err}"));
             let seconds = t.elapsed().as_secs_f64();
             let best = &e.hypotheses[0];

@@ -189,8 +189,17 @@ enum Command {
     Grade {
         /// The build's folder of frames; several: a class of builds, each graded, with one
         /// table of every build's grid.
-        #[arg(required = true)]
+        #[arg(required_unless_present = "plan")]
         dirs: Vec<PathBuf>,
+        /// Print a capture plan instead: the frames that together show every mistake the
+        /// catalogue can show in these scenes, the most telling first, and how many mistakes
+        /// each newly shows (the 18 lighting modes, the stencil scene, and the layouts).
+        #[arg(long)]
+        plan: bool,
+        /// With --plan: another layout to consider (a scene file, drawn in its own mode;
+        /// repeatable). Default: the hard cases with halos or glass.
+        #[arg(long, value_name = "SCENE.toml")]
+        layout: Vec<PathBuf>,
         /// The lighting scene its lighting frames show (default: the bundled one).
         #[arg(long, value_name = "SCENE.toml")]
         lighting: Option<PathBuf>,
@@ -220,6 +229,11 @@ enum Command {
         /// `compare grade-merge` combines the shards' folders.
         #[arg(long, value_name = "K/N")]
         shard: Option<compare::report::Shard>,
+        /// Search every frame in full, its ties and pairs, instead of screening it first against
+        /// the contract and the mistakes the build's earlier frames named (slower; the same
+        /// verdicts where a screen passes).
+        #[arg(long)]
+        thorough: bool,
     },
     /// Combine the shards of a class's grades into one.
     ///
@@ -576,7 +590,7 @@ fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: sce
             eprint!("\rexplain: {done}/{total} {what:<56}");
         }
     };
-    let e = compare::explain::run::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress, fits })?;
+    let e = compare::explain::run::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress, fits, screen: None })?;
     if tty {
         eprint!("\r{:<76}\r", "");
     }
@@ -593,7 +607,7 @@ fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: sce
 }
 
 #[allow(clippy::too_many_arguments)]
-fn grade(dirs: &[PathBuf], lighting: Option<PathBuf>, stencil: Option<PathBuf>, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>, shard: Option<compare::report::Shard>) -> Result<ExitCode> {
+fn grade(dirs: &[PathBuf], lighting: Option<PathBuf>, stencil: Option<PathBuf>, msaa: u32, ignore: &[compare::explain::Rect], gate: Option<&std::path::Path>, json: bool, out: Option<&std::path::Path>, shard: Option<compare::report::Shard>, thorough: bool) -> Result<ExitCode> {
     let scenes = scene::assets_dir().join("scenes");
     let lighting = lighting.unwrap_or_else(|| scenes.join("lighting.toml"));
     let stencil = stencil.unwrap_or_else(|| scenes.join("stencil.toml"));
@@ -612,7 +626,7 @@ fn grade(dirs: &[PathBuf], lighting: Option<PathBuf>, stencil: Option<PathBuf>, 
         }
     };
     if dirs.len() == 1 && shard.is_none() {
-        let r = compare::grade::grade(&mut compare::grade::GradeOptions { dir: &dirs[0], lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out, progress: &mut progress })?;
+        let r = compare::grade::grade(&mut compare::grade::GradeOptions { dir: &dirs[0], lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out, progress: &mut progress, thorough })?;
         clear();
         if json {
             println!("{}", serde_json::to_string_pretty(&r)?);
@@ -625,7 +639,7 @@ fn grade(dirs: &[PathBuf], lighting: Option<PathBuf>, stencil: Option<PathBuf>, 
         }
         return Ok(if r.grade.passes() { ExitCode::SUCCESS } else { ExitCode::from(1) });
     }
-    let opts = compare::grade::GradeOptions { dir: &dirs[0], lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out: None, progress: &mut |_, _, _| {} };
+    let opts = compare::grade::GradeOptions { dir: &dirs[0], lighting: &lighting, stencil: &stencil, msaa, ignore, thresholds: thresholds.as_ref(), out: None, progress: &mut |_, _, _| {}, thorough };
     let mut each = |done: usize, total: usize, what: &str| eprintln!("grade: build {}/{total}: {what}", done + 1);
     let (class, reports) = compare::grade::class::grade_class(dirs, shard, &opts, out, &mut each)?;
     clear();
@@ -638,6 +652,32 @@ fn grade(dirs: &[PathBuf], lighting: Option<PathBuf>, stencil: Option<PathBuf>, 
         eprintln!("grade: wrote {}", out.join("index.html").display());
     }
     Ok(if class.rows.iter().all(|r| r.passes) { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+fn grade_plan(lighting: Option<PathBuf>, stencil: Option<PathBuf>, layouts: Vec<PathBuf>, json: bool) -> Result<ExitCode> {
+    let scenes = scene::assets_dir().join("scenes");
+    let lighting = lighting.unwrap_or_else(|| scenes.join("lighting.toml"));
+    let stencil = stencil.unwrap_or_else(|| scenes.join("stencil.toml"));
+    let layouts = if layouts.is_empty() {
+        // The hard cases with halos or glass: stencil layouts the bundled one is not.
+        let mut hard: Vec<PathBuf> = std::fs::read_dir(scenes.join("hard"))?.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect();
+        hard.sort();
+        hard.retain(|p| scene::load(p).is_ok_and(|s| {
+            let e = scene::Effects::of(&s);
+            !e.halos.is_empty() || !e.glass.is_empty()
+        }));
+        hard
+    } else {
+        layouts
+    };
+    let mut progress = |done: usize, total: usize, what: &str| eprintln!("grade --plan: {}/{total} {what}", done + 1);
+    let p = compare::grade::plan::plan(&lighting, &stencil, &layouts, &mut progress)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&p)?);
+    } else {
+        print!("{}", p.table());
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn grade_merge(dirs: &[PathBuf], out: &std::path::Path) -> Result<ExitCode> {
@@ -663,7 +703,8 @@ fn main() -> ExitCode {
         }
         Command::Cost { scenes, out, quick, runs } => cost(scenes, out, quick, runs),
         Command::Mutants { scenes, out, gate, quick, only, exact_lod } => mutants(scenes, out, gate, quick, only, exact_lod),
-        Command::Grade { dirs, lighting, stencil, msaa, ignore, gate, json, out, shard } => grade(&dirs, lighting, stencil, msaa, &ignore, gate.as_deref(), json, out.as_deref(), shard),
+        Command::Grade { plan: true, lighting, stencil, layout, json, .. } => grade_plan(lighting, stencil, layout, json),
+        Command::Grade { dirs, lighting, stencil, msaa, ignore, gate, json, out, shard, thorough, .. } => grade(&dirs, lighting, stencil, msaa, &ignore, gate.as_deref(), json, out.as_deref(), shard, thorough),
         Command::GradeMerge { dirs, out } => grade_merge(&dirs, &out),
         Command::Explain { frame, scene, mode, msaa, ignore, gate, json, all, out, no_fits } => explain(&frame, &scene, mode.overrides(), msaa, &ignore, gate.as_deref(), json, all, out.as_deref(), !no_fits),
     };

@@ -43,7 +43,7 @@ fn draw(scene: &scene::Scene, inject: Option<Mutant>, msaa: u32) -> Frame {
 
 fn explain_drawn(scene: &scene::Scene, frame: &Frame, msaa: u32) -> Explanation {
     let label = PathBuf::from("frame.png");
-    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false }).unwrap()
+    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None }).unwrap()
 }
 
 fn explain(scene: &scene::Scene, inject: Option<Mutant>) -> Explanation {
@@ -267,7 +267,7 @@ fn two_mistakes_are_found_as_a_pair() {
     let settings = reference::Settings { outputs: reference::Outputs::COLOR, mistakes: both, ..Default::default() };
     let frame = Frame::from_image(&reference::render(&s, &settings).unwrap().color);
     let label = PathBuf::from("two.png");
-    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false }).unwrap();
+    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None }).unwrap();
     assert!(e.pairs_tried, "no single mistake explains it");
     assert_eq!(e.closest, both.to_string());
     assert_eq!(e.verdict, Verdict::Explained);
@@ -389,7 +389,7 @@ fn with(scene: &scene::Scene, set: &[(scene::Param, f64)]) -> scene::Scene {
 
 fn explain_fitted(scene: &scene::Scene, frame: &Frame) -> Explanation {
     let label = PathBuf::from("frame.png");
-    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true }).unwrap()
+    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true, screen: None }).unwrap()
 }
 
 #[test]

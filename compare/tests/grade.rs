@@ -90,6 +90,14 @@ fn a_build_is_graded_requirement_by_requirement_across_its_frames() {
         assert!(out.join(target).exists(), "{target}");
     }
     assert!(out.join("frames/stencil/index.html").exists() && out.join("grade.json").exists());
+    // The screen (each frame tried first against the mistakes earlier frames named) gives the
+    // whole search's verdicts.
+    let (rc, thorough, stderr) = run(&[build.as_os_str(), "--lighting".as_ref(), lit.as_os_str(), "--stencil".as_ref(), stencil.as_os_str(), "--json".as_ref(), "--thorough".as_ref()]);
+    assert_eq!(rc, 1, "{stderr}");
+    let t: serde_json::Value = serde_json::from_str(&thorough).unwrap();
+    let verdicts = |g: &serde_json::Value| g["requirements"].as_array().unwrap().iter().map(|r| (r["requirement"].to_string(), r["verdict"].to_string())).collect::<Vec<_>>();
+    assert_eq!(verdicts(&g), verdicts(&t));
+    assert_eq!(g["held"], t["held"]);
     std::fs::remove_dir_all(&d).ok();
 }
 
@@ -159,5 +167,34 @@ fn a_class_graded_in_shards_merges_into_one_table_in_the_class_order() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("shard 2/2 is missing"));
     assert!(!d.join("half").exists());
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn the_capture_plan_covers_what_its_candidates_show_most_telling_first() {
+    let d = temp("plan");
+    let (lit, stencil) = (scene_file(&d, "lighting.toml"), scene_file(&d, "stencil.toml"));
+    let layout = d.join("halos-8.toml");
+    let mut s = scene::load(&scene::assets_dir().join("scenes/hard/halos-8.toml")).unwrap();
+    s.size = SIZE;
+    std::fs::write(&layout, scene::file::to_toml(&s).unwrap()).unwrap();
+    let (rc, stdout, stderr) = run(&["--plan".as_ref(), "--lighting".as_ref(), lit.as_os_str(), "--stencil".as_ref(), stencil.as_os_str(), "--layout".as_ref(), layout.as_os_str(), "--json".as_ref()]);
+    assert_eq!(rc, 0, "{stderr}");
+    let p: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let steps = p["steps"].as_array().unwrap();
+    assert!(steps.len() >= 3, "a lighting frame, the stencil frame and more: {stdout}");
+    let new: Vec<usize> = steps.iter().map(|s| s["new"].as_array().unwrap().len()).collect();
+    assert!(new.iter().all(|&n| n > 0), "every step shows something new: {new:?}");
+    assert!(new.windows(2).all(|w| w[0] >= w[1]), "the most telling first: {new:?}");
+    // Each mistake is new once; the covered and the unseen make the catalogue's mistakes.
+    let mut all: Vec<&str> = steps.iter().flat_map(|s| s["new"].as_array().unwrap().iter().map(|v| v.as_str().unwrap())).collect();
+    let n = all.len();
+    all.sort();
+    all.dedup();
+    assert_eq!(all.len(), n);
+    assert_eq!(n + p["unseen"].as_array().unwrap().len(), p["mistakes"].as_u64().unwrap() as usize);
+    // A Direct3D frame is planned (its mistakes show in no other mode), and a stencil layout.
+    assert!(steps.iter().any(|s| s["frame"].as_str().unwrap().contains("direct3d")), "{stdout}");
+    assert!(steps.iter().any(|s| s["frame"].as_str().unwrap().starts_with("stencil") || s["frame"].as_str().unwrap().contains("halos-8")), "{stdout}");
     std::fs::remove_dir_all(&d).ok();
 }

@@ -37,7 +37,7 @@ const LAYERS: Layers = Layers {
         &["grade::evidence"],
         &["grade::page"],
         &["grade::run"],
-        &["grade::class"],
+        &["grade::class", "grade::plan"],
         // Above the subsystems.
         &["mutants"],
         &["view"],

@@ -84,7 +84,7 @@ pub fn confusion(
             let shows = drawn.is_none() || changed >= SHOWS;
             let name = drawn.map_or_else(|| "contract".to_owned(), |m| m.name().to_owned());
             let label = PathBuf::from(format!("{case} with {name}"));
-            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, thresholds: Some(&thresholds), msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false })?;
+            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, thresholds: Some(&thresholds), msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None })?;
             let rank = e.hypotheses.iter().position(|h| h.name == name).map_or(usize::MAX, |i| i + 1);
             let row = ConfusionRow {
                 case: case.clone(),
@@ -152,3 +152,18 @@ pub fn bench_cases(quick: bool, size: [u32; 2]) -> Vec<(String, PathBuf, scene::
     cases.push(("stencil/default".into(), scenes[1].clone(), Overrides { size: Some(size), ..Default::default() }));
     cases
 }
+/// A small deterministic generator (xorshift) for the benches, so that a run draws the same
+/// frames.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// The next draw in `0..n`.
+    #[allow(clippy::should_implement_trait)]
+    pub fn next(&mut self, n: usize) -> usize {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 % n as u64) as usize
+    }
+}
+

@@ -101,6 +101,13 @@ pub struct ExplainOptions<'a> {
     pub progress: &'a mut dyn FnMut(usize, usize, &str),
     /// Whether to fit the scene's numbers too ([`crate::explain::fit`]; `--no-fits` leaves them out).
     pub fits: bool,
+    /// A quick screen before the search, for a caller that judges many frames of one build
+    /// (`compare grade`, which passes the mistakes earlier frames named): where the gate passes
+    /// the frame against the contract, or against the contract with one of these entries or
+    /// with all of them (those that apply), that is the answer, without the search, the ties
+    /// and the fits; what each entry would change ([`Explanation::shows`]) is then measured at a
+    /// quarter of the size. `None`: the whole search.
+    pub screen: Option<&'a [Mutant]>,
 }
 /// Explains the frame in file `opts.frame`: every hypothesis, best first.
 pub fn explain(opts: &mut ExplainOptions) -> Result<Explanation, ExplainError> {
@@ -171,6 +178,11 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
 
     let t = Instant::now();
     let (contract, kept) = render_contract(scene, msaa)?;
+    if let Some(first) = opts.screen {
+        if let Some(e) = screened(frame, opts, first, &ignored, &bounds, &contract, &kept, start)? {
+            return Ok(e);
+        }
+    }
     // The contract's comparison (regions, FLIP, tile sums) on a thread of its own while the
     // singles are rendered: the two overlap where either leaves a core idle.
     let (judged, rendered) = std::thread::scope(|threads| {
@@ -204,6 +216,26 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     }
     complete(scene, &kept, &judge, &reach, &mut hypotheses, opts.progress, total)?;
     let (fits, fits_searched) = if opts.fits { fit_numbers(frame, &ignored, scene, msaa, &kept, &judge, &mut hypotheses, opts.progress, total)? } else { (vec![], vec![]) };
+    let e = answer(opts, bounds, hypotheses, Tried { pairs_tried, fits, fits_searched }, shows, judge.has_envelope(), start);
+    if let Some(out) = opts.out {
+        // The closest hypothesis rendered again (cheaper than keeping every frame).
+        let closest = render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?;
+        let (_, _, closest_flip) = judge.score(&closest.color.rgba);
+        write_page(out, &e, frame, &contract.color, &contract_flip, &closest.color, &closest_flip)?;
+    }
+    Ok(e)
+}
+/// What the search tried beyond the singles: pairs and fits.
+struct Tried {
+    pairs_tried: bool,
+    fits: Vec<Fit>,
+    fits_searched: Vec<Searched>,
+}
+
+/// The explanation of ranked `hypotheses` (best first): their gains over the contract, the
+/// verdict of the best, the ranking folded.
+fn answer(opts: &ExplainOptions, bounds: Bounds, mut hypotheses: Vec<Hypothesis>, searched: Tried, shows: Vec<Shown>, envelope: bool, start: Instant) -> Explanation {
+    let scene = opts.scene;
     let contract_fm = hypotheses.iter().find(|h| h.size() == 0).map_or(0.0, |h| h.flip_mean);
     for h in &mut hypotheses {
         h.gain = contract_fm - h.flip_mean;
@@ -215,12 +247,12 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         (false, _) => Verdict::NotExplained,
     };
     let rows = fold(&hypotheses);
-    let e = Explanation {
+    Explanation {
         frame: opts.frame.to_path_buf(),
         scene: scene.name.clone(),
         case: case_of(scene),
         size: scene.size,
-        msaa,
+        msaa: opts.msaa,
         ignored: opts.ignore.to_vec(),
         bounds,
         verdict,
@@ -228,23 +260,75 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         closest: best.name.clone(),
         entries: best.members().into_iter().map(Entry::of).collect(),
         tied: rows[0].hypotheses[1..].to_vec(),
-        pairs_tried,
+        pairs_tried: searched.pairs_tried,
         shows,
-        envelope: judge.has_envelope(),
+        envelope,
         rows,
         hypotheses,
-        fits,
-        fits_searched,
+        fits: searched.fits,
+        fits_searched: searched.fits_searched,
         seconds: start.elapsed().as_secs_f64(),
-    };
+    }
+}
+
+/// The screen of [`ExplainOptions::screen`]: the contract, then each entry of `first` that
+/// applies and all of them together; the answer when one passes (`None`: none does).
+#[allow(clippy::too_many_arguments)]
+fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored: &[bool], bounds: &Bounds, contract: &reference::Frame, kept: &reference::Contract, start: Instant) -> Result<Option<Explanation>, ExplainError> {
+    let scene = opts.scene;
+    let msaa = opts.msaa;
+    let t = Instant::now();
+    let envelope = contract_envelope(scene, contract, msaa)?;
+    let regions = contract_regions(scene, contract, ignored);
+    let mut judge = Judge::new(frame, ignored, &regions, bounds.clone()).with_envelope(envelope);
+    let (scores, failures, contract_flip) = judge.score_as_base(&contract.color.rgba);
+    let mut hypotheses = vec![hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64())];
+    // Scored even where the contract passes: a mistake the gate's bounds let pass may still be
+    // the better answer (`complete`, as the whole search asks of its best set).
+    let apply: Vec<Mutant> = first.iter().copied().filter(|m| m.applies_to(scene)).collect();
+    let mut sets: Vec<Vec<Mutant>> = apply.iter().map(|&m| vec![m]).collect();
+    if apply.len() > 1 {
+        sets.push(apply.clone());
+    }
+    for set in sets {
+        let t = Instant::now();
+        let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
+        let (scores, failures, _) = judge.score(&f.color.rgba);
+        hypotheses.push(hypothesis(set, scores, failures, t.elapsed().as_secs_f64()));
+    }
+    let reach: Vec<(Mutant, Vec<&'static str>)> = apply.iter().map(|&m| (m, vec![])).collect();
+    complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
+    if !hypotheses[0].passes {
+        return Ok(None);
+    }
+    let shows = shown_small(scene, ignored)?;
+    let e = answer(opts, bounds.clone(), hypotheses, Tried { pairs_tried: false, fits: vec![], fits_searched: vec![] }, shows, judge.has_envelope(), start);
     if let Some(out) = opts.out {
-        // The closest hypothesis rendered again (cheaper than keeping every frame).
-        let closest = render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?;
+        let closest = render_hypothesis(kept, scene, &e.hypotheses[0], msaa)?;
         let (_, _, closest_flip) = judge.score(&closest.color.rgba);
         write_page(out, &e, frame, &contract.color, &contract_flip, &closest.color, &closest_flip)?;
     }
-    Ok(e)
+    Ok(Some(e))
 }
+
+/// [`Explanation::shows`] measured at a quarter of the scene's size (each side), one sample per
+/// pixel: the contract and every entry that applies, `ignored` sampled at every fourth pixel.
+pub fn shown_small(scene: &Scene, ignored: &[bool]) -> Result<Vec<Shown>, ExplainError> {
+    let [w, h] = scene.size;
+    let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
+    let mut small = scene.clone();
+    small.size = [sw, sh];
+    let (c, kept) = render_contract(&small, 1)?;
+    let singles = candidates(&small);
+    let rendered = render_all(&small, &kept, singles.iter().map(|&m| vec![m]).collect(), &mut |_, _, _| {}, 0, 0)?;
+    let ig: Vec<bool> = if ignored.is_empty() {
+        vec![]
+    } else {
+        (0..sh).flat_map(|y| (0..sw).map(move |x| (x, y))).map(|(x, y)| ignored[((4 * y).min(h - 1) * w + (4 * x).min(w - 1)) as usize]).collect()
+    };
+    Ok(shown(&rendered, &c.color.rgba, &ig))
+}
+
 /// Fits the scene's numbers ([`crate::explain::fit`]) on the contract and on the closest hypothesis of
 /// the catalogue (when it holds entries): each fit beyond the noise floor is rendered at full
 /// size, scored like every hypothesis and added to `hypotheses` where its region's FLIP

@@ -196,5 +196,8 @@ mod tests {
         let d = folder("empty", &[]);
         assert!(matches!(read_build(&d), Err(BuildError::Empty(_))));
         assert!(matches!(read_build(&d.join("nope")), Err(BuildError::Read { .. })));
+        for name in ["ok", "misnamed", "twice", "empty"] {
+            let _ = std::fs::remove_dir_all(d.with_file_name(format!("verity-grade-build-{name}-{}", std::process::id())));
+        }
     }
 }

@@ -109,7 +109,7 @@ pub fn grade_class(dirs: &[PathBuf], shard: Option<Shard>, opts: &GradeOptions, 
     for (k, (d, name)) in mine.iter().zip(&names).enumerate() {
         progress(k, mine.len(), name);
         let build_out = staging.as_ref().map(|s| s.join(name));
-        let mut each = GradeOptions { dir: d, lighting: opts.lighting, stencil: opts.stencil, msaa: opts.msaa, ignore: opts.ignore, thresholds: opts.thresholds, out: build_out.as_deref(), progress: &mut |_, _, _| {} };
+        let mut each = GradeOptions { dir: d, lighting: opts.lighting, stencil: opts.stencil, msaa: opts.msaa, ignore: opts.ignore, thresholds: opts.thresholds, out: build_out.as_deref(), progress: &mut |_, _, _| {}, thorough: opts.thorough };
         let r = grade(&mut each).map_err(|source| ClassError::Build { build: d.to_path_buf(), source })?;
         rows.push(ClassRow::of(name, &r));
         reports.push(r);

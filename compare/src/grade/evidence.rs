@@ -41,8 +41,12 @@ pub struct FrameEvidence {
     pub shading: Option<Shading>,
     /// Its verdict.
     pub verdict: Verdict,
-    /// The mistakes its explanation holds (none unless explained).
+    /// The mistakes its explanation holds (none unless explained): the first of `alternatives`
+    /// that no other frame rules out, once [`grade`] has weighed them.
     pub named: Vec<Mutant>,
+    /// Every set of mistakes that explains it as well (its explanation's, then those it cannot
+    /// tell from it, best first).
+    pub alternatives: Vec<Vec<Mutant>>,
     /// Each entry it could show: the share of its pixels that entry moves.
     pub shows: Vec<(Mutant, f64)>,
     /// The regions where the contract fails it (`lit`, `halos`, `glass`, `sky`, …).
@@ -52,10 +56,28 @@ pub struct FrameEvidence {
 impl FrameEvidence {
     /// The evidence of frame `name` (of shading model `shading`) in explanation `e`.
     pub fn of(name: &str, shading: Option<Shading>, e: &Explanation) -> Self {
-        let named = if e.verdict == Verdict::NotExplained { vec![] } else { e.entries.iter().filter(|x| x.kind == Kind::Mistake).filter_map(|x| Mutant::by_name(x.name)).collect() };
+        let named: Vec<Mutant> = if e.verdict == Verdict::NotExplained { vec![] } else { e.entries.iter().filter(|x| x.kind == Kind::Mistake).filter_map(|x| Mutant::by_name(x.name)).collect() };
+        let mut alternatives = vec![named.clone()];
+        if e.verdict != Verdict::NotExplained {
+            // The tied hypotheses made of catalogue entries alone (a fitted number is no entry).
+            for t in &e.tied {
+                let parts: Option<Vec<Mutant>> = t.split('+').map(Mutant::by_name).collect();
+                if let Some(set) = parts {
+                    let set: Vec<Mutant> = set.into_iter().filter(|m| m.kind() == Kind::Mistake).collect();
+                    if !alternatives.contains(&set) {
+                        alternatives.push(set);
+                    }
+                }
+            }
+        }
         let shows = e.shows.iter().filter_map(|s| Mutant::by_name(s.entry).map(|m| (m, s.changed))).collect();
         let failing = e.contract().failures.iter().filter_map(|f| f.rsplit_once('(').map(|(_, r)| r.trim_end_matches(')').to_owned())).collect();
-        FrameEvidence { name: name.to_owned(), shading, verdict: e.verdict, named, shows, failing }
+        FrameEvidence { name: name.to_owned(), shading, verdict: e.verdict, named, alternatives, shows, failing }
+    }
+
+    /// Whether some set that explains it holds `m`.
+    fn may_hold(&self, m: Mutant) -> bool {
+        self.alternatives.iter().any(|a| a.contains(&m))
     }
 
     fn could_show(&self, m: Mutant) -> bool {
@@ -110,6 +132,10 @@ pub struct Held {
     /// The shading models it is confined to, where frames of other models show it and are
     /// explained without it (empty: every frame that shows it names it).
     pub confined_to: Vec<Shading>,
+    /// Other answers to the same choice of a build that these frames draw alike (each frame
+    /// that names this one explains as well with them, or cannot show them): "or any mistake
+    /// that draws these frames".
+    pub alike: Vec<&'static str>,
 }
 
 /// An entry some frames named and the others rule out.
@@ -169,6 +195,30 @@ fn shading_name(s: Shading) -> &'static str {
     }
 }
 
+/// Each frame's `named` chosen among its alternatives: the first whose every entry no frame rules
+/// out — a frame that shows the entry, is explained, and holds it in none of its alternatives
+/// (for an entry of the equation, only a frame of the same shading model rules it out: another
+/// model's shader may be right). A frame that cannot tell two sets apart thus takes the one the
+/// rest of the build agrees with.
+fn choose(frames: &mut [FrameEvidence]) {
+    let rules_out = |f: &FrameEvidence, m: Mutant, model: Option<Shading>| -> bool {
+        f.could_show(m) && f.verdict != Verdict::NotExplained && !f.may_hold(m) && (m.stage() != Stage::Equation || f.shading == model)
+    };
+    let chosen: Vec<Vec<Mutant>> = frames
+        .iter()
+        .map(|f| {
+            f.alternatives
+                .iter()
+                .find(|a| a.iter().all(|&m| !frames.iter().any(|g| rules_out(g, m, f.shading))))
+                .cloned()
+                .unwrap_or_else(|| f.named.clone())
+        })
+        .collect();
+    for (f, c) in frames.iter_mut().zip(chosen) {
+        f.named = c;
+    }
+}
+
 /// What every entry named by some frame comes to across the build: held (perhaps confined), or
 /// rejected.
 fn weigh(frames: &[FrameEvidence]) -> (Vec<Held>, Vec<Rejected>) {
@@ -178,10 +228,10 @@ fn weigh(frames: &[FrameEvidence]) -> (Vec<Held>, Vec<Rejected>) {
         if named.is_empty() {
             continue;
         }
-        let contra: Vec<&FrameEvidence> = frames.iter().filter(|f| !f.names(m) && f.could_show(m) && f.verdict != Verdict::NotExplained).collect();
+        let contra: Vec<&FrameEvidence> = frames.iter().filter(|f| !f.may_hold(m) && f.could_show(m) && f.verdict != Verdict::NotExplained).collect();
         let names = |v: &[&FrameEvidence]| v.iter().map(|f| f.name.clone()).collect::<Vec<_>>();
         if contra.is_empty() {
-            held.push(Held { mistake: m.name(), what: m.models(), stage: m.stage(), frames: names(&named), confined_to: vec![] });
+            held.push(Held { mistake: m.name(), what: m.models(), stage: m.stage(), frames: names(&named), confined_to: vec![], alike: vec![] });
             continue;
         }
         let mut models: Vec<Shading> = named.iter().filter_map(|f| f.shading).collect();
@@ -190,18 +240,47 @@ fn weigh(frames: &[FrameEvidence]) -> (Vec<Held>, Vec<Rejected>) {
         if confinable {
             models.sort_by_key(|s| shading_name(*s));
             models.dedup();
-            held.push(Held { mistake: m.name(), what: m.models(), stage: m.stage(), frames: names(&named), confined_to: models });
+            held.push(Held { mistake: m.name(), what: m.models(), stage: m.stage(), frames: names(&named), confined_to: models, alike: vec![] });
         } else {
             rejected.push(Rejected { mistake: m.name(), named_by: names(&named), contradicted_by: names(&contra) });
         }
     }
-    (held, rejected)
+    (fold_alike(held, frames), rejected)
+}
+
+/// Held entries that answer one choice of a build (`Mutant::choice`) and that every frame
+/// naming the later one explains as well with the earlier (or cannot show it) are one answer:
+/// the later is folded into the earlier's `alike`.
+fn fold_alike(held: Vec<Held>, frames: &[FrameEvidence]) -> Vec<Held> {
+    let mut out: Vec<Held> = vec![];
+    for h in held {
+        let m = Mutant::by_name(h.mistake).expect("a catalogue name");
+        let same = out.iter_mut().find(|o| {
+            let a = Mutant::by_name(o.mistake).expect("a catalogue name");
+            a.choice().is_some() && a.choice() == m.choice() && frames.iter().filter(|f| h.frames.contains(&f.name)).all(|f| f.may_hold(a) || !f.could_show(a))
+        });
+        match same {
+            Some(o) => {
+                o.alike.push(h.mistake);
+                for f in h.frames {
+                    if !o.frames.contains(&f) {
+                        o.frames.push(f);
+                    }
+                }
+            }
+            None => out.push(h),
+        }
+    }
+    out
 }
 
 /// The grade of a build from its frames' evidence. `would_show(mistake)`: the frames (file
 /// names) not given in which that mistake applies, to say which frame would show what these do
 /// not.
 pub fn grade(frames: &[FrameEvidence], would_show: &dyn Fn(Mutant) -> Vec<String>) -> Grade {
+    let mut frames = frames.to_vec();
+    choose(&mut frames);
+    let frames = &frames[..];
     let (held, rejected) = weigh(frames);
     let mut requirements = vec![];
     for &(req, points) in REQUIREMENTS.iter() {
@@ -253,7 +332,8 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
             .iter()
             .map(|h| {
                 let confined = if h.confined_to.is_empty() { String::new() } else { format!(" (in {} only)", h.confined_to.iter().map(|s| shading_name(*s)).collect::<Vec<_>>().join(" and ")) };
-                format!("{}{confined}: {}, in {}", h.mistake, h.what, h.frames.join(", "))
+                let alike = if h.alike.is_empty() { String::new() } else { format!(" (or {}, which these frames draw alike)", h.alike.join(", ")) };
+                format!("{}{confined}{alike}: {}, in {}", h.mistake, h.what, h.frames.join(", "))
             })
             .collect::<Vec<_>>()
             .join("; ");
@@ -350,7 +430,36 @@ mod tests {
     use Mutant::*;
 
     fn frame(name: &str, shading: Option<Shading>, verdict: Verdict, named: &[Mutant], shows: &[Mutant], failing: &[&str]) -> FrameEvidence {
-        FrameEvidence { name: name.into(), shading, verdict, named: named.to_vec(), shows: shows.iter().map(|&m| (m, 0.01)).collect(), failing: failing.iter().map(|s| s.to_string()).collect() }
+        FrameEvidence { name: name.into(), shading, verdict, named: named.to_vec(), alternatives: vec![named.to_vec()], shows: shows.iter().map(|&m| (m, 0.01)).collect(), failing: failing.iter().map(|s| s.to_string()).collect() }
+    }
+
+    #[test]
+    fn a_frame_that_cannot_tell_two_sets_apart_takes_the_one_the_other_frames_allow() {
+        // With Blinn's highlights, O negated and B = normalize(L − O) draw one frame; with Phong's,
+        // O negated shows and the frames conform: the build holds the half vector's mistake.
+        let mut blinn = frame("phong-blinn-off", Some(Shading::Phong), Verdict::Explained, &[ONegated], &[ONegated, BlinnHalfLMinusO], &["lit"]);
+        blinn.alternatives.push(vec![BlinnHalfLMinusO]);
+        let frames = [blinn, frame("phong-phong-off", Some(Shading::Phong), Verdict::Conforms, &[], &[ONegated], &[])];
+        let g = grade(&frames, NOWHERE);
+        assert_eq!(g.held.iter().map(|h| h.mistake).collect::<Vec<_>>(), ["blinn-half-l-minus-o"]);
+        assert!(g.rejected.is_empty(), "{:?}", g.rejected);
+        assert_eq!(by(&g, "E16").verdict, Status::NotMetNamed);
+        assert_eq!(by(&g, "B.1").verdict, Status::NotMetNamed);
+        assert_eq!(by(&g, "E13").verdict, Status::Met, "{}", by(&g, "E13").why);
+    }
+
+    #[test]
+    fn two_answers_to_one_choice_the_frames_draw_alike_are_one_mistake() {
+        // With no emission, the diffuse map on every term draws what it on the specular term draws.
+        let mut a = frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[DiffuseMapOnSpecular], &[DiffuseMapOnSpecular, DiffuseMapOnAllTerms], &["lit"]);
+        a.alternatives.push(vec![DiffuseMapOnAllTerms]);
+        let mut b = frame("flat-phong-off", Some(Shading::Flat), Verdict::Explained, &[DiffuseMapOnAllTerms], &[DiffuseMapOnSpecular, DiffuseMapOnAllTerms], &["lit"]);
+        b.alternatives = vec![vec![DiffuseMapOnAllTerms], vec![DiffuseMapOnSpecular]];
+        let g = grade(&[a, b], NOWHERE);
+        assert_eq!(g.held.len(), 1, "{:?}", g.held);
+        assert_eq!(g.held[0].mistake, "diffuse-map-on-specular");
+        assert_eq!(g.held[0].alike, ["diffuse-map-on-all-terms"]);
+        assert!(by(&g, "E21").why.contains("or diffuse-map-on-all-terms, which these frames draw alike"), "{}", by(&g, "E21").why);
     }
 
     fn by(g: &Grade, req: &str) -> RequirementGrade {

@@ -10,15 +10,16 @@
 //! — not named*, *not shown by these frames* or *not checkable from frames*. [`run`] runs it and
 //! writes the page ([`page`]).
 //!
-//! Several builds, a shard of them, the shards merged: [`class`].
+//! Several builds, a shard of them, the shards merged: [`class`]. Which frames to capture: [`plan`].
 //!
-//! The modules, lowest first: [`build`], [`evidence`], [`page`], [`run`](mod@run), [`class`].
+//! The modules, lowest first: [`build`], [`evidence`], [`page`], [`run`](mod@run), [`class`], [`plan`].
 
 pub mod build;
 pub mod evidence;
 pub mod page;
 pub mod run;
 pub mod class;
+pub mod plan;
 
 pub use self::evidence::{FrameGrade, Grade, GradeReport, RequirementGrade, Status};
 pub use self::run::{grade, GradeError, GradeOptions};

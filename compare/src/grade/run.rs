@@ -33,6 +33,9 @@ pub struct GradeOptions<'a> {
     pub out: Option<&'a Path>,
     /// Progress: (frames done, frames, what now).
     pub progress: &'a mut dyn FnMut(usize, usize, &str),
+    /// Search every frame in full (`--thorough`) instead of screening each against the
+    /// contract and the mistakes earlier frames named first (`ExplainOptions::screen`).
+    pub thorough: bool,
 }
 
 /// Why a build has no grade.
@@ -91,12 +94,25 @@ pub fn grade(opts: &mut GradeOptions) -> Result<GradeReport, GradeError> {
     let total = frames.len();
     let mut evidence = vec![];
     let mut lines = vec![];
+    // The mistakes and variants earlier frames named: what the next frame is screened against.
+    let mut named: Vec<Mutant> = vec![];
     for (k, (f, scene, frame)) in frames.iter().enumerate() {
         let stem = f.mode.stem();
         (opts.progress)(k, total, &stem);
         let page = staging.as_ref().map(|s| s.join("frames").join(&stem));
-        let e = explain_frame(frame, &mut ExplainOptions { frame: &f.path, scene, thresholds: opts.thresholds, msaa: opts.msaa, ignore: opts.ignore, out: page.as_deref(), progress: &mut |_, _, _| {}, fits: false })?;
-        evidence.push(FrameEvidence::of(&stem, f.mode.shading(), &e));
+        let e = explain_frame(frame, &mut ExplainOptions { frame: &f.path, scene, thresholds: opts.thresholds, msaa: opts.msaa, ignore: opts.ignore, out: page.as_deref(), progress: &mut |_, _, _| {}, fits: false, screen: (!opts.thorough).then_some(&named[..]) })?;
+        let ev = FrameEvidence::of(&stem, f.mode.shading(), &e);
+        // Its mistakes and variants (a build makes one choice of each for every frame), and the
+        // entries of the sets it cannot tell from its answer that are no larger: the next frames
+        // may tell them apart.
+        let smallest = ev.alternatives.iter().map(Vec::len).min().unwrap_or(0);
+        let tied = ev.alternatives.iter().filter(|a| a.len() == smallest).flatten().copied();
+        for m in e.entries.iter().filter_map(|x| Mutant::by_name(x.name)).chain(tied) {
+            if !named.contains(&m) {
+                named.push(m);
+            }
+        }
+        evidence.push(ev);
         lines.push(FrameGrade {
             file: f.path.clone(),
             mode: stem,
