@@ -328,26 +328,17 @@ pub fn sample_bound(texture: &Texture, uv: [f64; 2], lods: [f64; 2], contract_lo
 /// either way, the filter the specification recommends and Mesa uses; a driver with another
 /// filter shape is outside it and shows as a difference.
 pub fn bound_chain(texture: &Texture, bound: Bound) -> Texture {
-    let up = match bound {
+    let add = match bound {
         Bound::Contract => return texture.clone(),
         Bound::Low => 0,
         Bound::High => 3,
     };
     let mut levels = vec![texture.levels[0].clone()];
     for k in 1..texture.levels.len() {
-        let prev = &levels[k - 1];
-        let mut next = texture.levels[k].clone();
-        let (w, h) = (next.width, next.height);
-        for y in 0..h {
-            for x in 0..w {
-                let xs = [(2 * x).min(prev.width - 1), (2 * x + 1).min(prev.width - 1)];
-                let ys = [(2 * y).min(prev.height - 1), (2 * y + 1).min(prev.height - 1)];
-                let i = ((y * w + x) * 4) as usize;
-                for c in 0..3 {
-                    let sum: u32 = ys.iter().flat_map(|&yy| xs.iter().map(move |&xx| (xx, yy))).map(|(xx, yy)| prev.texel(xx, yy)[c] as u32).sum();
-                    next.rgba[i + c] = ((sum + up) / 4) as u8;
-                }
-            }
+        let mut next = levels[k - 1].downsample_adding(add);
+        // Alpha decides coverage: the contract's.
+        for (a, &c) in next.rgba.iter_mut().zip(&texture.levels[k].rgba).skip(3).step_by(4) {
+            *a = c;
         }
         levels.push(next);
     }

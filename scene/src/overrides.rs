@@ -164,12 +164,7 @@ pub fn parse_shading(s: &str) -> Result<Shading, ParseError> {
 
 /// Parses `off`, `opengl` or `direct3d`.
 pub fn parse_spot(s: &str) -> Result<SpotModel, ParseError> {
-    match s {
-        "off" => Ok(SpotModel::Off),
-        "opengl" => Ok(SpotModel::OpenGl),
-        "direct3d" => Ok(SpotModel::Direct3D),
-        _ => Err(ParseError::Spot(s.to_string())),
-    }
+    SpotModel::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| ParseError::Spot(s.to_string()))
 }
 
 /// Fails when two of a command's output files are the same file (`(option, path)` pairs, the

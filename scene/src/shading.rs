@@ -133,6 +133,20 @@ pub enum SpotModel {
     Direct3D,
 }
 
+impl SpotModel {
+    /// All models, off first.
+    pub const ALL: [SpotModel; 3] = [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D];
+
+    /// Its name in options and files: `off`, `opengl`, `direct3d`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpotModel::Off => "off",
+            SpotModel::OpenGl => "opengl",
+            SpotModel::Direct3D => "direct3d",
+        }
+    }
+}
+
 /// The material terms of the lighting block.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadingMaterial<T> {

@@ -58,6 +58,12 @@ impl Image {
     /// The next mip level: `max(1, size / 2)` per axis, each texel the rounded mean of the 2×2
     /// block above it (clamped at the edge for odd sizes).
     pub fn downsample(&self) -> Image {
+        self.downsample_adding(2)
+    }
+
+    /// [`Image::downsample`] with the mean of each 2×2 block taken as `(sum + add) / 4`: 2 rounds
+    /// to the nearest, 0 rounds down, 3 rounds up (the bounds of a driver's rounding).
+    pub fn downsample_adding(&self, add: u32) -> Image {
         let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
         let mut rgba = Vec::with_capacity((w * h * 4) as usize);
         for y in 0..h {
@@ -70,7 +76,7 @@ impl Image {
                         .flat_map(|&yy| xs.iter().map(move |&xx| (xx, yy)))
                         .map(|(xx, yy)| self.texel(xx, yy)[c] as u32)
                         .sum();
-                    rgba.push(((sum + 2) / 4) as u8);
+                    rgba.push(((sum + add) / 4) as u8);
                 }
             }
         }

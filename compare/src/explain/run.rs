@@ -178,16 +178,24 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
 
     let t = Instant::now();
     let (contract, kept) = render_contract(scene, msaa)?;
+    // The contract's envelope, measured by the screen where there is one (and kept for the
+    // search where the screen passes nothing), else beside the singles below.
+    let mut envelope = None;
     if let Some(first) = opts.screen {
-        if let Some(e) = screened(frame, opts, first, &ignored, &bounds, &contract, &kept, start)? {
-            return Ok(e);
+        let offsets = contract_envelope(scene, &contract, msaa)?;
+        match screened(frame, opts, first, &ignored, &bounds, &contract, &kept, offsets, start)? {
+            Ok(e) => return Ok(e),
+            Err(offsets) => envelope = Some(offsets),
         }
     }
     // The contract's comparison (regions, FLIP, tile sums) on a thread of its own while the
     // singles are rendered: the two overlap where either leaves a core idle.
     let (judged, rendered) = std::thread::scope(|threads| {
         let judging = threads.spawn(|| -> Result<_, ExplainError> {
-            let envelope = contract_envelope(scene, &contract, msaa)?;
+            let envelope = match envelope {
+                Some(offsets) => offsets,
+                None => contract_envelope(scene, &contract, msaa)?,
+            };
             let regions = contract_regions(scene, &contract, &ignored);
             let mut judge = Judge::new(frame, &ignored, &regions, bounds.clone()).with_envelope(envelope);
             let (scores, failures, contract_flip) = judge.score_as_base(&contract.color.rgba);
@@ -271,14 +279,15 @@ fn answer(opts: &ExplainOptions, bounds: Bounds, mut hypotheses: Vec<Hypothesis>
     }
 }
 
-/// The screen of [`ExplainOptions::screen`]: the contract, then each entry of `first` that
-/// applies and all of them together; the answer when one passes (`None`: none does).
+/// The screen of [`ExplainOptions::screen`]: the contract (its envelope `envelope`), then each
+/// entry of `first` that applies and all of them together; the answer when one passes, else the
+/// envelope back for the search.
 #[allow(clippy::too_many_arguments)]
-fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored: &[bool], bounds: &Bounds, contract: &reference::Frame, kept: &reference::Contract, start: Instant) -> Result<Option<Explanation>, ExplainError> {
+fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored: &[bool], bounds: &Bounds, contract: &reference::Frame, kept: &reference::Contract, envelope: Vec<[i16; 2]>, start: Instant) -> Result<Result<Explanation, Vec<[i16; 2]>>, ExplainError> {
     let scene = opts.scene;
     let msaa = opts.msaa;
     let t = Instant::now();
-    let envelope = contract_envelope(scene, contract, msaa)?;
+    let kept_envelope = envelope.clone();
     let regions = contract_regions(scene, contract, ignored);
     let mut judge = Judge::new(frame, ignored, &regions, bounds.clone()).with_envelope(envelope);
     let (scores, failures, contract_flip) = judge.score_as_base(&contract.color.rgba);
@@ -299,7 +308,7 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
     let reach: Vec<(Mutant, Vec<&'static str>)> = apply.iter().map(|&m| (m, vec![])).collect();
     complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
     if !hypotheses[0].passes {
-        return Ok(None);
+        return Ok(Err(kept_envelope));
     }
     let shows = shown_small(scene, ignored)?;
     let e = answer(opts, bounds.clone(), hypotheses, Tried { pairs_tried: false, fits: vec![], fits_searched: vec![] }, shows, judge.has_envelope(), start);
@@ -308,7 +317,7 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
         let (_, _, closest_flip) = judge.score(&closest.color.rgba);
         write_page(out, &e, frame, &contract.color, &contract_flip, &closest.color, &closest_flip)?;
     }
-    Ok(Some(e))
+    Ok(Ok(e))
 }
 
 /// [`Explanation::shows`] measured at a quarter of the scene's size (each side), one sample per

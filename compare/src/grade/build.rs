@@ -40,19 +40,7 @@ impl Mode {
     /// Its file stem: `phong-blinn-direct3d`, `stencil`.
     pub fn stem(self) -> String {
         match self {
-            Mode::Lighting { shading, blinn, spot } => {
-                let s = match shading {
-                    Shading::Phong => "phong",
-                    Shading::Gouraud => "gouraud",
-                    Shading::Flat => "flat",
-                };
-                let spot = match spot {
-                    SpotModel::Off => "off",
-                    SpotModel::OpenGl => "opengl",
-                    SpotModel::Direct3D => "direct3d",
-                };
-                format!("{s}-{}-{spot}", if blinn { "blinn" } else { "phong" })
-            }
+            Mode::Lighting { shading, blinn, spot } => format!("{}-{}-{}", shading.name(), if blinn { "blinn" } else { "phong" }, spot.name()),
             Mode::Stencil => "stencil".into(),
         }
     }

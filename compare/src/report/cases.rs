@@ -84,11 +84,7 @@ impl Case {
 
 /// The name of a lit mode, as the cases are named: `phong-blinn-direct3d`, `flat-phong-nospot`.
 pub fn mode_name(shading: Shading, blinn: bool, spot: SpotModel) -> String {
-    let spot = match spot {
-        SpotModel::Off => "nospot",
-        SpotModel::OpenGl => "opengl",
-        SpotModel::Direct3D => "direct3d",
-    };
+    let spot = if spot == SpotModel::Off { "nospot" } else { spot.name() };
     format!("{}-{}-{spot}", shading.name(), if blinn { "blinn" } else { "phong" })
 }
 

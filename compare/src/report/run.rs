@@ -8,7 +8,7 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use scene::{Scene, SpotModel, View};
+use scene::{Scene, View};
 
 use crate::measure::images::Comparison;
 use crate::report::cases::{cases_of, view_cases_of, Case, CaseRenderer, CaseSet, RenderError, Rendered, Shard};
@@ -138,14 +138,7 @@ fn modes_of(case: &Case) -> Vec<String> {
         m.push(format!("highlight:{}", if b { "blinn" } else { "phong" }));
     }
     if let Some(s) = case.spot {
-        m.push(format!(
-            "spot:{}",
-            match s {
-                SpotModel::Off => "off",
-                SpotModel::OpenGl => "opengl",
-                SpotModel::Direct3D => "direct3d",
-            }
-        ));
+        m.push(format!("spot:{}", s.name()));
     }
     if case.view != View::Color {
         m.push(format!("view:{}", case.view));
