@@ -102,6 +102,42 @@ fn a_build_is_graded_requirement_by_requirement_across_its_frames() {
 }
 
 #[test]
+fn a_number_off_is_one_value_for_the_whole_build() {
+    // A shininess of 60 where the scene says 100, drawn in three modes: the frames nothing of
+    // the catalogue passes need the number, so the build holds it, and every frame that it
+    // passes takes it — none is left "explained" by a mistake that draws a near frame. (At
+    // 800x800 a shininess of 80 is told apart as well; at this test's 200x200 the highlight is
+    // too small for the fit to place 80 beyond its noise floor.)
+    let d = temp("number");
+    let lit = scene_file(&d, "lighting.toml");
+    let build = d.join("build");
+    std::fs::create_dir_all(&build).unwrap();
+    let r = realtime::Renderer::new_headless().unwrap();
+    let mode = |shading, spot| Overrides { shading: Some(shading), blinn: Some(false), spot: Some(spot), set: vec![(scene::params::Param::Shininess, 60.0)], ..Default::default() };
+    draw(&r, &lit, mode(Shading::Phong, SpotModel::Direct3D), &[], &build.join("phong-phong-direct3d.png"));
+    draw(&r, &lit, mode(Shading::Gouraud, SpotModel::OpenGl), &[], &build.join("gouraud-phong-opengl.png"));
+    draw(&r, &lit, mode(Shading::Flat, SpotModel::Off), &[], &build.join("flat-phong-off.png"));
+    let (rc, stdout, stderr) = run(&[build.as_os_str(), "--lighting".as_ref(), lit.as_os_str(), "--json".as_ref()]);
+    assert_eq!(rc, 1, "E20 is not met: {stderr}");
+    let g: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let numbers = g["numbers"].as_array().unwrap();
+    assert_eq!(numbers.len(), 1, "{numbers:?}");
+    let n = &numbers[0];
+    assert_eq!(n["parameter"], "material.shininess");
+    let [lo, hi] = [n["interval"][0].as_f64().unwrap(), n["interval"][1].as_f64().unwrap()];
+    assert!(lo <= 60.0 && 60.0 <= hi && hi < 100.0, "{n}");
+    assert_eq!(n["frames"].as_array().unwrap().len(), 3, "one value explains every frame: {n}");
+    assert_eq!(g["held"], serde_json::json!([]), "no mistake stands in for the number");
+    let e20 = g["requirements"].as_array().unwrap().iter().find(|r| r["requirement"] == "E20").unwrap();
+    assert_eq!(e20["verdict"], "not_met_named", "{e20}");
+    assert_eq!(e20["numbers"][0]["parameter"], "material.shininess");
+    for f in g["frames"].as_array().unwrap() {
+        assert_eq!(f["verdict"], "explained", "{f}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
 fn a_folder_that_is_not_a_build_is_refused_by_file_before_anything_is_written() {
     let d = temp("errors");
     let lit = scene_file(&d, "lighting.toml");

@@ -35,6 +35,7 @@ const LAYERS: Layers = Layers {
         // grade: one build, requirement by requirement.
         &["grade::build"],
         &["grade::evidence"],
+        &["grade::numbers"],
         &["grade::page"],
         &["grade::run"],
         &["grade::class", "grade::plan"],

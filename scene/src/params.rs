@@ -295,6 +295,30 @@ impl Param {
         }
     }
 
+    /// The requirements of the statement's grid a build breaks when this number is off (read,
+    /// as the catalogue's, from the entry of the catalogue that moves the same number: the
+    /// shininess's from `shininess-90pct`, the spot's from `opengl-no-exponent`), or none: a
+    /// number the statement leaves to the scene or to the capture (a light's colour and place,
+    /// the camera) or to the driver (the level-of-detail bias).
+    pub fn requirements(self) -> Vec<&'static str> {
+        use Param::*;
+        let like = match self {
+            GlobalAmbient => Mutant::NoGlobalAmbient,
+            Material(Term::Emission) => Mutant::NoEmission,
+            Material(Term::Ambient) => Mutant::NoGlobalAmbient,
+            Material(Term::Diffuse) => Mutant::SpecularMaterialDiffuse,
+            Material(Term::Specular) | Shininess => Mutant::Shininess90pct,
+            // A spot off by a number is a spot implemented wrong (E17), as annex B.2 writes it.
+            SpotOpening | SpotExponent => Mutant::OpenglNoExponent,
+            D3dExponentBase | D3dExponentSlope => Mutant::D3dExponentNoHalf,
+            AlphaThreshold => Mutant::AlphaThreshold05,
+            HaloThickness => Mutant::HaloScaledNotInflated,
+            GlassAlpha => Mutant::GlassBlendAdditive,
+            LightColour(..) | LightPosition(..) | LightOrientation(..) | LodBias | CameraYaw | CameraPitch | CameraScroll | CameraFov => return vec![],
+        };
+        like.requirements()
+    }
+
     /// What it changes.
     pub fn reach(self) -> Reach {
         use Param::*;
@@ -570,6 +594,19 @@ mod tests {
 
     fn bundled(name: &str) -> Scene {
         crate::load(&crate::assets_dir().join("scenes").join(name)).unwrap()
+    }
+
+    #[test]
+    fn a_number_off_breaks_the_requirement_that_governs_it() {
+        // E20: "the material's properties are used correctly"; E17 and annex B.2: the spots.
+        assert_eq!(Param::Shininess.requirements(), ["E20"]);
+        assert_eq!(Param::Material(Term::Diffuse).requirements(), ["E20"]);
+        assert_eq!(Param::SpotOpening.requirements(), ["E17", "B.2"]);
+        assert!(Param::D3dExponentSlope.requirements().contains(&"B.2"));
+        // The capture's numbers and the driver's break nothing of the grid.
+        for p in [Param::CameraYaw, Param::CameraScroll, Param::LodBias, Param::LightPosition(0, 1)] {
+            assert!(p.requirements().is_empty(), "{p}");
+        }
     }
 
     #[test]

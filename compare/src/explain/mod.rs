@@ -51,6 +51,6 @@ pub mod run;
 pub mod bench;
 
 pub use self::fit::{Fit, FitValue, Searched};
-pub use self::run::{bundled_thresholds, check_frame, check_frame_file, explain, explain_frame, ExplainOptions};
+pub use self::run::{bundled_thresholds, check_frame, check_frame_file, explain, explain_frame, ExplainOptions, FrameJudge};
 pub use self::score::RegionScore;
 pub use self::verdict::{Entry, ExplainError, Explanation, Hypothesis, Rect, Row, Shown, Verdict, SHOWS, TABLE_ROWS, TIE};

@@ -68,6 +68,41 @@ pub fn contract_regions(scene: &Scene, contract: &reference::Frame, ignored: &[b
     }
     named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect()
 }
+/// A frame's judge kept for hypotheses its caller renders itself (`compare grade`'s numbers
+/// fitted once for a whole build): the contract's frame and its kept reference, the judge with
+/// the contract's comparison as its base and its envelope.
+pub struct FrameJudge<'a> {
+    /// The contract's frame.
+    pub contract: reference::Frame,
+    /// The contract's reference kept for hypotheses.
+    pub kept: reference::Contract,
+    /// The frame's judge.
+    pub judge: Judge<'a>,
+    msaa: u32,
+}
+
+impl<'a> FrameJudge<'a> {
+    /// The judge of `frame` (its `ignored` pixels left out) as a frame of `scene` drawn with
+    /// sample pattern `msaa`, by `bounds`.
+    pub fn new(frame: &'a Frame, ignored: &'a [bool], scene: &Scene, bounds: Bounds, msaa: u32) -> Result<Self, ExplainError> {
+        let (contract, kept) = render_contract(scene, msaa)?;
+        let envelope = contract_envelope(scene, &contract, msaa)?;
+        let regions = contract_regions(scene, &contract, ignored);
+        let mut judge = Judge::new(frame, ignored, &regions, bounds).with_envelope(envelope);
+        judge.score_as_base(&contract.color.rgba);
+        Ok(FrameJudge { contract, kept, judge, msaa })
+    }
+
+    /// The frame against `scene` drawn with `set` and `settings`: whether the gate passes it,
+    /// and the share of the contract's pixels that drawing moves by more than one step.
+    pub fn try_set(&self, scene: &Scene, set: &[Mutant], settings: &[(Param, f64)]) -> Result<(bool, f64), ExplainError> {
+        let r = render_with(&self.kept, scene, Mutants::of(set), settings, self.msaa)?;
+        let (_, failures, _) = self.judge.score(&r.color.rgba);
+        let moved = r.color.rgba.chunks_exact(4).zip(self.contract.color.rgba.chunks_exact(4)).filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 1)).count();
+        Ok((failures.is_empty(), moved as f64 / (r.color.rgba.len() / 4).max(1) as f64))
+    }
+}
+
 /// Per single entry rendered, the share of the pixels not `ignored` it moves from `contract` by
 /// more than one step on some channel ([`Explanation::shows`]).
 fn shown(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], ignored: &[bool]) -> Vec<Shown> {

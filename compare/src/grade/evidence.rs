@@ -138,6 +138,39 @@ pub struct Held {
     pub alike: Vec<&'static str>,
 }
 
+/// A number the build draws off, fitted once for all of its frames.
+#[derive(Clone, Debug, Serialize)]
+pub struct BuildNumber {
+    /// The parameter (`material.shininess`, as `--set NAME=VALUE` names it).
+    pub parameter: String,
+    /// What it is.
+    pub what: &'static str,
+    /// Its unit (`°`, or empty).
+    pub unit: &'static str,
+    /// The scene's value.
+    pub scene_value: f64,
+    /// The build's value.
+    pub value: f64,
+    /// The values within the fit's noise floor: `[low, high]`.
+    pub interval: [f64; 2],
+    /// The decimals its interval allows.
+    pub digits: usize,
+    /// The frame it was fitted on.
+    pub fitted_on: String,
+    /// The frames it explains (alone, or with their own entries).
+    pub frames: Vec<String>,
+    /// The requirements it breaks (empty: a number of the scene or the capture, not of the grid).
+    pub requirements: Vec<&'static str>,
+}
+
+impl BuildNumber {
+    /// `material.shininess = 80 (79.6–80.3; the scene says 100)`.
+    pub fn sentence(&self) -> String {
+        let d = self.digits;
+        format!("{} = {:.d$}{u} ({:.d$}–{:.d$}; the scene says {}{u})", self.parameter, self.value, self.interval[0], self.interval[1], self.scene_value, u = self.unit)
+    }
+}
+
 /// An entry some frames named and the others rule out.
 #[derive(Clone, Debug, Serialize)]
 pub struct Rejected {
@@ -160,6 +193,8 @@ pub struct RequirementGrade {
     pub verdict: Status,
     /// The build's mistakes that break it.
     pub mistakes: Vec<Held>,
+    /// The build's numbers off that break it (fitted once for the build).
+    pub numbers: Vec<BuildNumber>,
     /// The frames behind the verdict: those that name its mistakes, those that fail unexplained
     /// where it governs, or those that show it explained.
     pub frames: Vec<String>,
@@ -178,6 +213,9 @@ pub struct Grade {
     pub held: Vec<Held>,
     /// Entries some frames named and others rule out.
     pub rejected: Vec<Rejected>,
+    /// The numbers the build draws off (fitted by `grade::numbers`), those of no requirement
+    /// (a light's place, the camera) too.
+    pub numbers: Vec<BuildNumber>,
 }
 
 impl Grade {
@@ -277,25 +315,26 @@ fn fold_alike(held: Vec<Held>, frames: &[FrameEvidence]) -> Vec<Held> {
 /// The grade of a build from its frames' evidence. `would_show(mistake)`: the frames (file
 /// names) not given in which that mistake applies, to say which frame would show what these do
 /// not.
-pub fn grade(frames: &[FrameEvidence], would_show: &dyn Fn(Mutant) -> Vec<String>) -> Grade {
+pub fn grade(frames: &[FrameEvidence], numbers: &[BuildNumber], would_show: &dyn Fn(Mutant) -> Vec<String>) -> Grade {
     let mut frames = frames.to_vec();
     choose(&mut frames);
     let frames = &frames[..];
     let (held, rejected) = weigh(frames);
     let mut requirements = vec![];
     for &(req, points) in REQUIREMENTS.iter() {
-        requirements.push(judge(req, points, frames, &held, &rejected, would_show));
+        requirements.push(judge(req, points, frames, &held, numbers, &rejected, would_show));
     }
     requirements.push(RequirementGrade {
         requirement: "code",
         points: Some(5),
         verdict: Status::NotCheckable,
         mistakes: vec![],
+        numbers: vec![],
         frames: vec![],
         regions: vec![],
         why: "the code's quality (section 3.2) is read in the code, not in frames".into(),
     });
-    Grade { requirements, held, rejected }
+    Grade { requirements, held, rejected, numbers: numbers.to_vec() }
 }
 
 /// The frames (at most three) in which some of `mistakes` apply, from `would_show`.
@@ -311,8 +350,8 @@ fn frames_for(mistakes: &[Mutant], would_show: &dyn Fn(Mutant) -> Vec<String>) -
     out
 }
 
-fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held: &[Held], rejected: &[Rejected], would_show: &dyn Fn(Mutant) -> Vec<String>) -> RequirementGrade {
-    let mut g = RequirementGrade { requirement: req, points, verdict: Status::NotShown, mistakes: vec![], frames: vec![], regions: vec![], why: String::new() };
+fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held: &[Held], numbers: &[BuildNumber], rejected: &[Rejected], would_show: &dyn Fn(Mutant) -> Vec<String>) -> RequirementGrade {
+    let mut g = RequirementGrade { requirement: req, points, verdict: Status::NotShown, mistakes: vec![], numbers: vec![], frames: vec![], regions: vec![], why: String::new() };
     if req == "E1" {
         g.verdict = Status::NotCheckable;
         g.why = "the mvp matrices computed once per monkey: the same pixels either way".into();
@@ -324,20 +363,26 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
         return g;
     }
     let mine: Vec<Held> = held.iter().filter(|h| Mutant::by_name(h.mistake).is_some_and(|m| of_it.contains(&m))).cloned().collect();
-    if !mine.is_empty() {
+    let off: Vec<BuildNumber> = numbers.iter().filter(|n| n.requirements.contains(&req)).cloned().collect();
+    if !mine.is_empty() || !off.is_empty() {
         g.verdict = Status::NotMetNamed;
-        g.frames = mine.iter().flat_map(|h| h.frames.clone()).collect();
-        g.frames.dedup();
-        g.why = mine
+        g.frames = mine.iter().flat_map(|h| h.frames.clone()).chain(off.iter().flat_map(|n| n.frames.clone())).collect();
+        let mut seen = vec![];
+        g.frames.retain(|f| if seen.contains(f) { false } else { seen.push(f.clone()); true });
+        g.why = off
+            .iter()
+            .map(|n| format!("{}: {}, one value for the build, in {}", n.sentence(), n.what, n.frames.join(", ")))
+            .chain(mine
             .iter()
             .map(|h| {
                 let confined = if h.confined_to.is_empty() { String::new() } else { format!(" (in {} only)", h.confined_to.iter().map(|s| shading_name(*s)).collect::<Vec<_>>().join(" and ")) };
                 let alike = if h.alike.is_empty() { String::new() } else { format!(" (or {}, which these frames draw alike)", h.alike.join(", ")) };
                 format!("{}{confined}{alike}: {}, in {}", h.mistake, h.what, h.frames.join(", "))
-            })
+            }))
             .collect::<Vec<_>>()
             .join("; ");
         g.mistakes = mine;
+        g.numbers = off;
         return g;
     }
     let regions_of_it: Vec<&str> = of_it.iter().map(|m| m.effect().region()).collect();
@@ -420,6 +465,9 @@ impl GradeReport {
         for q in &self.grade.requirements {
             t += &format!("{:<6} {:>6}  {:<26} {}\n", q.requirement, q.points.map_or("—".into(), |p| p.to_string()), q.verdict.words(), q.why);
         }
+        for n in self.grade.numbers.iter().filter(|n| n.requirements.is_empty()) {
+            t += &format!("also: {}, one value for the build in {} — a number of the scene or of the capture, no requirement of the grid\n", n.sentence(), n.frames.join(", "));
+        }
         t
     }
 }
@@ -440,7 +488,7 @@ mod tests {
         let mut blinn = frame("phong-blinn-off", Some(Shading::Phong), Verdict::Explained, &[ONegated], &[ONegated, BlinnHalfLMinusO], &["lit"]);
         blinn.alternatives.push(vec![BlinnHalfLMinusO]);
         let frames = [blinn, frame("phong-phong-off", Some(Shading::Phong), Verdict::Conforms, &[], &[ONegated], &[])];
-        let g = grade(&frames, NOWHERE);
+        let g = grade(&frames, &[], NOWHERE);
         assert_eq!(g.held.iter().map(|h| h.mistake).collect::<Vec<_>>(), ["blinn-half-l-minus-o"]);
         assert!(g.rejected.is_empty(), "{:?}", g.rejected);
         assert_eq!(by(&g, "E16").verdict, Status::NotMetNamed);
@@ -455,11 +503,30 @@ mod tests {
         a.alternatives.push(vec![DiffuseMapOnAllTerms]);
         let mut b = frame("flat-phong-off", Some(Shading::Flat), Verdict::Explained, &[DiffuseMapOnAllTerms], &[DiffuseMapOnSpecular, DiffuseMapOnAllTerms], &["lit"]);
         b.alternatives = vec![vec![DiffuseMapOnAllTerms], vec![DiffuseMapOnSpecular]];
-        let g = grade(&[a, b], NOWHERE);
+        let g = grade(&[a, b], &[], NOWHERE);
         assert_eq!(g.held.len(), 1, "{:?}", g.held);
         assert_eq!(g.held[0].mistake, "diffuse-map-on-specular");
         assert_eq!(g.held[0].alike, ["diffuse-map-on-all-terms"]);
         assert!(by(&g, "E21").why.contains("or diffuse-map-on-all-terms, which these frames draw alike"), "{}", by(&g, "E21").why);
+    }
+
+    fn number(parameter: &str, requirements: Vec<&'static str>) -> BuildNumber {
+        BuildNumber { parameter: parameter.into(), what: "", unit: "", scene_value: 100.0, value: 80.0, interval: [78.0, 82.0], digits: 0, fitted_on: "phong-phong-off".into(), frames: vec!["phong-phong-off".into()], requirements }
+    }
+
+    #[test]
+    fn a_number_of_the_build_breaks_its_requirement_and_a_number_of_the_capture_none() {
+        let f = frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[], &[Shininess90pct, SpecularTwice], &["highlights"]);
+        let g = grade(&[f.clone()], &[number("material.shininess", vec!["E20"])], NOWHERE);
+        let e20 = by(&g, "E20");
+        assert_eq!(e20.verdict, Status::NotMetNamed);
+        assert!(e20.why.starts_with("material.shininess = 80 (78–82; the scene says 100)"), "{}", e20.why);
+        assert_eq!(e20.frames, ["phong-phong-off"]);
+        assert!(e20.mistakes.is_empty() && e20.numbers.len() == 1);
+        // A camera off breaks nothing: the frame, explained by it, meets what it shows.
+        let g = grade(&[f], &[number("camera.yaw", vec![])], NOWHERE);
+        assert_eq!(by(&g, "E20").verdict, Status::Met, "{}", by(&g, "E20").why);
+        assert!(g.passes());
     }
 
     fn by(g: &Grade, req: &str) -> RequirementGrade {
@@ -474,7 +541,7 @@ mod tests {
             frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice, NoDiffuse], &["lit"]),
             frame("gouraud-phong-off", Some(Shading::Gouraud), Verdict::Explained, &[SpecularTwice], &[SpecularTwice, NoDiffuse], &["lit"]),
         ];
-        let g = grade(&frames, NOWHERE);
+        let g = grade(&frames, &[], NOWHERE);
         assert_eq!(g.held.len(), 1);
         assert!(g.held[0].confined_to.is_empty());
         let e20 = by(&g, "E20");
@@ -492,7 +559,7 @@ mod tests {
             frame("phong-blinn-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice], &["lit"]),
             frame("gouraud-phong-off", Some(Shading::Gouraud), Verdict::Conforms, &[], &[SpecularTwice], &[]),
         ];
-        let g = grade(&frames, NOWHERE);
+        let g = grade(&frames, &[], NOWHERE);
         assert_eq!(g.held.len(), 1);
         assert_eq!(g.held[0].confined_to, [Shading::Phong]);
         assert!(by(&g, "E20").why.contains("in Phong only"), "{}", by(&g, "E20").why);
@@ -501,7 +568,7 @@ mod tests {
             frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice], &["lit"]),
             frame("phong-blinn-off", Some(Shading::Phong), Verdict::Conforms, &[], &[SpecularTwice], &[]),
         ];
-        let g = grade(&frames, NOWHERE);
+        let g = grade(&frames, &[], NOWHERE);
         assert!(g.held.is_empty());
         assert_eq!(g.rejected.len(), 1);
         assert_eq!(g.rejected[0].contradicted_by, ["phong-blinn-off"]);
@@ -513,7 +580,7 @@ mod tests {
             frame("stencil", None, Verdict::Explained, &[GlassBlendAdditive], &[GlassBlendAdditive], &["glass"]),
             frame("stencil-2", None, Verdict::Conforms, &[], &[GlassBlendAdditive], &[]),
         ];
-        assert_eq!(grade(&frames, NOWHERE).rejected.len(), 1);
+        assert_eq!(grade(&frames, &[], NOWHERE).rejected.len(), 1);
     }
 
     #[test]
@@ -521,7 +588,7 @@ mod tests {
         // One Phong frame, not explained, failing in the lit region.
         let frames = [frame("phong-phong-off", Some(Shading::Phong), Verdict::NotExplained, &[], &[NoDiffuse, NormalizeBeforeRaster], &["lit", "interior"])];
         let hint = |m: Mutant| if m.stage() == Stage::Flat { vec!["flat-phong-off.png".to_owned()] } else { vec![] };
-        let g = grade(&frames, &hint);
+        let g = grade(&frames, &[], &hint);
         let e13 = by(&g, "E13");
         assert_eq!(e13.verdict, Status::NotMetUnnamed);
         assert_eq!(e13.regions, ["lit"]);
@@ -544,14 +611,14 @@ mod tests {
             frame("phong-phong-direct3d", Some(Shading::Phong), Verdict::Conforms, &[], &[D3dGated, NoDiffuse], &[]),
             frame("stencil", None, Verdict::Conforms, &[], &[AllyDepthLess], &[]),
         ];
-        let g = grade(&frames, NOWHERE);
+        let g = grade(&frames, &[], NOWHERE);
         assert!(g.passes() && g.held.is_empty());
         for (req, want) in [("E17", Status::Met), ("B.2", Status::Met), ("E13", Status::Met), ("E7", Status::Met), ("E15", Status::NotShown), ("E12", Status::NotShown)] {
             assert_eq!(by(&g, req).verdict, want, "{req}");
         }
         // Met as far as the frames show it: the spot's other mistakes are said to need other frames.
         let hint = |m: Mutant| if m == OpenglNoExponent { vec!["phong-phong-opengl.png".to_owned()] } else { vec![] };
-        let e17 = by(&grade(&frames, &hint), "E17");
+        let e17 = by(&grade(&frames, &[], &hint), "E17");
         assert!(e17.why.starts_with("phong-phong-direct3d could show 1 of its") && e17.why.contains("would need phong-phong-opengl.png"), "{}", e17.why);
         assert_eq!(g.requirements.len(), REQUIREMENTS.len() + 1);
     }

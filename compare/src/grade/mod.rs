@@ -12,10 +12,11 @@
 //!
 //! Several builds, a shard of them, the shards merged: [`class`]. Which frames to capture: [`plan`].
 //!
-//! The modules, lowest first: [`build`], [`evidence`], [`page`], [`run`](mod@run), [`class`], [`plan`].
+//! The modules, lowest first: [`build`], [`evidence`], [`numbers`], [`page`], [`run`](mod@run), [`class`], [`plan`].
 
 pub mod build;
 pub mod evidence;
+pub mod numbers;
 pub mod page;
 pub mod run;
 pub mod class;

@@ -49,8 +49,19 @@ pub fn html(r: &GradeReport, with_frames: bool) -> String {
         let link = if with_frames { format!("<a href='frames/{0}/index.html'>{0}</a>", esc(&f.mode)) } else { esc(&f.mode) };
         frames += &format!("<tr><td>{link}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1} s</td></tr>", esc(&f.verdict), esc(&f.named.join(", ")), esc(&f.closest), f.seconds);
     }
-    let held = if r.grade.held.is_empty() {
+    let numbers: String = r
+        .grade
+        .numbers
+        .iter()
+        .map(|n| {
+            let reqs = if n.requirements.is_empty() { "no requirement of the grid: a number of the scene or of the capture".to_owned() } else { n.requirements.join(", ") };
+            format!("<li><b>{}</b>: {}, one value for the build — fitted on {}, explains {} ({})</li>", esc(&n.sentence()), esc(n.what), esc(&n.fitted_on), esc(&n.frames.join(", ")), esc(&reqs))
+        })
+        .collect();
+    let held = if r.grade.held.is_empty() && numbers.is_empty() {
         "<p>No mistake of the catalogue is held by every frame that shows it.</p>".to_owned()
+    } else if r.grade.held.is_empty() {
+        format!("<ul>{numbers}</ul>")
     } else {
         let items: String = r
             .grade
@@ -61,7 +72,7 @@ pub fn html(r: &GradeReport, with_frames: bool) -> String {
                 format!("<li><b>{}</b>{confined}: {} ({})</li>", esc(h.mistake), esc(h.what), esc(&h.frames.join(", ")))
             })
             .collect();
-        format!("<ul>{items}</ul>")
+        format!("<ul>{items}{numbers}</ul>")
     };
     let rejected: String = r
         .grade

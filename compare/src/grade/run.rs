@@ -9,9 +9,10 @@ use std::time::Instant;
 use scene::mutants::Mutant;
 use scene::Scene;
 
-use crate::explain::{check_frame_file, explain_frame, ExplainError, ExplainOptions, Rect, Verdict};
+use crate::explain::{check_frame, explain_frame, ExplainError, ExplainOptions, Rect, Verdict};
 use crate::grade::build::{read_build, BuildError, FrameFile, Mode};
 use crate::grade::evidence::{grade as add_up, FrameEvidence, FrameGrade, GradeReport};
+use crate::grade::numbers::{fit_build, Judged};
 use crate::measure::frame::Frame;
 use crate::report::gate::Thresholds;
 
@@ -78,9 +79,11 @@ pub fn grade(opts: &mut GradeOptions) -> Result<GradeReport, GradeError> {
     let files = read_build(opts.dir)?;
     // Every frame read and checked before anything is rendered.
     let mut frames: Vec<(FrameFile, Scene, Frame)> = vec![];
+    let mut ignored: Vec<Vec<bool>> = vec![];
     for f in files {
         let scene = scene_of(if f.mode == Mode::Stencil { opts.stencil } else { opts.lighting }, f.mode)?;
-        let frame = check_frame_file(&f.path, &scene, opts.ignore)?;
+        let frame = Frame::load(&f.path).map_err(ExplainError::from)?;
+        ignored.push(check_frame(&frame, &f.path, &scene, opts.ignore)?);
         frames.push((f, scene, frame));
     }
     let staging = opts.out.map(|out| {
@@ -94,6 +97,7 @@ pub fn grade(opts: &mut GradeOptions) -> Result<GradeReport, GradeError> {
     let total = frames.len();
     let mut evidence = vec![];
     let mut lines = vec![];
+    let mut entries: Vec<Vec<Mutant>> = vec![];
     // The mistakes and variants earlier frames named: what the next frame is screened against.
     let mut named: Vec<Mutant> = vec![];
     for (k, (f, scene, frame)) in frames.iter().enumerate() {
@@ -113,6 +117,7 @@ pub fn grade(opts: &mut GradeOptions) -> Result<GradeReport, GradeError> {
             }
         }
         evidence.push(ev);
+        entries.push(if e.verdict == Verdict::NotExplained { vec![] } else { e.entries.iter().filter_map(|x| Mutant::by_name(x.name)).collect() });
         lines.push(FrameGrade {
             file: f.path.clone(),
             mode: stem,
@@ -126,12 +131,25 @@ pub fn grade(opts: &mut GradeOptions) -> Result<GradeReport, GradeError> {
             seconds: e.seconds,
         });
     }
+    // The numbers a frame nothing explains is drawn with, one value for the whole build.
+    let judged: Vec<Judged> = frames.iter().zip(&ignored).zip(&entries).map(|(((f, scene, frame), ig), en)| Judged { name: f.mode.stem(), scene, frame, ignored: ig, entries: en.clone() }).collect();
+    let thresholds = opts.thresholds.cloned().unwrap_or_else(crate::explain::bundled_thresholds);
+    let numbers = fit_build(&judged, &mut evidence, &thresholds, opts.msaa, &mut |what| (opts.progress)(total, total, what))?;
+    for n in &numbers {
+        for (line, ev) in lines.iter_mut().zip(&evidence) {
+            if n.frames.contains(&line.mode) {
+                line.verdict = "explained".into();
+                line.named = ev.named.iter().map(|m| m.name().to_owned()).chain([format!("{}={:.d$}", n.parameter, n.value, d = n.digits)]).collect();
+                line.closest = line.named.join("+");
+            }
+        }
+    }
     (opts.progress)(total, total, "adding up");
     // The frames not given in which each mistake applies: what a frame not given would show.
     let given: Vec<Mode> = frames.iter().map(|(f, _, _)| f.mode).collect();
     let scenes: Vec<(Mode, Scene)> = Mode::all().into_iter().filter(|m| !given.contains(m)).filter_map(|m| Some((m, scene_of(if m == Mode::Stencil { opts.stencil } else { opts.lighting }, m).ok()?))).collect();
     let would_show = |m: Mutant| -> Vec<String> { scenes.iter().filter(|(_, s)| m.applies_to(s)).map(|(mode, _)| format!("{}.png", mode.stem())).collect() };
-    let grade = add_up(&evidence, &would_show);
+    let grade = add_up(&evidence, &numbers, &would_show);
     let report = GradeReport { build: opts.dir.to_path_buf(), frames: lines, grade, seconds: start.elapsed().as_secs_f64() };
     if let (Some(out), Some(s)) = (opts.out, &staging) {
         let io = |path: &Path| {
