@@ -656,7 +656,11 @@ fn grade(dirs: &[PathBuf], lighting: Option<PathBuf>, stencil: Option<PathBuf>, 
 
 fn grade_plan(lighting: Option<PathBuf>, stencil: Option<PathBuf>, layouts: Vec<PathBuf>, json: bool) -> Result<ExitCode> {
     let scenes = scene::assets_dir().join("scenes");
-    let lighting = lighting.unwrap_or_else(|| scenes.join("lighting.toml"));
+    // The bundled lighting scene and its copies with the other models, or the one given.
+    let lightings = match lighting {
+        Some(l) => vec![l],
+        None => std::iter::once(scenes.join("lighting.toml")).chain(compare::grade::plan::model_layouts()).collect(),
+    };
     let stencil = stencil.unwrap_or_else(|| scenes.join("stencil.toml"));
     let layouts = if layouts.is_empty() {
         // The hard cases with halos or glass: stencil layouts the bundled one is not.
@@ -671,7 +675,7 @@ fn grade_plan(lighting: Option<PathBuf>, stencil: Option<PathBuf>, layouts: Vec<
         layouts
     };
     let mut progress = |done: usize, total: usize, what: &str| eprintln!("grade --plan: {}/{total} {what}", done + 1);
-    let p = compare::grade::plan::plan(&lighting, &stencil, &layouts, &mut progress)?;
+    let p = compare::grade::plan::plan(&lightings, &stencil, &layouts, &mut progress)?;
     if json {
         println!("{}", serde_json::to_string_pretty(&p)?);
     } else {

@@ -229,6 +229,19 @@ fn the_capture_plan_covers_what_its_candidates_show_most_telling_first() {
     all.dedup();
     assert_eq!(all.len(), n);
     assert_eq!(n + p["unseen"].as_array().unwrap().len(), p["mistakes"].as_u64().unwrap() as usize);
+    // A mistake is separated once (told from the contract and every other entry), and only
+    // once shown.
+    let mut sep: Vec<&str> = steps.iter().flat_map(|s| s["separates"].as_array().unwrap().iter().map(|v| v.as_str().unwrap())).collect();
+    let m = sep.len();
+    sep.sort();
+    sep.dedup();
+    assert_eq!(sep.len(), m);
+    assert!(sep.iter().all(|x| all.contains(x)), "separated, so shown");
+    assert!(m > 0 && m + p["unseparated"].as_array().unwrap().len() == n, "every mistake shown is separated or said not to be");
+    // The bundled capture layouts with the other models load.
+    for l in compare::grade::plan::model_layouts() {
+        assert!(scene::load(&l).is_ok_and(|s| s.lighting.is_some()), "{}", l.display());
+    }
     // A Direct3D frame is planned (its mistakes show in no other mode), and a stencil layout.
     assert!(steps.iter().any(|s| s["frame"].as_str().unwrap().contains("direct3d")), "{stdout}");
     assert!(steps.iter().any(|s| s["frame"].as_str().unwrap().starts_with("stencil") || s["frame"].as_str().unwrap().contains("halos-8")), "{stdout}");

@@ -19,7 +19,7 @@ use crate::report::gate::{Bounds, Thresholds};
 use crate::explain::page::write_page;
 use crate::explain::render::{contract_envelope, render_all, render_contract, render_hypothesis, render_with, score_all};
 use crate::explain::search::{complete, grow, reach_of};
-use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, Shown, TIE, Verdict};
+use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, Shown, Verdict, SHOWS, TIE};
 
 /// The gate's thresholds as bundled (the default bounds).
 const THRESHOLDS: &str = include_str!("../../thresholds.toml");
@@ -340,12 +340,24 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
         let (scores, failures, _) = judge.score(&f.color.rgba);
         hypotheses.push(hypothesis(set, scores, failures, t.elapsed().as_secs_f64()));
     }
-    let reach: Vec<(Mutant, Vec<&'static str>)> = apply.iter().map(|&m| (m, vec![])).collect();
+    let mut reach: Vec<(Mutant, Vec<&'static str>)> = apply.iter().map(|&m| (m, vec![])).collect();
     complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
     if !hypotheses[0].passes {
         return Ok(Err(kept_envelope));
     }
-    let shows = shown_small(scene, ignored)?;
+    // A frame the gate passes may still show a mistake its bounds let through: the entries
+    // whose reduced frames come clearly closer to it than the contract's are checked at full
+    // size, as the whole search's completeness check checks every entry.
+    // Only where the contract is the answer: a frame with mistakes named differs from the
+    // contract where they change it, and its search's completeness check compares sets.
+    let small = render_small(scene, ignored)?;
+    let conforms = hypotheses[0].members().is_empty();
+    let closer: Vec<Mutant> = if conforms { closer_small(frame, &small).into_iter().filter(|m| !apply.contains(m)).collect() } else { vec![] };
+    if !closer.is_empty() {
+        reach.extend(closer.iter().map(|&m| (m, vec![])));
+        complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
+    }
+    let shows = shown(&small.singles, &small.contract, &small.ignored);
     let e = answer(opts, bounds.clone(), hypotheses, Tried { pairs_tried: false, fits: vec![], fits_searched: vec![] }, shows, judge.has_envelope(), start);
     if let Some(out) = opts.out {
         let closest = render_hypothesis(kept, scene, &e.hypotheses[0], msaa)?;
@@ -355,22 +367,90 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
     Ok(Ok(e))
 }
 
-/// [`Explanation::shows`] measured at a quarter of the scene's size (each side), one sample per
-/// pixel: the contract and every entry that applies, `ignored` sampled at every fourth pixel.
-pub fn shown_small(scene: &Scene, ignored: &[bool]) -> Result<Vec<Shown>, ExplainError> {
+/// The contract and every entry that applies rendered at a quarter of the scene's size (each
+/// side), one sample per pixel, with `ignored` sampled at every fourth pixel.
+struct Small {
+    size: [u32; 2],
+    contract: Vec<u8>,
+    singles: Vec<(Vec<Mutant>, Vec<u8>, f64)>,
+    ignored: Vec<bool>,
+}
+
+fn render_small(scene: &Scene, ignored: &[bool]) -> Result<Small, ExplainError> {
     let [w, h] = scene.size;
     let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
     let mut small = scene.clone();
     small.size = [sw, sh];
     let (c, kept) = render_contract(&small, 1)?;
     let singles = candidates(&small);
-    let rendered = render_all(&small, &kept, singles.iter().map(|&m| vec![m]).collect(), &mut |_, _, _| {}, 0, 0)?;
+    let singles = render_all(&small, &kept, singles.iter().map(|&m| vec![m]).collect(), &mut |_, _, _| {}, 0, 0)?;
     let ig: Vec<bool> = if ignored.is_empty() {
         vec![]
     } else {
         (0..sh).flat_map(|y| (0..sw).map(move |x| (x, y))).map(|(x, y)| ignored[((4 * y).min(h - 1) * w + (4 * x).min(w - 1)) as usize]).collect()
     };
-    Ok(shown(&rendered, &c.color.rgba, &ig))
+    Ok(Small { size: [sw, sh], contract: c.color.rgba, singles, ignored: ig })
+}
+
+/// The contract's frame of `scene` and each entry's that applies, at a quarter of the scene's
+/// size (each side), one sample per pixel, as 8-bit RGBA (what [`shown_small`] measures).
+pub fn frames_small(scene: &Scene) -> Result<(Vec<u8>, Vec<(Mutant, Vec<u8>)>), ExplainError> {
+    let s = render_small(scene, &[])?;
+    Ok((s.contract, s.singles.into_iter().map(|(set, rgba, _)| (set[0], rgba)).collect()))
+}
+
+/// [`Explanation::shows`] measured at a quarter of the scene's size (each side), one sample per
+/// pixel: the contract and every entry that applies, `ignored` sampled at every fourth pixel.
+pub fn shown_small(scene: &Scene, ignored: &[bool]) -> Result<Vec<Shown>, ExplainError> {
+    let s = render_small(scene, ignored)?;
+    Ok(shown(&s.singles, &s.contract, &s.ignored))
+}
+
+/// How much closer an entry's reduced frame must come to the reduced frame than the
+/// contract's, over the pixels it moves (its squared error there at most this share of the
+/// contract's), for [`closer_small`] to name it.
+pub const CLOSER_SHARE: f64 = 0.5;
+
+/// The entries of `small` whose reduced frame comes clearly closer to `frame` (box-filtered to
+/// the reduced size, 8-bit) than the contract's, over the pixels each moves (at least [`SHOWS`]
+/// of them): the mistakes a frame the gate's bounds pass may still show, to be checked at full
+/// size. Where a frame's size is no multiple of 4, the blocks at its far edges are cut short.
+fn closer_small(frame: &Frame, small: &Small) -> Vec<Mutant> {
+    let [sw, sh] = small.size;
+    let w = frame.width as usize;
+    let h = frame.height as usize;
+    let reduced: Vec<[f64; 3]> = (0..sh as usize)
+        .flat_map(|y| (0..sw as usize).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let mut sum = [0.0; 3];
+            let mut n = 0.0f64;
+            for yy in (4 * y)..(4 * y + 4).min(h) {
+                for xx in (4 * x)..(4 * x + 4).min(w) {
+                    let p = crate::measure::frame::rgb8(frame.rgb[yy * w + xx]);
+                    for c in 0..3 {
+                        sum[c] += p[c] as f64;
+                    }
+                    n += 1.0;
+                }
+            }
+            sum.map(|v| v / n.max(1.0))
+        })
+        .collect();
+    let kept = |i: usize| !small.ignored.get(i).copied().unwrap_or(false);
+    let err = |rgba: &[u8], i: usize| (0..3).map(|c| (rgba[4 * i + c] as f64 - reduced[i][c]).powi(2)).sum::<f64>();
+    let n = (0..reduced.len()).filter(|&i| kept(i)).count().max(1);
+    small
+        .singles
+        .iter()
+        .filter_map(|(set, rgba, _)| {
+            let moved: Vec<usize> = (0..reduced.len()).filter(|&i| kept(i) && (0..3).any(|c| rgba[4 * i + c].abs_diff(small.contract[4 * i + c]) > 1)).collect();
+            if (moved.len() as f64) < SHOWS * n as f64 || moved.is_empty() {
+                return None;
+            }
+            let (by_entry, by_contract): (f64, f64) = moved.iter().fold((0.0, 0.0), |(a, b), &i| (a + err(rgba, i), b + err(&small.contract, i)));
+            (by_entry <= CLOSER_SHARE * by_contract).then_some(set[0])
+        })
+        .collect()
 }
 
 /// Fits the scene's numbers ([`crate::explain::fit`]) on the contract and on the closest hypothesis of
