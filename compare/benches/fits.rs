@@ -105,7 +105,7 @@ fn main() {
     let explain = |frame: &Frame, s: &scene::Scene, label: &str| {
         let label = PathBuf::from(label);
         let t = Instant::now();
-        let e = explain_frame(frame, &mut ExplainOptions { frame: &label, scene: s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true, screen: None }).expect("explain");
+        let e = explain_frame(frame, &mut ExplainOptions { frame: &label, scene: s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true, screen: None, leave_out: &[] }).expect("explain");
         (e, t.elapsed().as_secs_f64())
     };
 

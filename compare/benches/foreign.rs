@@ -116,7 +116,7 @@ fn main() {
             let expected = Mutants::of(&visible);
             let f = Frame::from_image(&frame);
             let t = Instant::now();
-            let e = explain_frame(&f, &mut ExplainOptions { frame: Path::new("foreign.png"), scene: s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None })
+            let e = explain_frame(&f, &mut ExplainOptions { frame: Path::new("foreign.png"), scene: s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None, leave_out: &[] })
                 .unwrap_or_else(|err| panic!("{case}: explain: {err}"));
             let seconds = t.elapsed().as_secs_f64();
             let best = &e.hypotheses[0];

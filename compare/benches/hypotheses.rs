@@ -137,7 +137,7 @@ fn main() {
             let image = render(s, &Settings { mistakes: Mutants::of(&drawn), ..settings.clone() }).expect("frame").color;
             let frame = Frame::from_image(&image);
             let label = Path::new("drawn");
-            let (t, e) = time(runs, || explain_frame(&frame, &mut ExplainOptions { frame: label, scene: s, thresholds: Some(&thresholds), msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None }).expect("explain"));
+            let (t, e) = time(runs, || explain_frame(&frame, &mut ExplainOptions { frame: label, scene: s, thresholds: Some(&thresholds), msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None, leave_out: &[] }).expect("explain"));
             let names: Vec<&str> = drawn.iter().map(|m| m.name()).collect();
             println!("{name:<10} drawn {:<48} {:>5.2} s  {} hypotheses, pairs {}, {:?}: {}", names.join(" + "), t, e.hypotheses.len(), e.pairs_tried, e.verdict, e.closest);
         }

@@ -192,12 +192,13 @@ enum Command {
         #[arg(required_unless_present = "plan")]
         dirs: Vec<PathBuf>,
         /// Print a capture plan instead: the frames that together show every mistake the
-        /// catalogue can show in these scenes, the most telling first, and how many mistakes
-        /// each newly shows (the 18 lighting modes, the stencil scene, and the layouts).
+        /// catalogue can show in these scenes and tell each from the others, the most telling
+        /// first, and how many mistakes each newly shows and newly separates (the 18 lighting
+        /// modes with the sphere, the cube and the monkey, the stencil scene, and the layouts).
         #[arg(long)]
         plan: bool,
         /// With --plan: another layout to consider (a scene file, drawn in its own mode;
-        /// repeatable). Default: the hard cases with halos or glass.
+        /// repeatable). Default: the stencil capture layouts (assets/scenes/capture/) and the hard cases with halos or glass.
         #[arg(long, value_name = "SCENE.toml")]
         layout: Vec<PathBuf>,
         /// The lighting scene its lighting frames show (default: the bundled one).
@@ -590,7 +591,7 @@ fn explain(frame: &std::path::Path, scene_path: &std::path::Path, overrides: sce
             eprint!("\rexplain: {done}/{total} {what:<56}");
         }
     };
-    let e = compare::explain::run::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress, fits, screen: None })?;
+    let e = compare::explain::run::explain(&mut compare::explain::ExplainOptions { frame, scene: &scene, thresholds: thresholds.as_ref(), msaa, ignore, out, progress: &mut progress, fits, screen: None, leave_out: &[] })?;
     if tty {
         eprint!("\r{:<76}\r", "");
     }
@@ -663,14 +664,15 @@ fn grade_plan(lighting: Option<PathBuf>, stencil: Option<PathBuf>, layouts: Vec<
     };
     let stencil = stencil.unwrap_or_else(|| scenes.join("stencil.toml"));
     let layouts = if layouts.is_empty() {
-        // The hard cases with halos or glass: stencil layouts the bundled one is not.
+        // The capture layouts of the stencil scene and the hard cases with halos or glass:
+        // stencil layouts the bundled one is not.
         let mut hard: Vec<PathBuf> = std::fs::read_dir(scenes.join("hard"))?.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect();
         hard.sort();
         hard.retain(|p| scene::load(p).is_ok_and(|s| {
             let e = scene::Effects::of(&s);
             !e.halos.is_empty() || !e.glass.is_empty()
         }));
-        hard
+        compare::grade::plan::stencil_layouts().into_iter().chain(hard).collect()
     } else {
         layouts
     };

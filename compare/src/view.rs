@@ -259,7 +259,7 @@ impl ReferencePanel {
             std::thread::spawn(move || {
                 let frame = crate::measure::frame::Frame::from_image(&d.realtime);
                 let label = PathBuf::from("the realtime frame");
-                crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true, screen: None })
+                crate::explain::explain_frame(&frame, &mut crate::explain::ExplainOptions { frame: &label, scene: &scene, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true, screen: None, leave_out: &[] })
             }),
         ));
     }

@@ -43,7 +43,7 @@ fn draw(scene: &scene::Scene, inject: Option<Mutant>, msaa: u32) -> Frame {
 
 fn explain_drawn(scene: &scene::Scene, frame: &Frame, msaa: u32) -> Explanation {
     let label = PathBuf::from("frame.png");
-    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None }).unwrap()
+    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None, leave_out: &[] }).unwrap()
 }
 
 fn explain(scene: &scene::Scene, inject: Option<Mutant>) -> Explanation {
@@ -267,7 +267,7 @@ fn two_mistakes_are_found_as_a_pair() {
     let settings = reference::Settings { outputs: reference::Outputs::COLOR, mistakes: both, ..Default::default() };
     let frame = Frame::from_image(&reference::render(&s, &settings).unwrap().color);
     let label = PathBuf::from("two.png");
-    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None }).unwrap();
+    let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &s, thresholds: None, msaa: 1, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None, leave_out: &[] }).unwrap();
     assert!(e.pairs_tried, "no single mistake explains it");
     assert_eq!(e.closest, both.to_string());
     assert_eq!(e.verdict, Verdict::Explained);
@@ -389,7 +389,7 @@ fn with(scene: &scene::Scene, set: &[(scene::Param, f64)]) -> scene::Scene {
 
 fn explain_fitted(scene: &scene::Scene, frame: &Frame) -> Explanation {
     let label = PathBuf::from("frame.png");
-    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true, screen: None }).unwrap()
+    explain_frame(frame, &mut ExplainOptions { frame: &label, scene, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: true, screen: None, leave_out: &[] }).unwrap()
 }
 
 #[test]
@@ -483,4 +483,28 @@ fn end_to_end_a_fit_in_the_json_the_table_and_the_page() {
     let (code, _, stderr) = run(Command::new(realtime_bin()).arg("render").arg(&scene).args(["--set", "halo.thickness=0.2", "--out"]).arg(d.join("x.png")));
     assert_ne!(code, 0);
     assert!(stderr.contains("halo.thickness does not apply"), "{stderr}");
+}
+
+#[test]
+fn a_frame_no_entry_explains_is_located_in_the_part_of_the_equation_that_differs() {
+    // The specular term at half its colour (`material.specular` = 0.5, no entry of the
+    // catalogue) under Phong shading and Phong's highlights, spots off: nothing passes, and the
+    // difference is the specular term at about half — the material's property, E20. The same
+    // frame with the specular family left out and no number off: the contract's frame conforms
+    // and locates nothing.
+    let mut s = scene("lighting.toml", Some(Shading::Phong));
+    Overrides { blinn: Some(false), spot: Some(SpotModel::Off), set: vec![(scene::params::Param::Material(scene::params::Term::Specular), 0.5)], ..Default::default() }.apply(&mut s).unwrap();
+    let frame = draw(&s, None, 1);
+    let mut contract_scene = s.clone();
+    scene::params::apply(&[(scene::params::Param::Material(scene::params::Term::Specular), 1.0)], &mut contract_scene).unwrap();
+    let e = explain_drawn(&contract_scene, &frame, 1);
+    assert_eq!(e.verdict, Verdict::NotExplained, "{}", e.table());
+    let first = e.located.first().unwrap_or_else(|| panic!("located: {}", e.table()));
+    assert_eq!((first.component.as_str(), first.requirement, first.channel), ("specular", "E20", "rgb"), "{}", e.table());
+    assert!((0.35..0.65).contains(&first.factor), "about half: {}", first.factor);
+    assert!(first.share > 0.5 && first.words.contains("specular term"), "{first:?}");
+    assert!(e.sentence().starts_with("not named — located: the specular term"), "{}", e.sentence());
+    // The contract's frame: nothing to locate.
+    let clean = explain_drawn(&contract_scene, &draw(&contract_scene, None, 1), 1);
+    assert!(clean.verdict == Verdict::Conforms && clean.located.is_empty());
 }

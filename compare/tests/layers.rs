@@ -28,7 +28,7 @@ const LAYERS: Layers = Layers {
         &["explain::score", "explain::minimize", "explain::predict"],
         &["explain::fit"],
         &["explain::verdict"],
-        &["explain::render"],
+        &["explain::render", "explain::locate"],
         &["explain::search", "explain::page"],
         &["explain::run"],
         &["explain::bench"],

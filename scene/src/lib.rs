@@ -23,6 +23,7 @@
 
 pub mod camera;
 pub mod cli;
+pub mod derivation;
 pub mod effects;
 pub mod file;
 pub mod formula;

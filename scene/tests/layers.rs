@@ -21,7 +21,7 @@ const LAYERS: Layers = Layers {
         &["model"], // the scene holds its lighting block, meshes, textures and formula
         &["effects"],
         &["view", "mutants"],
-        &["params"],
+        &["params", "derivation"],
         &["overrides"],
         &["file::write"],
         &["file", "cli"],

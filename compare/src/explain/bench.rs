@@ -84,7 +84,7 @@ pub fn confusion(
             let shows = drawn.is_none() || changed >= SHOWS;
             let name = drawn.map_or_else(|| "contract".to_owned(), |m| m.name().to_owned());
             let label = PathBuf::from(format!("{case} with {name}"));
-            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, thresholds: Some(&thresholds), msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None })?;
+            let e = explain_frame(&frame, &mut ExplainOptions { frame: &label, scene: &scene, thresholds: Some(&thresholds), msaa, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None, leave_out: &[] })?;
             let rank = e.hypotheses.iter().position(|h| h.name == name).map_or(usize::MAX, |i| i + 1);
             let row = ConfusionRow {
                 case: case.clone(),

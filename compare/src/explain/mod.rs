@@ -36,7 +36,8 @@
 
 //!
 //! The modules, lowest first: [`score`] (the judge), [`fit`] and [`minimize`] (numbers fitted),
-//! [`predict`] (pairs predicted), [`verdict`] (the answer and its types), [`search`] (the beam
+//! [`predict`] (pairs predicted), [`verdict`] (the answer and its types), [`locate`] (where an
+//! unexplained frame differs), [`search`] (the beam
 //! search), [`page`] (the page), [`run`] (the run), [`bench`](mod@bench) (what the benches share).
 
 pub mod score;
@@ -45,6 +46,7 @@ pub mod fit;
 pub mod predict;
 pub mod verdict;
 pub mod render;
+pub mod locate;
 pub mod search;
 pub mod page;
 pub mod run;
@@ -53,4 +55,4 @@ pub mod bench;
 pub use self::fit::{Fit, FitValue, Searched};
 pub use self::run::{bundled_thresholds, check_frame, check_frame_file, explain, explain_frame, ExplainOptions, FrameJudge};
 pub use self::score::RegionScore;
-pub use self::verdict::{Entry, ExplainError, Explanation, Hypothesis, Rect, Row, Shown, Verdict, SHOWS, TABLE_ROWS, TIE};
+pub use self::verdict::{Entry, ExplainError, Explanation, Hypothesis, Located, Rect, Row, Shown, Verdict, NEAR, SHOWS, TABLE_ROWS, TIE};

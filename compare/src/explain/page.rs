@@ -119,9 +119,27 @@ pub(crate) fn write_page(out: &Path, e: &Explanation, frame: &Frame, contract: &
         Verdict::Conforms if closest.variants.is_empty() => "The gate passes the frame against the contract: it is correct.".to_owned(),
         Verdict::Conforms => "The gate passes the frame against the contract with these variants — choices the statement leaves open, which a correct build may make:".to_owned(),
         Verdict::Explained => "The gate fails the frame against the contract, and passes it against the contract with these changes:".to_owned(),
-        Verdict::NotExplained => format!("No hypothesis passes the gate (the contract fails: {}). The closest:", esc(&e.contract().failures.join("; "))),
+        Verdict::NotExplained => {
+            let located = if e.located.is_empty() {
+                "<p><b>Not located</b>: no part of the equation alone (each term, each light's terms) draws a clear share of the difference.</p>".to_owned()
+            } else {
+                let rows: String = e
+                    .located
+                    .iter()
+                    .map(|l| format!("<tr><td><b>{}</b></td><td>{}</td><td>{:.0} %</td><td>{}</td><td>{}</td><td>{}</td></tr>", esc(&l.component), esc(&l.words), 100.0 * l.share, esc(l.region), esc(l.channel), esc(l.requirement)))
+                    .collect();
+                format!("<h2>Not named — located</h2><p>No entry of the catalogue passes the frame. What differs, fitted on the terms of the equation the reference computes for this frame ({}):</p><table><tr><th>component</th><th>in words</th><th>of the difference</th><th>region</th><th>channel</th><th>requirement</th></tr>{rows}</table>", if e.located_from_closest { "from the closest hypothesis" } else if e.near { "from the contract" } else { "from the contract: no entry comes near" })
+            };
+            let closest = if e.near && (e.located.is_empty() || e.located_from_closest) {
+                "The closest:".to_owned()
+            } else if e.near {
+                format!("The nearest set of the catalogue, {}, does not pass and is no answer: the difference is located from the contract.", esc(&closest.name))
+            } else { format!("No entry of the catalogue comes near (the closest, {}, gains {:.0} % of the contract's FLIP), so none is offered as the cause.", esc(&closest.name), 100.0 * e.gain_share()) };
+            format!("No hypothesis passes the gate (the contract fails: {}).</p>{located}<p>{closest}", esc(&e.contract().failures.join("; ")))
+        }
     };
-    let tied = if e.tied.is_empty() { String::new() } else { format!("<p>The frame cannot tell this from: {}.</p>", esc(&e.tied.join(", "))) };
+    let no_answer = e.verdict == Verdict::NotExplained && e.entries.is_empty();
+    let tied = if e.tied.is_empty() || no_answer { String::new() } else { format!("<p>The frame cannot tell this from: {}.</p>", esc(&e.tied.join(", "))) };
     let ignored = if e.ignored.is_empty() {
         String::new()
     } else {

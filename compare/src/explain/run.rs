@@ -19,7 +19,7 @@ use crate::report::gate::{Bounds, Thresholds};
 use crate::explain::page::write_page;
 use crate::explain::render::{contract_envelope, render_all, render_contract, render_hypothesis, render_with, score_all};
 use crate::explain::search::{complete, grow, reach_of};
-use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, Shown, Verdict, SHOWS, TIE};
+use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, Shown, Verdict, NEAR, SHOWS, TIE};
 
 /// The gate's thresholds as bundled (the default bounds).
 const THRESHOLDS: &str = include_str!("../../thresholds.toml");
@@ -143,6 +143,9 @@ pub struct ExplainOptions<'a> {
     /// and the fits; what each entry would change ([`Explanation::shows`]) is then measured at a
     /// quarter of the size. `None`: the whole search.
     pub screen: Option<&'a [Mutant]>,
+    /// Entries of the catalogue left out of the search (empty: none): the leave-family-out
+    /// bench explains frames of a family's mistakes with the rest of the catalogue.
+    pub leave_out: &'a [Mutant],
 }
 /// Explains the frame in file `opts.frame`: every hypothesis, best first.
 pub fn explain(opts: &mut ExplainOptions) -> Result<Explanation, ExplainError> {
@@ -207,7 +210,7 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     };
     let bounds = bounds_of(scene, thresholds);
     let msaa = opts.msaa;
-    let singles = candidates(scene);
+    let singles: Vec<Mutant> = candidates(scene).into_iter().filter(|m| !opts.leave_out.contains(m)).collect();
     let total = 1 + singles.len();
     (opts.progress)(0, total, "contract");
 
@@ -259,7 +262,31 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     }
     complete(scene, &kept, &judge, &reach, &mut hypotheses, opts.progress, total)?;
     let (fits, fits_searched) = if opts.fits { fit_numbers(frame, &ignored, scene, msaa, &kept, &judge, &mut hypotheses, opts.progress, total)? } else { (vec![], vec![]) };
-    let e = answer(opts, bounds, hypotheses, Tried { pairs_tried, fits, fits_searched }, shows, judge.has_envelope(), start);
+    let mut e = answer(opts, bounds, hypotheses, Tried { pairs_tried, fits, fits_searched }, shows, judge.has_envelope(), start);
+    if e.verdict == Verdict::NotExplained {
+        // Nothing passes: where the difference lies, from the closest hypothesis where it comes
+        // near the frame, else from the contract.
+        let t = Instant::now();
+        e.near = e.gain_share() >= NEAR;
+        // From the contract, and from the closest hypothesis where it comes near: the location
+        // that explains more of its difference (a wrong closest set leaves a remainder that is
+        // no part of the equation).
+        if let Some((_, lit)) = regions.iter().find(|(n, _)| *n == "lit") {
+            let basis = crate::explain::locate::Basis::of(scene)?;
+            let from_contract = basis.locate(frame, &contract.color.rgba, lit);
+            let from_closest = if e.near { basis.locate(frame, &render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?.color.rgba, lit) } else { vec![] };
+            let total = |l: &[crate::explain::Located]| l.iter().map(|x| x.share).sum::<f64>();
+            e.located_from_closest = total(&from_closest) > total(&from_contract);
+            e.located = if e.located_from_closest { from_closest } else { from_contract };
+        }
+        if !e.near || (!e.located.is_empty() && !e.located_from_closest) {
+            // Its entries are no answer (they come nowhere near, or the difference is located
+            // from the contract): not listed as if they were the cause.
+            e.entries.clear();
+        }
+        e.locate_seconds = t.elapsed().as_secs_f64();
+        e.seconds = start.elapsed().as_secs_f64();
+    }
     if let Some(out) = opts.out {
         // The closest hypothesis rendered again (cheaper than keeping every frame).
         let closest = render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?;
@@ -310,6 +337,10 @@ fn answer(opts: &ExplainOptions, bounds: Bounds, mut hypotheses: Vec<Hypothesis>
         hypotheses,
         fits: searched.fits,
         fits_searched: searched.fits_searched,
+        located: vec![],
+        located_from_closest: false,
+        near: true,
+        locate_seconds: 0.0,
         seconds: start.elapsed().as_secs_f64(),
     }
 }

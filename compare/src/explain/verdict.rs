@@ -223,11 +223,57 @@ pub struct Explanation {
     /// Every number the fits searched (after the screening), with what the search found,
     /// those that reached the noise floor or not, the largest gain for its floor first.
     pub fits_searched: Vec<Searched>,
+    /// Where nothing explains the frame: the parts of the equation its difference from the
+    /// closest hypothesis (or the contract, where none comes near) lies in, the largest first
+    /// (empty: explained, or not located).
+    pub located: Vec<Located>,
+    /// Whether `located` is the difference from the closest hypothesis (else from the contract).
+    pub located_from_closest: bool,
+    /// Where nothing explains the frame: whether the closest hypothesis comes near it (gains at
+    /// least [`NEAR`] of the contract's FLIP mean); if not, no entry is offered as its cause.
+    pub near: bool,
+    /// Seconds locating took (0 where the frame is explained).
+    pub locate_seconds: f64,
     /// Seconds in all.
     pub seconds: f64,
 }
 
+/// One part of the equation that differs, where nothing of the catalogue explains a frame
+/// (`explain::locate`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Located {
+    /// The component (`specular`, `light 2 diffuse`).
+    pub component: String,
+    /// The share of the difference it explains (added to those before it).
+    pub share: f64,
+    /// The frame's term as a multiple of the base's: 1 + the fitted coefficient (0: missing,
+    /// 2: counted twice).
+    pub factor: f64,
+    /// The region fitted (`lit`).
+    pub region: &'static str,
+    /// The channels (`rgb`, or one of `r`, `g`, `b`).
+    pub channel: &'static str,
+    /// The requirement it governs.
+    pub requirement: &'static str,
+    /// In words.
+    pub words: String,
+}
+
+/// The share of the contract's FLIP mean a closest hypothesis must gain to be offered as near
+/// a frame nothing explains.
+pub const NEAR: f64 = 0.1;
+
 impl Explanation {
+    /// The closest hypothesis's gain as a share of the contract's FLIP mean.
+    pub fn gain_share(&self) -> f64 {
+        let c = self.contract().flip_mean;
+        if c > 0.0 {
+            (c - self.hypotheses[0].flip_mean) / c
+        } else {
+            0.0
+        }
+    }
+
     /// The contract's hypothesis.
     pub fn contract(&self) -> &Hypothesis {
         self.hypotheses.iter().find(|h| h.size() == 0).expect("the contract is always tried")
@@ -278,7 +324,19 @@ impl Explanation {
         match self.verdict {
             Verdict::Conforms => format!("conforms{with_variants}"),
             Verdict::Explained => format!("explained by {by}{with_variants}"),
-            Verdict::NotExplained => format!("not explained: no hypothesis passes the gate; closest {}", best.name),
+            Verdict::NotExplained => {
+                let closest = if self.near && (self.located.is_empty() || self.located_from_closest) {
+                    format!("closest {}", best.name)
+                } else if self.near {
+                    format!("the nearest set of the catalogue, {}, does not pass and is no answer", best.name)
+                } else { format!("no entry of the catalogue comes near (the closest, {}, gains {:.0} % of the contract's FLIP)", best.name, 100.0 * self.gain_share()) };
+                if self.located.is_empty() {
+                    format!("not explained, not located: no hypothesis passes the gate and no part of the equation alone draws the difference; {closest}")
+                } else {
+                    let parts: Vec<String> = self.located.iter().map(|l| format!("{} ({:.0} % of the difference; {})", l.words, 100.0 * l.share, l.requirement)).collect();
+                    format!("not named — located: {}; {closest}", parts.join("; "))
+                }
+            }
         }
     }
 
@@ -304,10 +362,13 @@ impl Explanation {
         for e in &self.entries {
             s += &format!("  {}: {} — {}\n", e.name, if e.kind == Kind::Variant { format!("variant ({})", e.breaks) } else { e.breaks.to_owned() }, e.what);
         }
+        for l in &self.located {
+            s += &format!("  located: {} — {:.0} % of the difference, {} region, {} ({})\n", l.words, 100.0 * l.share, l.region, l.channel, l.requirement);
+        }
         for f in self.closest_fits() {
             s += &format!("  {}: {} (fitted on {}, {} renders{})\n", f.parameter, f.what, f.base, f.evaluations, if f.full_size { ", refined at full size" } else { " on a reduced frame" });
         }
-        if !self.tied.is_empty() {
+        if !self.tied.is_empty() && !(self.verdict == Verdict::NotExplained && self.entries.is_empty()) {
             s += &format!("  the frame cannot tell it from: {}\n", self.tied.join(", "));
         }
         if self.closest_fits().is_empty() {

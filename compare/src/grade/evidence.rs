@@ -51,6 +51,9 @@ pub struct FrameEvidence {
     pub shows: Vec<(Mutant, f64)>,
     /// The regions where the contract fails it (`lit`, `halos`, `glass`, `sky`, …).
     pub failing: Vec<String>,
+    /// Where nothing explains it: the requirement each located part of its difference governs,
+    /// with its words (empty: explained, or not located).
+    pub located: Vec<(&'static str, String)>,
 }
 
 impl FrameEvidence {
@@ -72,7 +75,8 @@ impl FrameEvidence {
         }
         let shows = e.shows.iter().filter_map(|s| Mutant::by_name(s.entry).map(|m| (m, s.changed))).collect();
         let failing = e.contract().failures.iter().filter_map(|f| f.rsplit_once('(').map(|(_, r)| r.trim_end_matches(')').to_owned())).collect();
-        FrameEvidence { name: name.to_owned(), shading, verdict: e.verdict, named, alternatives, shows, failing }
+        let located = e.located.iter().map(|l| (l.requirement, format!("{} ({:.0} %)", l.words, 100.0 * l.share))).collect();
+        FrameEvidence { name: name.to_owned(), shading, verdict: e.verdict, named, alternatives, shows, failing, located }
     }
 
     /// Whether some set that explains it holds `m`.
@@ -388,7 +392,16 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
     let regions_of_it: Vec<&str> = of_it.iter().map(|m| m.effect().region()).collect();
     let could: Vec<&FrameEvidence> = frames.iter().filter(|f| of_it.iter().any(|&m| f.could_show(m))).collect();
     let doubtful: Vec<String> = rejected.iter().filter(|r| Mutant::by_name(r.mistake).is_some_and(|m| of_it.contains(&m))).flat_map(|r| r.named_by.clone()).collect();
-    let unexplained: Vec<&&FrameEvidence> = could.iter().filter(|f| f.verdict == Verdict::NotExplained && f.failing.iter().any(|r| regions_of_it.contains(&r.as_str()))).collect();
+    // A frame nothing explains counts against the requirement its located difference governs,
+    // or, where it is not located, against each requirement whose region it fails in.
+    let against = |f: &FrameEvidence| {
+        if f.located.is_empty() {
+            f.failing.iter().any(|r| regions_of_it.contains(&r.as_str()))
+        } else {
+            f.located.iter().any(|(r, _)| *r == req)
+        }
+    };
+    let unexplained: Vec<&&FrameEvidence> = could.iter().filter(|f| f.verdict == Verdict::NotExplained && against(f)).collect();
     if !unexplained.is_empty() || !doubtful.is_empty() {
         g.verdict = Status::NotMetUnnamed;
         g.frames = unexplained.iter().map(|f| f.name.clone()).chain(doubtful.iter().cloned()).collect();
@@ -397,14 +410,19 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
         regions.sort();
         regions.dedup();
         g.regions = regions;
+        let located: Vec<String> = unexplained.iter().flat_map(|f| f.located.iter().filter(|(r, _)| *r == req).map(|(_, w)| format!("{}: {w}", f.name))).collect();
         g.why = if unexplained.is_empty() {
             format!("{} named a mistake of it that other frames rule out", doubtful.join(", "))
+        } else if !located.is_empty() {
+            format!("not named — located: {}; no set of the catalogue passes {}", located.join("; "), if unexplained.len() == 1 { "it" } else { "them" })
         } else {
             format!("{} fail{} in {} and no set of the catalogue passes {}", g.frames.join(", "), if g.frames.len() == 1 { "s" } else { "" }, g.regions.join(", "), if g.frames.len() == 1 { "it" } else { "them" })
         };
         return g;
     }
-    let explained: Vec<String> = could.iter().filter(|f| f.verdict != Verdict::NotExplained).map(|f| f.name.clone()).collect();
+    // A frame whose unexplained difference is located in another requirement's part of the
+    // equation vouches for this one as an explained frame does.
+    let explained: Vec<String> = could.iter().filter(|f| f.verdict != Verdict::NotExplained || (!f.located.is_empty() && !against(f))).map(|f| f.name.clone()).collect();
     let unshown: Vec<Mutant> = of_it.iter().copied().filter(|&m| !frames.iter().any(|f| f.could_show(m))).collect();
     if !explained.is_empty() {
         g.verdict = Status::Met;
@@ -478,7 +496,7 @@ mod tests {
     use Mutant::*;
 
     fn frame(name: &str, shading: Option<Shading>, verdict: Verdict, named: &[Mutant], shows: &[Mutant], failing: &[&str]) -> FrameEvidence {
-        FrameEvidence { name: name.into(), shading, verdict, named: named.to_vec(), alternatives: vec![named.to_vec()], shows: shows.iter().map(|&m| (m, 0.01)).collect(), failing: failing.iter().map(|s| s.to_string()).collect() }
+        FrameEvidence { name: name.into(), shading, verdict, named: named.to_vec(), alternatives: vec![named.to_vec()], shows: shows.iter().map(|&m| (m, 0.01)).collect(), failing: failing.iter().map(|s| s.to_string()).collect(), located: vec![] }
     }
 
     #[test]
@@ -527,6 +545,21 @@ mod tests {
         let g = grade(&[f], &[number("camera.yaw", vec![])], NOWHERE);
         assert_eq!(by(&g, "E20").verdict, Status::Met, "{}", by(&g, "E20").why);
         assert!(g.passes());
+    }
+
+    #[test]
+    fn a_located_frame_counts_against_the_requirement_it_is_located_in_alone() {
+        // Unexplained, failing in the lit region: without a location every requirement of the
+        // lit region it could show is not met; located in the specular term, E20 alone.
+        let mut f = frame("phong-phong-off", Some(Shading::Phong), Verdict::NotExplained, &[], &[Shininess90pct, SpecularTwice, NoGlobalAmbient, WorldSpaceLights], &["lit"]);
+        let unlocated = grade(&[f.clone()], &[], NOWHERE);
+        assert_eq!(by(&unlocated, "E18").verdict, Status::NotMetUnnamed);
+        f.located = vec![("E20", "the specular term is 50 % of the contract's over the lit region (93 %)".into())];
+        let g = grade(&[f], &[], NOWHERE);
+        let e20 = by(&g, "E20");
+        assert_eq!(e20.verdict, Status::NotMetUnnamed);
+        assert!(e20.why.starts_with("not named — located: phong-phong-off: the specular term is 50 %"), "{}", e20.why);
+        assert_eq!(by(&g, "E18").verdict, Status::Met, "{}", by(&g, "E18").why);
     }
 
     fn by(g: &Grade, req: &str) -> RequirementGrade {

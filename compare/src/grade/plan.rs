@@ -136,11 +136,19 @@ impl Tells {
     }
 }
 
-/// The lighting scenes' copies with other models that the plan considers by default: the cube
+/// The lighting scene's copies with other models that the plan considers by default: the cube
 /// and the monkey (the original's panel offers its other models).
 pub fn model_layouts() -> Vec<PathBuf> {
     let dir = scene::assets_dir().join("scenes/capture");
     ["lighting-cube.toml", "lighting-monkey.toml"].iter().map(|n| dir.join(n)).collect()
+}
+
+/// The stencil scene's capture layouts the plan considers by default: its monkeys placed so
+/// that the stencil mistakes show (a silhouette across another's halo, a pane with only the sky
+/// behind it), seen from the camera's side of the glass and from behind it.
+pub fn stencil_layouts() -> Vec<PathBuf> {
+    let dir = scene::assets_dir().join("scenes/capture");
+    ["stencil-capture.toml", "stencil-capture-behind.toml"].iter().map(|n| dir.join(n)).collect()
 }
 
 /// The plan over the lighting scenes `lightings` (each in its 18 modes), the stencil scene

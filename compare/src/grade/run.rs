@@ -104,7 +104,7 @@ pub fn grade(opts: &mut GradeOptions) -> Result<GradeReport, GradeError> {
         let stem = f.mode.stem();
         (opts.progress)(k, total, &stem);
         let page = staging.as_ref().map(|s| s.join("frames").join(&stem));
-        let e = explain_frame(frame, &mut ExplainOptions { frame: &f.path, scene, thresholds: opts.thresholds, msaa: opts.msaa, ignore: opts.ignore, out: page.as_deref(), progress: &mut |_, _, _| {}, fits: false, screen: (!opts.thorough).then_some(&named[..]) })?;
+        let e = explain_frame(frame, &mut ExplainOptions { frame: &f.path, scene, thresholds: opts.thresholds, msaa: opts.msaa, ignore: opts.ignore, out: page.as_deref(), progress: &mut |_, _, _| {}, fits: false, screen: (!opts.thorough).then_some(&named[..]), leave_out: &[] })?;
         let ev = FrameEvidence::of(&stem, f.mode.shading(), &e);
         // Its mistakes and variants (a build makes one choice of each for every frame), and the
         // entries of the sets it cannot tell from its answer that are no larger: the next frames

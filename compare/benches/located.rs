@@ -1,0 +1,111 @@
+//! What `compare explain` says of mistakes its catalogue lacks: one family of the catalogue at a
+//! time is left out (`ExplainOptions::leave_out`), frames of that family's mistakes are drawn
+//! by the realtime renderer (the lighting scene in a mode where the mistake shows, 4× MSAA, the
+//! original's samplers and sky; alone, and with one mistake of another family) and explained
+//! with the rest of the catalogue.
+//!
+//! Per frame: **located right** (not explained, and a located part of the difference governs a
+//! requirement the left-out mistake breaks), **located elsewhere**, **not located**, or
+//! **explained away** (a wrong entry passes it; counted apart when that entry draws the frame
+//! byte for byte: "or any mistake that draws this frame"); and the seconds locating took.
+//! Goals: located right ≥ 80 %, explained away 0 (apart from byte-identical frames), ≤ 1 s
+//! added per frame.
+//!
+//! Options: `--per-family N` mistakes drawn per family (default 4), `--size WxH` (default
+//! 400x400), `--seed S`.
+
+use std::path::Path;
+use std::time::Instant;
+
+use compare::explain::bench::Rng;
+use compare::explain::{explain_frame, ExplainOptions, Verdict};
+use compare::grade::build::Mode;
+use compare::measure::frame::Frame;
+use scene::mutants::{Family, Kind, Mutant, Mutants};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let value = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1)).cloned();
+    let per_family: usize = value("--per-family").map_or(4, |n| n.parse().expect("--per-family N"));
+    let size = value("--size").map(|s| scene::overrides::parse_size(&s).expect("--size WxH")).unwrap_or([400, 400]);
+    let mut rng = Rng(value("--seed").map_or(0x10ca7e, |n| n.parse().expect("--seed S")));
+    let mut base = scene::load(&scene::assets_dir().join("scenes/lighting.toml")).expect("the bundled lighting scene");
+    base.size = size;
+    let renderer = realtime::Renderer::new_headless().expect("a GPU (lavapipe where there is none)");
+    let capture = |s: &scene::Scene, inject: &[Mutant]| renderer.capture(s, &realtime::CaptureOptions { hdr: false, masks: false, msaa: 4, view: scene::View::Color, inject: Mutants::of(inject) }).expect("capture").color;
+    let changed = |a: &scene::Image, b: &scene::Image| {
+        let n = a.rgba.len() / 4;
+        (0..n).filter(|&i| (0..3).any(|c| a.rgba[4 * i + c].abs_diff(b.rgba[4 * i + c]) > 1)).count() as f64 / n as f64
+    };
+    let modes: Vec<Mode> = Mode::all().into_iter().filter(|&m| m != Mode::Stencil).collect();
+    println!("compare explain, families left out: {per_family} mistakes per family, alone and with another, {}x{}, 4x MSAA, on {}", size[0], size[1], renderer.adapter_info().name);
+    let (mut frames, mut right, mut elsewhere, mut unlocated, mut away, mut away_same) = (0usize, 0usize, 0usize, 0usize, 0usize, 0usize);
+    let mut locate_seconds: Vec<f64> = vec![];
+    for family in [Family::Vectors, Family::Terms, Family::Maps, Family::Formulas, Family::Interpolation] {
+        let left: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|m| m.family() == family).collect();
+        let mut mistakes: Vec<Mutant> = left.iter().copied().filter(|m| m.kind() == Kind::Mistake).collect();
+        let mut drawn = 0;
+        let mut fam = (0usize, 0usize);
+        while drawn < per_family && !mistakes.is_empty() {
+            let m = mistakes.remove(rng.next(mistakes.len()));
+            // A mode where it shows.
+            let mut showing = vec![];
+            for &mode in &modes {
+                let mut s = base.clone();
+                mode.overrides().apply(&mut s).expect("mode");
+                if m.applies_to(&s) && changed(&capture(&s, &[m]), &capture(&s, &[])) >= compare::explain::SHOWS {
+                    showing.push((mode, s));
+                }
+            }
+            if showing.is_empty() {
+                continue;
+            }
+            drawn += 1;
+            let (mode, s) = showing.swap_remove(rng.next(showing.len()));
+            // Another mistake of another family that applies and shows with it.
+            let others: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|o| o.kind() == Kind::Mistake && o.family() != family && o.applies_to(&s) && (o.choice().is_none() || o.choice() != m.choice())).collect();
+            let other = others[rng.next(others.len())];
+            for set in [vec![m], vec![m, other]] {
+                let image = capture(&s, &set);
+                let frame = Frame::from_image(&image);
+                let label = format!("{}-{}.png", mode.stem(), Mutants::of(&set));
+                let e = explain_frame(&frame, &mut ExplainOptions { frame: Path::new(&label), scene: &s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None, leave_out: &left })
+                    .expect("explain");
+                frames += 1;
+                locate_seconds.push(e.locate_seconds);
+                let outcome = if e.verdict != Verdict::NotExplained {
+                    let named: Vec<Mutant> = e.entries.iter().filter_map(|x| Mutant::by_name(x.name)).collect();
+                    if capture(&s, &named).rgba == image.rgba {
+                        away_same += 1;
+                        format!("explained by {} (the same frame)", Mutants::of(&named))
+                    } else {
+                        away += 1;
+                        format!("EXPLAINED AWAY by {}", Mutants::of(&named))
+                    }
+                } else if e.located.is_empty() {
+                    unlocated += 1;
+                    "not located".to_owned()
+                } else if e.located.iter().any(|l| m.requirements().contains(&l.requirement)) {
+                    right += 1;
+                    fam.0 += 1;
+                    format!("located right: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
+                } else {
+                    elsewhere += 1;
+                    format!("located elsewhere: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
+                };
+                fam.1 += 1;
+                println!("{:<13} {:<60} {:<22} {outcome}  [{:.2} s to locate, {:.1} s]", family.name(), Mutants::of(&set).to_string(), mode.stem(), e.locate_seconds, e.seconds);
+            }
+        }
+        println!("{:<13} located right {} of {}", family.name(), fam.0, fam.1);
+    }
+    let pct = |n: usize| 100.0 * n as f64 / frames.max(1) as f64;
+    locate_seconds.sort_by(f64::total_cmp);
+    let mean = locate_seconds.iter().sum::<f64>() / locate_seconds.len().max(1) as f64;
+    println!("frames: {frames}");
+    println!("  located right (a requirement the left-out mistake breaks): {right} ({:.1} %; goal >= 80 %)", pct(right));
+    println!("  located elsewhere: {elsewhere} ({:.1} %)", pct(elsewhere));
+    println!("  not located: {unlocated} ({:.1} %)", pct(unlocated));
+    println!("  explained away by a wrong entry: {away} (goal 0); by an entry that draws the same frame: {away_same}");
+    println!("  seconds to locate per frame: mean {mean:.2}, max {:.2} (goal <= 1 s)", locate_seconds.last().copied().unwrap_or(0.0));
+}
