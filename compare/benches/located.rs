@@ -5,7 +5,8 @@
 //! with the rest of the catalogue.
 //!
 //! Per frame: **located right** (not explained, and a located part of the difference governs a
-//! requirement the left-out mistake breaks), **located elsewhere**, **not located**, or
+//! requirement the left-out mistake breaks), **located to the other mistake** (a pair located
+//! in the drawn catalogue mistake's requirement alone), **located elsewhere**, **not located**, or
 //! **explained away** (a wrong entry passes it; counted apart when that entry draws the frame
 //! byte for byte: "or any mistake that draws this frame"); and the seconds locating took.
 //! Goals: located right ≥ 80 %, explained away 0 (apart from byte-identical frames), ≤ 1 s
@@ -15,13 +16,20 @@
 //! 400x400), `--seed S`.
 
 use std::path::Path;
-use std::time::Instant;
 
 use compare::explain::bench::Rng;
 use compare::explain::{explain_frame, ExplainOptions, Verdict};
 use compare::grade::build::Mode;
 use compare::measure::frame::Frame;
-use scene::mutants::{Family, Kind, Mutant, Mutants};
+use scene::mutants::{Effect, Family, Kind, Mutant, Mutants};
+
+/// Whether a location in requirement `req` is one `m` breaks: its own, or annex B's formula
+/// through the requirement that grades it (B.1 by E16, B.2 by E17: the statement's grid has no
+/// points for the annex).
+fn governs(req: &str, m: Mutant) -> bool {
+    let r = m.requirements();
+    r.contains(&req) || (req == "E17" && r.contains(&"B.2")) || (req == "E16" && r.contains(&"B.1"))
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -39,11 +47,13 @@ fn main() {
     };
     let modes: Vec<Mode> = Mode::all().into_iter().filter(|&m| m != Mode::Stencil).collect();
     println!("compare explain, families left out: {per_family} mistakes per family, alone and with another, {}x{}, 4x MSAA, on {}", size[0], size[1], renderer.adapter_info().name);
-    let (mut frames, mut right, mut elsewhere, mut unlocated, mut away, mut away_same) = (0usize, 0usize, 0usize, 0usize, 0usize, 0usize);
+    let (mut frames, mut right, mut elsewhere, mut unlocated, mut away, mut away_same, mut to_other) = (0usize, 0usize, 0usize, 0usize, 0usize, 0usize, 0usize);
     let mut locate_seconds: Vec<f64> = vec![];
     for family in [Family::Vectors, Family::Terms, Family::Maps, Family::Formulas, Family::Interpolation] {
         let left: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|m| m.family() == family).collect();
-        let mut mistakes: Vec<Mutant> = left.iter().copied().filter(|m| m.kind() == Kind::Mistake).collect();
+        // The family's mistakes of the lit model (its sky entries are the stencil scene's
+        // and the lighting scene's sky, which no location reaches).
+        let mut mistakes: Vec<Mutant> = left.iter().copied().filter(|m| m.kind() == Kind::Mistake && matches!(m.effect(), Effect::Lighting | Effect::Maps | Effect::Interpolation)).collect();
         let mut drawn = 0;
         let mut fam = (0usize, 0usize);
         while drawn < per_family && !mistakes.is_empty() {
@@ -85,10 +95,13 @@ fn main() {
                 } else if e.located.is_empty() {
                     unlocated += 1;
                     "not located".to_owned()
-                } else if e.located.iter().any(|l| m.requirements().contains(&l.requirement)) {
+                } else if e.located.iter().any(|l| governs(l.requirement, m)) {
                     right += 1;
                     fam.0 += 1;
                     format!("located right: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
+                } else if set.len() > 1 && e.located.iter().any(|l| governs(l.requirement, other)) {
+                    to_other += 1;
+                    format!("located to the other mistake's requirement: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
                 } else {
                     elsewhere += 1;
                     format!("located elsewhere: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
@@ -104,6 +117,7 @@ fn main() {
     let mean = locate_seconds.iter().sum::<f64>() / locate_seconds.len().max(1) as f64;
     println!("frames: {frames}");
     println!("  located right (a requirement the left-out mistake breaks): {right} ({:.1} %; goal >= 80 %)", pct(right));
+    println!("  located to the other drawn mistake's requirement only (pairs): {to_other} ({:.1} %)", pct(to_other));
     println!("  located elsewhere: {elsewhere} ({:.1} %)", pct(elsewhere));
     println!("  not located: {unlocated} ({:.1} %)", pct(unlocated));
     println!("  explained away by a wrong entry: {away} (goal 0); by an entry that draws the same frame: {away_same}");

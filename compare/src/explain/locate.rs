@@ -62,7 +62,16 @@ impl Basis {
     /// `region` (the lit region's pixels, ignored ones left out): the components that explain
     /// it (empty: not located).
     pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool]) -> Vec<Located> {
-        locate_on(&self.components, frame, base, region)
+        let mut located = locate_on(&self.components, frame, base, region);
+        // A term of the material that alone explains little is not the material's number.
+        let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
+        for l in located.iter_mut().filter(|l| l.requirement == "E20") {
+            if !single {
+                l.requirement = "E13";
+                l.words += ", not a uniform scale of it: the illumination model's equation (E13)";
+            }
+        }
+        located
     }
 }
 
@@ -70,7 +79,11 @@ impl Basis {
 fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     let Some(lighting) = &scene.lighting else { return Ok(vec![]) };
     let spots = lighting.spot != scene::SpotModel::Off;
+    let nonzero = |rgb: &[[f64; 3]]| rgb.iter().any(|p| p.iter().any(|&c| c != 0.0));
+    let diff = |a: &[[f64; 3]], b: &[[f64; 3]]| -> Vec<[f64; 3]> { a.iter().zip(b).map(|(x, y)| [x[0] - y[0], x[1] - y[1], x[2] - y[2]]).collect() };
+    let sum = |a: &[[f64; 3]], b: &[[f64; 3]]| -> Vec<[f64; 3]> { a.iter().zip(b).map(|(x, y)| [x[0] + y[0], x[1] + y[1], x[2] + y[2]]).collect() };
     let mut out = vec![];
+    let mut terms = vec![];
     for (view, component, what) in [
         (View::Emission, "emission", "the emission term (the material's emission)"),
         (View::Ambient, "ambient", "the ambient term (global and each light's, with the diffuse map)"),
@@ -78,39 +91,34 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         (View::Specular, "specular", "the specular term (with the specular map)"),
     ] {
         let rgb = render_view(scene, view)?;
-        if rgb.iter().any(|p| p.iter().any(|&c| c > 0.0)) {
+        terms.push(rgb.clone());
+        if nonzero(&rgb) {
             out.push(Component { component: component.into(), what: what.into(), requirement: "E20", rgb });
         }
     }
-    // Each map's share of its terms: the terms with the map less the terms without it.
-    for (diffuse, views, component, what) in [
-        (true, [View::Ambient, View::Diffuse], "diffuse map", "the diffuse map's share of the ambient and diffuse terms (the map, its coordinates, its channels)"),
-        (false, [View::Specular, View::Specular], "specular map", "the specular map's share of the specular term (the map, its coordinates)"),
-    ] {
-        let mut without = scene.clone();
-        let mut had = false;
-        for m in without.materials.iter_mut() {
-            if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
-                let map = if diffuse { diffuse_map } else { specular_map };
-                had |= map.take().is_some();
-            }
+    // Each map's share of each term it multiplies: the term with the map less the term without.
+    let mut without = scene.clone();
+    let (mut diffuse_map_on, mut specular_map_on) = (false, false);
+    for m in without.materials.iter_mut() {
+        if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
+            diffuse_map_on |= diffuse_map.take().is_some();
+            specular_map_on |= specular_map.take().is_some();
         }
-        if !had {
-            continue;
-        }
-        let mut rgb = vec![[0.0; 3]; (scene.size[0] * scene.size[1]) as usize];
-        let views: &[View] = if diffuse { &views } else { &views[..1] };
-        for &v in views {
-            let (with, wo) = (render_view(scene, v)?, render_view(&without, v)?);
-            for (o, (a, b)) in rgb.iter_mut().zip(with.iter().zip(&wo)) {
-                for c in 0..3 {
-                    o[c] += a[c] - b[c];
-                }
-            }
-        }
-        out.push(Component { component: component.into(), what: what.into(), requirement: "E21", rgb });
     }
-    if lighting.lights.len() > 1 {
+    for (on, view, k, component, what) in [
+        (diffuse_map_on, View::Ambient, 1, "diffuse map on ambient", "the diffuse map's share of the ambient term (the map on it, its coordinates, its channels)"),
+        (diffuse_map_on, View::Diffuse, 2, "diffuse map on diffuse", "the diffuse map's share of the diffuse term (the map on it, its coordinates, its channels)"),
+        (specular_map_on, View::Specular, 3, "specular map on specular", "the specular map's share of the specular term (the map on it, its coordinates)"),
+    ] {
+        if on {
+            let rgb = diff(&terms[k], &render_view(&without, view)?);
+            if nonzero(&rgb) {
+                out.push(Component { component: component.into(), what: what.into(), requirement: "E21", rgb });
+            }
+        }
+    }
+    // Each light's diffuse and specular terms alone, and what its spot takes from them.
+    if lighting.lights.len() > 1 || spots {
         for i in 0..lighting.lights.len() {
             let mut alone = scene.clone();
             if let Some(l) = alone.lighting.as_mut() {
@@ -122,17 +130,31 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
                 }
             }
             let name = &lighting.lights[i].name;
-            for (view, term) in [(View::Diffuse, "diffuse"), (View::Specular, "specular")] {
-                let rgb = render_view(&alone, view)?;
-                if rgb.iter().any(|p| p.iter().any(|&c| c > 0.0)) {
-                    let (requirement, why) = if spots { ("E17", "where its spot lights: its spot factor") } else { ("E18", "its position or its vectors: the calculations in the view's frame") };
-                    out.push(Component { component: format!("light {name} {term}"), what: format!("light {name}'s {term} term ({why})"), requirement, rgb });
+            let light = sum(&render_view(&alone, View::Diffuse)?, &render_view(&alone, View::Specular)?);
+            if spots {
+                let mut unspotted = alone.clone();
+                if let Some(l) = unspotted.lighting.as_mut() {
+                    l.spot = scene::SpotModel::Off;
                 }
+                let full = sum(&render_view(&unspotted, View::Diffuse)?, &render_view(&unspotted, View::Specular)?);
+                let taken = diff(&full, &light);
+                if nonzero(&taken) {
+                    out.push(Component { component: format!("light {name} spot"), what: format!("what light {name}'s spot takes from its diffuse and specular terms (its spot factor: the cone, the falloff)"), requirement: "E17", rgb: taken });
+                }
+            }
+            if lighting.lights.len() > 1 && nonzero(&light) {
+                out.push(Component { component: format!("light {name}"), what: format!("light {name}'s diffuse and specular terms (its position or its vectors: the calculations in the view's frame)"), requirement: "E18", rgb: light });
             }
         }
     }
     Ok(out)
 }
+
+/// A term of the material whose component explains less than this share of the difference
+/// alone is no uniform scale of the term: its shape differs, so the illumination model's
+/// equation is the requirement (E13, where the catalogue places the equation's own mistakes:
+/// a vector's sign, space or length, a factor on the wrong term), not the material (E20).
+pub const SCALE_SHARE: f64 = 0.75;
 
 /// Solves the least squares `a` of `r ≈ Σ a_k b_k` for the vectors `b` (normal equations,
 /// Gaussian elimination; a singular system gives zeros for the dependent components).

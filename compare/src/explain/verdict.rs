@@ -362,6 +362,9 @@ impl Explanation {
         for e in &self.entries {
             s += &format!("  {}: {} — {}\n", e.name, if e.kind == Kind::Variant { format!("variant ({})", e.breaks) } else { e.breaks.to_owned() }, e.what);
         }
+        if self.verdict == Verdict::Explained {
+            s += "  (or any mistake that draws this frame: one the catalogue lacks that draws it is not told from these)\n";
+        }
         for l in &self.located {
             s += &format!("  located: {} — {:.0} % of the difference, {} region, {} ({})\n", l.words, 100.0 * l.share, l.region, l.channel, l.requirement);
         }
