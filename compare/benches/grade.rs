@@ -25,8 +25,7 @@ use compare::grade::{grade, GradeOptions, Status};
 use scene::mutants::{Kind, Mutant, Mutants};
 
 fn changed_share(a: &scene::Image, b: &scene::Image) -> f64 {
-    let n = a.rgba.len() / 4;
-    (0..n).filter(|&i| (0..3).any(|c| a.rgba[4 * i + c].abs_diff(b.rgba[4 * i + c]) > 1)).count() as f64 / n as f64
+    compare::measure::metrics::moved_share(&a.rgba, &b.rgba)
 }
 
 /// A build's entries: up to five, one per choice, mistakes mostly, a variant now and then.

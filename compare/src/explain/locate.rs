@@ -1,21 +1,25 @@
 //! Where a frame that nothing of the catalogue explains differs, said as a part of the lighting
 //! equation and the requirement that governs it, without a name for the mistake.
 //!
-//! The difference left — the frame minus its base (the closest hypothesis where it comes
-//! clearly nearer than the contract, else the contract) over the lit region, in 8-bit steps per
+//! The difference left — the frame minus its base (the closest hypothesis where it comes near
+//! and what it leaves is located, else the contract) over the lit region, in 8-bit steps per
 //! channel — is fitted on a basis the reference computes for that frame: each term of the
 //! equation alone (emission, ambient, diffuse and specular, each with its map: the reference's
-//! debug views) and each light's diffuse and specular terms alone (the scene with the other
-//! lights' colours set to black, so that a light's spot, its attenuation or its vector shows
-//! as that light's terms), and each map's share of its terms (the terms with the map less the
-//! terms without it: a map on the wrong terms, read from the wrong channels or at the wrong
-//! coordinates). Components are chosen greedily (the one that explains the most of
-//! what is left first, at most [`MAX_COMPONENTS`], each adding at least [`COMPONENT_SHARE`]),
-//! fitted with one coefficient for the three channels and, where that leaves most of it, per
-//! channel. Each is said in words ("the specular term is 52 % of the contract's over the lit
-//! region") with the requirement it governs (a term of the material: E20; a map's share: E21;
-//! one light's terms: E17 where spots are on, else E18). Where the chosen components explain less than [`LOCATED_SHARE`]
-//! of the difference, the frame is *not located*.
+//! debug views); each light's diffuse and specular terms alone (the scene with the other
+//! lights' colours set to black) and what its spot takes from them; each map's share of its
+//! terms (the terms with the map less the terms without it) and its share of the terms it does
+//! not multiply (the other map in its place); and the frame's sensitivities ([`Shifts`]: each
+//! term's image-space gradient; [`sensitivities`]: a step of the highlight's exponent and of
+//! each spot's numbers, and the other shading models' frames). Components are chosen greedily
+//! (the one that explains the most of what is left first, at most [`MAX_COMPONENTS`], each
+//! adding at least [`COMPONENT_SHARE`]), fitted with one coefficient for the three channels
+//! and, where that leaves most of it, per channel. Each is said in words ("the specular term
+//! is 52 % of the contract's over the lit region") with the requirement it governs (a term of
+//! the material: E20, or E13 where it is no uniform scale; a map's share or gradient: E21; a
+//! light's terms: E18; a spot's share or numbers: E17; a highlight's or the shading's shift:
+//! E13; another shading model's frame: E15 for Flat, E14 for the others). Where the chosen
+//! components explain less than [`LOCATED_SHARE`] of the difference, the frame is *not
+//! located*.
 
 use scene::{Scene, View};
 
@@ -38,6 +42,45 @@ struct Component {
     what: String,
     requirement: &'static str,
     rgb: Vec<[f64; 3]>,
+    change: Change,
+}
+
+/// What a component's coefficient measures.
+#[derive(Clone, Copy)]
+enum Change {
+    /// A term: the frame draws it at 1 + the coefficient times the base's.
+    Term,
+    /// A sensitivity: the coefficient is a multiple of the parameter's step (its size, its unit).
+    Step(f64, &'static str),
+    /// Another frame's difference: the coefficient is the share of the way to it.
+    Toward,
+    /// A term's image-space gradient: the coefficient is the shift in pixels.
+    Shift,
+}
+
+impl Component {
+    fn term(component: &str, what: &str, requirement: &'static str, rgb: Vec<[f64; 3]>) -> Component {
+        Component { component: component.into(), what: what.into(), requirement, rgb, change: Change::Term }
+    }
+
+    /// Its words and the factor the JSON records (module doc) for coefficient `a`.
+    fn said(&self, a: f64, channel: &str, region: &str) -> (f64, String) {
+        let of = if channel == "rgb" { String::new() } else { format!(" in the {channel} channel") };
+        match self.change {
+            Change::Term => (1.0 + a, words(&self.what, 1.0 + a, channel, region)),
+            Change::Step(d, unit) => (a * d, format!("the difference{of} over the {region} region follows {} (as if it moved by {:+.2}{unit})", self.what, a * d)),
+            Change::Toward => (a, format!("the difference{of} over the {region} region follows {} ({:.0} % of it)", self.what, 100.0 * a)),
+            Change::Shift => (a, format!("the difference{of} over the {region} region follows {} (as if sampled {a:+.2} px off)", self.what)),
+        }
+    }
+}
+
+/// The frame's colour before clamping, in 8-bit steps (a sensitivity's finite difference is
+/// taken on it, free of the rounding).
+fn render_hdr(scene: &Scene, what: &str) -> Result<Vec<[f64; 3]>, ExplainError> {
+    let settings = reference::Settings { outputs: reference::Outputs { hdr: true, ..reference::Outputs::COLOR }, ..Default::default() };
+    let f = reference::render(scene, &settings).map_err(|source| ExplainError::Reference { hypothesis: what.to_owned(), source })?;
+    Ok(f.hdr64.iter().map(|p| [255.0 * p[0], 255.0 * p[1], 255.0 * p[2]]).collect())
 }
 
 fn render_view(scene: &Scene, view: View) -> Result<Vec<[f64; 3]>, ExplainError> {
@@ -60,9 +103,10 @@ impl Basis {
 
     /// Locates the difference between `frame` and `base` (8-bit RGBA, the frame's size) over
     /// `region` (the lit region's pixels, ignored ones left out): the components that explain
-    /// it (empty: not located).
-    pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool]) -> Vec<Located> {
-        let mut located = locate_on(&self.components, frame, base, region);
+    /// it (empty: not located), and the squared difference (8-bit steps) they leave
+    /// unexplained (all of it where not located).
+    pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
+        let (mut located, energy) = locate_on(&self.components, frame, base, region);
         // A term of the material that alone explains little is not the material's number.
         let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
         for l in located.iter_mut().filter(|l| l.requirement == "E20") {
@@ -71,8 +115,33 @@ impl Basis {
                 l.words += ", not a uniform scale of it: the illumination model's equation (E13)";
             }
         }
-        located
+        let left = energy * (1.0 - located.iter().map(|l| l.share).sum::<f64>()).max(0.0);
+        (located, left)
     }
+}
+
+/// `scene` with only the terms `[ambient, diffuse, specular]` kept (the emission, and the
+/// others, black): its colour is their sum.
+fn only(scene: &Scene, [ambient, diffuse, specular]: [bool; 3]) -> Scene {
+    let mut s = scene.clone();
+    if let Some(l) = s.lighting.as_mut() {
+        l.material.emission = [0.0; 3];
+        if !ambient {
+            l.global_ambient = [0.0; 3];
+        }
+        for light in l.lights.iter_mut() {
+            if !ambient {
+                light.ambient = [0.0; 3];
+            }
+            if !diffuse {
+                light.diffuse = [0.0; 3];
+            }
+            if !specular {
+                light.specular = [0.0; 3];
+            }
+        }
+    }
+    s
 }
 
 /// The components of `scene`'s frame (module doc).
@@ -81,7 +150,6 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     let spots = lighting.spot != scene::SpotModel::Off;
     let nonzero = |rgb: &[[f64; 3]]| rgb.iter().any(|p| p.iter().any(|&c| c != 0.0));
     let diff = |a: &[[f64; 3]], b: &[[f64; 3]]| -> Vec<[f64; 3]> { a.iter().zip(b).map(|(x, y)| [x[0] - y[0], x[1] - y[1], x[2] - y[2]]).collect() };
-    let sum = |a: &[[f64; 3]], b: &[[f64; 3]]| -> Vec<[f64; 3]> { a.iter().zip(b).map(|(x, y)| [x[0] + y[0], x[1] + y[1], x[2] + y[2]]).collect() };
     let mut out = vec![];
     let mut terms = vec![];
     for (view, component, what) in [
@@ -93,7 +161,7 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         let rgb = render_view(scene, view)?;
         terms.push(rgb.clone());
         if nonzero(&rgb) {
-            out.push(Component { component: component.into(), what: what.into(), requirement: "E20", rgb });
+            out.push(Component::term(component, what, "E20", rgb));
         }
     }
     // Each map's share of each term it multiplies: the term with the map less the term without.
@@ -105,18 +173,67 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
             specular_map_on |= specular_map.take().is_some();
         }
     }
+    // The lit object's pixels (where a shift of a term's image is taken).
+    let object: Vec<bool> = terms[1].iter().zip(&terms[2]).map(|(a, d)| a.iter().chain(d).any(|&c| c != 0.0)).collect();
+    let shifts = Shifts { width: scene.size[0] as usize, object: &object };
+    let mut diffuse_shading = None;
     for (on, view, k, component, what) in [
         (diffuse_map_on, View::Ambient, 1, "diffuse map on ambient", "the diffuse map's share of the ambient term (the map on it, its coordinates, its channels)"),
         (diffuse_map_on, View::Diffuse, 2, "diffuse map on diffuse", "the diffuse map's share of the diffuse term (the map on it, its coordinates, its channels)"),
         (specular_map_on, View::Specular, 3, "specular map on specular", "the specular map's share of the specular term (the map on it, its coordinates)"),
     ] {
         if on {
-            let rgb = diff(&terms[k], &render_view(&without, view)?);
+            let plain = render_view(&without, view)?;
+            let rgb = diff(&terms[k], &plain);
+            if k == 2 {
+                diffuse_shading = Some(plain);
+            }
             if nonzero(&rgb) {
-                out.push(Component { component: component.into(), what: what.into(), requirement: "E21", rgb });
+                if k != 1 {
+                    // The map's image shifted: the map at the wrong coordinates.
+                    let map = if k == 2 { "diffuse" } else { "specular" };
+                    out.extend(shifts.of(&rgb, &format!("{map} map"), &format!("the {map} map's gradient, not the map (its texture coordinates: per face, per vertex, flipped or offset)"), "E21", false));
+                }
+                out.push(Component::term(component, what, "E21", rgb));
             }
         }
     }
+    // Each map on the terms it does not multiply: the term with the other map in its place (a
+    // specular map read as a colour on ambient and diffuse, a diffuse map's channels on the
+    // specular term), less the term without it.
+    let maps: Vec<(Option<usize>, Option<usize>)> = scene.materials.iter().map(|m| match &m.kind {
+        scene::model::MaterialKind::Lit { diffuse_map, specular_map } => (*diffuse_map, *specular_map),
+        _ => (None, None),
+    }).collect();
+    let swapped = |to_diffuse: bool| {
+        let mut s = without.clone();
+        for (m, &(d, sp)) in s.materials.iter_mut().zip(&maps) {
+            if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
+                if to_diffuse { *diffuse_map = sp } else { *specular_map = d }
+            }
+        }
+        s
+    };
+    if specular_map_on {
+        let s = swapped(true);
+        let on = render_hdr(&only(&s, [true, true, false]), "the ambient and diffuse terms with the specular map")?;
+        let plain = render_hdr(&only(&without, [true, true, false]), "the ambient and diffuse terms without maps")?;
+        let rgb = diff(&on, &plain);
+        if nonzero(&rgb) {
+            out.push(Component::term("specular map on ambient and diffuse", "the specular map's share of the ambient and diffuse terms, were it on them (a map on the wrong terms)", "E21", rgb));
+        }
+    }
+    if diffuse_map_on {
+        let rgb = diff(&render_view(&swapped(false), View::Specular)?, &render_view(&without, View::Specular)?);
+        if nonzero(&rgb) {
+            out.push(Component::term("diffuse map on specular", "the diffuse map's share of the specular term, were it on it (a map on the wrong terms)", "E21", rgb));
+        }
+    }
+    // The shading's images shifted: a highlight or a shading gradient that slid or spread (a
+    // vector of the equation of the wrong sign, length or space).
+    out.extend(shifts.of(&terms[3], "highlights", "the highlights' gradient (they slid or spread: R·O or N·B of the wrong vectors, or lengths)", "E13", true));
+    let shading = diffuse_shading.unwrap_or_else(|| terms[2].clone());
+    out.extend(shifts.of(&shading, "diffuse shading", "the diffuse shading's gradient (N·L of the wrong vectors: L, N, their space or length)", "E13", false));
     // Each light's diffuse and specular terms alone, and what its spot takes from them.
     if lighting.lights.len() > 1 || spots {
         for i in 0..lighting.lights.len() {
@@ -130,22 +247,124 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
                 }
             }
             let name = &lighting.lights[i].name;
-            let light = sum(&render_view(&alone, View::Diffuse)?, &render_view(&alone, View::Specular)?);
+            let light = render_hdr(&only(&alone, [false, true, true]), &format!("light {name}'s terms"))?;
             if spots {
                 let mut unspotted = alone.clone();
                 if let Some(l) = unspotted.lighting.as_mut() {
                     l.spot = scene::SpotModel::Off;
                 }
-                let full = sum(&render_view(&unspotted, View::Diffuse)?, &render_view(&unspotted, View::Specular)?);
+                let full = render_hdr(&only(&unspotted, [false, true, true]), &format!("light {name}'s terms without its spot"))?;
                 let taken = diff(&full, &light);
                 if nonzero(&taken) {
-                    out.push(Component { component: format!("light {name} spot"), what: format!("what light {name}'s spot takes from its diffuse and specular terms (its spot factor: the cone, the falloff)"), requirement: "E17", rgb: taken });
+                    out.push(Component::term(&format!("light {name} spot"), &format!("what light {name}'s spot takes from its diffuse and specular terms (its spot factor: the cone, the falloff)"), "E17", taken));
                 }
             }
             if lighting.lights.len() > 1 && nonzero(&light) {
-                out.push(Component { component: format!("light {name}"), what: format!("light {name}'s diffuse and specular terms (its position or its vectors: the calculations in the view's frame)"), requirement: "E18", rgb: light });
+                out.push(Component::term(&format!("light {name}"), &format!("light {name}'s diffuse and specular terms (its position or its vectors: the calculations in the view's frame)"), "E18", light));
             }
         }
+    }
+    out.extend(sensitivities(scene)?);
+    Ok(out)
+}
+
+/// The image-space shifts of a term's image over the lit object: its x and y gradients (and
+/// its Laplacian: a spread), central differences where both neighbours are on the object.
+struct Shifts<'a> {
+    width: usize,
+    object: &'a [bool],
+}
+
+impl Shifts<'_> {
+    fn of(&self, rgb: &[[f64; 3]], name: &str, what: &str, requirement: &'static str, spread: bool) -> Vec<Component> {
+        let (w, n) = (self.width, rgb.len());
+        let on = |i: usize| self.object.get(i).copied().unwrap_or(false);
+        let central = |i: usize, step: usize, ok: bool| -> [f64; 3] {
+            if !ok || !on(i) || i < step || i + step >= n || !on(i - step) || !on(i + step) {
+                return [0.0; 3];
+            }
+            let (a, b) = (rgb[i - step], rgb[i + step]);
+            [0.5 * (b[0] - a[0]), 0.5 * (b[1] - a[1]), 0.5 * (b[2] - a[2])]
+        };
+        let dx: Vec<[f64; 3]> = (0..n).map(|i| central(i, 1, i % w != 0 && i % w != w - 1)).collect();
+        let dy: Vec<[f64; 3]> = (0..n).map(|i| central(i, w, true)).collect();
+        let mut out = vec![];
+        for (axis, g) in [("x", dx), ("y", dy)] {
+            if g.iter().any(|p| p.iter().any(|&c| c != 0.0)) {
+                out.push(Component { component: format!("{name} shifted along {axis}"), what: format!("{what}, along {axis}"), requirement, rgb: g, change: Change::Shift });
+            }
+        }
+        if spread {
+            let lap: Vec<[f64; 3]> = (0..n)
+                .map(|i| {
+                    let inside = i % w != 0 && i % w != w - 1 && i >= w && i + w < n && [i, i - 1, i + 1, i - w, i + w].iter().all(|&j| on(j));
+                    if !inside {
+                        return [0.0; 3];
+                    }
+                    let c = |k: usize| rgb[i - 1][k] + rgb[i + 1][k] + rgb[i - w][k] + rgb[i + w][k] - 4.0 * rgb[i][k];
+                    [c(0), c(1), c(2)]
+                })
+                .collect();
+            if lap.iter().any(|p| p.iter().any(|&c| c != 0.0)) {
+                out.push(Component { component: format!("{name} spread"), what: format!("{what}: spread or narrowed"), requirement, rgb: lap, change: Change::Toward });
+            }
+        }
+        out
+    }
+}
+
+/// The frame's sensitivities: how its colour moves when a number of the equation's shape moves
+/// by its step (the highlight's exponent: the specular cosine's shape; each spot's axis,
+/// opening and exponent: the spot factor's shape), and what the other shading models draw
+/// instead (what this model takes from each face or vertex). A light's position is not among
+/// them: on a run of the leave-family-out bench its moves (nine renders) made one frame of 40
+/// located right and another located wrong (docs/explain.md). A vector of the wrong sign, length or space, a
+/// formula of the wrong shape or a stage that passes on the wrong attribute changes a term's
+/// shape, which no scale of the term explains but these follow.
+fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
+    use scene::params::Param;
+    let Some(lighting) = &scene.lighting else { return Ok(vec![]) };
+    let base = render_hdr(scene, "the contract")?;
+    let mut out = vec![];
+    let mut params: Vec<(Param, String, String, &'static str)> = vec![];
+    // The highlight's width: Blinn's formula in a Blinn frame (its half vector's cosine is a
+    // wider highlight than Phong's R·O: E16, annex B.1), the equation's vectors in a Phong one.
+    if lighting.blinn {
+        params.push((Param::Shininess, "highlight exponent".into(), "a change of the highlight's exponent (the specular cosine's shape: Blinn's N·B, its half vector, or R·O in its place)".into(), "E16"));
+    } else {
+        params.push((Param::Shininess, "highlight exponent".into(), "a change of the highlight's exponent (the specular cosine's shape: R·O of the wrong vectors or lengths, or N·B in its place)".into(), "E13"));
+    }
+    if lighting.spot != scene::SpotModel::Off {
+        for (i, light) in lighting.lights.iter().enumerate() {
+            for (k, a) in ["a", "b"].into_iter().enumerate() {
+                params.push((Param::LightOrientation(i, k), format!("light {} spot axis {a}", light.name), format!("a turn of light {}'s spot axis (angle {a}: the spot direction D, its sign or space)", light.name), "E17"));
+            }
+        }
+        params.push((Param::SpotOpening, "spot opening".into(), "a change of the spots' opening δ (the cone's edge: the cutoff, its angle or its cosine)".into(), "E17"));
+        params.push((Param::SpotExponent, "spot exponent".into(), "a change of the spots' exponent c (the falloff's shape)".into(), "E17"));
+    }
+    for (param, component, what, requirement) in params {
+        let Some(v) = param.get(scene) else { continue };
+        let d = param.step(v);
+        let mut moved = scene.clone();
+        if param.set(&mut moved, v + d).is_err() {
+            continue;
+        }
+        let rgb: Vec<[f64; 3]> = render_hdr(&moved, &component)?.iter().zip(&base).map(|(m, b)| [m[0] - b[0], m[1] - b[1], m[2] - b[2]]).collect();
+        if rgb.iter().any(|p| p.iter().any(|&c| c.abs() > 1e-6)) {
+            out.push(Component { component, what, requirement, rgb, change: Change::Step(d, param.unit()) });
+        }
+    }
+    // What the other shading models draw: E15 for a Flat frame, E14 for Gouraud's and Phong's.
+    use scene::Shading::*;
+    let requirement = if lighting.shading == Flat { "E15" } else { "E14" };
+    for other in [Flat, Gouraud, Phong].into_iter().filter(|&m| m != lighting.shading) {
+        let mut s = scene.clone();
+        s.lighting.as_mut().expect("lit").shading = other;
+        let name = format!("{other:?}").to_lowercase();
+        let rgb: Vec<[f64; 3]> = render_hdr(&s, &name)?.iter().zip(&base).map(|(m, b)| [m[0] - b[0], m[1] - b[1], m[2] - b[2]]).collect();
+        let what = format!("the {name} frame's difference from this one (what the {:?} model takes from each face or vertex: its point, its normal, what it interpolates)", lighting.shading);
+        out.push(Component { component: format!("as {name} shading"), what, requirement, rgb, change: Change::Toward });
     }
     Ok(out)
 }
@@ -237,9 +456,9 @@ fn words(what: &str, factor: f64, channel: &str, region: &str) -> String {
     format!("{what} is {how}{of} over the {region} region")
 }
 
-fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -> Vec<Located> {
+fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
     if basis.is_empty() {
-        return vec![];
+        return (vec![], 0.0);
     }
     let frame8 = frame.rgb8_pixels();
     // The samples: the region's pixels where neither the frame nor the base is clipped.
@@ -247,18 +466,22 @@ fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -
     let unclipped = |i: usize, c: usize| frame8[i][c] < 255 && base[4 * i + c] < 255;
     let samples: Vec<(usize, usize)> = pixels.iter().flat_map(|&i| (0..3).map(move |c| (i, c))).filter(|&(i, c)| unclipped(i, c)).collect();
     if samples.is_empty() {
-        return vec![];
+        return (vec![], 0.0);
     }
     let residual = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64).collect() };
     let vectors = |s: &[(usize, usize)]| -> Vec<Vec<f64>> { basis.iter().map(|b| s.iter().map(|&(i, c)| b.rgb[i][c]).collect()).collect() };
     // One coefficient for the three channels first.
     let r = residual(&samples);
+    let energy: f64 = r.iter().map(|x| x * x).sum();
     let (chosen, coef, shares) = select(&vectors(&samples), &r);
     let mut located: Vec<Located> = chosen
         .iter()
         .zip(&coef)
         .zip(&shares)
-        .map(|((&k, &a), &share)| Located { component: basis[k].component.clone(), share, factor: 1.0 + a, region: "lit", channel: "rgb", requirement: basis[k].requirement, words: words(&basis[k].what, 1.0 + a, "rgb", "lit") })
+        .map(|((&k, &a), &share)| {
+            let (factor, words) = basis[k].said(a, "rgb", "lit");
+            Located { component: basis[k].component.clone(), share, factor, region: "lit", channel: "rgb", requirement: basis[k].requirement, words }
+        })
         .collect();
     let together: f64 = shares.iter().sum();
     if together < LOCATED_SHARE {
@@ -270,14 +493,9 @@ fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -
             let rc = residual(&s);
             let weight = rc.iter().map(|x| x * x).sum::<f64>() / total.max(1e-12);
             let (chosen, coef, shares) = select(&vectors(&s), &rc);
-            per.extend(chosen.iter().zip(&coef).zip(&shares).map(|((&k, &a), &share)| Located {
-                component: basis[k].component.clone(),
-                share: share * weight,
-                factor: 1.0 + a,
-                region: "lit",
-                channel: name,
-                requirement: basis[k].requirement,
-                words: words(&basis[k].what, 1.0 + a, name, "lit"),
+            per.extend(chosen.iter().zip(&coef).zip(&shares).map(|((&k, &a), &share)| {
+                let (factor, words) = basis[k].said(a, name, "lit");
+                Located { component: basis[k].component.clone(), share: share * weight, factor, region: "lit", channel: name, requirement: basis[k].requirement, words }
             }));
         }
         let per_share: f64 = per.iter().map(|l| l.share).sum();
@@ -288,9 +506,9 @@ fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -
         }
     }
     if located.iter().map(|l| l.share).sum::<f64>() < LOCATED_SHARE {
-        return vec![];
+        return (vec![], energy);
     }
-    located
+    (located, energy)
 }
 
 #[cfg(test)]
@@ -305,6 +523,31 @@ mod tests {
         let c = least_squares(&[&a, &b], &r);
         assert!((c[0] - 0.5).abs() < 1e-9 && (c[1] + 2.0).abs() < 1e-9, "{c:?}");
         assert!(left(&[&a, &b], &c, &r) < 1e-12);
+    }
+
+    #[test]
+    fn a_term_sampled_off_by_a_fraction_of_a_pixel_is_its_gradient() {
+        // A smooth bump on a 16 × 12 object inside a 20 × 16 frame, drawn 0.3 px off along x:
+        // the difference is the bump's x gradient times 0.3, and nothing of its y gradient.
+        let (w, h) = (20usize, 16usize);
+        let bump = |x: f64, y: f64| 200.0 * (-((x - 9.0).powi(2) + (y - 7.0).powi(2)) / 18.0).exp();
+        let object: Vec<bool> = (0..w * h).map(|i| (2..18).contains(&(i % w)) && (2..14).contains(&(i / w))).collect();
+        let at = |dx: f64| -> Vec<[f64; 3]> { (0..w * h).map(|i| if object[i] { let v = bump((i % w) as f64 + dx, (i / w) as f64); [v, 0.5 * v, 0.0] } else { [0.0; 3] }).collect() };
+        let shifts = Shifts { width: w, object: &object };
+        let basis = shifts.of(&at(0.0), "highlights", "the highlights' gradient", "E13", true);
+        let names: Vec<&str> = basis.iter().map(|c| c.component.as_str()).collect();
+        assert_eq!(names, ["highlights shifted along x", "highlights shifted along y", "highlights spread"]);
+        // Fitted where every component is defined (one pixel in from the object's edge).
+        let inner: Vec<usize> = (0..w * h).filter(|&i| (3..17).contains(&(i % w)) && (3..13).contains(&(i / w))).collect();
+        let r: Vec<f64> = inner.iter().flat_map(|&i| (0..2).map(move |c| (i, c))).map(|(i, c)| at(0.3)[i][c] - at(0.0)[i][c]).collect();
+        let vectors: Vec<Vec<f64>> = basis.iter().map(|b| inner.iter().flat_map(|&i| (0..2).map(move |c| (i, c))).map(|(i, c)| b.rgb[i][c]).collect()).collect();
+        let (chosen, coef, shares) = select(&vectors, &r);
+        assert_eq!(chosen[0], 0, "the x gradient first: {chosen:?}");
+        assert!((coef[0] - 0.3).abs() < 0.03, "shift {coef:?}");
+        assert!(shares[0] > 0.95, "{shares:?}");
+        assert!(basis[0].said(coef[0], "rgb", "lit").1.contains("as if sampled +0.3"), "{}", basis[0].said(coef[0], "rgb", "lit").1);
+        // Off the object, and at its edge, the gradients are zero: a silhouette is no shift.
+        assert!(basis.iter().all(|b| (0..w * h).filter(|&i| !object[i]).all(|i| b.rgb[i] == [0.0; 3])));
     }
 
     #[test]

@@ -33,10 +33,6 @@ pub struct Predictor {
     children: Vec<(Mutant, Vec<f32>)>,
 }
 
-/// Whether two RGB(A) pixels differ by more than one 8-bit step on some channel.
-fn differs(a: &[u8], b: &[u8]) -> bool {
-    (0..3).any(|c| a[c].abs_diff(b[c]) > 1)
-}
 
 fn dot(a: &[f32], b: &[f32]) -> f64 {
     a.iter().zip(b).map(|(&x, &y)| x as f64 * y as f64).sum()
@@ -61,8 +57,8 @@ impl Predictor {
             .into_par_iter()
             .filter(|&i| !ignored.get(i).copied().unwrap_or(false))
             .filter(|&i| {
-                let c = &of[4 * i..4 * i + 3];
-                differs(&frame8[i], c) || children.iter().any(|(_, s)| differs(&s[4 * i..4 * i + 3], c))
+                let f = frame8[i];
+                crate::measure::metrics::moves(&[f[0], f[1], f[2], 255], &of[4 * i..4 * i + 4], 0) || children.iter().any(|(_, s)| crate::measure::metrics::moves(s, of, i))
             })
             .collect();
         let step = active.len().div_ceil(SAMPLE).max(1);

@@ -98,8 +98,7 @@ impl<'a> FrameJudge<'a> {
     pub fn try_set(&self, scene: &Scene, set: &[Mutant], settings: &[(Param, f64)]) -> Result<(bool, f64), ExplainError> {
         let r = render_with(&self.kept, scene, Mutants::of(set), settings, self.msaa)?;
         let (_, failures, _) = self.judge.score(&r.color.rgba);
-        let moved = r.color.rgba.chunks_exact(4).zip(self.contract.color.rgba.chunks_exact(4)).filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 1)).count();
-        Ok((failures.is_empty(), moved as f64 / (r.color.rgba.len() / 4).max(1) as f64))
+        Ok((failures.is_empty(), crate::measure::metrics::moved_share(&r.color.rgba, &self.contract.color.rgba)))
     }
 }
 
@@ -112,7 +111,7 @@ fn shown(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], ignored: &[b
         .iter()
         .filter(|(set, _, _)| set.len() == 1)
         .map(|(set, rgba, _)| {
-            let moved = rgba.chunks_exact(4).zip(contract.chunks_exact(4)).enumerate().filter(|&(i, (a, b))| kept(i) && (0..3).any(|c| a[c].abs_diff(b[c]) > 1)).count();
+            let moved = (0..contract.len() / 4).filter(|&i| kept(i) && crate::measure::metrics::moves(rgba, contract, i)).count();
             Shown { entry: set[0].name(), changed: moved as f64 / n as f64 }
         })
         .collect()
@@ -268,15 +267,17 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         // near the frame, else from the contract.
         let t = Instant::now();
         e.near = e.gain_share() >= NEAR;
-        // From the contract, and from the closest hypothesis where it comes near: the location
-        // that explains more of its difference (a wrong closest set leaves a remainder that is
-        // no part of the equation).
+        // From the closest hypothesis where it comes near and what it leaves is located with
+        // less left over, else from the contract.
         if let Some((_, lit)) = regions.iter().find(|(n, _)| *n == "lit") {
             let basis = crate::explain::locate::Basis::of(scene)?;
-            let from_contract = basis.locate(frame, &contract.color.rgba, lit);
-            let from_closest = if e.near { basis.locate(frame, &render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?.color.rgba, lit) } else { vec![] };
-            let total = |l: &[crate::explain::Located]| l.iter().map(|x| x.share).sum::<f64>();
-            e.located_from_closest = total(&from_closest) > total(&from_contract);
+            let (from_contract, left_contract) = basis.locate(frame, &contract.color.rgba, lit);
+            let (from_closest, left_closest) = if e.near { basis.locate(frame, &render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?.color.rgba, lit) } else { (vec![], f64::INFINITY) };
+            // What the closest set leaves, where it is located and less of the difference is
+            // left unexplained than the contract's location leaves: its entries explain their
+            // part and the location the rest (a wrong closest set leaves a remainder that is no
+            // part of the equation, and is not located).
+            e.located_from_closest = !from_closest.is_empty() && (from_contract.is_empty() || left_closest < left_contract);
             e.located = if e.located_from_closest { from_closest } else { from_contract };
         }
         if !e.near || (!e.located.is_empty() && !e.located_from_closest) {
@@ -474,7 +475,7 @@ fn closer_small(frame: &Frame, small: &Small) -> Vec<Mutant> {
         .singles
         .iter()
         .filter_map(|(set, rgba, _)| {
-            let moved: Vec<usize> = (0..reduced.len()).filter(|&i| kept(i) && (0..3).any(|c| rgba[4 * i + c].abs_diff(small.contract[4 * i + c]) > 1)).collect();
+            let moved: Vec<usize> = (0..reduced.len()).filter(|&i| kept(i) && crate::measure::metrics::moves(rgba, &small.contract, i)).collect();
             if (moved.len() as f64) < SHOWS * n as f64 || moved.is_empty() {
                 return None;
             }

@@ -246,8 +246,10 @@ pub struct Located {
     pub component: String,
     /// The share of the difference it explains (added to those before it).
     pub share: f64,
-    /// The frame's term as a multiple of the base's: 1 + the fitted coefficient (0: missing,
-    /// 2: counted twice).
+    /// For a term, the frame's term as a multiple of the base's: 1 + the fitted coefficient (0:
+    /// missing, 2: counted twice); for a number's step, the change of the number; for a
+    /// gradient, the shift in pixels; for another shading model's frame, the share of the way
+    /// to it.
     pub factor: f64,
     /// The region fitted (`lit`).
     pub region: &'static str,

@@ -79,7 +79,7 @@ impl Tells {
         let (contract, singles) = frames_small(scene)?;
         let n = contract.len() / 4;
         let least = ((SHOWS * n as f64).ceil() as usize).max(1);
-        let apart = |a: &[u8], b: &[u8], i: usize| (0..3).any(|c| a[4 * i + c].abs_diff(b[4 * i + c]) > 1);
+        let apart = crate::measure::metrics::moves;
         // Each entry's frame (the contract's where it does not apply) and the pixels it moves.
         let frames: Vec<&[u8]> = all.iter().map(|m| singles.iter().find(|(s, _)| s == m).map_or(&contract[..], |(_, rgba)| &rgba[..])).collect();
         let moved: Vec<Vec<usize>> = frames.par_iter().map(|f| (0..n).filter(|&i| apart(f, &contract, i)).collect()).collect();

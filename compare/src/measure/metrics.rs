@@ -5,6 +5,18 @@
 use crate::measure::frame::Frame;
 use serde::Serialize;
 
+/// Whether pixel `i` of two RGBA8 images moves by more than one 8-bit step on a colour channel
+/// (more than a driver's rounding: what "a mistake shows" counts, `compare::explain::SHOWS`).
+pub fn moves(a: &[u8], b: &[u8], i: usize) -> bool {
+    (0..3).any(|c| a[4 * i + c].abs_diff(b[4 * i + c]) > 1)
+}
+
+/// The share of the pixels of two RGBA8 images of one size that [`moves`] counts.
+pub fn moved_share(a: &[u8], b: &[u8]) -> f64 {
+    let n = a.len() / 4;
+    (0..n).filter(|&i| moves(a, b, i)).count() as f64 / n.max(1) as f64
+}
+
 /// One channel's statistics.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Default)]
 pub struct ChannelStats {
