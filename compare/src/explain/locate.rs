@@ -93,12 +93,135 @@ fn render_view(scene: &Scene, view: View) -> Result<Vec<[f64; 3]>, ExplainError>
 /// on it.
 pub struct Basis {
     components: Vec<Component>,
+    /// A Flat frame's faces ([`Faces`]).
+    faces: Option<Faces>,
+}
+
+/// The least share of the difference that changes from face to face, beyond what varies
+/// smoothly over the model, for a Flat frame's difference to be located in what Flat takes
+/// from each face (E15).
+pub const FACE_SHARE: f64 = 0.3;
+
+/// A Flat frame's faces: each pixel's face (`u32::MAX`: none), and each face's neighbours on
+/// screen. Read from the frame's colour without maps, which Flat draws constant over a face:
+/// a face is a connected run of one value (two faces lit alike side by side are one).
+struct Faces {
+    label: Vec<u32>,
+    neighbours: Vec<Vec<u32>>,
+}
+
+impl Faces {
+    fn of(plain: &[[f64; 3]], object: &[bool], width: usize) -> Faces {
+        let n = plain.len();
+        let mut label = vec![u32::MAX; n];
+        let mut count = 0u32;
+        let mut stack = vec![];
+        for start in 0..n {
+            if !object[start] || label[start] != u32::MAX {
+                continue;
+            }
+            label[start] = count;
+            stack.push(start);
+            while let Some(i) = stack.pop() {
+                let (x, y) = (i % width, i / width);
+                let near = [(x > 0).then(|| i - 1), (x + 1 < width).then(|| i + 1), (y > 0).then(|| i - width), (i + width < n).then(|| i + width)];
+                for j in near.into_iter().flatten() {
+                    if object[j] && label[j] == u32::MAX && plain[j] == plain[i] {
+                        label[j] = count;
+                        stack.push(j);
+                    }
+                }
+            }
+            count += 1;
+        }
+        let mut neighbours = vec![vec![]; count as usize];
+        for i in 0..n {
+            let a = label[i];
+            for j in [i + 1, i + width] {
+                if a != u32::MAX && j < n && (j != i + 1 || (i + 1) % width != 0) && label[j] != u32::MAX && label[j] != a {
+                    let b = label[j];
+                    if !neighbours[a as usize].contains(&b) {
+                        neighbours[a as usize].push(b);
+                        neighbours[b as usize].push(a);
+                    }
+                }
+            }
+        }
+        Faces { label, neighbours }
+    }
+
+    /// Per pixel, the shape of the part of the difference `d` (per sample) that changes from
+    /// face to face: each face's mean less its neighbours' mean, per channel.
+    fn own(&self, samples: &[(usize, usize)], d: &[f64]) -> Vec<[f64; 3]> {
+        let faces = self.neighbours.len();
+        let mut sum = vec![[0.0f64; 3]; faces];
+        let mut count = vec![[0usize; 3]; faces];
+        for (&(i, c), &v) in samples.iter().zip(d) {
+            let f = self.label[i];
+            if f != u32::MAX {
+                sum[f as usize][c] += v;
+                count[f as usize][c] += 1;
+            }
+        }
+        let mean = |f: usize, c: usize| (count[f][c] > 0).then(|| sum[f][c] / count[f][c] as f64);
+        let own: Vec<[f64; 3]> = (0..faces)
+            .map(|f| {
+                let mut o = [0.0; 3];
+                for (c, v) in o.iter_mut().enumerate() {
+                    let near: Vec<f64> = self.neighbours[f].iter().filter_map(|&g| mean(g as usize, c)).collect();
+                    if let (Some(m), false) = (mean(f, c), near.is_empty()) {
+                        *v = m - near.iter().sum::<f64>() / near.len() as f64;
+                    }
+                }
+                o
+            })
+            .collect();
+        self.label.iter().map(|&f| if f == u32::MAX { [0.0; 3] } else { own[f as usize] }).collect()
+    }
+
+    /// [`Faces::own`] fitted to `d` (one coefficient): the share of `d` it explains and, per
+    /// pixel, the part it explains.
+    fn fitted(&self, samples: &[(usize, usize)], d: &[f64]) -> (f64, Vec<[f64; 3]>) {
+        let mut own = self.own(samples, d);
+        let (mut dot, mut norm, mut energy) = (0.0, 0.0, 0.0);
+        for (&(i, c), &v) in samples.iter().zip(d) {
+            dot += v * own[i][c];
+            norm += own[i][c] * own[i][c];
+            energy += v * v;
+        }
+        if norm == 0.0 || energy == 0.0 {
+            return (0.0, vec![[0.0; 3]; own.len()]);
+        }
+        let a = dot / norm;
+        for p in own.iter_mut() {
+            for v in p.iter_mut() {
+                *v *= a;
+            }
+        }
+        (dot * dot / (norm * energy), own)
+    }
 }
 
 impl Basis {
     /// The basis of `scene`'s frame.
     pub fn of(scene: &Scene) -> Result<Basis, ExplainError> {
-        Ok(Basis { components: components(scene)? })
+        let components = components(scene)?;
+        let faces = match &scene.lighting {
+            Some(l) if l.shading == scene::Shading::Flat => {
+                let mut plain = scene.clone();
+                for m in plain.materials.iter_mut() {
+                    if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
+                        *diffuse_map = None;
+                        *specular_map = None;
+                    }
+                }
+                let rgb = render_hdr(&only(&plain, [true, true, true]), "the frame without maps")?;
+                let object: Vec<bool> = rgb.iter().map(|p| p.iter().any(|&c| c != 0.0)).collect();
+                Some(Faces::of(&rgb, &object, scene.size[0] as usize))
+            }
+            _ => None,
+        };
+        Ok(Basis { components, faces })
     }
 
     /// Locates the difference between `frame` and `base` (8-bit RGBA, the frame's size) over
@@ -106,7 +229,7 @@ impl Basis {
     /// it (empty: not located), and the squared difference (8-bit steps) they leave
     /// unexplained (all of it where not located).
     pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
-        let (mut located, energy) = locate_on(&self.components, frame, base, region);
+        let (mut located, energy) = locate_on(&self.components, self.faces.as_ref(), frame, base, region);
         // A term of the material that alone explains little is not the material's number.
         let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
         for l in located.iter_mut().filter(|l| l.requirement == "E20") {
@@ -198,24 +321,16 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
             }
         }
     }
-    // Each map on the terms it does not multiply: the term with the other map in its place (a
-    // specular map read as a colour on ambient and diffuse, a diffuse map's channels on the
-    // specular term), less the term without it.
-    let maps: Vec<(Option<usize>, Option<usize>)> = scene.materials.iter().map(|m| match &m.kind {
-        scene::model::MaterialKind::Lit { diffuse_map, specular_map } => (*diffuse_map, *specular_map),
-        _ => (None, None),
-    }).collect();
-    let swapped = |to_diffuse: bool| {
+    // Each map on the terms it does not multiply: the specular map in the diffuse map's place
+    // (read as a colour) on ambient and diffuse, less those terms without maps; the diffuse
+    // map's channels on the specular term and the emission.
+    if specular_map_on {
         let mut s = without.clone();
-        for (m, &(d, sp)) in s.materials.iter_mut().zip(&maps) {
-            if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
-                if to_diffuse { *diffuse_map = sp } else { *specular_map = d }
+        for (m, original) in s.materials.iter_mut().zip(&scene.materials) {
+            if let (scene::model::MaterialKind::Lit { diffuse_map, .. }, scene::model::MaterialKind::Lit { specular_map, .. }) = (&mut m.kind, &original.kind) {
+                *diffuse_map = *specular_map;
             }
         }
-        s
-    };
-    if specular_map_on {
-        let s = swapped(true);
         let on = render_hdr(&only(&s, [true, true, false]), "the ambient and diffuse terms with the specular map")?;
         let plain = render_hdr(&only(&without, [true, true, false]), "the ambient and diffuse terms without maps")?;
         let rgb = diff(&on, &plain);
@@ -224,9 +339,20 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         }
     }
     if diffuse_map_on {
-        let rgb = diff(&render_view(&swapped(false), View::Specular)?, &render_view(&without, View::Specular)?);
-        if nonzero(&rgb) {
-            out.push(Component::term("diffuse map on specular", "the diffuse map's share of the specular term, were it on it (a map on the wrong terms)", "E21", rgb));
+        // The diffuse map per pixel, as the diffuse term with it over the term without it
+        // (where that is over one step), on the specular term (with its own map) and the
+        // emission: each of its colour channels on a term it does not multiply.
+        let with = render_hdr(&only(scene, [false, true, false]), "the diffuse term")?;
+        let plain = render_hdr(&only(&without, [false, true, false]), "the diffuse term without its map")?;
+        let map: Vec<[f64; 3]> = with.iter().zip(&plain).map(|(a, b)| std::array::from_fn(|c| if b[c] > 1.0 { a[c] / b[c] } else { 1.0 })).collect();
+        for (k, component, what) in [
+            (3, "diffuse map on specular", "the diffuse map's share of the specular term, were it on it (a map on the wrong terms)"),
+            (0, "diffuse map on emission", "the diffuse map's share of the emission, were it on it (a map on the wrong terms)"),
+        ] {
+            let rgb: Vec<[f64; 3]> = terms[k].iter().zip(&map).map(|(t, m)| std::array::from_fn(|c| t[c] * (m[c] - 1.0))).collect();
+            if nonzero(&rgb) {
+                out.push(Component::term(component, what, "E21", rgb));
+            }
         }
     }
     // The shading's images shifted: a highlight or a shading gradient that slid or spread (a
@@ -456,7 +582,7 @@ fn words(what: &str, factor: f64, channel: &str, region: &str) -> String {
     format!("{what} is {how}{of} over the {region} region")
 }
 
-fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
+fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
     if basis.is_empty() {
         return (vec![], 0.0);
     }
@@ -468,11 +594,33 @@ fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -
     if samples.is_empty() {
         return (vec![], 0.0);
     }
-    let residual = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64).collect() };
+    let difference = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64).collect() };
+    let d = difference(&samples);
+    let energy: f64 = d.iter().map(|x| x * x).sum();
+    // In a Flat frame, the part that changes from face to face first, where it is a clear share
+    // (a smooth difference leaves each face near its neighbours' mean).
+    let mut own = vec![[0.0; 3]; frame8.len()];
+    let mut first = vec![];
+    if let Some(faces) = faces {
+        let (share, o) = faces.fitted(&samples, &d);
+        if share >= FACE_SHARE {
+            own = o;
+            first.push(Located {
+                component: "each face's own".into(),
+                share,
+                factor: 1.0,
+                region: "lit",
+                channel: "rgb",
+                requirement: "E15",
+                words: "the difference over the lit region changes from face to face, beyond what varies smoothly over the model: what Flat takes from each face (the point it is lit at, its normal, its attributes)".into(),
+            });
+        }
+    }
+    let rest = 1.0 - first.iter().map(|l| l.share).sum::<f64>();
+    let residual = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64 - own[i][c]).collect() };
     let vectors = |s: &[(usize, usize)]| -> Vec<Vec<f64>> { basis.iter().map(|b| s.iter().map(|&(i, c)| b.rgb[i][c]).collect()).collect() };
     // One coefficient for the three channels first.
     let r = residual(&samples);
-    let energy: f64 = r.iter().map(|x| x * x).sum();
     let (chosen, coef, shares) = select(&vectors(&samples), &r);
     let mut located: Vec<Located> = chosen
         .iter()
@@ -480,11 +628,11 @@ fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -
         .zip(&shares)
         .map(|((&k, &a), &share)| {
             let (factor, words) = basis[k].said(a, "rgb", "lit");
-            Located { component: basis[k].component.clone(), share, factor, region: "lit", channel: "rgb", requirement: basis[k].requirement, words }
+            Located { component: basis[k].component.clone(), share: share * rest, factor, region: "lit", channel: "rgb", requirement: basis[k].requirement, words }
         })
         .collect();
-    let together: f64 = shares.iter().sum();
-    if together < LOCATED_SHARE {
+    let together: f64 = located.iter().map(|l| l.share).sum();
+    if together + (1.0 - rest) < LOCATED_SHARE {
         // Per channel: a term's colour off in one channel (a map read in another order).
         let mut per: Vec<Located> = vec![];
         let total: f64 = r.iter().map(|x| x * x).sum();
@@ -495,7 +643,7 @@ fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -
             let (chosen, coef, shares) = select(&vectors(&s), &rc);
             per.extend(chosen.iter().zip(&coef).zip(&shares).map(|((&k, &a), &share)| {
                 let (factor, words) = basis[k].said(a, name, "lit");
-                Located { component: basis[k].component.clone(), share: share * weight, factor, region: "lit", channel: name, requirement: basis[k].requirement, words }
+                Located { component: basis[k].component.clone(), share: share * weight * rest, factor, region: "lit", channel: name, requirement: basis[k].requirement, words }
             }));
         }
         let per_share: f64 = per.iter().map(|l| l.share).sum();
@@ -505,6 +653,8 @@ fn locate_on(basis: &[Component], frame: &Frame, base: &[u8], region: &[bool]) -
             located = per;
         }
     }
+    first.extend(located);
+    let located = first;
     if located.iter().map(|l| l.share).sum::<f64>() < LOCATED_SHARE {
         return (vec![], energy);
     }
@@ -548,6 +698,28 @@ mod tests {
         assert!(basis[0].said(coef[0], "rgb", "lit").1.contains("as if sampled +0.3"), "{}", basis[0].said(coef[0], "rgb", "lit").1);
         // Off the object, and at its edge, the gradients are zero: a silhouette is no shift.
         assert!(basis.iter().all(|b| (0..w * h).filter(|&i| !object[i]).all(|i| b.rgb[i] == [0.0; 3])));
+    }
+
+    #[test]
+    fn a_difference_that_changes_face_by_face_is_told_from_a_smooth_one() {
+        // A Flat frame of 6 × 5 faces of 4 × 4 pixels, each its own colour; a difference that
+        // alternates from face to face (a vertex chosen per face) is each face's own, one
+        // that ramps smoothly across the model (a term's scale) leaves its interior faces
+        // at their neighbours' mean.
+        let (fw, fh, k) = (6usize, 5usize, 4usize);
+        let w = fw * k;
+        let face = |i: usize| ((i / w) / k) * fw + (i % w) / k;
+        let n = w * fh * k;
+        let plain: Vec<[f64; 3]> = (0..n).map(|i| [10.0 + face(i) as f64, 5.0, 1.0]).collect();
+        let faces = Faces::of(&plain, &vec![true; n], w);
+        assert_eq!(faces.neighbours.len(), fw * fh);
+        assert_eq!(faces.neighbours[fw + 1].len(), 4, "an inner face has four neighbours");
+        let samples: Vec<(usize, usize)> = (0..n).map(|i| (i, 0)).collect();
+        let share = |d: &[f64]| faces.fitted(&samples, d).0;
+        let alternating: Vec<f64> = (0..n).map(|i| if (face(i) / fw + face(i) % fw) % 2 == 0 { 6.0 } else { -6.0 }).collect();
+        let ramp: Vec<f64> = (0..n).map(|i| 20.0 + 2.0 * (face(i) % fw) as f64 + 3.0 * (face(i) / fw) as f64).collect();
+        assert!(share(&alternating) > 0.9, "{}", share(&alternating));
+        assert!(share(&ramp) < FACE_SHARE, "{}", share(&ramp));
     }
 
     #[test]
