@@ -5,7 +5,7 @@
 //! with the rest of the catalogue.
 //!
 //! Per frame: **located right** (not explained, and a located part of the difference governs a
-//! requirement the left-out mistake breaks), **located to the other mistake** (a pair located
+//! requirement the left-out mistake breaks; counted apart: its largest part does), **located to the other mistake** (a pair located
 //! in the drawn catalogue mistake's requirement alone), **located elsewhere**, **not located**, or
 //! **explained away** (a wrong entry passes it; counted apart when that entry draws the same
 //! frame — byte for byte, or with fewer than `SHOWS` of its pixels moved by more than one step,
@@ -50,6 +50,7 @@ fn main() {
     let modes: Vec<Mode> = Mode::all().into_iter().filter(|&m| m != Mode::Stencil).collect();
     println!("compare explain, families left out: {per_family} mistakes per family, alone and with another, {}x{}, 4x MSAA, on {}", size[0], size[1], renderer.adapter_info().name);
     let (mut frames, mut right, mut elsewhere, mut unlocated, mut away, mut away_same, mut to_other) = (0usize, 0usize, 0usize, 0usize, 0usize, 0usize, 0usize);
+    let mut right_largest = 0usize;
     let mut locate_seconds: Vec<f64> = vec![];
     for family in [Family::Vectors, Family::Terms, Family::Maps, Family::Formulas, Family::Interpolation] {
         let left: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|m| m.family() == family).collect();
@@ -86,7 +87,10 @@ fn main() {
                 let e = explain_frame(&frame, &mut ExplainOptions { frame: Path::new(&label), scene: &s, thresholds: None, msaa: 4, ignore: &[], out: None, progress: &mut |_, _, _| {}, fits: false, screen: None, leave_out: &left })
                     .expect("explain");
                 frames += 1;
-                locate_seconds.push(e.locate_seconds);
+                if e.verdict == Verdict::NotExplained {
+                    // The frames it ran on (an explained frame is not located).
+                    locate_seconds.push(e.locate_seconds);
+                }
                 let outcome = if e.verdict != Verdict::NotExplained {
                     let named: Vec<Mutant> = e.entries.iter().filter_map(|x| Mutant::by_name(x.name)).collect();
                     // The same frame: byte for byte, or within what the catalogue calls showing
@@ -105,6 +109,10 @@ fn main() {
                 } else if e.located.iter().any(|l| governs(l.requirement, m)) {
                     right += 1;
                     fam.0 += 1;
+                    let largest = e.located.iter().max_by(|a, b| a.share.total_cmp(&b.share)).expect("located");
+                    if governs(largest.requirement, m) {
+                        right_largest += 1;
+                    }
                     format!("located right: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
                 } else if set.len() > 1 && e.located.iter().any(|l| governs(l.requirement, other)) {
                     to_other += 1;
@@ -123,10 +131,11 @@ fn main() {
     locate_seconds.sort_by(f64::total_cmp);
     let mean = locate_seconds.iter().sum::<f64>() / locate_seconds.len().max(1) as f64;
     println!("frames: {frames}");
-    println!("  located right (a requirement the left-out mistake breaks): {right} ({:.1} %; goal >= 80 %)", pct(right));
+    println!("  located right (a requirement the left-out mistake breaks): {right} ({:.1} %; goal >= 80 %); of the frames no entry draws alike: {:.1} %", pct(right), 100.0 * right as f64 / (frames - away_same).max(1) as f64);
+    println!("    its largest component in that requirement: {right_largest}");
     println!("  located to the other drawn mistake's requirement only (pairs): {to_other} ({:.1} %)", pct(to_other));
     println!("  located elsewhere: {elsewhere} ({:.1} %)", pct(elsewhere));
     println!("  not located: {unlocated} ({:.1} %)", pct(unlocated));
     println!("  explained away by a wrong entry: {away} (goal 0); by an entry that draws the same frame: {away_same}");
-    println!("  seconds to locate per frame: mean {mean:.2}, max {:.2} (goal <= 1 s)", locate_seconds.last().copied().unwrap_or(0.0));
+    println!("  seconds to locate per frame located: mean {mean:.2}, max {:.2} over {} frames (goal <= 1 s)", locate_seconds.last().copied().unwrap_or(0.0), locate_seconds.len());
 }

@@ -108,6 +108,8 @@ impl Inject for Mutant {
             FlatAveragedNormal => Constant(67),
             FlatNormalReversed => Constant(68),
             FlatLastVertexPosition => Constant(69),
+            SpecularMapOnAmbient => Constant(70),
+            DiffuseMapIgnored => Constant(71),
             // The plan's state, draw order, or the pipeline it binds.
             EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail | GlassWritesDepth | GlassCullsBack
             | GlassBlendAdditive | GlassBeforeOpaque | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | HaloStencilInverted

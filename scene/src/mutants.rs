@@ -342,6 +342,10 @@ catalogue! {
         "every term, emission and specular too, multiplied by the diffuse map";
     SpecularMapOnDiffuse = "specular-map-on-diffuse", Mistake, Maps, "E21 (the specular map on the specular term only)",
         "the specular map multiplied into the ambient and diffuse terms too";
+    SpecularMapOnAmbient = "specular-map-on-ambient", Mistake, Maps, "E21 (the specular map on the specular term only)",
+        "the specular map multiplied into the ambient term too";
+    DiffuseMapIgnored = "diffuse-map-ignored", Mistake, Maps, "E21 (the diffuse map on ambient and diffuse)",
+        "the diffuse map multiplied into no term (its alpha test kept): the model in its material's colours";
     SpecularMapInverted = "specular-map-inverted", Mistake, Maps, "E21 (the specular map as stored)",
         "the specular map read inverted (1 − s), a gloss map taken for a roughness map";
     DiffuseMapBgr = "diffuse-map-bgr", Mistake, Maps, "E21 (the diffuse map's channels)",
@@ -475,10 +479,10 @@ impl Mutant {
             SpecularMaterialDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.material.specular != l.material.diffuse),
             LightSpecularIsDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.lights.iter().any(|k| k.specular != k.diffuse)),
             LightAmbientIsDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.lights.iter().any(|k| k.ambient != k.diffuse)),
-            DiffuseMapNotOnAmbient | DiffuseMapBgr => lit.is_some() && e.diffuse_maps,
+            DiffuseMapNotOnAmbient | DiffuseMapBgr | DiffuseMapIgnored => lit.is_some() && e.diffuse_maps,
             // In Gouraud it is `gouraud-one-colour`.
             DiffuseMapOnAllTerms => lit.is_some_and(|l| l.shading != Shading::Gouraud) && e.diffuse_maps,
-            SpecularMapOnDiffuse | SpecularMapInverted => lit.is_some() && e.specular_maps,
+            SpecularMapOnDiffuse | SpecularMapInverted | SpecularMapOnAmbient => lit.is_some() && e.specular_maps,
             D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped | D3dExponentNoHalf => {
                 lit.is_some_and(|l| l.spot == SpotModel::Direct3D)
             }
@@ -554,7 +558,7 @@ impl Mutant {
             | EmissionPerLight | GlobalAmbientPerLight | DiffuseTwice | SpecularTwice | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare
             | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse | LightSpecularIsDiffuse | LightAmbientIsDiffuse => Family::Terms,
             SpecularMapIgnored | DiffuseMapOnSpecular | DiffuseMapOnEmission | AlphaThreshold05 | NoAlphaDiscard | DiffuseMapNotOnAmbient
-            | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted | DiffuseMapBgr => Family::Maps,
+            | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted | DiffuseMapBgr | SpecularMapOnAmbient | DiffuseMapIgnored => Family::Maps,
             D3dGated | OpenglNoExponent | SpotFacingGate | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped
             | D3dExponentNoHalf | SpotCutoffInRadians | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped => Family::Formulas,
             FlatFirstVertexNormal | FlatVertex0NotCentroid | GouraudOneColour | PhongPerVertex | GouraudPerFragment | FlatLastVertexNormal
@@ -586,8 +590,8 @@ impl Mutant {
             NoDiffuse | DiffuseTwice => "the diffuse term",
             NoSpecular | SpecularTwice | SpecularTimesNdotl | SpecularWithoutNdotl | SpecularMaterialDiffuse | LightSpecularIsDiffuse => "the specular term",
             AttenuationInverseSquare | AttenuationLinear => "attenuation",
-            DiffuseMapOnSpecular | DiffuseMapOnEmission | DiffuseMapNotOnAmbient | DiffuseMapOnAllTerms | GouraudOneColour => "the diffuse map's terms",
-            SpecularMapIgnored | SpecularMapOnDiffuse | SpecularMapInverted => "the specular map",
+            DiffuseMapOnSpecular | DiffuseMapOnEmission | DiffuseMapNotOnAmbient | DiffuseMapOnAllTerms | GouraudOneColour | DiffuseMapIgnored => "the diffuse map's terms",
+            SpecularMapIgnored | SpecularMapOnDiffuse | SpecularMapInverted | SpecularMapOnAmbient => "the specular map",
             AlphaThreshold05 | NoAlphaDiscard => "the alpha test",
             D3dGated | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped => "the Direct3D falloff",
             D3dExponentGrouped | D3dExponentNoHalf => "the Direct3D exponent",

@@ -152,6 +152,8 @@ const M_FLAT_LAST_VERTEX_NORMAL: u32 = 66u;
 const M_FLAT_AVERAGED_NORMAL: u32 = 67u;
 const M_FLAT_NORMAL_REVERSED: u32 = 68u;
 const M_FLAT_LAST_VERTEX_POSITION: u32 = 69u;
+const M_SPECULAR_MAP_ON_AMBIENT: u32 = 70u;
+const M_DIFFUSE_MAP_IGNORED: u32 = 71u;
 
 // ---- defined values -----------------------------------------------------------------------
 
@@ -518,6 +520,12 @@ fn combine_components(c: Components, diffuse_map: vec3<f32>, specular_map: f32) 
     var lit = (c.ambient + c.diffuse) * diffuse_map;
     if mistake(M_DIFFUSE_MAP_NOT_ON_AMBIENT) {
         lit = c.ambient + c.diffuse * diffuse_map;
+    }
+    if mistake(M_DIFFUSE_MAP_IGNORED) {
+        lit = c.ambient + c.diffuse;
+    }
+    if mistake(M_SPECULAR_MAP_ON_AMBIENT) {
+        lit = c.ambient * diffuse_map * sm + c.diffuse * diffuse_map;
     }
     if mistake(M_SPECULAR_MAP_ON_DIFFUSE) {
         lit = lit * sm;

@@ -38,6 +38,7 @@ impl Changes {
             | NoLightAmbient | NoDiffuse | NoSpecular | EmissionPerLight | GlobalAmbientPerLight | DiffuseTwice | SpecularTwice
             | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse
             | LightSpecularIsDiffuse | LightAmbientIsDiffuse | DiffuseMapNotOnAmbient | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted
+            | SpecularMapOnAmbient | DiffuseMapIgnored
             | DiffuseMapBgr | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped | D3dExponentNoHalf | SpotCutoffInRadians
             | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | FlatLastVertexNormal
             | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => Changes { lit: true, ..none },

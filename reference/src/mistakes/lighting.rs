@@ -278,6 +278,8 @@ pub fn combine<T: Real>(c: &Components<T>, d: V3<T>, s: T, shading: Shading, m: 
     let specular = if m.has(DiffuseMapOnSpecular) { c.specular.scale(s).mul_elem(d) } else { c.specular.scale(s) };
     let emission = if m.has(DiffuseMapOnEmission) { c.emission.mul_elem(d) } else { c.emission };
     let lit = if m.has(DiffuseMapNotOnAmbient) { c.ambient + c.diffuse.mul_elem(d) } else { (c.ambient + c.diffuse).mul_elem(d) };
+    let lit = if m.has(DiffuseMapIgnored) { c.ambient + c.diffuse } else { lit };
+    let lit = if m.has(SpecularMapOnAmbient) { c.ambient.mul_elem(d).scale(s) + c.diffuse.mul_elem(d) } else { lit };
     let lit = if m.has(SpecularMapOnDiffuse) { lit.scale(s) } else { lit };
     emission + lit + specular
 }
@@ -482,6 +484,10 @@ mod tests {
         assert!((f(Mutant::DiffuseMapNotOnAmbient) - (0.1 + 0.2 + 0.15 + 0.1)).abs() < 1e-15);
         assert!((f(Mutant::DiffuseMapOnAllTerms) - (0.1 + 0.2 + 0.3 + 0.1) * 0.5).abs() < 1e-15);
         assert!((f(Mutant::SpecularMapOnDiffuse) - (0.1 + 0.25 * 0.25 + 0.1)).abs() < 1e-15);
+        // The specular map on the ambient term: 0.2·0.5·0.25 + 0.3·0.5; the diffuse map on no
+        // term: 0.2 + 0.3 as they are.
+        assert!((f(Mutant::SpecularMapOnAmbient) - (0.1 + 0.025 + 0.15 + 0.1)).abs() < 1e-15);
+        assert!((f(Mutant::DiffuseMapIgnored) - (0.1 + 0.2 + 0.3 + 0.1)).abs() < 1e-15);
         assert_eq!(read_maps(Some([0.1, 0.2, 0.3, 1.0]), Some(0.25), one(Mutant::DiffuseMapBgr)), (Some([0.3, 0.2, 0.1, 1.0]), Some(0.25)));
         assert_eq!(read_maps(None, Some(0.25), one(Mutant::SpecularMapInverted)), (None, Some(0.75)), "only a map that is there is read inverted");
         // Flat: the last vertex's normal, the average, the reversed cross product.
