@@ -18,7 +18,9 @@
 //! location is right or wrong for them.
 //!
 //! Options: `--per-family N` mistakes drawn per family (default 4), `--size WxH` (default
-//! 400x400), `--seed S`.
+//! 400x400), `--seed S`, `--family NAME` (one family alone: `vectors`, `terms`, `maps`,
+//! `formulas`, `interpolation`; the draw of the others is skipped, so its frames are not the
+//! full run's).
 
 use std::path::Path;
 
@@ -52,7 +54,11 @@ fn main() {
     let (mut frames, mut right, mut elsewhere, mut unlocated, mut away, mut away_same, mut to_other) = (0usize, 0usize, 0usize, 0usize, 0usize, 0usize, 0usize);
     let mut right_largest = 0usize;
     let mut locate_seconds: Vec<f64> = vec![];
+    let only = value("--family");
     for family in [Family::Vectors, Family::Terms, Family::Maps, Family::Formulas, Family::Interpolation] {
+        if only.as_deref().is_some_and(|f| f != family.name()) {
+            continue;
+        }
         let left: Vec<Mutant> = Mutant::ALL.iter().copied().filter(|m| m.family() == family).collect();
         // The family's mistakes of the lit model (its sky entries are the stencil scene's
         // and the lighting scene's sky, which no location reaches).

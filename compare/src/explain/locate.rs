@@ -99,7 +99,7 @@ pub struct Basis {
 
 /// The least share of the difference that changes from face to face, beyond what varies
 /// smoothly over the model, for a Flat frame's difference to be located in what Flat takes
-/// from each face (E15).
+/// from each face (E15) — where no one component of the basis explains more alone.
 pub const FACE_SHARE: f64 = 0.3;
 
 /// A Flat frame's faces: each pixel's face (`u32::MAX`: none), and each face's neighbours on
@@ -597,13 +597,21 @@ fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[
     let difference = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64).collect() };
     let d = difference(&samples);
     let energy: f64 = d.iter().map(|x| x * x).sum();
+    let vectors = |s: &[(usize, usize)]| -> Vec<Vec<f64>> { basis.iter().map(|b| s.iter().map(|&(i, c)| b.rgb[i][c]).collect()).collect() };
     // In a Flat frame, the part that changes from face to face first, where it is a clear share
-    // (a smooth difference leaves each face near its neighbours' mean).
+    // (a smooth difference leaves each face near its neighbours' mean) and more than any one
+    // component explains alone (Flat draws each term per face, so a term's scale — a sharp
+    // highlight's above all — changes from face to face too: it is that term, not the faces).
     let mut own = vec![[0.0; 3]; frame8.len()];
     let mut first = vec![];
     if let Some(faces) = faces {
         let (share, o) = faces.fitted(&samples, &d);
-        if share >= FACE_SHARE {
+        let alone = |b: &Vec<f64>| {
+            let (bd, bb) = (b.iter().zip(&d).map(|(x, y)| x * y).sum::<f64>(), b.iter().map(|x| x * x).sum::<f64>());
+            if bb == 0.0 || energy == 0.0 { 0.0 } else { bd * bd / (bb * energy) }
+        };
+        let best = vectors(&samples).iter().map(alone).fold(0.0, f64::max);
+        if share >= FACE_SHARE && share > best {
             own = o;
             first.push(Located {
                 component: "each face's own".into(),
@@ -618,7 +626,6 @@ fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[
     }
     let rest = 1.0 - first.iter().map(|l| l.share).sum::<f64>();
     let residual = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64 - own[i][c]).collect() };
-    let vectors = |s: &[(usize, usize)]| -> Vec<Vec<f64>> { basis.iter().map(|b| s.iter().map(|&(i, c)| b.rgb[i][c]).collect()).collect() };
     // One coefficient for the three channels first.
     let r = residual(&samples);
     let (chosen, coef, shares) = select(&vectors(&samples), &r);
