@@ -11,7 +11,7 @@
 //! frame — byte for byte, or with fewer than `SHOWS` of its pixels moved by more than one step,
 //! the catalogue's own measure of a mistake that shows: "or any mistake that draws this
 //! frame"); and the seconds locating took.
-//! Goals: located right ≥ 80 %, explained away 0 (apart from byte-identical frames), ≤ 1 s
+//! Goals: located right ≥ 80 %, explained away 0 (apart from frames drawn alike), ≤ 1 s
 //! added per frame.
 //!
 //! Mistakes that break no requirement of the grid (Part 2's alpha threshold) are not drawn: no

@@ -2,13 +2,13 @@
 //! equation and the requirement that governs it, without a name for the mistake.
 //!
 //! The difference left — the frame minus its base (the closest hypothesis where it comes near
-//! and what it leaves is located, else the contract) over the lit region, in 8-bit steps per
-//! channel — is fitted on a basis the reference computes for that frame: each term of the
+//! and what it leaves is located with less left over, else the contract) over the lit region,
+//! in 8-bit steps per channel — is fitted on a basis the reference computes for that frame: each term of the
 //! equation alone (emission, ambient, diffuse and specular, each with its map: the reference's
 //! debug views); each light's diffuse and specular terms alone (the scene with the other
 //! lights' colours set to black) and what its spot takes from them; each map's share of its
 //! terms (the terms with the map less the terms without it) and its share of the terms it does
-//! not multiply (the other map in its place); and the frame's sensitivities ([`Shifts`]: each
+//! not multiply (the other map in its place, or the diffuse map per pixel); and the frame's sensitivities ([`Shifts`]: each
 //! term's image-space gradient; [`sensitivities`]: a step of the highlight's exponent and of
 //! each spot's numbers, and the other shading models' frames). Components are chosen greedily
 //! (the one that explains the most of what is left first, at most [`MAX_COMPONENTS`], each
@@ -56,6 +56,12 @@ enum Change {
     Toward,
     /// A term's image-space gradient: the coefficient is the shift in pixels.
     Shift,
+    /// A share the contract does not have (a map on a term it does not multiply): the
+    /// coefficient is how much of it the frame has (1: all of it).
+    Present,
+    /// What a factor takes from its terms (a spot's): the frame's factor takes 1 − the
+    /// coefficient times what the base's takes.
+    Taken,
 }
 
 impl Component {
@@ -71,6 +77,8 @@ impl Component {
             Change::Step(d, unit) => (a * d, format!("the difference{of} over the {region} region follows {} (as if it moved by {:+.2}{unit})", self.what, a * d)),
             Change::Toward => (a, format!("the difference{of} over the {region} region follows {} ({:.0} % of it)", self.what, 100.0 * a)),
             Change::Shift => (a, format!("the difference{of} over the {region} region follows {} (as if sampled {a:+.2} px off)", self.what)),
+            Change::Present => (a, format!("{} is there{of} over the {region} region, at {:.0} % of it", self.what, 100.0 * a)),
+            Change::Taken => (1.0 - a, words(&self.what, 1.0 - a, channel, region)),
         }
     }
 }
@@ -335,7 +343,7 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         let plain = render_hdr(&only(&without, [true, true, false]), "the ambient and diffuse terms without maps")?;
         let rgb = diff(&on, &plain);
         if nonzero(&rgb) {
-            out.push(Component::term("specular map on ambient and diffuse", "the specular map's share of the ambient and diffuse terms, were it on them (a map on the wrong terms)", "E21", rgb));
+            out.push(Component { component: "specular map on ambient and diffuse".into(), what: "the specular map's share of the ambient and diffuse terms (a map on terms it does not multiply)".into(), requirement: "E21", rgb, change: Change::Present });
         }
     }
     if diffuse_map_on {
@@ -346,12 +354,12 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         let plain = render_hdr(&only(&without, [false, true, false]), "the diffuse term without its map")?;
         let map: Vec<[f64; 3]> = with.iter().zip(&plain).map(|(a, b)| std::array::from_fn(|c| if b[c] > 1.0 { a[c] / b[c] } else { 1.0 })).collect();
         for (k, component, what) in [
-            (3, "diffuse map on specular", "the diffuse map's share of the specular term, were it on it (a map on the wrong terms)"),
-            (0, "diffuse map on emission", "the diffuse map's share of the emission, were it on it (a map on the wrong terms)"),
+            (3, "diffuse map on specular", "the diffuse map's share of the specular term (a map on a term it does not multiply)"),
+            (0, "diffuse map on emission", "the diffuse map's share of the emission (a map on a term it does not multiply)"),
         ] {
             let rgb: Vec<[f64; 3]> = terms[k].iter().zip(&map).map(|(t, m)| std::array::from_fn(|c| t[c] * (m[c] - 1.0))).collect();
             if nonzero(&rgb) {
-                out.push(Component::term(component, what, "E21", rgb));
+                out.push(Component { component: component.into(), what: what.into(), requirement: "E21", rgb, change: Change::Present });
             }
         }
     }
@@ -382,7 +390,7 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
                 let full = render_hdr(&only(&unspotted, [false, true, true]), &format!("light {name}'s terms without its spot"))?;
                 let taken = diff(&full, &light);
                 if nonzero(&taken) {
-                    out.push(Component::term(&format!("light {name} spot"), &format!("what light {name}'s spot takes from its diffuse and specular terms (its spot factor: the cone, the falloff)"), "E17", taken));
+                    out.push(Component { component: format!("light {name} spot"), what: format!("what light {name}'s spot takes from its diffuse and specular terms (its spot factor: the cone, the falloff)"), requirement: "E17", rgb: taken, change: Change::Taken });
                 }
             }
             if lighting.lights.len() > 1 && nonzero(&light) {
@@ -740,5 +748,12 @@ mod tests {
         assert!((shares[0] - 1.0).abs() < 1e-9);
         assert_eq!(words("the specular term", 1.0 + coef[0], "rgb", "lit"), "the specular term is 50 % of the contract's over the lit region");
         assert!(words("x", 0.05, "r", "lit").contains("missing in the r channel"));
+        // A share the contract lacks is there at the fitted coefficient; what a spot takes is
+        // 1 − the coefficient of what the contract's takes (a coefficient of 1: it takes nothing).
+        let c = |change| Component { component: "c".into(), what: "the diffuse map's share of the specular term".into(), requirement: "E21", rgb: vec![], change };
+        assert_eq!(c(Change::Present).said(0.98, "rgb", "lit"), (0.98, "the diffuse map's share of the specular term is there over the lit region, at 98 % of it".to_owned()));
+        let (factor, said) = c(Change::Taken).said(1.0, "rgb", "lit");
+        assert_eq!(factor, 0.0);
+        assert!(said.ends_with("is missing over the lit region"), "{said}");
     }
 }

@@ -33,7 +33,6 @@ pub struct Predictor {
     children: Vec<(Mutant, Vec<f32>)>,
 }
 
-
 fn dot(a: &[f32], b: &[f32]) -> f64 {
     a.iter().zip(b).map(|(&x, &y)| x as f64 * y as f64).sum()
 }
