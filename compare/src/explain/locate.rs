@@ -216,13 +216,7 @@ impl Basis {
         let components = components(scene)?;
         let faces = match &scene.lighting {
             Some(l) if l.shading == scene::Shading::Flat => {
-                let mut plain = scene.clone();
-                for m in plain.materials.iter_mut() {
-                    if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
-                        *diffuse_map = None;
-                        *specular_map = None;
-                    }
-                }
+                let (plain, _, _) = without_maps(scene);
                 let rgb = render_hdr(&only(&plain, [true, true, true]), "the frame without maps")?;
                 let object: Vec<bool> = rgb.iter().map(|p| p.iter().any(|&c| c != 0.0)).collect();
                 Some(Faces::of(&rgb, &object, scene.size[0] as usize))
@@ -275,12 +269,29 @@ fn only(scene: &Scene, [ambient, diffuse, specular]: [bool; 3]) -> Scene {
     s
 }
 
+/// `scene` with no lit material's maps, and whether it had a diffuse map and a specular map.
+fn without_maps(scene: &Scene) -> (Scene, bool, bool) {
+    let mut without = scene.clone();
+    let (mut diffuse_map_on, mut specular_map_on) = (false, false);
+    for m in without.materials.iter_mut() {
+        if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
+            diffuse_map_on |= diffuse_map.take().is_some();
+            specular_map_on |= specular_map.take().is_some();
+        }
+    }
+    (without, diffuse_map_on, specular_map_on)
+}
+
+/// `a − b`, pixel by pixel.
+fn diff(a: &[[f64; 3]], b: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    a.iter().zip(b).map(|(x, y)| [x[0] - y[0], x[1] - y[1], x[2] - y[2]]).collect()
+}
+
 /// The components of `scene`'s frame (module doc).
 fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     let Some(lighting) = &scene.lighting else { return Ok(vec![]) };
     let spots = lighting.spot != scene::SpotModel::Off;
     let nonzero = |rgb: &[[f64; 3]]| rgb.iter().any(|p| p.iter().any(|&c| c != 0.0));
-    let diff = |a: &[[f64; 3]], b: &[[f64; 3]]| -> Vec<[f64; 3]> { a.iter().zip(b).map(|(x, y)| [x[0] - y[0], x[1] - y[1], x[2] - y[2]]).collect() };
     let mut out = vec![];
     let mut terms = vec![];
     for (view, component, what) in [
@@ -296,14 +307,7 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         }
     }
     // Each map's share of each term it multiplies: the term with the map less the term without.
-    let mut without = scene.clone();
-    let (mut diffuse_map_on, mut specular_map_on) = (false, false);
-    for m in without.materials.iter_mut() {
-        if let scene::model::MaterialKind::Lit { diffuse_map, specular_map } = &mut m.kind {
-            diffuse_map_on |= diffuse_map.take().is_some();
-            specular_map_on |= specular_map.take().is_some();
-        }
-    }
+    let (without, diffuse_map_on, specular_map_on) = without_maps(scene);
     // The lit object's pixels (where a shift of a term's image is taken).
     let object: Vec<bool> = terms[1].iter().zip(&terms[2]).map(|(a, d)| a.iter().chain(d).any(|&c| c != 0.0)).collect();
     let shifts = Shifts { width: scene.size[0] as usize, object: &object };
@@ -484,7 +488,7 @@ fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         if param.set(&mut moved, v + d).is_err() {
             continue;
         }
-        let rgb: Vec<[f64; 3]> = render_hdr(&moved, &component)?.iter().zip(&base).map(|(m, b)| [m[0] - b[0], m[1] - b[1], m[2] - b[2]]).collect();
+        let rgb = diff(&render_hdr(&moved, &component)?, &base);
         if rgb.iter().any(|p| p.iter().any(|&c| c.abs() > 1e-6)) {
             out.push(Component { component, what, requirement, rgb, change: Change::Step(d, param.unit()) });
         }
@@ -496,7 +500,7 @@ fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         let mut s = scene.clone();
         s.lighting.as_mut().expect("lit").shading = other;
         let name = format!("{other:?}").to_lowercase();
-        let rgb: Vec<[f64; 3]> = render_hdr(&s, &name)?.iter().zip(&base).map(|(m, b)| [m[0] - b[0], m[1] - b[1], m[2] - b[2]]).collect();
+        let rgb = diff(&render_hdr(&s, &name)?, &base);
         let what = format!("the {name} frame's difference from this one (what the {:?} model takes from each face or vertex: its point, its normal, what it interpolates)", lighting.shading);
         out.push(Component { component: format!("as {name} shading"), what, requirement, rgb, change: Change::Toward });
     }
@@ -606,6 +610,8 @@ fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[
     let d = difference(&samples);
     let energy: f64 = d.iter().map(|x| x * x).sum();
     let vectors = |s: &[(usize, usize)]| -> Vec<Vec<f64>> { basis.iter().map(|b| s.iter().map(|&(i, c)| b.rgb[i][c]).collect()).collect() };
+    // The basis over the samples, built once for the faces' test and the joint fit.
+    let joint = vectors(&samples);
     // In a Flat frame, the part that changes from face to face first, where it is a clear share
     // (a smooth difference leaves each face near its neighbours' mean) and more than any one
     // component explains alone (Flat draws each term per face, so a term's scale — a sharp
@@ -618,7 +624,7 @@ fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[
             let (bd, bb) = (b.iter().zip(&d).map(|(x, y)| x * y).sum::<f64>(), b.iter().map(|x| x * x).sum::<f64>());
             if bb == 0.0 || energy == 0.0 { 0.0 } else { bd * bd / (bb * energy) }
         };
-        let best = vectors(&samples).iter().map(alone).fold(0.0, f64::max);
+        let best = joint.iter().map(alone).fold(0.0, f64::max);
         if share >= FACE_SHARE && share > best {
             own = o;
             first.push(Located {
@@ -636,7 +642,7 @@ fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[
     let residual = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64 - own[i][c]).collect() };
     // One coefficient for the three channels first.
     let r = residual(&samples);
-    let (chosen, coef, shares) = select(&vectors(&samples), &r);
+    let (chosen, coef, shares) = select(&joint, &r);
     let mut located: Vec<Located> = chosen
         .iter()
         .zip(&coef)
