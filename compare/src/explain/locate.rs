@@ -8,21 +8,24 @@
 //! debug views); each light's diffuse and specular terms alone (the scene with the other
 //! lights' colours set to black) and what its spot takes from them; each map's share of its
 //! terms (the terms with the map less the terms without it) and its share of the terms it does
-//! not multiply (the other map in its place, or the diffuse map per pixel); and the frame's sensitivities ([`Shifts`]: each
+//! not multiply (the other map in its place, or the diffuse map per pixel); the frame's sensitivities ([`Shifts`]: each
 //! term's image-space gradient; [`sensitivities`]: a step of the highlight's exponent and of
-//! each spot's numbers, and the other shading models' frames). Components are chosen greedily
+//! each spot's numbers, and the other shading models' frames); and, fitted to each difference,
+//! where the lights would have to be and where the spots would have to point and how wide
+//! ([`crate::explain::moves`]: the lights' positions E18, the spots' shape E17). Components are chosen greedily
 //! (the one that explains the most of what is left first, at most [`MAX_COMPONENTS`], each
 //! adding at least [`COMPONENT_SHARE`]), fitted with one coefficient for the three channels
 //! and, where that leaves most of it, per channel. Each is said in words ("the specular term
 //! is 52 % of the contract's over the lit region") with the requirement it governs (a term of
 //! the material: E20, or E13 where it is no uniform scale; a map's share or gradient: E21; a
-//! light's terms: E18; a spot's share or numbers: E17; a highlight's or the shading's shift:
+//! light's terms or the lights' positions: E18; a spot's share, numbers or axes: E17; a highlight's or the shading's shift:
 //! E13; another shading model's frame: E15 for Flat, E14 for the others). Where the chosen
 //! components explain less than [`LOCATED_SHARE`] of the difference, the frame is *not
 //! located*.
 
 use scene::{Scene, View};
 
+use crate::explain::moves::{diff, render_hdr, solve};
 use crate::explain::verdict::{ExplainError, Located};
 use crate::measure::frame::Frame;
 
@@ -83,14 +86,6 @@ impl Component {
     }
 }
 
-/// The frame's colour before clamping, in 8-bit steps (a sensitivity's finite difference is
-/// taken on it, free of the rounding).
-fn render_hdr(scene: &Scene, what: &str) -> Result<Vec<[f64; 3]>, ExplainError> {
-    let settings = reference::Settings { outputs: reference::Outputs { hdr: true, ..reference::Outputs::COLOR }, ..Default::default() };
-    let f = reference::render(scene, &settings).map_err(|source| ExplainError::Reference { hypothesis: what.to_owned(), source })?;
-    Ok(f.hdr64.iter().map(|p| [255.0 * p[0], 255.0 * p[1], 255.0 * p[2]]).collect())
-}
-
 fn render_view(scene: &Scene, view: View) -> Result<Vec<[f64; 3]>, ExplainError> {
     let settings = reference::Settings { outputs: reference::Outputs::COLOR, view, ..Default::default() };
     let f = reference::render(scene, &settings).map_err(|source| ExplainError::Reference { hypothesis: format!("the {view:?} term"), source })?;
@@ -100,6 +95,8 @@ fn render_view(scene: &Scene, view: View) -> Result<Vec<[f64; 3]>, ExplainError>
 /// The basis of a frame of a scene (module doc), rendered once for every difference located
 /// on it.
 pub struct Basis {
+    /// The scene (the lights' moves are fitted for each difference, [`crate::explain::moves`]).
+    scene: Scene,
     components: Vec<Component>,
     /// A Flat frame's faces ([`Faces`]).
     faces: Option<Faces>,
@@ -213,6 +210,12 @@ impl Faces {
 impl Basis {
     /// The basis of `scene`'s frame.
     pub fn of(scene: &Scene) -> Result<Basis, ExplainError> {
+        let kept = scene.clone();
+        // Without the sky, which no lit pixel shows (its faces are prepared again for every
+        // render).
+        let mut scene = scene.clone();
+        scene.sky = None;
+        let scene = &scene;
         let components = components(scene)?;
         let faces = match &scene.lighting {
             Some(l) if l.shading == scene::Shading::Flat => {
@@ -223,15 +226,21 @@ impl Basis {
             }
             _ => None,
         };
-        Ok(Basis { components, faces })
+        Ok(Basis { scene: kept, components, faces })
     }
 
     /// Locates the difference between `frame` and `base` (8-bit RGBA, the frame's size) over
     /// `region` (the lit region's pixels, ignored ones left out): the components that explain
     /// it (empty: not located), and the squared difference (8-bit steps) they leave
     /// unexplained (all of it where not located).
-    pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
-        let (mut located, energy) = locate_on(&self.components, self.faces.as_ref(), frame, base, region);
+    pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool]) -> Result<(Vec<Located>, f64), ExplainError> {
+        // The lights' positions and the spots' axes, fitted to this difference.
+        let moved: Vec<Component> = crate::explain::moves::fit(&self.scene, &frame.rgb8_pixels(), base, region)?
+            .into_iter()
+            .map(|m| Component { component: m.component, what: m.what, requirement: m.requirement, rgb: m.rgb, change: Change::Toward })
+            .collect();
+        let basis: Vec<&Component> = self.components.iter().chain(&moved).collect();
+        let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), frame, base, region);
         // A term of the material that alone explains little is not the material's number.
         let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
         for l in located.iter_mut().filter(|l| l.requirement == "E20") {
@@ -241,7 +250,7 @@ impl Basis {
             }
         }
         let left = energy * (1.0 - located.iter().map(|l| l.share).sum::<f64>()).max(0.0);
-        (located, left)
+        Ok((located, left))
     }
 }
 
@@ -280,11 +289,6 @@ fn without_maps(scene: &Scene) -> (Scene, bool, bool) {
         }
     }
     (without, diffuse_map_on, specular_map_on)
-}
-
-/// `a − b`, pixel by pixel.
-fn diff(a: &[[f64; 3]], b: &[[f64; 3]]) -> Vec<[f64; 3]> {
-    a.iter().zip(b).map(|(x, y)| [x[0] - y[0], x[1] - y[1], x[2] - y[2]]).collect()
 }
 
 /// The components of `scene`'s frame (module doc).
@@ -454,9 +458,9 @@ impl Shifts<'_> {
 /// The frame's sensitivities: how its colour moves when a number of the equation's shape moves
 /// by its step (the highlight's exponent: the specular cosine's shape; each spot's axis,
 /// opening and exponent: the spot factor's shape), and what the other shading models draw
-/// instead (what this model takes from each face or vertex). A light's position is not among
-/// them: on a run of the leave-family-out bench its moves (nine renders) made one frame of 40
-/// located right and another located wrong (docs/explain.md). A vector of the wrong sign, length or space, a
+/// instead (what this model takes from each face or vertex). A light's position and a spot's
+/// axis in the wrong space are moves too far for a derivative: [`crate::explain::moves`] fits
+/// them for each difference. A vector of the wrong sign, length or space, a
 /// formula of the wrong shape or a stage that passes on the wrong attribute changes a term's
 /// shape, which no scale of the term explains but these follow.
 fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
@@ -524,23 +528,7 @@ fn least_squares(b: &[&[f64]], r: &[f64]) -> Vec<f64> {
         }
         m[i][k] = b[i].iter().zip(r).map(|(x, y)| x * y).sum();
     }
-    for c in 0..k {
-        let p = (c..k).max_by(|&x, &y| m[x][c].abs().total_cmp(&m[y][c].abs())).expect("a row");
-        m.swap(c, p);
-        if m[c][c].abs() < 1e-9 {
-            continue;
-        }
-        let pivot = m[c].clone();
-        for (row, r) in m.iter_mut().enumerate() {
-            if row != c {
-                let f = r[c] / pivot[c];
-                for (v, p) in r.iter_mut().zip(&pivot).skip(c) {
-                    *v -= f * p;
-                }
-            }
-        }
-    }
-    (0..k).map(|i| if m[i][i].abs() < 1e-9 { 0.0 } else { m[i][k] / m[i][i] }).collect()
+    solve(m)
 }
 
 /// The share of `r` (its squared norm) that `a · b` leaves unexplained.
@@ -594,7 +582,7 @@ fn words(what: &str, factor: f64, channel: &str, region: &str) -> String {
     format!("{what} is {how}{of} over the {region} region")
 }
 
-fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
+fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
     if basis.is_empty() {
         return (vec![], 0.0);
     }
@@ -685,6 +673,25 @@ fn locate_on(basis: &[Component], faces: Option<&Faces>, frame: &Frame, base: &[
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_darker_diffuse_term_is_the_diffuse_term_not_the_lights_moved() {
+        // Moved lights darken much of the model too (less of it faces a light): the diffuse
+        // term's own component explains its scale whole, and is the answer.
+        let mut s = scene::load(&scene::assets_dir().join("scenes/lighting.toml")).expect("the bundled lighting scene");
+        s.size = [256, 256];
+        let mut darker = s.clone();
+        darker.lighting.as_mut().expect("lit").material.diffuse = [0.5; 3];
+        let render = |s: &Scene| reference::render(s, &reference::Settings::default()).expect("render");
+        let (base, frame) = (render(&s), render(&darker));
+        let model: Vec<bool> = base.object_id.iter().map(|&id| id == 1).collect();
+        let (located, _) = Basis::of(&s).expect("basis").locate(&Frame::from_image(&frame.color), &base.color.rgba, &model).expect("locate");
+        assert!(!located.is_empty(), "not located");
+        assert_eq!(located[0].component, "diffuse", "{located:?}");
+        assert_eq!(located[0].requirement, "E20");
+        // 0.5 / 0.8 of the contract's.
+        assert!((located[0].factor - 0.625).abs() < 0.05 && located[0].share > 0.9, "{located:?}");
+    }
 
     #[test]
     fn least_squares_recovers_a_known_combination() {

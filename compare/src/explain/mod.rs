@@ -36,8 +36,8 @@
 
 //!
 //! The modules, lowest first: [`score`] (the judge), [`fit`] and [`minimize`] (numbers fitted),
-//! [`predict`] (pairs predicted), [`verdict`] (the answer and its types), [`locate`] (where an
-//! unexplained frame differs), [`search`] (the beam
+//! [`predict`] (pairs predicted), [`verdict`] (the answer and its types), [`moves`] (the lights' moves fitted to a
+//! difference), [`locate`] (where an unexplained frame differs), [`search`] (the beam
 //! search), [`page`] (the page), [`run`] (the run), [`bench`](mod@bench) (what the benches share).
 
 pub mod score;
@@ -46,6 +46,7 @@ pub mod fit;
 pub mod predict;
 pub mod verdict;
 pub mod render;
+pub mod moves;
 pub mod locate;
 pub mod search;
 pub mod page;
