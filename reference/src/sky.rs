@@ -95,7 +95,10 @@ impl SkyLookup {
     pub fn new(scene: &Scene, mistakes: Mutants) -> Option<SkyLookup> {
         let sky = scene.sky.as_ref()?;
         let order = if mistakes.has(Mutant::SkyFacesSwapped) { scene::sky::SWAPPED_Z } else { [0, 1, 2, 3, 4, 5] };
-        let faces = order.iter().map(|&k| Texture::new(scene::sky::FACE_NAMES[k], sky.faces[k].clone()).with_sampler(sky.sampler())).collect();
+        // Level 0 alone: a sky face has no mipmaps (`Sky::sampler`), and its chain, built for
+        // every frame, was most of a small frame's time.
+        debug_assert!(!sky.sampler().uses_lod());
+        let faces = order.iter().map(|&k| Texture { name: scene::sky::FACE_NAMES[k].to_owned(), levels: vec![sky.faces[k].clone()], source: None, sampler: sky.sampler() }).collect();
         let view = scene.camera.view_from_world();
         // The steps in the order a frame with these mistakes draws them (the realtime renderer
         // orders its plan the same way), and the sky after the step it follows.
