@@ -27,7 +27,7 @@ const LAYERS: Layers = Layers {
         &["file", "cli"],
     ],
     namespaces: &[],
-    families: &[],
+    families: &["mutants"], // the catalogue and its sets (`mutants::set`) are one module
 };
 
 #[test]
