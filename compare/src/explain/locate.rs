@@ -73,15 +73,16 @@ impl Component {
     }
 
     /// Its words and the factor the JSON records (module doc) for coefficient `a`.
-    fn said(&self, a: f64, channel: &str, region: &str) -> (f64, String) {
+    /// `of` names the base the factor is of (`the contract's`, `the closest set's`).
+    fn said(&self, a: f64, channel: &str, region: &str, of_base: &str) -> (f64, String) {
         let of = if channel == "rgb" { String::new() } else { format!(" in the {channel} channel") };
         match self.change {
-            Change::Term => (1.0 + a, words(&self.what, 1.0 + a, channel, region)),
+            Change::Term => (1.0 + a, words(&self.what, 1.0 + a, channel, region, of_base)),
             Change::Step(d, unit) => (a * d, format!("the difference{of} over the {region} region follows {} (as if it moved by {:+.2}{unit})", self.what, a * d)),
             Change::Toward => (a, format!("the difference{of} over the {region} region follows {} ({:.0} % of it)", self.what, 100.0 * a)),
             Change::Shift => (a, format!("the difference{of} over the {region} region follows {} (as if sampled {a:+.2} px off)", self.what)),
             Change::Present => (a, format!("{} is there{of} over the {region} region, at {:.0} % of it", self.what, 100.0 * a)),
-            Change::Taken => (1.0 - a, words(&self.what, 1.0 - a, channel, region)),
+            Change::Taken => (1.0 - a, words(&self.what, 1.0 - a, channel, region, of_base)),
         }
     }
 }
@@ -232,15 +233,16 @@ impl Basis {
     /// Locates the difference between `frame` and `base` (8-bit RGBA, the frame's size) over
     /// `region` (the lit region's pixels, ignored ones left out): the components that explain
     /// it (empty: not located), and the squared difference (8-bit steps) they leave
-    /// unexplained (all of it where not located).
-    pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool]) -> Result<(Vec<Located>, f64), ExplainError> {
+    /// unexplained (all of it where not located). `of_base` names the base in the words of a
+    /// term's factor (`the contract's`, `the closest set's`).
+    pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool], of_base: &str) -> Result<(Vec<Located>, f64), ExplainError> {
         // The lights' positions and the spots' axes, fitted to this difference.
         let moved: Vec<Component> = crate::explain::moves::fit(&self.scene, &frame.rgb8_pixels(), base, region)?
             .into_iter()
             .map(|m| Component { component: m.component, what: m.what, requirement: m.requirement, rgb: m.rgb, change: Change::Toward })
             .collect();
         let basis: Vec<&Component> = self.components.iter().chain(&moved).collect();
-        let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), frame, base, region);
+        let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), frame, base, region, of_base);
         // A term of the material that alone explains little is not the material's number.
         let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
         for l in located.iter_mut().filter(|l| l.requirement == "E20") {
@@ -570,19 +572,19 @@ fn select(basis: &[Vec<f64>], r: &[f64]) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
 }
 
 /// The words of a component whose term the frame draws at `factor` times the base's.
-fn words(what: &str, factor: f64, channel: &str, region: &str) -> String {
+fn words(what: &str, factor: f64, channel: &str, region: &str, of_base: &str) -> String {
     let of = if channel == "rgb" { String::new() } else { format!(" in the {channel} channel") };
     let how = if factor.abs() < 0.15 {
         "missing".to_owned()
     } else if (factor - 2.0).abs() < 0.15 {
         "counted twice".to_owned()
     } else {
-        format!("{:.0} % of the contract's", 100.0 * factor)
+        format!("{:.0} % of {of_base}", 100.0 * factor)
     };
     format!("{what} is {how}{of} over the {region} region")
 }
 
-fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame: &Frame, base: &[u8], region: &[bool]) -> (Vec<Located>, f64) {
+fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame: &Frame, base: &[u8], region: &[bool], of_base: &str) -> (Vec<Located>, f64) {
     if basis.is_empty() {
         return (vec![], 0.0);
     }
@@ -636,7 +638,7 @@ fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame: &Frame, base: &
         .zip(&coef)
         .zip(&shares)
         .map(|((&k, &a), &share)| {
-            let (factor, words) = basis[k].said(a, "rgb", "lit");
+            let (factor, words) = basis[k].said(a, "rgb", "lit", of_base);
             Located { component: basis[k].component.clone(), share: share * rest, factor, region: "lit", channel: "rgb", requirement: basis[k].requirement, words }
         })
         .collect();
@@ -651,7 +653,7 @@ fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame: &Frame, base: &
             let weight = rc.iter().map(|x| x * x).sum::<f64>() / total.max(1e-12);
             let (chosen, coef, shares) = select(&vectors(&s), &rc);
             per.extend(chosen.iter().zip(&coef).zip(&shares).map(|((&k, &a), &share)| {
-                let (factor, words) = basis[k].said(a, name, "lit");
+                let (factor, words) = basis[k].said(a, name, "lit", of_base);
                 Located { component: basis[k].component.clone(), share: share * weight * rest, factor, region: "lit", channel: name, requirement: basis[k].requirement, words }
             }));
         }
@@ -685,7 +687,7 @@ mod tests {
         let render = |s: &Scene| reference::render(s, &reference::Settings::default()).expect("render");
         let (base, frame) = (render(&s), render(&darker));
         let model: Vec<bool> = base.object_id.iter().map(|&id| id == 1).collect();
-        let (located, _) = Basis::of(&s).expect("basis").locate(&Frame::from_image(&frame.color), &base.color.rgba, &model).expect("locate");
+        let (located, _) = Basis::of(&s).expect("basis").locate(&Frame::from_image(&frame.color), &base.color.rgba, &model, "the contract's").expect("locate");
         assert!(!located.is_empty(), "not located");
         assert_eq!(located[0].component, "diffuse", "{located:?}");
         assert_eq!(located[0].requirement, "E20");
@@ -723,7 +725,7 @@ mod tests {
         assert_eq!(chosen[0], 0, "the x gradient first: {chosen:?}");
         assert!((coef[0] - 0.3).abs() < 0.03, "shift {coef:?}");
         assert!(shares[0] > 0.95, "{shares:?}");
-        assert!(basis[0].said(coef[0], "rgb", "lit").1.contains("as if sampled +0.3"), "{}", basis[0].said(coef[0], "rgb", "lit").1);
+        assert!(basis[0].said(coef[0], "rgb", "lit", "the contract's").1.contains("as if sampled +0.3"), "{}", basis[0].said(coef[0], "rgb", "lit", "the contract's").1);
         // Off the object, and at its edge, the gradients are zero: a silhouette is no shift.
         assert!(basis.iter().all(|b| (0..w * h).filter(|&i| !object[i]).all(|i| b.rgb[i] == [0.0; 3])));
     }
@@ -759,14 +761,16 @@ mod tests {
         assert_eq!(chosen, [1]);
         assert!((coef[0] + 0.5).abs() < 1e-9);
         assert!((shares[0] - 1.0).abs() < 1e-9);
-        assert_eq!(words("the specular term", 1.0 + coef[0], "rgb", "lit"), "the specular term is 50 % of the contract's over the lit region");
-        assert!(words("x", 0.05, "r", "lit").contains("missing in the r channel"));
+        assert_eq!(words("the specular term", 1.0 + coef[0], "rgb", "lit", "the contract's"), "the specular term is 50 % of the contract's over the lit region");
+        assert!(words("x", 0.05, "r", "lit", "the contract's").contains("missing in the r channel"));
         // A share the contract lacks is there at the fitted coefficient; what a spot takes is
         // 1 − the coefficient of what the contract's takes (a coefficient of 1: it takes nothing).
         let c = |change| Component { component: "c".into(), what: "the diffuse map's share of the specular term".into(), requirement: "E21", rgb: vec![], change };
-        assert_eq!(c(Change::Present).said(0.98, "rgb", "lit"), (0.98, "the diffuse map's share of the specular term is there over the lit region, at 98 % of it".to_owned()));
-        let (factor, said) = c(Change::Taken).said(1.0, "rgb", "lit");
+        assert_eq!(c(Change::Present).said(0.98, "rgb", "lit", "the contract's"), (0.98, "the diffuse map's share of the specular term is there over the lit region, at 98 % of it".to_owned()));
+        let (factor, said) = c(Change::Taken).said(1.0, "rgb", "lit", "the contract's");
         assert_eq!(factor, 0.0);
         assert!(said.ends_with("is missing over the lit region"), "{said}");
+        // A factor of the closest set's frame is said as of that frame.
+        assert_eq!(c(Change::Term).said(-0.5, "rgb", "lit", "what the closest set draws").1, "the diffuse map's share of the specular term is 50 % of what the closest set draws over the lit region");
     }
 }

@@ -271,8 +271,8 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         // less left over, else from the contract.
         if let Some((_, lit)) = regions.iter().find(|(n, _)| *n == "lit") {
             let basis = crate::explain::locate::Basis::of(scene)?;
-            let (from_contract, left_contract) = basis.locate(frame, &contract.color.rgba, lit)?;
-            let (from_closest, left_closest) = if e.near { basis.locate(frame, &render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?.color.rgba, lit)? } else { (vec![], f64::INFINITY) };
+            let (from_contract, left_contract) = basis.locate(frame, &contract.color.rgba, lit, "the contract's")?;
+            let (from_closest, left_closest) = if e.near { basis.locate(frame, &render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?.color.rgba, lit, "what the closest set draws")? } else { (vec![], f64::INFINITY) };
             // What the closest set leaves, where it is located and less of the difference is
             // left unexplained than the contract's location leaves: its entries explain their
             // part and the location the rest (a wrong closest set leaves a remainder that is no
