@@ -1,6 +1,6 @@
-//! Where the lights would have to be, and where the spots would have to point, for a frame's
-//! difference: a nonlinear fit of every light's position together (and of every spot's axis
-//! together), where the location's sensitivities are derivatives.
+//! Where the lights would have to be, and where the spots would have to point and how wide, for
+//! a frame's difference: a nonlinear fit of every light's position together (and of the spots'
+//! shape together), where the location's sensitivities are derivatives.
 //!
 //! A light taken in another space than the point it lights (world coordinates used as view
 //! coordinates, the view transform applied twice) is not a small move of it: the red light of
@@ -11,8 +11,10 @@
 //! positions (three numbers each, world units) minimizes the squared difference between the
 //! frame's difference (frame less base) and the reference's (moved less contract); then once
 //! over the spots' shape where spots are on: their axes (two angles each), the opening δ and
-//! the exponent c together — a spot's formula of the wrong shape moves and reshapes its cone,
-//! and a fit of the lights' positions alone would take that for lights moved. A fit that removes less than
+//! the exponent c together, each first scanned over a grid (`Slot::scan`) — a spot's
+//! formula of the wrong shape moves and reshapes its cone, and a fit of the lights' positions
+//! alone would take that for lights moved. Each move is rendered from a kept coarse contract
+//! (only the lit blocks are shaded again). A fit that removes less than
 //! [`MOVE_GAIN`] of the coarse difference is no answer and is dropped; one that does is
 //! rendered at full size as one more component of the location: the lights' positions (E18: the
 //! calculations in the view's frame) or the spots' shape (E17, annex B.2: the spot direction D,
@@ -35,7 +37,7 @@ pub const STEPS: usize = 8;
 /// A fitted move: the difference it makes at full size (8-bit steps, before clamping) and what
 /// it is, in words.
 pub struct Moved {
-    /// The component's name (`lights' positions`, `spots' axes`).
+    /// The component's name (`lights' positions`, `spots' shape`).
     pub component: String,
     /// What moved, and how far.
     pub what: String,
