@@ -65,6 +65,9 @@ enum Change {
     /// What a factor takes from its terms (a spot's): the frame's factor takes 1 − the
     /// coefficient times what the base's takes.
     Taken,
+    /// A fitted move's difference ([`crate::explain::moves`]): the coefficient is the share
+    /// of it the frame draws (1: all of it, said only when it is not).
+    Moved,
 }
 
 impl Component {
@@ -83,6 +86,10 @@ impl Component {
             Change::Shift => (a, format!("the difference{of} over the {region} region follows {} (as if sampled {a:+.2} px off)", self.what)),
             Change::Present => (a, format!("{} is there{of} over the {region} region, at {:.0} % of it", self.what, 100.0 * a)),
             Change::Taken => (1.0 - a, words(&self.what, 1.0 - a, channel, region, of_base)),
+            Change::Moved => {
+                let share = if (a - 1.0).abs() < 0.15 { String::new() } else { format!(" (at {:.0} % of it)", 100.0 * a) };
+                (a, format!("the difference{of} over the {region} region is what {}{share}", self.what))
+            }
         }
     }
 }
@@ -239,7 +246,7 @@ impl Basis {
         // The lights' positions and the spots' axes, fitted to this difference.
         let moved: Vec<Component> = crate::explain::moves::fit(&self.scene, &frame.rgb8_pixels(), base, region)?
             .into_iter()
-            .map(|m| Component { component: m.component, what: m.what, requirement: m.requirement, rgb: m.rgb, change: Change::Toward })
+            .map(|m| Component { component: m.component, what: m.what, requirement: m.requirement, rgb: m.rgb, change: Change::Moved })
             .collect();
         let basis: Vec<&Component> = self.components.iter().chain(&moved).collect();
         let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), frame, base, region, of_base);
@@ -770,6 +777,10 @@ mod tests {
         let (factor, said) = c(Change::Taken).said(1.0, "rgb", "lit", "the contract's");
         assert_eq!(factor, 0.0);
         assert!(said.ends_with("is missing over the lit region"), "{said}");
+        // A move is said without its share where the frame draws all of it.
+        let m = Component { component: "m".into(), what: "the lights would draw at other places (red at (0.2, 3.5, 2.4) for (1.5, 2.0, 1.0))".into(), requirement: "E18", rgb: vec![], change: Change::Moved };
+        assert_eq!(m.said(0.98, "rgb", "lit", "the contract's").1, "the difference over the lit region is what the lights would draw at other places (red at (0.2, 3.5, 2.4) for (1.5, 2.0, 1.0))");
+        assert!(m.said(0.5, "rgb", "lit", "the contract's").1.ends_with("(at 50 % of it)"));
         // A factor of the closest set's frame is said as of that frame.
         assert_eq!(c(Change::Term).said(-0.5, "rgb", "lit", "what the closest set draws").1, "the diffuse map's share of the specular term is 50 % of what the closest set draws over the lit region");
     }

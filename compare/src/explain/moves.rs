@@ -31,6 +31,10 @@ pub const COARSE: usize = 4;
 /// The least share of the coarse difference a fit must remove to be kept.
 pub const MOVE_GAIN: f64 = 0.3;
 
+/// The least share of a fit's gain one light's move must carry to be kept (else that light is
+/// put back where the scene has it).
+pub const TELLS: f64 = 0.05;
+
 /// At most how many Levenberg–Marquardt steps a fit takes.
 pub const STEPS: usize = 8;
 
@@ -67,6 +71,14 @@ enum Slot {
 }
 
 impl Slot {
+    /// The light it belongs to (none for the numbers the spots share).
+    fn light(self) -> Option<usize> {
+        match self {
+            Slot::Position(i, _) | Slot::Orientation(i, _) => Some(i),
+            Slot::Opening | Slot::Exponent => None,
+        }
+    }
+
     fn get(self, l: &scene::Lighting) -> f64 {
         match self {
             Slot::Position(i, a) => l.lights[i].position[a],
@@ -316,6 +328,25 @@ fn fit_group(t: &Target, group: Group) -> Result<(Vec<f64>, f64), ExplainError> 
             break;
         }
     }
+    // A light whose own move tells little (one behind the model, which lights little of what
+    // the frame shows, drifts anywhere near its place) is put back: only the moves the frame
+    // asks for are said.
+    let gained = start - cost;
+    let lights = t.scene.lighting.as_ref().expect("lit").lights.len();
+    for i in 0..lights {
+        let own: Vec<usize> = (0..slots.len()).filter(|&k| slots[k].light() == Some(i) && v[k] != v0[k]).collect();
+        if own.is_empty() {
+            continue;
+        }
+        let mut w = v.clone();
+        for &k in &own {
+            w[k] = v0[k];
+        }
+        let (_, back) = t.residual(&t.at(group, &w)?, &contract);
+        if back - cost < TELLS * gained {
+            (v, cost) = (w, back);
+        }
+    }
     Ok((v, 1.0 - cost / start))
 }
 
@@ -365,13 +396,13 @@ pub fn fit(scene: &Scene, frame8: &[[u8; 3]], base: &[u8], region: &[bool]) -> R
         out.push(match group {
             Group::Positions => Moved {
                 component: "lights' positions".into(),
-                what: format!("the lights moved ({}; a light's position in another space than the point it lights: the calculations in the view's frame)", moved.join("; ")),
+                what: format!("the lights would draw at other places ({}): a light's position in another space than the point it lights (the calculations in the view's frame)", moved.join("; ")),
                 requirement: "E18",
                 rgb,
             },
             Group::Spots => Moved {
                 component: "spots' shape".into(),
-                what: format!("the spots turned or reshaped (axis angles a, b in degrees: {}; the spot direction D, its sign or its space, the cone's edge, its falloff)", moved.join("; ")),
+                what: format!("the spots would draw turned or reshaped (axis angles a, b in degrees: {}): the spot direction D, its sign or its space, the cone's edge, its falloff", moved.join("; ")),
                 requirement: "E17",
                 rgb,
             },
