@@ -125,7 +125,7 @@ fn a_number_off_is_one_value_for_the_whole_build() {
     let n = &numbers[0];
     assert_eq!(n["parameter"], "material.shininess");
     let [lo, hi] = [n["interval"][0].as_f64().unwrap(), n["interval"][1].as_f64().unwrap()];
-    assert!(lo <= 60.0 && 60.0 <= hi && hi < 100.0, "{n}");
+    assert!(lo <= 60.0 && (60.0..100.0).contains(&hi), "{n}");
     assert_eq!(n["frames"].as_array().unwrap().len(), 3, "one value explains every frame: {n}");
     assert_eq!(g["held"], serde_json::json!([]), "no mistake stands in for the number");
     let e20 = g["requirements"].as_array().unwrap().iter().find(|r| r["requirement"] == "E20").unwrap();

@@ -31,7 +31,7 @@ pub(crate) struct GpuMesh {
 /// the vertices fit one storage binding (Flat's compute pass binds a part's vertices whole)
 /// and one buffer, the indices one buffer.
 pub(crate) fn part_caps(limits: &wgpu::Limits) -> (usize, usize) {
-    let binding = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
     ((binding / VERTEX_BYTES) as usize, (limits.max_buffer_size / 12) as usize)
 }
 
@@ -161,7 +161,7 @@ fn aligned_count(bytes: u64, alignment: u64) -> u64 {
 /// the count whose index bytes keep the next range's offset aligned. 1,398,080 with the
 /// default limits (128 MiB bindings).
 pub(crate) fn flat_chunk_faces(limits: &wgpu::Limits) -> u32 {
-    let binding = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    let binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
     let dispatch = u64::from(limits.max_compute_workgroups_per_dimension) * u64::from(crate::flat::WORKGROUP_SIZE);
     let step = {
         let index = aligned_count(12, u64::from(limits.min_storage_buffer_offset_alignment));

@@ -114,7 +114,7 @@ fn limits_device_reports_what_docs_limits_says() {
     if lavapipe() {
         assert_eq!(l.max_texture_dimension_2d, 16384, "lavapipe's largest 2D texture side (the frame's limit)");
     }
-    assert_eq!(u64::from(l.max_storage_buffer_binding_size), 128 << 20, "WebGPU's default storage binding");
+    assert_eq!(l.max_storage_buffer_binding_size, 128 << 20, "WebGPU's default storage binding");
     assert_eq!(l.max_buffer_size, 256 << 20, "WebGPU's default buffer size");
 }
 
@@ -307,7 +307,7 @@ fn limits_flat_gouraud_phong_render_a_mesh_past_the_storage_binding() {
     let mesh = scene::primitives::uv_sphere(1400, 701);
     let triangles = mesh.indices.len();
     assert_eq!(triangles, 1_960_000);
-    assert!(triangles as u64 * realtime::flat::FACE_BYTES > u64::from(r.device().limits().max_storage_buffer_binding_size));
+    assert!(triangles as u64 * realtime::flat::FACE_BYTES > r.device().limits().max_storage_buffer_binding_size);
     let mut frames: Vec<(Shading, Frame)> = vec![];
     let mut scene = lighting_with(mesh, [128, 128], Shading::Phong);
     // The maps mipmapped (the contract's default sampler): minified about 8× here, the
@@ -384,7 +384,7 @@ fn limits_mesh_parts_at_the_buffer_limits() {
     let _heavy = heavy();
     let r = renderer();
     let l = r.device().limits();
-    let (vertices, triangles) = ((u64::from(l.max_storage_buffer_binding_size) / 32) as usize, (l.max_buffer_size / 12) as usize);
+    let (vertices, triangles) = ((l.max_storage_buffer_binding_size / 32) as usize, (l.max_buffer_size / 12) as usize);
     assert_eq!((vertices, triangles), (4_194_304, 22_369_621));
     for (v, t, parts) in [(vertices, vertices - 2, 1), (vertices + 1, vertices - 1, 2), (1024 * 1024, triangles, 1), (1024 * 1024, triangles + 1, 2)] {
         let mesh = if t == v - 2 { strip(v) } else { mesh_of(v, t) };

@@ -75,7 +75,7 @@ pub fn metal_diffuse() -> Image {
 pub fn metal_specular() -> Image {
     image(256, 256, |x, y| {
         let band = if (x / 32) % 2 == 0 { 255 } else { 60 };
-        let scratch = if hash(x / 2, y / 16, 9) % 23 == 0 { 0 } else { 1 };
+        let scratch = if hash(x / 2, y / 16, 9).is_multiple_of(23) { 0 } else { 1 };
         let v = (band * scratch) as u8;
         [v, v, v, 255]
     })

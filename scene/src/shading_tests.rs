@@ -142,7 +142,7 @@ fn spot_opening_zero_is_dark_and_180_is_open() {
 #[test]
 fn spot_direct3d_past_ninety_negative_base_is_defined() {
     for opening in [90.0, 90.0001, 91.0, 120.0, 179.0] {
-        let cd = spot_cos_cutoff(opening as f64);
+        let cd = spot_cos_cutoff(opening);
         for c in [0.0, 1.0, 500.0] {
             for cg in [-1.0, cd - 1e-3, cd + 1e-3, 0.0, 0.5, 1.0] {
                 let s = spot_factor_direct3d(cg, cd, c);
