@@ -103,8 +103,8 @@ fn render_view(scene: &Scene, view: View) -> Result<Vec<[f64; 3]>, ExplainError>
 /// The basis of a frame of a scene (module doc), rendered once for every difference located
 /// on it.
 pub struct Basis {
-    /// The scene (the lights' moves are fitted for each difference, [`crate::explain::moves`]).
-    scene: Scene,
+    /// The lights' and spots' fits, made for each difference ([`crate::explain::moves`]).
+    moves: Option<crate::explain::moves::Fitter>,
     components: Vec<Component>,
     /// A Flat frame's faces ([`Faces`]).
     faces: Option<Faces>,
@@ -218,7 +218,7 @@ impl Faces {
 impl Basis {
     /// The basis of `scene`'s frame.
     pub fn of(scene: &Scene) -> Result<Basis, ExplainError> {
-        let kept = scene.clone();
+        let moves = crate::explain::moves::Fitter::of(scene)?;
         // Without the sky, which no lit pixel shows (its faces are prepared again for every
         // render).
         let mut scene = scene.clone();
@@ -234,7 +234,7 @@ impl Basis {
             }
             _ => None,
         };
-        Ok(Basis { scene: kept, components, faces })
+        Ok(Basis { moves, components, faces })
     }
 
     /// Locates the difference between `frame` and `base` (8-bit RGBA, the frame's size) over
@@ -243,13 +243,14 @@ impl Basis {
     /// unexplained (all of it where not located). `of_base` names the base in the words of a
     /// term's factor (`the contract's`, `the closest set's`).
     pub fn locate(&self, frame: &Frame, base: &[u8], region: &[bool], of_base: &str) -> Result<(Vec<Located>, f64), ExplainError> {
-        // The lights' positions and the spots' axes, fitted to this difference.
-        let moved: Vec<Component> = crate::explain::moves::fit(&self.scene, &frame.rgb8_pixels(), base, region)?
-            .into_iter()
-            .map(|m| Component { component: m.component, what: m.what, requirement: m.requirement, rgb: m.rgb, change: Change::Moved })
-            .collect();
+        let frame8 = frame.rgb8_pixels();
+        // The lights' positions and the spots' shape, fitted to this difference.
+        let moved: Vec<Component> = match &self.moves {
+            Some(fitter) => fitter.fit(&frame8, base, region)?.into_iter().map(|m| Component { component: m.component, what: m.what, requirement: m.requirement, rgb: m.rgb, change: Change::Moved }).collect(),
+            None => vec![],
+        };
         let basis: Vec<&Component> = self.components.iter().chain(&moved).collect();
-        let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), frame, base, region, of_base);
+        let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), &frame8, base, region, of_base);
         // A term of the material that alone explains little is not the material's number.
         let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
         for l in located.iter_mut().filter(|l| l.requirement == "E20") {
@@ -591,11 +592,10 @@ fn words(what: &str, factor: f64, channel: &str, region: &str, of_base: &str) ->
     format!("{what} is {how}{of} over the {region} region")
 }
 
-fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame: &Frame, base: &[u8], region: &[bool], of_base: &str) -> (Vec<Located>, f64) {
+fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], base: &[u8], region: &[bool], of_base: &str) -> (Vec<Located>, f64) {
     if basis.is_empty() {
         return (vec![], 0.0);
     }
-    let frame8 = frame.rgb8_pixels();
     // The samples: the region's pixels where neither the frame nor the base is clipped.
     let pixels: Vec<usize> = (0..frame8.len()).filter(|&i| region.get(i).copied().unwrap_or(false)).collect();
     let unclipped = |i: usize, c: usize| frame8[i][c] < 255 && base[4 * i + c] < 255;

@@ -20,6 +20,8 @@
 //! calculations in the view's frame) or the spots' shape (E17, annex B.2: the spot direction D,
 //! the cone, the falloff).
 
+use std::cell::RefCell;
+
 use scene::model::Role;
 use scene::Scene;
 
@@ -106,9 +108,7 @@ impl Slot {
             Slot::Exponent => (0.25, 0.0, 128.0),
         }
     }
-}
 
-impl Slot {
     /// The values tried one by one before the search, around the scene's `v`, and the least
     /// share of the difference one must remove to be taken: for a number whose effect a
     /// derivative sees only at an edge (an axis or an opening: only the pixels at the cone's
@@ -184,24 +184,58 @@ pub fn diff(a: &[[f64; 3]], b: &[[f64; 3]]) -> Vec<[f64; 3]> {
     a.iter().zip(b).map(|(x, y)| [x[0] - y[0], x[1] - y[1], x[2] - y[2]]).collect()
 }
 
+/// What the fits of one frame's scene share, built once for every difference located on it
+/// ([`Fitter::of`]): the scene without markers and sky, the coarse frame's scene and its kept
+/// contract (each move renders again from it: only the lit blocks are shaded again, and the
+/// geometry is kept — a moved light without its marker changes no geometry), and, once a fit is
+/// kept, the full-size contract it is rendered against.
+pub struct Fitter {
+    full: Scene,
+    coarse: Scene,
+    contract: reference::Contract,
+    previous: RefCell<Option<reference::Frame>>,
+    full_contract: RefCell<Option<Vec<[f64; 3]>>>,
+}
+
 /// The coarse difference a fit is measured on: per coarse pixel whose whole block is in the
 /// region and unclipped in both frames, the block's mean difference per channel.
-struct Target {
-    scene: Scene,
-    /// The coarse contract, which renders each move again (only the lit blocks are shaded
-    /// again; the geometry is kept: a moved light without its marker changes no geometry).
-    contract: reference::Contract,
-    previous: std::cell::RefCell<Option<reference::Frame>>,
+struct Target<'a> {
+    fitter: &'a Fitter,
     pixels: Vec<usize>,
     d: Vec<[f64; 3]>,
 }
 
-impl Target {
-    fn of(scene: &Scene, frame8: &[[u8; 3]], base: &[u8], region: &[bool]) -> Result<Option<Target>, ExplainError> {
+impl Fitter {
+    /// The fits' shared part for `scene`'s frames: `None` where there is nothing to fit (no
+    /// lights) or the frame is too small or does not divide into [`COARSE`] blocks.
+    pub fn of(scene: &Scene) -> Result<Option<Fitter>, ExplainError> {
+        if scene.lighting.as_ref().is_none_or(|l| l.lights.is_empty()) {
+            return Ok(None);
+        }
         let [w, h] = [scene.size[0] as usize, scene.size[1] as usize];
         if w % COARSE != 0 || h % COARSE != 0 || w < 8 * COARSE || h < 8 * COARSE {
             return Ok(None);
         }
+        let full = markerless(scene);
+        let mut coarse = full.clone();
+        coarse.size = [(w / COARSE) as u32, (h / COARSE) as u32];
+        let settings = reference::Settings { outputs: reference::Outputs::COLOR, ..Default::default() };
+        let (first, contract) = reference::render_contract(&coarse, &settings).map_err(|source| ExplainError::Reference { hypothesis: "the coarse contract".into(), source })?;
+        Ok(Some(Fitter { full, coarse, contract, previous: RefCell::new(Some(first)), full_contract: RefCell::new(None) }))
+    }
+
+    /// The full-size contract without markers and sky, rendered the first time a fit is kept.
+    fn full_contract(&self) -> Result<std::cell::Ref<'_, Vec<[f64; 3]>>, ExplainError> {
+        if self.full_contract.borrow().is_none() {
+            *self.full_contract.borrow_mut() = Some(render_hdr(&self.full, "the contract without markers")?);
+        }
+        Ok(std::cell::Ref::map(self.full_contract.borrow(), |c| c.as_ref().expect("rendered")))
+    }
+}
+
+impl<'a> Target<'a> {
+    fn of(fitter: &'a Fitter, frame8: &[[u8; 3]], base: &[u8], region: &[bool]) -> Option<Target<'a>> {
+        let [w, h] = [fitter.full.size[0] as usize, fitter.full.size[1] as usize];
         let cw = w / COARSE;
         let (mut pixels, mut d) = (vec![], vec![]);
         for cy in 0..h / COARSE {
@@ -222,22 +256,17 @@ impl Target {
                 d.push(sum.map(|s| s / (COARSE * COARSE) as f64));
             }
         }
-        if pixels.len() < 16 {
-            return Ok(None);
-        }
-        let mut coarse = markerless(scene);
-        coarse.size = [(w / COARSE) as u32, (h / COARSE) as u32];
-        let settings = reference::Settings { outputs: reference::Outputs::COLOR, ..Default::default() };
-        let (first, contract) = reference::render_contract(&coarse, &settings).map_err(|source| ExplainError::Reference { hypothesis: "the coarse contract".into(), source })?;
-        Ok(Some(Target { scene: coarse, contract, previous: std::cell::RefCell::new(Some(first)), pixels, d }))
+        (pixels.len() >= 16).then_some(Target { fitter, pixels, d })
     }
 
     /// The coarse frame's colour at `v` over the target's pixels.
     fn at(&self, group: Group, v: &[f64]) -> Result<Vec<[f64; 3]>, ExplainError> {
+        let f = self.fitter;
         let lit = reference::mistakes::changes::Changes { lit: true, ..Default::default() };
-        let f = self.contract.render_changed(&group.with(&self.scene, v), scene::mutants::Mutants::NONE, lit, self.previous.take()).map_err(|source| ExplainError::Reference { hypothesis: "the lights moved".into(), source })?;
-        let out = self.pixels.iter().map(|&i| f.color.rgba[4 * i..4 * i + 3].iter().map(|&c| c as f64).collect::<Vec<_>>()).map(|c| [c[0], c[1], c[2]]).collect();
-        *self.previous.borrow_mut() = Some(f);
+        let frame = f.contract.render_changed(&group.with(&f.coarse, v), scene::mutants::Mutants::NONE, lit, f.previous.take()).map_err(|source| ExplainError::Reference { hypothesis: "the lights moved".into(), source })?;
+        let rgba = &frame.color.rgba;
+        let out = self.pixels.iter().map(|&i| [rgba[4 * i] as f64, rgba[4 * i + 1] as f64, rgba[4 * i + 2] as f64]).collect();
+        *f.previous.borrow_mut() = Some(frame);
         Ok(out)
     }
 
@@ -262,8 +291,8 @@ fn markerless(scene: &Scene) -> Scene {
 /// Levenberg–Marquardt over `group`'s numbers: the fitted values and the share of the target's
 /// squared difference they remove.
 fn fit_group(t: &Target, group: Group) -> Result<(Vec<f64>, f64), ExplainError> {
-    let v0 = group.values(&t.scene);
-    let slots = group.slots(t.scene.lighting.as_ref().expect("lit"));
+    let v0 = group.values(&t.fitter.coarse);
+    let slots = group.slots(t.fitter.coarse.lighting.as_ref().expect("lit"));
     let ranges: Vec<(f64, f64, f64)> = slots.iter().zip(&v0).map(|(s, &v)| s.step_and_range(v)).collect();
     let contract = t.at(group, &v0)?;
     let (mut v, mut now) = (v0.clone(), contract.clone());
@@ -316,7 +345,7 @@ fn fit_group(t: &Target, group: Group) -> Result<(Vec<f64>, f64), ExplainError> 
             let w: Vec<f64> = v.iter().zip(&step).zip(&ranges).map(|((x, s), &(_, lo, hi))| (x + s).clamp(lo, hi)).collect();
             let f = t.at(group, &w)?;
             let (r2, c2) = t.residual(&f, &contract);
-                if c2 < cost {
+            if c2 < cost {
                 better = cost - c2 > 1e-3 * start;
                 (v, now, r, cost) = (w, f, r2, c2);
                 lambda = (lambda / 3.0).max(1e-6);
@@ -332,7 +361,7 @@ fn fit_group(t: &Target, group: Group) -> Result<(Vec<f64>, f64), ExplainError> 
     // the frame shows, drifts anywhere near its place) is put back: only the moves the frame
     // asks for are said.
     let gained = start - cost;
-    let lights = t.scene.lighting.as_ref().expect("lit").lights.len();
+    let lights = t.fitter.coarse.lighting.as_ref().expect("lit").lights.len();
     for i in 0..lights {
         let own: Vec<usize> = (0..slots.len()).filter(|&k| slots[k].light() == Some(i) && v[k] != v0[k]).collect();
         if own.is_empty() {
@@ -350,65 +379,65 @@ fn fit_group(t: &Target, group: Group) -> Result<(Vec<f64>, f64), ExplainError> 
     Ok((v, 1.0 - cost / start))
 }
 
-/// The fitted moves of `scene`'s lights (and spots) for the difference `frame8 − base` over
-/// `region` (module doc): each kept fit as a component at full size.
-pub fn fit(scene: &Scene, frame8: &[[u8; 3]], base: &[u8], region: &[bool]) -> Result<Vec<Moved>, ExplainError> {
-    let Some(lighting) = &scene.lighting else { return Ok(vec![]) };
-    if lighting.lights.is_empty() {
-        return Ok(vec![]);
-    }
-    let Some(t) = Target::of(scene, frame8, base, region)? else { return Ok(vec![]) };
-    let mut groups = vec![Group::Positions];
-    if lighting.spot != scene::SpotModel::Off {
-        groups.push(Group::Spots);
-    }
-    let full = markerless(scene);
-    let mut out = vec![];
-    for group in groups {
-        let (v, gain) = fit_group(&t, group)?;
-        if gain < MOVE_GAIN {
-            continue;
+impl Fitter {
+    /// The fitted moves of the scene's lights (and spots) for the difference `frame8 − base`
+    /// over `region` (module doc): each kept fit as a component at full size.
+    pub fn fit(&self, frame8: &[[u8; 3]], base: &[u8], region: &[bool]) -> Result<Vec<Moved>, ExplainError> {
+        let Some(t) = Target::of(self, frame8, base, region) else { return Ok(vec![]) };
+        let lighting = self.full.lighting.as_ref().expect("lit");
+        let mut groups = vec![Group::Positions];
+        if lighting.spot != scene::SpotModel::Off {
+            groups.push(Group::Spots);
         }
-        let v0 = group.values(scene);
-        let slots = group.slots(lighting);
-        let shown = |x: &[f64]| x.iter().map(|c| format!("{c:.1}")).collect::<Vec<_>>().join(", ");
-        // What moved by at least its step: per light its numbers, then the shared ones.
-        let mut moved: Vec<String> = vec![];
-        let per = match group {
-            Group::Positions => 3,
-            Group::Spots => 2,
-        };
-        for (i, light) in lighting.lights.iter().enumerate() {
-            let (now, was) = (&v[i * per..(i + 1) * per], &v0[i * per..(i + 1) * per]);
-            if now.iter().zip(was).zip(&slots[i * per..]).any(|((a, b), s)| (a - b).abs() >= s.step_and_range(*b).0) {
-                moved.push(format!("{} at ({}) for ({})", light.name, shown(now), shown(was)));
+        let mut out = vec![];
+        for group in groups {
+            let (v, gain) = fit_group(&t, group)?;
+            if gain < MOVE_GAIN {
+                continue;
             }
-        }
-        for (k, name) in [(per * lighting.lights.len(), "the opening δ"), (per * lighting.lights.len() + 1, "the exponent c")] {
-            if k < v.len() && (v[k] - v0[k]).abs() >= slots[k].step_and_range(v0[k]).0 {
-                moved.push(format!("{name} {:.1} for {:.1}", v[k], v0[k]));
+            let v0 = group.values(&self.full);
+            let slots = group.slots(lighting);
+            let shown = |k: &[usize], x: &[f64]| k.iter().map(|&k| format!("{:.1}", x[k])).collect::<Vec<_>>().join(", ");
+            let far = |k: &[usize]| k.iter().any(|&k| (v[k] - v0[k]).abs() >= slots[k].step_and_range(v0[k]).0);
+            // What moved by at least its step: per light its numbers, then the shared ones.
+            let mut moved: Vec<String> = vec![];
+            for (i, light) in lighting.lights.iter().enumerate() {
+                let own: Vec<usize> = (0..slots.len()).filter(|&k| slots[k].light() == Some(i)).collect();
+                if far(&own) {
+                    moved.push(format!("{} at ({}) for ({})", light.name, shown(&own, &v), shown(&own, &v0)));
+                }
             }
+            for (k, slot) in slots.iter().enumerate() {
+                let name = match slot {
+                    Slot::Opening => "the opening δ",
+                    Slot::Exponent => "the exponent c",
+                    Slot::Position(..) | Slot::Orientation(..) => continue,
+                };
+                if far(&[k]) {
+                    moved.push(format!("{name} {:.1} for {:.1}", v[k], v0[k]));
+                }
+            }
+            if moved.is_empty() {
+                continue;
+            }
+            let rgb = diff(&render_hdr(&group.with(&self.full, &v), "the lights moved")?, &self.full_contract()?);
+            out.push(match group {
+                Group::Positions => Moved {
+                    component: "lights' positions".into(),
+                    what: format!("the lights would draw at other places ({}): a light's position in another space than the point it lights (the calculations in the view's frame)", moved.join("; ")),
+                    requirement: "E18",
+                    rgb,
+                },
+                Group::Spots => Moved {
+                    component: "spots' shape".into(),
+                    what: format!("the spots would draw turned or reshaped (axis angles a, b in degrees: {}): the spot direction D, its sign or its space, the cone's edge, its falloff", moved.join("; ")),
+                    requirement: "E17",
+                    rgb,
+                },
+            });
         }
-        if moved.is_empty() {
-            continue;
-        }
-        let rgb = diff(&render_hdr(&group.with(&full, &v), "the lights moved")?, &render_hdr(&full, "the contract without markers")?);
-        out.push(match group {
-            Group::Positions => Moved {
-                component: "lights' positions".into(),
-                what: format!("the lights would draw at other places ({}): a light's position in another space than the point it lights (the calculations in the view's frame)", moved.join("; ")),
-                requirement: "E18",
-                rgb,
-            },
-            Group::Spots => Moved {
-                component: "spots' shape".into(),
-                what: format!("the spots would draw turned or reshaped (axis angles a, b in degrees: {}): the spot direction D, its sign or its space, the cone's edge, its falloff", moved.join("; ")),
-                requirement: "E17",
-                rgb,
-            },
-        });
+        Ok(out)
     }
-    Ok(out)
 }
 
 #[cfg(test)]
@@ -430,7 +459,8 @@ mod tests {
         let (base, frame) = (render(scene), render(moved));
         let frame8: Vec<[u8; 3]> = frame.color.rgba.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect();
         let model: Vec<bool> = base.object_id.iter().map(|&id| id == 1).collect();
-        let t = Target::of(scene, &frame8, &base.color.rgba, &model).expect("coarse contract").expect("a target");
+        let fitter = Fitter::of(scene).expect("coarse contract").expect("a fitter");
+        let t = Target::of(&fitter, &frame8, &base.color.rgba, &model).expect("a target");
         fit_group(&t, group).expect("fit")
     }
 
