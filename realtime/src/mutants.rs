@@ -110,11 +110,16 @@ impl Inject for Mutant {
             FlatLastVertexPosition => Constant(69),
             SpecularMapOnAmbient => Constant(70),
             DiffuseMapIgnored => Constant(71),
+            LightAmbientTwice => Constant(72),
+            SpotOnRunningSum => Constant(73),
+            OWorldSpace => Constant(74),
+            PWorldSpace => Constant(75),
             // The plan's state, draw order, or the pipeline it binds.
             EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail | GlassWritesDepth | GlassCullsBack
             | GlassBlendAdditive | GlassBeforeOpaque | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | HaloStencilInverted
             | HaloStencilReference1 | HaloObjectsWriteMask0 | GlassDepthAlways | GlassCullsFront | GlassBlendPremultiplied
-            | GlassBlendFactorsSwapped | GlassBlendOff | GlassBeforeHaloObjects => State,
+            | GlassBlendFactorsSwapped | GlassBlendOff | GlassBeforeHaloObjects | SpotFlagIgnoredOff | SpotFlagIgnoredOn | BlinnFlagIgnoredPhong
+            | BlinnFlagIgnoredBlinn | D3dFlagIgnoredOpengl | D3dFlagIgnoredDirect3d => State,
             // The sky's pass alone: its matrix, depth test, position and lookup (`crate::sky`).
             SkyKeepsTranslation | SkyDepthLess | SkyAfterGlass | SkyFacesSwapped | SkyFlipped => State,
         }

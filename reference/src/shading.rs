@@ -107,8 +107,9 @@ impl<T: Real> LitShader<T> {
                     s.per_vertex[i] = g
                         .view_positions
                         .iter()
+                        .zip(&g.world_positions)
                         .zip(normals)
-                        .map(|(p, n)| mistakes::light_components(v3(*p), v3(*n), &s.material, &s.lights, &s.settings, mistake))
+                        .map(|((p, pw), n)| mistakes::light_components(v3(*p), v3(*pw), v3(*n), &s.material, &s.lights, &s.settings, mistake))
                         .collect();
                     s.cache_counts.gouraud_vertices += g.view_positions.len() as u64;
                     s.cache_counts.spot_evaluations += spot * g.view_positions.len() as u64;
@@ -118,7 +119,8 @@ impl<T: Real> LitShader<T> {
                         .map(|t| {
                             let n = g.indices[t].map(|i| v3::<T>(g.view_normals[i as usize]));
                             let (centroid, normal) = mistakes::flat_inputs(g.triangle(t).map(v3::<T>), n, mistake);
-                            mistakes::light_components(centroid, normal, &s.material, &s.lights, &s.settings, mistake)
+                            let world = mistakes::flat_point(g.indices[t].map(|i| v3::<T>(g.world_positions[i as usize])), mistake);
+                            mistakes::light_components(centroid, world, normal, &s.material, &s.lights, &s.settings, mistake)
                         })
                         .collect();
                     s.cache_counts.flat_faces += g.indices.len() as u64;
@@ -146,7 +148,10 @@ impl<T: Real> LitShader<T> {
                         n[i0] * b[0] + n[i1] * b[1] + n[i2] * b[2]
                     }
                 };
-                mistakes::light_components(v3(p), v3(n), &self.material, &self.lights, &self.settings, self.mistake)
+                let [i0, i1, i2] = g.indices[tri].map(|i| i as usize);
+                let w = &g.world_positions;
+                let pw = w[i0] * b[0] + w[i1] * b[1] + w[i2] * b[2];
+                mistakes::light_components(v3(p), v3(pw), v3(n), &self.material, &self.lights, &self.settings, self.mistake)
             }
             Shading::Gouraud => {
                 let c = &self.per_vertex[g.object];

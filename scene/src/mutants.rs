@@ -414,6 +414,30 @@ catalogue! {
         "the cube map's front and back images (+Z and −Z) uploaded in each other's place";
     SkyFlipped = "sky-flipped", Mistake, Sky, "the cube map's images uploaded as loaded (t = 0 the first row)",
         "the sky's images flipped vertically on load (stb_image's flip on), so each face's t runs the wrong way";
+    // Completing the derivation (scene::derivation): a term twice, a factor on the sum so far,
+    // a mode's flag ignored.
+    LightAmbientTwice = "light-ambient-twice", Mistake, Lighting, "E20 (each term once)",
+        "each light's ambient term added twice";
+    SpotOnRunningSum = "spot-on-running-sum", Mistake, Lighting, "annex B.2 (the spot factor multiplies its own light's intensity only)",
+        "the colour summed so far multiplied by each light's spot factor (`color *= spot` inside the loop over the lights): the emission, the global ambient and the earlier lights' terms scaled by every later light's spot";
+    SpotFlagIgnoredOff = "spot-flag-ignored-off", Mistake, Lighting, "E17 (the spotlights when asked for)",
+        "the spot flag never read: the spotlights never on, the modes with spots drawn without them";
+    SpotFlagIgnoredOn = "spot-flag-ignored-on", Mistake, Lighting, "E17 (the spotlights only when asked for)",
+        "the spot flag never read: the spotlights always on, the modes without spots drawn with the OpenGL spot (the Direct3D flag clear)";
+    BlinnFlagIgnoredPhong = "blinn-flag-ignored-phong", Mistake, Lighting, "E16 (Blinn's highlights when asked for)",
+        "the Blinn flag never read: Phong's highlights in the Blinn modes too";
+    BlinnFlagIgnoredBlinn = "blinn-flag-ignored-blinn", Mistake, Lighting, "E16 (Phong's highlights when asked for)",
+        "the Blinn flag never read: Blinn's highlights in the Phong modes too";
+    D3dFlagIgnoredOpengl = "d3d-flag-ignored-opengl", Mistake, Lighting, "E17 (the Direct3D spot when asked for)",
+        "the Direct3D flag never read: the OpenGL spot in the Direct3D modes too";
+    D3dFlagIgnoredDirect3d = "d3d-flag-ignored-direct3d", Mistake, Lighting, "E17 (the OpenGL spot when asked for)",
+        "the Direct3D flag never read: the Direct3D spot in the OpenGL modes too";
+    // Vectors in a space of their own (the lit model's transform is the identity: its world
+    // space is its object space).
+    OWorldSpace = "o-world-space", Mistake, Lighting, "E13, E18 (O = normalize(−P) in view space)",
+        "O taken as −P of the point in world space (before the view matrix) while P and the lights are in view space: on a model about the origin O is close to −N, and the highlights vanish";
+    PWorldSpace = "p-world-space", Mistake, Lighting, "E18 (the calculations in the view's frame)",
+        "the point P taken in world space (the model matrix alone, no view matrix) while the lights are in view space: L and O both from the wrong point";
 }
 
 impl Mutant {
@@ -496,6 +520,13 @@ impl Mutant {
             SkyKeepsTranslation => scene.sky.is_some() && scene.camera.eye().length() > 1e-9,
             SkyDepthLess | SkyFacesSwapped | SkyFlipped => scene.sky.is_some(),
             SkyAfterGlass => scene.sky.as_ref().is_some_and(|s| s.after < crate::Pass::Glass) && !e.glass.is_empty(),
+            LightAmbientTwice | OWorldSpace | PWorldSpace => lit.is_some(),
+            SpotOnRunningSum | SpotFlagIgnoredOff => spot,
+            SpotFlagIgnoredOn => lit.is_some() && !spot,
+            BlinnFlagIgnoredPhong => lit.is_some_and(|l| l.blinn),
+            BlinnFlagIgnoredBlinn => lit.is_some_and(|l| !l.blinn),
+            D3dFlagIgnoredOpengl => lit.is_some_and(|l| l.spot == SpotModel::Direct3D),
+            D3dFlagIgnoredDirect3d => lit.is_some_and(|l| l.spot == SpotModel::OpenGl),
         }
     }
 
@@ -553,14 +584,16 @@ impl Mutant {
         match self {
             NormalizeBeforeRaster | NoNormalMatrix | SpotDirNotNegated | BlinnHalfUnnormalized | WorldSpaceLights | HaloNormalUnnormalized | NNegated
             | NObjectSpace | LNegated | LNotNormalized | ONegated | ONotNormalized | OAlongZ | SpotAxisWorldSpace | LightPositionWorldSpace | BlinnHalfLMinusO
-            | ReflectLNotNegated | HaloScaledNotInflated => Family::Vectors,
+            | ReflectLNotNegated | HaloScaledNotInflated | OWorldSpace | PWorldSpace => Family::Vectors,
             SpecularWithoutNdotl | NoGlobalAmbient | AmbientNotSpotted | Shininess90pct | NoEmission | NoLightAmbient | NoDiffuse | NoSpecular
             | EmissionPerLight | GlobalAmbientPerLight | DiffuseTwice | SpecularTwice | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare
-            | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse | LightSpecularIsDiffuse | LightAmbientIsDiffuse => Family::Terms,
+            | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse | LightSpecularIsDiffuse | LightAmbientIsDiffuse | LightAmbientTwice
+            | SpotOnRunningSum => Family::Terms,
             SpecularMapIgnored | DiffuseMapOnSpecular | DiffuseMapOnEmission | AlphaThreshold05 | NoAlphaDiscard | DiffuseMapNotOnAmbient
             | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted | DiffuseMapBgr | SpecularMapOnAmbient | DiffuseMapIgnored => Family::Maps,
             D3dGated | OpenglNoExponent | SpotFacingGate | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped
-            | D3dExponentNoHalf | SpotCutoffInRadians | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped => Family::Formulas,
+            | D3dExponentNoHalf | SpotCutoffInRadians | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped | SpotFlagIgnoredOff
+            | SpotFlagIgnoredOn | BlinnFlagIgnoredPhong | BlinnFlagIgnoredBlinn | D3dFlagIgnoredOpengl | D3dFlagIgnoredDirect3d => Family::Formulas,
             FlatFirstVertexNormal | FlatVertex0NotCentroid | GouraudOneColour | PhongPerVertex | GouraudPerFragment | FlatLastVertexNormal
             | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => Family::Interpolation,
             MarkersLit | EnemyDepthAlways | AllyDepthLess | OneStencilBit | HaloThickness012 | HalosBeforeGlass | AllyNoWriteOnDepthFail
@@ -581,12 +614,14 @@ impl Mutant {
             NormalizeBeforeRaster | NoNormalMatrix | NObjectSpace => "the normals' transform",
             WorldSpaceLights | LightPositionWorldSpace | SpotAxisWorldSpace => "the lights' space",
             LNegated | LNotNormalized => "L",
-            ONegated | ONotNormalized | OAlongZ => "O",
+            ONegated | ONotNormalized | OAlongZ | OWorldSpace => "O",
             BlinnHalfUnnormalized | BlinnHalfLMinusO => "B",
             HaloNormalUnnormalized | HaloScaledNotInflated => "the halo's inflation",
             NoEmission | EmissionPerLight => "the emission",
             NoGlobalAmbient | GlobalAmbientPerLight => "the global ambient",
-            NoLightAmbient | AmbientTimesNdotl | LightAmbientIsDiffuse => "the lights' ambient",
+            NoLightAmbient | AmbientTimesNdotl | LightAmbientIsDiffuse | LightAmbientTwice => "the lights' ambient",
+            SpotModelsSwapped | SpotFlagIgnoredOff | SpotFlagIgnoredOn | D3dFlagIgnoredOpengl | D3dFlagIgnoredDirect3d => "the spot flags",
+            BlinnPhongSwapped | BlinnFlagIgnoredPhong | BlinnFlagIgnoredBlinn => "the Blinn flag",
             NoDiffuse | DiffuseTwice => "the diffuse term",
             NoSpecular | SpecularTwice | SpecularTimesNdotl | SpecularWithoutNdotl | SpecularMaterialDiffuse | LightSpecularIsDiffuse => "the specular term",
             AttenuationInverseSquare | AttenuationLinear => "attenuation",
@@ -618,7 +653,11 @@ impl Mutant {
         // drawn after it in a way the reference does not follow (its glass pass reads the
         // opaque depth, not the glass's own).
         let excluded = |a: Mutant, b: Mutant| {
-            matches!((a, b), (ONotNormalized, BlinnPhongSwapped) | (GlassWritesDepth, GlassBeforeOpaque | GlassBeforeHaloObjects | GlassDepthAlways))
+            // P in world space takes O from the world-space point already.
+            matches!(
+                (a, b),
+                (ONotNormalized, BlinnPhongSwapped) | (GlassWritesDepth, GlassBeforeOpaque | GlassBeforeHaloObjects | GlassDepthAlways) | (PWorldSpace, OWorldSpace)
+            )
         };
         if excluded(self, other) || excluded(other, self) {
             return false;

@@ -154,6 +154,10 @@ const M_FLAT_NORMAL_REVERSED: u32 = 68u;
 const M_FLAT_LAST_VERTEX_POSITION: u32 = 69u;
 const M_SPECULAR_MAP_ON_AMBIENT: u32 = 70u;
 const M_DIFFUSE_MAP_IGNORED: u32 = 71u;
+const M_LIGHT_AMBIENT_TWICE: u32 = 72u;
+const M_SPOT_ON_RUNNING_SUM: u32 = 73u;
+const M_O_WORLD_SPACE: u32 = 74u;
+const M_P_WORLD_SPACE: u32 = 75u;
 
 // ---- defined values -----------------------------------------------------------------------
 
@@ -420,8 +424,11 @@ fn accumulate_light(c: Components, p: vec3<f32>, n: vec3<f32>, o: vec3<f32>, mat
         specular_factor = spot * spec * ndotl;
     }
     var out = c;
+    if mistake(M_SPOT_ON_RUNNING_SUM) {
+        out = Components(c.emission * spot, c.ambient * spot, c.diffuse * spot, c.specular * spot);
+    }
     if !mistake(M_NO_LIGHT_AMBIENT) {
-        out.ambient = out.ambient + (mat.ambient * light_ambient) * (ambient_factor * attenuation);
+        out.ambient = out.ambient + (mat.ambient * light_ambient) * (ambient_factor * twice(mistake(M_LIGHT_AMBIENT_TWICE)) * attenuation);
     }
     if !mistake(M_NO_DIFFUSE) {
         out.diffuse = out.diffuse + (mat.diffuse * light.diffuse) * (spot * ndotl * twice(mistake(M_DIFFUSE_TWICE)) * attenuation);
@@ -448,6 +455,23 @@ fn light_components(
     lights: array<ShadingLight, 3>,
     s: ShadingSettings,
 ) -> Components {
+    return light_components_at(p, p, n_in, mat, lights, s);
+}
+
+// light_components at view-space point `p_view` whose world-space position is `pw` (which only
+// the mistakes of the point's space read).
+fn light_components_at(
+    p_view: vec3<f32>,
+    pw: vec3<f32>,
+    n_in: vec3<f32>,
+    mat: Material,
+    lights: array<ShadingLight, 3>,
+    s: ShadingSettings,
+) -> Components {
+    var p = p_view;
+    if mistake(M_P_WORLD_SPACE) {
+        p = pw;
+    }
     var n = safe_normalize(n_in);
     if mistake(M_NORMALIZE_BEFORE_RASTER) {
         n = n_in;
@@ -460,6 +484,8 @@ fn light_components(
         o = vec3<f32>(0.0, 0.0, 1.0);
     } else if mistake(M_O_NOT_NORMALIZED) {
         o = -p;
+    } else if mistake(M_O_WORLD_SPACE) {
+        o = safe_normalize(-pw);
     }
     if mistake(M_O_NEGATED) {
         o = -o;

@@ -71,7 +71,19 @@ fn view_spots(p: vec3<f32>) -> vec3<f32> {
     );
 }
 
+// The world-space position of view-space point `p`: the view matrix is rigid (a rotation R and
+// a translation t), so world = Rᵀ·(p − t). Only the mistakes of the point's space read it.
+fn world_of_view(p: vec3<f32>) -> vec3<f32> {
+    let m = frame.view_from_world;
+    let r = mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz);
+    return transpose(r) * (p - m[3].xyz);
+}
+
 // The four components at a view-space point with the block's material and lights.
 fn block_components(p: vec3<f32>, n: vec3<f32>) -> Components {
-    return light_components(p, n, block.material, view_lights(), block_settings());
+    var pw = p;
+    if mistake(M_O_WORLD_SPACE) || mistake(M_P_WORLD_SPACE) {
+        pw = world_of_view(p);
+    }
+    return light_components_at(p, pw, n, block.material, view_lights(), block_settings());
 }

@@ -57,7 +57,11 @@ const IN_EQUATION: Mutants = Mutants::NONE
     .with(D3dSmoothstepEdgesSwapped)
     .with(D3dExponentGrouped)
     .with(D3dExponentNoHalf)
-    .with(OpenglConeInverted);
+    .with(OpenglConeInverted)
+    .with(LightAmbientTwice)
+    .with(SpotOnRunningSum)
+    .with(OWorldSpace)
+    .with(PWorldSpace);
 
 /// The settings with mistake `m` of the cutoff (cos δ of the opening in degrees taken as
 /// radians, or of half the opening), for a scene whose opening is `opening` degrees.
@@ -169,12 +173,15 @@ fn specular<T: Real>(n: V3<T>, l: V3<T>, o: V3<T>, shininess: T, blinn: bool, m:
 }
 
 /// `scene::shading::light_components` with mistakes `m` (the contract's own function where `m`
-/// does not change the sum). The order of the changes is the realtime renderer's
-/// (`shaders/lighting.wgsl`), so that mistakes combine alike.
-pub fn light_components<T: Real>(p: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, lights: &[ShadingLight<T>], s: &ShadingSettings<T>, m: Mutants) -> Components<T> {
+/// does not change the sum), at the view-space point `p` whose world-space position is `pw`.
+/// The order of the changes is the realtime renderer's (`shaders/lighting.wgsl`), so that
+/// mistakes combine alike.
+#[allow(clippy::too_many_arguments)]
+pub fn light_components<T: Real>(p: V3<T>, pw: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, lights: &[ShadingLight<T>], s: &ShadingSettings<T>, m: Mutants) -> Components<T> {
     if !m.intersects(IN_EQUATION) {
         return scene::shading::light_components(p, n, mat, lights, s);
     }
+    let p = if m.has(PWorldSpace) { pw } else { p };
     // Interpolated normals used as they arrive, never renormalized.
     let mut n = if m.has(NormalizeBeforeRaster) { n } else { safe_normalize(n) };
     if m.has(NNegated) {
@@ -184,6 +191,8 @@ pub fn light_components<T: Real>(p: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, l
         V3::new(T::ZERO, T::ZERO, T::ONE)
     } else if m.has(ONotNormalized) {
         -p
+    } else if m.has(OWorldSpace) {
+        safe_normalize(-pw)
     } else {
         safe_normalize(-p)
     };
@@ -221,8 +230,11 @@ pub fn light_components<T: Real>(p: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, l
         let specular_colour = if m.has(SpecularMaterialDiffuse) { mat.diffuse } else { mat.specular };
         let light_specular = if m.has(LightSpecularIsDiffuse) { light.diffuse } else { light.specular };
         let specular_factor = if m.has(SpecularTimesNdotl) { f * spec * ndotl } else { f * spec };
+        if m.has(SpotOnRunningSum) {
+            c = Components { emission: c.emission.scale(f), ambient: c.ambient.scale(f), diffuse: c.diffuse.scale(f), specular: c.specular.scale(f) };
+        }
         if !m.has(NoLightAmbient) {
-            c.ambient = c.ambient + mat.ambient.mul_elem(light_ambient).scale(ambient_factor * attenuation);
+            c.ambient = c.ambient + mat.ambient.mul_elem(light_ambient).scale(ambient_factor * twice(m.has(LightAmbientTwice)) * attenuation);
         }
         if !m.has(NoDiffuse) {
             c.diffuse = c.diffuse + mat.diffuse.mul_elem(light.diffuse).scale(f * ndotl * twice(m.has(DiffuseTwice)) * attenuation);
@@ -310,18 +322,24 @@ pub fn vertex_normals(m: Mutants, view_from_object: &DMat4, object_normals: &[[f
     }
 }
 
-/// Where Flat shading evaluates a face (its view-space corners `v`, the normal-matrix normals
-/// `n` of its vertices) with mistake `m`: the centroid and face normal, or a vertex's position
-/// or normal instead, the vertex normals' average, or the cross product reversed.
-pub fn flat_inputs<T: Real>(v: [V3<T>; 3], n: [V3<T>; 3], m: Mutants) -> (V3<T>, V3<T>) {
-    let (centroid, normal) = flat_face_inputs(v);
-    let p = if m.has(FlatVertex0NotCentroid) {
+/// The point of a face (its corners `v`, in any space) where Flat shading evaluates it with
+/// mistake `m`: the centroid, or a vertex instead.
+pub fn flat_point<T: Real>(v: [V3<T>; 3], m: Mutants) -> V3<T> {
+    if m.has(FlatVertex0NotCentroid) {
         v[0]
     } else if m.has(FlatLastVertexPosition) {
         v[2]
     } else {
-        centroid
-    };
+        flat_face_inputs(v).0
+    }
+}
+
+/// Where Flat shading evaluates a face (its view-space corners `v`, the normal-matrix normals
+/// `n` of its vertices) with mistake `m`: the centroid and face normal, or a vertex's position
+/// or normal instead, the vertex normals' average, or the cross product reversed.
+pub fn flat_inputs<T: Real>(v: [V3<T>; 3], n: [V3<T>; 3], m: Mutants) -> (V3<T>, V3<T>) {
+    let (_, normal) = flat_face_inputs(v);
+    let p = flat_point(v, m);
     let normal = if m.has(FlatFirstVertexNormal) {
         safe_normalize(n[0])
     } else if m.has(FlatLastVertexNormal) {
@@ -367,8 +385,8 @@ mod tests {
         let lights = [light(V::new(1.0, 2.0, 0.0), V::new(0.3, 0.6, 0.7))];
         for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
             let s = settings(spot);
-            let want = scene::shading::light_components(p, n, &material(), &lights, &s);
-            assert_eq!(light_components(p, n, &material(), &lights, &s, Mutants::NONE), want);
+            let want = scene::shading::light_components(p, p, n, &material(), &lights, &s);
+            assert_eq!(light_components(p, p, n, &material(), &lights, &s, Mutants::NONE), want);
         }
     }
 
@@ -378,7 +396,7 @@ mod tests {
         let (p, n) = (V::new(0.0, 0.0, -2.0), V::new(0.0, 0.0, 1.0));
         let lights = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
         let s = settings(SpotModel::Off);
-        let c = |m| light_components(p, n, &material(), &lights, &s, one(m));
+        let c = |m| light_components(p, p, n, &material(), &lights, &s, one(m));
         // emission 0.1; ambient 0.2·0.2 + 0.2·0.3 = 0.1; diffuse 0.5; specular 0.4.
         assert!((c(Mutant::NoEmission).emission.x - 0.0).abs() < 1e-15);
         assert!((c(Mutant::NoGlobalAmbient).ambient.x - 0.06).abs() < 1e-15, "only the light's 0.2·0.3");
@@ -388,8 +406,8 @@ mod tests {
         // reflect(−L, N) = (0, −1, −0.1)/√1.01, O = (0, −2, 0.2)/√4.04, R·O = 1.98/2.02.
         let p = V::new(0.0, 2.0, -0.2);
         let below = [light(V::new(0.0, 3.0, -0.3), V::new(0.0, 0.0, 1.0))];
-        let contract = light_components(p, n, &material(), &below, &s, Mutants::NONE);
-        let wrong = light_components(p, n, &material(), &below, &s, one(Mutant::SpecularWithoutNdotl));
+        let contract = light_components(p, p, n, &material(), &below, &s, Mutants::NONE);
+        let wrong = light_components(p, p, n, &material(), &below, &s, one(Mutant::SpecularWithoutNdotl));
         assert_eq!(contract.specular.x, 0.0, "no highlight where N·L ≤ 0");
         assert!((wrong.specular.x - 0.4 * (1.98f64 / 2.02).powf(10.0)).abs() < 1e-12, "{}", wrong.specular.x);
         assert_eq!(wrong.diffuse.x, 0.0, "the diffuse term stays clamped");
@@ -439,7 +457,7 @@ mod tests {
         let (p, n) = (V::new(0.0, 0.0, -2.0), V::new(0.0, 0.0, 1.0));
         let lights = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
         let s = settings(SpotModel::Off);
-        let c = |m| light_components(p, n, &material(), &lights, &s, one(m));
+        let c = |m| light_components(p, p, n, &material(), &lights, &s, one(m));
         // ambient 0.2·0.2 (global) + 0.2·0.3 (the light's); diffuse 0.5·1·1; specular 0.4·1·1.
         assert!((c(Mutant::NoLightAmbient).ambient.x - 0.04).abs() < 1e-15);
         assert_eq!(c(Mutant::NoDiffuse).diffuse.x, 0.0);

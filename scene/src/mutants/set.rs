@@ -88,7 +88,8 @@ impl fmt::Display for Mutants {
 
 /// The lighting modes a build with mistakes `m` draws where the scene asks for `shading`,
 /// `blinn` and `spot`: a mode's flag read the wrong way, the other pipeline bound
-/// (`phong-per-vertex`, `gouraud-per-fragment`, `blinn-phong-swapped`, `spot-models-swapped`).
+/// (`phong-per-vertex`, `gouraud-per-fragment`, `blinn-phong-swapped`, `spot-models-swapped`),
+/// or never read (`spot-flag-ignored-*`, `d3d-flag-ignored-*`, `blinn-flag-ignored-*`).
 pub fn modes(shading: crate::Shading, blinn: bool, spot: crate::SpotModel, m: Mutants) -> (crate::Shading, bool, crate::SpotModel) {
     use crate::{Shading, SpotModel};
     let shading = match shading {
@@ -97,11 +98,22 @@ pub fn modes(shading: crate::Shading, blinn: bool, spot: crate::SpotModel, m: Mu
         s => s,
     };
     let spot = match spot {
+        _ if m.has(Mutant::SpotFlagIgnoredOff) => SpotModel::Off,
+        SpotModel::Off if m.has(Mutant::SpotFlagIgnoredOn) => SpotModel::OpenGl,
+        SpotModel::Direct3D if m.has(Mutant::D3dFlagIgnoredOpengl) => SpotModel::OpenGl,
+        SpotModel::OpenGl if m.has(Mutant::D3dFlagIgnoredDirect3d) => SpotModel::Direct3D,
         SpotModel::OpenGl if m.has(Mutant::SpotModelsSwapped) => SpotModel::Direct3D,
         SpotModel::Direct3D if m.has(Mutant::SpotModelsSwapped) => SpotModel::OpenGl,
         s => s,
     };
-    (shading, blinn != m.has(Mutant::BlinnPhongSwapped), spot)
+    let blinn = if m.has(Mutant::BlinnFlagIgnoredPhong) {
+        false
+    } else if m.has(Mutant::BlinnFlagIgnoredBlinn) {
+        true
+    } else {
+        blinn != m.has(Mutant::BlinnPhongSwapped)
+    };
+    (shading, blinn, spot)
 }
 
 /// How the glass is blended over what is behind it (`src` its colour, `α` its alpha).
