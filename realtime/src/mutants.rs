@@ -114,6 +114,8 @@ impl Inject for Mutant {
             SpotOnRunningSum => Constant(73),
             OWorldSpace => Constant(74),
             PWorldSpace => Constant(75),
+            LNormalizedPerVertex => Constant(76),
+            ONormalizedPerVertex => Constant(77),
             // The plan's state, draw order, or the pipeline it binds.
             EnemyDepthAlways | AllyDepthLess | OneStencilBit | HalosBeforeGlass | AllyNoWriteOnDepthFail | GlassWritesDepth | GlassCullsBack
             | GlassBlendAdditive | GlassBeforeOpaque | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | HaloStencilInverted

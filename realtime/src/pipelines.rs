@@ -141,7 +141,7 @@ impl Pipelines {
             immediate_size: 0,
         });
         let state = key.state();
-        let (vs, fs) = key.shader.entry_points(key.view);
+        let (vs, fs) = key.entry_points();
         let constants: Vec<(&str, f64)> = key.constants().iter().map(|c| (c.name, c.value)).collect();
         let options = || wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false };
         let blend = state.blend.map(|b| {

@@ -212,6 +212,18 @@ impl PipelineKey {
         s
     }
 
+    /// `(vertex, fragment)` entry points: the shader's for the view, or Phong's with each
+    /// light's L and O interpolated from the vertices where a mistake of those is injected
+    /// (`l-normalized-per-vertex`, `o-normalized-per-vertex`).
+    pub fn entry_points(&self) -> (&'static str, &'static str) {
+        use scene::mutants::Mutant::{LNormalizedPerVertex, ONormalizedPerVertex};
+        let vectors = self.inject.has(LNormalizedPerVertex) || self.inject.has(ONormalizedPerVertex);
+        match self.shader {
+            ShaderKind::Lit { shading: Shading::Phong, .. } if vectors => ("vs_phong_vertex_vectors", "fs_phong_vertex_vectors"),
+            shader => shader.entry_points(self.view),
+        }
+    }
+
     /// The pipeline constants: the shader's for the view, and `MUTANT` where a mistake of the
     /// catalogue is injected through it.
     pub fn constants(&self) -> Vec<Constant> {

@@ -109,7 +109,7 @@ impl<T: Real> LitShader<T> {
                         .iter()
                         .zip(&g.world_positions)
                         .zip(normals)
-                        .map(|((p, pw), n)| mistakes::light_components(v3(*p), v3(*pw), v3(*n), &s.material, &s.lights, &s.settings, mistake))
+                        .map(|((p, pw), n)| mistakes::light_components(mistakes::Point::at(v3(*p), v3(*pw)), v3(*n), &s.material, &s.lights, &s.settings, mistake))
                         .collect();
                     s.cache_counts.gouraud_vertices += g.view_positions.len() as u64;
                     s.cache_counts.spot_evaluations += spot * g.view_positions.len() as u64;
@@ -120,7 +120,7 @@ impl<T: Real> LitShader<T> {
                             let n = g.indices[t].map(|i| v3::<T>(g.view_normals[i as usize]));
                             let (centroid, normal) = mistakes::flat_inputs(g.triangle(t).map(v3::<T>), n, mistake);
                             let world = mistakes::flat_point(g.indices[t].map(|i| v3::<T>(g.world_positions[i as usize])), mistake);
-                            mistakes::light_components(centroid, world, normal, &s.material, &s.lights, &s.settings, mistake)
+                            mistakes::light_components(mistakes::Point::at(centroid, world), normal, &s.material, &s.lights, &s.settings, mistake)
                         })
                         .collect();
                     s.cache_counts.flat_faces += g.indices.len() as u64;
@@ -151,7 +151,12 @@ impl<T: Real> LitShader<T> {
                 let [i0, i1, i2] = g.indices[tri].map(|i| i as usize);
                 let w = &g.world_positions;
                 let pw = w[i0] * b[0] + w[i1] * b[1] + w[i2] * b[2];
-                mistakes::light_components(v3(p), v3(pw), v3(n), &self.material, &self.lights, &self.settings, self.mistake)
+                let mut at = mistakes::Point::at(v3(p), v3(pw));
+                if self.mistake.intersects(mistakes::PER_VERTEX_VECTORS) {
+                    let v = &g.view_positions;
+                    at.interpolated = Some(mistakes::Interpolated::of([v[i0], v[i1], v[i2]].map(v3::<T>), &self.lights, b.map(T::from_f64)));
+                }
+                mistakes::light_components(at, v3(n), &self.material, &self.lights, &self.settings, self.mistake)
             }
             Shading::Gouraud => {
                 let c = &self.per_vertex[g.object];

@@ -438,6 +438,10 @@ catalogue! {
         "O taken as −P of the point in world space (before the view matrix) while P and the lights are in view space: on a model about the origin O is close to −N, and the highlights vanish";
     PWorldSpace = "p-world-space", Mistake, Lighting, "E18 (the calculations in the view's frame)",
         "the point P taken in world space (the model matrix alone, no view matrix) while the lights are in view space: L and O both from the wrong point";
+    LNormalizedPerVertex = "l-normalized-per-vertex", Mistake, Lighting, "E19 (every interpolated vector normalized per fragment)",
+        "Phong with each light's L computed and normalized per vertex, interpolated, and used as it arrives (shorter inside triangles)";
+    ONormalizedPerVertex = "o-normalized-per-vertex", Mistake, Lighting, "E19 (every interpolated vector normalized per fragment)",
+        "Phong with O computed and normalized per vertex, interpolated, and used as it arrives (shorter inside triangles)";
 }
 
 impl Mutant {
@@ -463,7 +467,7 @@ impl Mutant {
         let spot = lit.is_some_and(|l| l.spot != SpotModel::Off);
         let emission = scene.lighting.as_ref().is_some_and(|l| l.material.emission.iter().any(|&c| c > 0.0));
         match self {
-            NormalizeBeforeRaster => lit.is_some_and(|l| l.shading == Shading::Phong),
+            NormalizeBeforeRaster | LNormalizedPerVertex | ONormalizedPerVertex => lit.is_some_and(|l| l.shading == Shading::Phong),
             // Flat lights a face with the normal of its positions, not the normal matrix's.
             NoNormalMatrix => lit.is_some_and(|l| l.shading != Shading::Flat),
             SpecularWithoutNdotl | NoGlobalAmbient | Shininess90pct | WorldSpaceLights => lit.is_some(),
@@ -569,7 +573,7 @@ impl Mutant {
             Effect::Lighting | Effect::Maps | Effect::Interpolation => {}
         }
         match self {
-            NormalizeBeforeRaster | PhongPerVertex => Stage::Phong,
+            NormalizeBeforeRaster | PhongPerVertex | LNormalizedPerVertex | ONormalizedPerVertex => Stage::Phong,
             GouraudOneColour | GouraudPerFragment => Stage::Gouraud,
             FlatFirstVertexNormal | FlatVertex0NotCentroid | FlatLastVertexNormal | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition => Stage::Flat,
             // The light markers are drawn by the skeleton's passes, not the model's shader.
@@ -584,7 +588,7 @@ impl Mutant {
         match self {
             NormalizeBeforeRaster | NoNormalMatrix | SpotDirNotNegated | BlinnHalfUnnormalized | WorldSpaceLights | HaloNormalUnnormalized | NNegated
             | NObjectSpace | LNegated | LNotNormalized | ONegated | ONotNormalized | OAlongZ | SpotAxisWorldSpace | LightPositionWorldSpace | BlinnHalfLMinusO
-            | ReflectLNotNegated | HaloScaledNotInflated | OWorldSpace | PWorldSpace => Family::Vectors,
+            | ReflectLNotNegated | HaloScaledNotInflated | OWorldSpace | PWorldSpace | LNormalizedPerVertex | ONormalizedPerVertex => Family::Vectors,
             SpecularWithoutNdotl | NoGlobalAmbient | AmbientNotSpotted | Shininess90pct | NoEmission | NoLightAmbient | NoDiffuse | NoSpecular
             | EmissionPerLight | GlobalAmbientPerLight | DiffuseTwice | SpecularTwice | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare
             | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse | LightSpecularIsDiffuse | LightAmbientIsDiffuse | LightAmbientTwice
@@ -613,8 +617,8 @@ impl Mutant {
         Some(match self {
             NormalizeBeforeRaster | NoNormalMatrix | NObjectSpace => "the normals' transform",
             WorldSpaceLights | LightPositionWorldSpace | SpotAxisWorldSpace => "the lights' space",
-            LNegated | LNotNormalized => "L",
-            ONegated | ONotNormalized | OAlongZ | OWorldSpace => "O",
+            LNegated | LNotNormalized | LNormalizedPerVertex => "L",
+            ONegated | ONotNormalized | OAlongZ | OWorldSpace | ONormalizedPerVertex => "O",
             BlinnHalfUnnormalized | BlinnHalfLMinusO => "B",
             HaloNormalUnnormalized | HaloScaledNotInflated => "the halo's inflation",
             NoEmission | EmissionPerLight => "the emission",

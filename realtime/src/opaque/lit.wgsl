@@ -16,6 +16,10 @@ struct PhongVaryings {
 
 @vertex
 fn vs_phong(v: VertexInput) -> PhongVaryings {
+    return phong_vertex(v);
+}
+
+fn phong_vertex(v: VertexInput) -> PhongVaryings {
     var out: PhongVaryings;
     out.clip = object.clip_from_object * vec4<f32>(v.position, 1.0);
     out.uv = v.uv;
@@ -26,6 +30,10 @@ fn vs_phong(v: VertexInput) -> PhongVaryings {
 
 @fragment
 fn fs_phong(in: PhongVaryings) -> FragOut {
+    return phong_fragment(in);
+}
+
+fn phong_fragment(in: PhongVaryings) -> FragOut {
     let m = sample_maps(in.uv);
     let c = object_components(block_components(in.position_view, in.normal_view));
     var rgb = combine_components(c, m.diffuse.rgb, m.specular);
@@ -37,6 +45,41 @@ fn fs_phong(in: PhongVaryings) -> FragOut {
         rgb = view_lit(c, m.diffuse.rgb, m.specular, spots, safe_normalize(in.normal_view), in.clip.z, object.object_id);
     }
     return frag_out(vec4<f32>(rgb, 1.0), vec4<u32>(object.object_id + 1u, 0u, 0u, 255u));
+}
+
+// ---- Phong with vectors normalized per vertex (l- and o-normalized-per-vertex, E19) --------
+// Bound only where one of those mistakes is injected: the contract's Phong carries no such
+// varyings.
+
+struct PhongVertexVectors {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) position_view: vec3<f32>,
+    @location(2) normal_view: vec3<f32>,
+    @location(3) l0: vec3<f32>,
+    @location(4) l1: vec3<f32>,
+    @location(5) l2: vec3<f32>,
+    @location(6) o: vec3<f32>,
+}
+
+@vertex
+fn vs_phong_vertex_vectors(v: VertexInput) -> PhongVertexVectors {
+    let base = phong_vertex(v);
+    let p = base.position_view;
+    let lights = view_lights();
+    return PhongVertexVectors(
+        base.clip, base.uv, p, base.normal_view,
+        safe_normalize(lights[0].position - p), safe_normalize(lights[1].position - p), safe_normalize(lights[2].position - p),
+        safe_normalize(-p),
+    );
+}
+
+@fragment
+fn fs_phong_vertex_vectors(in: PhongVertexVectors) -> FragOut {
+    vertex_l = array<vec3<f32>, 3>(in.l0, in.l1, in.l2);
+    vertex_o = in.o;
+    vertex_vectors = true;
+    return phong_fragment(PhongVaryings(in.clip, in.uv, in.position_view, in.normal_view));
 }
 
 // ---- Gouraud: the four components per vertex, interpolated ---------------------------------

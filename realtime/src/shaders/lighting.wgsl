@@ -158,6 +158,16 @@ const M_LIGHT_AMBIENT_TWICE: u32 = 72u;
 const M_SPOT_ON_RUNNING_SUM: u32 = 73u;
 const M_O_WORLD_SPACE: u32 = 74u;
 const M_P_WORLD_SPACE: u32 = 75u;
+const M_L_NORMALIZED_PER_VERTEX: u32 = 76u;
+const M_O_NORMALIZED_PER_VERTEX: u32 = 77u;
+
+// Each light's L and O normalized per vertex and interpolated: what Phong's fragment stage of
+// the per-vertex-vector mistakes (E19) sets before it evaluates the equation.
+var<private> vertex_l: array<vec3<f32>, 3>;
+var<private> vertex_o: vec3<f32>;
+// Whether they are set (other stages, and Gouraud where Phong's pipeline is not bound, compute
+// L and O as the contract does).
+var<private> vertex_vectors: bool = false;
 
 // ---- defined values -----------------------------------------------------------------------
 
@@ -371,10 +381,13 @@ fn twice(on: bool) -> f32 {
 
 // Light `light`'s terms added to `c` (one step of the sum over lights in light_components).
 // The order of the mistakes' changes is the reference's (reference::mistakes::lighting).
-fn accumulate_light(c: Components, p: vec3<f32>, n: vec3<f32>, o: vec3<f32>, mat: Material, light: ShadingLight, s: ShadingSettings) -> Components {
+// `lv` is the light's L as interpolated from the vertices (read only by l-normalized-per-vertex).
+fn accumulate_light(c: Components, p: vec3<f32>, n: vec3<f32>, o: vec3<f32>, mat: Material, light: ShadingLight, s: ShadingSettings, lv: vec3<f32>) -> Components {
     let d = light.position - p;
     var l = safe_normalize(d);
-    if mistake(M_L_NOT_NORMALIZED) {
+    if mistake(M_L_NORMALIZED_PER_VERTEX) && vertex_vectors {
+        l = lv;
+    } else if mistake(M_L_NOT_NORMALIZED) {
         l = d;
     }
     if mistake(M_L_NEGATED) {
@@ -486,6 +499,8 @@ fn light_components_at(
         o = -p;
     } else if mistake(M_O_WORLD_SPACE) {
         o = safe_normalize(-pw);
+    } else if mistake(M_O_NORMALIZED_PER_VERTEX) && vertex_vectors {
+        o = vertex_o;
     }
     if mistake(M_O_NEGATED) {
         o = -o;
@@ -498,9 +513,9 @@ fn light_components_at(
     if mistake(M_NO_GLOBAL_AMBIENT) || mistake(M_GLOBAL_AMBIENT_PER_LIGHT) {
         c.ambient = vec3<f32>(0.0);
     }
-    c = accumulate_light(c, p, n, o, mat, lights[0], s);
-    c = accumulate_light(c, p, n, o, mat, lights[1], s);
-    c = accumulate_light(c, p, n, o, mat, lights[2], s);
+    c = accumulate_light(c, p, n, o, mat, lights[0], s, vertex_l[0]);
+    c = accumulate_light(c, p, n, o, mat, lights[1], s, vertex_l[1]);
+    c = accumulate_light(c, p, n, o, mat, lights[2], s, vertex_l[2]);
     return c;
 }
 

@@ -42,7 +42,8 @@ impl Changes {
             | DiffuseMapBgr | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped | D3dExponentNoHalf | SpotCutoffInRadians
             | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | FlatLastVertexNormal
             | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition | LightAmbientTwice | SpotOnRunningSum | SpotFlagIgnoredOff | SpotFlagIgnoredOn
-            | BlinnFlagIgnoredPhong | BlinnFlagIgnoredBlinn | D3dFlagIgnoredOpengl | D3dFlagIgnoredDirect3d | OWorldSpace | PWorldSpace => Changes { lit: true, ..none },
+            | BlinnFlagIgnoredPhong | BlinnFlagIgnoredBlinn | D3dFlagIgnoredOpengl | D3dFlagIgnoredDirect3d | OWorldSpace | PWorldSpace | LNormalizedPerVertex
+            | ONormalizedPerVertex => Changes { lit: true, ..none },
             MarkersLit => Changes { markers: true, ..none },
             // The glass's own discard reads the threshold too.
             AlphaThreshold05 | NoAlphaDiscard => Changes { alpha: true, glass: true, ..none },

@@ -61,7 +61,56 @@ const IN_EQUATION: Mutants = Mutants::NONE
     .with(LightAmbientTwice)
     .with(SpotOnRunningSum)
     .with(OWorldSpace)
-    .with(PWorldSpace);
+    .with(PWorldSpace)
+    .with(LNormalizedPerVertex)
+    .with(ONormalizedPerVertex);
+
+/// The mistakes that interpolate a vector normalized per vertex (E19): Phong's fragment then
+/// needs [`Point::interpolated`].
+pub const PER_VERTEX_VECTORS: Mutants = Mutants::NONE.with(LNormalizedPerVertex).with(ONormalizedPerVertex);
+
+/// Where the equation is evaluated: the view-space point, its world-space position (which only
+/// the mistakes of the point's space read), and for Phong with [`PER_VERTEX_VECTORS`] the
+/// vectors as interpolated from the vertices.
+#[derive(Clone, Copy, Debug)]
+pub struct Point<T: Real> {
+    /// The view-space point P.
+    pub view: V3<T>,
+    /// Its world-space position.
+    pub world: V3<T>,
+    /// Each light's L and O, normalized per vertex and interpolated (Phong with
+    /// [`PER_VERTEX_VECTORS`]; `None` otherwise).
+    pub interpolated: Option<Interpolated<T>>,
+}
+
+impl<T: Real> Point<T> {
+    /// A point with no interpolated vectors.
+    pub fn at(view: V3<T>, world: V3<T>) -> Self {
+        Point { view, world, interpolated: None }
+    }
+}
+
+/// Vectors normalized per vertex and interpolated with a hit's barycentrics.
+#[derive(Clone, Copy, Debug)]
+pub struct Interpolated<T: Real> {
+    /// Each light's L (up to the block's three).
+    pub l: [V3<T>; 3],
+    /// O.
+    pub o: V3<T>,
+}
+
+impl<T: Real> Interpolated<T> {
+    /// The vectors at the corners `v` (view space) of a triangle for `lights`, normalized there
+    /// and blended with barycentrics `b`, as a GPU interpolates varyings.
+    pub fn of(v: [V3<T>; 3], lights: &[ShadingLight<T>], b: [T; 3]) -> Self {
+        let blend = |f: &dyn Fn(V3<T>) -> V3<T>| f(v[0]).scale(b[0]) + f(v[1]).scale(b[1]) + f(v[2]).scale(b[2]);
+        let mut l = [V3::ZERO; 3];
+        for (k, light) in lights.iter().enumerate().take(3) {
+            l[k] = blend(&|p| safe_normalize(light.position - p));
+        }
+        Interpolated { l, o: blend(&|p| safe_normalize(-p)) }
+    }
+}
 
 /// The settings with mistake `m` of the cutoff (cos δ of the opening in degrees taken as
 /// radians, or of half the opening), for a scene whose opening is `opening` degrees.
@@ -173,15 +222,15 @@ fn specular<T: Real>(n: V3<T>, l: V3<T>, o: V3<T>, shininess: T, blinn: bool, m:
 }
 
 /// `scene::shading::light_components` with mistakes `m` (the contract's own function where `m`
-/// does not change the sum), at the view-space point `p` whose world-space position is `pw`.
+/// does not change the sum), at point `at`.
 /// The order of the changes is the realtime renderer's (`shaders/lighting.wgsl`), so that
 /// mistakes combine alike.
-#[allow(clippy::too_many_arguments)]
-pub fn light_components<T: Real>(p: V3<T>, pw: V3<T>, n: V3<T>, mat: &ShadingMaterial<T>, lights: &[ShadingLight<T>], s: &ShadingSettings<T>, m: Mutants) -> Components<T> {
+pub fn light_components<T: Real>(at: Point<T>, n: V3<T>, mat: &ShadingMaterial<T>, lights: &[ShadingLight<T>], s: &ShadingSettings<T>, m: Mutants) -> Components<T> {
     if !m.intersects(IN_EQUATION) {
-        return scene::shading::light_components(p, n, mat, lights, s);
+        return scene::shading::light_components(at.view, n, mat, lights, s);
     }
-    let p = if m.has(PWorldSpace) { pw } else { p };
+    let (pw, vertex) = (at.world, at.interpolated.filter(|_| m.intersects(PER_VERTEX_VECTORS)));
+    let p = if m.has(PWorldSpace) { pw } else { at.view };
     // Interpolated normals used as they arrive, never renormalized.
     let mut n = if m.has(NormalizeBeforeRaster) { n } else { safe_normalize(n) };
     if m.has(NNegated) {
@@ -193,6 +242,8 @@ pub fn light_components<T: Real>(p: V3<T>, pw: V3<T>, n: V3<T>, mat: &ShadingMat
         -p
     } else if m.has(OWorldSpace) {
         safe_normalize(-pw)
+    } else if let (true, Some(v)) = (m.has(ONormalizedPerVertex), vertex) {
+        v.o
     } else {
         safe_normalize(-p)
     };
@@ -208,9 +259,13 @@ pub fn light_components<T: Real>(p: V3<T>, pw: V3<T>, n: V3<T>, mat: &ShadingMat
         specular: V3::ZERO,
     };
     let twice = |on: bool| if on { T::from_f64(2.0) } else { T::ONE };
-    for light in lights {
+    for (k, light) in lights.iter().enumerate() {
         let d = light.position - p;
-        let mut l = if m.has(LNotNormalized) { d } else { safe_normalize(d) };
+        let mut l = match vertex {
+            Some(v) if m.has(LNormalizedPerVertex) => v.l[k.min(2)],
+            _ if m.has(LNotNormalized) => d,
+            _ => safe_normalize(d),
+        };
         if m.has(LNegated) {
             l = -l;
         }
@@ -385,8 +440,8 @@ mod tests {
         let lights = [light(V::new(1.0, 2.0, 0.0), V::new(0.3, 0.6, 0.7))];
         for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
             let s = settings(spot);
-            let want = scene::shading::light_components(p, p, n, &material(), &lights, &s);
-            assert_eq!(light_components(p, p, n, &material(), &lights, &s, Mutants::NONE), want);
+            let want = scene::shading::light_components(Point::at(p, p), n, &material(), &lights, &s);
+            assert_eq!(light_components(Point::at(p, p), n, &material(), &lights, &s, Mutants::NONE), want);
         }
     }
 
@@ -396,7 +451,7 @@ mod tests {
         let (p, n) = (V::new(0.0, 0.0, -2.0), V::new(0.0, 0.0, 1.0));
         let lights = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
         let s = settings(SpotModel::Off);
-        let c = |m| light_components(p, p, n, &material(), &lights, &s, one(m));
+        let c = |m| light_components(Point::at(p, p), n, &material(), &lights, &s, one(m));
         // emission 0.1; ambient 0.2·0.2 + 0.2·0.3 = 0.1; diffuse 0.5; specular 0.4.
         assert!((c(Mutant::NoEmission).emission.x - 0.0).abs() < 1e-15);
         assert!((c(Mutant::NoGlobalAmbient).ambient.x - 0.06).abs() < 1e-15, "only the light's 0.2·0.3");
@@ -406,8 +461,8 @@ mod tests {
         // reflect(−L, N) = (0, −1, −0.1)/√1.01, O = (0, −2, 0.2)/√4.04, R·O = 1.98/2.02.
         let p = V::new(0.0, 2.0, -0.2);
         let below = [light(V::new(0.0, 3.0, -0.3), V::new(0.0, 0.0, 1.0))];
-        let contract = light_components(p, p, n, &material(), &below, &s, Mutants::NONE);
-        let wrong = light_components(p, p, n, &material(), &below, &s, one(Mutant::SpecularWithoutNdotl));
+        let contract = light_components(Point::at(p, p), n, &material(), &below, &s, Mutants::NONE);
+        let wrong = light_components(Point::at(p, p), n, &material(), &below, &s, one(Mutant::SpecularWithoutNdotl));
         assert_eq!(contract.specular.x, 0.0, "no highlight where N·L ≤ 0");
         assert!((wrong.specular.x - 0.4 * (1.98f64 / 2.02).powf(10.0)).abs() < 1e-12, "{}", wrong.specular.x);
         assert_eq!(wrong.diffuse.x, 0.0, "the diffuse term stays clamped");
@@ -452,12 +507,62 @@ mod tests {
 
 
     #[test]
+    fn entries_that_completed_the_derivation() {
+        // Head-on: N·L = 1, R·O = 1, the light 2 units away; material and light as above.
+        let (p, n) = (V::new(0.0, 0.0, -2.0), V::new(0.0, 0.0, 1.0));
+        let lights = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
+        let s = settings(SpotModel::Off);
+        let c = |at: Point<f64>, m| light_components(at, n, &material(), &lights, &s, one(m));
+        // A light's ambient twice: 0.2·0.2 (global) + 2·0.2·0.3.
+        assert!((c(Point::at(p, p), Mutant::LightAmbientTwice).ambient.x - (0.04 + 0.12)).abs() < 1e-15);
+        // O from the world-space point: the point at (0, 0, −2) in view space is (0, 0, 3) in
+        // world space, so O = (0, 0, −1) = −N: R·O = −1, no highlight; the diffuse term stays.
+        let world = V::new(0.0, 0.0, 3.0);
+        let o = c(Point::at(p, world), Mutant::OWorldSpace);
+        assert_eq!(o.specular.x, 0.0);
+        assert!((o.diffuse.x - 0.5).abs() < 1e-15);
+        // P in world space: L = light − (0, 0, 3) = −z, N·L = −1, no light; O = −z too.
+        let pw = c(Point::at(p, world), Mutant::PWorldSpace);
+        assert_eq!((pw.diffuse.x, pw.specular.x), (0.0, 0.0));
+        assert!((pw.ambient.x - 0.1).abs() < 1e-15, "ambient and emission stay");
+        // L normalized per vertex and interpolated: two corners whose L are unit and 90° apart,
+        // halfway between them L has length cos 45° = √½, so N·L is √½ of the contract's 1.
+        let corners = [V::new(-2.0, 0.0, -2.0), V::new(2.0, 0.0, -2.0), V::new(0.0, 0.0, -2.0)];
+        let side = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
+        let interpolated = Interpolated::of(corners, &side, [0.5, 0.5, 0.0]);
+        let half = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((interpolated.l[0].length() - half).abs() < 1e-15);
+        let mut at = Point::at(p, p);
+        at.interpolated = Some(interpolated);
+        assert!((c(at, Mutant::LNormalizedPerVertex).diffuse.x - 0.5 * half).abs() < 1e-15);
+        // O the same way: R·O = √½, raised to the shininess 10.
+        assert!((c(at, Mutant::ONormalizedPerVertex).specular.x - 0.4 * half.powi(10)).abs() < 1e-15);
+        // Without interpolated vectors (Gouraud, Flat) both are the contract.
+        assert_eq!(c(Point::at(p, p), Mutant::LNormalizedPerVertex).diffuse.x, 0.5);
+        // The spot factor on the sum so far: two lights, the first outside its cone (f = 0),
+        // the second on its axis (f = 1). The first light's spot zeroes emission and global
+        // ambient; the second's (1) keeps what follows.
+        let st = settings(SpotModel::OpenGl);
+        let two = [light(V::new(0.0, 0.0, 0.0), V::new(1.0, 0.0, 0.0)), light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
+        let run = light_components(Point::at(p, p), n, &material(), &two, &st, one(Mutant::SpotOnRunningSum));
+        assert_eq!(run.emission.x, 0.0, "0.1 · f₁ = 0");
+        assert!((run.ambient.x - 0.06).abs() < 1e-15, "only the second light's 0.2·0.3");
+        // In the other order the first light's terms and the emission are kept by f₂ = 1,
+        // then the second light (f = 0) zeroes all of it.
+        let rev = [two[1], two[0]];
+        let run = light_components(Point::at(p, p), n, &material(), &rev, &st, one(Mutant::SpotOnRunningSum));
+        assert_eq!((run.emission.x, run.ambient.x, run.diffuse.x), (0.0, 0.0, 0.0));
+        let contract = light_components(Point::at(p, p), n, &material(), &rev, &st, Mutants::NONE);
+        assert!((contract.emission.x - 0.1).abs() < 1e-15 && (contract.diffuse.x - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
     fn derived_terms_vectors_and_falloffs() {
         // Head-on as in terms_left_out_or_changed: N·L = 1, R·O = 1, the light 2 units away.
         let (p, n) = (V::new(0.0, 0.0, -2.0), V::new(0.0, 0.0, 1.0));
         let lights = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
         let s = settings(SpotModel::Off);
-        let c = |m| light_components(p, p, n, &material(), &lights, &s, one(m));
+        let c = |m| light_components(Point::at(p, p), n, &material(), &lights, &s, one(m));
         // ambient 0.2·0.2 (global) + 0.2·0.3 (the light's); diffuse 0.5·1·1; specular 0.4·1·1.
         assert!((c(Mutant::NoLightAmbient).ambient.x - 0.04).abs() < 1e-15);
         assert_eq!(c(Mutant::NoDiffuse).diffuse.x, 0.0);
