@@ -440,7 +440,7 @@ mod tests {
         let lights = [light(V::new(1.0, 2.0, 0.0), V::new(0.3, 0.6, 0.7))];
         for spot in [SpotModel::Off, SpotModel::OpenGl, SpotModel::Direct3D] {
             let s = settings(spot);
-            let want = scene::shading::light_components(Point::at(p, p), n, &material(), &lights, &s);
+            let want = scene::shading::light_components(p, n, &material(), &lights, &s);
             assert_eq!(light_components(Point::at(p, p), n, &material(), &lights, &s, Mutants::NONE), want);
         }
     }
@@ -531,7 +531,7 @@ mod tests {
         let side = [light(V::new(0.0, 0.0, 0.0), V::new(0.0, 0.0, 1.0))];
         let interpolated = Interpolated::of(corners, &side, [0.5, 0.5, 0.0]);
         let half = std::f64::consts::FRAC_1_SQRT_2;
-        assert!((interpolated.l[0].length() - half).abs() < 1e-15);
+        assert!((interpolated.l[0].dot(interpolated.l[0]).sqrt() - half).abs() < 1e-15);
         let mut at = Point::at(p, p);
         at.interpolated = Some(interpolated);
         assert!((c(at, Mutant::LNormalizedPerVertex).diffuse.x - 0.5 * half).abs() < 1e-15);
