@@ -77,10 +77,12 @@ fn a_build_is_graded_requirement_by_requirement_across_its_frames() {
     assert_eq!(req("E15")["verdict"], "met", "{}", req("E15"));
     assert_eq!(req("E1")["verdict"], "not_checkable");
     assert_eq!(req("code")["verdict"], "not_checkable");
-    // Direct3D spots: no frame has one.
+    // No frame has a spot: they can show one mistake of E17 alone (the spots always on, which
+    // they are not), and the grade says which frames the other six need.
     let e17 = req("E17");
-    assert_eq!(e17["verdict"], "not_shown", "{e17}");
-    assert!(e17["why"].as_str().unwrap().contains("direct3d.png") || e17["why"].as_str().unwrap().contains("opengl.png"), "{e17}");
+    assert_eq!(e17["verdict"], "met", "{e17}");
+    let why = e17["why"].as_str().unwrap();
+    assert!(why.contains(" 1 of its ") && why.contains("would need") && (why.contains("direct3d.png") || why.contains("opengl.png")), "{e17}");
     assert_eq!(g["frames"].as_array().unwrap().len(), 4);
     // The page: the grid, each frame's explain page, and the JSON.
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
@@ -220,8 +222,12 @@ fn the_capture_plan_covers_what_its_candidates_show_most_telling_first() {
     let steps = p["steps"].as_array().unwrap();
     assert!(steps.len() >= 3, "a lighting frame, the stencil frame and more: {stdout}");
     let new: Vec<usize> = steps.iter().map(|s| s["new"].as_array().unwrap().len()).collect();
-    assert!(new.iter().all(|&n| n > 0), "every step shows something new: {new:?}");
-    assert!(new.windows(2).all(|w| w[0] >= w[1]), "the most telling first: {new:?}");
+    let separated: Vec<usize> = steps.iter().map(|s| s["separates"].as_array().unwrap().len()).collect();
+    assert!(new.iter().zip(&separated).all(|(&n, &k)| n > 0 || k > 0), "every step shows or separates something new: {new:?} {separated:?}");
+    // The plan takes the frame that newly separates the most first (then the one that newly
+    // shows the most).
+    let key: Vec<(usize, usize)> = separated.iter().copied().zip(new.iter().copied()).collect();
+    assert!(key.windows(2).all(|w| w[0] >= w[1]), "the most telling first: {key:?}");
     // Each mistake is new once; the covered and the unseen make the catalogue's mistakes.
     let mut all: Vec<&str> = steps.iter().flat_map(|s| s["new"].as_array().unwrap().iter().map(|v| v.as_str().unwrap())).collect();
     let n = all.len();

@@ -372,7 +372,7 @@ catalogue! {
     BlinnPhongSwapped = "blinn-phong-swapped", Mistake, Lighting, "E16 (Blinn's highlights when asked for)",
         "Phong and Blinn highlights swapped (the toggle read the wrong way)";
     // Interpolation of each shading model's inputs.
-    PhongPerVertex = "phong-per-vertex", Mistake, Interpolation, "E14, E19 (Phong: the equation per fragment)",
+    PhongPerVertex = "phong-per-vertex", Mistake, Interpolation, "E13, E19 (Phong: the equation per fragment)",
         "Phong mode lit per vertex and the colour interpolated (Gouraud's pipeline bound)";
     GouraudPerFragment = "gouraud-per-fragment", Mistake, Interpolation, "E14 (Gouraud: the equation per vertex)",
         "Gouraud mode lit per fragment (Phong's pipeline bound)";

@@ -6,7 +6,8 @@
 //! in 8-bit steps per channel — is fitted on a basis the reference computes for that frame: each term of the
 //! equation alone (emission, ambient, diffuse and specular, each with its map: the reference's
 //! debug views); each light's diffuse and specular terms alone (the scene with the other
-//! lights' colours set to black) and what its spot takes from them; each map's share of its
+//! lights' colours set to black) and what its spot takes from them, and with spots its ambient
+//! term alone; each map's share of its
 //! terms (the terms with the map less the terms without it) and its share of the terms it does
 //! not multiply (the other map in its place, or the diffuse map per pixel); the frame's sensitivities ([`Shifts`]: each
 //! term's image-space gradient; [`sensitivities`]: a step of the highlight's exponent and of
@@ -19,7 +20,8 @@
 //! is 52 % of the contract's over the lit region") with the requirement it governs (a term of
 //! the material: E20, or E13 where it is no uniform scale; a map's share or gradient: E21; a
 //! light's terms or the lights' positions: E18; a spot's share, numbers or axes: E17; a highlight's or the shading's shift:
-//! E13; another shading model's frame: E15 for Flat, E14 for the others). Where the chosen
+//! E13; another shading model's frame: the frame's own model's, E13 Phong, E14 Gouraud, E15
+//! Flat). Where the chosen
 //! components explain less than [`LOCATED_SHARE`] of the difference, the frame is *not
 //! located*.
 
@@ -414,6 +416,23 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
             if lighting.lights.len() > 1 && nonzero(&light) {
                 out.push(Component::term(&format!("light {name}"), &format!("light {name}'s diffuse and specular terms (its position or its vectors: the calculations in the view's frame)"), "E18", light));
             }
+            // Its ambient term alone: with spots each light's is a shape of its own (without,
+            // every light's is the ambient term's, which the per-channel fit already scales).
+            if spots {
+                let mut ambient = scene.clone();
+                if let Some(l) = ambient.lighting.as_mut() {
+                    l.global_ambient = [0.0; 3];
+                    for (j, light) in l.lights.iter_mut().enumerate() {
+                        if j != i {
+                            light.ambient = [0.0; 3];
+                        }
+                    }
+                }
+                let rgb = render_hdr(&only(&ambient, [true, false, false]), &format!("light {name}'s ambient term"))?;
+                if nonzero(&rgb) {
+                    out.push(Component::term(&format!("light {name} ambient"), &format!("light {name}'s ambient term (the material's ambient times its ambient colour, spotted)"), "E20", rgb));
+                }
+            }
         }
     }
     out.extend(sensitivities(scene)?);
@@ -507,9 +526,14 @@ fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
             out.push(Component { component, what, requirement, rgb, change: Change::Step(d, param.unit()) });
         }
     }
-    // What the other shading models draw: E15 for a Flat frame, E14 for Gouraud's and Phong's.
+    // What the other shading models draw: the frame's own model's requirement (E13 Phong, E14
+    // Gouraud, E15 Flat): its shader takes the wrong points, normals or attributes.
     use scene::Shading::*;
-    let requirement = if lighting.shading == Flat { "E15" } else { "E14" };
+    let requirement = match lighting.shading {
+        Phong => "E13",
+        Gouraud => "E14",
+        Flat => "E15",
+    };
     for other in [Flat, Gouraud, Phong].into_iter().filter(|&m| m != lighting.shading) {
         let mut s = scene.clone();
         s.lighting.as_mut().expect("lit").shading = other;
