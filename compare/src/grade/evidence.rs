@@ -238,22 +238,21 @@ fn shading_name(s: Shading) -> &'static str {
 }
 
 /// Each frame's `named` chosen among its alternatives: the first whose every entry no frame rules
-/// out — a frame that shows the entry, is explained, and holds it in none of its alternatives
-/// (for an entry of the equation, only a frame of the same shading model rules it out: another
-/// model's shader may be right). A frame that cannot tell two sets apart thus takes the one the
-/// rest of the build agrees with.
+/// out — a frame that shows the entry, is explained, and holds it in none of its alternatives —
+/// else the first whose entries no frame of its own shading model rules out (an entry of the
+/// equation may then be confined to the models that name it: another model's shader may be
+/// right). A frame that cannot tell two sets apart thus takes the one the rest of the build
+/// agrees with, and one the whole build agrees with before one that needs confining (a Flat
+/// frame of `flat-normal-reversed` draws `n-negated`'s, which the Phong frames rule out).
 fn choose(frames: &mut [FrameEvidence]) {
-    let rules_out = |f: &FrameEvidence, m: Mutant, model: Option<Shading>| -> bool {
-        f.could_show(m) && f.verdict != Verdict::NotExplained && !f.may_hold(m) && (m.stage() != Stage::Equation || f.shading == model)
+    let rules_out = |f: &FrameEvidence, m: Mutant, model: Option<Option<Shading>>| -> bool {
+        f.could_show(m) && f.verdict != Verdict::NotExplained && !f.may_hold(m) && (m.stage() != Stage::Equation || model.is_none_or(|model| f.shading == model))
     };
     let chosen: Vec<Vec<Mutant>> = frames
         .iter()
         .map(|f| {
-            f.alternatives
-                .iter()
-                .find(|a| a.iter().all(|&m| !frames.iter().any(|g| rules_out(g, m, f.shading))))
-                .cloned()
-                .unwrap_or_else(|| f.named.clone())
+            let agreed = |model: Option<Option<Shading>>| f.alternatives.iter().find(|a| a.iter().all(|&m| !frames.iter().any(|g| rules_out(g, m, model)))).cloned();
+            agreed(None).or_else(|| agreed(Some(f.shading))).unwrap_or_else(|| f.named.clone())
         })
         .collect();
     for (f, c) in frames.iter_mut().zip(chosen) {
@@ -512,6 +511,21 @@ mod tests {
         assert_eq!(by(&g, "E16").verdict, Status::NotMetNamed);
         assert_eq!(by(&g, "B.1").verdict, Status::NotMetNamed);
         assert_eq!(by(&g, "E13").verdict, Status::Met, "{}", by(&g, "E13").why);
+    }
+
+    #[test]
+    fn an_answer_the_whole_build_agrees_with_comes_before_one_that_needs_confining() {
+        // A Flat frame draws flat-normal-reversed's frame, which is n-negated's too; the Phong
+        // frame could show n-negated and conforms. n-negated would be held confined to Flat;
+        // flat-normal-reversed, which only Flat frames show, no frame rules out: it is held,
+        // whole, and Phong's model is met.
+        let mut flat = frame("flat-phong-off", Some(Shading::Flat), Verdict::Explained, &[NNegated], &[NNegated, FlatNormalReversed], &["lit"]);
+        flat.alternatives.push(vec![FlatNormalReversed]);
+        let frames = [flat, frame("phong-phong-off", Some(Shading::Phong), Verdict::Conforms, &[], &[NNegated], &[])];
+        let g = grade(&frames, &[], NOWHERE);
+        assert_eq!(g.held.iter().map(|h| (h.mistake, h.confined_to.is_empty())).collect::<Vec<_>>(), [("flat-normal-reversed", true)]);
+        assert_eq!(by(&g, "E15").verdict, Status::NotMetNamed);
+        assert_eq!(by(&g, "E18").verdict, Status::Met, "{}", by(&g, "E18").why);
     }
 
     #[test]
