@@ -136,9 +136,10 @@ pub struct Held {
     /// The shading models it is confined to, where frames of other models show it and are
     /// explained without it (empty: every frame that shows it names it).
     pub confined_to: Vec<Shading>,
-    /// Other answers to the same choice of a build that these frames draw alike (each frame
-    /// that names this one explains as well with them, or cannot show them): "or any mistake
-    /// that draws these frames".
+    /// Other answers that these frames draw alike: of the same choice of a build (each frame
+    /// that names this one explains as well with them, or cannot show them), or of another
+    /// choice that replaces it in a set each of its frames ties with and no frame rules out —
+    /// "or any mistake that draws these frames". A requirement any of them breaks is not met.
     pub alike: Vec<&'static str>,
 }
 
@@ -286,7 +287,41 @@ fn weigh(frames: &[FrameEvidence]) -> (Vec<Held>, Vec<Rejected>) {
             rejected.push(Rejected { mistake: m.name(), named_by: names(&named), contradicted_by: names(&contra) });
         }
     }
-    (fold_alike(held, frames), rejected)
+    (alike_across_choices(fold_alike(held, frames), frames), rejected)
+}
+
+/// Each held entry with the entries of other choices its frames cannot tell it from: an entry
+/// `x` that in every frame naming it either replaces it in a set that explains that frame as
+/// well (its row of ties) or does not show, and that no frame rules out (shows it, is
+/// explained, and holds it in none of its sets). The frames then say "this or that", and a
+/// requirement either breaks is not met ([`judge`]): the stencil view's glass drawn before the
+/// opaque objects draws what the wall culled from the front draws.
+fn alike_across_choices(mut held: Vec<Held>, frames: &[FrameEvidence]) -> Vec<Held> {
+    let names: Vec<&'static str> = held.iter().map(|h| h.mistake).collect();
+    for h in held.iter_mut() {
+        let m = Mutant::by_name(h.mistake).expect("a catalogue name");
+        let naming: Vec<&FrameEvidence> = frames.iter().filter(|f| h.frames.contains(&f.name)).collect();
+        let Some(first) = naming.first() else { continue };
+        // The entries that replace `m` alone in a set of the first frame's.
+        let swaps: Vec<Mutant> = first
+            .alternatives
+            .iter()
+            .filter(|a| !a.contains(&m))
+            .filter_map(|a| {
+                let gone: Vec<Mutant> = first.named.iter().copied().filter(|x| !a.contains(x)).collect();
+                let extra: Vec<Mutant> = a.iter().copied().filter(|x| !first.named.contains(x)).collect();
+                (gone == [m] && extra.len() == 1).then(|| extra[0])
+            })
+            .collect();
+        for x in swaps {
+            let told = naming.iter().any(|f| !f.may_hold(x) && f.could_show(x));
+            let ruled_out = frames.iter().any(|g| g.could_show(x) && g.verdict != Verdict::NotExplained && !g.may_hold(x));
+            if !told && !ruled_out && !names.contains(&x.name()) && !h.alike.contains(&x.name()) {
+                h.alike.push(x.name());
+            }
+        }
+    }
+    held
 }
 
 /// Held entries that answer one choice of a build (`Mutant::choice`) and that every frame
@@ -365,7 +400,9 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
         g.why = "the catalogue holds no mistake of it yet, so no frame can be said to show one".into();
         return g;
     }
-    let mine: Vec<Held> = held.iter().filter(|h| Mutant::by_name(h.mistake).is_some_and(|m| of_it.contains(&m))).cloned().collect();
+    // A held entry, or one its frames cannot tell it from (`Held::alike`), breaks it.
+    let breaks_it = |name: &str| Mutant::by_name(name).is_some_and(|m| of_it.contains(&m));
+    let mine: Vec<Held> = held.iter().filter(|h| breaks_it(h.mistake) || h.alike.iter().any(|a| breaks_it(a))).cloned().collect();
     let off: Vec<BuildNumber> = numbers.iter().filter(|n| n.requirements.contains(&req)).cloned().collect();
     if !mine.is_empty() || !off.is_empty() {
         g.verdict = Status::NotMetNamed;
@@ -511,6 +548,24 @@ mod tests {
         assert_eq!(by(&g, "E16").verdict, Status::NotMetNamed);
         assert_eq!(by(&g, "B.1").verdict, Status::NotMetNamed);
         assert_eq!(by(&g, "E13").verdict, Status::Met, "{}", by(&g, "E13").why);
+    }
+
+    #[test]
+    fn a_requirement_an_answer_the_frames_cannot_rule_out_breaks_is_not_met() {
+        // The stencil frame ties the glass drawn before the opaque objects with the wall culled
+        // from the front: E12 (which the culling breaks) is not met, said "or …".
+        let mut stencil = frame("stencil", None, Verdict::Explained, &[GlassBeforeOpaque], &[GlassBeforeOpaque, GlassCullsFront], &["glass"]);
+        stencil.alternatives.push(vec![GlassCullsFront]);
+        let g = grade(&[stencil.clone()], &[], NOWHERE);
+        assert_eq!(g.held[0].alike, ["glass-culls-front"]);
+        let e12 = by(&g, "E12");
+        assert_eq!(e12.verdict, Status::NotMetNamed, "{}", e12.why);
+        assert!(e12.why.contains("or glass-culls-front"), "{}", e12.why);
+        // A second view that shows the culling and is explained without it rules it out: E12 met.
+        let behind = frame("stencil-behind", None, Verdict::Explained, &[GlassBeforeOpaque], &[GlassBeforeOpaque, GlassCullsFront], &["glass"]);
+        let g = grade(&[stencil, behind], &[], NOWHERE);
+        assert!(g.held[0].alike.is_empty());
+        assert_eq!(by(&g, "E12").verdict, Status::Met, "{}", by(&g, "E12").why);
     }
 
     #[test]
