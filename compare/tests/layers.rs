@@ -45,7 +45,7 @@ const LAYERS: Layers = Layers {
         &["view"],
     ],
     namespaces: &["measure", "report", "explain", "grade"],
-    families: &[],
+    families: &["explain::locate"], // the location and its basis's shifts (`locate::shifts`) are one module
 };
 
 #[test]
