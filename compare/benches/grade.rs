@@ -5,8 +5,9 @@
 //! graded as a whole (the screen on, as `compare grade` runs by default).
 //!
 //! Scored per requirement against what was drawn: a requirement is **broken** when a drawn
-//! mistake breaks it and shows in some frame (it moves at least `SHOWS` of that frame's pixels,
-//! measured by taking it out of the realtime frame); the grade is **right** on it when it says
+//! mistake breaks it in a frame it shows in (it moves at least `SHOWS` of that frame's pixels,
+//! measured by taking it out of the realtime frame; a mistake of the shared equation breaks the
+//! illumination model of each shading model whose frames show it: E13, E14, E15); the grade is **right** on it when it says
 //! *not met* for a broken one (named, with a drawn mistake, or not named) and anything but *not
 //! met* for one no drawn mistake breaks. Also counted: requirements called *met* that a visible
 //! drawn mistake breaks (goal 0), mistakes named that the build does not have (goal 0; apart:
@@ -71,6 +72,7 @@ fn main() {
         std::fs::create_dir_all(&dir).expect("the build's folder");
         // Draw the 19 frames; note which drawn mistakes show in which frame.
         let mut visible: Vec<Mutant> = vec![];
+        let mut broken: Vec<&str> = vec![];
         let mut frames: Vec<(String, scene::Scene, scene::Image)> = vec![];
         for mode in Mode::all() {
             let mut s = scene::load(if mode == Mode::Stencil { &stencil } else { &lighting }).expect("scene");
@@ -80,8 +82,12 @@ fn main() {
             let frame = capture(&applies);
             for &m in applies.iter().filter(|m| m.kind() == Kind::Mistake) {
                 let without: Vec<Mutant> = applies.iter().copied().filter(|&x| x != m).collect();
-                if !visible.contains(&m) && changed_share(&frame, &capture(&without)) >= compare::explain::SHOWS {
-                    visible.push(m);
+                let new = m.requirements_in(mode.shading()).into_iter().any(|r| !broken.contains(&r));
+                if (new || !visible.contains(&m)) && changed_share(&frame, &capture(&without)) >= compare::explain::SHOWS {
+                    if !visible.contains(&m) {
+                        visible.push(m);
+                    }
+                    broken.extend(m.requirements_in(mode.shading()));
                 }
             }
             scene::output::write_color_png(&dir.join(format!("{}.png", mode.stem())), &frame).expect("write");
@@ -91,7 +97,6 @@ fn main() {
         let out = keep.as_ref().map(|k| k.join(format!("grade-{b:02}")));
         let g = grade(&mut GradeOptions { dir: &dir, lighting: &lighting, stencil: &stencil, msaa: 4, ignore: &[], thresholds: None, out: out.as_deref(), progress: &mut |_, _, _| {}, thorough: false }).expect("the build grades");
         seconds.push(t.elapsed().as_secs_f64());
-        let broken: Vec<&str> = visible.iter().flat_map(|m| m.requirements()).collect();
         let mut wrong = vec![];
         for q in g.grade.requirements.iter().filter(|q| q.requirement != "code") {
             let not_met = matches!(q.verdict, Status::NotMetNamed | Status::NotMetUnnamed);

@@ -30,11 +30,12 @@ use compare::grade::build::Mode;
 use compare::measure::frame::Frame;
 use scene::mutants::{Effect, Family, Kind, Mutant, Mutants};
 
-/// Whether a location in requirement `req` is one `m` breaks: its own, or annex B's formula
-/// through the requirement that grades it (B.1 by E16, B.2 by E17: the statement's grid has no
-/// points for the annex).
-fn governs(req: &str, m: Mutant) -> bool {
-    let r = m.requirements();
+/// Whether a location in requirement `req` is one `m` breaks in a frame of shading model
+/// `shading` (a mistake of the shared equation breaks that frame's illumination model: E13,
+/// E14 or E15): its own, or annex B's formula through the requirement that grades it (B.1 by
+/// E16, B.2 by E17: the statement's grid has no points for the annex).
+fn governs(req: &str, m: Mutant, shading: Option<scene::Shading>) -> bool {
+    let r = m.requirements_in(shading);
     r.contains(&req) || (req == "E17" && r.contains(&"B.2")) || (req == "E16" && r.contains(&"B.1"))
 }
 
@@ -112,15 +113,15 @@ fn main() {
                 } else if e.located.is_empty() {
                     unlocated += 1;
                     "not located".to_owned()
-                } else if e.located.iter().any(|l| governs(l.requirement, m)) {
+                } else if e.located.iter().any(|l| governs(l.requirement, m, mode.shading())) {
                     right += 1;
                     fam.0 += 1;
                     let largest = e.located.iter().max_by(|a, b| a.share.total_cmp(&b.share)).expect("located");
-                    if governs(largest.requirement, m) {
+                    if governs(largest.requirement, m, mode.shading()) {
                         right_largest += 1;
                     }
                     format!("located right: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
-                } else if set.len() > 1 && e.located.iter().any(|l| governs(l.requirement, other)) {
+                } else if set.len() > 1 && e.located.iter().any(|l| governs(l.requirement, other, mode.shading())) {
                     to_other += 1;
                     format!("located to the other mistake's requirement: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
                 } else {

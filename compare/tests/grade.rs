@@ -62,15 +62,21 @@ fn a_build_is_graded_requirement_by_requirement_across_its_frames() {
     assert_eq!(rc, 1, "requirements are not met: {stderr}");
     let g: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     let req = |name: &str| g["requirements"].as_array().unwrap().iter().find(|r| r["requirement"] == name).unwrap().clone();
-    let e20 = req("E20");
-    assert_eq!(e20["verdict"], "not_met_named", "{e20}");
-    assert_eq!(e20["points"], 2);
-    let held = &e20["mistakes"][0];
+    // A term counted twice is each shader's illumination model wrong (E13 Phong's, E14
+    // Gouraud's, 5 points each), with its own model's frames.
+    let (e13, e14) = (req("E13"), req("E14"));
+    assert_eq!((&e13["verdict"], &e14["verdict"]), (&"not_met_named".into(), &"not_met_named".into()), "{e13} {e14}");
+    assert_eq!(e13["points"], 5);
+    assert_eq!(e13["frames"], serde_json::json!(["phong-phong-off"]));
+    assert_eq!(e14["frames"], serde_json::json!(["gouraud-phong-off"]));
+    let held = &e13["mistakes"][0];
     assert_eq!(held["mistake"], "specular-twice");
     assert_eq!(held["frames"], serde_json::json!(["phong-phong-off", "gouraud-phong-off"]));
     // The Flat frame shows it and is explained without it: the mistake is in the other two
     // shaders' copies of the equation.
     assert_eq!(held["confined_to"], serde_json::json!(["gouraud", "phong"]), "{held}");
+    // The material's numbers are used right: every frame is explained without a mistake of E20.
+    assert_eq!(req("E20")["verdict"], "met", "{}", req("E20"));
     assert_eq!(req("E10")["verdict"], "not_met_named");
     assert_eq!(req("E10")["mistakes"][0]["mistake"], "glass-blend-additive");
     // Flat's own requirement is met: its one frame conforms.

@@ -18,6 +18,7 @@
 
 use serde::Serialize;
 use std::fmt;
+use crate::Shading;
 
 /// The effect a mistake breaks, and so the report region where it should show.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -157,6 +158,25 @@ pub const REQUIREMENTS: [(&str, Option<u32>); 24] = [
     ("B.2", None),
 ];
 
+/// The requirements of each shader's illumination model: E13 Phong, E14 Gouraud, E15 Flat.
+pub const MODEL_REQUIREMENTS: [&str; 3] = ["E13", "E14", "E15"];
+
+/// The requirement of shading model `shading`'s illumination model (E13 Phong, E14 Gouraud, E15
+/// Flat).
+pub fn model_requirement(shading: Shading) -> &'static str {
+    match shading {
+        Shading::Phong => "E13",
+        Shading::Gouraud => "E14",
+        Shading::Flat => "E15",
+    }
+}
+
+/// The shading model whose illumination model requirement `req` is (E13 Phong, E14 Gouraud, E15
+/// Flat), or none.
+pub fn model_of_requirement(req: &str) -> Option<Shading> {
+    [Shading::Phong, Shading::Gouraud, Shading::Flat].into_iter().find(|&s| model_requirement(s) == req)
+}
+
 /// Whether an entry of the catalogue is a mistake or a variant (an open choice of the statement).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -224,9 +244,9 @@ catalogue! {
         "the OpenGL spot factor 1 inside the cone, the exponent c ignored";
     BlinnHalfUnnormalized = "blinn-half-unnormalized", Mistake, Lighting, "E16, annex B.1 (B = normalize(L + O))",
         "Blinn's half vector L + O used without normalizing it";
-    SpecularWithoutNdotl = "specular-without-ndotl", Mistake, Lighting, "E13 (no highlight where N·L ≤ 0)",
+    SpecularWithoutNdotl = "specular-without-ndotl", Mistake, Lighting, "E13, E14, E15 (no highlight where N·L ≤ 0)",
         "highlights computed where the light is behind the surface (N·L ≤ 0)";
-    NoGlobalAmbient = "no-global-ambient", Mistake, Lighting, "E20 (mat.ambient · light_model_ambient)",
+    NoGlobalAmbient = "no-global-ambient", Mistake, Lighting, "E13, E14, E15 (the global ambient term mat.ambient · light_model_ambient)",
         "the global ambient term mat.ambient · light_model_ambient left out";
     AmbientNotSpotted = "ambient-not-spotted", Variant, Lighting, "annex B.2 leaves open which terms the spot factor scales (\"multiplies the spot's light intensity\"); the contract scales the whole light, as OpenGL's fixed function does",
         "the spot factor applied to the light's diffuse and specular terms only, not to its ambient term (the course's example shaders)";
@@ -236,7 +256,7 @@ catalogue! {
         "the spot factor set to 0 where the surface faces away from the spot's axis (dot(D, N) < 0), as the course's example code does";
     Shininess90pct = "shininess-90pct", Mistake, Lighting, "E20 (the material's shininess)",
         "the highlight exponent off by 10 % (e.g. a shininess slider mapped to the wrong range)";
-    NoEmission = "no-emission", Mistake, Lighting, "E20 (the material's emission)",
+    NoEmission = "no-emission", Mistake, Lighting, "E13, E14, E15, E20 (the material's emission in the sum)",
         "the material's emission left out of the sum";
     WorldSpaceLights = "world-space-lights", Mistake, Lighting, "E18 (lighting in view space)",
         "light positions and spot directions used in world space while P and N are in view space (the view transform forgotten)";
@@ -280,19 +300,19 @@ catalogue! {
         "the glass drawn before the opaque objects, which then overwrite it (it writes no depth)";
     // ---- derived from the statement's structure (docs/mutants.md, "Families") ----
     // Vectors of the equation: wrong sign, not normalized, wrong space.
-    NNegated = "n-negated", Mistake, Lighting, "E13, E18 (N the outward normal)",
+    NNegated = "n-negated", Mistake, Lighting, "E13, E14, E15, E18 (N the outward normal)",
         "the normal N used with the wrong sign (−N): every surface lit from behind";
     NObjectSpace = "n-object-space", Mistake, Lighting, "Part 2: the normal matrix (N in view space)",
         "the normals used as stored, in object space, while P and L are in view space (no normal matrix at all)";
-    LNegated = "l-negated", Mistake, Lighting, "E13 (L from the point to the light)",
+    LNegated = "l-negated", Mistake, Lighting, "E13, E14, E15 (L from the point to the light)",
         "L taken from the light to the point (P − light): lit where the light is not, the spot's cosine negated";
-    LNotNormalized = "l-not-normalized", Mistake, Lighting, "E13 (L a unit vector)",
+    LNotNormalized = "l-not-normalized", Mistake, Lighting, "E13, E14, E15 (L a unit vector)",
         "L = light − P used without normalizing it: N·L, the highlight and the spot's cos γ scaled by the distance";
-    ONegated = "o-negated", Mistake, Lighting, "E13 (O from the point to the eye)",
+    ONegated = "o-negated", Mistake, Lighting, "E13, E14, E15 (O from the point to the eye)",
         "O taken from the eye to the point (normalize(P)): highlights where the eye is not";
-    ONotNormalized = "o-not-normalized", Mistake, Lighting, "E13 (O a unit vector)",
+    ONotNormalized = "o-not-normalized", Mistake, Lighting, "E13, E14, E15 (O a unit vector)",
         "O = −P used without normalizing it: the highlight's cosine scaled by the distance to the eye";
-    OAlongZ = "o-along-z", Mistake, Lighting, "E13, E18 (O = normalize(−P) in view space)",
+    OAlongZ = "o-along-z", Mistake, Lighting, "E13, E14, E15, E18 (O = normalize(−P) in view space)",
         "O taken as the view axis (0, 0, 1) at every point, a viewer at infinity: the highlights slide";
     SpotAxisWorldSpace = "spot-axis-world-space", Mistake, Lighting, "E18, annex B.2 (D in view space)",
         "the spot axis D left in world space while the light positions are moved into view space";
@@ -300,40 +320,40 @@ catalogue! {
         "the light positions left in world space while the spot axes are moved into view space";
     BlinnHalfLMinusO = "blinn-half-l-minus-o", Mistake, Lighting, "E16, annex B.1 (B = normalize(L + O))",
         "Blinn's half vector taken as normalize(L − O)";
-    ReflectLNotNegated = "reflect-l-not-negated", Mistake, Lighting, "E13, annex B.1 (R = reflect(−L, N))",
+    ReflectLNotNegated = "reflect-l-not-negated", Mistake, Lighting, "E13, E14, E15, annex B.1 (R = reflect(−L, N))",
         "Phong's reflection taken as reflect(L, N), without the minus: the highlight mirrored away";
     HaloScaledNotInflated = "halo-scaled-not-inflated", Mistake, Halos, "E2 (each vertex moved along its normal)",
         "the halo mesh made by scaling the object 1 + thickness times about its origin instead of moving each vertex along its normal";
     // Terms: left out, counted twice, scaled by a factor meant for another.
-    NoLightAmbient = "no-light-ambient", Mistake, Lighting, "E20 (each light's ambient mat.ambient · light.ambient)",
+    NoLightAmbient = "no-light-ambient", Mistake, Lighting, "E13, E14, E15 (each light's ambient mat.ambient · light.ambient)",
         "each light's ambient term left out of the sum";
-    NoDiffuse = "no-diffuse", Mistake, Lighting, "E13, E20 (the diffuse term)",
+    NoDiffuse = "no-diffuse", Mistake, Lighting, "E13, E14, E15, E20 (the diffuse term)",
         "the diffuse term left out of the sum";
-    NoSpecular = "no-specular", Mistake, Lighting, "E13, E20 (the specular term)",
+    NoSpecular = "no-specular", Mistake, Lighting, "E13, E14, E15, E20 (the specular term)",
         "the specular term left out of the sum";
-    EmissionPerLight = "emission-per-light", Mistake, Lighting, "E20 (the emission counted once)",
+    EmissionPerLight = "emission-per-light", Mistake, Lighting, "E13, E14, E15 (the emission counted once)",
         "the emission added inside the loop over the lights: counted once per light";
-    GlobalAmbientPerLight = "global-ambient-per-light", Mistake, Lighting, "E20 (the global ambient counted once)",
+    GlobalAmbientPerLight = "global-ambient-per-light", Mistake, Lighting, "E13, E14, E15 (the global ambient counted once)",
         "the global ambient mat.ambient · light_model_ambient added inside the loop over the lights: counted once per light";
-    DiffuseTwice = "diffuse-twice", Mistake, Lighting, "E20 (each term once)",
+    DiffuseTwice = "diffuse-twice", Mistake, Lighting, "E13, E14, E15 (each term once)",
         "the diffuse term added twice";
-    SpecularTwice = "specular-twice", Mistake, Lighting, "E20 (each term once)",
+    SpecularTwice = "specular-twice", Mistake, Lighting, "E13, E14, E15 (each term once)",
         "the specular term added twice";
-    SpecularTimesNdotl = "specular-times-ndotl", Mistake, Lighting, "E13 (the highlight is not scaled by N·L)",
+    SpecularTimesNdotl = "specular-times-ndotl", Mistake, Lighting, "E13, E14, E15 (the highlight is not scaled by N·L)",
         "the specular term scaled by N·L, the diffuse term's factor";
-    AmbientTimesNdotl = "ambient-times-ndotl", Mistake, Lighting, "E20 (a light's ambient term does not depend on N·L)",
+    AmbientTimesNdotl = "ambient-times-ndotl", Mistake, Lighting, "E13, E14, E15 (a light's ambient term does not depend on N·L)",
         "each light's ambient term scaled by N·L, the diffuse term's factor";
-    AttenuationInverseSquare = "attenuation-inverse-square", Mistake, Lighting, "E20 (no distance attenuation)",
+    AttenuationInverseSquare = "attenuation-inverse-square", Mistake, Lighting, "E13, E14, E15 (no distance attenuation)",
         "each light's terms divided by the squared distance to the light, an attenuation the statement does not ask for";
-    AttenuationLinear = "attenuation-linear", Mistake, Lighting, "E20 (no distance attenuation)",
+    AttenuationLinear = "attenuation-linear", Mistake, Lighting, "E13, E14, E15 (no distance attenuation)",
         "each light's terms divided by the distance to the light, an attenuation the statement does not ask for";
     SpotAppliedTwice = "spot-applied-twice", Mistake, Lighting, "annex B.2 (the spot factor multiplies the light once)",
         "the spot factor multiplied in twice (into the light and again into each term): f²";
     SpecularMaterialDiffuse = "specular-material-diffuse", Mistake, Lighting, "E20 (mat.specular on the specular term)",
         "the specular term computed with the material's diffuse colour instead of its specular colour";
-    LightSpecularIsDiffuse = "light-specular-is-diffuse", Mistake, Lighting, "E20 (light.specular on the specular term)",
+    LightSpecularIsDiffuse = "light-specular-is-diffuse", Mistake, Lighting, "E13, E14, E15 (light.specular on the specular term)",
         "the specular term computed with the light's diffuse colour instead of its specular colour";
-    LightAmbientIsDiffuse = "light-ambient-is-diffuse", Mistake, Lighting, "E20 (light.ambient on the ambient term)",
+    LightAmbientIsDiffuse = "light-ambient-is-diffuse", Mistake, Lighting, "E13, E14, E15 (light.ambient on the ambient term)",
         "each light's ambient term computed with the light's diffuse colour instead of its ambient colour";
     // Maps: on the wrong terms, from the wrong channels.
     DiffuseMapNotOnAmbient = "diffuse-map-not-on-ambient", Mistake, Maps, "E21 (the diffuse map on ambient and diffuse)",
@@ -416,7 +436,7 @@ catalogue! {
         "the sky's images flipped vertically on load (stb_image's flip on), so each face's t runs the wrong way";
     // Completing the derivation (scene::derivation): a term twice, a factor on the sum so far,
     // a mode's flag ignored.
-    LightAmbientTwice = "light-ambient-twice", Mistake, Lighting, "E20 (each term once)",
+    LightAmbientTwice = "light-ambient-twice", Mistake, Lighting, "E13, E14, E15 (each term once)",
         "each light's ambient term added twice";
     SpotOnRunningSum = "spot-on-running-sum", Mistake, Lighting, "annex B.2 (the spot factor multiplies its own light's intensity only)",
         "the colour summed so far multiplied by each light's spot factor (`color *= spot` inside the loop over the lights): the emission, the global ambient and the earlier lights' terms scaled by every later light's spot";
@@ -434,7 +454,7 @@ catalogue! {
         "the Direct3D flag never read: the Direct3D spot in the OpenGL modes too";
     // Vectors in a space of their own (the lit model's transform is the identity: its world
     // space is its object space).
-    OWorldSpace = "o-world-space", Mistake, Lighting, "E13, E18 (O = normalize(−P) in view space)",
+    OWorldSpace = "o-world-space", Mistake, Lighting, "E13, E14, E15, E18 (O = normalize(−P) in view space)",
         "O taken as −P of the point in world space (before the view matrix) while P and the lights are in view space: on a model about the origin O is close to −N, and the highlights vanish";
     PWorldSpace = "p-world-space", Mistake, Lighting, "E18 (the calculations in the view's frame)",
         "the point P taken in world space (the model matrix alone, no view matrix) while the lights are in view space: L and O both from the wrong point";
@@ -562,6 +582,17 @@ impl Mutant {
             }
         }
         out
+    }
+
+    /// The requirements it breaks in a frame of shading model `shading` (none: the stencil
+    /// scene): [`Mutant::requirements`] with the illumination models of the other shaders left
+    /// out. E13, E14 and E15 are each shader's illumination model ("le modèle d'illumination de
+    /// Phong / Gouraud / Flat est implémenté correctement"), so a mistake of the equation every
+    /// shader shares, which [`Mutant::breaks`] files under all three, breaks in a Gouraud frame
+    /// E14 alone.
+    pub fn requirements_in(self, shading: Option<Shading>) -> Vec<&'static str> {
+        let own = shading.map(model_requirement);
+        self.requirements().into_iter().filter(|r| !MODEL_REQUIREMENTS.contains(r) || Some(*r) == own).collect()
     }
 
     /// The part of a build it lives in ([`Stage`]).
@@ -748,6 +779,44 @@ mod tests {
             let names = m.breaks().contains('E') && m.breaks().split(|c: char| !c.is_ascii_alphanumeric()).any(|w| w.len() > 1 && w.starts_with('E') && w[1..].chars().all(|c| c.is_ascii_digit()));
             assert_eq!(!m.requirements().is_empty(), names || m.breaks().contains("annex B"), "{m:?}: {}", m.breaks());
         }
+    }
+
+    #[test]
+    fn a_mistake_of_the_shared_equation_breaks_the_illumination_model_of_the_frame_it_is_in() {
+        use Mutant::*;
+        // The statement's E13, E14, E15: Phong's, Gouraud's, Flat's illumination model. A term
+        // counted twice in the equation every shader shares is each shader's model wrong.
+        assert_eq!(DiffuseTwice.requirements(), ["E13", "E14", "E15"]);
+        assert_eq!(DiffuseTwice.requirements_in(Some(Shading::Gouraud)), ["E14"]);
+        assert_eq!(DiffuseTwice.requirements_in(Some(Shading::Flat)), ["E15"]);
+        assert!(DiffuseTwice.requirements_in(None).is_empty());
+        // A material's number used wrongly is E20 in every model; a term left out that was the
+        // material's one use of a number is both.
+        assert_eq!(SpecularMaterialDiffuse.requirements_in(Some(Shading::Phong)), ["E20"]);
+        assert_eq!(NoEmission.requirements_in(Some(Shading::Flat)), ["E15", "E20"]);
+        assert_eq!(NoSpecular.requirements_in(Some(Shading::Phong)), ["E13", "E20"]);
+        // The other requirements stay in every model.
+        assert_eq!(OAlongZ.requirements_in(Some(Shading::Gouraud)), ["E14", "E18"]);
+        assert_eq!(ReflectLNotNegated.requirements_in(Some(Shading::Flat)), ["E15", "B.1"]);
+        // A mistake of one shader names its own model only.
+        assert_eq!(PhongPerVertex.requirements(), ["E13", "E19"]);
+        assert_eq!(GouraudOneColour.requirements_in(Some(Shading::Gouraud)), ["E14", "E21"]);
+        // Every mistake of the equation that names one model's requirement names all three, and
+        // every mistake of one shader names no other shader's model.
+        for &m in Mutant::ALL.iter().filter(|m| m.kind() == Kind::Mistake) {
+            let models: Vec<&str> = m.requirements().into_iter().filter(|r| MODEL_REQUIREMENTS.contains(r)).collect();
+            match m.stage() {
+                Stage::Equation => assert!(models.is_empty() || models == MODEL_REQUIREMENTS, "{m:?}: {}", m.breaks()),
+                Stage::Phong => assert!(models.iter().all(|&r| r == "E13"), "{m:?}"),
+                Stage::Gouraud => assert!(models.iter().all(|&r| r == "E14"), "{m:?}"),
+                Stage::Flat => assert!(models.iter().all(|&r| r == "E15"), "{m:?}"),
+                Stage::Passes | Stage::Sky => assert!(models.is_empty(), "{m:?}"),
+            }
+        }
+        for s in [Shading::Phong, Shading::Gouraud, Shading::Flat] {
+            assert_eq!(model_of_requirement(model_requirement(s)), Some(s));
+        }
+        assert_eq!(model_of_requirement("E20"), None);
     }
 
     #[test]

@@ -303,11 +303,8 @@ impl Param {
     pub fn requirements(self) -> Vec<&'static str> {
         use Param::*;
         let like = match self {
-            GlobalAmbient => Mutant::NoGlobalAmbient,
-            Material(Term::Emission) => Mutant::NoEmission,
-            Material(Term::Ambient) => Mutant::NoGlobalAmbient,
-            Material(Term::Diffuse) => Mutant::SpecularMaterialDiffuse,
-            Material(Term::Specular) | Shininess => Mutant::Shininess90pct,
+            // The material's numbers, and the global ambient that only ever multiplies one.
+            GlobalAmbient | Material(_) | Shininess => Mutant::Shininess90pct,
             // A spot off by a number is a spot implemented wrong (E17), as annex B.2 writes it.
             SpotOpening | SpotExponent => Mutant::OpenglNoExponent,
             D3dExponentBase | D3dExponentSlope => Mutant::D3dExponentNoHalf,

@@ -17,11 +17,13 @@
 //! (the one that explains the most of what is left first, at most [`MAX_COMPONENTS`], each
 //! adding at least [`COMPONENT_SHARE`]), fitted with one coefficient for the three channels
 //! and, where that leaves most of it, per channel. Each is said in words ("the specular term
-//! is 52 % of the contract's over the lit region") with the requirement it governs (a term of
-//! the material: E20, or E13 where it is no uniform scale; a map's share or gradient: E21; a
-//! light's terms or the lights' positions: E18; a spot's share, numbers or axes: E17; a highlight's or the shading's shift:
-//! E13; another shading model's frame: the frame's own model's, E13 Phong, E14 Gouraud, E15
-//! Flat). Where the chosen
+//! is 52 % of the contract's over the lit region") with the requirement it governs. The frame's
+//! illumination model's requirement (E13 Phong, E14 Gouraud, E15 Flat: "the model of each
+//! shader is implemented correctly") governs its equation: a term left out or counted twice or
+//! once per light, a term that is no uniform scale, a highlight's or the shading's shift,
+//! another shading model's frame; a term scaled by another number alone is the material's
+//! (E20); a map's share or gradient: E21; a light's terms or the lights' positions: E18; a
+//! spot's share, numbers or axes: E17. Where the chosen
 //! components explain less than [`LOCATED_SHARE`] of the difference, the frame is *not
 //! located*.
 
@@ -113,6 +115,8 @@ pub struct Basis {
     components: Vec<Component>,
     /// A Flat frame's faces ([`Faces`]).
     faces: Option<Faces>,
+    /// The frame's illumination model's requirement (E13 Phong, E14 Gouraud, E15 Flat).
+    model: &'static str,
 }
 
 /// The least share of the difference that changes from face to face, beyond what varies
@@ -239,7 +243,8 @@ impl Basis {
             }
             _ => None,
         };
-        Ok(Basis { moves, components, faces })
+        let model = scene.lighting.as_ref().map_or("E13", |l| scene::mutants::model_requirement(l.shading));
+        Ok(Basis { moves, components, faces, model })
     }
 
     /// Locates the difference between `frame` and `base` (8-bit RGBA, the frame's size) over
@@ -256,12 +261,28 @@ impl Basis {
         };
         let basis: Vec<&Component> = self.components.iter().chain(&moved).collect();
         let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), &frame8, base, region, of_base);
-        // A term of the material that alone explains little is not the material's number.
+        // A term left out or counted a whole number of times is the illumination model's sum;
+        // a term that alone explains little is no uniform scale of it, so its shape differs:
+        // the model's equation too. Only a term scaled by another number, alone, is the
+        // material's number (E20).
         let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
+        let model = self.model;
         for l in located.iter_mut().filter(|l| l.requirement == "E20") {
-            if !single {
-                l.requirement = "E13";
-                l.words += ", not a uniform scale of it: the illumination model's equation (E13)";
+            match counted(l.factor).filter(|_| l.channel == "rgb") {
+                Some(n) => {
+                    l.requirement = model;
+                    let how = match n {
+                        0 => "left out of".to_owned(),
+                        2 => "counted twice in".to_owned(),
+                        n => format!("counted {n} times (once per light?) in"),
+                    };
+                    l.words += &format!(": the term {how} the illumination model's sum ({model})");
+                }
+                None if !single => {
+                    l.requirement = model;
+                    l.words += &format!(", not a uniform scale of it: the illumination model's equation ({model})");
+                }
+                None => l.words += ": a number of the material (E20)",
             }
         }
         let left = energy * (1.0 - located.iter().map(|l| l.share).sum::<f64>()).max(0.0);
@@ -309,6 +330,8 @@ fn without_maps(scene: &Scene) -> (Scene, bool, bool) {
 /// The components of `scene`'s frame (module doc).
 fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     let Some(lighting) = &scene.lighting else { return Ok(vec![]) };
+    // The frame's illumination model: E13 Phong, E14 Gouraud, E15 Flat.
+    let model = scene::mutants::model_requirement(lighting.shading);
     let spots = lighting.spot != scene::SpotModel::Off;
     let nonzero = |rgb: &[[f64; 3]]| rgb.iter().any(|p| p.iter().any(|&c| c != 0.0));
     let mut out = vec![];
@@ -388,9 +411,9 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     }
     // The shading's images shifted: a highlight or a shading gradient that slid or spread (a
     // vector of the equation of the wrong sign, length or space).
-    out.extend(shifts.of(&terms[3], "highlights", "the highlights' gradient (they slid or spread: R·O or N·B of the wrong vectors, or lengths)", "E13", true));
+    out.extend(shifts.of(&terms[3], "highlights", "the highlights' gradient (they slid or spread: R·O or N·B of the wrong vectors, or lengths)", model, true));
     let shading = diffuse_shading.unwrap_or_else(|| terms[2].clone());
-    out.extend(shifts.of(&shading, "diffuse shading", "the diffuse shading's gradient (N·L of the wrong vectors: L, N, their space or length)", "E13", false));
+    out.extend(shifts.of(&shading, "diffuse shading", "the diffuse shading's gradient (N·L of the wrong vectors: L, N, their space or length)", model, false));
     // Each light's diffuse and specular terms alone, and what its spot takes from them.
     if lighting.lights.len() > 1 || spots {
         for i in 0..lighting.lights.len() {
@@ -461,7 +484,7 @@ fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     if lighting.blinn {
         params.push((Param::Shininess, "highlight exponent".into(), "a change of the highlight's exponent (the specular cosine's shape: Blinn's N·B, its half vector, or R·O in its place)".into(), "E16"));
     } else {
-        params.push((Param::Shininess, "highlight exponent".into(), "a change of the highlight's exponent (the specular cosine's shape: R·O of the wrong vectors or lengths, or N·B in its place)".into(), "E13"));
+        params.push((Param::Shininess, "highlight exponent".into(), "a change of the highlight's exponent (the specular cosine's shape: R·O of the wrong vectors or lengths, or N·B in its place)".into(), scene::mutants::model_requirement(lighting.shading)));
     }
     if lighting.spot != scene::SpotModel::Off {
         for (i, light) in lighting.lights.iter().enumerate() {
@@ -487,11 +510,7 @@ fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     // What the other shading models draw: the frame's own model's requirement (E13 Phong, E14
     // Gouraud, E15 Flat): its shader takes the wrong points, normals or attributes.
     use scene::Shading::*;
-    let requirement = match lighting.shading {
-        Phong => "E13",
-        Gouraud => "E14",
-        Flat => "E15",
-    };
+    let requirement = scene::mutants::model_requirement(lighting.shading);
     for other in [Flat, Gouraud, Phong].into_iter().filter(|&m| m != lighting.shading) {
         let mut s = scene.clone();
         s.lighting.as_mut().expect("lit").shading = other;
@@ -503,10 +522,20 @@ fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     Ok(out)
 }
 
+/// How near a term's factor must be to a whole count (0: left out; 2, 3: counted twice, once per
+/// light) to be read as the illumination model's sum rather than a number of the material.
+pub const COUNT_TOLERANCE: f64 = 0.1;
+
+/// The whole count a term's factor is (0, 2 or 3, within [`COUNT_TOLERANCE`]), if any.
+fn counted(factor: f64) -> Option<u32> {
+    [0u32, 2, 3].into_iter().find(|&n| (factor - n as f64).abs() < COUNT_TOLERANCE)
+}
+
 /// A term of the material whose component explains less than this share of the difference
 /// alone is no uniform scale of the term: its shape differs, so the illumination model's
-/// equation is the requirement (E13, where the catalogue places the equation's own mistakes:
-/// a vector's sign, space or length, a factor on the wrong term), not the material (E20).
+/// equation is the requirement (the frame's model's: E13, E14 or E15, where the catalogue places
+/// the equation's own mistakes: a vector's sign, space or length, a factor on the wrong term),
+/// not the material (E20).
 pub const SCALE_SHARE: f64 = 0.75;
 
 /// Solves the least squares `a` of `r ≈ Σ a_k b_k` for the vectors `b` (normal equations,
@@ -682,6 +711,30 @@ mod tests {
         assert_eq!(located[0].requirement, "E20");
         // 0.5 / 0.8 of the contract's.
         assert!((located[0].factor - 0.625).abs() < 0.05 && located[0].share > 0.9, "{located:?}");
+    }
+
+    #[test]
+    fn a_term_counted_twice_is_the_frames_illumination_model_and_not_the_material() {
+        // The diffuse term at twice the contract's (mat.diffuse · 2 draws what the term added
+        // twice draws) in a Gouraud frame: a whole count, so Gouraud's model's sum (E14), where
+        // 0.625 of it is the material's number (E20, the test above).
+        let mut s = scene::load(&scene::assets_dir().join("scenes/lighting.toml")).expect("the bundled lighting scene");
+        s.size = [256, 256];
+        s.lighting.as_mut().expect("lit").shading = scene::Shading::Gouraud;
+        let mut twice = s.clone();
+        let l = twice.lighting.as_mut().expect("lit");
+        l.material.diffuse = l.material.diffuse.map(|c| 2.0 * c);
+        let render = |s: &Scene| reference::render(s, &reference::Settings::default()).expect("render");
+        let (base, frame) = (render(&s), render(&twice));
+        let model: Vec<bool> = base.object_id.iter().map(|&id| id == 1).collect();
+        let (located, _) = Basis::of(&s).expect("basis").locate(&Frame::from_image(&frame.color), &base.color.rgba, &model, "the contract's").expect("locate");
+        assert_eq!(located[0].component, "diffuse", "{located:?}");
+        assert_eq!(located[0].requirement, "E14", "{located:?}");
+        assert!((located[0].factor - 2.0).abs() < COUNT_TOLERANCE, "{located:?}");
+        assert!(located[0].words.contains("counted twice in the illumination model's sum (E14)"), "{}", located[0].words);
+        assert_eq!(counted(0.04), Some(0));
+        assert_eq!(counted(2.95), Some(3));
+        assert_eq!(counted(1.6), None);
     }
 
     #[test]

@@ -375,11 +375,14 @@ pub fn grade(frames: &[FrameEvidence], numbers: &[BuildNumber], would_show: &dyn
     Grade { requirements, held, rejected, numbers: numbers.to_vec() }
 }
 
-/// The frames (at most three) in which some of `mistakes` apply, from `would_show`.
-fn frames_for(mistakes: &[Mutant], would_show: &dyn Fn(Mutant) -> Vec<String>) -> Vec<String> {
+/// The frames (at most three) in which some of `mistakes` apply, from `would_show`, of shading
+/// model `model` where one is given (an illumination model's requirement shows in its own
+/// model's frames alone).
+fn frames_for(mistakes: &[Mutant], model: Option<Shading>, would_show: &dyn Fn(Mutant) -> Vec<String>) -> Vec<String> {
     let mut out: Vec<String> = vec![];
+    let of_model = |f: &str| model.is_none() || crate::grade::build::Mode::of_stem(f.trim_end_matches(".png")).and_then(|m| m.shading()) == model;
     for &m in mistakes {
-        for f in would_show(m) {
+        for f in would_show(m).into_iter().filter(|f| of_model(f)) {
             if !out.contains(&f) && out.len() < 3 {
                 out.push(f);
             }
@@ -400,13 +403,22 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
         g.why = "the catalogue holds no mistake of it yet, so no frame can be said to show one".into();
         return g;
     }
+    // An illumination model's requirement (E13 Phong, E14 Gouraud, E15 Flat) is judged on the
+    // frames of its model alone: a mistake of the shared equation held in Gouraud frames breaks
+    // E14, and a Phong frame vouches for E13 only.
+    let model = scene::mutants::model_of_requirement(req);
+    let frames: Vec<FrameEvidence> = frames.iter().filter(|f| model.is_none() || f.shading == model).cloned().collect();
+    let frames = &frames[..];
+    let in_model = |h: &Held| model.is_none() || h.frames.iter().any(|n| frames.iter().any(|f| &f.name == n));
     // A held entry, or one its frames cannot tell it from (`Held::alike`), breaks it.
     let breaks_it = |name: &str| Mutant::by_name(name).is_some_and(|m| of_it.contains(&m));
-    let mine: Vec<Held> = held.iter().filter(|h| breaks_it(h.mistake) || h.alike.iter().any(|a| breaks_it(a))).cloned().collect();
+    let mine: Vec<Held> = held.iter().filter(|h| in_model(h) && (breaks_it(h.mistake) || h.alike.iter().any(|a| breaks_it(a)))).cloned().collect();
     let off: Vec<BuildNumber> = numbers.iter().filter(|n| n.requirements.contains(&req)).cloned().collect();
     if !mine.is_empty() || !off.is_empty() {
         g.verdict = Status::NotMetNamed;
-        g.frames = mine.iter().flat_map(|h| h.frames.clone()).chain(off.iter().flat_map(|n| n.frames.clone())).collect();
+        // The frames of the requirement's model alone (every frame, for another requirement).
+        let here = |n: &&String| frames.iter().any(|f| &f.name == *n);
+        g.frames = mine.iter().flat_map(|h| h.frames.iter().filter(here).cloned()).chain(off.iter().flat_map(|n| n.frames.clone())).collect();
         let mut seen = vec![];
         g.frames.retain(|f| if seen.contains(f) { false } else { seen.push(f.clone()); true });
         g.why = off
@@ -417,7 +429,7 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
             .map(|h| {
                 let confined = if h.confined_to.is_empty() { String::new() } else { format!(" (in {} only)", h.confined_to.iter().map(|s| shading_name(*s)).collect::<Vec<_>>().join(" and ")) };
                 let alike = if h.alike.is_empty() { String::new() } else { format!(" (or {}, which these frames draw alike)", h.alike.join(", ")) };
-                format!("{}{confined}{alike}: {}, in {}", h.mistake, h.what, h.frames.join(", "))
+                format!("{}{confined}{alike}: {}, in {}", h.mistake, h.what, h.frames.iter().filter(here).cloned().collect::<Vec<_>>().join(", "))
             }))
             .collect::<Vec<_>>()
             .join("; ");
@@ -427,7 +439,11 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
     }
     let regions_of_it: Vec<&str> = of_it.iter().map(|m| m.effect().region()).collect();
     let could: Vec<&FrameEvidence> = frames.iter().filter(|f| of_it.iter().any(|&m| f.could_show(m))).collect();
-    let doubtful: Vec<String> = rejected.iter().filter(|r| Mutant::by_name(r.mistake).is_some_and(|m| of_it.contains(&m))).flat_map(|r| r.named_by.clone()).collect();
+    let doubtful: Vec<String> = rejected
+        .iter()
+        .filter(|r| Mutant::by_name(r.mistake).is_some_and(|m| of_it.contains(&m)))
+        .flat_map(|r| r.named_by.iter().filter(|n| frames.iter().any(|f| &f.name == *n)).cloned())
+        .collect();
     // A frame nothing explains counts against the requirement its located difference governs,
     // or, where it is not located, against each requirement whose region it fails in.
     let against = |f: &FrameEvidence| {
@@ -466,7 +482,7 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
         let these = if explained.len() == 1 { format!("{} could show", explained[0]) } else { format!("{} frames could show", explained.len()) };
         g.why = format!("{these} {shown} of its {} mistakes in the catalogue, and each is explained without one", of_it.len());
         if !unshown.is_empty() {
-            let more = frames_for(&unshown, would_show);
+            let more = frames_for(&unshown, model, would_show);
             if more.is_empty() {
                 g.why += &format!("; the other {} show in no frame of these scenes (another camera or layout would show them)", unshown.len());
             } else {
@@ -476,7 +492,7 @@ fn judge(req: &'static str, points: Option<u32>, frames: &[FrameEvidence], held:
         g.frames = explained;
         return g;
     }
-    let modes = frames_for(&of_it, would_show);
+    let modes = frames_for(&of_it, model, would_show);
     g.why = if modes.is_empty() { "no frame given could show a mistake of it".into() } else { format!("no frame given could show a mistake of it; a frame that would: {}", modes.join(", ")) };
     g
 }
@@ -646,12 +662,16 @@ mod tests {
         let g = grade(&frames, &[], NOWHERE);
         assert_eq!(g.held.len(), 1);
         assert!(g.held[0].confined_to.is_empty());
-        let e20 = by(&g, "E20");
-        assert_eq!(e20.verdict, Status::NotMetNamed);
-        assert_eq!(e20.frames, ["phong-phong-off", "gouraud-phong-off"]);
+        // A term counted twice in the equation both shaders share breaks each one's
+        // illumination model, with its own model's frames: E13 Phong's, E14 Gouraud's.
+        let (e13, e14) = (by(&g, "E13"), by(&g, "E14"));
+        assert_eq!((e13.verdict, e14.verdict), (Status::NotMetNamed, Status::NotMetNamed));
+        assert_eq!((e13.frames, e14.frames), (vec!["phong-phong-off".to_owned()], vec!["gouraud-phong-off".to_owned()]));
+        // Flat's model: no Flat frame was given.
+        assert_eq!(by(&g, "E15").verdict, Status::NotShown);
         assert!(!g.passes());
-        // E13: no-diffuse shows in both and neither names it; no mistake of E13 is held.
-        assert_eq!(by(&g, "E13").verdict, Status::Met);
+        // E20: no-diffuse shows in both and neither names it; no mistake of E20 is held.
+        assert_eq!(by(&g, "E20").verdict, Status::Met, "{}", by(&g, "E20").why);
     }
 
     #[test]
@@ -664,7 +684,9 @@ mod tests {
         let g = grade(&frames, &[], NOWHERE);
         assert_eq!(g.held.len(), 1);
         assert_eq!(g.held[0].confined_to, [Shading::Phong]);
-        assert!(by(&g, "E20").why.contains("in Phong only"), "{}", by(&g, "E20").why);
+        assert!(by(&g, "E13").why.contains("in Phong only"), "{}", by(&g, "E13").why);
+        // Gouraud's model is met: its frame could show the mistake and conforms.
+        assert_eq!(by(&g, "E14").verdict, Status::Met, "{}", by(&g, "E14").why);
         // The same, contradicted by a frame of the model that names it: no one choice explains both.
         let frames = [
             frame("phong-phong-off", Some(Shading::Phong), Verdict::Explained, &[SpecularTwice], &[SpecularTwice], &["lit"]),
@@ -674,9 +696,9 @@ mod tests {
         assert!(g.held.is_empty());
         assert_eq!(g.rejected.len(), 1);
         assert_eq!(g.rejected[0].contradicted_by, ["phong-blinn-off"]);
-        let e20 = by(&g, "E20");
-        assert_eq!(e20.verdict, Status::NotMetUnnamed);
-        assert_eq!(e20.frames, ["phong-phong-off"]);
+        let e13 = by(&g, "E13");
+        assert_eq!(e13.verdict, Status::NotMetUnnamed);
+        assert_eq!(e13.frames, ["phong-phong-off"]);
         // A mistake of the passes cannot be confined to a shading model.
         let frames = [
             frame("stencil", None, Verdict::Explained, &[GlassBlendAdditive], &[GlassBlendAdditive], &["glass"]),
