@@ -7,7 +7,7 @@
 //! equation alone (emission, ambient, diffuse and specular, each with its map: the reference's
 //! debug views); each light's diffuse and specular terms alone (the scene with the other
 //! lights' colours set to black) and what its spot takes from them, and with spots its ambient
-//! term alone; each map's share of its
+//! term alone and the global ambient term alone; each map's share of its
 //! terms (the terms with the map less the terms without it) and its share of the terms it does
 //! not multiply (the other map in its place, or the diffuse map per pixel); the frame's sensitivities ([`Shifts`]: each
 //! term's image-space gradient; [`sensitivities`]: a step of the highlight's exponent and of
@@ -271,12 +271,13 @@ impl Basis {
             match counted(l.factor).filter(|_| l.channel == "rgb") {
                 Some(n) => {
                     l.requirement = model;
+                    // The words say "missing" and "counted twice" already.
                     let how = match n {
-                        0 => "left out of".to_owned(),
-                        2 => "counted twice in".to_owned(),
-                        n => format!("counted {n} times (once per light?) in"),
+                        0 => "left out of",
+                        2 => "once too often in",
+                        _ => "three times (once per light?) in",
                     };
-                    l.words += &format!(": the term {how} the illumination model's sum ({model})");
+                    l.words += &format!(": {how} the illumination model's sum ({model})");
                 }
                 None if !single => {
                     l.requirement = model;
@@ -414,6 +415,23 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     out.extend(shifts.of(&terms[3], "highlights", "the highlights' gradient (they slid or spread: R·O or N·B of the wrong vectors, or lengths)", model, true));
     let shading = diffuse_shading.unwrap_or_else(|| terms[2].clone());
     out.extend(shifts.of(&shading, "diffuse shading", "the diffuse shading's gradient (N·L of the wrong vectors: L, N, their space or length)", model, false));
+    // With spots, the global ambient term alone (the material's ambient times the global
+    // ambient): the ambient term less each light's spotted one, a shape of its own, so a global
+    // ambient left out or counted once per light is its count, not a scale of the whole
+    // ambient term (without spots it is the lights' ambient's shape, and the frames cannot
+    // tell the two apart from the material's ambient).
+    if spots {
+        let mut global = scene.clone();
+        if let Some(l) = global.lighting.as_mut() {
+            for light in l.lights.iter_mut() {
+                light.ambient = [0.0; 3];
+            }
+        }
+        let rgb = render_hdr(&only(&global, [true, false, false]), "the global ambient term")?;
+        if nonzero(&rgb) {
+            out.push(Component::term("global ambient", "the global ambient term (the material's ambient times the global ambient, with the diffuse map)", "E20", rgb));
+        }
+    }
     // Each light's diffuse and specular terms alone, and what its spot takes from them.
     if lighting.lights.len() > 1 || spots {
         for i in 0..lighting.lights.len() {
@@ -731,7 +749,7 @@ mod tests {
         assert_eq!(located[0].component, "diffuse", "{located:?}");
         assert_eq!(located[0].requirement, "E14", "{located:?}");
         assert!((located[0].factor - 2.0).abs() < COUNT_TOLERANCE, "{located:?}");
-        assert!(located[0].words.contains("counted twice in the illumination model's sum (E14)"), "{}", located[0].words);
+        assert!(located[0].words.contains("is counted twice over the lit region: once too often in the illumination model's sum (E14)"), "{}", located[0].words);
         assert_eq!(counted(0.04), Some(0));
         assert_eq!(counted(2.95), Some(3));
         assert_eq!(counted(1.6), None);

@@ -139,8 +139,10 @@ pub struct ExplainOptions<'a> {
     /// (`compare grade`, which passes the mistakes earlier frames named): where the gate passes
     /// the frame against the contract, or against the contract with one of these entries or
     /// with all of them (those that apply), that is the answer, without the search, the ties
-    /// and the fits; what each entry would change ([`Explanation::shows`]) is then measured at a
-    /// quarter of the size. `None`: the whole search.
+    /// and the fits; else the entries that, added to them, bring the frame's copy at a quarter
+    /// of its size clearly closer are tried at full size (alone, with them, together, in pairs)
+    /// before the whole search. What each entry would change ([`Explanation::shows`]) is then
+    /// measured at a quarter of the size. `None`: the whole search.
     pub screen: Option<&'a [Mutant]>,
     /// Entries of the catalogue left out of the search (empty: none): the leave-family-out
     /// bench explains frames of a family's mistakes with the rest of the catalogue.
@@ -375,7 +377,25 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
     let mut reach: Vec<(Mutant, Vec<&'static str>)> = apply.iter().map(|&m| (m, vec![])).collect();
     complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
     if !hypotheses[0].passes {
-        return Ok(Err(kept_envelope));
+        // Nothing earlier frames named passes: the entries that, added to what they named,
+        // bring the frame's reduced copy clearly closer are tried at full size — each added
+        // alone and to the named, all of them together, and each pair of them where there are
+        // few — before the whole search.
+        let added: Vec<Mutant> = closer_to(frame, scene, ignored, &apply)?.into_iter().filter(|m| !opts.leave_out.contains(m)).collect();
+        if added.is_empty() {
+            return Ok(Err(kept_envelope));
+        }
+        for set in sets_with(&apply, &added) {
+            let t = Instant::now();
+            let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
+            let (scores, failures, _) = judge.score(&f.color.rgba);
+            hypotheses.push(hypothesis(set, scores, failures, t.elapsed().as_secs_f64()));
+        }
+        reach.extend(added.iter().map(|&m| (m, vec![])));
+        complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
+        if !hypotheses[0].passes {
+            return Ok(Err(kept_envelope));
+        }
     }
     // A frame the gate passes may still show a mistake its bounds let through: the entries
     // whose reduced frames come clearly closer to it than the contract's are checked at full
@@ -399,6 +419,66 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
     Ok(Ok(e))
 }
 
+/// The most entries [`closer_to`] may add for the screen to try each pair of them.
+const PAIRED: usize = 5;
+
+/// The sets the screen tries at full size with entries `added` to the `named` ones: each added
+/// alone and to the named (without the named it does not combine with), all of them together,
+/// and each pair where there are at most [`PAIRED`]; each set once, none with two answers to
+/// one choice.
+fn sets_with(named: &[Mutant], added: &[Mutant]) -> Vec<Vec<Mutant>> {
+    let with = |extra: &[Mutant]| -> Vec<Mutant> { named.iter().copied().filter(|n| extra.iter().all(|e| e.combines_with(*n))).chain(extra.iter().copied()).collect() };
+    let mut sets: Vec<Vec<Mutant>> = vec![];
+    let mut push = |set: Vec<Mutant>| {
+        let fine = set.iter().enumerate().all(|(i, a)| set[i + 1..].iter().all(|b| a.combines_with(*b)));
+        if fine && !set.is_empty() && !sets.iter().any(|s| s.len() == set.len() && s.iter().all(|m| set.contains(m))) {
+            sets.push(set);
+        }
+    };
+    for &a in added {
+        push(vec![a]);
+        push(with(&[a]));
+    }
+    if added.len() > 1 {
+        push(with(added));
+        if added.len() <= PAIRED {
+            for (i, &a) in added.iter().enumerate() {
+                for &b in &added[i + 1..] {
+                    push(with(&[a, b]));
+                }
+            }
+        }
+    }
+    sets
+}
+
+/// The entries that, added to `named` (the entries of `scene` earlier frames named that apply),
+/// bring `frame`'s reduced copy clearly closer than `named` alone ([`closer_small`], the
+/// named set's reduced frame in the contract's place): the entries that apply, each rendered
+/// with the named at a quarter of the scene's size, one sample per pixel.
+fn closer_to(frame: &Frame, scene: &Scene, ignored: &[bool], named: &[Mutant]) -> Result<Vec<Mutant>, ExplainError> {
+    let [w, h] = scene.size;
+    let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
+    let mut small = scene.clone();
+    small.size = [sw, sh];
+    let (c, kept) = render_contract(&small, 1)?;
+    let base = if named.is_empty() { c.color.rgba } else { render_all(&small, &kept, vec![named.to_vec()], &mut |_, _, _| {}, 0, 0)?.remove(0).1 };
+    let others: Vec<Mutant> = candidates(&small).into_iter().filter(|m| !named.contains(m)).collect();
+    let sets: Vec<Vec<Mutant>> = others.iter().map(|&m| named.iter().copied().filter(|n| n.combines_with(m)).chain([m]).collect()).collect();
+    let singles = render_all(&small, &kept, sets, &mut |_, _, _| {}, 0, 0)?.into_iter().zip(&others).map(|((_, rgba, t), &m)| (vec![m], rgba, t)).collect();
+    Ok(closer_small(frame, &Small { size: [sw, sh], contract: base, singles, ignored: reduced_ignored(ignored, [w, h]) }))
+}
+
+/// `ignored` (of a frame of `size`) sampled at every fourth pixel: the reduced frame's.
+fn reduced_ignored(ignored: &[bool], [w, h]: [u32; 2]) -> Vec<bool> {
+    let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
+    if ignored.is_empty() {
+        vec![]
+    } else {
+        (0..sh).flat_map(|y| (0..sw).map(move |x| (x, y))).map(|(x, y)| ignored[((4 * y).min(h - 1) * w + (4 * x).min(w - 1)) as usize]).collect()
+    }
+}
+
 /// The contract and every entry that applies rendered at a quarter of the scene's size (each
 /// side), one sample per pixel, with `ignored` sampled at every fourth pixel.
 struct Small {
@@ -416,12 +496,7 @@ fn render_small(scene: &Scene, ignored: &[bool]) -> Result<Small, ExplainError> 
     let (c, kept) = render_contract(&small, 1)?;
     let singles = candidates(&small);
     let singles = render_all(&small, &kept, singles.iter().map(|&m| vec![m]).collect(), &mut |_, _, _| {}, 0, 0)?;
-    let ig: Vec<bool> = if ignored.is_empty() {
-        vec![]
-    } else {
-        (0..sh).flat_map(|y| (0..sw).map(move |x| (x, y))).map(|(x, y)| ignored[((4 * y).min(h - 1) * w + (4 * x).min(w - 1)) as usize]).collect()
-    };
-    Ok(Small { size: [sw, sh], contract: c.color.rgba, singles, ignored: ig })
+    Ok(Small { size: [sw, sh], contract: c.color.rgba, singles, ignored: reduced_ignored(ignored, [w, h]) })
 }
 
 /// The contract's frame of `scene` and each entry's that applies, at a quarter of the scene's
@@ -574,6 +649,23 @@ fn fit_numbers(
 mod tests {
     use super::*;
     use crate::explain::score::RegionScore;
+
+    #[test]
+    fn the_screen_tries_what_it_adds_alone_with_the_named_together_and_in_pairs() {
+        use Mutant::*;
+        let sets = sets_with(&[SpecularTwice], &[WorldSpaceLights, NoDiffuse]);
+        for want in [vec![WorldSpaceLights], vec![NoDiffuse], vec![SpecularTwice, WorldSpaceLights], vec![SpecularTwice, NoDiffuse], vec![SpecularTwice, WorldSpaceLights, NoDiffuse]] {
+            assert!(sets.contains(&want), "{want:?} in {sets:?}");
+        }
+        // Each set once (the pair with the named is all of them together here).
+        assert_eq!(sets.len(), 5, "{sets:?}");
+        // One answer per choice: no-specular replaces specular-twice (both answer "the specular
+        // term"), so with it alone the named set adds nothing.
+        assert_eq!(sets_with(&[SpecularTwice], &[NoSpecular]), [vec![NoSpecular]]);
+        // Beyond PAIRED added entries, no pairs: each alone, each with the named, all together.
+        let many = [WorldSpaceLights, NoDiffuse, NoEmission, DiffuseMapIgnored, SpecularMapIgnored, NoGlobalAmbient];
+        assert_eq!(sets_with(&[], &many).len(), many.len() + 1);
+    }
 
     #[test]
     fn bundled_thresholds_bound_each_bundled_scene() {
