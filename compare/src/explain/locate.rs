@@ -267,7 +267,8 @@ impl Basis {
         // material's number (E20).
         let single = located.len() == 1 && located[0].share >= SCALE_SHARE;
         let model = self.model;
-        for l in located.iter_mut().filter(|l| l.requirement == "E20") {
+        for l in located.iter_mut().filter(|l| l.requirement == "E20" || l.requirement == PART) {
+            let part = l.requirement == PART;
             match counted(l.factor).filter(|_| l.channel == "rgb") {
                 Some(n) => {
                     l.requirement = model;
@@ -278,6 +279,10 @@ impl Basis {
                         _ => "three times (once per light?) in",
                     };
                     l.words += &format!(": {how} the illumination model's sum ({model})");
+                }
+                None if part => {
+                    l.requirement = model;
+                    l.words += &format!(": the illumination model's sum or a light's number ({model})");
                 }
                 None if !single => {
                     l.requirement = model;
@@ -429,7 +434,7 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         }
         let rgb = render_hdr(&only(&global, [true, false, false]), "the global ambient term")?;
         if nonzero(&rgb) {
-            out.push(Component::term("global ambient", "the global ambient term (the material's ambient times the global ambient, with the diffuse map)", "E20", rgb));
+            out.push(Component::term("global ambient", "the global ambient term (the material's ambient times the global ambient, with the diffuse map)", PART, rgb));
         }
     }
     // Each light's diffuse and specular terms alone, and what its spot takes from them.
@@ -474,7 +479,7 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
                 }
                 let rgb = render_hdr(&only(&ambient, [true, false, false]), &format!("light {name}'s ambient term"))?;
                 if nonzero(&rgb) {
-                    out.push(Component::term(&format!("light {name} ambient"), &format!("light {name}'s ambient term (the material's ambient times its ambient colour, spotted)"), "E20", rgb));
+                    out.push(Component::term(&format!("light {name} ambient"), &format!("light {name}'s ambient term (the material's ambient times its ambient colour, spotted)"), PART, rgb));
                 }
             }
         }
@@ -539,6 +544,11 @@ fn sensitivities(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     }
     Ok(out)
 }
+
+/// The requirement of a part of a term that no number of the material scales alone (the global
+/// ambient, a light's ambient): the frame's illumination model's sum, resolved in
+/// [`Basis::locate`] to E13, E14 or E15.
+const PART: &str = "the illumination model's sum";
 
 /// How near a term's factor must be to a whole count (0: left out; 2, 3: counted twice, once per
 /// light) to be read as the illumination model's sum rather than a number of the material.
