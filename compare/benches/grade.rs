@@ -14,7 +14,8 @@
 //! those whose frames the drawn set draws byte for byte alike in every frame that names them),
 //! and seconds per build.
 //!
-//! Options: `--builds N` (default 30), `--size WxH` (default 800x800), `--seed S`, `--keep DIR`
+//! Options: `--builds N` (default 30), `--size WxH` (default 800x800), `--seed S`, `--only K`
+//! (grade build K of the draw alone: the others are drawn as sets, not rendered), `--keep DIR`
 //! (keep the builds' folders and pages there).
 
 use std::path::PathBuf;
@@ -65,8 +66,12 @@ fn main() {
     println!("compare grade bench: {builds} builds of 19 frames at {}x{}, 4x MSAA, on {}", size[0], size[1], renderer.adapter_info().name);
     let (mut right, mut judged, mut met_broken, mut foreign, mut foreign_same, mut seconds) = (0usize, 0usize, 0usize, 0usize, 0usize, vec![]);
     let mut per_req: Vec<(&str, usize, usize)> = scene::mutants::REQUIREMENTS.iter().map(|(r, _)| (*r, 0, 0)).collect();
+    let only: Option<usize> = value("--only").map(|k| k.parse().expect("--only K"));
     for b in 0..builds {
         let set = draw_set(&mut rng);
+        if only.is_some_and(|k| k != b) {
+            continue;
+        }
         let dir = root.join(format!("build-{b:02}"));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("the build's folder");
@@ -135,7 +140,7 @@ fn main() {
         println!(
             "build {b:02}  {:<70} {:>5.1} s  held {:<40} {}",
             if names.is_empty() { "(none)".to_owned() } else { names.join(",") },
-            seconds[b],
+            seconds[seconds.len() - 1],
             g.grade.held.iter().map(|h| h.mistake).collect::<Vec<_>>().join(","),
             if wrong.is_empty() { "all right".to_owned() } else { format!("wrong: {}", wrong.join("; ")) }
         );

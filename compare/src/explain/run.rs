@@ -376,6 +376,18 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
     }
     let mut reach: Vec<(Mutant, Vec<&'static str>)> = apply.iter().map(|&m| (m, vec![])).collect();
     complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
+    if !hypotheses[0].passes && apply.len() > 2 {
+        // An entry earlier frames named may be wrong here (one of another shader's copy, or a
+        // stand-in an earlier frame could not tell from the build's): the named less one each.
+        for i in 0..apply.len() {
+            let set: Vec<Mutant> = apply.iter().enumerate().filter(|&(k, _)| k != i).map(|(_, &m)| m).collect();
+            let t = Instant::now();
+            let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
+            let (scores, failures, _) = judge.score(&f.color.rgba);
+            hypotheses.push(hypothesis(set, scores, failures, t.elapsed().as_secs_f64()));
+        }
+        complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
+    }
     if !hypotheses[0].passes {
         // Nothing earlier frames named passes: the entries that, added to what they named,
         // bring the frame's reduced copy clearly closer are tried at full size — each added
@@ -423,9 +435,9 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
 const PAIRED: usize = 5;
 
 /// The sets the screen tries at full size with entries `added` to the `named` ones: each added
-/// alone and to the named (without the named it does not combine with), all of them together,
-/// and each pair where there are at most [`PAIRED`]; each set once, none with two answers to
-/// one choice.
+/// alone, to the named (without the named it does not combine with) and in place of each one
+/// of them, all of them together, and each pair where there are at most [`PAIRED`]; each set
+/// once, none with two answers to one choice.
 fn sets_with(named: &[Mutant], added: &[Mutant]) -> Vec<Vec<Mutant>> {
     let with = |extra: &[Mutant]| -> Vec<Mutant> { named.iter().copied().filter(|n| extra.iter().all(|e| e.combines_with(*n))).chain(extra.iter().copied()).collect() };
     let mut sets: Vec<Vec<Mutant>> = vec![];
@@ -438,6 +450,11 @@ fn sets_with(named: &[Mutant], added: &[Mutant]) -> Vec<Vec<Mutant>> {
     for &a in added {
         push(vec![a]);
         push(with(&[a]));
+        if named.len() > 1 {
+            for n in named {
+                push(with(&[a]).into_iter().filter(|m| m != n).collect());
+            }
+        }
     }
     if added.len() > 1 {
         push(with(added));
@@ -659,6 +676,11 @@ mod tests {
         }
         // Each set once (the pair with the named is all of them together here).
         assert_eq!(sets.len(), 5, "{sets:?}");
+        // An added entry in place of each named one: a named entry may be a stand-in.
+        let sets = sets_with(&[SpecularTwice, NoEmission], &[NNegated]);
+        for want in [vec![SpecularTwice, NoEmission, NNegated], vec![NoEmission, NNegated], vec![SpecularTwice, NNegated], vec![NNegated]] {
+            assert!(sets.contains(&want), "{want:?} in {sets:?}");
+        }
         // One answer per choice: no-specular replaces specular-twice (both answer "the specular
         // term"), so with it alone the named set adds nothing.
         assert_eq!(sets_with(&[SpecularTwice], &[NoSpecular]), [vec![NoSpecular]]);
