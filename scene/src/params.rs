@@ -297,9 +297,10 @@ impl Param {
 
     /// The requirements of the statement's grid a build breaks when this number is off (read,
     /// as the catalogue's, from the entry of the catalogue that moves the same number: the
-    /// shininess's from `shininess-90pct`, the spot's from `opengl-no-exponent`), or none: a
-    /// number the statement leaves to the scene or to the capture (a light's colour and place,
-    /// the camera) or to the driver (the level-of-detail bias).
+    /// material's numbers and the global ambient that multiplies one from `shininess-90pct`,
+    /// E20; the spot's from `opengl-no-exponent`), or none: a number the statement leaves to
+    /// the scene or to the capture (a light's colour and place, the camera) or to the driver
+    /// (the level-of-detail bias).
     pub fn requirements(self) -> Vec<&'static str> {
         use Param::*;
         let like = match self {

@@ -621,9 +621,9 @@ fn select(basis: &[Vec<f64>], r: &[f64]) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
 /// The words of a component whose term the frame draws at `factor` times the base's.
 fn words(what: &str, factor: f64, channel: &str, region: &str, of_base: &str) -> String {
     let of = if channel == "rgb" { String::new() } else { format!(" in the {channel} channel") };
-    let how = if factor.abs() < 0.15 {
+    let how = if factor.abs() < COUNT_TOLERANCE {
         "missing".to_owned()
-    } else if (factor - 2.0).abs() < 0.15 {
+    } else if (factor - 2.0).abs() < COUNT_TOLERANCE {
         "counted twice".to_owned()
     } else {
         format!("{:.0} % of {of_base}", 100.0 * factor)

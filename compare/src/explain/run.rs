@@ -139,9 +139,9 @@ pub struct ExplainOptions<'a> {
     /// (`compare grade`, which passes the mistakes earlier frames named): where the gate passes
     /// the frame against the contract, or against the contract with one of these entries or
     /// with all of them (those that apply), that is the answer, without the search, the ties
-    /// and the fits; else the entries that, added to them, bring the frame's copy at a quarter
-    /// of its size clearly closer are tried at full size (alone, with them, together, in pairs)
-    /// before the whole search. What each entry would change ([`Explanation::shows`]) is then
+    /// and the fits; else all of them less one each, then the entries that, added to them,
+    /// bring the frame's copy at a quarter of its size clearly closer are tried at full size
+    /// (alone, with them, in place of each, together, in pairs) before the whole search. What each entry would change ([`Explanation::shows`]) is then
     /// measured at a quarter of the size. `None`: the whole search.
     pub screen: Option<&'a [Mutant]>,
     /// Entries of the catalogue left out of the search (empty: none): the leave-family-out
@@ -349,8 +349,10 @@ fn answer(opts: &ExplainOptions, bounds: Bounds, mut hypotheses: Vec<Hypothesis>
 }
 
 /// The screen of [`ExplainOptions::screen`]: the contract (its envelope `envelope`), then each
-/// entry of `first` that applies and all of them together; the answer when one passes, else the
-/// envelope back for the search.
+/// entry of `first` that applies and all of them together, then (where none passes) all of
+/// them less one each, then the entries that bring the frame's reduced copy closer
+/// ([`closer_to`], [`sets_with`]); the answer when one passes, else the envelope back for the
+/// search.
 #[allow(clippy::too_many_arguments)]
 fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored: &[bool], bounds: &Bounds, contract: &reference::Frame, kept: &reference::Contract, envelope: Vec<[i16; 2]>, start: Instant) -> Result<Result<Explanation, Vec<[i16; 2]>>, ExplainError> {
     let scene = opts.scene;
@@ -381,6 +383,9 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
         // stand-in an earlier frame could not tell from the build's): the named less one each.
         for i in 0..apply.len() {
             let set: Vec<Mutant> = apply.iter().enumerate().filter(|&(k, _)| k != i).map(|(_, &m)| m).collect();
+            if !consistent(&set) {
+                continue;
+            }
             let t = Instant::now();
             let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
             let (scores, failures, _) = judge.score(&f.color.rgba);
@@ -391,13 +396,17 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
     if !hypotheses[0].passes {
         // Nothing earlier frames named passes: the entries that, added to what they named,
         // bring the frame's reduced copy clearly closer are tried at full size — each added
-        // alone and to the named, all of them together, and each pair of them where there are
-        // few — before the whole search.
-        let added: Vec<Mutant> = closer_to(frame, scene, ignored, &apply)?.into_iter().filter(|m| !opts.leave_out.contains(m)).collect();
+        // alone, to the named and in place of each named one, all of them together, and each
+        // pair of them where there are few — before the whole search.
+        // The named cut to one answer per choice (earlier frames may have named two answers
+        // of one choice, or tied alternatives), the closest added entries first, at most
+        // MAX_ADDED of them.
+        let base = consistent_part(&apply);
+        let added: Vec<Mutant> = closer_to(frame, scene, ignored, &base)?.into_iter().filter(|m| !opts.leave_out.contains(m)).take(MAX_ADDED).collect();
         if added.is_empty() {
             return Ok(Err(kept_envelope));
         }
-        for set in sets_with(&apply, &added) {
+        for set in sets_with(&base, &added) {
             let t = Instant::now();
             let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
             let (scores, failures, _) = judge.score(&f.color.rgba);
@@ -416,7 +425,9 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
     // contract where they change it, and its search's completeness check compares sets.
     let small = render_small(scene, ignored)?;
     let conforms = hypotheses[0].members().is_empty();
-    let closer: Vec<Mutant> = if conforms { closer_small(frame, &small).into_iter().filter(|m| !apply.contains(m)).collect() } else { vec![] };
+    let mut closer: Vec<Mutant> = if conforms { closer_small(frame, &small).into_iter().map(|(m, _)| m).filter(|m| !apply.contains(m)).collect() } else { vec![] };
+    // In the catalogue's order, as the completeness check takes them.
+    closer.sort_by_key(|m| Mutant::ALL.iter().position(|x| x == m));
     if !closer.is_empty() {
         reach.extend(closer.iter().map(|&m| (m, vec![])));
         complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
@@ -434,6 +445,26 @@ fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored:
 /// The most entries [`closer_to`] may add for the screen to try each pair of them.
 const PAIRED: usize = 5;
 
+/// The most entries the screen adds to the named, the closest first.
+const MAX_ADDED: usize = 6;
+
+/// Whether `set` holds no two entries that cannot be in one build ([`Mutant::combines_with`]).
+fn consistent(set: &[Mutant]) -> bool {
+    set.iter().enumerate().all(|(i, a)| set[i + 1..].iter().all(|b| a.combines_with(*b)))
+}
+
+/// `named` cut to a set one build can hold: each entry kept where it combines with those kept
+/// before it.
+fn consistent_part(named: &[Mutant]) -> Vec<Mutant> {
+    let mut out: Vec<Mutant> = vec![];
+    for &m in named {
+        if out.iter().all(|k| k.combines_with(m)) {
+            out.push(m);
+        }
+    }
+    out
+}
+
 /// The sets the screen tries at full size with entries `added` to the `named` ones: each added
 /// alone, to the named (without the named it does not combine with) and in place of each one
 /// of them, all of them together, and each pair where there are at most [`PAIRED`]; each set
@@ -442,8 +473,7 @@ fn sets_with(named: &[Mutant], added: &[Mutant]) -> Vec<Vec<Mutant>> {
     let with = |extra: &[Mutant]| -> Vec<Mutant> { named.iter().copied().filter(|n| extra.iter().all(|e| e.combines_with(*n))).chain(extra.iter().copied()).collect() };
     let mut sets: Vec<Vec<Mutant>> = vec![];
     let mut push = |set: Vec<Mutant>| {
-        let fine = set.iter().enumerate().all(|(i, a)| set[i + 1..].iter().all(|b| a.combines_with(*b)));
-        if fine && !set.is_empty() && !sets.iter().any(|s| s.len() == set.len() && s.iter().all(|m| set.contains(m))) {
+        if consistent(&set) && !set.is_empty() && !sets.iter().any(|s| s.len() == set.len() && s.iter().all(|m| set.contains(m))) {
             sets.push(set);
         }
     };
@@ -483,7 +513,7 @@ fn closer_to(frame: &Frame, scene: &Scene, ignored: &[bool], named: &[Mutant]) -
     let others: Vec<Mutant> = candidates(&small).into_iter().filter(|m| !named.contains(m)).collect();
     let sets: Vec<Vec<Mutant>> = others.iter().map(|&m| named.iter().copied().filter(|n| n.combines_with(m)).chain([m]).collect()).collect();
     let singles = render_all(&small, &kept, sets, &mut |_, _, _| {}, 0, 0)?.into_iter().zip(&others).map(|((_, rgba, t), &m)| (vec![m], rgba, t)).collect();
-    Ok(closer_small(frame, &Small { size: [sw, sh], contract: base, singles, ignored: reduced_ignored(ignored, [w, h]) }))
+    Ok(closer_small(frame, &Small { size: [sw, sh], contract: base, singles, ignored: reduced_ignored(ignored, [w, h]) }).into_iter().map(|(m, _)| m).collect())
 }
 
 /// `ignored` (of a frame of `size`) sampled at every fourth pixel: the reduced frame's.
@@ -538,8 +568,9 @@ pub const CLOSER_SHARE: f64 = 0.5;
 /// The entries of `small` whose reduced frame comes clearly closer to `frame` (box-filtered to
 /// the reduced size, 8-bit) than the contract's, over the pixels each moves (at least [`SHOWS`]
 /// of them): the mistakes a frame the gate's bounds pass may still show, to be checked at full
-/// size. Where a frame's size is no multiple of 4, the blocks at its far edges are cut short.
-fn closer_small(frame: &Frame, small: &Small) -> Vec<Mutant> {
+/// size, the closest first (with the share of the contract's squared error each leaves). Where a
+/// frame's size is no multiple of 4, the blocks at its far edges are cut short.
+fn closer_small(frame: &Frame, small: &Small) -> Vec<(Mutant, f64)> {
     let [sw, sh] = small.size;
     let w = frame.width as usize;
     let h = frame.height as usize;
@@ -563,7 +594,7 @@ fn closer_small(frame: &Frame, small: &Small) -> Vec<Mutant> {
     let kept = |i: usize| !small.ignored.get(i).copied().unwrap_or(false);
     let err = |rgba: &[u8], i: usize| (0..3).map(|c| (rgba[4 * i + c] as f64 - reduced[i][c]).powi(2)).sum::<f64>();
     let n = (0..reduced.len()).filter(|&i| kept(i)).count().max(1);
-    small
+    let mut closer: Vec<(Mutant, f64)> = small
         .singles
         .iter()
         .filter_map(|(set, rgba, _)| {
@@ -572,9 +603,12 @@ fn closer_small(frame: &Frame, small: &Small) -> Vec<Mutant> {
                 return None;
             }
             let (by_entry, by_contract): (f64, f64) = moved.iter().fold((0.0, 0.0), |(a, b), &i| (a + err(rgba, i), b + err(&small.contract, i)));
-            (by_entry <= CLOSER_SHARE * by_contract).then_some(set[0])
+            let share = by_entry / by_contract.max(f64::MIN_POSITIVE);
+            (share <= CLOSER_SHARE).then_some((set[0], share))
         })
-        .collect()
+        .collect();
+    closer.sort_by(|a, b| a.1.total_cmp(&b.1));
+    closer
 }
 
 /// Fits the scene's numbers ([`crate::explain::fit`]) on the contract and on the closest hypothesis of
@@ -684,6 +718,10 @@ mod tests {
         // One answer per choice: no-specular replaces specular-twice (both answer "the specular
         // term"), so with it alone the named set adds nothing.
         assert_eq!(sets_with(&[SpecularTwice], &[NoSpecular]), [vec![NoSpecular]]);
+        // Named entries of earlier frames may answer one choice twice (tied alternatives): the
+        // screen's base keeps the first answer of each, and no set it tries holds two.
+        assert_eq!(consistent_part(&[SpecularTwice, NoSpecular, NoEmission]), [SpecularTwice, NoEmission]);
+        assert!(!consistent(&[SpecularTwice, NoSpecular]) && consistent(&[SpecularTwice, NoEmission]));
         // Beyond PAIRED added entries, no pairs: each alone, each with the named, all together.
         let many = [WorldSpaceLights, NoDiffuse, NoEmission, DiffuseMapIgnored, SpecularMapIgnored, NoGlobalAmbient];
         assert_eq!(sets_with(&[], &many).len(), many.len() + 1);

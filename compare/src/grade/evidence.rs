@@ -22,6 +22,10 @@
 //!   reject (which frames, which regions);
 //! - *met*: some frame could show a mistake of it, and every such frame is explained without one;
 //! - *not shown by these frames*: no frame given could show any mistake of it (which mode would).
+//!
+//! E13, E14 and E15 (each shader's illumination model) are judged on the frames of their own
+//! shading model alone: a mistake of the shared equation held in Gouraud frames breaks E14, and
+//! a Phong frame vouches for E13 only (`Mutant::requirements_in`).
 
 use std::path::PathBuf;
 
