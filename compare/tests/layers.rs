@@ -31,6 +31,7 @@ const LAYERS: Layers = Layers {
         &["explain::render", "explain::moves"],
         &["explain::locate"],
         &["explain::search", "explain::page"],
+        &["explain::screen"],
         &["explain::run"],
         &["explain::bench"],
         // grade: one build, requirement by requirement.

@@ -9,14 +9,19 @@
 //! lights' colours set to black) and what its spot takes from them, and with spots its ambient
 //! term alone and the global ambient term alone; each map's share of its
 //! terms (the terms with the map less the terms without it) and its share of the terms it does
-//! not multiply (the other map in its place, or the diffuse map per pixel); the frame's sensitivities ([`Shifts`]: each
+//! not multiply (the other map in its place, or the diffuse map per pixel); the diffuse map
+//! read otherwise ([`read_otherwise`]: its channels in another order, its values decoded from
+//! or encoded to sRGB — the format it was uploaded in); the frame's sensitivities ([`Shifts`]: each
 //! term's image-space gradient; [`sensitivities`]: a step of the highlight's exponent and of
 //! each spot's numbers, and the other shading models' frames); and, fitted to each difference,
 //! where the lights would have to be and where the spots would have to point and how wide
 //! ([`crate::explain::moves`]: the lights' positions E18, the spots' shape E17). Components are chosen greedily
 //! (the one that explains the most of what is left first, at most [`MAX_COMPONENTS`], each
 //! adding at least [`COMPONENT_SHARE`]), fitted with one coefficient for the three channels
-//! and, where that leaves most of it, per channel. Each is said in words ("the specular term
+//! and, where that leaves most of it, per channel. Pixels the frame draws white where the base
+//! is not (a term far larger there, which no fit of the unclipped samples sees) are a share of
+//! their own: the specular formula's (Blinn's highlight, E16, in a Blinn frame; else the
+//! model's). Each is said in words ("the specular term
 //! is 52 % of the contract's over the lit region") with the requirement it governs. The frame's
 //! illumination model's requirement (E13 Phong, E14 Gouraud, E15 Flat: "the model of each
 //! shader is implemented correctly") governs its equation: a term left out or counted twice or
@@ -117,6 +122,9 @@ pub struct Basis {
     faces: Option<Faces>,
     /// The frame's illumination model's requirement (E13 Phong, E14 Gouraud, E15 Flat).
     model: &'static str,
+    /// The requirement of the specular term's formula: Blinn's highlight (E16) in a Blinn
+    /// frame, else the model's.
+    white: &'static str,
 }
 
 /// The least share of the difference that changes from face to face, beyond what varies
@@ -244,7 +252,8 @@ impl Basis {
             _ => None,
         };
         let model = scene.lighting.as_ref().map_or("E13", |l| scene::mutants::model_requirement(l.shading));
-        Ok(Basis { moves, components, faces, model })
+        let white = if scene.lighting.as_ref().is_some_and(|l| l.blinn) { "E16" } else { model };
+        Ok(Basis { moves, components, faces, model, white })
     }
 
     /// Locates the difference between `frame` and `base` (8-bit RGBA, the frame's size) over
@@ -260,7 +269,7 @@ impl Basis {
             None => vec![],
         };
         let basis: Vec<&Component> = self.components.iter().chain(&moved).collect();
-        let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), &frame8, base, region, of_base);
+        let (mut located, energy) = locate_on(&basis, self.faces.as_ref(), &frame8, base, region, of_base, self.white);
         // A term left out or counted a whole number of times is the illumination model's sum;
         // a term that alone explains little is no uniform scale of it, so its shape differs:
         // the model's equation too. Only a term scaled by another number, alone, is the
@@ -399,6 +408,7 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         }
     }
     if diffuse_map_on {
+        out.extend(read_otherwise(scene, &without)?);
         // The diffuse map per pixel, as the diffuse term with it over the term without it
         // (where that is over one step), on the specular term (with its own map) and the
         // emission: each of its colour channels on a term it does not multiply.
@@ -485,6 +495,37 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         }
     }
     out.extend(sensitivities(scene)?);
+    Ok(out)
+}
+
+/// The ways a shader may read the diffuse map other than the contract's: its channels in
+/// another order (the order it was uploaded in, or the channels the shader reads), its values
+/// decoded from sRGB or encoded to it (its upload format). Each the ambient and diffuse terms
+/// without maps times the map so read, less the terms with the map (the map per pixel: the
+/// terms with it over the terms without, where those are over one step in every channel).
+fn read_otherwise(scene: &Scene, without: &Scene) -> Result<Vec<Component>, ExplainError> {
+    let with = render_hdr(&only(scene, [true, true, false]), "the ambient and diffuse terms")?;
+    let plain = render_hdr(&only(without, [true, true, false]), "the ambient and diffuse terms without maps")?;
+    let map: Vec<Option<[f64; 3]>> = with.iter().zip(&plain).map(|(a, b)| b.iter().all(|&v| v > 1.0).then(|| std::array::from_fn(|c| a[c] / b[c]))).collect();
+    let decode = |v: f64| if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) };
+    let encode = |v: f64| if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
+    let order = |p: [usize; 3]| move |m: [f64; 3]| [m[p[0]], m[p[1]], m[p[2]]];
+    let ways: [(&str, &str, Box<dyn Fn([f64; 3]) -> [f64; 3]>); 7] = [
+        ("diffuse map as rbg", "the diffuse map read with its channels in RBG order (its green and blue swapped: the order it was uploaded in, or the channels the shader reads)", Box::new(order([0, 2, 1]))),
+        ("diffuse map as grb", "the diffuse map read with its channels in GRB order (its red and green swapped: the order it was uploaded in, or the channels the shader reads)", Box::new(order([1, 0, 2]))),
+        ("diffuse map as bgr", "the diffuse map read with its channels in BGR order (its red and blue swapped: the order it was uploaded in, or the channels the shader reads)", Box::new(order([2, 1, 0]))),
+        ("diffuse map as gbr", "the diffuse map read with its channels in GBR order (rotated: the order it was uploaded in, or the channels the shader reads)", Box::new(order([1, 2, 0]))),
+        ("diffuse map as brg", "the diffuse map read with its channels in BRG order (rotated: the order it was uploaded in, or the channels the shader reads)", Box::new(order([2, 0, 1]))),
+        ("diffuse map decoded from srgb", "the diffuse map decoded from sRGB (uploaded in an sRGB format: its values darker)", Box::new(move |m: [f64; 3]| m.map(|v| decode(v.clamp(0.0, 1.0))))),
+        ("diffuse map encoded to srgb", "the diffuse map encoded to sRGB (its values lighter: a linear map read as sRGB-encoded, or encoded once too often)", Box::new(move |m: [f64; 3]| m.map(|v| encode(v.clamp(0.0, 1.0))))),
+    ];
+    let mut out = vec![];
+    for (component, what, read) in ways {
+        let rgb: Vec<[f64; 3]> = map.iter().zip(&plain).map(|(m, p)| m.map_or([0.0; 3], |m| { let r = read(m); std::array::from_fn(|c| p[c] * (r[c] - m[c])) })).collect();
+        if rgb.iter().any(|p| p.iter().any(|&c| c.abs() > 0.5)) {
+            out.push(Component { component: component.into(), what: what.into(), requirement: "E21", rgb, change: Change::Present });
+        }
+    }
     Ok(out)
 }
 
@@ -631,7 +672,11 @@ fn words(what: &str, factor: f64, channel: &str, region: &str, of_base: &str) ->
     format!("{what} is {how}{of} over the {region} region")
 }
 
-fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], base: &[u8], region: &[bool], of_base: &str) -> (Vec<Located>, f64) {
+/// Locates the difference between `frame8` and `base` over `region` on `basis` ([`Basis::locate`]);
+/// `white` is the requirement of a specular term far larger than the base's (the frame white
+/// where the base is not).
+#[allow(clippy::too_many_arguments)]
+fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], base: &[u8], region: &[bool], of_base: &str, white: &'static str) -> (Vec<Located>, f64) {
     if basis.is_empty() {
         return (vec![], 0.0);
     }
@@ -645,6 +690,30 @@ fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], ba
     let difference = |s: &[(usize, usize)]| -> Vec<f64> { s.iter().map(|&(i, c)| frame8[i][c] as f64 - base[4 * i + c] as f64).collect() };
     let d = difference(&samples);
     let energy: f64 = d.iter().map(|x| x * x).sum();
+    // The pixels the frame draws white (every channel clipped) where the base is clearly not:
+    // a term far larger there than the base's, which no fit of the unclipped samples sees. Their
+    // difference (255 less the base's, a lower bound) is a share of the whole of its own.
+    let whitened: Vec<usize> = pixels.iter().copied().filter(|&i| frame8[i].iter().all(|&v| v == 255) && (0..3).any(|c| base[4 * i + c] < 254)).collect();
+    let white_energy: f64 = whitened.iter().flat_map(|&i| (0..3).map(move |c| 255.0 - base[4 * i + c] as f64)).map(|x| x * x).sum();
+    let white_share = white_energy / (white_energy + energy).max(f64::MIN_POSITIVE);
+    let mut first = vec![];
+    if white_share >= COMPONENT_SHARE {
+        first.push(Located {
+            component: "white".into(),
+            share: white_share,
+            factor: whitened.len() as f64 / pixels.len() as f64,
+            region: "lit",
+            channel: "rgb",
+            requirement: white,
+            words: format!(
+                "the frame is white (every channel clipped) over {:.0} % of the lit region where {} is not: the specular term is far larger there (a cosine of its formula above 1: a vector of it not normalized, or an exponent far lower)",
+                100.0 * whitened.len() as f64 / pixels.len() as f64,
+                of_base.trim_end_matches("'s")
+            ),
+        });
+    }
+    let all_energy = energy + white_energy;
+    let unwhite = 1.0 - first.iter().map(|l| l.share).sum::<f64>();
     let vectors = |s: &[(usize, usize)]| -> Vec<Vec<f64>> { basis.iter().map(|b| s.iter().map(|&(i, c)| b.rgb[i][c]).collect()).collect() };
     // The basis over the samples, built once for the faces' test and the joint fit.
     let joint = vectors(&samples);
@@ -653,7 +722,6 @@ fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], ba
     // component explains alone (Flat draws each term per face, so a term's scale — a sharp
     // highlight's above all — changes from face to face too: it is that term, not the faces).
     let mut own = vec![[0.0; 3]; frame8.len()];
-    let mut first = vec![];
     if let Some(faces) = faces {
         let (share, o) = faces.fitted(&samples, &d);
         let alone = |b: &Vec<f64>| {
@@ -665,7 +733,7 @@ fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], ba
             own = o;
             first.push(Located {
                 component: "each face's own".into(),
-                share,
+                share: share * unwhite,
                 factor: 1.0,
                 region: "lit",
                 channel: "rgb",
@@ -713,138 +781,10 @@ fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], ba
     first.extend(located);
     let located = first;
     if located.iter().map(|l| l.share).sum::<f64>() < LOCATED_SHARE {
-        return (vec![], energy);
+        return (vec![], all_energy);
     }
-    (located, energy)
+    (located, all_energy)
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_darker_diffuse_term_is_the_diffuse_term_not_the_lights_moved() {
-        // Moved lights darken much of the model too (less of it faces a light): the diffuse
-        // term's own component explains its scale whole, and is the answer.
-        let mut s = scene::load(&scene::assets_dir().join("scenes/lighting.toml")).expect("the bundled lighting scene");
-        s.size = [256, 256];
-        let mut darker = s.clone();
-        darker.lighting.as_mut().expect("lit").material.diffuse = [0.5; 3];
-        let render = |s: &Scene| reference::render(s, &reference::Settings::default()).expect("render");
-        let (base, frame) = (render(&s), render(&darker));
-        let model: Vec<bool> = base.object_id.iter().map(|&id| id == 1).collect();
-        let (located, _) = Basis::of(&s).expect("basis").locate(&Frame::from_image(&frame.color), &base.color.rgba, &model, "the contract's").expect("locate");
-        assert!(!located.is_empty(), "not located");
-        assert_eq!(located[0].component, "diffuse", "{located:?}");
-        assert_eq!(located[0].requirement, "E20");
-        // 0.5 / 0.8 of the contract's.
-        assert!((located[0].factor - 0.625).abs() < 0.05 && located[0].share > 0.9, "{located:?}");
-    }
-
-    #[test]
-    fn a_term_counted_twice_is_the_frames_illumination_model_and_not_the_material() {
-        // The diffuse term at twice the contract's (mat.diffuse · 2 draws what the term added
-        // twice draws) in a Gouraud frame: a whole count, so Gouraud's model's sum (E14), where
-        // 0.625 of it is the material's number (E20, the test above).
-        let mut s = scene::load(&scene::assets_dir().join("scenes/lighting.toml")).expect("the bundled lighting scene");
-        s.size = [256, 256];
-        s.lighting.as_mut().expect("lit").shading = scene::Shading::Gouraud;
-        let mut twice = s.clone();
-        let l = twice.lighting.as_mut().expect("lit");
-        l.material.diffuse = l.material.diffuse.map(|c| 2.0 * c);
-        let render = |s: &Scene| reference::render(s, &reference::Settings::default()).expect("render");
-        let (base, frame) = (render(&s), render(&twice));
-        let model: Vec<bool> = base.object_id.iter().map(|&id| id == 1).collect();
-        let (located, _) = Basis::of(&s).expect("basis").locate(&Frame::from_image(&frame.color), &base.color.rgba, &model, "the contract's").expect("locate");
-        assert_eq!(located[0].component, "diffuse", "{located:?}");
-        assert_eq!(located[0].requirement, "E14", "{located:?}");
-        assert!((located[0].factor - 2.0).abs() < COUNT_TOLERANCE, "{located:?}");
-        assert!(located[0].words.contains("is counted twice over the lit region: once too often in the illumination model's sum (E14)"), "{}", located[0].words);
-        assert_eq!(counted(0.04), Some(0));
-        assert_eq!(counted(2.95), Some(3));
-        assert_eq!(counted(1.6), None);
-    }
-
-    #[test]
-    fn least_squares_recovers_a_known_combination() {
-        let a = [1.0, 2.0, 0.0, 1.0, 3.0];
-        let b = [0.0, 1.0, 1.0, 2.0, 1.0];
-        let r: Vec<f64> = a.iter().zip(&b).map(|(x, y)| 0.5 * x - 2.0 * y).collect();
-        let c = least_squares(&[&a, &b], &r);
-        assert!((c[0] - 0.5).abs() < 1e-9 && (c[1] + 2.0).abs() < 1e-9, "{c:?}");
-        assert!(left(&[&a, &b], &c, &r) < 1e-12);
-    }
-
-    #[test]
-    fn a_term_sampled_off_by_a_fraction_of_a_pixel_is_its_gradient() {
-        // A smooth bump on a 16 × 12 object inside a 20 × 16 frame, drawn 0.3 px off along x:
-        // the difference is the bump's x gradient times 0.3, and nothing of its y gradient.
-        let (w, h) = (20usize, 16usize);
-        let bump = |x: f64, y: f64| 200.0 * (-((x - 9.0).powi(2) + (y - 7.0).powi(2)) / 18.0).exp();
-        let object: Vec<bool> = (0..w * h).map(|i| (2..18).contains(&(i % w)) && (2..14).contains(&(i / w))).collect();
-        let at = |dx: f64| -> Vec<[f64; 3]> { (0..w * h).map(|i| if object[i] { let v = bump((i % w) as f64 + dx, (i / w) as f64); [v, 0.5 * v, 0.0] } else { [0.0; 3] }).collect() };
-        let shifts = Shifts { width: w, object: &object };
-        let basis = shifts.of(&at(0.0), "highlights", "the highlights' gradient", "E13", true);
-        let names: Vec<&str> = basis.iter().map(|c| c.component.as_str()).collect();
-        assert_eq!(names, ["highlights shifted along x", "highlights shifted along y", "highlights spread"]);
-        // Fitted where every component is defined (one pixel in from the object's edge).
-        let inner: Vec<usize> = (0..w * h).filter(|&i| (3..17).contains(&(i % w)) && (3..13).contains(&(i / w))).collect();
-        let r: Vec<f64> = inner.iter().flat_map(|&i| (0..2).map(move |c| (i, c))).map(|(i, c)| at(0.3)[i][c] - at(0.0)[i][c]).collect();
-        let vectors: Vec<Vec<f64>> = basis.iter().map(|b| inner.iter().flat_map(|&i| (0..2).map(move |c| (i, c))).map(|(i, c)| b.rgb[i][c]).collect()).collect();
-        let (chosen, coef, shares) = select(&vectors, &r);
-        assert_eq!(chosen[0], 0, "the x gradient first: {chosen:?}");
-        assert!((coef[0] - 0.3).abs() < 0.03, "shift {coef:?}");
-        assert!(shares[0] > 0.95, "{shares:?}");
-        assert!(basis[0].said(coef[0], "rgb", "lit", "the contract's").1.contains("as if sampled +0.3"), "{}", basis[0].said(coef[0], "rgb", "lit", "the contract's").1);
-        // Off the object, and at its edge, the gradients are zero: a silhouette is no shift.
-        assert!(basis.iter().all(|b| (0..w * h).filter(|&i| !object[i]).all(|i| b.rgb[i] == [0.0; 3])));
-    }
-
-    #[test]
-    fn a_difference_that_changes_face_by_face_is_told_from_a_smooth_one() {
-        // A Flat frame of 6 × 5 faces of 4 × 4 pixels, each its own colour; a difference that
-        // alternates from face to face (a vertex chosen per face) is each face's own, one
-        // that ramps smoothly across the model (a term's scale) leaves its interior faces
-        // at their neighbours' mean.
-        let (fw, fh, k) = (6usize, 5usize, 4usize);
-        let w = fw * k;
-        let face = |i: usize| ((i / w) / k) * fw + (i % w) / k;
-        let n = w * fh * k;
-        let plain: Vec<[f64; 3]> = (0..n).map(|i| [10.0 + face(i) as f64, 5.0, 1.0]).collect();
-        let faces = Faces::of(&plain, &vec![true; n], w);
-        assert_eq!(faces.neighbours.len(), fw * fh);
-        assert_eq!(faces.neighbours[fw + 1].len(), 4, "an inner face has four neighbours");
-        let samples: Vec<(usize, usize)> = (0..n).map(|i| (i, 0)).collect();
-        let share = |d: &[f64]| faces.fitted(&samples, d).0;
-        let alternating: Vec<f64> = (0..n).map(|i| if (face(i) / fw + face(i) % fw) % 2 == 0 { 6.0 } else { -6.0 }).collect();
-        let ramp: Vec<f64> = (0..n).map(|i| 20.0 + 2.0 * (face(i) % fw) as f64 + 3.0 * (face(i) / fw) as f64).collect();
-        assert!(share(&alternating) > 0.9, "{}", share(&alternating));
-        assert!(share(&ramp) < FACE_SHARE, "{}", share(&ramp));
-    }
-
-    #[test]
-    fn selection_keeps_the_components_that_explain_the_difference() {
-        // The difference is half of component 1 taken away; component 0 and 2 are noise to it.
-        let basis = vec![vec![1.0, 0.0, 0.0, 1.0], vec![0.0, 4.0, 2.0, 0.0], vec![1.0, 1.0, 1.0, 1.0]];
-        let r: Vec<f64> = basis[1].iter().map(|v| -0.5 * v).collect();
-        let (chosen, coef, shares) = select(&basis, &r);
-        assert_eq!(chosen, [1]);
-        assert!((coef[0] + 0.5).abs() < 1e-9);
-        assert!((shares[0] - 1.0).abs() < 1e-9);
-        assert_eq!(words("the specular term", 1.0 + coef[0], "rgb", "lit", "the contract's"), "the specular term is 50 % of the contract's over the lit region");
-        assert!(words("x", 0.05, "r", "lit", "the contract's").contains("missing in the r channel"));
-        // A share the contract lacks is there at the fitted coefficient; what a spot takes is
-        // 1 − the coefficient of what the contract's takes (a coefficient of 1: it takes nothing).
-        let c = |change| Component { component: "c".into(), what: "the diffuse map's share of the specular term".into(), requirement: "E21", rgb: vec![], change };
-        assert_eq!(c(Change::Present).said(0.98, "rgb", "lit", "the contract's"), (0.98, "the diffuse map's share of the specular term is there over the lit region, at 98 % of it".to_owned()));
-        let (factor, said) = c(Change::Taken).said(1.0, "rgb", "lit", "the contract's");
-        assert_eq!(factor, 0.0);
-        assert!(said.ends_with("is missing over the lit region"), "{said}");
-        // A move is said without its share where the frame draws all of it.
-        let m = Component { component: "m".into(), what: "the lights would draw at other places (red at (0.2, 3.5, 2.4) for (1.5, 2.0, 1.0))".into(), requirement: "E18", rgb: vec![], change: Change::Moved };
-        assert_eq!(m.said(0.98, "rgb", "lit", "the contract's").1, "the difference over the lit region is what the lights would draw at other places (red at (0.2, 3.5, 2.4) for (1.5, 2.0, 1.0))");
-        assert!(m.said(0.5, "rgb", "lit", "the contract's").1.ends_with("(at 50 % of it)"));
-        // A factor of the closest set's frame is said as of that frame.
-        assert_eq!(c(Change::Term).said(-0.5, "rgb", "lit", "what the closest set draws").1, "the diffuse map's share of the specular term is 50 % of what the closest set draws over the lit region");
-    }
-}
+mod tests;

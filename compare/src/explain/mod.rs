@@ -38,7 +38,7 @@
 //! The modules, lowest first: [`score`] (the judge), [`fit`] and [`minimize`] (numbers fitted),
 //! [`predict`] (pairs predicted), [`verdict`] (the answer and its types), [`moves`] (the lights' moves fitted to a
 //! difference), [`locate`] (where an unexplained frame differs), [`search`] (the beam
-//! search), [`page`] (the page), [`run`] (the run), [`bench`](mod@bench) (what the benches share).
+//! search), [`page`] (the page), [`screen`] (a build's earlier answers tried first), [`run`] (the run), [`bench`](mod@bench) (what the benches share).
 
 pub mod score;
 pub mod minimize;
@@ -50,6 +50,7 @@ pub mod moves;
 pub mod locate;
 pub mod search;
 pub mod page;
+pub mod screen;
 pub mod run;
 pub mod bench;
 

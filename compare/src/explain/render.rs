@@ -1,6 +1,7 @@
-//! The renders and scores behind every hypothesis: the contract's reference kept for them, each
-//! set of entries (and fitted numbers) rendered from it, and the frame scored against each
-//! rendered set in parallel.
+//! The renders and scores behind every hypothesis: the entries that apply to a scene, the
+//! contract's reference kept for them and the regions a frame is judged over, each set of entries
+//! (and fitted numbers) rendered from it, the frame scored against each rendered set in
+//! parallel, and what each entry changes of the contract's frame.
 
 use std::time::Instant;
 
@@ -9,7 +10,8 @@ use scene::params::Param;
 use scene::Scene;
 
 use crate::explain::score::Judge;
-use crate::explain::verdict::{hypothesis, ExplainError, Hypothesis};
+use crate::explain::verdict::{hypothesis, ExplainError, Hypothesis, Shown};
+use crate::measure::masks::{regions, Masks};
 
 /// Renders the contract's reference of `scene` (its colour, masks and specular term: the
 /// regions), kept for the hypotheses ([`reference::Contract`]).
@@ -79,3 +81,46 @@ pub(crate) fn render_with(kept: &reference::Contract, scene: &Scene, mistakes: M
     scene::params::apply(settings, &mut changed).expect("a fitted value stays within its parameter's range");
     crate::explain::fit::render_set(Some(kept), &changed, mistakes, settings, [msaa, 1], None).map_err(err)
 }
+
+/// The entries of the catalogue that can change a frame of `scene` (in catalogue order):
+/// mistakes and variants.
+pub fn candidates(scene: &Scene) -> Vec<Mutant> {
+    Mutant::ALL.iter().copied().filter(|m| m.applies_to(scene)).collect()
+}
+
+/// The regions a frame of `scene` is judged over, from its contract's reference render (its
+/// masks and its specular term), without the `ignored` pixels (empty: none); only the regions
+/// with pixels.
+pub fn contract_regions(scene: &Scene, contract: &reference::Frame, ignored: &[bool]) -> Vec<(&'static str, Vec<bool>)> {
+    let masks = Masks::from_image(&contract.masks);
+    let lit = crate::report::compared::lit_objects(scene);
+    let mut named = regions(&masks, &masks, &lit).named;
+    if let Some(h) = crate::report::backends::highlights_of(scene, contract) {
+        crate::measure::masks::push_highlights(&mut named, &h);
+    }
+    if scene.sky.is_some() {
+        crate::measure::masks::push_sky(&mut named, &masks, &masks);
+    }
+    for (_, sel) in named.iter_mut() {
+        for (k, &ig) in sel.iter_mut().zip(ignored) {
+            *k &= !ig;
+        }
+    }
+    named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect()
+}
+
+/// Per single entry rendered, the share of the pixels not `ignored` it moves from `contract` by
+/// more than one step on some channel ([`crate::explain::Explanation::shows`]).
+pub(crate) fn shown(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], ignored: &[bool]) -> Vec<Shown> {
+    let kept = |i: usize| !ignored.get(i).copied().unwrap_or(false);
+    let n = (0..contract.len() / 4).filter(|&i| kept(i)).count().max(1);
+    rendered
+        .iter()
+        .filter(|(set, _, _)| set.len() == 1)
+        .map(|(set, rgba, _)| {
+            let moved = (0..contract.len() / 4).filter(|&i| kept(i) && crate::measure::metrics::moves(rgba, contract, i)).count();
+            Shown { entry: set[0].name(), changed: moved as f64 / n as f64 }
+        })
+        .collect()
+}
+

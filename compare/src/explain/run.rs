@@ -13,13 +13,17 @@ use scene::{Effects, Scene};
 use crate::explain::fit::{Fit, FitValue, Searched};
 use crate::explain::predict::Predictor;
 use crate::explain::score::Judge;
+use crate::measure::flip::FlipMap;
 use crate::measure::frame::Frame;
-use crate::measure::masks::{regions, Masks};
 use crate::report::gate::{Bounds, Thresholds};
 use crate::explain::page::write_page;
-use crate::explain::render::{contract_envelope, render_all, render_contract, render_hypothesis, render_with, score_all};
+pub use crate::explain::render::{candidates, contract_regions};
+use crate::explain::render::{contract_envelope, render_all, render_contract, render_hypothesis, render_with, score_all, shown};
+pub use crate::explain::screen::{frames_small, shown_small, CLOSER_SHARE};
+pub use crate::explain::screen::Earlier;
+use crate::explain::screen::{screened, ScreenInput};
 use crate::explain::search::{complete, grow, reach_of};
-use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, Shown, Verdict, NEAR, SHOWS, TIE};
+use crate::explain::verdict::{fold, hypothesis, rank, Entry, ExplainError, Explanation, Hypothesis, Rect, Shown, Verdict, NEAR, TIE};
 
 /// The gate's thresholds as bundled (the default bounds).
 const THRESHOLDS: &str = include_str!("../../thresholds.toml");
@@ -42,32 +46,6 @@ pub fn bounds_of(scene: &Scene, thresholds: &Thresholds) -> Bounds {
     thresholds.bounds(&scene.name, &case_of(scene))
 }
 
-/// The entries of the catalogue that can change a frame of `scene` (in catalogue order):
-/// mistakes and variants.
-pub fn candidates(scene: &Scene) -> Vec<Mutant> {
-    Mutant::ALL.iter().copied().filter(|m| m.applies_to(scene)).collect()
-}
-
-/// The regions a frame of `scene` is judged over, from its contract's reference render (its
-/// masks and its specular term), without the `ignored` pixels (empty: none); only the regions
-/// with pixels.
-pub fn contract_regions(scene: &Scene, contract: &reference::Frame, ignored: &[bool]) -> Vec<(&'static str, Vec<bool>)> {
-    let masks = Masks::from_image(&contract.masks);
-    let lit = crate::report::compared::lit_objects(scene);
-    let mut named = regions(&masks, &masks, &lit).named;
-    if let Some(h) = crate::report::backends::highlights_of(scene, contract) {
-        crate::measure::masks::push_highlights(&mut named, &h);
-    }
-    if scene.sky.is_some() {
-        crate::measure::masks::push_sky(&mut named, &masks, &masks);
-    }
-    for (_, sel) in named.iter_mut() {
-        for (k, &ig) in sel.iter_mut().zip(ignored) {
-            *k &= !ig;
-        }
-    }
-    named.into_iter().filter(|(_, s)| s.iter().any(|&b| b)).collect()
-}
 /// A frame's judge kept for hypotheses its caller renders itself (`compare grade`'s numbers
 /// fitted once for a whole build): the contract's frame and its kept reference, the judge with
 /// the contract's comparison as its base and its envelope.
@@ -102,21 +80,6 @@ impl<'a> FrameJudge<'a> {
     }
 }
 
-/// Per single entry rendered, the share of the pixels not `ignored` it moves from `contract` by
-/// more than one step on some channel ([`Explanation::shows`]).
-fn shown(rendered: &[(Vec<Mutant>, Vec<u8>, f64)], contract: &[u8], ignored: &[bool]) -> Vec<Shown> {
-    let kept = |i: usize| !ignored.get(i).copied().unwrap_or(false);
-    let n = (0..contract.len() / 4).filter(|&i| kept(i)).count().max(1);
-    rendered
-        .iter()
-        .filter(|(set, _, _)| set.len() == 1)
-        .map(|(set, rgba, _)| {
-            let moved = (0..contract.len() / 4).filter(|&i| kept(i) && crate::measure::metrics::moves(rgba, contract, i)).count();
-            Shown { entry: set[0].name(), changed: moved as f64 / n as f64 }
-        })
-        .collect()
-}
-
 /// Options of [`explain`].
 pub struct ExplainOptions<'a> {
     /// The frame (PNG or EXR) at the scene's size.
@@ -135,15 +98,16 @@ pub struct ExplainOptions<'a> {
     pub progress: &'a mut dyn FnMut(usize, usize, &str),
     /// Whether to fit the scene's numbers too ([`crate::explain::fit`]; `--no-fits` leaves them out).
     pub fits: bool,
-    /// A quick screen before the search, for a caller that judges many frames of one build
-    /// (`compare grade`, which passes the mistakes earlier frames named): where the gate passes
-    /// the frame against the contract, or against the contract with one of these entries or
-    /// with all of them (those that apply), that is the answer, without the search, the ties
-    /// and the fits; else all of them less one each, then the entries that, added to them,
-    /// bring the frame's copy at a quarter of its size clearly closer are tried at full size
-    /// (alone, with them, in place of each, together, in pairs) before the whole search. What each entry would change ([`Explanation::shows`]) is then
-    /// measured at a quarter of the size. `None`: the whole search.
-    pub screen: Option<&'a [Mutant]>,
+    /// A quick screen before the search ([`crate::explain::screen`]), for a caller that judges
+    /// many frames of one build (`compare grade`, which passes what earlier frames named):
+    /// where the gate passes the frame against the contract, one of those entries, all of them
+    /// (those that apply) or an earlier frame's answer, that is the answer, without the search,
+    /// the ties and the fits; else all of them less one each, then the entries that bring the
+    /// frame's copy at a quarter of its size clearly closer are tried at full size (alone, with
+    /// them, in place of each, together, in pairs) before the whole search. What each entry
+    /// would change ([`Explanation::shows`]) is then measured at a quarter of the size.
+    /// `None`: the whole search.
+    pub screen: Option<&'a Earlier>,
     /// Entries of the catalogue left out of the search (empty: none): the leave-family-out
     /// bench explains frames of a family's mistakes with the rest of the catalogue.
     pub leave_out: &'a [Mutant],
@@ -222,8 +186,13 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
     let mut envelope = None;
     if let Some(first) = opts.screen {
         let offsets = contract_envelope(scene, &contract, msaa)?;
-        match screened(frame, opts, first, &ignored, &bounds, &contract, &kept, offsets, start)? {
-            Ok(e) => return Ok(e),
+        let input = ScreenInput { frame, ignored: &ignored, scene, earlier: first, leave_out: opts.leave_out };
+        match screened(&input, &bounds, &contract, &kept, offsets, opts.progress)? {
+            Ok(s) => {
+                let e = answer(opts, bounds.clone(), s.hypotheses, Tried { pairs_tried: false, fits: vec![], fits_searched: vec![] }, s.shows, s.judge.has_envelope(), start);
+                page(opts, &e, frame, &contract, &s.contract_flip, &kept, &s.judge)?;
+                return Ok(e);
+            }
             Err(offsets) => envelope = Some(offsets),
         }
     }
@@ -290,13 +259,19 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
         e.locate_seconds = t.elapsed().as_secs_f64();
         e.seconds = start.elapsed().as_secs_f64();
     }
-    if let Some(out) = opts.out {
-        // The closest hypothesis rendered again (cheaper than keeping every frame).
-        let closest = render_hypothesis(&kept, scene, &e.hypotheses[0], msaa)?;
-        let (_, _, closest_flip) = judge.score(&closest.color.rgba);
-        write_page(out, &e, frame, &contract.color, &contract_flip, &closest.color, &closest_flip)?;
-    }
+    page(opts, &e, frame, &contract, &contract_flip, &kept, &judge)?;
     Ok(e)
+}
+
+/// Writes explanation `e`'s page where [`ExplainOptions::out`] asks for one: the closest
+/// hypothesis rendered again (cheaper than keeping every frame) and scored by `judge`.
+fn page(opts: &ExplainOptions, e: &Explanation, frame: &Frame, contract: &reference::Frame, contract_flip: &FlipMap, kept: &reference::Contract, judge: &Judge) -> Result<(), ExplainError> {
+    if let Some(out) = opts.out {
+        let closest = render_hypothesis(kept, opts.scene, &e.hypotheses[0], opts.msaa)?;
+        let (_, _, closest_flip) = judge.score(&closest.color.rgba);
+        write_page(out, e, frame, &contract.color, contract_flip, &closest.color, &closest_flip)?;
+    }
+    Ok(())
 }
 /// What the search tried beyond the singles: pairs and fits.
 struct Tried {
@@ -346,269 +321,6 @@ fn answer(opts: &ExplainOptions, bounds: Bounds, mut hypotheses: Vec<Hypothesis>
         locate_seconds: 0.0,
         seconds: start.elapsed().as_secs_f64(),
     }
-}
-
-/// The screen of [`ExplainOptions::screen`]: the contract (its envelope `envelope`), then each
-/// entry of `first` that applies and all of them together, then (where none passes) all of
-/// them less one each, then the entries that bring the frame's reduced copy closer
-/// ([`closer_to`], [`sets_with`]); the answer when one passes, else the envelope back for the
-/// search.
-#[allow(clippy::too_many_arguments)]
-fn screened(frame: &Frame, opts: &mut ExplainOptions, first: &[Mutant], ignored: &[bool], bounds: &Bounds, contract: &reference::Frame, kept: &reference::Contract, envelope: Vec<[i16; 2]>, start: Instant) -> Result<Result<Explanation, Vec<[i16; 2]>>, ExplainError> {
-    let scene = opts.scene;
-    let msaa = opts.msaa;
-    let t = Instant::now();
-    let kept_envelope = envelope.clone();
-    let regions = contract_regions(scene, contract, ignored);
-    let mut judge = Judge::new(frame, ignored, &regions, bounds.clone()).with_envelope(envelope);
-    let (scores, failures, contract_flip) = judge.score_as_base(&contract.color.rgba);
-    let mut hypotheses = vec![hypothesis(vec![], scores, failures, t.elapsed().as_secs_f64())];
-    // Scored even where the contract passes: a mistake the gate's bounds let pass may still be
-    // the better answer (`complete`, as the whole search asks of its best set).
-    let apply: Vec<Mutant> = first.iter().copied().filter(|m| m.applies_to(scene)).collect();
-    let mut sets: Vec<Vec<Mutant>> = apply.iter().map(|&m| vec![m]).collect();
-    if apply.len() > 1 {
-        sets.push(apply.clone());
-    }
-    for set in sets {
-        let t = Instant::now();
-        let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
-        let (scores, failures, _) = judge.score(&f.color.rgba);
-        hypotheses.push(hypothesis(set, scores, failures, t.elapsed().as_secs_f64()));
-    }
-    let mut reach: Vec<(Mutant, Vec<&'static str>)> = apply.iter().map(|&m| (m, vec![])).collect();
-    complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
-    if !hypotheses[0].passes && apply.len() > 2 {
-        // An entry earlier frames named may be wrong here (one of another shader's copy, or a
-        // stand-in an earlier frame could not tell from the build's): the named less one each.
-        for i in 0..apply.len() {
-            let set: Vec<Mutant> = apply.iter().enumerate().filter(|&(k, _)| k != i).map(|(_, &m)| m).collect();
-            if !consistent(&set) {
-                continue;
-            }
-            let t = Instant::now();
-            let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
-            let (scores, failures, _) = judge.score(&f.color.rgba);
-            hypotheses.push(hypothesis(set, scores, failures, t.elapsed().as_secs_f64()));
-        }
-        complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
-    }
-    if !hypotheses[0].passes {
-        // Nothing earlier frames named passes: the entries that, added to what they named,
-        // bring the frame's reduced copy clearly closer are tried at full size — each added
-        // alone, to the named and in place of each named one, all of them together, and each
-        // pair of them where there are few — before the whole search.
-        // The named cut to one answer per choice (earlier frames may have named two answers
-        // of one choice, or tied alternatives), the closest added entries first, at most
-        // MAX_ADDED of them.
-        let base = consistent_part(&apply);
-        let added: Vec<Mutant> = closer_to(frame, scene, ignored, &base)?.into_iter().filter(|m| !opts.leave_out.contains(m)).take(MAX_ADDED).collect();
-        if added.is_empty() {
-            return Ok(Err(kept_envelope));
-        }
-        for set in sets_with(&base, &added) {
-            let t = Instant::now();
-            let f = render_with(kept, scene, Mutants::of(&set), &[], msaa)?;
-            let (scores, failures, _) = judge.score(&f.color.rgba);
-            hypotheses.push(hypothesis(set, scores, failures, t.elapsed().as_secs_f64()));
-        }
-        reach.extend(added.iter().map(|&m| (m, vec![])));
-        complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
-        if !hypotheses[0].passes {
-            return Ok(Err(kept_envelope));
-        }
-    }
-    // A frame the gate passes may still show a mistake its bounds let through: the entries
-    // whose reduced frames come clearly closer to it than the contract's are checked at full
-    // size, as the whole search's completeness check checks every entry.
-    // Only where the contract is the answer: a frame with mistakes named differs from the
-    // contract where they change it, and its search's completeness check compares sets.
-    let small = render_small(scene, ignored)?;
-    let conforms = hypotheses[0].members().is_empty();
-    let mut closer: Vec<Mutant> = if conforms { closer_small(frame, &small).into_iter().map(|(m, _)| m).filter(|m| !apply.contains(m)).collect() } else { vec![] };
-    // In the catalogue's order, as the completeness check takes them.
-    closer.sort_by_key(|m| Mutant::ALL.iter().position(|x| x == m));
-    if !closer.is_empty() {
-        reach.extend(closer.iter().map(|&m| (m, vec![])));
-        complete(scene, kept, &judge, &reach, &mut hypotheses, opts.progress, 0)?;
-    }
-    let shows = shown(&small.singles, &small.contract, &small.ignored);
-    let e = answer(opts, bounds.clone(), hypotheses, Tried { pairs_tried: false, fits: vec![], fits_searched: vec![] }, shows, judge.has_envelope(), start);
-    if let Some(out) = opts.out {
-        let closest = render_hypothesis(kept, scene, &e.hypotheses[0], msaa)?;
-        let (_, _, closest_flip) = judge.score(&closest.color.rgba);
-        write_page(out, &e, frame, &contract.color, &contract_flip, &closest.color, &closest_flip)?;
-    }
-    Ok(Ok(e))
-}
-
-/// The most entries [`closer_to`] may add for the screen to try each pair of them.
-const PAIRED: usize = 5;
-
-/// The most entries the screen adds to the named, the closest first.
-const MAX_ADDED: usize = 6;
-
-/// Whether `set` holds no two entries that cannot be in one build ([`Mutant::combines_with`]).
-fn consistent(set: &[Mutant]) -> bool {
-    set.iter().enumerate().all(|(i, a)| set[i + 1..].iter().all(|b| a.combines_with(*b)))
-}
-
-/// `named` cut to a set one build can hold: each entry kept where it combines with those kept
-/// before it.
-fn consistent_part(named: &[Mutant]) -> Vec<Mutant> {
-    let mut out: Vec<Mutant> = vec![];
-    for &m in named {
-        if out.iter().all(|k| k.combines_with(m)) {
-            out.push(m);
-        }
-    }
-    out
-}
-
-/// The sets the screen tries at full size with entries `added` to the `named` ones: each added
-/// alone, to the named (without the named it does not combine with) and in place of each one
-/// of them, all of them together, and each pair where there are at most [`PAIRED`]; each set
-/// once, none with two answers to one choice.
-fn sets_with(named: &[Mutant], added: &[Mutant]) -> Vec<Vec<Mutant>> {
-    let with = |extra: &[Mutant]| -> Vec<Mutant> { named.iter().copied().filter(|n| extra.iter().all(|e| e.combines_with(*n))).chain(extra.iter().copied()).collect() };
-    let mut sets: Vec<Vec<Mutant>> = vec![];
-    let mut push = |set: Vec<Mutant>| {
-        if consistent(&set) && !set.is_empty() && !sets.iter().any(|s| s.len() == set.len() && s.iter().all(|m| set.contains(m))) {
-            sets.push(set);
-        }
-    };
-    for &a in added {
-        push(vec![a]);
-        push(with(&[a]));
-        if named.len() > 1 {
-            for n in named {
-                push(with(&[a]).into_iter().filter(|m| m != n).collect());
-            }
-        }
-    }
-    if added.len() > 1 {
-        push(with(added));
-        if added.len() <= PAIRED {
-            for (i, &a) in added.iter().enumerate() {
-                for &b in &added[i + 1..] {
-                    push(with(&[a, b]));
-                }
-            }
-        }
-    }
-    sets
-}
-
-/// The entries that, added to `named` (the entries of `scene` earlier frames named that apply),
-/// bring `frame`'s reduced copy clearly closer than `named` alone ([`closer_small`], the
-/// named set's reduced frame in the contract's place): the entries that apply, each rendered
-/// with the named at a quarter of the scene's size, one sample per pixel.
-fn closer_to(frame: &Frame, scene: &Scene, ignored: &[bool], named: &[Mutant]) -> Result<Vec<Mutant>, ExplainError> {
-    let [w, h] = scene.size;
-    let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
-    let mut small = scene.clone();
-    small.size = [sw, sh];
-    let (c, kept) = render_contract(&small, 1)?;
-    let base = if named.is_empty() { c.color.rgba } else { render_all(&small, &kept, vec![named.to_vec()], &mut |_, _, _| {}, 0, 0)?.remove(0).1 };
-    let others: Vec<Mutant> = candidates(&small).into_iter().filter(|m| !named.contains(m)).collect();
-    let sets: Vec<Vec<Mutant>> = others.iter().map(|&m| named.iter().copied().filter(|n| n.combines_with(m)).chain([m]).collect()).collect();
-    let singles = render_all(&small, &kept, sets, &mut |_, _, _| {}, 0, 0)?.into_iter().zip(&others).map(|((_, rgba, t), &m)| (vec![m], rgba, t)).collect();
-    Ok(closer_small(frame, &Small { size: [sw, sh], contract: base, singles, ignored: reduced_ignored(ignored, [w, h]) }).into_iter().map(|(m, _)| m).collect())
-}
-
-/// `ignored` (of a frame of `size`) sampled at every fourth pixel: the reduced frame's.
-fn reduced_ignored(ignored: &[bool], [w, h]: [u32; 2]) -> Vec<bool> {
-    let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
-    if ignored.is_empty() {
-        vec![]
-    } else {
-        (0..sh).flat_map(|y| (0..sw).map(move |x| (x, y))).map(|(x, y)| ignored[((4 * y).min(h - 1) * w + (4 * x).min(w - 1)) as usize]).collect()
-    }
-}
-
-/// The contract and every entry that applies rendered at a quarter of the scene's size (each
-/// side), one sample per pixel, with `ignored` sampled at every fourth pixel.
-struct Small {
-    size: [u32; 2],
-    contract: Vec<u8>,
-    singles: Vec<(Vec<Mutant>, Vec<u8>, f64)>,
-    ignored: Vec<bool>,
-}
-
-fn render_small(scene: &Scene, ignored: &[bool]) -> Result<Small, ExplainError> {
-    let [w, h] = scene.size;
-    let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
-    let mut small = scene.clone();
-    small.size = [sw, sh];
-    let (c, kept) = render_contract(&small, 1)?;
-    let singles = candidates(&small);
-    let singles = render_all(&small, &kept, singles.iter().map(|&m| vec![m]).collect(), &mut |_, _, _| {}, 0, 0)?;
-    Ok(Small { size: [sw, sh], contract: c.color.rgba, singles, ignored: reduced_ignored(ignored, [w, h]) })
-}
-
-/// The contract's frame of `scene` and each entry's that applies, at a quarter of the scene's
-/// size (each side), one sample per pixel, as 8-bit RGBA (what [`shown_small`] measures).
-pub fn frames_small(scene: &Scene) -> Result<(Vec<u8>, Vec<(Mutant, Vec<u8>)>), ExplainError> {
-    let s = render_small(scene, &[])?;
-    Ok((s.contract, s.singles.into_iter().map(|(set, rgba, _)| (set[0], rgba)).collect()))
-}
-
-/// [`Explanation::shows`] measured at a quarter of the scene's size (each side), one sample per
-/// pixel: the contract and every entry that applies, `ignored` sampled at every fourth pixel.
-pub fn shown_small(scene: &Scene, ignored: &[bool]) -> Result<Vec<Shown>, ExplainError> {
-    let s = render_small(scene, ignored)?;
-    Ok(shown(&s.singles, &s.contract, &s.ignored))
-}
-
-/// How much closer an entry's reduced frame must come to the reduced frame than the
-/// contract's, over the pixels it moves (its squared error there at most this share of the
-/// contract's), for [`closer_small`] to name it.
-pub const CLOSER_SHARE: f64 = 0.5;
-
-/// The entries of `small` whose reduced frame comes clearly closer to `frame` (box-filtered to
-/// the reduced size, 8-bit) than the contract's, over the pixels each moves (at least [`SHOWS`]
-/// of them): the mistakes a frame the gate's bounds pass may still show, to be checked at full
-/// size, the closest first (with the share of the contract's squared error each leaves). Where a
-/// frame's size is no multiple of 4, the blocks at its far edges are cut short.
-fn closer_small(frame: &Frame, small: &Small) -> Vec<(Mutant, f64)> {
-    let [sw, sh] = small.size;
-    let w = frame.width as usize;
-    let h = frame.height as usize;
-    let reduced: Vec<[f64; 3]> = (0..sh as usize)
-        .flat_map(|y| (0..sw as usize).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let mut sum = [0.0; 3];
-            let mut n = 0.0f64;
-            for yy in (4 * y)..(4 * y + 4).min(h) {
-                for xx in (4 * x)..(4 * x + 4).min(w) {
-                    let p = crate::measure::frame::rgb8(frame.rgb[yy * w + xx]);
-                    for c in 0..3 {
-                        sum[c] += p[c] as f64;
-                    }
-                    n += 1.0;
-                }
-            }
-            sum.map(|v| v / n.max(1.0))
-        })
-        .collect();
-    let kept = |i: usize| !small.ignored.get(i).copied().unwrap_or(false);
-    let err = |rgba: &[u8], i: usize| (0..3).map(|c| (rgba[4 * i + c] as f64 - reduced[i][c]).powi(2)).sum::<f64>();
-    let n = (0..reduced.len()).filter(|&i| kept(i)).count().max(1);
-    let mut closer: Vec<(Mutant, f64)> = small
-        .singles
-        .iter()
-        .filter_map(|(set, rgba, _)| {
-            let moved: Vec<usize> = (0..reduced.len()).filter(|&i| kept(i) && crate::measure::metrics::moves(rgba, &small.contract, i)).collect();
-            if (moved.len() as f64) < SHOWS * n as f64 || moved.is_empty() {
-                return None;
-            }
-            let (by_entry, by_contract): (f64, f64) = moved.iter().fold((0.0, 0.0), |(a, b), &i| (a + err(rgba, i), b + err(&small.contract, i)));
-            let share = by_entry / by_contract.max(f64::MIN_POSITIVE);
-            (share <= CLOSER_SHARE).then_some((set[0], share))
-        })
-        .collect();
-    closer.sort_by(|a, b| a.1.total_cmp(&b.1));
-    closer
 }
 
 /// Fits the scene's numbers ([`crate::explain::fit`]) on the contract and on the closest hypothesis of
@@ -700,32 +412,6 @@ fn fit_numbers(
 mod tests {
     use super::*;
     use crate::explain::score::RegionScore;
-
-    #[test]
-    fn the_screen_tries_what_it_adds_alone_with_the_named_together_and_in_pairs() {
-        use Mutant::*;
-        let sets = sets_with(&[SpecularTwice], &[WorldSpaceLights, NoDiffuse]);
-        for want in [vec![WorldSpaceLights], vec![NoDiffuse], vec![SpecularTwice, WorldSpaceLights], vec![SpecularTwice, NoDiffuse], vec![SpecularTwice, WorldSpaceLights, NoDiffuse]] {
-            assert!(sets.contains(&want), "{want:?} in {sets:?}");
-        }
-        // Each set once (the pair with the named is all of them together here).
-        assert_eq!(sets.len(), 5, "{sets:?}");
-        // An added entry in place of each named one: a named entry may be a stand-in.
-        let sets = sets_with(&[SpecularTwice, NoEmission], &[NNegated]);
-        for want in [vec![SpecularTwice, NoEmission, NNegated], vec![NoEmission, NNegated], vec![SpecularTwice, NNegated], vec![NNegated]] {
-            assert!(sets.contains(&want), "{want:?} in {sets:?}");
-        }
-        // One answer per choice: no-specular replaces specular-twice (both answer "the specular
-        // term"), so with it alone the named set adds nothing.
-        assert_eq!(sets_with(&[SpecularTwice], &[NoSpecular]), [vec![NoSpecular]]);
-        // Named entries of earlier frames may answer one choice twice (tied alternatives): the
-        // screen's base keeps the first answer of each, and no set it tries holds two.
-        assert_eq!(consistent_part(&[SpecularTwice, NoSpecular, NoEmission]), [SpecularTwice, NoEmission]);
-        assert!(!consistent(&[SpecularTwice, NoSpecular]) && consistent(&[SpecularTwice, NoEmission]));
-        // Beyond PAIRED added entries, no pairs: each alone, each with the named, all together.
-        let many = [WorldSpaceLights, NoDiffuse, NoEmission, DiffuseMapIgnored, SpecularMapIgnored, NoGlobalAmbient];
-        assert_eq!(sets_with(&[], &many).len(), many.len() + 1);
-    }
 
     #[test]
     fn bundled_thresholds_bound_each_bundled_scene() {

@@ -4,7 +4,7 @@
 //! the cube and the monkey as the model, `assets/scenes/capture/`) in its 18 modes, the stencil
 //! scene, and other layouts (the hard cases with halos or glass, or scene files given) — is
 //! rendered by the reference under the contract and under each entry that applies, at a quarter
-//! of its size (`explain::run::frames_small`). An entry *shows* in a frame when it moves at
+//! of its size (`explain::screen::frames_small`). An entry *shows* in a frame when it moves at
 //! least `SHOWS` of its pixels; a frame *tells two entries apart* when their frames differ there
 //! by as much; a mistake is *separated* once the frames chosen tell it apart from the contract
 //! and from every other entry of the catalogue (mistakes and variants). Some real mistakes hide
@@ -23,7 +23,7 @@ use serde::Serialize;
 
 use scene::mutants::{Kind, Mutant};
 
-use crate::explain::run::frames_small;
+use crate::explain::screen::frames_small;
 use crate::explain::{ExplainError, SHOWS};
 use crate::grade::build::Mode;
 

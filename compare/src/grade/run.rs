@@ -98,23 +98,22 @@ pub fn grade(opts: &mut GradeOptions) -> Result<GradeReport, GradeError> {
     let mut evidence = vec![];
     let mut lines = vec![];
     let mut entries: Vec<Vec<Mutant>> = vec![];
-    // The mistakes and variants earlier frames named: what the next frame is screened against.
-    let mut named: Vec<Mutant> = vec![];
+    // The mistakes and variants earlier frames named, and their answers: what the next frame is
+    // screened against.
+    let mut earlier = crate::explain::run::Earlier::default();
     for (k, (f, scene, frame)) in frames.iter().enumerate() {
         let stem = f.mode.stem();
         (opts.progress)(k, total, &stem);
         let page = staging.as_ref().map(|s| s.join("frames").join(&stem));
-        let e = explain_frame(frame, &mut ExplainOptions { frame: &f.path, scene, thresholds: opts.thresholds, msaa: opts.msaa, ignore: opts.ignore, out: page.as_deref(), progress: &mut |_, _, _| {}, fits: false, screen: (!opts.thorough).then_some(&named[..]), leave_out: &[] })?;
+        let e = explain_frame(frame, &mut ExplainOptions { frame: &f.path, scene, thresholds: opts.thresholds, msaa: opts.msaa, ignore: opts.ignore, out: page.as_deref(), progress: &mut |_, _, _| {}, fits: false, screen: (!opts.thorough).then_some(&earlier), leave_out: &[] })?;
         let ev = FrameEvidence::of(&stem, f.mode.shading(), &e);
         // Its mistakes and variants (a build makes one choice of each for every frame), and the
         // entries of the sets it cannot tell from its answer that are no larger: the next frames
         // may tell them apart.
         let smallest = ev.alternatives.iter().map(Vec::len).min().unwrap_or(0);
-        let tied = ev.alternatives.iter().filter(|a| a.len() == smallest).flatten().copied();
-        for m in e.entries.iter().filter_map(|x| Mutant::by_name(x.name)).chain(tied) {
-            if !named.contains(&m) {
-                named.push(m);
-            }
+        earlier.add(&e.entries.iter().filter_map(|x| Mutant::by_name(x.name)).collect::<Vec<_>>());
+        for tied in ev.alternatives.iter().filter(|a| a.len() == smallest) {
+            earlier.add(tied);
         }
         evidence.push(ev);
         entries.push(if e.verdict == Verdict::NotExplained { vec![] } else { e.entries.iter().filter_map(|x| Mutant::by_name(x.name)).collect() });
