@@ -129,7 +129,9 @@ fn main() {
                     format!("located elsewhere: {}", e.located.iter().map(|l| format!("{} {} ({:.0} %)", l.component, l.requirement, 100.0 * l.share)).collect::<Vec<_>>().join(", "))
                 };
                 fam.1 += 1;
-                println!("{:<13} {:<60} {:<22} {outcome}  [{:.2} s to locate, {:.1} s]", family.name(), Mutants::of(&set).to_string(), mode.stem(), e.locate_seconds, e.seconds);
+                // Where the location is of what the closest set leaves, that set.
+                let from = if e.located_from_closest { format!(" (what {} leaves)", e.closest) } else { String::new() };
+                println!("{:<13} {:<60} {:<22} {outcome}{from}  [{:.2} s to locate, {:.1} s]", family.name(), Mutants::of(&set).to_string(), mode.stem(), e.locate_seconds, e.seconds);
             }
         }
         println!("{:<13} located right {} of {}", family.name(), fam.0, fam.1);

@@ -110,6 +110,7 @@ impl Inject for Mutant {
             FlatLastVertexPosition => Constant(69),
             SpecularMapOnAmbient => Constant(70),
             DiffuseMapIgnored => Constant(71),
+            DiffuseMapSrgb => Constant(78),
             LightAmbientTwice => Constant(72),
             SpotOnRunningSum => Constant(73),
             OWorldSpace => Constant(74),

@@ -119,7 +119,7 @@ pub const TABLE: &[Cell] = &[
     c(VEC, "R", "not normalized", "all", Invisible("the reflection of a unit vector about a unit normal is a unit vector")),
     c(TEX, "diffuse map", "RGB as stored", "all", Contract),
     c(TEX, "diffuse map", "BGR (uploaded in the other order)", "all", Entry(Mutant::DiffuseMapBgr)),
-    c(TEX, "diffuse map", "uploaded as sRGB (decoded to linear)", "all", Missing),
+    c(TEX, "diffuse map", "uploaded as sRGB (decoded to linear)", "all", Entry(Mutant::DiffuseMapSrgb)),
     c(TEX, "specular map", "as stored", "all", Contract),
     c(TEX, "specular map", "inverted (1 − s)", "all", Entry(Mutant::SpecularMapInverted)),
     c(TEX, "specular map", "its channels in another order", "all", Same(None, "the bundled specular map is grey")),

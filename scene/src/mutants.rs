@@ -370,6 +370,8 @@ catalogue! {
         "the specular map read inverted (1 − s), a gloss map taken for a roughness map";
     DiffuseMapBgr = "diffuse-map-bgr", Mistake, Maps, "E21 (the diffuse map's channels)",
         "the diffuse map's red and blue channels swapped (an image loaded as BGR uploaded as RGB)";
+    DiffuseMapSrgb = "diffuse-map-srgb", Mistake, Maps, "E21 (the diffuse map's format)",
+        "the diffuse map uploaded in an sRGB format (GL_SRGB8_ALPHA8): its colours decoded to linear when sampled, so the map darker";
     // Annex B's formulas replaced by their usual confusions.
     D3dLinearRamp = "d3d-linear-ramp", Mistake, Lighting, "annex B.2 (Direct3D: smoothstep between the cones)",
         "the Direct3D falloff a linear ramp between the cones instead of smoothstep";
@@ -527,7 +529,7 @@ impl Mutant {
             SpecularMaterialDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.material.specular != l.material.diffuse),
             LightSpecularIsDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.lights.iter().any(|k| k.specular != k.diffuse)),
             LightAmbientIsDiffuse => lit.is_some() && scene.lighting.as_ref().is_some_and(|l| l.lights.iter().any(|k| k.ambient != k.diffuse)),
-            DiffuseMapNotOnAmbient | DiffuseMapBgr | DiffuseMapIgnored => lit.is_some() && e.diffuse_maps,
+            DiffuseMapNotOnAmbient | DiffuseMapBgr | DiffuseMapSrgb | DiffuseMapIgnored => lit.is_some() && e.diffuse_maps,
             // In Gouraud it is `gouraud-one-colour`.
             DiffuseMapOnAllTerms => lit.is_some_and(|l| l.shading != Shading::Gouraud) && e.diffuse_maps,
             SpecularMapOnDiffuse | SpecularMapInverted | SpecularMapOnAmbient => lit.is_some() && e.specular_maps,
@@ -625,7 +627,7 @@ impl Mutant {
             | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse | LightSpecularIsDiffuse | LightAmbientIsDiffuse | LightAmbientTwice
             | SpotOnRunningSum => Family::Terms,
             SpecularMapIgnored | DiffuseMapOnSpecular | DiffuseMapOnEmission | AlphaThreshold05 | NoAlphaDiscard | DiffuseMapNotOnAmbient
-            | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted | DiffuseMapBgr | SpecularMapOnAmbient | DiffuseMapIgnored => Family::Maps,
+            | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted | DiffuseMapBgr | DiffuseMapSrgb | SpecularMapOnAmbient | DiffuseMapIgnored => Family::Maps,
             D3dGated | OpenglNoExponent | SpotFacingGate | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped
             | D3dExponentNoHalf | SpotCutoffInRadians | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped | SpotFlagIgnoredOff
             | SpotFlagIgnoredOn | BlinnFlagIgnoredPhong | BlinnFlagIgnoredBlinn | D3dFlagIgnoredOpengl | D3dFlagIgnoredDirect3d => Family::Formulas,

@@ -51,6 +51,11 @@ pub const COMPONENT_SHARE: f64 = 0.1;
 /// located.
 pub const LOCATED_SHARE: f64 = 0.5;
 
+/// The share of the difference from the contract a location must explain for it to be the
+/// answer alone, whatever the closest set of the catalogue leaves: parts of the equation that
+/// draw nearly all of it need no entry beside them.
+pub const WHOLE_SHARE: f64 = 0.9;
+
 /// One basis image: a component and its 8-bit RGB per pixel.
 struct Component {
     component: String,
@@ -369,6 +374,8 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
     let object: Vec<bool> = terms[1].iter().zip(&terms[2]).map(|(a, d)| a.iter().chain(d).any(|&c| c != 0.0)).collect();
     let shifts = Shifts { width: scene.size[0] as usize, object: &object };
     let mut diffuse_shading = None;
+    // The diffuse map's share of the ambient and of the diffuse term.
+    let mut map_shares: Vec<Vec<[f64; 3]>> = vec![];
     for (on, view, k, component, what) in [
         (diffuse_map_on, View::Ambient, 1, "diffuse map on ambient", "the diffuse map's share of the ambient term (the map on it, its coordinates, its channels)"),
         (diffuse_map_on, View::Diffuse, 2, "diffuse map on diffuse", "the diffuse map's share of the diffuse term (the map on it, its coordinates, its channels)"),
@@ -379,6 +386,9 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
             let rgb = diff(&terms[k], &plain);
             if k == 2 {
                 diffuse_shading = Some(plain);
+            }
+            if k != 3 {
+                map_shares.push(rgb.clone());
             }
             if nonzero(&rgb) {
                 if k != 1 {
@@ -408,6 +418,13 @@ fn components(scene: &Scene) -> Result<Vec<Component>, ExplainError> {
         }
     }
     if diffuse_map_on {
+        // The map's share of both terms it multiplies at once (the map left out, or at a
+        // power), before the ways of reading it otherwise: where both explain alike, the
+        // simpler answer.
+        let both: Vec<[f64; 3]> = map_shares[0].iter().zip(&map_shares[1]).map(|(a, d)| std::array::from_fn(|c| a[c] + d[c])).collect();
+        if nonzero(&both) {
+            out.push(Component::term("diffuse map on ambient and diffuse", "the diffuse map's share of the ambient and diffuse terms (the map on them, its coordinates, its channels)", "E21", both));
+        }
         out.extend(read_otherwise(scene, &without)?);
         // The diffuse map per pixel, as the diffuse term with it over the term without it
         // (where that is over one step), on the specular term (with its own map) and the
@@ -631,14 +648,20 @@ fn left(b: &[&[f64]], a: &[f64], r: &[f64]) -> f64 {
     rest / total
 }
 
+/// How much less of the difference an earlier component of the basis may explain than the best
+/// and still be chosen in its place: the basis lists the terms before their finer readings (a
+/// map's share before the map read in another format), and where two explain alike the simpler
+/// is the answer.
+pub const TIE_SHARE: f64 = 0.01;
+
 /// Greedy forward selection of components of `basis` (each a vector over the same samples as
 /// `r`): their indices, coefficients and the share of `r` they explain together, and each
-/// one's share added.
+/// one's share added. Each step takes the earliest component within [`TIE_SHARE`] of the best.
 fn select(basis: &[Vec<f64>], r: &[f64]) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
     let (mut chosen, mut coef, mut shares) = (vec![], vec![], vec![]);
     let mut explained = 0.0;
     while chosen.len() < MAX_COMPONENTS {
-        let best = (0..basis.len())
+        let tried: Vec<(usize, f64, Vec<f64>)> = (0..basis.len())
             .filter(|k| !chosen.contains(k))
             .map(|k| {
                 let mut set: Vec<&[f64]> = chosen.iter().map(|&c: &usize| &basis[c][..]).collect();
@@ -646,8 +669,9 @@ fn select(basis: &[Vec<f64>], r: &[f64]) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
                 let a = least_squares(&set, r);
                 (k, 1.0 - left(&set, &a, r), a)
             })
-            .max_by(|x, y| x.1.total_cmp(&y.1));
-        let Some((k, share, a)) = best else { break };
+            .collect();
+        let most = tried.iter().map(|t| t.1).fold(f64::NEG_INFINITY, f64::max);
+        let Some((k, share, a)) = tried.into_iter().find(|t| t.1 >= most - TIE_SHARE) else { break };
         if share - explained < COMPONENT_SHARE {
             break;
         }
@@ -777,6 +801,11 @@ fn locate_on(basis: &[&Component], faces: Option<&Faces>, frame8: &[[u8; 3]], ba
             per.truncate(MAX_COMPONENTS);
             located = per;
         }
+    }
+    // Beside white pixels, a component whose share of the whole is under the least a component
+    // adds is no part of the answer.
+    if !first.is_empty() && first[0].component == "white" {
+        located.retain(|l| l.share >= COMPONENT_SHARE);
     }
     first.extend(located);
     let located = first;

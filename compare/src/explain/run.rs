@@ -247,8 +247,10 @@ pub fn explain_frame(frame: &Frame, opts: &mut ExplainOptions) -> Result<Explana
             // What the closest set leaves, where it is located and less of the difference is
             // left unexplained than the contract's location leaves: its entries explain their
             // part and the location the rest (a wrong closest set leaves a remainder that is no
-            // part of the equation, and is not located).
-            e.located_from_closest = !from_closest.is_empty() && (from_contract.is_empty() || left_closest < left_contract);
+            // part of the equation, and is not located) — unless the contract's location
+            // explains nearly all of the difference alone, which needs no entry.
+            let whole = from_contract.iter().map(|l| l.share).sum::<f64>() >= crate::explain::locate::WHOLE_SHARE;
+            e.located_from_closest = !from_closest.is_empty() && (from_contract.is_empty() || (left_closest < left_contract && !whole));
             e.located = if e.located_from_closest { from_closest } else { from_contract };
         }
         if !e.near || (!e.located.is_empty() && !e.located_from_closest) {

@@ -160,6 +160,7 @@ const M_O_WORLD_SPACE: u32 = 74u;
 const M_P_WORLD_SPACE: u32 = 75u;
 const M_L_NORMALIZED_PER_VERTEX: u32 = 76u;
 const M_O_NORMALIZED_PER_VERTEX: u32 = 77u;
+const M_DIFFUSE_MAP_SRGB: u32 = 78u;
 
 // Each light's L and O normalized per vertex and interpolated: what Phong's fragment stage of
 // the per-vertex-vector mistakes (E19) sets before it evaluates the equation.

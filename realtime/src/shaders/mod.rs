@@ -82,9 +82,14 @@ const MAPS_SAMPLING: &str = "struct MapSamples { diffuse: vec4<f32>, specular: f
 fn sample_maps(uv: vec2<f32>) -> MapSamples {
     var d = sample_diffuse_map(uv);
     var s = sample_specular_map(uv);
-    // The maps read wrongly (mistakes): red and blue swapped, the specular map inverted.
+    // The maps read wrongly (mistakes): red and blue swapped, decoded from sRGB (an sRGB
+    // upload; after filtering, as the reference decodes it), the specular map inverted.
     if DIFFUSE_MAP && mistake(M_DIFFUSE_MAP_BGR) {
         d = d.bgra;
+    }
+    if DIFFUSE_MAP && mistake(M_DIFFUSE_MAP_SRGB) {
+        let c = clamp(d.rgb, vec3<f32>(0.0), vec3<f32>(1.0));
+        d = vec4<f32>(select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045)), d.a);
     }
     if SPECULAR_MAP && mistake(M_SPECULAR_MAP_INVERTED) {
         s = 1.0 - s;

@@ -39,7 +39,7 @@ impl Changes {
             | SpecularTimesNdotl | AmbientTimesNdotl | AttenuationInverseSquare | AttenuationLinear | SpotAppliedTwice | SpecularMaterialDiffuse
             | LightSpecularIsDiffuse | LightAmbientIsDiffuse | DiffuseMapNotOnAmbient | DiffuseMapOnAllTerms | SpecularMapOnDiffuse | SpecularMapInverted
             | SpecularMapOnAmbient | DiffuseMapIgnored
-            | DiffuseMapBgr | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped | D3dExponentNoHalf | SpotCutoffInRadians
+            | DiffuseMapBgr | DiffuseMapSrgb | D3dLinearRamp | D3dStepAtOuterCone | D3dSmoothstepEdgesSwapped | D3dExponentGrouped | D3dExponentNoHalf | SpotCutoffInRadians
             | SpotOpeningHalved | OpenglConeInverted | SpotModelsSwapped | BlinnPhongSwapped | PhongPerVertex | GouraudPerFragment | FlatLastVertexNormal
             | FlatAveragedNormal | FlatNormalReversed | FlatLastVertexPosition | LightAmbientTwice | SpotOnRunningSum | SpotFlagIgnoredOff | SpotFlagIgnoredOn
             | BlinnFlagIgnoredPhong | BlinnFlagIgnoredBlinn | D3dFlagIgnoredOpengl | D3dFlagIgnoredDirect3d | OWorldSpace | PWorldSpace | LNormalizedPerVertex

@@ -352,12 +352,21 @@ pub fn combine<T: Real>(c: &Components<T>, d: V3<T>, s: T, shading: Shading, m: 
 }
 
 /// The maps as a build with mistakes `m` reads them (`diffuse` and `specular` as sampled, each
-/// only where the material has that map): the diffuse map's red and blue swapped, the specular
-/// map inverted.
+/// only where the material has that map): the diffuse map's red and blue swapped, its colour
+/// decoded from sRGB (an sRGB upload: after filtering, as the realtime injection decodes it; a
+/// driver decodes each texel before filtering, within the gate's bounds), the specular map
+/// inverted.
 pub fn read_maps(diffuse: Option<[f64; 4]>, specular: Option<f64>, m: Mutants) -> (Option<[f64; 4]>, Option<f64>) {
     let diffuse = diffuse.map(|d| if m.has(DiffuseMapBgr) { [d[2], d[1], d[0], d[3]] } else { d });
+    let diffuse = diffuse.map(|d| if m.has(DiffuseMapSrgb) { [srgb_decode(d[0]), srgb_decode(d[1]), srgb_decode(d[2]), d[3]] } else { d });
     let specular = specular.map(|s| if m.has(SpecularMapInverted) { 1.0 - s } else { s });
     (diffuse, specular)
+}
+
+/// The sRGB transfer function's inverse (IEC 61966-2-1): an encoded value in 0..=1 to linear.
+pub fn srgb_decode(v: f64) -> f64 {
+    let v = v.clamp(0.0, 1.0);
+    if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
 }
 
 /// The view-space vertex normals the lit shader interpolates, when mistake `m` changes them
@@ -612,6 +621,11 @@ mod tests {
         assert!((f(Mutant::SpecularMapOnAmbient) - (0.1 + 0.025 + 0.15 + 0.1)).abs() < 1e-15);
         assert!((f(Mutant::DiffuseMapIgnored) - (0.1 + 0.2 + 0.3 + 0.1)).abs() < 1e-15);
         assert_eq!(read_maps(Some([0.1, 0.2, 0.3, 1.0]), Some(0.25), one(Mutant::DiffuseMapBgr)), (Some([0.3, 0.2, 0.1, 1.0]), Some(0.25)));
+        // sRGB's 50 % grey is 21.4 % linear (IEC 61966-2-1), its linear segment below 0.04045;
+        // alpha as stored.
+        let (d, s) = read_maps(Some([0.5, 0.02, 1.0, 0.5]), Some(0.25), one(Mutant::DiffuseMapSrgb));
+        let d = d.expect("a diffuse map");
+        assert!((d[0] - 0.214041).abs() < 1e-6 && (d[1] - 0.02 / 12.92).abs() < 1e-12 && d[2] == 1.0 && d[3] == 0.5 && s == Some(0.25), "{d:?}");
         assert_eq!(read_maps(None, Some(0.25), one(Mutant::SpecularMapInverted)), (None, Some(0.75)), "only a map that is there is read inverted");
         // Flat: the last vertex's normal, the average, the reversed cross product.
         let v = [V::new(0.0, 0.0, -2.0), V::new(1.0, 0.0, -2.0), V::new(0.0, 1.0, -2.0)];
