@@ -5,7 +5,7 @@
 //! and what it leaves is located with less left over, else the contract) over the lit region,
 //! in 8-bit steps per channel — is fitted on a basis the reference computes for that frame: each term of the
 //! equation alone (emission, ambient, diffuse and specular, each with its map: the reference's
-//! debug views); each light's diffuse and specular terms alone (the scene with the other
+//! debug views), and the diffuse map's share of the ambient and diffuse terms at once; each light's diffuse and specular terms alone (the scene with the other
 //! lights' colours set to black) and what its spot takes from them, and with spots its ambient
 //! term alone and the global ambient term alone; each map's share of its
 //! terms (the terms with the map less the terms without it) and its share of the terms it does

@@ -1,7 +1,9 @@
-//! The screen of a frame whose build's earlier frames named entries (`compare grade`): the
-//! named sets first, then the named less one each, then the entries that bring a reduced copy of
-//! the frame clearly closer, each rendered from the kept contract and scored at full size —
-//! before the whole search of [`crate::explain::search`], which runs only where none passes.
+//! The screen of a frame whose build's earlier frames named entries (`compare grade`): each
+//! entry named, all of them and each earlier frame's answer first, then the named less one
+//! each, then the entries that bring a reduced copy of the frame clearly closer to the closest
+//! set so far (up to [`ROUNDS`] times), each set rendered from the kept contract and scored at
+//! full size — before the whole search of [`crate::explain::search`], which runs only where
+//! none passes.
 //! Also the quarter-size renders behind it (the reduced contract and every entry that applies),
 //! which the grade's capture plan and the frames a gate's bounds pass share.
 
@@ -167,7 +169,7 @@ pub(crate) fn screened<'a>(input: &ScreenInput<'a>, bounds: &Bounds, contract: &
 const PAIRED: usize = 5;
 
 /// How many times the screen looks for closer entries (each time from the closest set then).
-const ROUNDS: usize = 2;
+const ROUNDS: usize = 3;
 
 /// The most entries the screen adds to the named, the closest first.
 const MAX_ADDED: usize = 6;
@@ -222,6 +224,9 @@ fn sets_with(named: &[Mutant], added: &[Mutant]) -> Vec<Vec<Mutant>> {
     sets
 }
 
+/// The samples per reduced pixel of [`closer_to`]'s renders, `N` for `N × N` (a box filter).
+const CLOSER_SPP: u32 = 2;
+
 /// The entries that, added to `named` (the entries of `scene` earlier frames named that apply),
 /// bring `frame`'s reduced copy clearly closer than `named` alone ([`closer_small`], the
 /// named set's reduced frame in the contract's place): the entries that apply, each rendered
@@ -231,7 +236,11 @@ fn closer_to(frame: &Frame, scene: &Scene, ignored: &[bool], named: &[Mutant]) -
     let (sw, sh) = ((w / 4).max(1), (h / 4).max(1));
     let mut small = scene.clone();
     small.size = [sw, sh];
-    let (c, kept) = render_contract(&small, 1)?;
+    // 2 × 2 samples per reduced pixel (a box over its 4 × 4 pixels, as the frame is reduced):
+    // a highlight or an edge point-sampled at a quarter of the size differs from the frame's
+    // reduced copy by more than many a mistake does.
+    let settings = reference::Settings { outputs: reference::Outputs::COLOR, spp: CLOSER_SPP, ..Default::default() };
+    let (c, kept) = reference::render_contract(&small, &settings).map_err(|source| ExplainError::Reference { hypothesis: "the reduced contract".into(), source })?;
     let base = if named.is_empty() { c.color.rgba } else { render_all(&small, &kept, vec![named.to_vec()], &mut |_, _, _| {}, 0, 0)?.remove(0).1 };
     let others: Vec<Mutant> = candidates(&small).into_iter().filter(|m| !named.contains(m)).collect();
     let sets: Vec<Vec<Mutant>> = others.iter().map(|&m| named.iter().copied().filter(|n| n.combines_with(m)).chain([m]).collect()).collect();
@@ -367,3 +376,4 @@ mod tests {
         assert!(sets.contains(&vec![WorldSpaceLights, NoDiffuse]) && !sets.iter().any(|s| s.len() == 2 && s.contains(&NoGlobalAmbient)));
     }
 }
+
