@@ -76,9 +76,10 @@ fn try_sets(scene: &Scene, kept: &reference::Contract, judge: &Judge, sets: Vec<
 }
 
 /// The screen (module doc): the contract (its envelope `envelope`), then each entry earlier
-/// frames named that applies, all of them together and each earlier frame's answer, then (where none passes) all of them less one each,
-/// then the entries that bring the frame's reduced copy closer ([`closer_to`], [`sets_with`]);
-/// what it found when a set passes, else the envelope back for the search.
+/// frames named that applies, all of them together and each earlier frame's answer, then
+/// (where none passes) all of them less one each, then the entries that bring the frame's
+/// reduced copy closer ([`closer_to`], [`sets_with`]); what it found when a set passes, else
+/// the envelope back for the search.
 pub(crate) fn screened<'a>(input: &ScreenInput<'a>, bounds: &Bounds, contract: &reference::Frame, kept: &reference::Contract, envelope: Vec<[i16; 2]>, progress: &mut dyn FnMut(usize, usize, &str)) -> Result<Result<Screened<'a>, Vec<[i16; 2]>>, ExplainError> {
     let ScreenInput { frame, ignored, scene, earlier, leave_out } = *input;
     let t = std::time::Instant::now();
@@ -117,8 +118,8 @@ pub(crate) fn screened<'a>(input: &ScreenInput<'a>, bounds: &Bounds, contract: &
         // named less one, an entry of them, or the contract), the entries that bring the frame's
         // reduced copy clearly closer are tried at full size — each added alone, to the base and
         // in place of each entry of it, all of them together, and each pair of the closest few —
-        // then once more from the closest set then, before the whole search. The closest added
-        // entries first, at most MAX_ADDED of them.
+        // then again from the closest set then, up to ROUNDS times, before the whole search.
+        // The closest added entries first, at most MAX_ADDED of them.
         let mut bases: Vec<Vec<Mutant>> = vec![];
         for _ in 0..ROUNDS {
             let best = hypotheses.iter().find(|h| h.fits.is_empty()).map(|h| h.members()).unwrap_or_default();
